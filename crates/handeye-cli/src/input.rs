@@ -1,0 +1,321 @@
+//! Reading stations from CSV or JSON files. Every error names the file and line.
+
+use handeye::{Station, Transform};
+use nalgebra::Vector3;
+use serde_json::value::RawValue;
+use std::fmt;
+use std::path::Path;
+
+/// The input columns, in the order the contract lists them.
+pub const COLUMNS: [&str; 14] = [
+    "robot_tx",
+    "robot_ty",
+    "robot_tz",
+    "robot_qw",
+    "robot_qx",
+    "robot_qy",
+    "robot_qz",
+    "sensor_tx",
+    "sensor_ty",
+    "sensor_tz",
+    "sensor_qw",
+    "sensor_qx",
+    "sensor_qy",
+    "sensor_qz",
+];
+
+/// An input problem: `FILE:LINE: message`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError {
+    /// The file as the user named it.
+    pub file: String,
+    /// 1-based line, when the problem has one.
+    pub line: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{}: {}", self.file, l, self.message),
+            None => write!(f, "{}: {}", self.file, self.message),
+        }
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// Stations read from a file, with the line each came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StationFile {
+    /// The file as the user named it.
+    pub file: String,
+    /// The stations, in file order.
+    pub stations: Vec<Station>,
+    /// The 1-based line of each station.
+    pub lines: Vec<usize>,
+    /// The last line of the file that holds data (for errors about the whole file).
+    pub last_line: usize,
+}
+
+impl StationFile {
+    /// An error at a station's line (0-based station index).
+    pub fn error_at(&self, station: usize, message: impl Into<String>) -> InputError {
+        InputError {
+            file: self.file.clone(),
+            line: self.lines.get(station).copied(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Builds a station from the 14 values in [`COLUMNS`] order.
+fn station_from(v: &[f64; 14]) -> Result<Station, String> {
+    let pose = |o: usize, who: &str| {
+        Transform::from_quaternion(
+            Vector3::new(v[o], v[o + 1], v[o + 2]),
+            [v[o + 3], v[o + 4], v[o + 5], v[o + 6]],
+        )
+        .map_err(|e| format!("{who} quaternion ({who}_qw, {who}_qx, {who}_qy, {who}_qz): {e}"))
+    };
+    Ok(Station {
+        base_T_gripper: pose(0, "robot")?,
+        sensor_T_target: pose(7, "sensor")?,
+    })
+}
+
+fn finite(text: &str, column: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(format!("column {column}: '{text}' is not a finite number")),
+        Err(_) => Err(format!("column {column}: '{text}' is not a number")),
+    }
+}
+
+/// Reads a station file: `.json` by its extension, CSV otherwise.
+pub fn read_stations(path: &Path) -> Result<StationFile, InputError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| InputError {
+        file: file.clone(),
+        line: None,
+        message: format!("cannot read: {e}"),
+    })?;
+    let is_json = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if is_json {
+        parse_json(&file, &text)
+    } else {
+        parse_csv(&file, &text)
+    }
+}
+
+/// Parses CSV text: a header naming the columns (any order, extra columns ignored), one station per row.
+/// Lines starting with `#` are comments.
+pub fn parse_csv(file: &str, text: &str) -> Result<StationFile, InputError> {
+    let err = |line: Option<usize>, message: String| InputError {
+        file: file.to_string(),
+        line,
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let headers = reader
+        .headers()
+        .map_err(|e| err(Some(1), format!("cannot read the header: {e}")))?
+        .clone();
+    let header_line = reader.position().line().max(1) as usize;
+    if headers.is_empty() || headers.iter().all(str::is_empty) {
+        return Err(err(
+            Some(header_line),
+            "empty file: expected a header line naming the columns".into(),
+        ));
+    }
+    let mut index = [0usize; 14];
+    for (k, name) in COLUMNS.iter().enumerate() {
+        let found: Vec<usize> = headers
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| h == name)
+            .map(|(i, _)| i)
+            .collect();
+        match found.as_slice() {
+            [i] => index[k] = *i,
+            [] => {
+                return Err(err(
+                    Some(header_line),
+                    format!(
+                        "missing column '{name}' (the header has: {})",
+                        headers.iter().collect::<Vec<_>>().join(", ")
+                    ),
+                ));
+            }
+            _ => {
+                return Err(err(
+                    Some(header_line),
+                    format!("column '{name}' appears more than once"),
+                ));
+            }
+        }
+    }
+    let mut out = StationFile {
+        file: file.to_string(),
+        stations: vec![],
+        lines: vec![],
+        last_line: header_line,
+    };
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            err(
+                e.position().map(|p| p.line() as usize),
+                format!("cannot read the row: {e}"),
+            )
+        })?;
+        let line = record
+            .position()
+            .map_or(out.last_line + 1, |p| p.line() as usize);
+        if record.len() != headers.len() {
+            return Err(err(
+                Some(line),
+                format!(
+                    "this row has {} fields but the header has {}",
+                    record.len(),
+                    headers.len()
+                ),
+            ));
+        }
+        let mut values = [0.0; 14];
+        for (k, &i) in index.iter().enumerate() {
+            values[k] = finite(&record[i], COLUMNS[k]).map_err(|m| err(Some(line), m))?;
+        }
+        out.stations
+            .push(station_from(&values).map_err(|m| err(Some(line), m))?);
+        out.lines.push(line);
+        out.last_line = line;
+    }
+    Ok(out)
+}
+
+/// Parses JSON text: an array of objects with the [`COLUMNS`] as keys, or `{"stations": [...]}`.
+pub fn parse_json(file: &str, text: &str) -> Result<StationFile, InputError> {
+    let err = |line: Option<usize>, message: String| InputError {
+        file: file.to_string(),
+        line,
+        message,
+    };
+    let line_of = |raw: &RawValue| {
+        let offset = (raw.get().as_ptr() as usize).saturating_sub(text.as_ptr() as usize);
+        text[..offset.min(text.len())].matches('\n').count() + 1
+    };
+    #[derive(serde::Deserialize)]
+    #[serde(untagged)]
+    enum Doc<'a> {
+        #[serde(borrow)]
+        List(Vec<&'a RawValue>),
+        Wrapped {
+            #[serde(borrow)]
+            stations: Vec<&'a RawValue>,
+        },
+    }
+    let doc: Doc = serde_json::from_str(text).map_err(|e| {
+        let line = (e.line() > 0).then_some(e.line());
+        err(line, format!("not a station list: {e} (expected an array of objects with keys robot_tx … sensor_qz, or {{\"stations\": [...]}})"))
+    })?;
+    let (Doc::List(items) | Doc::Wrapped { stations: items }) = doc;
+    let mut out = StationFile {
+        file: file.to_string(),
+        stations: vec![],
+        lines: vec![],
+        last_line: 1,
+    };
+    for raw in items {
+        let line = line_of(raw);
+        let object: serde_json::Map<String, serde_json::Value> = serde_json::from_str(raw.get())
+            .map_err(|_| {
+                err(
+                    Some(line),
+                    "a station must be an object with keys robot_tx … sensor_qz".into(),
+                )
+            })?;
+        let mut values = [0.0; 14];
+        for (k, name) in COLUMNS.iter().enumerate() {
+            values[k] = match object.get(*name) {
+                None => return Err(err(Some(line), format!("missing key '{name}'"))),
+                Some(serde_json::Value::Number(n)) => {
+                    n.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                        err(
+                            Some(line),
+                            format!("key {name}: {n} is not a finite number"),
+                        )
+                    })?
+                }
+                Some(serde_json::Value::String(s)) => {
+                    finite(s, name).map_err(|m| err(Some(line), m))?
+                }
+                Some(other) => {
+                    return Err(err(
+                        Some(line),
+                        format!("key {name}: {other} is not a number"),
+                    ));
+                }
+            };
+        }
+        out.stations
+            .push(station_from(&values).map_err(|m| err(Some(line), m))?);
+        out.lines.push(line);
+        out.last_line = line;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEADER: &str = "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";
+
+    #[test]
+    fn columns_in_any_order_and_extra_ignored() {
+        let text = "note,sensor_qz,sensor_qy,sensor_qx,sensor_qw,sensor_tz,sensor_ty,sensor_tx,robot_qz,robot_qy,robot_qx,robot_qw,robot_tz,robot_ty,robot_tx\n\
+                    a,0,0,0,1,3,2,1,0,0,0,1,0.3,0.2,0.1\n";
+        let f = parse_csv("f.csv", text).unwrap();
+        assert_eq!(f.lines, vec![2]);
+        assert_eq!(
+            f.stations[0].base_T_gripper.translation,
+            Vector3::new(0.1, 0.2, 0.3)
+        );
+        assert_eq!(
+            f.stations[0].sensor_T_target.translation,
+            Vector3::new(1.0, 2.0, 3.0)
+        );
+    }
+
+    #[test]
+    fn line_numbers_count_comments_and_blank_lines() {
+        let text = format!(
+            "# comment\n{HEADER}\n\n0,0,0,1,0,0,0,0,0,0,1,0,0,0\n0,0,0,1,0,0,0,0,0,0,1,0,nan,0\n"
+        );
+        let e = parse_csv("f.csv", &text).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "f.csv:5: column sensor_qy: 'nan' is not a finite number"
+        );
+    }
+
+    #[test]
+    fn json_lines_point_at_the_station() {
+        let text = "[\n {\"robot_tx\":0,\"robot_ty\":0,\"robot_tz\":0,\"robot_qw\":1,\"robot_qx\":0,\"robot_qy\":0,\"robot_qz\":0,\n  \"sensor_tx\":0,\"sensor_ty\":0,\"sensor_tz\":0,\"sensor_qw\":1,\"sensor_qx\":0,\"sensor_qy\":0,\"sensor_qz\":0},\n {\"robot_tx\":0}\n]";
+        let e = parse_json("f.json", text).unwrap_err();
+        assert_eq!(e.to_string(), "f.json:4: missing key 'robot_ty'");
+        let wrapped = format!(
+            "{{\"stations\": {}}}",
+            &text[..text.rfind(',').unwrap()].to_string() + "]"
+        );
+        assert_eq!(parse_json("f.json", &wrapped).unwrap().lines, vec![2]);
+    }
+}

@@ -1,0 +1,305 @@
+//! `handeye`: hand-eye calibration from recorded robot and sensor poses.
+
+mod input;
+mod output;
+
+use anyhow::{Context, bail};
+use clap::{Parser, Subcommand, ValueEnum};
+use handeye::simulate::{SimulationConfig, simulate};
+use handeye::{HandEyeError, Method, Setup, SolveOptions, calibrate};
+use input::{COLUMNS, InputError};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Exit status when the data do not determine X (parallel motion axes, no rotation).
+const EXIT_NOT_UNIQUE: u8 = 3;
+/// Exit status for bad input or any other failure.
+const EXIT_FAILURE: u8 = 1;
+
+const EXIT_HELP: &str = "Exit status: 0 success; 1 bad input (FILE:LINE: what is wrong) or other failure; \
+2 bad command line; 3 the motions do not determine the answer (all rotation axes parallel, or no rotation).";
+
+#[derive(Parser)]
+#[command(name = "handeye", version, about = "Hand-eye calibration (AX = XB, Shiu & Ahmad)", after_help = EXIT_HELP)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SetupArg {
+    /// The sensor rides on the gripper; X = gripper_T_sensor.
+    EyeInHand,
+    /// The sensor is fixed, the target rides on the gripper; X = base_T_sensor.
+    EyeToHand,
+}
+
+impl From<SetupArg> for Setup {
+    fn from(s: SetupArg) -> Setup {
+        match s {
+            SetupArg::EyeInHand => Setup::EyeInHand,
+            SetupArg::EyeToHand => Setup::EyeToHand,
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    /// For a person.
+    Text,
+    /// One JSON object on stdout.
+    Json,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Find X from a station file (CSV with a header, or .json).
+    #[command(after_help = EXIT_HELP)]
+    Solve {
+        /// Station file: one row per station with robot_tx robot_ty robot_tz robot_qw robot_qx robot_qy robot_qz
+        /// (base_T_gripper) and sensor_tx … sensor_qz (sensor_T_target); metres, unit quaternions.
+        file: PathBuf,
+        /// Where the sensor is.
+        #[arg(long, value_enum, default_value = "eye-in-hand")]
+        setup: SetupArg,
+        /// The solver.
+        #[arg(long, default_value = "shiu-ahmad", value_parser = parse_method)]
+        method: Method,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+        /// Leave out motions that rotate less than this, degrees.
+        #[arg(long, default_value_t = handeye::calibration::DEFAULT_MIN_MOTION_ANGLE_DEG, value_parser = parse_non_negative)]
+        min_rotation_deg: f64,
+    },
+    /// Write a simulated run (the same CSV format) and its true transforms.
+    Simulate {
+        /// Number of stations.
+        #[arg(long)]
+        stations: usize,
+        /// Where the sensor is.
+        #[arg(long, value_enum, default_value = "eye-in-hand")]
+        setup: SetupArg,
+        /// Sensor rotation noise σ per axis, degrees.
+        #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+        rot_noise_deg: f64,
+        /// Sensor translation noise σ per axis, millimetres.
+        #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+        trans_noise_mm: f64,
+        /// Robot rotation noise σ per axis, degrees.
+        #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+        robot_rot_noise_deg: f64,
+        /// Robot translation noise σ per axis, millimetres.
+        #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+        robot_trans_noise_mm: f64,
+        /// Random seed: the same seed gives the same run.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Write the stations here instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write the true transforms here, as JSON.
+        #[arg(long)]
+        truth: Option<PathBuf>,
+        /// Replace --out and --truth files that already exist.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+fn parse_method(s: &str) -> Result<Method, String> {
+    s.parse::<Method>().map_err(|e| e.to_string())
+}
+
+fn parse_non_negative(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!("'{s}' is not a finite number ≥ 0")),
+    }
+}
+
+/// A failure with the exit status it deserves.
+struct Failure {
+    status: u8,
+    message: String,
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Self {
+        Failure {
+            status: EXIT_FAILURE,
+            message: format!("{e:#}"),
+        }
+    }
+}
+
+impl From<InputError> for Failure {
+    fn from(e: InputError) -> Self {
+        Failure {
+            status: EXIT_FAILURE,
+            message: e.to_string(),
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Solve {
+            file,
+            setup,
+            method,
+            format,
+            min_rotation_deg,
+        } => {
+            let options = SolveOptions {
+                method,
+                min_motion_angle: min_rotation_deg.to_radians(),
+                ..Default::default()
+            };
+            solve(&file, setup.into(), &options, format)
+        }
+        Command::Simulate {
+            stations,
+            setup,
+            rot_noise_deg,
+            trans_noise_mm,
+            robot_rot_noise_deg,
+            robot_trans_noise_mm,
+            seed,
+            out,
+            truth,
+            force,
+        } => {
+            let config = SimulationConfig {
+                stations,
+                setup: setup.into(),
+                sensor_rot_noise_deg: rot_noise_deg,
+                sensor_trans_noise_mm: trans_noise_mm,
+                robot_rot_noise_deg,
+                robot_trans_noise_mm,
+                seed,
+            };
+            run_simulate(&config, out.as_deref(), truth.as_deref(), force).map_err(Failure::from)
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("handeye: {}", f.message);
+            ExitCode::from(f.status)
+        }
+    }
+}
+
+fn solve(file: &Path, setup: Setup, options: &SolveOptions, format: Format) -> Result<(), Failure> {
+    let data = input::read_stations(file)?;
+    let calibration = calibrate(&data.stations, setup, options).map_err(|e| {
+        let status = match e {
+            HandEyeError::ParallelAxes { .. } | HandEyeError::NoRotation { .. } => EXIT_NOT_UNIQUE,
+            _ => EXIT_FAILURE,
+        };
+        let located = match &e {
+            HandEyeError::NonFinite { station, .. } | HandEyeError::InvalidRotation { station, .. } => {
+                data.error_at(*station, e.to_string())
+            }
+            HandEyeError::TooFewStations { got, need } => InputError {
+                file: data.file.clone(),
+                line: Some(data.last_line),
+                message: format!("only {got} stations; at least {need} are needed (two motions with non-parallel rotation axes)"),
+            },
+            _ => InputError { file: data.file.clone(), line: None, message: e.to_string() },
+        };
+        Failure { status, message: located.to_string() }
+    })?;
+    let text = match format {
+        Format::Json => {
+            serde_json::to_string_pretty(&output::json_report(&calibration))
+                .context("formatting the JSON report")?
+                + "\n"
+        }
+        Format::Text => output::text_report(&calibration),
+    };
+    write_stdout(&text)?;
+    if matches!(format, Format::Json) {
+        for w in &calibration.warnings {
+            eprintln!("handeye: warning: {}", w.message);
+        }
+    }
+    Ok(())
+}
+
+fn write_stdout(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|_| out.flush())
+        .context("writing to stdout")
+}
+
+fn refuse_overwrite(path: &Path, force: bool) -> anyhow::Result<()> {
+    if path.exists() && !force {
+        bail!(
+            "{}: already exists; not overwriting it (pass --force to replace it)",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+fn run_simulate(
+    config: &SimulationConfig,
+    out: Option<&Path>,
+    truth: Option<&Path>,
+    force: bool,
+) -> anyhow::Result<()> {
+    if let (Some(o), Some(t)) = (out, truth)
+        && o == t
+    {
+        bail!("--out and --truth name the same file {}", o.display());
+    }
+    for p in [out, truth].into_iter().flatten() {
+        refuse_overwrite(p, force)?;
+    }
+    let sim = simulate(config)?;
+    let mut csv = String::new();
+    csv.push_str(&COLUMNS.join(","));
+    csv.push('\n');
+    for s in &sim.stations {
+        let mut fields = Vec::with_capacity(14);
+        for t in [&s.base_T_gripper, &s.sensor_T_target] {
+            fields.extend(t.translation.iter().copied());
+            fields.extend(t.quaternion_wxyz());
+        }
+        csv.push_str(
+            &fields
+                .iter()
+                .map(f64::to_string)
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        csv.push('\n');
+    }
+    match out {
+        Some(p) => {
+            std::fs::write(p, csv).with_context(|| format!("{}: cannot write", p.display()))?
+        }
+        None => write_stdout(&csv)?,
+    }
+    if let Some(p) = truth {
+        let doc = serde_json::json!({
+            "setup": config.setup.name(),
+            "stations": config.stations,
+            "seed": config.seed,
+            "sensor_rot_noise_deg": config.sensor_rot_noise_deg,
+            "sensor_trans_noise_mm": config.sensor_trans_noise_mm,
+            "robot_rot_noise_deg": config.robot_rot_noise_deg,
+            "robot_trans_noise_mm": config.robot_trans_noise_mm,
+            "transform": output::transform_json(config.setup.transform_name(), &sim.transform),
+            "target": output::transform_json(config.setup.target_name(), &sim.target),
+        });
+        std::fs::write(p, serde_json::to_string_pretty(&doc)? + "\n")
+            .with_context(|| format!("{}: cannot write", p.display()))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,248 @@
+//! Reports of a calibration: JSON (the contract other programs read) and text (for a person).
+
+use handeye::calibration::MotionCheck;
+use handeye::{Calibration, Setup, Transform};
+use serde_json::{Value, json};
+use std::fmt::Write;
+
+/// At most this many motions are listed one by one in a report; beyond it, the worst ones.
+pub const MOTIONS_LISTED: usize = 1000;
+
+/// A transform as the contract shapes it: `matrix` (4×4 row-major), `translation`, `quaternion`.
+pub fn transform_json(name: &str, t: &Transform) -> Value {
+    let m = t.to_matrix();
+    let rows: Vec<Vec<f64>> = (0..4)
+        .map(|i| (0..4).map(|j| m[(i, j)]).collect())
+        .collect();
+    let [w, x, y, z] = t.quaternion_wxyz();
+    json!({
+        "name": name,
+        "matrix": rows,
+        "translation": [t.translation.x, t.translation.y, t.translation.z],
+        "quaternion": {"w": w, "x": x, "y": y, "z": z},
+    })
+}
+
+fn severity(c: &MotionCheck) -> f64 {
+    // A degree of angle mismatch weighs like 10 mm along the axis: both are gross on real data.
+    c.solvability.angle_mismatch.abs().to_degrees() + c.solvability.axial_mismatch.abs() * 100.0
+}
+
+/// The motions to list: all when there are at most [`MOTIONS_LISTED`], else the worst by severity.
+fn listed_motions(cal: &Calibration) -> Vec<&MotionCheck> {
+    let mut v: Vec<&MotionCheck> = cal.motion_checks.iter().collect();
+    if v.len() > MOTIONS_LISTED {
+        v.sort_by(|a, b| severity(b).total_cmp(&severity(a)));
+        v.truncate(MOTIONS_LISTED);
+    }
+    v
+}
+
+fn rms_max(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+    let n = values.clone().count().max(1) as f64;
+    let rms = (values.clone().map(|v| v * v).sum::<f64>() / n).sqrt();
+    (rms, values.map(f64::abs).fold(0.0, f64::max))
+}
+
+/// Solvability summary: (rms, max) of the angle mismatch in degrees and the axial mismatch in mm.
+fn solvability_summary(cal: &Calibration) -> ((f64, f64), (f64, f64)) {
+    let angle = rms_max(
+        cal.motion_checks
+            .iter()
+            .map(|c| c.solvability.angle_mismatch.to_degrees()),
+    );
+    let axial = rms_max(
+        cal.motion_checks
+            .iter()
+            .map(|c| c.solvability.axial_mismatch * 1e3),
+    );
+    (angle, axial)
+}
+
+/// The station pairs (1-based rows) of the best-conditioned pair of motions.
+fn best_pair_stations(cal: &Calibration) -> [[usize; 2]; 2] {
+    let (i, j) = cal.uniqueness.best_pair;
+    let rows = |k: usize| {
+        cal.motion_checks
+            .get(k)
+            .map_or([0, 0], |c| [c.from + 1, c.to + 1])
+    };
+    [rows(i), rows(j)]
+}
+
+/// The JSON report.
+pub fn json_report(cal: &Calibration) -> Value {
+    let ((angle_rms, angle_max), (axial_rms, axial_max)) = solvability_summary(cal);
+    let listed = listed_motions(cal);
+    let motions: Vec<Value> = listed
+        .iter()
+        .map(|c| {
+            json!({
+                "stations": [c.from + 1, c.to + 1],
+                "robot_angle_deg": c.angle_a.to_degrees(),
+                "sensor_angle_deg": c.angle_b.to_degrees(),
+                "angle_mismatch_deg": c.solvability.angle_mismatch.to_degrees(),
+                "axial_mismatch_mm": c.solvability.axial_mismatch * 1e3,
+            })
+        })
+        .collect();
+    let residuals: Vec<Value> = cal
+        .residuals
+        .stations
+        .iter()
+        .map(|r| json!({"station": r.station + 1, "rotation_deg": r.rotation.to_degrees(), "translation_mm": r.translation * 1e3}))
+        .collect();
+    json!({
+        "setup": cal.setup.name(),
+        "method": cal.method.name(),
+        "stations": cal.stations,
+        "motions_used": cal.motions_used,
+        "transform": transform_json(cal.setup.transform_name(), &cal.transform),
+        "target": transform_json(cal.setup.target_name(), &cal.target),
+        "diagnostics": {
+            "uniqueness": {
+                "largest_axis_angle_deg": cal.uniqueness.largest_axis_angle.to_degrees(),
+                "det_ctc": cal.uniqueness.det_ctc,
+                "best_pair": best_pair_stations(cal),
+            },
+            "motions_left_out_small_rotation": cal.motions_left_out,
+            "all_pairs": cal.all_pairs,
+            "warnings": cal.warnings.iter().map(|w| json!({"kind": w.kind.name(), "message": w.message})).collect::<Vec<_>>(),
+            "solvability": {
+                "rms_angle_mismatch_deg": angle_rms,
+                "max_angle_mismatch_deg": angle_max,
+                "rms_axial_mismatch_mm": axial_rms,
+                "max_axial_mismatch_mm": axial_max,
+                "all_motions_listed": listed.len() == cal.motion_checks.len(),
+                "motions": motions,
+            },
+        },
+        "residuals": {
+            "rms_rotation_deg": cal.residuals.rms_rotation.to_degrees(),
+            "rms_translation_mm": cal.residuals.rms_translation * 1e3,
+            "stations": residuals,
+        },
+    })
+}
+
+fn describe(setup: Setup) -> (&'static str, &'static str) {
+    match setup {
+        Setup::EyeInHand => (
+            "maps points in the sensor frame into the gripper frame",
+            "maps points in the target frame into the robot base frame",
+        ),
+        Setup::EyeToHand => (
+            "maps points in the sensor frame into the robot base frame",
+            "maps points in the target frame into the gripper frame",
+        ),
+    }
+}
+
+fn write_transform(out: &mut String, name: &str, meaning: &str, t: &Transform) {
+    let [w, x, y, z] = t.quaternion_wxyz();
+    let p = t.translation;
+    let _ = writeln!(out, "{name} ({meaning}):");
+    let _ = writeln!(
+        out,
+        "  translation [m]        {:>12.6} {:>12.6} {:>12.6}",
+        p.x, p.y, p.z
+    );
+    let _ = writeln!(
+        out,
+        "  quaternion (w x y z)   {w:>12.8} {x:>12.8} {y:>12.8} {z:>12.8}"
+    );
+    let _ = writeln!(out, "  matrix (rotation | translation [m]):");
+    let m = t.to_matrix();
+    for i in 0..3 {
+        let _ = writeln!(
+            out,
+            "    {:>11.8} {:>11.8} {:>11.8} | {:>10.6}",
+            m[(i, 0)],
+            m[(i, 1)],
+            m[(i, 2)],
+            m[(i, 3)]
+        );
+    }
+}
+
+/// The text report: the same facts as the JSON, for a person.
+pub fn text_report(cal: &Calibration) -> String {
+    let mut out = String::new();
+    let (x_meaning, target_meaning) = describe(cal.setup);
+    let _ = writeln!(
+        out,
+        "Hand-eye calibration, {} setup, method {}: {} stations, {} motions used{}",
+        cal.setup,
+        cal.method,
+        cal.stations,
+        cal.motions_used,
+        if cal.all_pairs {
+            " (all pairs of stations)"
+        } else {
+            " (a spread subset of the station pairs)"
+        }
+    );
+    let _ = writeln!(out);
+    write_transform(
+        &mut out,
+        &format!("X = {}", cal.setup.transform_name()),
+        x_meaning,
+        &cal.transform,
+    );
+    write_transform(
+        &mut out,
+        cal.setup.target_name(),
+        target_meaning,
+        &cal.target,
+    );
+    let _ = writeln!(out);
+    let [p1, p2] = best_pair_stations(cal);
+    let _ = writeln!(
+        out,
+        "Uniqueness (Theorem 4): largest angle between motion rotation axes {:.2}° (motions {}→{} and {}→{}); \
+         det(C′ᵀC′) = {:.4} (0 = not unique, 12 = perpendicular axes)",
+        cal.uniqueness.largest_axis_angle.to_degrees(),
+        p1[0],
+        p1[1],
+        p2[0],
+        p2[1],
+        cal.uniqueness.det_ctc
+    );
+    if cal.motions_left_out > 0 {
+        let _ = writeln!(
+            out,
+            "Motions left out for rotating too little: {}",
+            cal.motions_left_out
+        );
+    }
+    let ((angle_rms, angle_max), (axial_rms, axial_max)) = solvability_summary(cal);
+    let _ = writeln!(
+        out,
+        "Solvability (Lemma 4, eq. 3.9): robot vs sensor rotation angle differ by {angle_rms:.4}° RMS, {angle_max:.4}° max; \
+         translation along the axis by {axial_rms:.3} mm RMS, {axial_max:.3} mm max"
+    );
+    let _ = writeln!(
+        out,
+        "Residuals ({} per station vs their mean): {:.4}° RMS rotation, {:.3} mm RMS translation",
+        cal.setup.target_name(),
+        cal.residuals.rms_rotation.to_degrees(),
+        cal.residuals.rms_translation * 1e3
+    );
+    let _ = writeln!(out, "  station  rotation [deg]  translation [mm]");
+    for r in &cal.residuals.stations {
+        let _ = writeln!(
+            out,
+            "  {:>7}  {:>14.4}  {:>16.3}",
+            r.station + 1,
+            r.rotation.to_degrees(),
+            r.translation * 1e3
+        );
+    }
+    if !cal.warnings.is_empty() {
+        let _ = writeln!(out);
+        for w in &cal.warnings {
+            let _ = writeln!(out, "warning: {}", w.message);
+        }
+    }
+    out
+}

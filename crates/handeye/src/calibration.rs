@@ -1,0 +1,378 @@
+//! The whole calibration: stations → motions → solvability and uniqueness → solver → estimate →
+//! residuals. This is the entry point for callers that have stations in hand.
+
+use crate::error::HandEyeError;
+use crate::motion::{self, MAX_ALL_PAIRS};
+use crate::one_equation::{GeneralSolution, Solvability};
+use crate::shiu_ahmad;
+use crate::station::{self, Setup, Station};
+use crate::transform::Transform;
+use crate::uniqueness::{self, PARALLEL_AXES_DEG, Uniqueness};
+use std::fmt;
+use std::str::FromStr;
+
+/// Fewest stations that can give two motions.
+pub const MIN_STATIONS: usize = 3;
+
+/// Default for [`SolveOptions::min_motion_angle`]: 1°. An axis estimated from a rotation of θ is off by
+/// about σ/θ for pose noise σ, so motions below a degree carry more noise than axis.
+pub const DEFAULT_MIN_MOTION_ANGLE_DEG: f64 = 1.0;
+
+/// RMS Lemma-4 angle mismatch (degrees) above which the pairing of poses is questioned.
+pub const ANGLE_MISMATCH_WARN_DEG: f64 = 1.0;
+
+/// RMS axial translation mismatch (metres) above which the units are questioned.
+pub const AXIAL_MISMATCH_WARN_M: f64 = 0.01;
+
+/// A solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Shiu & Ahmad, eq. 4.5–4.8, generalised to n motions ([`crate::shiu_ahmad`]).
+    ShiuAhmad,
+}
+
+impl Method {
+    /// Every method, in the order they are listed to users.
+    pub const ALL: [Method; 1] = [Method::ShiuAhmad];
+
+    /// The name used on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::ShiuAhmad => shiu_ahmad::NAME,
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = HandEyeError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| HandEyeError::UnknownMethod {
+                name: s.to_string(),
+                valid: Method::ALL.map(Method::name).join(", "),
+            })
+    }
+}
+
+/// Choices that change how a calibration is computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveOptions {
+    /// The solver.
+    pub method: Method,
+    /// Motions whose robot or sensor rotation is smaller than this (radians) are left out: their axis
+    /// is undefined (Theorem 1 needs R_A ≠ I) or dominated by noise.
+    pub min_motion_angle: f64,
+    /// At most about this many motions are formed ([`crate::motion`]).
+    pub max_motions: usize,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::ShiuAhmad,
+            min_motion_angle: DEFAULT_MIN_MOTION_ANGLE_DEG.to_radians(),
+            max_motions: MAX_ALL_PAIRS,
+        }
+    }
+}
+
+/// The solvability of one motion used in the solution (Lemma 4 and eq. 3.9 along the axis).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionCheck {
+    /// 0-based index of the first station.
+    pub from: usize,
+    /// 0-based index of the second station.
+    pub to: usize,
+    /// Robot rotation angle θ_A, radians.
+    pub angle_a: f64,
+    /// Sensor rotation angle θ_B, radians.
+    pub angle_b: f64,
+    /// The mismatches; zero for exact data.
+    pub solvability: Solvability,
+}
+
+/// How well one station agrees with the estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StationResidual {
+    /// 0-based station index.
+    pub station: usize,
+    /// Angle between this station's `T6ᵢ X OBJᵢ` and the estimated constant transform, radians.
+    pub rotation: f64,
+    /// Distance between them, metres.
+    pub translation: f64,
+}
+
+/// Residuals of all stations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Residuals {
+    /// One per station, in the order given.
+    pub stations: Vec<StationResidual>,
+    /// RMS of the rotation residuals, radians.
+    pub rms_rotation: f64,
+    /// RMS of the translation residuals, metres.
+    pub rms_translation: f64,
+}
+
+/// What a warning is about, for callers that act on it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum WarningKind {
+    /// The motion axes are close to parallel: the rotation about them is poorly determined.
+    NearParallelAxes,
+    /// Some motions rotate too little and were left out.
+    SmallRotationsLeftOut,
+    /// Robot and sensor rotation angles disagree (Lemma 4).
+    AngleMismatch,
+    /// Translations along the rotation axes disagree (eq. 3.9).
+    AxialMismatch,
+}
+
+impl WarningKind {
+    /// A stable name for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            WarningKind::NearParallelAxes => "near-parallel-axes",
+            WarningKind::SmallRotationsLeftOut => "small-rotations-left-out",
+            WarningKind::AngleMismatch => "angle-mismatch",
+            WarningKind::AxialMismatch => "axial-mismatch",
+        }
+    }
+}
+
+/// Something the user should know about the answer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    /// What it is about.
+    pub kind: WarningKind,
+    /// What to tell a person.
+    pub message: String,
+}
+
+/// The result of a calibration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Calibration {
+    /// The setup it was solved for.
+    pub setup: Setup,
+    /// The solver used.
+    pub method: Method,
+    /// X: `gripper_T_sensor` (eye-in-hand) or `base_T_sensor` (eye-to-hand).
+    pub transform: Transform,
+    /// The other constant: `base_T_target` (eye-in-hand) or `gripper_T_target` (eye-to-hand).
+    pub target: Transform,
+    /// Stations given.
+    pub stations: usize,
+    /// Motions that went into the solution.
+    pub motions_used: usize,
+    /// Motions left out because they rotate less than [`SolveOptions::min_motion_angle`].
+    pub motions_left_out: usize,
+    /// Whether every pair of stations was formed into a motion.
+    pub all_pairs: bool,
+    /// Theorem 4's measure over the motions used.
+    pub uniqueness: Uniqueness,
+    /// Solvability of every motion used.
+    pub motion_checks: Vec<MotionCheck>,
+    /// Per-station consistency of the constant transform.
+    pub residuals: Residuals,
+    /// What the user should know.
+    pub warnings: Vec<Warning>,
+}
+
+fn rms(values: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
+    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+}
+
+/// The constant transform implied by X at each station: `T6ᵢ · X · OBJᵢ`.
+pub fn implied_targets(stations: &[Station], setup: Setup, x: &Transform) -> Vec<Transform> {
+    stations
+        .iter()
+        .map(|s| &(&setup.robot_pose(s) * x) * &s.sensor_T_target)
+        .collect()
+}
+
+/// Per-station residuals of X against the constant transform `target`.
+pub fn residuals(
+    stations: &[Station],
+    setup: Setup,
+    x: &Transform,
+    target: &Transform,
+) -> Residuals {
+    let per: Vec<StationResidual> = implied_targets(stations, setup, x)
+        .iter()
+        .enumerate()
+        .map(|(i, c)| StationResidual {
+            station: i,
+            rotation: c.rotation_distance(target),
+            translation: c.translation_distance(target),
+        })
+        .collect();
+    Residuals {
+        rms_rotation: rms(per.iter().map(|r| r.rotation)),
+        rms_translation: rms(per.iter().map(|r| r.translation)),
+        stations: per,
+    }
+}
+
+/// Calibrates: finds X and the second constant transform from the stations.
+///
+/// Refuses (with the reason) when the poses are invalid, there are fewer than [`MIN_STATIONS`]
+/// stations, no motion rotates, or all motion axes are parallel (Theorem 4).
+pub fn calibrate(
+    stations: &[Station],
+    setup: Setup,
+    options: &SolveOptions,
+) -> Result<Calibration, HandEyeError> {
+    station::validate(stations)?;
+    if stations.len() < MIN_STATIONS {
+        return Err(HandEyeError::TooFewStations {
+            got: stations.len(),
+            need: MIN_STATIONS,
+        });
+    }
+    let pairs = motion::select_pairs(stations, options.max_motions);
+    let all_pairs = pairs.len() == stations.len() * (stations.len() - 1) / 2;
+    let candidates = motion::motions(stations, setup, &pairs);
+    let mut used = Vec::with_capacity(candidates.len());
+    let mut families = Vec::with_capacity(candidates.len());
+    for m in &candidates {
+        let f = GeneralSolution::new(m);
+        if f.a.angle.min(f.b.angle) >= options.min_motion_angle {
+            used.push(m);
+            families.push(f);
+        }
+    }
+    let left_out = candidates.len() - used.len();
+    if families.is_empty() {
+        return Err(HandEyeError::NoRotation {
+            excluded: left_out,
+            min_angle_deg: options.min_motion_angle.to_degrees(),
+        });
+    }
+    let axes: Vec<_> = families.iter().map(|f| f.a.axis).collect();
+    let uniq = uniqueness::assess(&axes).ok_or(HandEyeError::TooFewStations {
+        got: stations.len(),
+        need: MIN_STATIONS,
+    })?;
+    if uniq.is_parallel() {
+        return Err(parallel_error(&uniq, setup));
+    }
+    let x = shiu_ahmad::solve(&mut families).ok_or_else(|| parallel_error(&uniq, setup))?;
+    let target =
+        Transform::mean(&implied_targets(stations, setup, &x)).unwrap_or_else(Transform::identity);
+    let residuals = residuals(stations, setup, &x, &target);
+    let motion_checks: Vec<MotionCheck> = used
+        .iter()
+        .zip(&families)
+        .map(|(m, f)| MotionCheck {
+            from: m.from,
+            to: m.to,
+            angle_a: f.a.angle,
+            angle_b: f.b.angle,
+            solvability: f.solvability(),
+        })
+        .collect();
+    let warnings = warnings(&uniq, left_out, candidates.len(), &motion_checks, options);
+    Ok(Calibration {
+        setup,
+        method: options.method,
+        transform: x,
+        target,
+        stations: stations.len(),
+        motions_used: families.len(),
+        motions_left_out: left_out,
+        all_pairs,
+        uniqueness: uniq,
+        motion_checks,
+        residuals,
+        warnings,
+    })
+}
+
+fn parallel_error(u: &Uniqueness, setup: Setup) -> HandEyeError {
+    let a = u.principal_axis;
+    HandEyeError::ParallelAxes {
+        largest_angle_deg: u.largest_axis_angle.to_degrees(),
+        threshold_deg: PARALLEL_AXES_DEG,
+        axis: [a.x, a.y, a.z],
+        frame: setup.motion_frame(),
+    }
+}
+
+fn warnings(
+    u: &Uniqueness,
+    left_out: usize,
+    formed: usize,
+    checks: &[MotionCheck],
+    options: &SolveOptions,
+) -> Vec<Warning> {
+    let mut out = Vec::new();
+    if u.is_near_parallel() {
+        out.push(Warning {
+            kind: WarningKind::NearParallelAxes,
+            message: format!(
+                "the motion rotation axes are nearly parallel (largest angle between them {:.2}°, below {}°): \
+                 the rotation about that axis and the translation along it are poorly determined; add \
+                 stations that rotate the wrist about a perpendicular axis",
+                u.largest_axis_angle.to_degrees(),
+                uniqueness::NEAR_PARALLEL_AXES_DEG
+            ),
+        });
+    }
+    if left_out > 0 {
+        out.push(Warning {
+            kind: WarningKind::SmallRotationsLeftOut,
+            message: format!(
+                "{left_out} of {formed} motions rotate less than {:.2}° and were left out (their rotation axis is \
+                 undefined or dominated by noise)",
+                options.min_motion_angle.to_degrees()
+            ),
+        });
+    }
+    let worst = |key: fn(&MotionCheck) -> f64| {
+        checks
+            .iter()
+            .max_by(|a, b| key(a).abs().total_cmp(&key(b).abs()))
+            .copied()
+    };
+    let angle_rms = rms(checks.iter().map(|c| c.solvability.angle_mismatch)).to_degrees();
+    if angle_rms > ANGLE_MISMATCH_WARN_DEG
+        && let Some(w) = worst(|c| c.solvability.angle_mismatch)
+    {
+        out.push(Warning {
+            kind: WarningKind::AngleMismatch,
+            message: format!(
+                "robot and sensor rotate by different angles: {angle_rms:.2}° RMS over the motions, up to {:.2}° \
+                 between stations {} and {} (they must be equal, Lemma 4): check that each robot pose is paired \
+                 with the sensor pose taken at the same moment, and that neither pose is inverted",
+                w.solvability.angle_mismatch.abs().to_degrees(),
+                w.from + 1,
+                w.to + 1
+            ),
+        });
+    }
+    let axial_rms = rms(checks.iter().map(|c| c.solvability.axial_mismatch));
+    if axial_rms > AXIAL_MISMATCH_WARN_M
+        && let Some(w) = worst(|c| c.solvability.axial_mismatch)
+    {
+        out.push(Warning {
+            kind: WarningKind::AxialMismatch,
+            message: format!(
+                "robot and sensor translate by different amounts along the rotation axes: {:.1} mm RMS, up to \
+                 {:.1} mm between stations {} and {} (they must be equal, eq. 3.9): check that both are in \
+                 metres, and the pairing of the poses",
+                axial_rms * 1e3,
+                w.solvability.axial_mismatch.abs() * 1e3,
+                w.from + 1,
+                w.to + 1
+            ),
+        });
+    }
+    out
+}

@@ -1,0 +1,286 @@
+//! §2 of Shiu & Ahmad: rotation about an arbitrary axis.
+//!
+//! A rotation matrix is written `[n o a]` (its columns, eq. 2.1). `Rot(k, θ)` is eq. 2.2; the inverse
+//! map, from a matrix to its axis `k` and angle `θ ∈ [0, π]`, is eq. 2.5–2.8.
+//!
+//! Two departures from the printed text, both so that the numbers come out right:
+//! - The printed eq. 2.4 and 2.6a read `o_x − a_y`; from eq. 2.2 the entry pair that carries `2 k_x sin θ`
+//!   is `o_z − a_y`, and that is what is used (likewise the `θ = π` remark's `n_y − o_x = 0` is the
+//!   eq. 2.8a pair, as printed).
+//! - For `θ < π/2` the axis is the skew-symmetric part normalised, `k = w / |w|` with
+//!   `w = (o_z − a_y, a_x − n_z, n_y − o_x) = 2 sin θ k`. In exact arithmetic it equals what eq. 2.6–2.8
+//!   give, but it keeps full relative precision as `θ → 0`, where `(n_x − cos θ)/vers θ` is a ratio of two
+//!   vanishing numbers. For `θ ≥ π/2` eq. 2.6–2.8 are used as printed (most positive diagonal element,
+//!   `sgn(0) = +1`), which is accurate up to and at `θ = π`.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// The axis returned for the identity rotation (θ = 0), where every axis is correct: +z.
+pub const IDENTITY_AXIS: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
+
+/// Tolerance on `‖RᵀR − I‖_F` and `|det R − 1|` for a matrix to be accepted as a rotation. It admits
+/// matrices printed with about seven significant digits.
+pub const ROTATION_TOLERANCE: f64 = 1e-6;
+
+/// An axis–angle pair: a right-hand rotation of `angle` radians about the unit vector `axis`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisAngle {
+    /// Unit rotation axis k.
+    pub axis: Vector3<f64>,
+    /// Rotation angle θ in [0, π] radians.
+    pub angle: f64,
+}
+
+/// The paper's sgn: +1 for e ≥ 0 (so also for 0, unlike Paul's text), −1 otherwise.
+pub fn sgn(e: f64) -> f64 {
+    if e >= 0.0 { 1.0 } else { -1.0 }
+}
+
+/// The skew-symmetric matrix K of eq. 2.9, so that `K v = k × v`.
+pub fn skew(k: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -k.z, k.y, k.z, 0.0, -k.x, -k.y, k.x, 0.0)
+}
+
+/// `Rot(k, θ)`, eq. 2.2. `k` must be a unit vector.
+pub fn rot(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
+    let (s, c) = theta.sin_cos();
+    let v = 1.0 - c;
+    let (kx, ky, kz) = (k.x, k.y, k.z);
+    Matrix3::new(
+        kx * kx * v + c,
+        ky * kx * v - kz * s,
+        kz * kx * v + ky * s,
+        kx * ky * v + kz * s,
+        ky * ky * v + c,
+        kz * ky * v - kx * s,
+        kx * kz * v - ky * s,
+        ky * kz * v + kx * s,
+        kz * kz * v + c,
+    )
+}
+
+/// The vector `w = (o_z − a_y, a_x − n_z, n_y − o_x)`, which is `2 sin θ k` for `Rot(k, θ)`.
+fn skew_part(r: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    )
+}
+
+/// The rotation angle alone, eq. 2.5: `θ = atan2(|w|, n_x + o_y + a_z − 1)` in [0, π].
+pub fn angle(r: &Matrix3<f64>) -> f64 {
+    skew_part(r).norm().atan2(r.trace() - 1.0)
+}
+
+/// Axis and angle of a rotation matrix, eq. 2.5–2.8 (see the module notes on accuracy).
+///
+/// θ = 0 gives [`IDENTITY_AXIS`]. θ = π gives the one axis whose most positive diagonal component is
+/// positive (sgn(0) = +1).
+pub fn axis_angle(r: &Matrix3<f64>) -> AxisAngle {
+    let w = skew_part(r);
+    let wn = w.norm();
+    let cos_arg = r.trace() - 1.0;
+    let theta = wn.atan2(cos_arg);
+    if wn == 0.0 && cos_arg > 0.0 {
+        return AxisAngle {
+            axis: IDENTITY_AXIS,
+            angle: 0.0,
+        };
+    }
+    if cos_arg > 0.0 {
+        return AxisAngle {
+            axis: w / wn,
+            angle: theta,
+        };
+    }
+    let c = theta.cos();
+    let vers = 1.0 - c;
+    let (nx, oy, az) = (r[(0, 0)], r[(1, 1)], r[(2, 2)]);
+    let sym = |i: usize, j: usize| r[(i, j)] + r[(j, i)];
+    let k = if nx >= oy && nx >= az {
+        // eq. 2.6
+        let kx = sgn(w.x) * ((nx - c) / vers).max(0.0).sqrt();
+        Vector3::new(
+            kx,
+            sym(1, 0) / (2.0 * kx * vers),
+            sym(0, 2) / (2.0 * kx * vers),
+        )
+    } else if oy >= az {
+        // eq. 2.7
+        let ky = sgn(w.y) * ((oy - c) / vers).max(0.0).sqrt();
+        Vector3::new(
+            sym(1, 0) / (2.0 * ky * vers),
+            ky,
+            sym(2, 1) / (2.0 * ky * vers),
+        )
+    } else {
+        // eq. 2.8
+        let kz = sgn(w.z) * ((az - c) / vers).max(0.0).sqrt();
+        Vector3::new(
+            sym(0, 2) / (2.0 * kz * vers),
+            sym(2, 1) / (2.0 * kz * vers),
+            kz,
+        )
+    };
+    AxisAngle {
+        axis: k.normalize(),
+        angle: theta,
+    }
+}
+
+/// Why a matrix is not accepted as a rotation, or `None` when it is one within [`ROTATION_TOLERANCE`].
+pub fn rotation_defect(r: &Matrix3<f64>) -> Option<String> {
+    if r.iter().any(|x| !x.is_finite()) {
+        return Some("it contains a non-finite number".into());
+    }
+    let orth = (r.transpose() * r - Matrix3::identity()).norm();
+    if orth > ROTATION_TOLERANCE {
+        return Some(format!(
+            "its columns are not orthonormal (‖RᵀR − I‖ = {orth:.3e}, tolerance {ROTATION_TOLERANCE:e})"
+        ));
+    }
+    let det = r.determinant();
+    if (det - 1.0).abs() > ROTATION_TOLERANCE {
+        return Some(format!(
+            "its determinant is {det:.6}, not +1 (a reflection, not a rotation)"
+        ));
+    }
+    None
+}
+
+/// The rotation nearest to `m` in the Frobenius norm (SVD projection onto SO(3)).
+pub fn project_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
+    let svd = m.svd(true, true);
+    // Both factors were requested above, so they are present.
+    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+        return Matrix3::identity();
+    };
+    let d = (u * v_t).determinant().signum();
+    u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t
+}
+
+/// The angle of `r1ᵀ r2`, radians: how far apart two rotations are.
+pub fn angle_between(r1: &Matrix3<f64>, r2: &Matrix3<f64>) -> f64 {
+    angle(&(r1.transpose() * r2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use nalgebra::{Rotation3, Unit};
+    use std::f64::consts::PI;
+
+    /// Independent reference: nalgebra's own axis-angle constructor.
+    fn reference(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
+        *Rotation3::from_axis_angle(&Unit::new_normalize(*k), theta).matrix()
+    }
+
+    #[test]
+    fn rot_matches_nalgebra() {
+        let k = Vector3::new(0.3, -0.5, 0.8).normalize();
+        for &t in &[0.0, 1e-8, 0.3, PI / 2.0, 2.5, PI - 1e-9, PI] {
+            assert_relative_eq!(rot(&k, t), reference(&k, t), epsilon = 1e-15);
+        }
+    }
+
+    #[test]
+    fn recovers_axis_and_angle_at_both_ends() {
+        let k = Vector3::new(0.3, -0.5, 0.8).normalize();
+        for &t in &[1e-8, 1e-5, 0.3, PI / 2.0, 2.5, PI - 1e-6, PI - 1e-9] {
+            let aa = axis_angle(&rot(&k, t));
+            assert!(
+                (aa.angle - t).abs() <= 4e-16 * t.max(1.0),
+                "θ = {t}: got {}",
+                aa.angle
+            );
+            // The matrix itself carries only ~1e-16 absolute precision: the axis is known to ~1e-16/θ.
+            let tol = (2e-16 / t).max(1e-14);
+            assert!((aa.axis - k).norm() < tol, "θ = {t}: axis {:?}", aa.axis);
+        }
+    }
+
+    #[test]
+    fn naive_branch_formula_would_fail_near_zero() {
+        // The paper's eq. 2.6a evaluated literally near θ = 0: shows why the skew form is used.
+        let k = Vector3::new(0.3, -0.5, 0.8).normalize();
+        let r = rot(&k, 1e-8);
+        let c = (1e-8f64).cos();
+        let naive = ((r[(2, 2)] - c) / (1.0 - c)).max(0.0).sqrt();
+        assert!(
+            (naive - k.z).abs() > 1e-3,
+            "the naive formula happens to be accurate: {naive}"
+        );
+        assert!((axis_angle(&r).axis.z - k.z).abs() < 1e-7);
+    }
+
+    #[test]
+    fn pi_has_one_axis() {
+        let k = Vector3::new(0.3, -0.5, 0.8).normalize();
+        // A half-turn built exactly symmetric (2kkᵀ − I), as Rot(k, π) and Rot(−k, π) are in exact
+        // arithmetic; `rot` itself leaves sin(π) ≈ 1.2e-16 in the skew part, which picks a sign.
+        let half_turn = |k: Vector3<f64>| 2.0 * k * k.transpose() - Matrix3::identity();
+        let a = axis_angle(&half_turn(k));
+        let b = axis_angle(&half_turn(-k));
+        assert_eq!(a.angle, PI);
+        assert_relative_eq!(a.axis, b.axis, epsilon = 1e-15);
+        // The largest component is z; sgn(0) = +1 makes it positive.
+        assert!(a.axis.z > 0.0);
+        assert_relative_eq!(a.axis, k, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn identity_has_documented_axis() {
+        let a = axis_angle(&Matrix3::identity());
+        assert_eq!(a.angle, 0.0);
+        assert_eq!(a.axis, IDENTITY_AXIS);
+    }
+
+    #[test]
+    fn every_branch_is_taken_and_correct() {
+        for k in [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            -Vector3::x(),
+            -Vector3::y(),
+            -Vector3::z(),
+        ] {
+            for &t in &[2.0, PI - 1e-9] {
+                let aa = axis_angle(&rot(&k, t));
+                assert_relative_eq!(aa.axis, k, epsilon = 1e-12);
+                assert_relative_eq!(aa.angle, t, epsilon = 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn rejects_non_rotations() {
+        assert!(rotation_defect(&Matrix3::identity()).is_none());
+        let reflection = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
+        assert!(
+            rotation_defect(&reflection)
+                .unwrap()
+                .contains("determinant")
+        );
+        assert!(
+            rotation_defect(&(Matrix3::identity() * 1.01))
+                .unwrap()
+                .contains("orthonormal")
+        );
+        let mut nan = Matrix3::identity();
+        nan[(0, 1)] = f64::NAN;
+        assert!(rotation_defect(&nan).unwrap().contains("non-finite"));
+    }
+
+    #[test]
+    fn projection_is_nearest_rotation() {
+        let r = rot(&Vector3::new(1.0, 2.0, 3.0).normalize(), 1.0);
+        let noisy = r + Matrix3::new(1e-3, 0.0, 0.0, 0.0, -1e-3, 0.0, 0.0, 0.0, 2e-3);
+        let p = project_to_rotation(&noisy);
+        assert!(rotation_defect(&p).is_none());
+        assert!(angle_between(&p, &r) < 3e-3);
+        assert_relative_eq!(project_to_rotation(&r), r, epsilon = 1e-14);
+    }
+}

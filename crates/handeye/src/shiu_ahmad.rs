@@ -1,0 +1,271 @@
+//! §4 of Shiu & Ahmad: a unique X from two or more motions. Method name `shiu-ahmad`.
+//!
+//! **Two motions, as printed.** Equating the two rotation families of §3,
+//! `Rot(k_A1, β1) R_XP1 = Rot(k_A2, β2) R_XP2` (eq. 4.3), is linear in `Y = (cos β1, sin β1, cos β2,
+//! sin β2)`: nine equations `C Y = D` (eq. 4.5), solved in the least-squares sense `Ŷ = (CᵀC)⁻¹ CᵀD`
+//! (eq. 4.6); then `R_X = Rot(k_A1, β1) R_XP1` with `β1 = atan2(sin β1, cos β1)`. The translation
+//! follows from `E P_X = F` (eq. 4.7), `P̂_X = (EᵀE)⁻¹ EᵀF` (eq. 4.8). See [`two_motion_system`] and
+//! [`solve_two_motions`].
+//!
+//! **n motions: where this departs from the paper.** The paper stops at two motions. With n motions we
+//! have unknowns β₁…βₙ and ask every pair of families to agree, in the least-squares sense of eq. 4.6:
+//! minimise `Σ_{i<j} ‖Fᵢ(βᵢ) − Fⱼ(βⱼ)‖²`, where `Fᵢ(β) = cos β Mᵢ + sin β Nᵢ + Pᵢ` is family i written
+//! linearly (see [`GeneralSolution::basis`]). Since `Σ_{i<j} ‖Fᵢ − Fⱼ‖² = n Σᵢ ‖Fᵢ − F̄‖²`, this is the
+//! same as minimising `Σᵢ ‖R − Fᵢ(βᵢ)‖²` over the nine entries of a matrix R and all (cos βᵢ, sin βᵢ)
+//! — all pairs at once, in O(n) work and independent of the order of the motions. For n = 2 it is
+//! exactly eq. 4.6. Each family's basis is orthogonal with `‖Mᵢ‖² = ‖Nᵢ‖² = 2` and `Pᵢ ⊥ Mᵢ, Nᵢ`, so
+//! the βᵢ eliminate in closed form and leave a 9×9 system `(Σᵢ Qᵢ) r = Σᵢ Pᵢ`, with `Qᵢ` the projector
+//! off the plane of family i. Like eq. 4.6 it relaxes `cos² β + sin² β = 1`; the resulting R is then
+//! projected onto SO(3) by SVD, where the paper takes `atan2` of a single β. The translation stacks
+//! eq. 4.7 over all motions and solves it by eq. 4.8.
+//!
+//! Motions near a half-turn have an axis sign that noise can flip (see [`crate::one_equation`]): they
+//! are first left out, and then added back on the branch that agrees with the rotation the others give.
+
+use crate::motion::Motion;
+use crate::one_equation::GeneralSolution;
+use crate::rotation::{project_to_rotation, rot};
+use crate::transform::Transform;
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector4};
+
+/// The method's name on the command line and in reports.
+pub const NAME: &str = "shiu-ahmad";
+
+/// C (9×4) and D (9) of eq. 4.5 for two motions' families, rows in the paper's order
+/// (n_x, o_x, a_x, n_y, o_y, a_y, n_z, o_z, a_z), where n, o, a are the columns of R_XPᵢ.
+pub fn two_motion_system(
+    f1: &GeneralSolution,
+    f2: &GeneralSolution,
+) -> (SMatrix<f64, 9, 4>, SVector<f64, 9>) {
+    system_from_axes(
+        [&f1.a.axis, &f2.a.axis],
+        [&f1.particular_rotation, &f2.particular_rotation],
+    )
+}
+
+/// Eq. 4.5 from the two axes k_Aᵢ and particular solutions R_XPᵢ.
+pub fn system_from_axes(
+    k: [&Vector3<f64>; 2],
+    particular: [&Matrix3<f64>; 2],
+) -> (SMatrix<f64, 9, 4>, SVector<f64, 9>) {
+    let (k1, k2) = (k[0], k[1]);
+    let mut c = SMatrix::<f64, 9, 4>::zeros();
+    let mut d = SVector::<f64, 9>::zeros();
+    for comp in 0..3 {
+        for col in 0..3 {
+            let row = 3 * comp + col;
+            let v1: Vector3<f64> = particular[0].column(col).into();
+            let v2: Vector3<f64> = particular[1].column(col).into();
+            c[(row, 0)] = -v1[comp] + k1[comp] * v1.dot(k1);
+            c[(row, 1)] = v1.cross(k1)[comp];
+            c[(row, 2)] = v2[comp] - k2[comp] * v2.dot(k2);
+            c[(row, 3)] = (-v2).cross(k2)[comp];
+            d[row] = -k2[comp] * v2.dot(k2) + k1[comp] * v1.dot(k1);
+        }
+    }
+    (c, d)
+}
+
+/// X from exactly two motions, as the paper prints it (eq. 4.5–4.8). `None` when CᵀC or EᵀE is
+/// singular (parallel axes, Theorem 4).
+pub fn solve_two_motions(m1: &Motion, m2: &Motion) -> Option<Transform> {
+    let f1 = GeneralSolution::new(m1);
+    let f2 = GeneralSolution::new(m2);
+    let (c, d) = two_motion_system(&f1, &f2);
+    // eq. 4.6
+    let y: Vector4<f64> = (c.transpose() * c).try_inverse()? * c.transpose() * d;
+    let beta1 = y[1].atan2(y[0]);
+    let r_x = rot(&f1.a.axis, beta1) * f1.particular_rotation;
+    // eq. 4.7–4.8
+    let mut e = SMatrix::<f64, 6, 3>::zeros();
+    let mut f = SVector::<f64, 6>::zeros();
+    for (k, m) in [m1, m2].into_iter().enumerate() {
+        e.fixed_view_mut::<3, 3>(3 * k, 0)
+            .copy_from(&(m.a.rotation - Matrix3::identity()));
+        f.fixed_view_mut::<3, 1>(3 * k, 0)
+            .copy_from(&(r_x * m.b.translation - m.a.translation));
+    }
+    let p_x = (e.transpose() * e).try_inverse()? * e.transpose() * f;
+    Some(Transform::new(r_x, p_x))
+}
+
+fn flat(m: &Matrix3<f64>) -> SVector<f64, 9> {
+    SVector::<f64, 9>::from_column_slice(m.as_slice())
+}
+
+/// The nine entries of R that best agree with all families (see the module notes), or `None` when
+/// the families do not pin it down.
+fn rotation_least_squares<'a>(
+    families: impl Iterator<Item = &'a GeneralSolution>,
+) -> Option<Matrix3<f64>> {
+    let mut gram = SMatrix::<f64, 9, 9>::zeros();
+    let mut rhs = SVector::<f64, 9>::zeros();
+    let mut count = 0.0;
+    for f in families {
+        let (m, n) = f.basis();
+        let (m, n) = (flat(&m), flat(&n));
+        gram.ger(1.0, &m, &m, 1.0);
+        gram.ger(1.0, &n, &n, 1.0);
+        rhs += flat(&f.axial_part());
+        count += 1.0;
+    }
+    let system = SMatrix::<f64, 9, 9>::identity() * count - gram * 0.5;
+    let r = system.cholesky()?.solve(&rhs);
+    Some(project_to_rotation(&Matrix3::from_column_slice(
+        r.as_slice(),
+    )))
+}
+
+/// Eq. 4.7–4.8 stacked over all motions: the P_X that best solves `(R_A − I) P_X = R_X P_B − P_A`.
+pub fn translation_least_squares(
+    families: &[GeneralSolution],
+    r_x: &Matrix3<f64>,
+) -> Option<Vector3<f64>> {
+    let mut ete = Matrix3::zeros();
+    let mut etf = Vector3::zeros();
+    for f in families {
+        let e = f.r_a - Matrix3::identity();
+        ete += e.transpose() * e;
+        etf += e.transpose() * (r_x * f.p_b - f.p_a);
+    }
+    Some(ete.cholesky()?.solve(&etf))
+}
+
+/// X from any number (≥ 2) of motion families, each of a motion whose rotation carries an axis.
+/// Half-turn families are re-signed in place (see the module notes). `None` when the motions do not
+/// determine X; the caller checks Theorem 4 first to say why.
+pub fn solve(families: &mut [GeneralSolution]) -> Option<Transform> {
+    if families.iter().any(GeneralSolution::is_sign_ambiguous) {
+        let reference = rotation_least_squares(families.iter().filter(|f| !f.is_sign_ambiguous()))
+            .or_else(|| rotation_least_squares(families.iter()))?;
+        for f in families.iter_mut().filter(|f| f.is_sign_ambiguous()) {
+            f.align_to(&reference);
+        }
+    }
+    let r_x = rotation_least_squares(families.iter())?;
+    Some(Transform::new(
+        r_x,
+        translation_least_squares(families, &r_x)?,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn x_true() -> Transform {
+        Transform::new(
+            rot(&Vector3::new(0.4, -0.1, 0.9).normalize(), 1.3),
+            Vector3::new(0.02, 0.07, -0.11),
+        )
+    }
+
+    fn motion(x: &Transform, axis: Vector3<f64>, angle: f64, t: Vector3<f64>) -> Motion {
+        let b = Transform::new(rot(&axis.normalize(), angle), t);
+        Motion {
+            from: 0,
+            to: 1,
+            a: &(x * &b) * &x.inverse(),
+            b,
+        }
+    }
+
+    fn two() -> (Motion, Motion) {
+        let x = x_true();
+        (
+            motion(
+                &x,
+                Vector3::new(1.0, 0.2, 0.1),
+                0.8,
+                Vector3::new(0.1, 0.0, 0.3),
+            ),
+            motion(
+                &x,
+                Vector3::new(-0.1, 0.3, 1.0),
+                1.9,
+                Vector3::new(-0.2, 0.4, 0.1),
+            ),
+        )
+    }
+
+    #[test]
+    fn true_betas_satisfy_eq_4_5() {
+        let x = x_true();
+        let (m1, m2) = two();
+        let (f1, f2) = (GeneralSolution::new(&m1), GeneralSolution::new(&m2));
+        let (b1, b2) = (f1.beta_nearest(&x.rotation), f2.beta_nearest(&x.rotation));
+        let y = Vector4::new(b1.cos(), b1.sin(), b2.cos(), b2.sin());
+        let (c, d) = two_motion_system(&f1, &f2);
+        assert_relative_eq!(c * y, d, epsilon = 1e-14);
+    }
+
+    #[test]
+    fn two_motions_as_printed_recover_x() {
+        let (m1, m2) = two();
+        let x = solve_two_motions(&m1, &m2).unwrap();
+        assert_relative_eq!(x.to_matrix(), x_true().to_matrix(), epsilon = 1e-12);
+    }
+
+    #[test]
+    fn n_motion_generalisation_equals_the_printed_one_for_two() {
+        let (m1, m2) = two();
+        let printed = solve_two_motions(&m1, &m2).unwrap();
+        let mut fam = [GeneralSolution::new(&m1), GeneralSolution::new(&m2)];
+        let general = solve(&mut fam).unwrap();
+        assert_relative_eq!(general.to_matrix(), printed.to_matrix(), epsilon = 1e-12);
+    }
+
+    #[test]
+    fn parallel_axes_are_singular() {
+        let x = x_true();
+        let m1 = motion(
+            &x,
+            Vector3::new(0.0, 0.0, 1.0),
+            0.8,
+            Vector3::new(0.1, 0.0, 0.3),
+        );
+        let m2 = motion(
+            &x,
+            Vector3::new(0.0, 0.0, -1.0),
+            1.9,
+            Vector3::new(-0.2, 0.4, 0.1),
+        );
+        let mut fam = [GeneralSolution::new(&m1), GeneralSolution::new(&m2)];
+        assert!(solve(&mut fam).is_none());
+    }
+
+    #[test]
+    fn half_turns_are_put_on_the_right_branch() {
+        let x = x_true();
+        let mut ms = vec![
+            motion(
+                &x,
+                Vector3::new(1.0, 0.2, 0.1),
+                0.8,
+                Vector3::new(0.1, 0.0, 0.3),
+            ),
+            motion(
+                &x,
+                Vector3::new(-0.1, 0.3, 1.0),
+                1.9,
+                Vector3::new(-0.2, 0.4, 0.1),
+            ),
+        ];
+        for axis in [
+            Vector3::new(0.3, 1.0, 0.0),
+            Vector3::new(1.0, 1.0, 1.0),
+            Vector3::new(-1.0, 0.1, 0.5),
+        ] {
+            ms.push(motion(
+                &x,
+                axis,
+                std::f64::consts::PI,
+                Vector3::new(0.1, 0.2, 0.3),
+            ));
+        }
+        let mut fam: Vec<_> = ms.iter().map(GeneralSolution::new).collect();
+        let got = solve(&mut fam).unwrap();
+        assert_relative_eq!(got.to_matrix(), x.to_matrix(), epsilon = 1e-12);
+    }
+}

@@ -1,0 +1,339 @@
+//! Simulated calibration runs with known truth: the paper's §5 experiment, made realistic, and the
+//! tests' data source.
+//!
+//! Eye-in-hand: a planar target lies on the table; the camera, rigidly mounted at an unknown
+//! `gripper_T_sensor`, views it from a spherical cap (up to 45° off the target normal, 0.4–0.8 m away),
+//! looking at the target centre within ±5°, with its roll about the optical axis anywhere in ±90°.
+//! Eye-to-hand: the camera stands fixed at `base_T_sensor`, 1.2 m from the workspace; the target is
+//! held by the gripper at an unknown `gripper_T_target`, 0.5–1.0 m in front of the camera and up to
+//! 0.15 m off its axis, facing it within 45°, at any roll.
+//!
+//! The mounting (X in eye-in-hand, the target on the flange in eye-to-hand) has a random rotation and a
+//! translation of 5–15 cm, so no axis is special. Noise is Gaussian, independent per axis:
+//! `exp([δ]×) R` with δ ~ N(0, σ_rot²) per component, and `t + ε` with ε ~ N(0, σ_trans²) per
+//! component, applied to the sensor observations and, separately, to the robot poses.
+
+use crate::error::HandEyeError;
+use crate::rotation::rot;
+use crate::station::{Setup, Station};
+use crate::transform::Transform;
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use std::f64::consts::PI;
+
+/// What to simulate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationConfig {
+    /// Number of stations.
+    pub stations: usize,
+    /// The setup.
+    pub setup: Setup,
+    /// Sensor rotation noise σ per axis, degrees.
+    pub sensor_rot_noise_deg: f64,
+    /// Sensor translation noise σ per axis, millimetres.
+    pub sensor_trans_noise_mm: f64,
+    /// Robot rotation noise σ per axis, degrees.
+    pub robot_rot_noise_deg: f64,
+    /// Robot translation noise σ per axis, millimetres.
+    pub robot_trans_noise_mm: f64,
+    /// Seed of the random generator: the same seed gives the same run.
+    pub seed: u64,
+}
+
+impl Default for SimulationConfig {
+    fn default() -> Self {
+        Self {
+            stations: 20,
+            setup: Setup::EyeInHand,
+            sensor_rot_noise_deg: 0.0,
+            sensor_trans_noise_mm: 0.0,
+            robot_rot_noise_deg: 0.0,
+            robot_trans_noise_mm: 0.0,
+            seed: 1,
+        }
+    }
+}
+
+/// A simulated run and its truth.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    /// The stations, with noise.
+    pub stations: Vec<Station>,
+    /// The true X: `gripper_T_sensor` (eye-in-hand) or `base_T_sensor` (eye-to-hand).
+    pub transform: Transform,
+    /// The true second constant: `base_T_target` or `gripper_T_target`.
+    pub target: Transform,
+}
+
+/// A rotation drawn uniformly from SO(3) (a normalised 4-D Gaussian is a uniform unit quaternion).
+pub fn random_rotation(rng: &mut impl Rng) -> Matrix3<f64> {
+    let mut g = || rng.sample::<f64, _>(StandardNormal);
+    let q = Quaternion::new(g(), g(), g(), g());
+    *UnitQuaternion::from_quaternion(q)
+        .to_rotation_matrix()
+        .matrix()
+}
+
+fn uniform(rng: &mut impl Rng, lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) * rng.random::<f64>()
+}
+
+fn gaussian3(rng: &mut impl Rng, sigma: f64) -> Vector3<f64> {
+    Vector3::from_fn(|_, _| sigma * rng.sample::<f64, _>(StandardNormal))
+}
+
+/// The rotation `exp([v]×)`.
+pub fn exp_rotation(v: &Vector3<f64>) -> Matrix3<f64> {
+    let angle = v.norm();
+    if angle == 0.0 {
+        Matrix3::identity()
+    } else {
+        rot(&(v / angle), angle)
+    }
+}
+
+/// `t` with Gaussian noise: rotation `exp([δ]×) R`, translation `t + ε` (σ in radians and metres).
+pub fn perturb(t: &Transform, rot_sigma: f64, trans_sigma: f64, rng: &mut impl Rng) -> Transform {
+    let delta = gaussian3(rng, rot_sigma);
+    let eps = gaussian3(rng, trans_sigma);
+    Transform::new(exp_rotation(&delta) * t.rotation, t.translation + eps)
+}
+
+/// A rotation whose z axis is `z` (unit), rolled by `roll` about it.
+fn frame_with_z(z: &Vector3<f64>, roll: f64) -> Matrix3<f64> {
+    let helper = if z.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let x = helper.cross(z).normalize();
+    let y = z.cross(&x);
+    Matrix3::from_columns(&[x, y, *z]) * rot(&Vector3::z(), roll)
+}
+
+/// A direction within `max_angle` of `axis` (uniform in angle and azimuth).
+fn direction_near(rng: &mut impl Rng, axis: &Vector3<f64>, max_angle: f64) -> Vector3<f64> {
+    let tilt = uniform(rng, 0.0, max_angle);
+    let azimuth = uniform(rng, -PI, PI);
+    frame_with_z(axis, azimuth) * Vector3::new(tilt.sin(), 0.0, tilt.cos())
+}
+
+fn random_mounting(rng: &mut impl Rng) -> Transform {
+    let dir = direction_near(rng, &Vector3::z(), PI);
+    Transform::new(random_rotation(rng), dir * uniform(rng, 0.05, 0.15))
+}
+
+/// Simulates a calibration run.
+pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
+    let noise = [
+        config.sensor_rot_noise_deg,
+        config.sensor_trans_noise_mm,
+        config.robot_rot_noise_deg,
+        config.robot_trans_noise_mm,
+    ];
+    if noise.iter().any(|s| !s.is_finite() || *s < 0.0) {
+        return Err(HandEyeError::InvalidSimulation(
+            "noise levels must be finite and not negative".into(),
+        ));
+    }
+    if config.stations == 0 {
+        return Err(HandEyeError::InvalidSimulation(
+            "at least one station is needed".into(),
+        ));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let mounting = random_mounting(&mut rng);
+    let (transform, target, exact): (Transform, Transform, Vec<Station>) = match config.setup {
+        Setup::EyeInHand => {
+            let x = mounting;
+            let base_t_target = Transform::new(
+                rot(&Vector3::z(), uniform(&mut rng, -PI, PI)),
+                Vector3::new(
+                    uniform(&mut rng, 0.4, 0.7),
+                    uniform(&mut rng, -0.2, 0.2),
+                    0.0,
+                ),
+            );
+            let normal = base_t_target.rotation.column(2).into_owned();
+            let stations = (0..config.stations)
+                .map(|_| {
+                    let view = direction_near(&mut rng, &normal, 45f64.to_radians());
+                    let centre = base_t_target.translation + view * uniform(&mut rng, 0.4, 0.8);
+                    let look = direction_near(&mut rng, &-view, 5f64.to_radians());
+                    let base_t_camera = Transform::new(
+                        frame_with_z(&look, uniform(&mut rng, -PI / 2.0, PI / 2.0)),
+                        centre,
+                    );
+                    Station {
+                        base_T_gripper: &base_t_camera * &x.inverse(),
+                        sensor_T_target: &base_t_camera.inverse() * &base_t_target,
+                    }
+                })
+                .collect();
+            (x, base_t_target, stations)
+        }
+        Setup::EyeToHand => {
+            let gripper_t_target = mounting;
+            let workspace = Vector3::new(0.5, 0.0, 0.3);
+            let position = workspace
+                + direction_near(&mut rng, &Vector3::new(1.0, 0.0, 0.6).normalize(), 0.3) * 1.2;
+            let look = (workspace - position).normalize();
+            let x = Transform::new(frame_with_z(&look, uniform(&mut rng, -PI, PI)), position);
+            let stations = (0..config.stations)
+                .map(|_| {
+                    let p = Vector3::new(
+                        uniform(&mut rng, -0.15, 0.15),
+                        uniform(&mut rng, -0.15, 0.15),
+                        uniform(&mut rng, 0.5, 1.0),
+                    );
+                    let facing = direction_near(&mut rng, &-Vector3::z(), 45f64.to_radians());
+                    let sensor_t_target =
+                        Transform::new(frame_with_z(&facing, uniform(&mut rng, -PI, PI)), p);
+                    let base_t_target = &x * &sensor_t_target;
+                    Station {
+                        base_T_gripper: &base_t_target * &gripper_t_target.inverse(),
+                        sensor_T_target: sensor_t_target,
+                    }
+                })
+                .collect();
+            (x, gripper_t_target, stations)
+        }
+    };
+    let [s_rot, s_trans, r_rot, r_trans] = noise;
+    let stations = exact
+        .iter()
+        .map(|s| Station {
+            base_T_gripper: perturb(
+                &s.base_T_gripper,
+                r_rot.to_radians(),
+                r_trans * 1e-3,
+                &mut rng,
+            ),
+            sensor_T_target: perturb(
+                &s.sensor_T_target,
+                s_rot.to_radians(),
+                s_trans * 1e-3,
+                &mut rng,
+            ),
+        })
+        .collect();
+    Ok(Simulation {
+        stations,
+        transform,
+        target,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::calibration::implied_targets;
+
+    #[test]
+    fn exact_runs_satisfy_the_setup_equations() {
+        for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+            let sim = simulate(&SimulationConfig {
+                stations: 10,
+                setup,
+                seed: 7,
+                ..Default::default()
+            })
+            .unwrap();
+            for c in implied_targets(&sim.stations, setup, &sim.transform) {
+                assert!(c.rotation_distance(&sim.target) < 1e-12);
+                assert!(c.translation_distance(&sim.target) < 1e-12);
+            }
+            // The written-out relations of each setup, not through Setup::robot_pose.
+            for s in &sim.stations {
+                let (lhs, rhs) = match setup {
+                    Setup::EyeInHand => (
+                        &(&s.base_T_gripper * &sim.transform) * &s.sensor_T_target,
+                        sim.target,
+                    ),
+                    Setup::EyeToHand => (
+                        &s.base_T_gripper * &sim.target,
+                        &sim.transform * &s.sensor_T_target,
+                    ),
+                };
+                assert!((lhs.to_matrix() - rhs.to_matrix()).norm() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn the_target_is_in_front_of_the_camera() {
+        for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+            let sim = simulate(&SimulationConfig {
+                stations: 50,
+                setup,
+                seed: 3,
+                ..Default::default()
+            })
+            .unwrap();
+            for s in &sim.stations {
+                let t = s.sensor_T_target.translation;
+                assert!(t.z > 0.3 && t.z < 1.05, "{t:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn noise_has_the_requested_size() {
+        let base = SimulationConfig {
+            stations: 2000,
+            seed: 5,
+            ..Default::default()
+        };
+        let clean = simulate(&base).unwrap();
+        let noisy = simulate(&SimulationConfig {
+            sensor_rot_noise_deg: 0.1,
+            sensor_trans_noise_mm: 1.0,
+            ..base
+        })
+        .unwrap();
+        let n = clean.stations.len() as f64;
+        let (mut r2, mut t2) = (0.0, 0.0);
+        for (c, s) in clean.stations.iter().zip(&noisy.stations) {
+            r2 += c
+                .sensor_T_target
+                .rotation_distance(&s.sensor_T_target)
+                .powi(2);
+            t2 += c
+                .sensor_T_target
+                .translation_distance(&s.sensor_T_target)
+                .powi(2);
+        }
+        // Three independent components: RMS of the norm is √3 σ.
+        let r = (r2 / n).sqrt().to_degrees() / 3f64.sqrt();
+        let t = (t2 / n).sqrt() * 1e3 / 3f64.sqrt();
+        assert!((r - 0.1).abs() < 0.01, "{r}");
+        assert!((t - 1.0).abs() < 0.1, "{t}");
+    }
+
+    #[test]
+    fn bad_configs_are_refused() {
+        assert!(
+            simulate(&SimulationConfig {
+                stations: 0,
+                ..Default::default()
+            })
+            .is_err()
+        );
+        assert!(
+            simulate(&SimulationConfig {
+                sensor_rot_noise_deg: -1.0,
+                ..Default::default()
+            })
+            .is_err()
+        );
+        assert!(
+            simulate(&SimulationConfig {
+                robot_trans_noise_mm: f64::NAN,
+                ..Default::default()
+            })
+            .is_err()
+        );
+    }
+}
