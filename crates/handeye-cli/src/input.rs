@@ -101,9 +101,7 @@ pub fn read_stations(path: &Path) -> Result<StationFile, InputError> {
         line: None,
         message: format!("cannot read: {e}"),
     })?;
-    let is_json = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     if is_json {
         parse_json(&file, &text)
     } else {
@@ -125,11 +123,15 @@ pub fn parse_csv(file: &str, text: &str) -> Result<StationFile, InputError> {
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
+    // The header is the first line that is neither blank nor a comment; the reader skips those too.
+    let header_line = text
+        .lines()
+        .position(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map_or(1, |i| i + 1);
     let headers = reader
         .headers()
-        .map_err(|e| err(Some(1), format!("cannot read the header: {e}")))?
+        .map_err(|e| err(Some(header_line), format!("cannot read the header: {e}")))?
         .clone();
-    let header_line = reader.position().line().max(1) as usize;
     if headers.is_empty() || headers.iter().all(str::is_empty) {
         return Err(err(
             Some(header_line),
@@ -176,9 +178,7 @@ pub fn parse_csv(file: &str, text: &str) -> Result<StationFile, InputError> {
                 format!("cannot read the row: {e}"),
             )
         })?;
-        let line = record
-            .position()
-            .map_or(out.last_line + 1, |p| p.line() as usize);
+        let line = record.position().map_or(out.last_line + 1, |p| p.line() as usize);
         if record.len() != headers.len() {
             return Err(err(
                 Some(line),
@@ -213,20 +213,25 @@ pub fn parse_json(file: &str, text: &str) -> Result<StationFile, InputError> {
         text[..offset.min(text.len())].matches('\n').count() + 1
     };
     #[derive(serde::Deserialize)]
-    #[serde(untagged)]
-    enum Doc<'a> {
+    struct Wrapped<'a> {
         #[serde(borrow)]
-        List(Vec<&'a RawValue>),
-        Wrapped {
-            #[serde(borrow)]
-            stations: Vec<&'a RawValue>,
-        },
+        stations: Vec<&'a RawValue>,
     }
-    let doc: Doc = serde_json::from_str(text).map_err(|e| {
+    let shape_error = |e: serde_json::Error| {
         let line = (e.line() > 0).then_some(e.line());
-        err(line, format!("not a station list: {e} (expected an array of objects with keys robot_tx … sensor_qz, or {{\"stations\": [...]}})"))
-    })?;
-    let (Doc::List(items) | Doc::Wrapped { stations: items }) = doc;
+        err(
+            line,
+            format!(
+                "not a station list: {e} (expected an array of objects with keys robot_tx … sensor_qz, \
+                 or {{\"stations\": [...]}})"
+            ),
+        )
+    };
+    let items: Vec<&RawValue> = if text.trim_start().starts_with('{') {
+        serde_json::from_str::<Wrapped>(text).map_err(shape_error)?.stations
+    } else {
+        serde_json::from_str(text).map_err(shape_error)?
+    };
     let mut out = StationFile {
         file: file.to_string(),
         stations: vec![],
@@ -235,33 +240,23 @@ pub fn parse_json(file: &str, text: &str) -> Result<StationFile, InputError> {
     };
     for raw in items {
         let line = line_of(raw);
-        let object: serde_json::Map<String, serde_json::Value> = serde_json::from_str(raw.get())
-            .map_err(|_| {
-                err(
-                    Some(line),
-                    "a station must be an object with keys robot_tx … sensor_qz".into(),
-                )
-            })?;
+        let object: serde_json::Map<String, serde_json::Value> = serde_json::from_str(raw.get()).map_err(|_| {
+            err(
+                Some(line),
+                "a station must be an object with keys robot_tx … sensor_qz".into(),
+            )
+        })?;
         let mut values = [0.0; 14];
         for (k, name) in COLUMNS.iter().enumerate() {
             values[k] = match object.get(*name) {
                 None => return Err(err(Some(line), format!("missing key '{name}'"))),
-                Some(serde_json::Value::Number(n)) => {
-                    n.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
-                        err(
-                            Some(line),
-                            format!("key {name}: {n} is not a finite number"),
-                        )
-                    })?
-                }
-                Some(serde_json::Value::String(s)) => {
-                    finite(s, name).map_err(|m| err(Some(line), m))?
-                }
+                Some(serde_json::Value::Number(n)) => n
+                    .as_f64()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| err(Some(line), format!("key {name}: {n} is not a finite number")))?,
+                Some(serde_json::Value::String(s)) => finite(s, name).map_err(|m| err(Some(line), m))?,
                 Some(other) => {
-                    return Err(err(
-                        Some(line),
-                        format!("key {name}: {other} is not a number"),
-                    ));
+                    return Err(err(Some(line), format!("key {name}: {other} is not a number")));
                 }
             };
         }
@@ -285,26 +280,15 @@ mod tests {
                     a,0,0,0,1,3,2,1,0,0,0,1,0.3,0.2,0.1\n";
         let f = parse_csv("f.csv", text).unwrap();
         assert_eq!(f.lines, vec![2]);
-        assert_eq!(
-            f.stations[0].base_T_gripper.translation,
-            Vector3::new(0.1, 0.2, 0.3)
-        );
-        assert_eq!(
-            f.stations[0].sensor_T_target.translation,
-            Vector3::new(1.0, 2.0, 3.0)
-        );
+        assert_eq!(f.stations[0].base_T_gripper.translation, Vector3::new(0.1, 0.2, 0.3));
+        assert_eq!(f.stations[0].sensor_T_target.translation, Vector3::new(1.0, 2.0, 3.0));
     }
 
     #[test]
     fn line_numbers_count_comments_and_blank_lines() {
-        let text = format!(
-            "# comment\n{HEADER}\n\n0,0,0,1,0,0,0,0,0,0,1,0,0,0\n0,0,0,1,0,0,0,0,0,0,1,0,nan,0\n"
-        );
+        let text = format!("# comment\n{HEADER}\n\n0,0,0,1,0,0,0,0,0,0,1,0,0,0\n0,0,0,1,0,0,0,0,0,0,1,0,nan,0\n");
         let e = parse_csv("f.csv", &text).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "f.csv:5: column sensor_qy: 'nan' is not a finite number"
-        );
+        assert_eq!(e.to_string(), "f.csv:5: column sensor_qy: 'nan' is not a finite number");
     }
 
     #[test]
@@ -314,7 +298,7 @@ mod tests {
         assert_eq!(e.to_string(), "f.json:4: missing key 'robot_ty'");
         let wrapped = format!(
             "{{\"stations\": {}}}",
-            &text[..text.rfind(',').unwrap()].to_string() + "]"
+            text[..text.rfind(',').unwrap()].to_string() + "]"
         );
         assert_eq!(parse_json("f.json", &wrapped).unwrap().lines, vec![2]);
     }

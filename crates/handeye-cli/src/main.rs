@@ -207,16 +207,24 @@ fn solve(file: &Path, setup: Setup, options: &SolveOptions, format: Format) -> R
             HandEyeError::TooFewStations { got, need } => InputError {
                 file: data.file.clone(),
                 line: Some(data.last_line),
-                message: format!("only {got} stations; at least {need} are needed (two motions with non-parallel rotation axes)"),
+                message: format!(
+                    "only {got} stations; at least {need} are needed (two motions with non-parallel rotation axes)"
+                ),
             },
-            _ => InputError { file: data.file.clone(), line: None, message: e.to_string() },
+            _ => InputError {
+                file: data.file.clone(),
+                line: None,
+                message: e.to_string(),
+            },
         };
-        Failure { status, message: located.to_string() }
+        Failure {
+            status,
+            message: located.to_string(),
+        }
     })?;
     let text = match format {
         Format::Json => {
-            serde_json::to_string_pretty(&output::json_report(&calibration))
-                .context("formatting the JSON report")?
+            serde_json::to_string_pretty(&output::json_report(&calibration)).context("formatting the JSON report")?
                 + "\n"
         }
         Format::Text => output::text_report(&calibration),
@@ -271,19 +279,11 @@ fn run_simulate(
             fields.extend(t.translation.iter().copied());
             fields.extend(t.quaternion_wxyz());
         }
-        csv.push_str(
-            &fields
-                .iter()
-                .map(f64::to_string)
-                .collect::<Vec<_>>()
-                .join(","),
-        );
+        csv.push_str(&fields.iter().map(f64::to_string).collect::<Vec<_>>().join(","));
         csv.push('\n');
     }
     match out {
-        Some(p) => {
-            std::fs::write(p, csv).with_context(|| format!("{}: cannot write", p.display()))?
-        }
+        Some(p) => std::fs::write(p, csv).with_context(|| format!("{}: cannot write", p.display()))?,
         None => write_stdout(&csv)?,
     }
     if let Some(p) = truth {

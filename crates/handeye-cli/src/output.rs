@@ -11,9 +11,7 @@ pub const MOTIONS_LISTED: usize = 1000;
 /// A transform as the contract shapes it: `matrix` (4×4 row-major), `translation`, `quaternion`.
 pub fn transform_json(name: &str, t: &Transform) -> Value {
     let m = t.to_matrix();
-    let rows: Vec<Vec<f64>> = (0..4)
-        .map(|i| (0..4).map(|j| m[(i, j)]).collect())
-        .collect();
+    let rows: Vec<Vec<f64>> = (0..4).map(|i| (0..4).map(|j| m[(i, j)]).collect()).collect();
     let [w, x, y, z] = t.quaternion_wxyz();
     json!({
         "name": name,
@@ -51,22 +49,14 @@ fn solvability_summary(cal: &Calibration) -> ((f64, f64), (f64, f64)) {
             .iter()
             .map(|c| c.solvability.angle_mismatch.to_degrees()),
     );
-    let axial = rms_max(
-        cal.motion_checks
-            .iter()
-            .map(|c| c.solvability.axial_mismatch * 1e3),
-    );
+    let axial = rms_max(cal.motion_checks.iter().map(|c| c.solvability.axial_mismatch * 1e3));
     (angle, axial)
 }
 
 /// The station pairs (1-based rows) of the best-conditioned pair of motions.
 fn best_pair_stations(cal: &Calibration) -> [[usize; 2]; 2] {
     let (i, j) = cal.uniqueness.best_pair;
-    let rows = |k: usize| {
-        cal.motion_checks
-            .get(k)
-            .map_or([0, 0], |c| [c.from + 1, c.to + 1])
-    };
+    let rows = |k: usize| cal.motion_checks.get(k).map_or([0, 0], |c| [c.from + 1, c.to + 1]);
     [rows(i), rows(j)]
 }
 
@@ -147,10 +137,7 @@ fn write_transform(out: &mut String, name: &str, meaning: &str, t: &Transform) {
         "  translation [m]        {:>12.6} {:>12.6} {:>12.6}",
         p.x, p.y, p.z
     );
-    let _ = writeln!(
-        out,
-        "  quaternion (w x y z)   {w:>12.8} {x:>12.8} {y:>12.8} {z:>12.8}"
-    );
+    let _ = writeln!(out, "  quaternion (w x y z)   {w:>12.8} {x:>12.8} {y:>12.8} {z:>12.8}");
     let _ = writeln!(out, "  matrix (rotation | translation [m]):");
     let m = t.to_matrix();
     for i in 0..3 {
@@ -189,12 +176,7 @@ pub fn text_report(cal: &Calibration) -> String {
         x_meaning,
         &cal.transform,
     );
-    write_transform(
-        &mut out,
-        cal.setup.target_name(),
-        target_meaning,
-        &cal.target,
-    );
+    write_transform(&mut out, cal.setup.target_name(), target_meaning, &cal.target);
     let _ = writeln!(out);
     let [p1, p2] = best_pair_stations(cal);
     let _ = writeln!(

@@ -20,19 +20,9 @@ fn solve(c: &mut Criterion) {
         if n >= 1000 {
             group.sample_size(10);
         }
-        group.bench_with_input(
-            BenchmarkId::new("shiu-ahmad", n),
-            &sim.stations,
-            |b, stations| {
-                b.iter(|| {
-                    calibrate(
-                        black_box(stations),
-                        Setup::EyeInHand,
-                        &SolveOptions::default(),
-                    )
-                })
-            },
-        );
+        group.bench_with_input(BenchmarkId::new("shiu-ahmad", n), &sim.stations, |b, stations| {
+            b.iter(|| calibrate(black_box(stations), Setup::EyeInHand, &SolveOptions::default()))
+        });
     }
     group.finish();
 }

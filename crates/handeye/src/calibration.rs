@@ -198,12 +198,7 @@ pub fn implied_targets(stations: &[Station], setup: Setup, x: &Transform) -> Vec
 }
 
 /// Per-station residuals of X against the constant transform `target`.
-pub fn residuals(
-    stations: &[Station],
-    setup: Setup,
-    x: &Transform,
-    target: &Transform,
-) -> Residuals {
+pub fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Transform) -> Residuals {
     let per: Vec<StationResidual> = implied_targets(stations, setup, x)
         .iter()
         .enumerate()
@@ -224,11 +219,7 @@ pub fn residuals(
 ///
 /// Refuses (with the reason) when the poses are invalid, there are fewer than [`MIN_STATIONS`]
 /// stations, no motion rotates, or all motion axes are parallel (Theorem 4).
-pub fn calibrate(
-    stations: &[Station],
-    setup: Setup,
-    options: &SolveOptions,
-) -> Result<Calibration, HandEyeError> {
+pub fn calibrate(stations: &[Station], setup: Setup, options: &SolveOptions) -> Result<Calibration, HandEyeError> {
     station::validate(stations)?;
     if stations.len() < MIN_STATIONS {
         return Err(HandEyeError::TooFewStations {
@@ -264,8 +255,7 @@ pub fn calibrate(
         return Err(parallel_error(&uniq, setup));
     }
     let x = shiu_ahmad::solve(&mut families).ok_or_else(|| parallel_error(&uniq, setup))?;
-    let target =
-        Transform::mean(&implied_targets(stations, setup, &x)).unwrap_or_else(Transform::identity);
+    let target = Transform::mean(&implied_targets(stations, setup, &x)).unwrap_or_else(Transform::identity);
     let residuals = residuals(stations, setup, &x, &target);
     let motion_checks: Vec<MotionCheck> = used
         .iter()

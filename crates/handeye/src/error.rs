@@ -33,9 +33,7 @@ pub enum HandEyeError {
         tolerance: f64,
     },
     /// Fewer stations than the method needs.
-    #[error(
-        "{got} stations given; at least {need} are needed (two motions with non-parallel rotation axes)"
-    )]
+    #[error("{got} stations given; at least {need} are needed (two motions with non-parallel rotation axes)")]
     TooFewStations {
         /// Stations given.
         got: usize,

@@ -32,9 +32,7 @@ pub mod station;
 pub mod transform;
 pub mod uniqueness;
 
-pub use calibration::{
-    Calibration, Method, Residuals, SolveOptions, StationResidual, Warning, WarningKind, calibrate,
-};
+pub use calibration::{Calibration, Method, Residuals, SolveOptions, StationResidual, Warning, WarningKind, calibrate};
 pub use error::HandEyeError;
 pub use station::{Setup, Station};
 pub use transform::Transform;

@@ -102,10 +102,7 @@ pub fn select_pairs(stations: &[Station], budget: usize) -> Vec<(usize, usize)> 
 pub fn motions(stations: &[Station], setup: Setup, pairs: &[(usize, usize)]) -> Vec<Motion> {
     let t6: Vec<Transform> = stations.iter().map(|s| setup.robot_pose(s)).collect();
     let t6_inv: Vec<Transform> = t6.iter().map(Transform::inverse).collect();
-    let obj_inv: Vec<Transform> = stations
-        .iter()
-        .map(|s| s.sensor_T_target.inverse())
-        .collect();
+    let obj_inv: Vec<Transform> = stations.iter().map(|s| s.sensor_T_target.inverse()).collect();
     pairs
         .iter()
         .map(|&(i, j)| Motion {
@@ -152,11 +149,7 @@ mod tests {
     fn sampled_pairs_are_distinct_cover_every_station_and_keep_to_budget() {
         let s = stations(1000);
         let pairs = select_pairs(&s, 20_000);
-        assert!(
-            pairs.len() >= 20_000 && pairs.len() < 21_000,
-            "{}",
-            pairs.len()
-        );
+        assert!(pairs.len() >= 20_000 && pairs.len() < 21_000, "{}", pairs.len());
         let set: HashSet<_> = pairs.iter().map(|&(i, j)| (i.min(j), i.max(j))).collect();
         assert_eq!(set.len(), pairs.len());
         let mut degree = vec![0usize; 1000];

@@ -73,11 +73,7 @@ pub fn particular_rotation(k_a: &Vector3<f64>, k_b: &Vector3<f64>) -> Matrix3<f6
         return Matrix3::identity();
     }
     // k_B = −k_A: any half-turn about an axis perpendicular to k_B maps it onto k_A.
-    let helper = if k_b.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
+    let helper = if k_b.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
     rot(&k_b.cross(&helper).normalize(), std::f64::consts::PI)
 }
 
@@ -239,10 +235,7 @@ mod tests {
     fn minimum_norm_point_matches_svd_pseudo_inverse() {
         let x = sample_x();
         for angle in [0.01, 1.0, 3.0, std::f64::consts::PI] {
-            let b = Transform::new(
-                rot(&Vector3::new(0.6, 0.0, 0.8), angle),
-                Vector3::new(0.3, 0.1, -0.2),
-            );
+            let b = Transform::new(rot(&Vector3::new(0.6, 0.0, 0.8), angle), Vector3::new(0.3, 0.1, -0.2));
             let g = GeneralSolution::new(&consistent_motion(&x, b));
             let r_x = g.rotation(0.4);
             let w = r_x * g.p_b - g.p_a;
@@ -269,10 +262,7 @@ mod tests {
     #[test]
     fn solvability_is_zero_for_exact_data_and_sees_a_unit_mix_up() {
         let x = sample_x();
-        let b = Transform::new(
-            rot(&Vector3::new(0.0, 0.6, 0.8), 1.2),
-            Vector3::new(0.1, 0.2, 0.3),
-        );
+        let b = Transform::new(rot(&Vector3::new(0.0, 0.6, 0.8), 1.2), Vector3::new(0.1, 0.2, 0.3));
         let m = consistent_motion(&x, b);
         let s = GeneralSolution::new(&m).solvability();
         assert!(

@@ -61,11 +61,7 @@ pub fn rot(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
 
 /// The vector `w = (o_z − a_y, a_x − n_z, n_y − o_x)`, which is `2 sin θ k` for `Rot(k, θ)`.
 fn skew_part(r: &Matrix3<f64>) -> Vector3<f64> {
-    Vector3::new(
-        r[(2, 1)] - r[(1, 2)],
-        r[(0, 2)] - r[(2, 0)],
-        r[(1, 0)] - r[(0, 1)],
-    )
+    Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)])
 }
 
 /// The rotation angle alone, eq. 2.5: `θ = atan2(|w|, n_x + o_y + a_z − 1)` in [0, π].
@@ -101,27 +97,15 @@ pub fn axis_angle(r: &Matrix3<f64>) -> AxisAngle {
     let k = if nx >= oy && nx >= az {
         // eq. 2.6
         let kx = sgn(w.x) * ((nx - c) / vers).max(0.0).sqrt();
-        Vector3::new(
-            kx,
-            sym(1, 0) / (2.0 * kx * vers),
-            sym(0, 2) / (2.0 * kx * vers),
-        )
+        Vector3::new(kx, sym(1, 0) / (2.0 * kx * vers), sym(0, 2) / (2.0 * kx * vers))
     } else if oy >= az {
         // eq. 2.7
         let ky = sgn(w.y) * ((oy - c) / vers).max(0.0).sqrt();
-        Vector3::new(
-            sym(1, 0) / (2.0 * ky * vers),
-            ky,
-            sym(2, 1) / (2.0 * ky * vers),
-        )
+        Vector3::new(sym(1, 0) / (2.0 * ky * vers), ky, sym(2, 1) / (2.0 * ky * vers))
     } else {
         // eq. 2.8
         let kz = sgn(w.z) * ((az - c) / vers).max(0.0).sqrt();
-        Vector3::new(
-            sym(0, 2) / (2.0 * kz * vers),
-            sym(2, 1) / (2.0 * kz * vers),
-            kz,
-        )
+        Vector3::new(sym(0, 2) / (2.0 * kz * vers), sym(2, 1) / (2.0 * kz * vers), kz)
     };
     AxisAngle {
         axis: k.normalize(),
@@ -190,11 +174,7 @@ mod tests {
         let k = Vector3::new(0.3, -0.5, 0.8).normalize();
         for &t in &[1e-8, 1e-5, 0.3, PI / 2.0, 2.5, PI - 1e-6, PI - 1e-9] {
             let aa = axis_angle(&rot(&k, t));
-            assert!(
-                (aa.angle - t).abs() <= 4e-16 * t.max(1.0),
-                "θ = {t}: got {}",
-                aa.angle
-            );
+            assert!((aa.angle - t).abs() <= 4e-16 * t.max(1.0), "θ = {t}: got {}", aa.angle);
             // The matrix itself carries only ~1e-16 absolute precision: the axis is known to ~1e-16/θ.
             let tol = (2e-16 / t).max(1e-14);
             assert!((aa.axis - k).norm() < tol, "θ = {t}: axis {:?}", aa.axis);
@@ -259,11 +239,7 @@ mod tests {
     fn rejects_non_rotations() {
         assert!(rotation_defect(&Matrix3::identity()).is_none());
         let reflection = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
-        assert!(
-            rotation_defect(&reflection)
-                .unwrap()
-                .contains("determinant")
-        );
+        assert!(rotation_defect(&reflection).unwrap().contains("determinant"));
         assert!(
             rotation_defect(&(Matrix3::identity() * 1.01))
                 .unwrap()

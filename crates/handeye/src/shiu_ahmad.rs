@@ -33,10 +33,7 @@ pub const NAME: &str = "shiu-ahmad";
 
 /// C (9×4) and D (9) of eq. 4.5 for two motions' families, rows in the paper's order
 /// (n_x, o_x, a_x, n_y, o_y, a_y, n_z, o_z, a_z), where n, o, a are the columns of R_XPᵢ.
-pub fn two_motion_system(
-    f1: &GeneralSolution,
-    f2: &GeneralSolution,
-) -> (SMatrix<f64, 9, 4>, SVector<f64, 9>) {
+pub fn two_motion_system(f1: &GeneralSolution, f2: &GeneralSolution) -> (SMatrix<f64, 9, 4>, SVector<f64, 9>) {
     system_from_axes(
         [&f1.a.axis, &f2.a.axis],
         [&f1.particular_rotation, &f2.particular_rotation],
@@ -95,9 +92,7 @@ fn flat(m: &Matrix3<f64>) -> SVector<f64, 9> {
 
 /// The nine entries of R that best agree with all families (see the module notes), or `None` when
 /// the families do not pin it down.
-fn rotation_least_squares<'a>(
-    families: impl Iterator<Item = &'a GeneralSolution>,
-) -> Option<Matrix3<f64>> {
+fn rotation_least_squares<'a>(families: impl Iterator<Item = &'a GeneralSolution>) -> Option<Matrix3<f64>> {
     let mut gram = SMatrix::<f64, 9, 9>::zeros();
     let mut rhs = SVector::<f64, 9>::zeros();
     let mut count = 0.0;
@@ -111,16 +106,11 @@ fn rotation_least_squares<'a>(
     }
     let system = SMatrix::<f64, 9, 9>::identity() * count - gram * 0.5;
     let r = system.cholesky()?.solve(&rhs);
-    Some(project_to_rotation(&Matrix3::from_column_slice(
-        r.as_slice(),
-    )))
+    Some(project_to_rotation(&Matrix3::from_column_slice(r.as_slice())))
 }
 
 /// Eq. 4.7–4.8 stacked over all motions: the P_X that best solves `(R_A − I) P_X = R_X P_B − P_A`.
-pub fn translation_least_squares(
-    families: &[GeneralSolution],
-    r_x: &Matrix3<f64>,
-) -> Option<Vector3<f64>> {
+pub fn translation_least_squares(families: &[GeneralSolution], r_x: &Matrix3<f64>) -> Option<Vector3<f64>> {
     let mut ete = Matrix3::zeros();
     let mut etf = Vector3::zeros();
     for f in families {
@@ -143,10 +133,7 @@ pub fn solve(families: &mut [GeneralSolution]) -> Option<Transform> {
         }
     }
     let r_x = rotation_least_squares(families.iter())?;
-    Some(Transform::new(
-        r_x,
-        translation_least_squares(families, &r_x)?,
-    ))
+    Some(Transform::new(r_x, translation_least_squares(families, &r_x)?))
 }
 
 #[cfg(test)]
@@ -174,18 +161,8 @@ mod tests {
     fn two() -> (Motion, Motion) {
         let x = x_true();
         (
-            motion(
-                &x,
-                Vector3::new(1.0, 0.2, 0.1),
-                0.8,
-                Vector3::new(0.1, 0.0, 0.3),
-            ),
-            motion(
-                &x,
-                Vector3::new(-0.1, 0.3, 1.0),
-                1.9,
-                Vector3::new(-0.2, 0.4, 0.1),
-            ),
+            motion(&x, Vector3::new(1.0, 0.2, 0.1), 0.8, Vector3::new(0.1, 0.0, 0.3)),
+            motion(&x, Vector3::new(-0.1, 0.3, 1.0), 1.9, Vector3::new(-0.2, 0.4, 0.1)),
         )
     }
 
@@ -219,18 +196,8 @@ mod tests {
     #[test]
     fn parallel_axes_are_singular() {
         let x = x_true();
-        let m1 = motion(
-            &x,
-            Vector3::new(0.0, 0.0, 1.0),
-            0.8,
-            Vector3::new(0.1, 0.0, 0.3),
-        );
-        let m2 = motion(
-            &x,
-            Vector3::new(0.0, 0.0, -1.0),
-            1.9,
-            Vector3::new(-0.2, 0.4, 0.1),
-        );
+        let m1 = motion(&x, Vector3::new(0.0, 0.0, 1.0), 0.8, Vector3::new(0.1, 0.0, 0.3));
+        let m2 = motion(&x, Vector3::new(0.0, 0.0, -1.0), 1.9, Vector3::new(-0.2, 0.4, 0.1));
         let mut fam = [GeneralSolution::new(&m1), GeneralSolution::new(&m2)];
         assert!(solve(&mut fam).is_none());
     }
@@ -239,30 +206,15 @@ mod tests {
     fn half_turns_are_put_on_the_right_branch() {
         let x = x_true();
         let mut ms = vec![
-            motion(
-                &x,
-                Vector3::new(1.0, 0.2, 0.1),
-                0.8,
-                Vector3::new(0.1, 0.0, 0.3),
-            ),
-            motion(
-                &x,
-                Vector3::new(-0.1, 0.3, 1.0),
-                1.9,
-                Vector3::new(-0.2, 0.4, 0.1),
-            ),
+            motion(&x, Vector3::new(1.0, 0.2, 0.1), 0.8, Vector3::new(0.1, 0.0, 0.3)),
+            motion(&x, Vector3::new(-0.1, 0.3, 1.0), 1.9, Vector3::new(-0.2, 0.4, 0.1)),
         ];
         for axis in [
             Vector3::new(0.3, 1.0, 0.0),
             Vector3::new(1.0, 1.0, 1.0),
             Vector3::new(-1.0, 0.1, 0.5),
         ] {
-            ms.push(motion(
-                &x,
-                axis,
-                std::f64::consts::PI,
-                Vector3::new(0.1, 0.2, 0.3),
-            ));
+            ms.push(motion(&x, axis, std::f64::consts::PI, Vector3::new(0.1, 0.2, 0.3)));
         }
         let mut fam: Vec<_> = ms.iter().map(GeneralSolution::new).collect();
         let got = solve(&mut fam).unwrap();

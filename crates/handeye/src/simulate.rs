@@ -71,9 +71,7 @@ pub struct Simulation {
 pub fn random_rotation(rng: &mut impl Rng) -> Matrix3<f64> {
     let mut g = || rng.sample::<f64, _>(StandardNormal);
     let q = Quaternion::new(g(), g(), g(), g());
-    *UnitQuaternion::from_quaternion(q)
-        .to_rotation_matrix()
-        .matrix()
+    *UnitQuaternion::from_quaternion(q).to_rotation_matrix().matrix()
 }
 
 fn uniform(rng: &mut impl Rng, lo: f64, hi: f64) -> f64 {
@@ -103,11 +101,7 @@ pub fn perturb(t: &Transform, rot_sigma: f64, trans_sigma: f64, rng: &mut impl R
 
 /// A rotation whose z axis is `z` (unit), rolled by `roll` about it.
 fn frame_with_z(z: &Vector3<f64>, roll: f64) -> Matrix3<f64> {
-    let helper = if z.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
+    let helper = if z.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
     let x = helper.cross(z).normalize();
     let y = z.cross(&x);
     Matrix3::from_columns(&[x, y, *z]) * rot(&Vector3::z(), roll)
@@ -139,9 +133,7 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
         ));
     }
     if config.stations == 0 {
-        return Err(HandEyeError::InvalidSimulation(
-            "at least one station is needed".into(),
-        ));
+        return Err(HandEyeError::InvalidSimulation("at least one station is needed".into()));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let mounting = random_mounting(&mut rng);
@@ -150,11 +142,7 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
             let x = mounting;
             let base_t_target = Transform::new(
                 rot(&Vector3::z(), uniform(&mut rng, -PI, PI)),
-                Vector3::new(
-                    uniform(&mut rng, 0.4, 0.7),
-                    uniform(&mut rng, -0.2, 0.2),
-                    0.0,
-                ),
+                Vector3::new(uniform(&mut rng, 0.4, 0.7), uniform(&mut rng, -0.2, 0.2), 0.0),
             );
             let normal = base_t_target.rotation.column(2).into_owned();
             let stations = (0..config.stations)
@@ -162,10 +150,8 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
                     let view = direction_near(&mut rng, &normal, 45f64.to_radians());
                     let centre = base_t_target.translation + view * uniform(&mut rng, 0.4, 0.8);
                     let look = direction_near(&mut rng, &-view, 5f64.to_radians());
-                    let base_t_camera = Transform::new(
-                        frame_with_z(&look, uniform(&mut rng, -PI / 2.0, PI / 2.0)),
-                        centre,
-                    );
+                    let base_t_camera =
+                        Transform::new(frame_with_z(&look, uniform(&mut rng, -PI / 2.0, PI / 2.0)), centre);
                     Station {
                         base_T_gripper: &base_t_camera * &x.inverse(),
                         sensor_T_target: &base_t_camera.inverse() * &base_t_target,
@@ -177,8 +163,7 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
         Setup::EyeToHand => {
             let gripper_t_target = mounting;
             let workspace = Vector3::new(0.5, 0.0, 0.3);
-            let position = workspace
-                + direction_near(&mut rng, &Vector3::new(1.0, 0.0, 0.6).normalize(), 0.3) * 1.2;
+            let position = workspace + direction_near(&mut rng, &Vector3::new(1.0, 0.0, 0.6).normalize(), 0.3) * 1.2;
             let look = (workspace - position).normalize();
             let x = Transform::new(frame_with_z(&look, uniform(&mut rng, -PI, PI)), position);
             let stations = (0..config.stations)
@@ -189,8 +174,7 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
                         uniform(&mut rng, 0.5, 1.0),
                     );
                     let facing = direction_near(&mut rng, &-Vector3::z(), 45f64.to_radians());
-                    let sensor_t_target =
-                        Transform::new(frame_with_z(&facing, uniform(&mut rng, -PI, PI)), p);
+                    let sensor_t_target = Transform::new(frame_with_z(&facing, uniform(&mut rng, -PI, PI)), p);
                     let base_t_target = &x * &sensor_t_target;
                     Station {
                         base_T_gripper: &base_t_target * &gripper_t_target.inverse(),
@@ -205,18 +189,8 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
     let stations = exact
         .iter()
         .map(|s| Station {
-            base_T_gripper: perturb(
-                &s.base_T_gripper,
-                r_rot.to_radians(),
-                r_trans * 1e-3,
-                &mut rng,
-            ),
-            sensor_T_target: perturb(
-                &s.sensor_T_target,
-                s_rot.to_radians(),
-                s_trans * 1e-3,
-                &mut rng,
-            ),
+            base_T_gripper: perturb(&s.base_T_gripper, r_rot.to_radians(), r_trans * 1e-3, &mut rng),
+            sensor_T_target: perturb(&s.sensor_T_target, s_rot.to_radians(), s_trans * 1e-3, &mut rng),
         })
         .collect();
     Ok(Simulation {
@@ -248,14 +222,8 @@ mod tests {
             // The written-out relations of each setup, not through Setup::robot_pose.
             for s in &sim.stations {
                 let (lhs, rhs) = match setup {
-                    Setup::EyeInHand => (
-                        &(&s.base_T_gripper * &sim.transform) * &s.sensor_T_target,
-                        sim.target,
-                    ),
-                    Setup::EyeToHand => (
-                        &s.base_T_gripper * &sim.target,
-                        &sim.transform * &s.sensor_T_target,
-                    ),
+                    Setup::EyeInHand => (&(&s.base_T_gripper * &sim.transform) * &s.sensor_T_target, sim.target),
+                    Setup::EyeToHand => (&s.base_T_gripper * &sim.target, &sim.transform * &s.sensor_T_target),
                 };
                 assert!((lhs.to_matrix() - rhs.to_matrix()).norm() < 1e-12);
             }
@@ -296,14 +264,8 @@ mod tests {
         let n = clean.stations.len() as f64;
         let (mut r2, mut t2) = (0.0, 0.0);
         for (c, s) in clean.stations.iter().zip(&noisy.stations) {
-            r2 += c
-                .sensor_T_target
-                .rotation_distance(&s.sensor_T_target)
-                .powi(2);
-            t2 += c
-                .sensor_T_target
-                .translation_distance(&s.sensor_T_target)
-                .powi(2);
+            r2 += c.sensor_T_target.rotation_distance(&s.sensor_T_target).powi(2);
+            t2 += c.sensor_T_target.translation_distance(&s.sensor_T_target).powi(2);
         }
         // Three independent components: RMS of the norm is √3 σ.
         let r = (r2 / n).sqrt().to_degrees() / 3f64.sqrt();

@@ -85,9 +85,7 @@ impl FromStr for Setup {
         match s {
             "eye-in-hand" => Ok(Setup::EyeInHand),
             "eye-to-hand" => Ok(Setup::EyeToHand),
-            _ => Err(HandEyeError::UnknownSetup {
-                name: s.to_string(),
-            }),
+            _ => Err(HandEyeError::UnknownSetup { name: s.to_string() }),
         }
     }
 }
@@ -95,15 +93,8 @@ impl FromStr for Setup {
 /// Checks that every pose is finite and every rotation a rotation matrix; names the first bad station.
 pub fn validate(stations: &[Station]) -> Result<(), HandEyeError> {
     for (i, s) in stations.iter().enumerate() {
-        for (what, t) in [
-            ("robot pose", &s.base_T_gripper),
-            ("sensor pose", &s.sensor_T_target),
-        ] {
-            if t.rotation
-                .iter()
-                .chain(t.translation.iter())
-                .any(|x| !x.is_finite())
-            {
+        for (what, t) in [("robot pose", &s.base_T_gripper), ("sensor pose", &s.sensor_T_target)] {
+            if t.rotation.iter().chain(t.translation.iter()).any(|x| !x.is_finite()) {
                 return Err(HandEyeError::NonFinite { station: i, what });
             }
             if let Some(reason) = rotation_defect(&t.rotation) {

@@ -30,19 +30,13 @@ impl Transform {
 
     /// A transform from its parts; the rotation is taken as given (see [`rotation::rotation_defect`]).
     pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Self {
-        Self {
-            rotation,
-            translation,
-        }
+        Self { rotation, translation }
     }
 
     /// A transform from a translation and a quaternion `[w, x, y, z]`. A quaternion whose norm is within
     /// [`QUATERNION_NORM_TOLERANCE`] of 1 is normalised; one farther away is an error, since it is more
     /// likely a mistyped or mis-ordered value than a rounding error.
-    pub fn from_quaternion(
-        translation: Vector3<f64>,
-        wxyz: [f64; 4],
-    ) -> Result<Self, HandEyeError> {
+    pub fn from_quaternion(translation: Vector3<f64>, wxyz: [f64; 4]) -> Result<Self, HandEyeError> {
         let q = Quaternion::new(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
         let norm = q.norm();
         if !norm.is_finite() || (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
@@ -60,8 +54,7 @@ impl Transform {
 
     /// The rotation as a unit quaternion `[w, x, y, z]` with `w ≥ 0`.
     pub fn quaternion_wxyz(&self) -> [f64; 4] {
-        let q =
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(self.rotation));
+        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(self.rotation));
         let s = if q.w < 0.0 { -1.0 } else { 1.0 };
         [s * q.w, s * q.i, s * q.j, s * q.k]
     }
@@ -153,20 +146,9 @@ mod tests {
     #[test]
     fn composition_matches_4x4_product() {
         let a = sample();
-        let b = Transform::new(
-            crate::rotation::rot(&Vector3::y(), 0.4),
-            Vector3::new(1.0, 2.0, 3.0),
-        );
-        assert_relative_eq!(
-            (a * b).to_matrix(),
-            a.to_matrix() * b.to_matrix(),
-            epsilon = 1e-15
-        );
-        assert_relative_eq!(
-            (a * a.inverse()).to_matrix(),
-            Matrix4::identity(),
-            epsilon = 1e-15
-        );
+        let b = Transform::new(crate::rotation::rot(&Vector3::y(), 0.4), Vector3::new(1.0, 2.0, 3.0));
+        assert_relative_eq!((a * b).to_matrix(), a.to_matrix() * b.to_matrix(), epsilon = 1e-15);
+        assert_relative_eq!((a * a.inverse()).to_matrix(), Matrix4::identity(), epsilon = 1e-15);
     }
 
     #[test]

@@ -74,9 +74,7 @@ pub fn line_angle(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
 }
 
 fn principal_direction(axes: &[Vector3<f64>]) -> Vector3<f64> {
-    let scatter = axes
-        .iter()
-        .fold(Matrix3::zeros(), |s, k| s + k * k.transpose());
+    let scatter = axes.iter().fold(Matrix3::zeros(), |s, k| s + k * k.transpose());
     let eig = SymmetricEigen::new(scatter);
     let i = eig.eigenvalues.imax();
     let v: Vector3<f64> = eig.eigenvectors.column(i).into();
@@ -183,11 +181,7 @@ mod tests {
     fn reduced_system_is_eq_4_13() {
         let k1 = Vector3::new(0.2, -0.7, 0.5).normalize();
         let k2 = Vector3::new(0.9, 0.1, -0.3).normalize();
-        assert_relative_eq!(
-            reduced_system(&k1, &k2),
-            printed_4_13(&k1, &k2),
-            epsilon = 1e-15
-        );
+        assert_relative_eq!(reduced_system(&k1, &k2), printed_4_13(&k1, &k2), epsilon = 1e-15);
     }
 
     #[test]
@@ -221,11 +215,7 @@ mod tests {
             Vector3::new(0.3, 0.0, 1.0).normalize(),
         ];
         let u = assess(&axes).unwrap();
-        assert_relative_eq!(
-            u.largest_axis_angle,
-            line_angle(&axes[2], &axes[3]),
-            epsilon = 1e-15
-        );
+        assert_relative_eq!(u.largest_axis_angle, line_angle(&axes[2], &axes[3]), epsilon = 1e-15);
         assert_eq!(u.best_pair, (2, 3));
         let parallel = assess(&[Vector3::z(), -Vector3::z(), Vector3::z()]).unwrap();
         assert!(parallel.is_parallel());
@@ -243,10 +233,7 @@ mod tests {
             .collect();
         axes.push(Vector3::new(1.0, 0.0, 0.6).normalize());
         let u = assess(&axes).unwrap();
-        let exact = axes
-            .iter()
-            .map(|k| line_angle(k, &axes[5000]))
-            .fold(0.0, f64::max);
+        let exact = axes.iter().map(|k| line_angle(k, &axes[5000])).fold(0.0, f64::max);
         assert!(
             u.largest_axis_angle >= exact - 1e-12,
             "{} < {}",

@@ -1,0 +1,392 @@
+//! The `handeye` command as other programs use it: its contract, and every error path.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use tempfile::TempDir;
+
+const HEADER: &str = "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";
+
+fn handeye() -> Command {
+    Command::cargo_bin("handeye").unwrap()
+}
+
+fn simulate(dir: &Path, setup: &str, extra: &[&str]) -> (PathBuf, PathBuf) {
+    let (out, truth) = (
+        dir.join(format!("{setup}.csv")),
+        dir.join(format!("{setup}.truth.json")),
+    );
+    handeye()
+        .args(["simulate", "--stations", "12", "--setup", setup, "--seed", "5"])
+        .args(extra)
+        .arg("--out")
+        .arg(&out)
+        .arg("--truth")
+        .arg(&truth)
+        .assert()
+        .success();
+    (out, truth)
+}
+
+fn solve_json(file: &Path, setup: &str) -> Value {
+    let out = handeye()
+        .arg("solve")
+        .arg(file)
+        .args(["--setup", setup, "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn matrix(v: &Value) -> nalgebra::Matrix4<f64> {
+    let rows = v["matrix"].as_array().unwrap();
+    nalgebra::Matrix4::from_fn(|i, j| rows[i][j].as_f64().unwrap())
+}
+
+#[test]
+fn simulated_runs_are_solved_exactly_in_both_setups() {
+    let dir = TempDir::new().unwrap();
+    for setup in ["eye-in-hand", "eye-to-hand"] {
+        let (csv, truth) = simulate(dir.path(), setup, &[]);
+        let truth: Value = serde_json::from_str(&std::fs::read_to_string(truth).unwrap()).unwrap();
+        let got = solve_json(&csv, setup);
+        assert_eq!(got["setup"], setup);
+        assert_eq!(got["method"], "shiu-ahmad");
+        assert_eq!(got["stations"], 12);
+        assert_eq!(got["motions_used"], 66);
+        for key in ["transform", "target"] {
+            let err = (matrix(&got[key]) - matrix(&truth[key])).abs().max();
+            assert!(err < 1e-9, "{setup} {key}: {err:e}");
+            assert_eq!(got[key]["name"], truth[key]["name"]);
+        }
+        let t = &got["transform"];
+        let m = matrix(t);
+        for i in 0..3 {
+            assert_eq!(t["translation"][i].as_f64().unwrap(), m[(i, 3)]);
+        }
+        let q = &t["quaternion"];
+        let n: f64 = ["w", "x", "y", "z"]
+            .iter()
+            .map(|k| q[k].as_f64().unwrap().powi(2))
+            .sum();
+        assert!((n - 1.0).abs() < 1e-12);
+        assert!(got["residuals"]["rms_translation_mm"].as_f64().unwrap() < 1e-6);
+        assert_eq!(got["residuals"]["stations"].as_array().unwrap().len(), 12);
+        assert_eq!(
+            got["diagnostics"]["solvability"]["motions"].as_array().unwrap().len(),
+            66
+        );
+        let det = got["diagnostics"]["uniqueness"]["det_ctc"].as_f64().unwrap();
+        assert!(det > 0.0 && det <= 12.0 + 1e-9);
+    }
+}
+
+#[test]
+fn text_output_names_frames_and_units() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(
+        dir.path(),
+        "eye-to-hand",
+        &["--rot-noise-deg", "0.1", "--trans-noise-mm", "1"],
+    );
+    handeye()
+        .arg("solve")
+        .arg(&csv)
+        .args(["--setup", "eye-to-hand"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("X = base_T_sensor"))
+        .stdout(predicate::str::contains("gripper_T_target"))
+        .stdout(predicate::str::contains("translation [m]"))
+        .stdout(predicate::str::contains("Theorem 4"))
+        .stdout(predicate::str::contains("NaN").not());
+}
+
+#[test]
+fn json_input_gives_the_same_answer_as_csv() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(
+        dir.path(),
+        "eye-in-hand",
+        &["--rot-noise-deg", "0.1", "--trans-noise-mm", "1"],
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Value> = lines
+        .map(|l| {
+            let obj: serde_json::Map<String, Value> = names
+                .iter()
+                .zip(l.split(','))
+                .map(|(k, v)| (k.to_string(), Value::from(v.parse::<f64>().unwrap())))
+                .collect();
+            Value::Object(obj)
+        })
+        .collect();
+    for (name, doc) in [
+        ("list.json", Value::Array(rows.clone())),
+        ("wrapped.json", serde_json::json!({"stations": rows})),
+    ] {
+        let json = dir.path().join(name);
+        std::fs::write(&json, serde_json::to_string_pretty(&doc).unwrap()).unwrap();
+        let a = solve_json(&csv, "eye-in-hand");
+        let b = solve_json(&json, "eye-in-hand");
+        assert_eq!(a["transform"], b["transform"]);
+    }
+}
+
+/// Writes `body` after the header into a CSV and returns the failure's stderr, checking the exit code.
+fn fails(dir: &TempDir, name: &str, content: &str, code: i32) -> String {
+    let path = dir.path().join(name);
+    std::fs::write(&path, content).unwrap();
+    let out = handeye().arg("solve").arg(&path).output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "printed a result: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(!err.contains("panicked"), "{err}");
+    // NaN may appear only where the user wrote it.
+    assert!(content.contains("NaN") || !err.contains("NaN"), "{err}");
+    err
+}
+
+const ROW: &str = "0.1,0.2,0.3,1,0,0,0,0.4,0.5,0.6,0,1,0,0";
+
+#[test]
+fn bad_input_names_file_and_line() {
+    let dir = TempDir::new().unwrap();
+    let rows = format!("{ROW}\n{ROW}\n{ROW}\n");
+    let cases = [
+        (
+            "missing.csv",
+            format!("{}\n{rows}", HEADER.replace(",robot_qz", "")),
+            ":1: missing column 'robot_qz'",
+        ),
+        (
+            "word.csv",
+            format!("{HEADER}\n{ROW}\n{}\n", ROW.replacen("0.5", "abc", 1)),
+            ":3: column sensor_ty: 'abc' is not a number",
+        ),
+        (
+            "nan.csv",
+            format!("{HEADER}\n{ROW}\n{ROW}\n{}\n", ROW.replacen("0.4", "NaN", 1)),
+            ":4: column sensor_tx: 'NaN' is not a finite number",
+        ),
+        (
+            "inf.csv",
+            format!("{HEADER}\n{}\n", ROW.replacen("0.1", "inf", 1)),
+            ":2: column robot_tx: 'inf' is not a finite number",
+        ),
+        (
+            "quat.csv",
+            format!("{HEADER}\n{ROW}\n{}\n", ROW.replacen("1,0,0,0", "1,0.1,0,0", 1)),
+            ":3: robot quaternion",
+        ),
+        (
+            "ragged.csv",
+            format!("{HEADER}\n{ROW}\n{ROW},7\n{ROW}\n"),
+            ":3: this row has 15 fields but the header has 14",
+        ),
+        (
+            "short.csv",
+            format!("{HEADER}\n{ROW}\n0.1,0.2\n"),
+            ":3: this row has 2 fields",
+        ),
+        (
+            "few.csv",
+            format!("{HEADER}\n{ROW}\n{ROW}\n"),
+            ":3: only 2 stations; at least 3 are needed",
+        ),
+        ("empty.csv", String::new(), ":1: empty file"),
+        (
+            "dup.csv",
+            format!("{HEADER},robot_tx\n{ROW},0\n"),
+            ":1: column 'robot_tx' appears more than once",
+        ),
+    ];
+    for (name, content, expect) in cases {
+        let err = fails(&dir, name, &content, 1);
+        let want = format!("{}{expect}", dir.path().join(name).display());
+        assert!(err.contains(&want), "{name}: wanted '{want}' in: {err}");
+    }
+    let nonunit = fails(
+        &dir,
+        "norm.csv",
+        &format!(
+            "{HEADER}\n{ROW}\n{ROW}\n{}\n",
+            ROW.replacen("0,1,0,0", "0,1.00001,0,0", 1)
+        ),
+        1,
+    );
+    assert!(
+        nonunit.contains(":4: sensor quaternion") && nonunit.contains("norm"),
+        "{nonunit}"
+    );
+}
+
+#[test]
+fn bad_json_names_file_and_line() {
+    let dir = TempDir::new().unwrap();
+    let station = |tx: &str| {
+        format!(
+            "{{\"robot_tx\": {tx}, \"robot_ty\": 0, \"robot_tz\": 0, \"robot_qw\": 1, \"robot_qx\": 0, \"robot_qy\": 0, \"robot_qz\": 0, \
+             \"sensor_tx\": 0, \"sensor_ty\": 0, \"sensor_tz\": 0, \"sensor_qw\": 1, \"sensor_qx\": 0, \"sensor_qy\": 0, \"sensor_qz\": 0}}"
+        )
+    };
+    let cases = [
+        (
+            "syntax.json",
+            format!("[\n{},\n{}\n", station("0"), station("0")),
+            ":4: not a station list",
+        ),
+        (
+            "word.json",
+            format!("[\n{},\n{}\n]", station("0"), station("\"x\"")),
+            ":3: column robot_tx: 'x' is not a number",
+        ),
+        (
+            "nan.json",
+            format!("[\n{},\n{}\n]", station("0"), station("NaN")),
+            ":3:",
+        ),
+        (
+            "few.json",
+            format!("[\n{},\n{}\n]", station("0"), station("1")),
+            ":3: only 2 stations",
+        ),
+        ("shape.json", "{\"poses\": []}".to_string(), ":1: not a station list"),
+    ];
+    for (name, content, expect) in cases {
+        let err = fails(&dir, name, &content, 1);
+        let want = format!("{}{expect}", dir.path().join(name).display());
+        assert!(err.contains(&want), "{name}: wanted '{want}' in: {err}");
+    }
+}
+
+#[test]
+fn unreadable_file() {
+    handeye()
+        .args(["solve", "/nonexistent/stations.csv"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("/nonexistent/stations.csv: cannot read"));
+}
+
+#[test]
+fn parallel_axes_are_refused_with_their_own_status() {
+    let dir = TempDir::new().unwrap();
+    // Every robot pose rotates about base z only; the sensor poses are consistent with X = identity
+    // and base_T_target = identity, so OBJ = T6⁻¹.
+    let mut csv = format!("{HEADER}\n");
+    for i in 0..5 {
+        let half = 0.3 * i as f64;
+        let (s, c) = half.sin_cos();
+        let (tx, ty, tz) = (0.1 * i as f64, 0.05, 0.2);
+        // inverse of (Rz(2·half), t): rotation Rz(−2·half), translation −Rᵀt
+        let ang = 2.0 * half;
+        let (sa, ca) = ang.sin_cos();
+        let (ix, iy, iz) = (-(ca * tx + sa * ty), -(-sa * tx + ca * ty), -tz);
+        csv.push_str(&format!("{tx},{ty},{tz},{c},0,0,{s},{ix},{iy},{iz},{c},0,0,{}\n", -s));
+    }
+    let err = fails(&dir, "parallel.csv", &csv, 3);
+    assert!(err.contains("parallel"), "{err}");
+    assert!(err.contains("undetermined") && err.contains("perpendicular"), "{err}");
+    // Without rotation at all, the same status and a message that says so.
+    let mut still = format!("{HEADER}\n");
+    for i in 0..4 {
+        still.push_str(&format!(
+            "{},0,0,1,0,0,0,{},0,0,1,0,0,0\n",
+            0.1 * i as f64,
+            -0.1 * i as f64
+        ));
+    }
+    let err = fails(&dir, "still.csv", &still, 3);
+    assert!(err.contains("no motion rotates"), "{err}");
+}
+
+#[test]
+fn unknown_method_and_setup_list_the_valid_ones() {
+    handeye()
+        .args(["solve", "x.csv", "--method", "magic"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("unknown method 'magic'").and(predicate::str::contains("shiu-ahmad")));
+    handeye()
+        .args(["solve", "x.csv", "--setup", "eye-on-hand"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("eye-in-hand").and(predicate::str::contains("eye-to-hand")));
+    handeye()
+        .args(["simulate", "--stations", "5", "--rot-noise-deg", "-1"])
+        .assert()
+        .code(2);
+    handeye()
+        .args(["simulate", "--stations", "5", "--rot-noise-deg", "nan"])
+        .assert()
+        .code(2);
+}
+
+#[test]
+fn simulate_never_overwrites_without_force() {
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("mine.csv");
+    std::fs::write(&out, "precious").unwrap();
+    handeye()
+        .args(["simulate", "--stations", "5", "--out"])
+        .arg(&out)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("already exists"));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "precious");
+    let truth = dir.path().join("truth.json");
+    std::fs::write(&truth, "precious").unwrap();
+    let fresh = dir.path().join("fresh.csv");
+    handeye()
+        .args(["simulate", "--stations", "5", "--out"])
+        .arg(&fresh)
+        .arg("--truth")
+        .arg(&truth)
+        .assert()
+        .code(1);
+    assert_eq!(std::fs::read_to_string(&truth).unwrap(), "precious");
+    assert!(!fresh.exists(), "wrote --out although --truth was refused");
+    handeye()
+        .args(["simulate", "--stations", "5", "--out"])
+        .arg(&out)
+        .arg("--truth")
+        .arg(&out)
+        .assert()
+        .code(1);
+    handeye()
+        .args(["simulate", "--stations", "5", "--force", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert!(std::fs::read_to_string(&out).unwrap().starts_with(HEADER));
+}
+
+#[test]
+fn simulate_to_stdout_is_reproducible() {
+    let run = || {
+        handeye()
+            .args(["simulate", "--stations", "4", "--seed", "9", "--rot-noise-deg", "0.1"])
+            .output()
+            .unwrap()
+            .stdout
+    };
+    let a = run();
+    assert_eq!(a, run());
+    let text = String::from_utf8(a).unwrap();
+    assert_eq!(text.lines().count(), 5);
+    assert_eq!(text.lines().next().unwrap(), HEADER);
+}

@@ -1,0 +1,238 @@
+//! End-to-end properties of `calibrate` on exact and noisy data, both setups. The stations here are
+//! built directly from the setup equations, not by `handeye::simulate`, so the two check each other.
+
+use handeye::calibration::MIN_STATIONS;
+use handeye::rotation::rot;
+use handeye::simulate::{SimulationConfig, random_rotation, simulate};
+use handeye::{HandEyeError, Setup, SolveOptions, Station, Transform, WarningKind, calibrate};
+use nalgebra::Vector3;
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::PI;
+
+fn random_transform(rng: &mut impl Rng, reach: f64) -> Transform {
+    let t = Vector3::from_fn(|_, _| rng.random_range(-reach..reach));
+    Transform::new(random_rotation(rng), t)
+}
+
+/// A station consistent with X and the other constant C, from a robot pose, per the setup's own
+/// equation (eye-in-hand: T6 X OBJ = C; eye-to-hand: T6 C = X OBJ).
+fn station(setup: Setup, x: &Transform, c: &Transform, base_t_gripper: Transform) -> Station {
+    let sensor_t_target = match setup {
+        Setup::EyeInHand => &(&x.inverse() * &base_t_gripper.inverse()) * c,
+        Setup::EyeToHand => &(&x.inverse() * &base_t_gripper) * c,
+    };
+    Station {
+        base_T_gripper: base_t_gripper,
+        sensor_T_target: sensor_t_target,
+    }
+}
+
+fn exact_run(seed: u64, n: usize, setup: Setup) -> (Vec<Station>, Transform, Transform) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let x = random_transform(&mut rng, 0.5);
+    let c = random_transform(&mut rng, 1.0);
+    let stations = (0..n)
+        .map(|_| station(setup, &x, &c, random_transform(&mut rng, 1.0)))
+        .collect();
+    (stations, x, c)
+}
+
+fn assert_close(got: &Transform, want: &Transform, tol: f64, what: &str) {
+    let r = got.rotation_distance(want);
+    let t = got.translation_distance(want);
+    assert!(r < tol && t < tol, "{what}: off by {r:e} rad and {t:e} m");
+}
+
+const SETUPS: [Setup; 2] = [Setup::EyeInHand, Setup::EyeToHand];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn exact_data_is_recovered(seed in any::<u64>(), n in MIN_STATIONS..25, e2h in any::<bool>()) {
+        let setup = if e2h { Setup::EyeToHand } else { Setup::EyeInHand };
+        let (stations, x, c) = exact_run(seed, n, setup);
+        let cal = calibrate(&stations, setup, &SolveOptions::default()).unwrap();
+        assert_close(&cal.transform, &x, 1e-9, "X");
+        assert_close(&cal.target, &c, 1e-9, "target");
+        prop_assert!(cal.residuals.rms_translation < 1e-9 && cal.residuals.rms_rotation < 1e-9);
+        for m in &cal.motion_checks {
+            prop_assert!(m.solvability.angle_mismatch.abs() < 1e-9);
+            prop_assert!(m.solvability.axial_mismatch.abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn row_order_does_not_matter(seed in any::<u64>(), n in 4usize..30) {
+        let sim = simulate(&SimulationConfig {
+            stations: n, seed, sensor_rot_noise_deg: 0.2, sensor_trans_noise_mm: 2.0, ..Default::default()
+        }).unwrap();
+        let a = calibrate(&sim.stations, Setup::EyeInHand, &SolveOptions::default()).unwrap();
+        let mut shuffled = sim.stations.clone();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xabc);
+        for i in (1..shuffled.len()).rev() {
+            shuffled.swap(i, rng.random_range(0..=i));
+        }
+        let b = calibrate(&shuffled, Setup::EyeInHand, &SolveOptions::default()).unwrap();
+        assert_close(&a.transform, &b.transform, 1e-9, "shuffled");
+    }
+
+    /// Motions with rotation angles at the special values, among random ones: 0 and tiny are left out,
+    /// π/2, π − 1e-9 and π are used (the half-turns on the branch the others agree with).
+    #[test]
+    fn special_motion_angles(seed in any::<u64>(), which in 0usize..5, e2h in any::<bool>()) {
+        let setup = if e2h { Setup::EyeToHand } else { Setup::EyeInHand };
+        let theta = [0.0, 1e-8, PI / 2.0, PI - 1e-9, PI][which];
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (mut stations, x, c) = exact_run(seed, 4, setup);
+        let k = random_rotation(&mut rng).column(0).into_owned();
+        let step = Transform::new(rot(&k, theta), Vector3::new(0.1, -0.2, 0.05));
+        // The motion from station 0 to the new one is `step` in the frame the motions are taken in.
+        let pose = match setup {
+            Setup::EyeInHand => &stations[0].base_T_gripper * &step,
+            Setup::EyeToHand => &step.inverse() * &stations[0].base_T_gripper,
+        };
+        stations.push(station(setup, &x, &c, pose));
+        let cal = calibrate(&stations, setup, &SolveOptions::default()).unwrap();
+        assert_close(&cal.transform, &x, 1e-9, "X");
+        let special = cal.motion_checks.iter().find(|m| (m.from, m.to) == (0, 4) || (m.from, m.to) == (4, 0));
+        if theta < 1e-3 {
+            prop_assert!(special.is_none());
+            prop_assert!(cal.motions_left_out >= 1);
+        } else {
+            let m = special.unwrap();
+            prop_assert!((m.angle_a - theta).abs() < 1e-9, "{} vs {}", m.angle_a, theta);
+        }
+    }
+
+    #[test]
+    fn rotations_about_one_axis_are_refused(seed in any::<u64>(), n in MIN_STATIONS..15, e2h in any::<bool>()) {
+        let setup = if e2h { Setup::EyeToHand } else { Setup::EyeInHand };
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let x = random_transform(&mut rng, 0.5);
+        let c = random_transform(&mut rng, 1.0);
+        let k = random_rotation(&mut rng).column(2).into_owned();
+        let stations: Vec<Station> = (0..n)
+            .map(|i| {
+                // Only rotations about k (in base for eye-in-hand ⇒ motions about k in the gripper frame
+                // too, since each A is conjugated by a rotation about k).
+                let r = rot(&k, 0.3 + 0.4 * i as f64);
+                let t = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                station(setup, &x, &c, Transform::new(r, t))
+            })
+            .collect();
+        let err = calibrate(&stations, setup, &SolveOptions::default()).unwrap_err();
+        prop_assert!(matches!(err, HandEyeError::ParallelAxes { .. }), "{err}");
+        prop_assert!(err.to_string().contains("parallel"));
+    }
+}
+
+#[test]
+fn near_parallel_axes_solve_with_a_warning() {
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let x = random_transform(&mut rng, 0.5);
+    let c = random_transform(&mut rng, 1.0);
+    // Five rotations about z, one about an axis 1.5° off z by a larger angle, so that every motion's
+    // axis is within a few degrees of z.
+    let tilted = Vector3::new(1.5f64.to_radians().sin(), 0.0, 1.5f64.to_radians().cos());
+    let stations: Vec<Station> = (0..6)
+        .map(|i| {
+            let r = if i == 5 {
+                rot(&tilted, 2.8)
+            } else {
+                rot(&Vector3::z(), 0.5 * i as f64)
+            };
+            station(
+                Setup::EyeInHand,
+                &x,
+                &c,
+                Transform::new(r, Vector3::new(0.1 * i as f64, 0.0, 0.3)),
+            )
+        })
+        .collect();
+    let cal = calibrate(&stations, Setup::EyeInHand, &SolveOptions::default()).unwrap();
+    assert!(
+        cal.uniqueness.is_near_parallel() && !cal.uniqueness.is_parallel(),
+        "{:?}",
+        cal.uniqueness
+    );
+    assert!(cal.warnings.iter().any(|w| w.kind == WarningKind::NearParallelAxes));
+    assert_close(&cal.transform, &x, 1e-8, "X");
+}
+
+#[test]
+fn pure_translations_are_refused() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let x = random_transform(&mut rng, 0.5);
+    let c = random_transform(&mut rng, 1.0);
+    let stations: Vec<Station> = (0..5)
+        .map(|i| {
+            station(
+                Setup::EyeInHand,
+                &x,
+                &c,
+                Transform::new(nalgebra::Matrix3::identity(), Vector3::new(0.1 * i as f64, 0.0, 0.0)),
+            )
+        })
+        .collect();
+    let err = calibrate(&stations, Setup::EyeInHand, &SolveOptions::default()).unwrap_err();
+    assert!(matches!(err, HandEyeError::NoRotation { excluded: 10, .. }), "{err}");
+}
+
+#[test]
+fn too_few_stations() {
+    let (stations, _, _) = exact_run(1, 2, Setup::EyeInHand);
+    assert_eq!(
+        calibrate(&stations, Setup::EyeInHand, &SolveOptions::default()).unwrap_err(),
+        HandEyeError::TooFewStations { got: 2, need: 3 }
+    );
+}
+
+/// Noise of 0.1° / 1 mm on the sensor gives an answer of that order: the solver is not just exact.
+#[test]
+fn noisy_runs_are_close() {
+    for setup in SETUPS {
+        let mut worst = (0.0f64, 0.0f64);
+        for seed in 0..20 {
+            let sim = simulate(&SimulationConfig {
+                stations: 20,
+                setup,
+                seed,
+                sensor_rot_noise_deg: 0.1,
+                sensor_trans_noise_mm: 1.0,
+                ..Default::default()
+            })
+            .unwrap();
+            let cal = calibrate(&sim.stations, setup, &SolveOptions::default()).unwrap();
+            worst.0 = worst
+                .0
+                .max(cal.transform.rotation_distance(&sim.transform).to_degrees());
+            worst.1 = worst.1.max(cal.transform.translation_distance(&sim.transform) * 1e3);
+        }
+        assert!(
+            worst.0 < 0.5 && worst.1 < 10.0,
+            "{setup}: worst {:.3}° {:.2} mm",
+            worst.0,
+            worst.1
+        );
+    }
+}
+
+#[test]
+fn large_runs_use_a_subset_of_pairs() {
+    let (stations, x, _) = exact_run(4, 1200, Setup::EyeInHand);
+    let cal = calibrate(
+        &stations,
+        Setup::EyeInHand,
+        &SolveOptions {
+            max_motions: 20_000,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(!cal.all_pairs);
+    assert!(cal.motions_used <= 21_000);
+    assert_close(&cal.transform, &x, 1e-9, "X");
+}
