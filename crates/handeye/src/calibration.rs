@@ -126,7 +126,7 @@ pub struct Residuals {
 pub enum WarningKind {
     /// The motion axes are close to parallel: the rotation about them is poorly determined.
     NearParallelAxes,
-    /// Some motions rotate too little and were left out.
+    /// More than a tenth of the motions rotate too little and were left out.
     SmallRotationsLeftOut,
     /// Robot and sensor rotation angles disagree (Lemma 4).
     AngleMismatch,
@@ -193,7 +193,7 @@ fn rms(values: impl Iterator<Item = f64>) -> f64 {
 pub fn implied_targets(stations: &[Station], setup: Setup, x: &Transform) -> Vec<Transform> {
     stations
         .iter()
-        .map(|s| &(&setup.robot_pose(s) * x) * &s.sensor_T_target)
+        .map(|s| setup.robot_pose(s) * *x * s.sensor_T_target)
         .collect()
 }
 
@@ -315,7 +315,8 @@ fn warnings(
             ),
         });
     }
-    if left_out > 0 {
+    // A few tiny motions among many are routine and stay in the counts; a large share is worth a word.
+    if left_out * 10 > formed {
         out.push(Warning {
             kind: WarningKind::SmallRotationsLeftOut,
             message: format!(

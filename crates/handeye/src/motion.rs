@@ -40,8 +40,8 @@ impl Motion {
         Self {
             from,
             to,
-            a: &t6[0].inverse() * t6[1],
-            b: obj[0] * &obj[1].inverse(),
+            a: t6[0].inverse() * *t6[1],
+            b: *obj[0] * obj[1].inverse(),
         }
     }
 }
@@ -108,8 +108,8 @@ pub fn motions(stations: &[Station], setup: Setup, pairs: &[(usize, usize)]) -> 
         .map(|&(i, j)| Motion {
             from: i,
             to: j,
-            a: &t6_inv[i] * &t6[j],
-            b: &stations[i].sensor_T_target * &obj_inv[j],
+            a: t6_inv[i] * t6[j],
+            b: stations[i].sensor_T_target * obj_inv[j],
         })
         .collect()
 }

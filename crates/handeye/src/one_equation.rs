@@ -177,7 +177,7 @@ mod tests {
         Motion {
             from: 0,
             to: 1,
-            a: &(x * &b) * &x.inverse(),
+            a: *x * b * x.inverse(),
             b,
         }
     }
@@ -218,8 +218,8 @@ mod tests {
             let line = g.translation(&r_x);
             for &t in &[-1.0, 0.0, 0.37] {
                 let cand = Transform::new(r_x, line.point + t * line.direction);
-                let lhs = (&m.a * &cand).to_matrix();
-                let rhs = (&cand * &m.b).to_matrix();
+                let lhs = (m.a * cand).to_matrix();
+                let rhs = (cand * m.b).to_matrix();
                 assert_relative_eq!(lhs, rhs, epsilon = 1e-14);
             }
         }

@@ -153,7 +153,7 @@ mod tests {
         Motion {
             from: 0,
             to: 1,
-            a: &(x * &b) * &x.inverse(),
+            a: *x * b * x.inverse(),
             b,
         }
     }

@@ -153,8 +153,8 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
                     let base_t_camera =
                         Transform::new(frame_with_z(&look, uniform(&mut rng, -PI / 2.0, PI / 2.0)), centre);
                     Station {
-                        base_T_gripper: &base_t_camera * &x.inverse(),
-                        sensor_T_target: &base_t_camera.inverse() * &base_t_target,
+                        base_T_gripper: base_t_camera * x.inverse(),
+                        sensor_T_target: base_t_camera.inverse() * base_t_target,
                     }
                 })
                 .collect();
@@ -175,9 +175,9 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
                     );
                     let facing = direction_near(&mut rng, &-Vector3::z(), 45f64.to_radians());
                     let sensor_t_target = Transform::new(frame_with_z(&facing, uniform(&mut rng, -PI, PI)), p);
-                    let base_t_target = &x * &sensor_t_target;
+                    let base_t_target = x * sensor_t_target;
                     Station {
-                        base_T_gripper: &base_t_target * &gripper_t_target.inverse(),
+                        base_T_gripper: base_t_target * gripper_t_target.inverse(),
                         sensor_T_target: sensor_t_target,
                     }
                 })
@@ -222,8 +222,8 @@ mod tests {
             // The written-out relations of each setup, not through Setup::robot_pose.
             for s in &sim.stations {
                 let (lhs, rhs) = match setup {
-                    Setup::EyeInHand => (&(&s.base_T_gripper * &sim.transform) * &s.sensor_T_target, sim.target),
-                    Setup::EyeToHand => (&s.base_T_gripper * &sim.target, &sim.transform * &s.sensor_T_target),
+                    Setup::EyeInHand => (s.base_T_gripper * sim.transform * s.sensor_T_target, sim.target),
+                    Setup::EyeToHand => (s.base_T_gripper * sim.target, sim.transform * s.sensor_T_target),
                 };
                 assert!((lhs.to_matrix() - rhs.to_matrix()).norm() < 1e-12);
             }

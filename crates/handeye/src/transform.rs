@@ -119,14 +119,8 @@ impl Transform {
 
 impl Mul for Transform {
     type Output = Transform;
+    /// Composition: `a_T_b * b_T_c = a_T_c`.
     fn mul(self, rhs: Transform) -> Transform {
-        &self * &rhs
-    }
-}
-
-impl Mul<&Transform> for &Transform {
-    type Output = Transform;
-    fn mul(self, rhs: &Transform) -> Transform {
         Transform {
             rotation: self.rotation * rhs.rotation,
             translation: self.rotation * rhs.translation + self.translation,

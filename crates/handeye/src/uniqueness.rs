@@ -97,14 +97,18 @@ pub fn assess(axes: &[Vector3<f64>]) -> Option<Uniqueness> {
     let principal_axis = principal_direction(axes);
     let mut best = ((0, 0), 0.0);
     if axes.len() <= EXACT_SEARCH_LIMIT {
+        // |k₁ × k₂|² orders pairs as their line angle does, at a fraction of the cost of the angle.
+        let mut best_sin2 = -1.0;
         for i in 0..axes.len() {
             for j in i + 1..axes.len() {
-                let a = line_angle(&axes[i], &axes[j]);
-                if a > best.1 {
-                    best = ((i, j), a);
+                let s2 = axes[i].cross(&axes[j]).norm_squared();
+                if s2 > best_sin2 {
+                    best_sin2 = s2;
+                    best.0 = (i, j);
                 }
             }
         }
+        best.1 = line_angle(&axes[best.0.0], &axes[best.0.1]);
     } else {
         let mut from = axes
             .iter()

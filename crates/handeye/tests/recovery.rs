@@ -20,8 +20,8 @@ fn random_transform(rng: &mut impl Rng, reach: f64) -> Transform {
 /// equation (eye-in-hand: T6 X OBJ = C; eye-to-hand: T6 C = X OBJ).
 fn station(setup: Setup, x: &Transform, c: &Transform, base_t_gripper: Transform) -> Station {
     let sensor_t_target = match setup {
-        Setup::EyeInHand => &(&x.inverse() * &base_t_gripper.inverse()) * c,
-        Setup::EyeToHand => &(&x.inverse() * &base_t_gripper) * c,
+        Setup::EyeInHand => x.inverse() * base_t_gripper.inverse() * *c,
+        Setup::EyeToHand => x.inverse() * base_t_gripper * *c,
     };
     Station {
         base_T_gripper: base_t_gripper,
@@ -91,8 +91,8 @@ proptest! {
         let step = Transform::new(rot(&k, theta), Vector3::new(0.1, -0.2, 0.05));
         // The motion from station 0 to the new one is `step` in the frame the motions are taken in.
         let pose = match setup {
-            Setup::EyeInHand => &stations[0].base_T_gripper * &step,
-            Setup::EyeToHand => &step.inverse() * &stations[0].base_T_gripper,
+            Setup::EyeInHand => stations[0].base_T_gripper * step,
+            Setup::EyeToHand => step.inverse() * stations[0].base_T_gripper,
         };
         stations.push(station(setup, &x, &c, pose));
         let cal = calibrate(&stations, setup, &SolveOptions::default()).unwrap();

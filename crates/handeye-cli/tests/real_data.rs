@@ -1,0 +1,185 @@
+//! Real recorded runs shipped in `tests/data` (see each SOURCE.md for provenance and conventions).
+//! The CSVs there were written by `tests/data/convert.py`; these tests check them against the original
+//! files first, with nalgebra's own quaternion conversion, so the script is not trusted.
+
+use assert_cmd::Command;
+use nalgebra::{Matrix3, Matrix4, Quaternion, Rotation3, UnitQuaternion, Vector3};
+use serde_json::Value;
+use std::path::PathBuf;
+
+fn data(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data")
+        .join(path)
+}
+
+/// (robot, sensor) 4×4 matrices of each station in a shipped CSV.
+fn csv_stations(path: &str) -> Vec<(Matrix4<f64>, Matrix4<f64>)> {
+    let text = std::fs::read_to_string(data(path)).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    lines.next();
+    lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            let pose = |o: usize| {
+                let q = UnitQuaternion::from_quaternion(Quaternion::new(v[o + 3], v[o + 4], v[o + 5], v[o + 6]));
+                let mut m = Matrix4::identity();
+                m.fixed_view_mut::<3, 3>(0, 0)
+                    .copy_from(q.to_rotation_matrix().matrix());
+                m.fixed_view_mut::<3, 1>(0, 3)
+                    .copy_from(&Vector3::new(v[o], v[o + 1], v[o + 2]));
+                m
+            };
+            (pose(0), pose(7))
+        })
+        .collect()
+}
+
+fn assert_same_stations(csv: &[(Matrix4<f64>, Matrix4<f64>)], source: &[(Matrix4<f64>, Matrix4<f64>)]) {
+    assert_eq!(csv.len(), source.len());
+    for (i, ((a, b), (c, d))) in csv.iter().zip(source).enumerate() {
+        // The source rotations are orthonormal to about 1e-9 only; quaternions cannot carry that part.
+        assert!(
+            (a - c).abs().max() < 1e-7 && (b - d).abs().max() < 1e-7,
+            "station {}",
+            i + 1
+        );
+    }
+}
+
+fn solve(path: &str) -> Value {
+    let out = Command::cargo_bin("handeye")
+        .unwrap()
+        .arg("solve")
+        .arg(data(path))
+        .args(["--setup", "eye-to-hand", "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn rotation_of(v: &Value) -> Matrix3<f64> {
+    let rows = v["matrix"].as_array().unwrap();
+    Matrix3::from_fn(|i, j| rows[i][j].as_f64().unwrap())
+}
+
+fn translation_of(v: &Value) -> Vector3<f64> {
+    Vector3::from_fn(|i, _| v["translation"][i].as_f64().unwrap())
+}
+
+fn angle_deg(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+    Rotation3::from_matrix_unchecked(a.transpose() * b).angle().to_degrees()
+}
+
+/// MoveIt Calibration's "EYE_TO_HAND from real data": base_T_camera t = (0.659, −0.249, 0.830),
+/// Eigen eulerAngles(0,1,2) = (0.230, −2.540, 1.950), checked there to 1 % relative.
+#[test]
+fn moveit_eye_to_hand() {
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(data("moveit-eye-to-hand/pose_samples.json")).unwrap()).unwrap();
+    let m4 = |v: &Value| Matrix4::from_fn(|i, j| v[i][j].as_f64().unwrap());
+    let source: Vec<_> = json
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| (m4(&s[0]), m4(&s[1])))
+        .collect();
+    assert_same_stations(&csv_stations("moveit-eye-to-hand/stations.csv"), &source);
+
+    let got = solve("moveit-eye-to-hand/stations.csv");
+    let t = translation_of(&got["transform"]);
+    let t_ref = Vector3::new(0.659, -0.249, 0.830);
+    assert!((t - t_ref).norm() <= 0.01 * t_ref.norm(), "t = {t:?}");
+    // Eigen's intrinsic X-Y-Z: R = Rx(a) Ry(b) Rz(c).
+    let (a, b, c) = (0.230, -2.540, 1.950);
+    let r_ref = Rotation3::from_axis_angle(&Vector3::x_axis(), a)
+        * Rotation3::from_axis_angle(&Vector3::y_axis(), b)
+        * Rotation3::from_axis_angle(&Vector3::z_axis(), c);
+    let off = angle_deg(&rotation_of(&got["transform"]), r_ref.matrix());
+    // The reference is rounded to 0.01 rad per angle; OpenCV's methods land 0.32° from it.
+    eprintln!(
+        "moveit: t off {:.2} mm, rotation off {off:.3}°",
+        (t - t_ref).norm() * 1e3
+    );
+    assert!(off < 1.0, "rotation {off:.3}° from the reference");
+    // A clean dataset: object-in-eef consistency of a few mm (SOURCE.md: 4.3 mm mean, 0.2° max).
+    let res = &got["residuals"];
+    assert!(res["rms_translation_mm"].as_f64().unwrap() < 8.0, "{res}");
+    assert!(res["rms_rotation_deg"].as_f64().unwrap() < 0.3, "{res}");
+    assert!(
+        got["diagnostics"]["warnings"].as_array().unwrap().is_empty(),
+        "{}",
+        got["diagnostics"]["warnings"]
+    );
+}
+
+fn parse_opencv_yaml(text: &str) -> Vec<(String, Matrix4<f64>)> {
+    let mut out = vec![];
+    let mut rest = text;
+    while let Some(tag) = rest.find(": !!opencv-matrix") {
+        let name_start = rest[..tag].rfind('\n').map_or(0, |i| i + 1);
+        let name = rest[name_start..tag].trim().to_string();
+        let open = rest[tag..].find('[').unwrap() + tag;
+        let close = rest[open..].find(']').unwrap() + open;
+        let v: Vec<f64> = rest[open + 1..close]
+            .split(',')
+            .map(|x| x.trim().parse().unwrap())
+            .collect();
+        out.push((name, Matrix4::from_row_slice(&v)));
+        rest = &rest[close..];
+    }
+    out
+}
+
+/// handeye_calib_camodocal's example: 42 noisy stations of an AR tag on the arm tip, one of them
+/// (0-based 36) about 22° off. Reference ee_T_marker from camodocal; OpenCV's Park lands 7.9° / 20 mm
+/// from it, so this is a robustness check, not a tight one.
+#[test]
+fn camodocal_eye_to_hand() {
+    let text = std::fs::read_to_string(data("camodocal-eye-to-hand/TransformPairsInput.yml")).unwrap();
+    let mats = parse_opencv_yaml(&text);
+    let get = |name: String| mats.iter().find(|(n, _)| *n == name).unwrap().1;
+    let source: Vec<_> = (0..42)
+        .map(|i| (get(format!("T1_{i}")), get(format!("T2_{i}"))))
+        .collect();
+    assert_same_stations(&csv_stations("camodocal-eye-to-hand/stations.csv"), &source);
+
+    let reference =
+        parse_opencv_yaml(&std::fs::read_to_string(data("camodocal-eye-to-hand/CalibratedTransform.yml")).unwrap())[0]
+            .1;
+    let got = solve("camodocal-eye-to-hand/stations.csv");
+    let target = &got["target"];
+    assert_eq!(target["name"], "gripper_T_target");
+    let r_ref: Matrix3<f64> = reference.fixed_view::<3, 3>(0, 0).into();
+    let t_ref: Vector3<f64> = reference.fixed_view::<3, 1>(0, 3).into();
+    let off_deg = angle_deg(&rotation_of(target), &r_ref);
+    let off_mm = (translation_of(target) - t_ref).norm() * 1e3;
+    eprintln!("camodocal: {off_deg:.2}° / {off_mm:.1} mm from the reference");
+    assert!(
+        off_deg < 10.0 && off_mm < 30.0,
+        "{off_deg:.2}° / {off_mm:.1} mm from camodocal"
+    );
+    // The flipped tag pose stands out: station 37 (1-based) has the largest rotation residual.
+    let per = got["residuals"]["stations"].as_array().unwrap();
+    let worst = per
+        .iter()
+        .max_by(|a, b| {
+            a["rotation_deg"]
+                .as_f64()
+                .unwrap()
+                .total_cmp(&b["rotation_deg"].as_f64().unwrap())
+        })
+        .unwrap();
+    assert_eq!(worst["station"], 37, "{worst}");
+    // And Lemma 4 is visibly broken for it: the solver says so.
+    assert!(
+        got["diagnostics"]["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w["kind"] == "angle-mismatch"),
+        "{}",
+        got["diagnostics"]["warnings"]
+    );
+}
