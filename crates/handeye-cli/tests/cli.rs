@@ -390,3 +390,56 @@ fn simulate_to_stdout_is_reproducible() {
     assert_eq!(text.lines().count(), 5);
     assert_eq!(text.lines().next().unwrap(), HEADER);
 }
+
+#[test]
+fn near_parallel_axes_are_solved_with_a_warning() {
+    use handeye::Transform;
+    use handeye::rotation::rot;
+    use nalgebra::Vector3;
+    let x = Transform::new(
+        rot(&Vector3::new(0.3, -0.8, 0.5).normalize(), 2.2),
+        Vector3::new(0.05, -0.02, 0.1),
+    );
+    let target = Transform::new(
+        rot(&Vector3::new(-0.6, 0.1, 0.8).normalize(), 1.1),
+        Vector3::new(0.6, 0.1, 0.0),
+    );
+    // Rotations about base z, and one about an axis 1.5° off it: every motion axis is within a few
+    // degrees of z, but not within 0.5°.
+    let tilted = Vector3::new(1.5f64.to_radians().sin(), 0.0, 1.5f64.to_radians().cos());
+    let mut csv = format!("{HEADER}\n");
+    for i in 0..6 {
+        let r = if i == 5 {
+            rot(&tilted, 2.8)
+        } else {
+            rot(&Vector3::z(), 0.5 * i as f64)
+        };
+        let robot = Transform::new(r, Vector3::new(0.1 * i as f64, 0.0, 0.3));
+        let sensor = x.inverse() * robot.inverse() * target;
+        let mut fields = vec![];
+        for t in [robot, sensor] {
+            fields.extend(t.translation.iter().map(f64::to_string));
+            fields.extend(t.quaternion_wxyz().iter().map(f64::to_string));
+        }
+        csv.push_str(&(fields.join(",") + "\n"));
+    }
+    let dir = TempDir::new().unwrap();
+    let path = dir.path().join("near.csv");
+    std::fs::write(&path, csv).unwrap();
+    let got = solve_json(&path, "eye-in-hand");
+    let warnings = got["diagnostics"]["warnings"].as_array().unwrap();
+    assert!(
+        warnings.iter().any(|w| w["kind"] == "near-parallel-axes"),
+        "{warnings:?}"
+    );
+    let err = (matrix(&got["transform"]) - x.to_matrix()).abs().max();
+    assert!(err < 1e-8, "{err:e}");
+    handeye()
+        .arg("solve")
+        .arg(&path)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains(
+            "warning: the motion rotation axes are nearly parallel",
+        ));
+}
