@@ -160,6 +160,15 @@ fn fails(dir: &TempDir, name: &str, content: &str, code: i32) -> String {
     err
 }
 
+/// Each (file name, content, expected `:LINE: message` after the path) fails with status 1.
+fn expect_located_errors(dir: &TempDir, cases: &[(&str, String, &str)]) {
+    for (name, content, expect) in cases {
+        let err = fails(dir, name, content, 1);
+        let want = format!("{}{expect}", dir.path().join(name).display());
+        assert!(err.contains(&want), "{name}: wanted '{want}' in: {err}");
+    }
+}
+
 const ROW: &str = "0.1,0.2,0.3,1,0,0,0,0.4,0.5,0.6,0,1,0,0";
 
 #[test]
@@ -214,11 +223,7 @@ fn bad_input_names_file_and_line() {
             ":1: column 'robot_tx' appears more than once",
         ),
     ];
-    for (name, content, expect) in cases {
-        let err = fails(&dir, name, &content, 1);
-        let want = format!("{}{expect}", dir.path().join(name).display());
-        assert!(err.contains(&want), "{name}: wanted '{want}' in: {err}");
-    }
+    expect_located_errors(&dir, &cases);
     let nonunit = fails(
         &dir,
         "norm.csv",
@@ -266,11 +271,7 @@ fn bad_json_names_file_and_line() {
         ),
         ("shape.json", "{\"poses\": []}".to_string(), ":1: not a station list"),
     ];
-    for (name, content, expect) in cases {
-        let err = fails(&dir, name, &content, 1);
-        let want = format!("{}{expect}", dir.path().join(name).display());
-        assert!(err.contains(&want), "{name}: wanted '{want}' in: {err}");
-    }
+    expect_located_errors(&dir, &cases);
 }
 
 #[test]

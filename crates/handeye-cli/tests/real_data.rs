@@ -48,11 +48,15 @@ fn assert_same_stations(csv: &[(Matrix4<f64>, Matrix4<f64>)], source: &[(Matrix4
 }
 
 fn solve(path: &str) -> Value {
+    solve_as(path, "eye-to-hand")
+}
+
+fn solve_as(path: &str, setup: &str) -> Value {
     let out = Command::cargo_bin("handeye")
         .unwrap()
         .arg("solve")
         .arg(data(path))
-        .args(["--setup", "eye-to-hand", "--format", "json"])
+        .args(["--setup", setup, "--format", "json"])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -182,4 +186,18 @@ fn camodocal_eye_to_hand() {
         "{}",
         got["diagnostics"]["warnings"]
     );
+}
+
+/// Both recordings are eye-to-hand; solved as eye-in-hand (the default) they must say so.
+#[test]
+fn the_default_setup_on_eye_to_hand_data_is_questioned() {
+    for path in ["moveit-eye-to-hand/stations.csv", "camodocal-eye-to-hand/stations.csv"] {
+        let got = solve_as(path, "eye-in-hand");
+        let warnings = got["diagnostics"]["warnings"].as_array().unwrap();
+        let w = warnings.iter().find(|w| w["kind"] == "setup-mismatch");
+        assert!(
+            w.is_some_and(|w| w["message"].as_str().unwrap().contains("eye-to-hand")),
+            "{path}: {warnings:?}"
+        );
+    }
 }

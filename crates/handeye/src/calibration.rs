@@ -132,6 +132,8 @@ pub enum WarningKind {
     AngleMismatch,
     /// Translations along the rotation axes disagree (eq. 3.9).
     AxialMismatch,
+    /// The data fit the other setup (eye-in-hand vs eye-to-hand) far better.
+    SetupMismatch,
 }
 
 impl WarningKind {
@@ -142,6 +144,7 @@ impl WarningKind {
             WarningKind::SmallRotationsLeftOut => "small-rotations-left-out",
             WarningKind::AngleMismatch => "angle-mismatch",
             WarningKind::AxialMismatch => "axial-mismatch",
+            WarningKind::SetupMismatch => "setup-mismatch",
         }
     }
 }
@@ -220,6 +223,57 @@ pub fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Tra
 /// Refuses (with the reason) when the poses are invalid, there are fewer than [`MIN_STATIONS`]
 /// stations, no motion rotates, or all motion axes are parallel (Theorem 4).
 pub fn calibrate(stations: &[Station], setup: Setup, options: &SolveOptions) -> Result<Calibration, HandEyeError> {
+    let mut cal = calibrate_as_given(stations, setup, options)?;
+    if let Some(w) = setup_warning(stations, &cal, options) {
+        cal.warnings.push(w);
+    }
+    Ok(cal)
+}
+
+/// Residuals above these (RMS; degrees, metres) make the other setup worth trying.
+const SETUP_SUSPECT_DEG: f64 = 1.0;
+const SETUP_SUSPECT_M: f64 = 0.01;
+
+/// The other setup's residuals must be below this fraction of ours, in both rotation and translation,
+/// for the setup to be questioned.
+const SETUP_BETTER_FRACTION: f64 = 0.25;
+
+/// Mixing up eye-in-hand and eye-to-hand gives an answer with large residuals and no other sign: when
+/// the residuals are large, solve the other setup too and say so if it fits far better.
+fn setup_warning(stations: &[Station], cal: &Calibration, options: &SolveOptions) -> Option<Warning> {
+    let r = &cal.residuals;
+    if r.rms_rotation.to_degrees() <= SETUP_SUSPECT_DEG && r.rms_translation <= SETUP_SUSPECT_M {
+        return None;
+    }
+    let other = match cal.setup {
+        Setup::EyeInHand => Setup::EyeToHand,
+        Setup::EyeToHand => Setup::EyeInHand,
+    };
+    let alt = calibrate_as_given(stations, other, options).ok()?.residuals;
+    let far_better = alt.rms_rotation < SETUP_BETTER_FRACTION * r.rms_rotation
+        && alt.rms_translation < SETUP_BETTER_FRACTION * r.rms_translation;
+    far_better.then(|| Warning {
+        kind: WarningKind::SetupMismatch,
+        message: format!(
+            "the stations agree poorly with the {} setup ({:.2}° / {:.1} mm RMS residuals) but well with the {} \
+             setup ({:.2}° / {:.1} mm): is the sensor {}? If so, solve with setup {}",
+            cal.setup,
+            r.rms_rotation.to_degrees(),
+            r.rms_translation * 1e3,
+            other,
+            alt.rms_rotation.to_degrees(),
+            alt.rms_translation * 1e3,
+            match other {
+                Setup::EyeToHand => "fixed, with the target on the gripper",
+                Setup::EyeInHand => "on the gripper, with the target fixed",
+            },
+            other
+        ),
+    })
+}
+
+/// [`calibrate`] for exactly the setup given, without questioning it.
+fn calibrate_as_given(stations: &[Station], setup: Setup, options: &SolveOptions) -> Result<Calibration, HandEyeError> {
     station::validate(stations)?;
     if stations.len() < MIN_STATIONS {
         return Err(HandEyeError::TooFewStations {

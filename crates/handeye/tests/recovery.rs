@@ -236,3 +236,36 @@ fn large_runs_use_a_subset_of_pairs() {
     assert!(cal.motions_used <= 21_000);
     assert_close(&cal.transform, &x, 1e-9, "X");
 }
+
+/// Solving with the wrong setup gives an answer with no other sign of trouble; the warning names
+/// the setup that fits.
+#[test]
+fn the_wrong_setup_is_named() {
+    for (truth, asked) in [
+        (Setup::EyeToHand, Setup::EyeInHand),
+        (Setup::EyeInHand, Setup::EyeToHand),
+    ] {
+        let sim = simulate(&SimulationConfig {
+            stations: 15,
+            setup: truth,
+            seed: 11,
+            sensor_rot_noise_deg: 0.1,
+            sensor_trans_noise_mm: 1.0,
+            ..Default::default()
+        })
+        .unwrap();
+        let wrong = calibrate(&sim.stations, asked, &SolveOptions::default()).unwrap();
+        let w = wrong.warnings.iter().find(|w| w.kind == WarningKind::SetupMismatch);
+        assert!(
+            w.is_some_and(|w| w.message.contains(truth.name())),
+            "{truth}: {:?}",
+            wrong.warnings
+        );
+        let right = calibrate(&sim.stations, truth, &SolveOptions::default()).unwrap();
+        assert!(
+            right.warnings.iter().all(|w| w.kind != WarningKind::SetupMismatch),
+            "{:?}",
+            right.warnings
+        );
+    }
+}
