@@ -283,17 +283,16 @@ fn calibrate_as_given(stations: &[Station], setup: Setup, options: &SolveOptions
     }
     let pairs = motion::select_pairs(stations, options.max_motions);
     let all_pairs = pairs.len() == stations.len() * (stations.len() - 1) / 2;
-    let candidates = motion::motions(stations, setup, &pairs);
-    let mut used = Vec::with_capacity(candidates.len());
-    let mut families = Vec::with_capacity(candidates.len());
-    for m in &candidates {
-        let f = GeneralSolution::new(m);
+    let mut used = Vec::with_capacity(pairs.len());
+    let mut families = Vec::with_capacity(pairs.len());
+    for m in motion::motions(stations, setup, &pairs) {
+        let f = GeneralSolution::new(&m);
         if f.a.angle.min(f.b.angle) >= options.min_motion_angle {
-            used.push(m);
+            used.push((m.from, m.to));
             families.push(f);
         }
     }
-    let left_out = candidates.len() - used.len();
+    let left_out = pairs.len() - used.len();
     if families.is_empty() {
         return Err(HandEyeError::NoRotation {
             excluded: left_out,
@@ -314,15 +313,15 @@ fn calibrate_as_given(stations: &[Station], setup: Setup, options: &SolveOptions
     let motion_checks: Vec<MotionCheck> = used
         .iter()
         .zip(&families)
-        .map(|(m, f)| MotionCheck {
-            from: m.from,
-            to: m.to,
+        .map(|(&(from, to), f)| MotionCheck {
+            from,
+            to,
             angle_a: f.a.angle,
             angle_b: f.b.angle,
             solvability: f.solvability(),
         })
         .collect();
-    let warnings = warnings(&uniq, left_out, candidates.len(), &motion_checks, options);
+    let warnings = warnings(&uniq, left_out, pairs.len(), &motion_checks, options);
     Ok(Calibration {
         setup,
         method: options.method,

@@ -98,20 +98,22 @@ pub fn select_pairs(stations: &[Station], budget: usize) -> Vec<(usize, usize)> 
     pairs
 }
 
-/// The motions for the given pairs, with T6 taken per setup ([`Setup::robot_pose`]).
-pub fn motions(stations: &[Station], setup: Setup, pairs: &[(usize, usize)]) -> Vec<Motion> {
+/// The motions for the given pairs, with T6 taken per setup ([`Setup::robot_pose`]), formed one at a
+/// time so that half a million of them need not be held at once.
+pub fn motions<'a>(
+    stations: &'a [Station],
+    setup: Setup,
+    pairs: &'a [(usize, usize)],
+) -> impl Iterator<Item = Motion> + 'a {
     let t6: Vec<Transform> = stations.iter().map(|s| setup.robot_pose(s)).collect();
     let t6_inv: Vec<Transform> = t6.iter().map(Transform::inverse).collect();
     let obj_inv: Vec<Transform> = stations.iter().map(|s| s.sensor_T_target.inverse()).collect();
-    pairs
-        .iter()
-        .map(|&(i, j)| Motion {
-            from: i,
-            to: j,
-            a: t6_inv[i] * t6[j],
-            b: stations[i].sensor_T_target * obj_inv[j],
-        })
-        .collect()
+    pairs.iter().map(move |&(i, j)| Motion {
+        from: i,
+        to: j,
+        a: t6_inv[i] * t6[j],
+        b: stations[i].sensor_T_target * obj_inv[j],
+    })
 }
 
 #[cfg(test)]
@@ -181,7 +183,7 @@ mod tests {
     #[test]
     fn motion_definition() {
         let s = stations(3);
-        let m = motions(&s, Setup::EyeInHand, &[(0, 2)]);
+        let m: Vec<Motion> = motions(&s, Setup::EyeInHand, &[(0, 2)]).collect();
         let expect = Motion::between(
             0,
             2,
