@@ -6,7 +6,7 @@ mod output;
 use anyhow::{Context, bail};
 use clap::{Parser, Subcommand, ValueEnum};
 use handeye::simulate::{SimulationConfig, simulate};
-use handeye::{HandEyeError, Method, Setup, SolveOptions, calibrate};
+use handeye::{HandEyeError, Method, Setup, SolveOptions, calibrate, calibrate_all};
 use input::{COLUMNS, InputError};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -63,9 +63,10 @@ enum Command {
         /// Where the sensor is.
         #[arg(long, value_enum, default_value = "eye-in-hand")]
         setup: SetupArg,
-        /// The solver.
+        /// The solver: shiu-ahmad, tsai, park, horaud, andreff, daniilidis (A X = X B), shah, li (A X = Z B),
+        /// or all of them side by side.
         #[arg(long, default_value = "shiu-ahmad", value_parser = parse_method)]
-        method: Method,
+        method: MethodChoice,
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
@@ -108,8 +109,20 @@ enum Command {
     },
 }
 
-fn parse_method(s: &str) -> Result<Method, String> {
-    s.parse::<Method>().map_err(|e| e.to_string())
+/// One method, or every method for comparison.
+#[derive(Clone, Copy)]
+enum MethodChoice {
+    One(Method),
+    All,
+}
+
+fn parse_method(s: &str) -> Result<MethodChoice, String> {
+    if s == "all" {
+        return Ok(MethodChoice::All);
+    }
+    s.parse::<Method>()
+        .map(MethodChoice::One)
+        .map_err(|e| format!("{e}, all"))
 }
 
 fn parse_non_negative(s: &str) -> Result<f64, String> {
@@ -154,11 +167,10 @@ fn main() -> ExitCode {
             min_rotation_deg,
         } => {
             let options = SolveOptions {
-                method,
                 min_motion_angle: min_rotation_deg.to_radians(),
                 ..Default::default()
             };
-            solve(&file, setup.into(), &options, format)
+            solve(&file, setup.into(), method, &options, format)
         }
         Command::Simulate {
             stations,
@@ -193,49 +205,79 @@ fn main() -> ExitCode {
     }
 }
 
-fn solve(file: &Path, setup: Setup, options: &SolveOptions, format: Format) -> Result<(), Failure> {
+/// Maps a library error to the exit status and `FILE:LINE:` message it deserves.
+fn failure(data: &input::StationFile, e: HandEyeError) -> Failure {
+    let status = match e {
+        HandEyeError::ParallelAxes { .. } | HandEyeError::NoRotation { .. } => EXIT_NOT_UNIQUE,
+        _ => EXIT_FAILURE,
+    };
+    let located = match &e {
+        HandEyeError::NonFinite { station, .. } | HandEyeError::InvalidRotation { station, .. } => {
+            data.error_at(*station, e.to_string())
+        }
+        HandEyeError::TooFewStations { got, need } => InputError {
+            file: data.file.clone(),
+            line: Some(data.last_line),
+            message: format!(
+                "only {got} stations; at least {need} are needed (two motions with non-parallel rotation axes)"
+            ),
+        },
+        _ => InputError {
+            file: data.file.clone(),
+            line: None,
+            message: e.to_string(),
+        },
+    };
+    Failure {
+        status,
+        message: located.to_string(),
+    }
+}
+
+fn solve(
+    file: &Path,
+    setup: Setup,
+    method: MethodChoice,
+    options: &SolveOptions,
+    format: Format,
+) -> Result<(), Failure> {
     let data = input::read_stations(file)?;
-    let calibration = calibrate(&data.stations, setup, options).map_err(|e| {
-        let status = match e {
-            HandEyeError::ParallelAxes { .. } | HandEyeError::NoRotation { .. } => EXIT_NOT_UNIQUE,
-            _ => EXIT_FAILURE,
-        };
-        let located = match &e {
-            HandEyeError::NonFinite { station, .. } | HandEyeError::InvalidRotation { station, .. } => {
-                data.error_at(*station, e.to_string())
-            }
-            HandEyeError::TooFewStations { got, need } => InputError {
-                file: data.file.clone(),
-                line: Some(data.last_line),
-                message: format!(
-                    "only {got} stations; at least {need} are needed (two motions with non-parallel rotation axes)"
-                ),
-            },
-            _ => InputError {
-                file: data.file.clone(),
-                line: None,
-                message: e.to_string(),
-            },
-        };
-        Failure {
-            status,
-            message: located.to_string(),
+    let (text, warnings) = match method {
+        MethodChoice::One(method) => {
+            let options = SolveOptions { method, ..*options };
+            let calibration = calibrate(&data.stations, setup, &options).map_err(|e| failure(&data, e))?;
+            let text = match format {
+                Format::Json => pretty(&output::json_report(&calibration))?,
+                Format::Text => output::text_report(&calibration),
+            };
+            (text, calibration.warnings)
         }
-    })?;
-    let text = match format {
-        Format::Json => {
-            serde_json::to_string_pretty(&output::json_report(&calibration)).context("formatting the JSON report")?
-                + "\n"
+        MethodChoice::All => {
+            let all = calibrate_all(&data.stations, setup, options).map_err(|e| failure(&data, e))?;
+            let warnings = all
+                .iter()
+                .flatten()
+                .next()
+                .map(|c| c.warnings.clone())
+                .unwrap_or_default();
+            let text = match format {
+                Format::Json => pretty(&output::json_comparison(&all))?,
+                Format::Text => output::text_comparison(&all),
+            };
+            (text, warnings)
         }
-        Format::Text => output::text_report(&calibration),
     };
     write_stdout(&text)?;
     if matches!(format, Format::Json) {
-        for w in &calibration.warnings {
+        for w in &warnings {
             eprintln!("handeye: warning: {}", w.message);
         }
     }
     Ok(())
+}
+
+fn pretty(value: &serde_json::Value) -> anyhow::Result<String> {
+    Ok(serde_json::to_string_pretty(value).context("formatting the JSON report")? + "\n")
 }
 
 fn write_stdout(text: &str) -> anyhow::Result<()> {

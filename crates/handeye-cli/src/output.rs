@@ -1,7 +1,7 @@
 //! Reports of a calibration: JSON (the contract other programs read) and text (for a person).
 
 use handeye::calibration::MotionCheck;
-use handeye::{Calibration, Setup, Transform};
+use handeye::{Calibration, HandEyeError, Setup, Transform};
 use serde_json::{Value, json};
 use std::fmt::Write;
 
@@ -96,6 +96,7 @@ pub fn json_report(cal: &Calibration) -> Value {
                 "best_pair": best_pair_stations(cal),
             },
             "motions_left_out_small_rotation": cal.motions_left_out,
+            "method_notes": cal.method_notes,
             "all_pairs": cal.all_pairs,
             "warnings": cal.warnings.iter().map(|w| json!({"kind": w.kind.name(), "message": w.message})).collect::<Vec<_>>(),
             "solvability": {
@@ -220,9 +221,95 @@ pub fn text_report(cal: &Calibration) -> String {
             r.translation * 1e3
         );
     }
+    for note in &cal.method_notes {
+        let _ = writeln!(out, "note: {note}");
+    }
     if !cal.warnings.is_empty() {
         let _ = writeln!(out);
         for w in &cal.warnings {
+            let _ = writeln!(out, "warning: {}", w.message);
+        }
+    }
+    out
+}
+
+/// `--method all` as JSON: one full report per method, or `{"method", "error"}` for a method that failed.
+pub fn json_comparison(all: &[Result<Calibration, HandEyeError>]) -> Value {
+    let items = all.iter().zip(handeye::Method::ALL).map(|(r, m)| match r {
+        Ok(cal) => json_report(cal),
+        Err(e) => json!({"method": m.name(), "error": e.to_string()}),
+    });
+    Value::Array(items.collect())
+}
+
+/// `--method all` as text: the methods side by side, and how far each is from the first.
+pub fn text_comparison(all: &[Result<Calibration, HandEyeError>]) -> String {
+    let mut out = String::new();
+    let first = all.iter().flatten().next();
+    if let Some(c) = first {
+        let _ = writeln!(
+            out,
+            "Hand-eye calibration, {} setup: {} stations, {} motions; X = {}, every method on the same motions\n",
+            c.setup,
+            c.stations,
+            c.motions_used,
+            c.setup.transform_name()
+        );
+    }
+    let _ = writeln!(
+        out,
+        "{:<11} {:>10} {:>10} {:>10}  {:>9} {:>9} {:>9} {:>9}  {:>10} {:>10}  {:>10} {:>10}",
+        "method",
+        "tx [m]",
+        "ty [m]",
+        "tz [m]",
+        "qw",
+        "qx",
+        "qy",
+        "qz",
+        "res [deg]",
+        "res [mm]",
+        "Δrot [deg]",
+        "Δt [mm]"
+    );
+    for (r, m) in all.iter().zip(handeye::Method::ALL) {
+        match r {
+            Ok(c) => {
+                let t = c.transform.translation;
+                let [w, x, y, z] = c.transform.quaternion_wxyz();
+                let (d_rot, d_t) = first.map_or((0.0, 0.0), |f| {
+                    (
+                        f.transform.rotation_distance(&c.transform).to_degrees(),
+                        f.transform.translation_distance(&c.transform) * 1e3,
+                    )
+                });
+                let _ = writeln!(
+                    out,
+                    "{:<11} {:>10.6} {:>10.6} {:>10.6}  {w:>9.6} {x:>9.6} {y:>9.6} {z:>9.6}  {:>10.4} {:>10.3}  {d_rot:>10.4} {d_t:>10.3}",
+                    m.name(),
+                    t.x,
+                    t.y,
+                    t.z,
+                    c.residuals.rms_rotation.to_degrees(),
+                    c.residuals.rms_translation * 1e3
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(out, "{:<11} failed: {e}", m.name());
+            }
+        }
+    }
+    if let Some(f) = first {
+        let _ = writeln!(
+            out,
+            "\nres: RMS residuals of {} over the stations; Δ: distance from {}'s X.",
+            f.setup.target_name(),
+            f.method
+        );
+        for note in all.iter().flatten().flat_map(|c| &c.method_notes) {
+            let _ = writeln!(out, "note: {note}");
+        }
+        for w in &f.warnings {
             let _ = writeln!(out, "warning: {}", w.message);
         }
     }

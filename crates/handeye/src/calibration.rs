@@ -3,13 +3,12 @@
 
 use crate::error::HandEyeError;
 use crate::motion::{self, MAX_ALL_PAIRS};
+use crate::one_equation::align_half_turns;
 use crate::one_equation::{GeneralSolution, Solvability};
-use crate::shiu_ahmad;
+use crate::solver::{Method, Problem};
 use crate::station::{self, Setup, Station};
 use crate::transform::Transform;
 use crate::uniqueness::{self, PARALLEL_AXES_DEG, Uniqueness};
-use std::fmt;
-use std::str::FromStr;
 
 /// Fewest stations that can give two motions.
 pub const MIN_STATIONS: usize = 3;
@@ -23,44 +22,6 @@ pub const ANGLE_MISMATCH_WARN_DEG: f64 = 1.0;
 
 /// RMS axial translation mismatch (metres) above which the units are questioned.
 pub const AXIAL_MISMATCH_WARN_M: f64 = 0.01;
-
-/// A solver.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// Shiu & Ahmad, eq. 4.5–4.8, generalised to n motions ([`crate::shiu_ahmad`]).
-    ShiuAhmad,
-}
-
-impl Method {
-    /// Every method, in the order they are listed to users.
-    pub const ALL: [Method; 1] = [Method::ShiuAhmad];
-
-    /// The name used on the command line and in reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::ShiuAhmad => shiu_ahmad::NAME,
-        }
-    }
-}
-
-impl fmt::Display for Method {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Method {
-    type Err = HandEyeError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| HandEyeError::UnknownMethod {
-                name: s.to_string(),
-                valid: Method::ALL.map(Method::name).join(", "),
-            })
-    }
-}
 
 /// Choices that change how a calibration is computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -185,6 +146,8 @@ pub struct Calibration {
     pub residuals: Residuals,
     /// What the user should know.
     pub warnings: Vec<Warning>,
+    /// What the method did of its own that the user should know.
+    pub method_notes: Vec<String>,
 }
 
 fn rms(values: impl Iterator<Item = f64>) -> f64 {
@@ -218,16 +181,40 @@ pub fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Tra
     }
 }
 
-/// Calibrates: finds X and the second constant transform from the stations.
+/// Calibrates: finds X and the second constant transform from the stations, with `options.method`.
 ///
 /// Refuses (with the reason) when the poses are invalid, there are fewer than [`MIN_STATIONS`]
-/// stations, no motion rotates, or all motion axes are parallel (Theorem 4).
+/// stations, no motion rotates, or all motion axes are parallel (Theorem 4) — the same for every
+/// method.
 pub fn calibrate(stations: &[Station], setup: Setup, options: &SolveOptions) -> Result<Calibration, HandEyeError> {
-    let mut cal = calibrate_as_given(stations, setup, options)?;
+    let prepared = prepare(stations, setup, options)?;
+    let mut cal = solve_prepared(&prepared, options.method)?;
     if let Some(w) = setup_warning(stations, &cal, options) {
         cal.warnings.push(w);
     }
     Ok(cal)
+}
+
+/// Calibrates with every method in [`Method::ALL`] on the same prepared motions. A method that fails on
+/// its own (its system singular where the shared test passed) gives its error in its place.
+pub fn calibrate_all(
+    stations: &[Station],
+    setup: Setup,
+    options: &SolveOptions,
+) -> Result<Vec<Result<Calibration, HandEyeError>>, HandEyeError> {
+    let prepared = prepare(stations, setup, options)?;
+    let mut all: Vec<_> = Method::ALL.iter().map(|&m| solve_prepared(&prepared, m)).collect();
+    let setup_note = all
+        .iter()
+        .flatten()
+        .next()
+        .and_then(|c| setup_warning(stations, c, options));
+    if let Some(w) = setup_note {
+        for c in all.iter_mut().flatten() {
+            c.warnings.push(w.clone());
+        }
+    }
+    Ok(all)
 }
 
 /// Residuals above these (RMS; degrees, metres) make the other setup worth trying.
@@ -239,7 +226,7 @@ const SETUP_SUSPECT_M: f64 = 0.01;
 const SETUP_BETTER_FRACTION: f64 = 0.25;
 
 /// Mixing up eye-in-hand and eye-to-hand gives an answer with large residuals and no other sign: when
-/// the residuals are large, solve the other setup too and say so if it fits far better.
+/// the residuals are large, solve the other setup too (same method) and say so if it fits far better.
 fn setup_warning(stations: &[Station], cal: &Calibration, options: &SolveOptions) -> Option<Warning> {
     let r = &cal.residuals;
     if r.rms_rotation.to_degrees() <= SETUP_SUSPECT_DEG && r.rms_translation <= SETUP_SUSPECT_M {
@@ -249,7 +236,9 @@ fn setup_warning(stations: &[Station], cal: &Calibration, options: &SolveOptions
         Setup::EyeInHand => Setup::EyeToHand,
         Setup::EyeToHand => Setup::EyeInHand,
     };
-    let alt = calibrate_as_given(stations, other, options).ok()?.residuals;
+    let alt = solve_prepared(&prepare(stations, other, options).ok()?, cal.method)
+        .ok()?
+        .residuals;
     let far_better = alt.rms_rotation < SETUP_BETTER_FRACTION * r.rms_rotation
         && alt.rms_translation < SETUP_BETTER_FRACTION * r.rms_translation;
     far_better.then(|| Warning {
@@ -272,8 +261,30 @@ fn setup_warning(stations: &[Station], cal: &Calibration, options: &SolveOptions
     })
 }
 
-/// [`calibrate`] for exactly the setup given, without questioning it.
-fn calibrate_as_given(stations: &[Station], setup: Setup, options: &SolveOptions) -> Result<Calibration, HandEyeError> {
+/// The shared part of every calibration: validated stations, the motions formed and kept, their
+/// solvability, the half-turn alignment and the uniqueness test. Methods solve from this.
+#[derive(Debug, Clone)]
+pub struct Prepared<'a> {
+    /// What the solvers see.
+    pub problem: Problem<'a>,
+    /// Motions formed from station pairs.
+    pub motions_formed: usize,
+    /// Whether every pair of stations was formed into a motion.
+    pub all_pairs: bool,
+    /// Theorem 4's measure over the motions kept.
+    pub uniqueness: Uniqueness,
+    /// Solvability of every motion kept.
+    pub motion_checks: Vec<MotionCheck>,
+    /// Warnings that hold whatever the method.
+    pub warnings: Vec<Warning>,
+}
+
+/// Validates the stations, forms and selects motions, and refuses data that determine no X.
+pub fn prepare<'a>(
+    stations: &'a [Station],
+    setup: Setup,
+    options: &SolveOptions,
+) -> Result<Prepared<'a>, HandEyeError> {
     station::validate(stations)?;
     if stations.len() < MIN_STATIONS {
         return Err(HandEyeError::TooFewStations {
@@ -307,9 +318,7 @@ fn calibrate_as_given(stations: &[Station], setup: Setup, options: &SolveOptions
     if uniq.is_parallel() {
         return Err(parallel_error(&uniq, setup));
     }
-    let x = shiu_ahmad::solve(&mut families).ok_or_else(|| parallel_error(&uniq, setup))?;
-    let target = Transform::mean(&implied_targets(stations, setup, &x)).unwrap_or_else(Transform::identity);
-    let residuals = residuals(stations, setup, &x, &target);
+    let reference_rotation = align_half_turns(&mut families);
     let motion_checks: Vec<MotionCheck> = used
         .iter()
         .zip(&families)
@@ -322,19 +331,60 @@ fn calibrate_as_given(stations: &[Station], setup: Setup, options: &SolveOptions
         })
         .collect();
     let warnings = warnings(&uniq, left_out, pairs.len(), &motion_checks, options);
-    Ok(Calibration {
-        setup,
-        method: options.method,
-        transform: x,
-        target,
-        stations: stations.len(),
-        motions_used: families.len(),
-        motions_left_out: left_out,
+    let robot_poses = stations.iter().map(|s| setup.robot_pose(s)).collect();
+    Ok(Prepared {
+        problem: Problem {
+            stations,
+            setup,
+            robot_poses,
+            families,
+            reference_rotation,
+        },
+        motions_formed: pairs.len(),
         all_pairs,
         uniqueness: uniq,
         motion_checks,
-        residuals,
         warnings,
+    })
+}
+
+/// Solves prepared motions with one method and reports the estimate with its residuals.
+pub fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Calibration, HandEyeError> {
+    let problem = &prepared.problem;
+    let solution = method
+        .solver()
+        .solve(problem)
+        .map_err(|reason| HandEyeError::MethodFailed {
+            method: method.name().to_string(),
+            reason,
+        })?;
+    let x = solution.transform;
+    if !x.rotation.iter().chain(x.translation.iter()).all(|v| v.is_finite()) {
+        return Err(HandEyeError::MethodFailed {
+            method: method.name().to_string(),
+            reason: "non-finite result".into(),
+        });
+    }
+    let stations = problem.stations;
+    let target = solution
+        .target
+        .or_else(|| Transform::mean(&implied_targets(stations, problem.setup, &x)))
+        .unwrap_or_else(Transform::identity);
+    let residuals = residuals(stations, problem.setup, &x, &target);
+    Ok(Calibration {
+        setup: problem.setup,
+        method,
+        transform: x,
+        target,
+        stations: stations.len(),
+        motions_used: problem.families.len(),
+        motions_left_out: prepared.motions_formed - problem.families.len(),
+        all_pairs: prepared.all_pairs,
+        uniqueness: prepared.uniqueness,
+        motion_checks: prepared.motion_checks.clone(),
+        residuals,
+        warnings: prepared.warnings.clone(),
+        method_notes: solution.notes,
     })
 }
 

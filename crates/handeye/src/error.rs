@@ -79,6 +79,14 @@ pub enum HandEyeError {
         /// The valid names, comma separated.
         valid: String,
     },
+    /// A method could not solve data that the shared checks accepted.
+    #[error("method {method} failed: {reason}")]
+    MethodFailed {
+        /// The method's name.
+        method: String,
+        /// Why.
+        reason: String,
+    },
     /// A setup name that does not exist.
     #[error("unknown setup '{name}'; valid setups: eye-in-hand, eye-to-hand")]
     UnknownSetup {

@@ -14,6 +14,9 @@
 //! - [`one_equation`]: §3, the two-degree-of-freedom general solution of one A X = X B and its
 //!   solvability (Lemma 4).
 //! - [`shiu_ahmad`]: §4, the unique solution from two or more motions (eq. 4.5–4.8).
+//! - [`solver`]: the abstraction every method implements, and the other methods users know:
+//!   [`tsai_lenz`], [`park_martin`], [`horaud_dornaika`], [`andreff`], [`daniilidis`] (A X = X B) and
+//!   [`shah`], [`li`] (A X = Z B).
 //! - [`uniqueness`]: Theorem 4 and eq. 4.13–4.14.
 //! - [`calibration`]: the whole pipeline, stations → motions → solver → estimate → residuals.
 //! - [`simulate`]: realistic simulated runs with known truth.
@@ -21,18 +24,29 @@
 //! Data flows one way: stations → motions → solver → estimate → report. The library does no I/O.
 #![deny(missing_docs)]
 
+pub mod andreff;
 pub mod calibration;
+pub mod daniilidis;
 pub mod error;
+pub mod horaud_dornaika;
+pub mod li;
 pub mod motion;
 pub mod one_equation;
+pub mod park_martin;
 pub mod rotation;
+pub mod shah;
 pub mod shiu_ahmad;
 pub mod simulate;
+pub mod solver;
 pub mod station;
 pub mod transform;
+pub mod tsai_lenz;
 pub mod uniqueness;
 
-pub use calibration::{Calibration, Method, Residuals, SolveOptions, StationResidual, Warning, WarningKind, calibrate};
+pub use calibration::{
+    Calibration, Residuals, SolveOptions, StationResidual, Warning, WarningKind, calibrate, calibrate_all,
+};
 pub use error::HandEyeError;
+pub use solver::{Method, Solver};
 pub use station::{Setup, Station};
 pub use transform::Transform;

@@ -20,7 +20,7 @@
 //! known from other motions.
 
 use crate::motion::Motion;
-use crate::rotation::{AxisAngle, axis_angle, rot, skew};
+use crate::rotation::{AxisAngle, axis_angle, procrustes, rot, skew};
 use nalgebra::{Matrix3, Vector3};
 
 /// Motions whose rotation angle is within this of π (radians) have an axis whose sign is not reliable.
@@ -41,6 +41,8 @@ pub struct GeneralSolution {
     pub p_b: Vector3<f64>,
     /// The robot motion's rotation R_A.
     pub r_a: Matrix3<f64>,
+    /// The sensor motion's rotation R_B.
+    pub r_b: Matrix3<f64>,
 }
 
 /// The translations that solve eq. 3.9 for one R_X: `point + t · direction` for every t.
@@ -90,6 +92,7 @@ impl GeneralSolution {
             p_a: motion.a.translation,
             p_b: motion.b.translation,
             r_a: motion.a.rotation,
+            r_b: motion.b.rotation,
         }
     }
 
@@ -164,6 +167,21 @@ impl GeneralSolution {
             axial_mismatch: axial,
         }
     }
+}
+
+/// Puts the half-turn motions of a set on one branch: a rough R_X from the axes of the other motions
+/// (orthogonal Procrustes on k_A ≈ R_X k_B), then each half-turn's k_B is signed to agree with it
+/// ([`GeneralSolution::align_to`]). Every solver then sees consistent axes, and quaternions built from
+/// them (`cos θ/2 ≥ 0`) carry consistent signs. Returns the rough R_X, `None` when the axes do not
+/// determine one.
+pub fn align_half_turns(families: &mut [GeneralSolution]) -> Option<Matrix3<f64>> {
+    let firm = |f: &&GeneralSolution| !f.is_sign_ambiguous();
+    let reference = procrustes(families.iter().filter(firm).map(|f| (f.a.axis, f.b.axis, 1.0)))
+        .or_else(|| procrustes(families.iter().map(|f| (f.a.axis, f.b.axis, 1.0))))?;
+    for f in families.iter_mut().filter(|f| f.is_sign_ambiguous()) {
+        f.align_to(&reference);
+    }
+    Some(reference)
 }
 
 #[cfg(test)]

@@ -144,6 +144,49 @@ pub fn project_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
     u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t
 }
 
+/// The rotation nearest to `m` after fixing the sign of its determinant: for a matrix known only up to
+/// scale (a null vector of a linear system), `R ∝ m` with det R = +1.
+pub fn project_scaled_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
+    project_to_rotation(&(m * m.determinant().signum()))
+}
+
+/// The rotation R minimising `Σ wᵢ ‖aᵢ − R bᵢ‖²` (orthogonal Procrustes / Kabsch, by SVD), or `None`
+/// when the vectors do not span a plane, which leaves R undetermined.
+pub fn procrustes(pairs: impl Iterator<Item = (Vector3<f64>, Vector3<f64>, f64)>) -> Option<Matrix3<f64>> {
+    let m = pairs.fold(Matrix3::zeros(), |m, (a, b, w)| m + w * a * b.transpose());
+    let svd = m.svd(true, true);
+    let mut s = svd.singular_values;
+    s.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
+    if !(s[1] > 1e-12 * s[0].max(1e-300)) {
+        return None;
+    }
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let d = (u * v_t).determinant().signum();
+    Some(u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t)
+}
+
+/// The unit quaternion (w, x, y, z) of an axis–angle, `(cos θ/2, sin θ/2 k)`: w ≥ 0 for θ ∈ [0, π], so
+/// the quaternions of two rotations with equal angles and matching axes carry matching signs.
+pub fn quaternion_of(aa: &AxisAngle) -> nalgebra::Quaternion<f64> {
+    let (s, c) = (aa.angle / 2.0).sin_cos();
+    nalgebra::Quaternion::new(c, s * aa.axis.x, s * aa.axis.y, s * aa.axis.z)
+}
+
+/// The rotation matrix of a (not necessarily unit) quaternion, normalised first.
+pub fn rotation_of_quaternion(q: &nalgebra::Quaternion<f64>) -> Matrix3<f64> {
+    *nalgebra::UnitQuaternion::from_quaternion(*q)
+        .to_rotation_matrix()
+        .matrix()
+}
+
+/// 4×4 matrices of quaternion multiplication in (w, x, y, z) order: `p q = left(p) q = right(q) p`.
+pub fn quaternion_products(q: &nalgebra::Quaternion<f64>) -> (nalgebra::Matrix4<f64>, nalgebra::Matrix4<f64>) {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let left = nalgebra::Matrix4::new(w, -x, -y, -z, x, w, -z, y, y, z, w, -x, z, -y, x, w);
+    let right = nalgebra::Matrix4::new(w, -x, -y, -z, x, w, z, -y, y, -z, w, x, z, y, -x, w);
+    (left, right)
+}
+
 /// The angle of `r1ᵀ r2`, radians: how far apart two rotations are.
 pub fn angle_between(r1: &Matrix3<f64>, r2: &Matrix3<f64>) -> f64 {
     angle(&(r1.transpose() * r2))
@@ -248,6 +291,35 @@ mod tests {
         let mut nan = Matrix3::identity();
         nan[(0, 1)] = f64::NAN;
         assert!(rotation_defect(&nan).unwrap().contains("non-finite"));
+    }
+
+    #[test]
+    fn quaternion_product_matrices_match_nalgebra() {
+        let p = nalgebra::Quaternion::new(0.3, -0.2, 0.9, 0.1);
+        let q = nalgebra::Quaternion::new(-0.5, 0.4, 0.2, 0.7);
+        let as_vec = |q: nalgebra::Quaternion<f64>| nalgebra::Vector4::new(q.w, q.i, q.j, q.k);
+        let (lp, _) = quaternion_products(&p);
+        let (_, rq) = quaternion_products(&q);
+        assert_relative_eq!(lp * as_vec(q), as_vec(p * q), epsilon = 1e-15);
+        assert_relative_eq!(rq * as_vec(p), as_vec(p * q), epsilon = 1e-15);
+        let aa = AxisAngle {
+            axis: Vector3::new(0.0, 0.6, 0.8),
+            angle: 2.0,
+        };
+        assert_relative_eq!(
+            rotation_of_quaternion(&quaternion_of(&aa)),
+            rot(&aa.axis, aa.angle),
+            epsilon = 1e-15
+        );
+    }
+
+    #[test]
+    fn procrustes_recovers_a_rotation() {
+        let r = rot(&Vector3::new(1.0, -2.0, 0.5).normalize(), 2.9);
+        let bs = [Vector3::x(), Vector3::new(0.3, 1.0, 0.0), Vector3::new(0.0, 0.2, 1.0)];
+        let got = procrustes(bs.iter().map(|b| (r * b, *b, 1.0))).unwrap();
+        assert_relative_eq!(got, r, epsilon = 1e-14);
+        assert!(procrustes([(Vector3::x(), Vector3::y(), 1.0)].into_iter()).is_none());
     }
 
     #[test]

@@ -19,17 +19,15 @@
 //! projected onto SO(3) by SVD, where the paper takes `atan2` of a single β. The translation stacks
 //! eq. 4.7 over all motions and solves it by eq. 4.8.
 //!
-//! Motions near a half-turn have an axis sign that noise can flip (see [`crate::one_equation`]): they
-//! are first left out, and then added back on the branch that agrees with the rotation the others give.
+//! Motions near a half-turn have an axis sign that noise can flip (see [`crate::one_equation`]); the
+//! shared motion preparation puts them on the branch the other motions agree with before any solver runs.
 
 use crate::motion::Motion;
 use crate::one_equation::GeneralSolution;
 use crate::rotation::{project_to_rotation, rot};
+use crate::solver::{Problem, Solution, Solver};
 use crate::transform::Transform;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector4};
-
-/// The method's name on the command line and in reports.
-pub const NAME: &str = "shiu-ahmad";
 
 /// C (9×4) and D (9) of eq. 4.5 for two motions' families, rows in the paper's order
 /// (n_x, o_x, a_x, n_y, o_y, a_y, n_z, o_z, a_z), where n, o, a are the columns of R_XPᵢ.
@@ -121,19 +119,23 @@ pub fn translation_least_squares(families: &[GeneralSolution], r_x: &Matrix3<f64
     Some(ete.cholesky()?.solve(&etf))
 }
 
-/// X from any number (≥ 2) of motion families, each of a motion whose rotation carries an axis.
-/// Half-turn families are re-signed in place (see the module notes). `None` when the motions do not
-/// determine X; the caller checks Theorem 4 first to say why.
-pub fn solve(families: &mut [GeneralSolution]) -> Option<Transform> {
-    if families.iter().any(GeneralSolution::is_sign_ambiguous) {
-        let reference = rotation_least_squares(families.iter().filter(|f| !f.is_sign_ambiguous()))
-            .or_else(|| rotation_least_squares(families.iter()))?;
-        for f in families.iter_mut().filter(|f| f.is_sign_ambiguous()) {
-            f.align_to(&reference);
-        }
-    }
+/// X from any number (≥ 2) of motion families, each of a motion whose rotation carries an axis, with
+/// half-turns already on one branch ([`crate::one_equation::align_half_turns`]). `None` when the
+/// motions do not determine X; the caller checks Theorem 4 first to say why.
+pub fn solve(families: &[GeneralSolution]) -> Option<Transform> {
     let r_x = rotation_least_squares(families.iter())?;
     Some(Transform::new(r_x, translation_least_squares(families, &r_x)?))
+}
+
+/// The method as a [`Solver`].
+pub struct ShiuAhmad;
+
+impl Solver for ShiuAhmad {
+    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+        solve(&problem.families)
+            .map(Solution::from_transform)
+            .ok_or_else(|| "the stacked system of eq. 4.5 is singular".to_string())
+    }
 }
 
 #[cfg(test)]
@@ -188,8 +190,8 @@ mod tests {
     fn n_motion_generalisation_equals_the_printed_one_for_two() {
         let (m1, m2) = two();
         let printed = solve_two_motions(&m1, &m2).unwrap();
-        let mut fam = [GeneralSolution::new(&m1), GeneralSolution::new(&m2)];
-        let general = solve(&mut fam).unwrap();
+        let fam = [GeneralSolution::new(&m1), GeneralSolution::new(&m2)];
+        let general = solve(&fam).unwrap();
         assert_relative_eq!(general.to_matrix(), printed.to_matrix(), epsilon = 1e-12);
     }
 
@@ -198,8 +200,8 @@ mod tests {
         let x = x_true();
         let m1 = motion(&x, Vector3::new(0.0, 0.0, 1.0), 0.8, Vector3::new(0.1, 0.0, 0.3));
         let m2 = motion(&x, Vector3::new(0.0, 0.0, -1.0), 1.9, Vector3::new(-0.2, 0.4, 0.1));
-        let mut fam = [GeneralSolution::new(&m1), GeneralSolution::new(&m2)];
-        assert!(solve(&mut fam).is_none());
+        let fam = [GeneralSolution::new(&m1), GeneralSolution::new(&m2)];
+        assert!(solve(&fam).is_none());
     }
 
     #[test]
@@ -217,7 +219,8 @@ mod tests {
             ms.push(motion(&x, axis, std::f64::consts::PI, Vector3::new(0.1, 0.2, 0.3)));
         }
         let mut fam: Vec<_> = ms.iter().map(GeneralSolution::new).collect();
-        let got = solve(&mut fam).unwrap();
+        crate::one_equation::align_half_turns(&mut fam).unwrap();
+        let got = solve(&fam).unwrap();
         assert_relative_eq!(got.to_matrix(), x.to_matrix(), epsilon = 1e-12);
     }
 }

@@ -1,0 +1,149 @@
+//! Every method, on the same data: exact on clean data in both setups (3 stations included), close on
+//! noisy data, and refused alike on degenerate data.
+
+use handeye::rotation::rot;
+use handeye::simulate::{SimulationConfig, random_rotation, simulate};
+use handeye::{HandEyeError, Method, Setup, SolveOptions, Station, Transform, calibrate, calibrate_all};
+use nalgebra::Vector3;
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn random_transform(rng: &mut impl Rng, reach: f64) -> Transform {
+    Transform::new(
+        random_rotation(rng),
+        Vector3::from_fn(|_, _| rng.random_range(-reach..reach)),
+    )
+}
+
+/// Stations from the setup's own equation (eye-in-hand: T6 X OBJ = C; eye-to-hand: T6 C = X OBJ).
+fn station(setup: Setup, x: &Transform, c: &Transform, base_t_gripper: Transform) -> Station {
+    let sensor_t_target = match setup {
+        Setup::EyeInHand => x.inverse() * base_t_gripper.inverse() * *c,
+        Setup::EyeToHand => x.inverse() * base_t_gripper * *c,
+    };
+    Station {
+        base_T_gripper: base_t_gripper,
+        sensor_T_target: sensor_t_target,
+    }
+}
+
+fn with(method: Method) -> SolveOptions {
+    SolveOptions {
+        method,
+        ..Default::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn every_method_is_exact_on_clean_data(seed in any::<u64>(), n in 3usize..12, e2h in any::<bool>()) {
+        let setup = if e2h { Setup::EyeToHand } else { Setup::EyeInHand };
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let x = random_transform(&mut rng, 0.5);
+        let c = random_transform(&mut rng, 1.0);
+        let stations: Vec<Station> = (0..n).map(|_| station(setup, &x, &c, random_transform(&mut rng, 1.0))).collect();
+        for result in calibrate_all(&stations, setup, &SolveOptions::default()).unwrap() {
+            let cal = result.unwrap();
+            let (r, t) = (cal.transform.rotation_distance(&x), cal.transform.translation_distance(&x));
+            prop_assert!(r < 1e-9 && t < 1e-9, "{}: {r:e} rad, {t:e} m", cal.method);
+            let (r, t) = (cal.target.rotation_distance(&c), cal.target.translation_distance(&c));
+            prop_assert!(r < 1e-9 && t < 1e-9, "{} target: {r:e} rad, {t:e} m", cal.method);
+        }
+    }
+}
+
+#[test]
+fn every_method_is_exact_on_three_simulated_stations() {
+    for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+        for seed in 0..40 {
+            let sim = simulate(&SimulationConfig {
+                stations: 3,
+                setup,
+                seed,
+                ..Default::default()
+            })
+            .unwrap();
+            for method in Method::ALL {
+                let cal = calibrate(&sim.stations, setup, &with(method)).unwrap();
+                let r = cal.transform.rotation_distance(&sim.transform);
+                let t = cal.transform.translation_distance(&sim.transform);
+                assert!(r < 1e-9 && t < 1e-9, "{method} {setup} seed {seed}: {r:e} rad {t:e} m");
+            }
+        }
+    }
+}
+
+/// Tsai's tan(θ/2) is infinite at θ_X = 180°; the method must still be exact there, and say what it did.
+#[test]
+fn tsai_near_a_half_turn_mounting() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for angle in [std::f64::consts::PI, std::f64::consts::PI - 1e-6, 2.5] {
+        let x = Transform::new(
+            rot(&Vector3::new(0.2, 0.9, -0.4).normalize(), angle),
+            Vector3::new(0.1, 0.0, 0.05),
+        );
+        let c = random_transform(&mut rng, 1.0);
+        let stations: Vec<Station> = (0..8)
+            .map(|_| station(Setup::EyeInHand, &x, &c, random_transform(&mut rng, 1.0)))
+            .collect();
+        let cal = calibrate(&stations, Setup::EyeInHand, &with(Method::Tsai)).unwrap();
+        assert!(cal.transform.rotation_distance(&x) < 1e-9 && cal.transform.translation_distance(&x) < 1e-9);
+        assert!(
+            cal.method_notes.iter().any(|n| n.contains("tsai")),
+            "{:?}",
+            cal.method_notes
+        );
+    }
+}
+
+#[test]
+fn noisy_runs_agree_across_methods() {
+    for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+        let sim = simulate(&SimulationConfig {
+            stations: 20,
+            setup,
+            seed: 3,
+            sensor_rot_noise_deg: 0.1,
+            sensor_trans_noise_mm: 1.0,
+            robot_rot_noise_deg: 0.01,
+            robot_trans_noise_mm: 0.1,
+        })
+        .unwrap();
+        for result in calibrate_all(&sim.stations, setup, &SolveOptions::default()).unwrap() {
+            let cal = result.unwrap();
+            let r = cal.transform.rotation_distance(&sim.transform).to_degrees();
+            let t = cal.transform.translation_distance(&sim.transform) * 1e3;
+            assert!(r < 0.5 && t < 8.0, "{} {setup}: {r:.3}° {t:.2} mm", cal.method);
+        }
+    }
+}
+
+#[test]
+fn every_method_refuses_parallel_axes_with_the_same_error() {
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let x = random_transform(&mut rng, 0.5);
+    let c = random_transform(&mut rng, 1.0);
+    let stations: Vec<Station> = (0..6)
+        .map(|i| {
+            station(
+                Setup::EyeInHand,
+                &x,
+                &c,
+                Transform::new(
+                    rot(&Vector3::z(), 0.4 * i as f64),
+                    Vector3::new(0.1 * i as f64, 0.2, 0.0),
+                ),
+            )
+        })
+        .collect();
+    let errors: Vec<HandEyeError> = Method::ALL
+        .iter()
+        .map(|&m| calibrate(&stations, Setup::EyeInHand, &with(m)).unwrap_err())
+        .collect();
+    assert!(matches!(errors[0], HandEyeError::ParallelAxes { .. }), "{}", errors[0]);
+    assert!(errors.iter().all(|e| *e == errors[0]));
+    assert!(calibrate_all(&stations, Setup::EyeInHand, &SolveOptions::default()).is_err());
+}
