@@ -2,19 +2,24 @@
 //! Method name `daniilidis`.
 //!
 //! Each motion as a unit dual quaternion `ǎ = a + ε a′` with `a′ = ½ t_A a` (and likewise b̌); the
-//! equation `ǎ x̌ = x̌ b̌` gives six linear equations in the eight entries of `x̌ = q + ε q′`
-//! (their eq. 31):
-//! `[a⃗ − b⃗, [a⃗ + b⃗]×, 0, 0; a⃗′ − b⃗′, [a⃗′ + b⃗′]×, a⃗ − b⃗, [a⃗ + b⃗]×] (q, q′) = 0`.
-//! Stacked over all motions, the two right singular vectors of the smallest singular values span the
-//! solutions, `x̌ = λ₁ v₇ + λ₂ v₈`; the two constraints `|q| = 1`, `q · q′ = 0` fix λ (their eq. 34–35).
-//! X is then `R(q)` and `t = 2 q′ q̄`.
+//! equation `ǎ x̌ = x̌ b̌` is linear in the eight entries of `x̌ = q + ε q′`. Stacked over all motions,
+//! the two right singular vectors of the smallest singular values span the solutions,
+//! `x̌ = λ₁ v₇ + λ₂ v₈`; the two constraints `|q| = 1`, `q · q′ = 0` fix λ (their eq. 34–35). X is
+//! then `R(q)` and `t = 2 q′ q̄`.
+//!
+//! Where this departs from the paper: Daniilidis keeps six of the eight equations per motion (his
+//! eq. 31, the vector parts), dropping the two scalar ones because they vanish for exact data (equal
+//! rotation angles, Lemma 4 of Shiu & Ahmad, and equal pitches). Under noise they carry information:
+//! with all eight, `(L(ǎ) − R(b̌)) x̌ = 0` with L and R the dual-quaternion multiplication matrices,
+//! the rotation error on 20 eye-in-hand stations (0.1° / 1 mm sensor noise) fell from 1.12× to
+//! 1.05× that of Park's method, and the translation error from 1.06× to 1.00× (bench/compare_opencv.py).
 //!
 //! Numerical care: the singular vectors come from the 8×8 normal matrix's symmetric eigensolver; the
 //! quadratic `q · q′ = 0` in (λ₁, λ₂) is solved as the null directions of a symmetric 2×2 form, so
 //! it needs no division by a coefficient that may vanish, and when noise leaves it without a real
 //! root the least-violating direction is taken. Quaternion signs come from the aligned axes.
 
-use crate::rotation::{quaternion_of, rotation_of_quaternion, skew};
+use crate::rotation::{quaternion_of, quaternion_products, rotation_of_quaternion};
 use crate::solver::{Problem, Solution, Solver};
 use crate::transform::Transform;
 use nalgebra::{Matrix2, Quaternion, SMatrix, SymmetricEigen, Vector2, Vector3, Vector4};
@@ -36,15 +41,17 @@ impl Solver for Daniilidis {
         for f in &problem.families {
             let (a, b) = (quaternion_of(&f.a), quaternion_of(&f.b));
             let (a_d, b_d) = (dual_part(&a, &f.p_a), dual_part(&b, &f.p_b));
-            let (va, vb, vad, vbd) = (vector(&a), vector(&b), vector(&a_d), vector(&b_d));
-            let mut s = SMatrix::<f64, 6, 8>::zeros();
-            s.fixed_view_mut::<3, 1>(0, 0).copy_from(&(va - vb));
-            s.fixed_view_mut::<3, 3>(0, 1).copy_from(&skew(&(va + vb)));
-            s.fixed_view_mut::<3, 1>(3, 0).copy_from(&(vad - vbd));
-            s.fixed_view_mut::<3, 3>(3, 1).copy_from(&skew(&(vad + vbd)));
-            s.fixed_view_mut::<3, 1>(3, 4).copy_from(&(va - vb));
-            s.fixed_view_mut::<3, 3>(3, 5).copy_from(&skew(&(va + vb)));
-            normal += s.transpose() * s;
+            let (l_a, _) = quaternion_products(&a);
+            let (l_ad, _) = quaternion_products(&a_d);
+            let (_, r_b) = quaternion_products(&b);
+            let (_, r_bd) = quaternion_products(&b_d);
+            // ǎ x̌ − x̌ b̌ = 0 for x̌ = q + ε q′: real part (L(a) − R(b)) q, dual part
+            // (L(a′) − R(b′)) q + (L(a) − R(b)) q′.
+            let mut m = SMatrix::<f64, 8, 8>::zeros();
+            m.fixed_view_mut::<4, 4>(0, 0).copy_from(&(l_a - r_b));
+            m.fixed_view_mut::<4, 4>(4, 0).copy_from(&(l_ad - r_bd));
+            m.fixed_view_mut::<4, 4>(4, 4).copy_from(&(l_a - r_b));
+            normal += m.transpose() * m;
         }
         let eig = SymmetricEigen::new(normal);
         let mut order: Vec<usize> = (0..8).collect();
