@@ -19,7 +19,7 @@
 //! it needs no division by a coefficient that may vanish, and when noise leaves it without a real
 //! root the least-violating direction is taken. Quaternion signs come from the aligned axes.
 
-use crate::rotation::{quaternion_of, quaternion_products, rotation_of_quaternion};
+use crate::rotation::{is_clearly_nonzero, quaternion_of, quaternion_products, rotation_of_quaternion};
 use crate::solver::{Problem, Solution, Solver};
 use crate::transform::Transform;
 use nalgebra::{Matrix2, Quaternion, SMatrix, SymmetricEigen, Vector2, Vector3, Vector4};
@@ -56,7 +56,7 @@ impl Solver for Daniilidis {
         let eig = SymmetricEigen::new(normal);
         let mut order: Vec<usize> = (0..8).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-        if !(eig.eigenvalues[order[2]] > 1e-12 * eig.eigenvalues[order[7]].abs().max(1e-300)) {
+        if !is_clearly_nonzero(eig.eigenvalues[order[2]], eig.eigenvalues[order[7]]) {
             return Err("the dual-quaternion system has more than a two-dimensional null space".into());
         }
         let v1 = eig.eigenvectors.column(order[0]).into_owned();

@@ -8,7 +8,7 @@
 //! agree (the quaternion sign alignment OpenCV also does). Translation: `(R_A − I) t_X = R_X t_B − t_A`
 //! by least squares.
 
-use crate::rotation::{quaternion_of, quaternion_products, rotation_of_quaternion};
+use crate::rotation::{is_clearly_nonzero, quaternion_of, quaternion_products, rotation_of_quaternion};
 use crate::shiu_ahmad::translation_least_squares;
 use crate::solver::{Problem, Solution, Solver};
 use crate::transform::Transform;
@@ -31,7 +31,7 @@ impl Solver for HoraudDornaika {
         let mut order: Vec<usize> = (0..4).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         let (smallest, next) = (eig.eigenvalues[order[0]], eig.eigenvalues[order[1]]);
-        if !(next > 1e-12 * eig.eigenvalues[order[3]].abs().max(1e-300)) || !(smallest <= next) {
+        if !is_clearly_nonzero(next, eig.eigenvalues[order[3]]) || smallest.is_nan() {
             return Err("the quaternion system does not single out a rotation".into());
         }
         let v = eig.eigenvectors.column(order[0]);

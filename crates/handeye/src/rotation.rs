@@ -144,6 +144,12 @@ pub fn project_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
     u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t
 }
 
+/// Whether `value` stands clearly above rounding noise relative to `scale` (false for NaN), as used to
+/// decide the rank of small systems.
+pub fn is_clearly_nonzero(value: f64, scale: f64) -> bool {
+    value > 1e-12 * scale.abs().max(1e-300)
+}
+
 /// The rotation nearest to `m` after fixing the sign of its determinant: for a matrix known only up to
 /// scale (a null vector of a linear system), `R ∝ m` with det R = +1.
 pub fn project_scaled_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
@@ -157,7 +163,7 @@ pub fn procrustes(pairs: impl Iterator<Item = (Vector3<f64>, Vector3<f64>, f64)>
     let svd = m.svd(true, true);
     let mut s = svd.singular_values;
     s.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
-    if !(s[1] > 1e-12 * s[0].max(1e-300)) {
+    if !is_clearly_nonzero(s[1], s[0]) {
         return None;
     }
     let (u, v_t) = (svd.u?, svd.v_t?);
