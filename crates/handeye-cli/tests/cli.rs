@@ -321,7 +321,11 @@ fn unknown_method_and_setup_list_the_valid_ones() {
         .args(["solve", "x.csv", "--method", "magic"])
         .assert()
         .code(2)
-        .stderr(predicate::str::contains("unknown method 'magic'").and(predicate::str::contains("shiu-ahmad")));
+        .stderr(
+            predicate::str::contains("unknown method 'magic'").and(predicate::str::contains(
+                "shiu-ahmad, tsai, park, horaud, andreff, daniilidis, shah, li, all",
+            )),
+        );
     handeye()
         .args(["solve", "x.csv", "--setup", "eye-on-hand"])
         .assert()
@@ -443,4 +447,112 @@ fn near_parallel_axes_are_solved_with_a_warning() {
         .stdout(predicate::str::contains(
             "warning: the motion rotation axes are nearly parallel",
         ));
+}
+
+#[test]
+fn method_all_compares_every_method() {
+    let dir = TempDir::new().unwrap();
+    let (csv, truth) = simulate(dir.path(), "eye-to-hand", &[]);
+    let truth: Value = serde_json::from_str(&std::fs::read_to_string(truth).unwrap()).unwrap();
+    let out = handeye()
+        .arg("solve")
+        .arg(&csv)
+        .args(["--setup", "eye-to-hand", "--method", "all", "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let all: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let names: Vec<&str> = all
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "shiu-ahmad",
+            "tsai",
+            "park",
+            "horaud",
+            "andreff",
+            "daniilidis",
+            "shah",
+            "li"
+        ]
+    );
+    for r in all.as_array().unwrap() {
+        assert!(
+            (matrix(&r["transform"]) - matrix(&truth["transform"])).abs().max() < 1e-9,
+            "{}",
+            r["method"]
+        );
+        assert!(r["residuals"]["rms_translation_mm"].as_f64().unwrap() < 1e-6);
+    }
+    let text = handeye()
+        .arg("solve")
+        .arg(&csv)
+        .args(["--setup", "eye-to-hand", "--method", "all"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(text.stdout).unwrap();
+    for name in names {
+        assert!(
+            text.lines().any(|l| l.starts_with(name)),
+            "{name} missing from:\n{text}"
+        );
+    }
+    // Every single method by name gives the same X as in the comparison.
+    for r in all.as_array().unwrap() {
+        let one = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args([
+                "--setup",
+                "eye-to-hand",
+                "--format",
+                "json",
+                "--method",
+                r["method"].as_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        let one: Value = serde_json::from_slice(&one.stdout).unwrap();
+        assert_eq!(one["transform"], r["transform"]);
+        assert_eq!(one["method"], r["method"]);
+    }
+}
+
+#[test]
+fn every_method_refuses_parallel_axes() {
+    let dir = TempDir::new().unwrap();
+    let mut csv = format!("{HEADER}\n");
+    for i in 0..4 {
+        let half = 0.2 * (i + 1) as f64;
+        let (s, c) = half.sin_cos();
+        csv.push_str(&format!("0.1,0,0,{c},0,0,{s},0,0,0,{c},0,0,{}\n", -s));
+    }
+    let path = dir.path().join("parallel.csv");
+    std::fs::write(&path, csv).unwrap();
+    for method in [
+        "shiu-ahmad",
+        "tsai",
+        "park",
+        "horaud",
+        "andreff",
+        "daniilidis",
+        "shah",
+        "li",
+        "all",
+    ] {
+        let out = handeye()
+            .arg("solve")
+            .arg(&path)
+            .args(["--method", method])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(3), "{method}");
+        assert!(out.stdout.is_empty());
+        assert!(String::from_utf8_lossy(&out.stderr).contains("parallel"), "{method}");
+    }
 }

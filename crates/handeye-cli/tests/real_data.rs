@@ -52,11 +52,20 @@ fn solve(path: &str) -> Value {
 }
 
 fn solve_as(path: &str, setup: &str) -> Value {
+    run(path, &["--setup", setup])
+}
+
+fn solve_as_method(path: &str, method: &str) -> Value {
+    run(path, &["--setup", "eye-to-hand", "--method", method])
+}
+
+fn run(path: &str, args: &[&str]) -> Value {
     let out = Command::cargo_bin("handeye")
         .unwrap()
         .arg("solve")
         .arg(data(path))
-        .args(["--setup", setup, "--format", "json"])
+        .args(args)
+        .args(["--format", "json"])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -198,6 +207,49 @@ fn the_default_setup_on_eye_to_hand_data_is_questioned() {
         assert!(
             w.is_some_and(|w| w["message"].as_str().unwrap().contains("eye-to-hand")),
             "{path}: {warnings:?}"
+        );
+    }
+}
+
+/// Every method on both recordings, within the same tolerances as the default method above.
+#[test]
+fn every_method_on_real_data() {
+    let all = solve_as_method("moveit-eye-to-hand/stations.csv", "all");
+    let items = all.as_array().unwrap();
+    assert_eq!(items.len(), 8);
+    let (a, b, c) = (0.230, -2.540, 1.950);
+    let r_ref = Rotation3::from_axis_angle(&Vector3::x_axis(), a)
+        * Rotation3::from_axis_angle(&Vector3::y_axis(), b)
+        * Rotation3::from_axis_angle(&Vector3::z_axis(), c);
+    let t_ref = Vector3::new(0.659, -0.249, 0.830);
+    for item in items {
+        let t = translation_of(&item["transform"]);
+        let off = angle_deg(&rotation_of(&item["transform"]), r_ref.matrix());
+        eprintln!(
+            "moveit {}: {:.2} mm, {off:.3}°",
+            item["method"],
+            (t - t_ref).norm() * 1e3
+        );
+        assert!(
+            (t - t_ref).norm() <= 0.01 * t_ref.norm() && off < 1.0,
+            "{}: t = {t:?}, {off:.3}°",
+            item["method"]
+        );
+    }
+    let reference =
+        parse_opencv_yaml(&std::fs::read_to_string(data("camodocal-eye-to-hand/CalibratedTransform.yml")).unwrap())[0]
+            .1;
+    let r_ref: Matrix3<f64> = reference.fixed_view::<3, 3>(0, 0).into();
+    let t_ref: Vector3<f64> = reference.fixed_view::<3, 1>(0, 3).into();
+    let all = solve_as_method("camodocal-eye-to-hand/stations.csv", "all");
+    for item in all.as_array().unwrap() {
+        let off_deg = angle_deg(&rotation_of(&item["target"]), &r_ref);
+        let off_mm = (translation_of(&item["target"]) - t_ref).norm() * 1e3;
+        eprintln!("camodocal {}: {off_deg:.2}° / {off_mm:.1} mm", item["method"]);
+        assert!(
+            off_deg < 10.0 && off_mm < 40.0,
+            "{}: {off_deg:.2}° / {off_mm:.1} mm",
+            item["method"]
         );
     }
 }
