@@ -154,6 +154,36 @@ def main():
                     print(f"| {setup} | {label} | daniilidis vs OpenCV park | {s_r:.4f} | {ref_r:.4f} | {s_r / ref_r:.3f} | "
                           f"{s_t:.3f} | {ref_t:.3f} | {s_t / ref_t:.3f} | – |")
     print(f"\nWorst ratio handeye / OpenCV (Daniilidis against OpenCV's Park): {worst:.3f}")
+    print("\nClean data, 3 stations: runs (of %d per setup) where X is off by more than 1e-6 rad or 1e-6 m, "
+          "or no finite answer came back.\n" % args.seeds)
+    print("| setup | method | handeye | OpenCV |")
+    print("|---|---|---|---|")
+    for setup in ("eye-in-hand", "eye-to-hand"):
+        bad_ours = {m: 0 for m in METHODS}
+        bad_cv = {m: 0 for m in METHODS}
+        for seed in range(args.seeds):
+            csv, truth = os.path.join(tmp, "s.csv"), os.path.join(tmp, "t.json")
+            subprocess.run([args.binary, "simulate", "--stations", "3", "--setup", setup, "--seed", str(seed),
+                            "--out", csv, "--truth", truth, "--force"], check=True)
+            x_true = np.array(json.load(open(truth))["transform"]["matrix"])
+            run = subprocess.run([args.binary, "solve", csv, "--setup", setup, "--method", "all", "--format", "json"],
+                                 capture_output=True)
+            ours = {item["method"]: item for item in json.loads(run.stdout)} if run.returncode == 0 else {}
+            for m in METHODS:
+                item = ours.get(m)
+                if item is None or "transform" not in item:
+                    bad_ours[m] += 1
+                    continue
+                r, t = error(np.array(item["transform"]["matrix"]), x_true)
+                bad_ours[m] += (math.radians(r) > 1e-6 or t * 1e-3 > 1e-6)
+            for m, x in opencv_solutions(read_stations(csv), setup).items():
+                if x is None:
+                    bad_cv[m] += 1
+                    continue
+                r, t = error(x, x_true)
+                bad_cv[m] += (math.radians(r) > 1e-6 or t * 1e-3 > 1e-6)
+        for m in METHODS:
+            print(f"| {setup} | {m} | {bad_ours[m]} | {bad_cv[m] if m != 'shiu-ahmad' else '–'} |")
     return 0 if worst <= 1.1 else 1
 
 

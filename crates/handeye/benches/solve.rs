@@ -1,31 +1,52 @@
-//! Solve time of the default pipeline on simulated runs.
+//! Solve time of `calibrate` on simulated runs: the default method at 20, 1,000 and 10,000 stations,
+//! and every method at 20 stations.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use handeye::simulate::{SimulationConfig, simulate};
-use handeye::{Setup, SolveOptions, calibrate};
+use handeye::{Method, Setup, SolveOptions, Station, calibrate};
 use std::hint::black_box;
 
-fn solve(c: &mut Criterion) {
+fn run(n: usize) -> Vec<Station> {
+    simulate(&SimulationConfig {
+        stations: n,
+        setup: Setup::EyeInHand,
+        sensor_rot_noise_deg: 0.1,
+        sensor_trans_noise_mm: 1.0,
+        seed: 42,
+        ..Default::default()
+    })
+    .expect("valid simulation")
+    .stations
+}
+
+fn by_size(c: &mut Criterion) {
     let mut group = c.benchmark_group("calibrate");
     for &n in &[20usize, 1000, 10_000] {
-        let sim = simulate(&SimulationConfig {
-            stations: n,
-            setup: Setup::EyeInHand,
-            sensor_rot_noise_deg: 0.1,
-            sensor_trans_noise_mm: 1.0,
-            seed: 42,
-            ..Default::default()
-        })
-        .expect("valid simulation");
+        let stations = run(n);
         if n >= 1000 {
             group.sample_size(10);
         }
-        group.bench_with_input(BenchmarkId::new("shiu-ahmad", n), &sim.stations, |b, stations| {
+        group.bench_with_input(BenchmarkId::new("shiu-ahmad", n), &stations, |b, stations| {
             b.iter(|| calibrate(black_box(stations), Setup::EyeInHand, &SolveOptions::default()))
         });
     }
     group.finish();
 }
 
-criterion_group!(benches, solve);
+fn by_method(c: &mut Criterion) {
+    let mut group = c.benchmark_group("method");
+    let stations = run(20);
+    for method in Method::ALL {
+        let options = SolveOptions {
+            method,
+            ..Default::default()
+        };
+        group.bench_with_input(BenchmarkId::new(method.name(), 20), &stations, |b, stations| {
+            b.iter(|| calibrate(black_box(stations), Setup::EyeInHand, &options))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, by_size, by_method);
 criterion_main!(benches);
