@@ -3,8 +3,7 @@
 
 use crate::error::HandEyeError;
 use crate::motion::{self, MAX_ALL_PAIRS};
-use crate::one_equation::align_half_turns;
-use crate::one_equation::{GeneralSolution, Solvability};
+use crate::one_equation::{GeneralSolution, Solvability, align_half_turns};
 use crate::solver::{Method, Problem};
 use crate::station::{self, Setup, Station};
 use crate::transform::Transform;
