@@ -1,7 +1,7 @@
 //! Andreff, Horaud & Espiau, "Robot Hand-Eye Calibration Using Structure-from-Motion", Int. J.
 //! Robotics Research 20(3), 2001. Method name `andreff`.
 //!
-//! The linear formulation with Kronecker products (their eq. 14–15, written for column-major vec):
+//! The linear formulation with Kronecker products (written here for column-major vec):
 //! each motion gives `(I₃ ⊗ R_A − R_Bᵀ ⊗ I₃) vec R_X = 0` and
 //! `(R_A − I) t_X − (t_Bᵀ ⊗ I₃) vec R_X = −t_A`: twelve equations in the twelve unknowns
 //! (vec R_X, t_X), solved together by linear least squares over all motions. The estimated R_X is then

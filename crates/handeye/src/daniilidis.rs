@@ -4,11 +4,11 @@
 //! Each motion as a unit dual quaternion `ǎ = a + ε a′` with `a′ = ½ t_A a` (and likewise b̌); the
 //! equation `ǎ x̌ = x̌ b̌` is linear in the eight entries of `x̌ = q + ε q′`. Stacked over all motions,
 //! the two right singular vectors of the smallest singular values span the solutions,
-//! `x̌ = λ₁ v₇ + λ₂ v₈`; the two constraints `|q| = 1`, `q · q′ = 0` fix λ (their eq. 34–35). X is
+//! `x̌ = λ₁ v₇ + λ₂ v₈`; the two constraints `|q| = 1`, `q · q′ = 0` fix λ. X is
 //! then `R(q)` and `t = 2 q′ q̄`.
 //!
-//! Where this departs from the paper: Daniilidis keeps six of the eight equations per motion (his
-//! eq. 31, the vector parts), dropping the two scalar ones because they vanish for exact data (equal
+//! Where this departs from the paper: Daniilidis keeps six of the eight equations per motion (the
+//! vector parts), dropping the two scalar ones because they vanish for exact data (equal
 //! rotation angles, Lemma 4 of Shiu & Ahmad, and equal pitches). Under noise they carry information:
 //! with all eight, `(L(ǎ) − R(b̌)) x̌ = 0` with L and R the dual-quaternion multiplication matrices,
 //! the rotation error on 20 eye-in-hand stations (0.1° / 1 mm sensor noise) fell from 1.12× to

@@ -1,7 +1,7 @@
 //! Horaud & Dornaika, "Hand-Eye Calibration", Int. J. Robotics Research 14(3), 1995. Method name
 //! `horaud`.
 //!
-//! Rotation: the unit quaternion q_X minimising `Σ ‖q_A q_X − q_X q_B‖²` (their §5.1, the linear
+//! Rotation: the unit quaternion q_X minimising `Σ ‖q_A q_X − q_X q_B‖²` (their linear
 //! rotation-then-translation method): the eigenvector of the smallest eigenvalue of
 //! `Σ (L(q_A) − R(q_B))ᵀ (L(q_A) − R(q_B))`, with L and R the matrices of left and right quaternion
 //! multiplication. The quaternions are built from the aligned axes with `cos θ/2 ≥ 0`, so their signs

@@ -3,7 +3,7 @@
 //! absolute poses, written as in [`crate::shah`] (`Aᵢ = OBJᵢ`, `Bᵢ = T6ᵢ⁻¹`; the unknowns here named
 //! X and Z are that module's W = C⁻¹ and Y = X⁻¹).
 //!
-//! The Kronecker formulation (their §3.2), column-major vec: each station gives
+//! The Kronecker formulation, written for column-major vec: each station gives
 //! `(I₃ ⊗ R_A) vec R_X − (R_Bᵀ ⊗ I₃) vec R_Z = 0` and
 //! `R_A t_X − (t_Bᵀ ⊗ I₃) vec R_Z − t_Z = −t_A`: twelve equations in 24 unknowns
 //! (vec R_X, vec R_Z, t_X, t_Z), solved together by linear least squares. Both rotations are then

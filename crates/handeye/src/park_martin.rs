@@ -2,10 +2,10 @@
 //! Robotics and Automation 10(5), 1994. Method name `park`.
 //!
 //! Rotation: with `αᵢ = log R_Aᵢ = θ k_A` and `βᵢ = log R_Bᵢ = θ k_B`, the rotation equation is
-//! `αᵢ = R_X βᵢ`; the least-squares R_X is `(MᵀM)^{−1/2} Mᵀ` with `M = Σ βᵢ αᵢᵀ` (their eq. 8). It is
+//! `αᵢ = R_X βᵢ`; the least-squares R_X is `(MᵀM)^{−1/2} Mᵀ` with `M = Σ βᵢ αᵢᵀ`. It is
 //! computed as the orthogonal Procrustes solution by SVD, which is the same matrix when M is
 //! well-conditioned and stays a proper rotation when it is not. Translation: `(R_A − I) t_X =
-//! R_X t_B − t_A` stacked and solved by least squares (their eq. 9).
+//! R_X t_B − t_A` stacked and solved by least squares.
 
 use crate::rotation::procrustes;
 use crate::shiu_ahmad::translation_least_squares;

@@ -8,7 +8,7 @@
 //! other choice, `Aᵢ = T6ᵢ`, `Bᵢ = OBJᵢ⁻¹`, the translation error grew by half on eye-to-hand runs).
 //!
 //! Rotation: `vec R_Y = (R_Bᵢ ⊗ R_Aᵢ) vec R_W` for every station, so `K = Σ R_Bᵢ ⊗ R_Aᵢ` has vec R_Y and
-//! vec R_W as its leading left and right singular vectors (their §3); each is rescaled to det +1 and
+//! vec R_W as its leading left and right singular vectors; each is rescaled to det +1 and
 //! projected onto SO(3). Translation: `R_A t_W − t_Y = R_Y t_B − t_A`, stacked and solved by least
 //! squares.
 

@@ -3,7 +3,7 @@
 //!
 //! Rotation: with the modified Rodrigues vectors `P = 2 sin(θ/2) k` of each robot motion (P_A) and
 //! sensor motion (P_B), every motion gives `skew(P_A + P_B) x = P_B − P_A` for `x = tan(θ_X/2) k_X`
-//! (the paper's eq. for P′_cg); all motions are solved together by linear least squares, and
+//! (their closed-form rotation step); all motions are solved together by linear least squares, and
 //! `R_X = Rot(x/|x|, 2 atan |x|)`. Translation: `(R_A − I) t_X = R_X t_B − t_A`, stacked over all
 //! motions and solved by least squares (the same system as Shiu & Ahmad's eq. 4.7–4.8).
 //!
