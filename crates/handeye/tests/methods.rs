@@ -2,31 +2,15 @@
 //! noisy data, and refused alike on degenerate data.
 
 use handeye::rotation::rot;
-use handeye::simulate::{SimulationConfig, random_rotation, simulate};
+use handeye::simulate::{SimulationConfig, simulate};
 use handeye::{HandEyeError, Method, Setup, SolveOptions, Station, Transform, calibrate, calibrate_all};
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use rand::{Rng, SeedableRng};
+
+mod common;
+use common::{random_transform, station};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-
-fn random_transform(rng: &mut impl Rng, reach: f64) -> Transform {
-    Transform::new(
-        random_rotation(rng),
-        Vector3::from_fn(|_, _| rng.random_range(-reach..reach)),
-    )
-}
-
-/// Stations from the setup's own equation (eye-in-hand: T6 X OBJ = C; eye-to-hand: T6 C = X OBJ).
-fn station(setup: Setup, x: &Transform, c: &Transform, base_t_gripper: Transform) -> Station {
-    let sensor_t_target = match setup {
-        Setup::EyeInHand => x.inverse() * base_t_gripper.inverse() * *c,
-        Setup::EyeToHand => x.inverse() * base_t_gripper * *c,
-    };
-    Station {
-        base_T_gripper: base_t_gripper,
-        sensor_T_target: sensor_t_target,
-    }
-}
 
 fn with(method: Method) -> SolveOptions {
     SolveOptions {

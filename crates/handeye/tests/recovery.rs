@@ -7,37 +7,12 @@ use handeye::simulate::{SimulationConfig, random_rotation, simulate};
 use handeye::{HandEyeError, Setup, SolveOptions, Station, Transform, WarningKind, calibrate};
 use nalgebra::Vector3;
 use proptest::prelude::*;
+
+mod common;
+use common::{exact_run, random_transform, station};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
-
-fn random_transform(rng: &mut impl Rng, reach: f64) -> Transform {
-    let t = Vector3::from_fn(|_, _| rng.random_range(-reach..reach));
-    Transform::new(random_rotation(rng), t)
-}
-
-/// A station consistent with X and the other constant C, from a robot pose, per the setup's own
-/// equation (eye-in-hand: T6 X OBJ = C; eye-to-hand: T6 C = X OBJ).
-fn station(setup: Setup, x: &Transform, c: &Transform, base_t_gripper: Transform) -> Station {
-    let sensor_t_target = match setup {
-        Setup::EyeInHand => x.inverse() * base_t_gripper.inverse() * *c,
-        Setup::EyeToHand => x.inverse() * base_t_gripper * *c,
-    };
-    Station {
-        base_T_gripper: base_t_gripper,
-        sensor_T_target: sensor_t_target,
-    }
-}
-
-fn exact_run(seed: u64, n: usize, setup: Setup) -> (Vec<Station>, Transform, Transform) {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let x = random_transform(&mut rng, 0.5);
-    let c = random_transform(&mut rng, 1.0);
-    let stations = (0..n)
-        .map(|_| station(setup, &x, &c, random_transform(&mut rng, 1.0)))
-        .collect();
-    (stations, x, c)
-}
 
 fn assert_close(got: &Transform, want: &Transform, tol: f64, what: &str) {
     let r = got.rotation_distance(want);
