@@ -29,6 +29,7 @@ fn main() {
                     robot_rot_noise_deg: r_rot,
                     robot_trans_noise_mm: r_trans,
                     seed,
+                    ..Default::default()
                 })
                 .expect("valid simulation");
                 let Ok(cal) = calibrate(&sim.stations, setup, &SolveOptions::default()) else {

@@ -2,6 +2,7 @@
 //! residuals. This is the entry point for callers that have stations in hand.
 
 use crate::error::HandEyeError;
+use crate::maximum_likelihood::{NoiseSpec, Refinement};
 use crate::motion::{self, MAX_ALL_PAIRS};
 use crate::one_equation::{GeneralSolution, Solvability, align_half_turns};
 use crate::solver::{Method, Problem};
@@ -30,16 +31,23 @@ pub struct SolveOptions {
     /// Motions whose robot or sensor rotation is smaller than this (radians) are left out: their axis
     /// is undefined (Theorem 1 needs R_A ≠ I) or dominated by noise.
     pub min_motion_angle: f64,
-    /// At most about this many motions are formed ([`crate::motion`]).
+    /// At most about this many motions are formed ([`crate::motion`]). The `ml` method needs motions
+    /// only for its starting point and the diagnostics, and forms at most [`ML_MAX_MOTIONS`].
     pub max_motions: usize,
+    /// Noise levels, where known (the `ml` method estimates the sensor's otherwise).
+    pub noise: NoiseSpec,
 }
+
+/// Motions formed for the `ml` method: its answer comes from the stations themselves.
+pub const ML_MAX_MOTIONS: usize = 2000;
 
 impl Default for SolveOptions {
     fn default() -> Self {
         Self {
-            method: Method::ShiuAhmad,
+            method: Method::Ml,
             min_motion_angle: DEFAULT_MIN_MOTION_ANGLE_DEG.to_radians(),
             max_motions: MAX_ALL_PAIRS,
+            noise: NoiseSpec::default(),
         }
     }
 }
@@ -147,6 +155,8 @@ pub struct Calibration {
     pub warnings: Vec<Warning>,
     /// What the method did of its own that the user should know.
     pub method_notes: Vec<String>,
+    /// Noise, uncertainty and outliers (the `ml` method).
+    pub refinement: Option<Refinement>,
 }
 
 fn rms(values: impl Iterator<Item = f64>) -> f64 {
@@ -186,7 +196,8 @@ pub fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Tra
 /// stations, no motion rotates, or all motion axes are parallel (Theorem 4) — the same for every
 /// method.
 pub fn calibrate(stations: &[Station], setup: Setup, options: &SolveOptions) -> Result<Calibration, HandEyeError> {
-    let prepared = prepare(stations, setup, options)?;
+    let budget = if options.method == Method::Ml { options.max_motions.min(ML_MAX_MOTIONS) } else { options.max_motions };
+    let prepared = prepare(stations, setup, &SolveOptions { max_motions: budget, ..*options })?;
     let mut cal = solve_prepared(&prepared, options.method)?;
     if let Some(w) = setup_warning(stations, &cal, options) {
         cal.warnings.push(w);
@@ -338,6 +349,7 @@ pub fn prepare<'a>(
             robot_poses,
             families,
             reference_rotation,
+            noise: options.noise,
         },
         motions_formed: pairs.len(),
         all_pairs,
@@ -384,6 +396,7 @@ pub fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Calibration
         residuals,
         warnings: prepared.warnings.clone(),
         method_notes: solution.notes,
+        refinement: solution.refinement,
     })
 }
 

@@ -18,6 +18,8 @@
 //!   [`tsai_lenz`], [`park_martin`], [`horaud_dornaika`], [`andreff`], [`daniilidis`] (A X = X B) and
 //!   [`shah`], [`li`] (A X = Z B).
 //! - [`uniqueness`]: Theorem 4 and eq. 4.13–4.14.
+//! - [`refine`] and [`maximum_likelihood`]: the default method, maximum likelihood from the absolute
+//!   poses, with noise estimation, covariance and outlier rejection.
 //! - [`calibration`]: the whole pipeline, stations → motions → solver → estimate → residuals.
 //! - [`simulate`]: realistic simulated runs with known truth.
 //!
@@ -30,9 +32,11 @@ pub mod daniilidis;
 pub mod error;
 pub mod horaud_dornaika;
 pub mod li;
+pub mod maximum_likelihood;
 pub mod motion;
 pub mod one_equation;
 pub mod park_martin;
+pub mod refine;
 pub mod rotation;
 pub mod shah;
 pub mod shiu_ahmad;

@@ -33,6 +33,7 @@ pub fn solution_from(w: Transform, y: Transform) -> Solution {
         transform: y.inverse(),
         target: Some(w.inverse()),
         notes: vec![],
+        refinement: None,
     }
 }
 

@@ -40,7 +40,15 @@ pub struct SimulationConfig {
     pub robot_trans_noise_mm: f64,
     /// Seed of the random generator: the same seed gives the same run.
     pub seed: u64,
+    /// Fraction of stations whose sensor pose is corrupted (a mis-detected target): rotated by up to
+    /// [`OUTLIER_MAX_DEG`] about a random axis and shifted by up to [`OUTLIER_MAX_MM`].
+    pub outlier_fraction: f64,
 }
+
+/// Largest rotation of a corrupted sensor pose, degrees (uniform in 0 up to it).
+pub const OUTLIER_MAX_DEG: f64 = 20.0;
+/// Largest shift of a corrupted sensor pose, millimetres (uniform in 0 up to it).
+pub const OUTLIER_MAX_MM: f64 = 50.0;
 
 impl Default for SimulationConfig {
     fn default() -> Self {
@@ -52,6 +60,7 @@ impl Default for SimulationConfig {
             robot_rot_noise_deg: 0.0,
             robot_trans_noise_mm: 0.0,
             seed: 1,
+            outlier_fraction: 0.0,
         }
     }
 }
@@ -65,6 +74,8 @@ pub struct Simulation {
     pub transform: Transform,
     /// The true second constant: `base_T_target` or `gripper_T_target`.
     pub target: Transform,
+    /// 0-based indices of the corrupted stations, ascending.
+    pub outliers: Vec<usize>,
 }
 
 /// A rotation drawn uniformly from SO(3) (a normalised 4-D Gaussian is a uniform unit quaternion).
@@ -132,6 +143,9 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
             "noise levels must be finite and not negative".into(),
         ));
     }
+    if !(0.0..=1.0).contains(&config.outlier_fraction) {
+        return Err(HandEyeError::InvalidSimulation("the outlier fraction must be between 0 and 1".into()));
+    }
     if config.stations == 0 {
         return Err(HandEyeError::InvalidSimulation("at least one station is needed".into()));
     }
@@ -186,18 +200,24 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
         }
     };
     let [s_rot, s_trans, r_rot, r_trans] = noise;
-    let stations = exact
+    let mut stations: Vec<Station> = exact
         .iter()
         .map(|s| Station {
             base_T_gripper: perturb(&s.base_T_gripper, r_rot.to_radians(), r_trans * 1e-3, &mut rng),
             sensor_T_target: perturb(&s.sensor_T_target, s_rot.to_radians(), s_trans * 1e-3, &mut rng),
         })
         .collect();
-    Ok(Simulation {
-        stations,
-        transform,
-        target,
-    })
+    let count = (config.outlier_fraction * config.stations as f64).round() as usize;
+    let mut outliers: Vec<usize> = rand::seq::index::sample(&mut rng, config.stations, count).into_vec();
+    outliers.sort_unstable();
+    for &i in &outliers {
+        let axis = direction_near(&mut rng, &Vector3::z(), PI);
+        let angle = uniform(&mut rng, 0.0, OUTLIER_MAX_DEG.to_radians());
+        let shift = direction_near(&mut rng, &Vector3::z(), PI) * uniform(&mut rng, 0.0, OUTLIER_MAX_MM * 1e-3);
+        let s = &mut stations[i].sensor_T_target;
+        *s = Transform::new(rot(&axis, angle) * s.rotation, s.translation + shift);
+    }
+    Ok(Simulation { stations, transform, target, outliers })
 }
 
 #[cfg(test)]

@@ -12,7 +12,8 @@ use crate::error::HandEyeError;
 use crate::one_equation::GeneralSolution;
 use crate::station::{Setup, Station};
 use crate::transform::Transform;
-use crate::{andreff, daniilidis, horaud_dornaika, li, park_martin, shah, shiu_ahmad, tsai_lenz};
+use crate::maximum_likelihood::{NoiseSpec, Refinement};
+use crate::{andreff, daniilidis, horaud_dornaika, li, maximum_likelihood, park_martin, shah, shiu_ahmad, tsai_lenz};
 use nalgebra::Matrix3;
 use std::fmt;
 use std::str::FromStr;
@@ -30,6 +31,8 @@ pub struct Problem<'a> {
     pub families: Vec<GeneralSolution>,
     /// A rough R_X from the motion axes alone (Procrustes on k_A ≈ R_X k_B).
     pub reference_rotation: Option<Matrix3<f64>>,
+    /// The noise levels the user gave.
+    pub noise: NoiseSpec,
 }
 
 /// What a solver found.
@@ -42,6 +45,8 @@ pub struct Solution {
     pub target: Option<Transform>,
     /// What the method did that the user should know (e.g. how it avoided its own singularity).
     pub notes: Vec<String>,
+    /// Noise, uncertainty and outliers, for the method that estimates them (`ml`).
+    pub refinement: Option<Refinement>,
 }
 
 impl Solution {
@@ -51,6 +56,7 @@ impl Solution {
             transform,
             target: None,
             notes: vec![],
+            refinement: None,
         }
     }
 }
@@ -65,6 +71,9 @@ pub trait Solver: Sync {
 /// `calibrateRobotWorldHandEye` offer all but the first).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Method {
+    /// Maximum likelihood from the absolute poses, with noise, uncertainty and outliers
+    /// ([`crate::maximum_likelihood`]): the default.
+    Ml,
     /// Shiu & Ahmad 1989 ([`crate::shiu_ahmad`]).
     ShiuAhmad,
     /// Tsai & Lenz 1989 ([`crate::tsai_lenz`]).
@@ -85,7 +94,8 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order they are listed to users.
-    pub const ALL: [Method; 8] = [
+    pub const ALL: [Method; 9] = [
+        Method::Ml,
         Method::ShiuAhmad,
         Method::Tsai,
         Method::Park,
@@ -99,6 +109,7 @@ impl Method {
     /// The name used on the command line and in reports.
     pub fn name(self) -> &'static str {
         match self {
+            Method::Ml => "ml",
             Method::ShiuAhmad => "shiu-ahmad",
             Method::Tsai => "tsai",
             Method::Park => "park",
@@ -113,6 +124,7 @@ impl Method {
     /// The method's implementation.
     pub fn solver(self) -> &'static dyn Solver {
         match self {
+            Method::Ml => &maximum_likelihood::MaximumLikelihood,
             Method::ShiuAhmad => &shiu_ahmad::ShiuAhmad,
             Method::Tsai => &tsai_lenz::TsaiLenz,
             Method::Park => &park_martin::ParkMartin,

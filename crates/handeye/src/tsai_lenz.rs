@@ -75,6 +75,7 @@ impl Solver for TsaiLenz {
             transform: Transform::new(r_x, t),
             target: None,
             notes,
+            refinement: None,
         })
     }
 }

@@ -94,6 +94,7 @@ fn noisy_runs_agree_across_methods() {
             sensor_trans_noise_mm: 1.0,
             robot_rot_noise_deg: 0.01,
             robot_trans_noise_mm: 0.1,
+            ..Default::default()
         })
         .unwrap();
         for result in calibrate_all(&sim.stations, setup, &SolveOptions::default()).unwrap() {

@@ -1,0 +1,280 @@
+//! Maximum likelihood: the most accurate answer the data allow, the default method. Method name `ml`.
+//!
+//! 1. Start from the better (by median residual) of two closed forms that see the data differently:
+//!    Park & Martin (motions) and Shah (absolute poses).
+//! 2. Refine X and the second constant together from the absolute poses ([`crate::refine`]),
+//!    weighting each station by the sensor noise (and the robot's, if given).
+//! 3. Noise: σ as given; otherwise estimated from the residuals, `σ_r² = Σ|δᵢ|² / (3n − 6)` and
+//!    `σ_t² = Σ|εᵢ|² / (3n − 6)` over the inlier stations (the twelve parameters split evenly between
+//!    rotation and translation), re-estimated once after refitting with the new weights. While outliers
+//!    are sought a robust estimate is used instead, `σ² = median |·|² / 2.366` (2.366 is the median of
+//!    χ² with 3 degrees of freedom).
+//! 4. Outliers: a station whose Mahalanobis residual `rᵀ Σ⁻¹ r` exceeds χ²₆(0.999) = 22.46 under the
+//!    robust noise estimate triggers RANSAC over stations: minimal samples of 3 stations (giving
+//!    motions whose axes are not parallel, as Theorem 4 requires), each solved in closed form (Park &
+//!    Martin), scored by the median residual over the stations (least median of squares, so no
+//!    threshold is guessed); the best one's inliers are refined. Stations still above the threshold
+//!    at the final estimate are reported as outliers and left out of it. With no bad stations nothing
+//!    is left out (except, by the test's nature, about one station in a thousand), so the robust path
+//!    costs no accuracy.
+//! 5. Uncertainty: the covariance at the optimum ([`crate::refine::uncertainty`]), with the noise as
+//!    given or estimated.
+
+use crate::motion::{Motion, canonical_order};
+use crate::one_equation::GeneralSolution;
+use crate::park_martin::ParkMartin;
+use crate::refine::{self, NoiseModel, Observation, Uncertainty};
+use crate::shah::Shah;
+use crate::shiu_ahmad::translation_least_squares;
+use crate::solver::{Problem, Solution, Solver};
+use crate::station::Setup;
+use crate::transform::Transform;
+use crate::uniqueness::line_angle;
+use nalgebra::Vector6;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// χ²₆ at 0.999: residuals beyond it mark a station as an outlier.
+pub const OUTLIER_CHI2: f64 = 22.458;
+/// Median of χ²₆, to turn a median residual into a scale.
+const MEDIAN_CHI2_6: f64 = 5.348;
+/// Median of χ²₃.
+const MEDIAN_CHI2_3: f64 = 2.366;
+/// Noise estimates never go below these (rad, m): residuals at rounding level are never outliers.
+const NOISE_FLOOR: f64 = 1e-10;
+/// RANSAC samples drawn, and at most this many stations score each.
+const RANSAC_SAMPLES: usize = 200;
+const RANSAC_SCORED: usize = 1000;
+
+/// The noise the user gave: sensor levels may be missing (then estimated), robot levels default to 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NoiseSpec {
+    /// Sensor rotation σ, radians, if known.
+    pub sensor_rot: Option<f64>,
+    /// Sensor translation σ, metres, if known.
+    pub sensor_trans: Option<f64>,
+    /// Robot rotation σ, radians.
+    pub robot_rot: f64,
+    /// Robot translation σ, metres.
+    pub robot_trans: f64,
+}
+
+/// What the refinement found beyond X and the second constant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refinement {
+    /// The noise used for the weights and the covariance.
+    pub noise: NoiseModel,
+    /// Whether the sensor noise was estimated from the residuals (else given).
+    pub noise_estimated: bool,
+    /// Covariance of X, if the final normal matrix is invertible.
+    pub uncertainty: Option<Uncertainty>,
+    /// 0-based indices of stations judged bad and left out.
+    pub outliers: Vec<usize>,
+    /// Whether RANSAC ran (some station looked bad at first).
+    pub ransac: bool,
+    /// Levenberg–Marquardt iterations of the final fit.
+    pub iterations: usize,
+}
+
+fn observations(problem: &Problem) -> Vec<Observation> {
+    problem
+        .robot_poses
+        .iter()
+        .zip(problem.stations)
+        .map(|(t6, s)| Observation {
+            a: t6.inverse(),
+            measured: s.sensor_T_target,
+            base_t_gripper: s.base_T_gripper,
+            a_is_inverse: problem.setup == Setup::EyeInHand,
+        })
+        .collect()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn parts(r: &Vector6<f64>) -> (f64, f64) {
+    (r.fixed_rows::<3>(0).norm_squared(), r.fixed_rows::<3>(3).norm_squared())
+}
+
+/// Noise from residuals: robust (medians) or by the dof-corrected mean over the active stations.
+fn estimate(res: &[Vector6<f64>], active: &[bool], robust: bool, spec: &NoiseSpec) -> NoiseModel {
+    let (rot, trans): (Vec<f64>, Vec<f64>) = res.iter().zip(active).filter(|(_, a)| **a).map(|(r, _)| parts(r)).unzip();
+    let n = rot.len() as f64;
+    let (sr2, st2) = if robust {
+        (median(rot) / MEDIAN_CHI2_3, median(trans) / MEDIAN_CHI2_3)
+    } else {
+        let dof = (3.0 * n - 6.0).max(1.0);
+        (rot.iter().sum::<f64>() / dof, trans.iter().sum::<f64>() / dof)
+    };
+    NoiseModel {
+        sensor_rot: spec.sensor_rot.unwrap_or(sr2.sqrt().max(NOISE_FLOOR)),
+        sensor_trans: spec.sensor_trans.unwrap_or(st2.sqrt().max(NOISE_FLOOR)),
+        robot_rot: spec.robot_rot,
+        robot_trans: spec.robot_trans,
+    }
+}
+
+fn mahalanobis(res: &[Vector6<f64>], info: &[nalgebra::Matrix6<f64>]) -> Vec<f64> {
+    res.iter().zip(info).map(|(r, l)| (r.transpose() * l * r)[0]).collect()
+}
+
+/// A closed-form (W, Z) from three stations, or `None` if their motions do not determine one.
+fn hypothesis(problem: &Problem, idx: [usize; 3]) -> Option<(Transform, Transform)> {
+    let families: Vec<GeneralSolution> = [(0, 1), (0, 2), (1, 2)]
+        .iter()
+        .map(|&(i, j)| {
+            let (a, b) = (idx[i], idx[j]);
+            let t6 = [&problem.robot_poses[a], &problem.robot_poses[b]];
+            let obj = [&problem.stations[a].sensor_T_target, &problem.stations[b].sensor_T_target];
+            GeneralSolution::new(&Motion::between(a, b, t6, obj))
+        })
+        .filter(|f| f.a.angle > 0.05 && f.b.angle > 0.05)
+        .collect();
+    let spread = families
+        .iter()
+        .enumerate()
+        .flat_map(|(i, f)| families[i + 1..].iter().map(move |g| line_angle(&f.a.axis, &g.a.axis)))
+        .fold(0.0, f64::max);
+    if spread < 2f64.to_radians() {
+        return None;
+    }
+    let r_x = crate::rotation::procrustes(families.iter().map(|f| (f.a.angle * f.a.axis, f.b.angle * f.b.axis, 1.0)))?;
+    let x = Transform::new(r_x, translation_least_squares(&families, &r_x)?);
+    let z = Transform::mean(&idx.map(|i| problem.robot_poses[i] * x * problem.stations[i].sensor_T_target))?;
+    Some((x.inverse(), z))
+}
+
+/// RANSAC by least median of squares; returns the best (W, Z).
+fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<(Transform, Transform)> {
+    let n = obs.len();
+    let order = canonical_order(problem.stations);
+    let step = n.div_ceil(RANSAC_SCORED).max(1);
+    let scored: Vec<usize> = order.iter().step_by(step).copied().collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(0x0a5a_c0de);
+    let mut best: Option<(f64, Transform, Transform)> = None;
+    for _ in 0..RANSAC_SAMPLES {
+        let pick = rand::seq::index::sample(&mut rng, n, 3);
+        let idx = [order[pick.index(0)], order[pick.index(1)], order[pick.index(2)]];
+        let Some((w, z)) = hypothesis(problem, idx) else { continue };
+        let costs: Vec<f64> = scored
+            .iter()
+            .map(|&i| {
+                let r = refine::residuals(&obs[i..=i], &w, &z)[0];
+                let (a, b) = parts(&r);
+                a / noise.sensor_rot.powi(2) + b / noise.sensor_trans.powi(2)
+            })
+            .collect();
+        let m = median(costs);
+        if best.as_ref().is_none_or(|b| m < b.0) {
+            best = Some((m, w, z));
+        }
+    }
+    best.map(|(_, w, z)| (w, z))
+}
+
+/// Maximum likelihood as a [`Solver`].
+pub struct MaximumLikelihood;
+
+impl Solver for MaximumLikelihood {
+    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+        let obs = observations(problem);
+        let spec = problem.noise;
+        let n = obs.len();
+        let all = vec![true; n];
+        // 1. The better of two closed forms.
+        let starts: Vec<(Transform, Transform)> = [ParkMartin.solve(problem), Shah.solve(problem)]
+            .into_iter()
+            .flatten()
+            .map(|s| {
+                let z = s.target.or_else(|| {
+                    Transform::mean(
+                        &problem.robot_poses.iter().zip(problem.stations).map(|(t6, st)| *t6 * s.transform * st.sensor_T_target).collect::<Vec<_>>(),
+                    )
+                });
+                (s.transform.inverse(), z.unwrap_or_else(Transform::identity))
+            })
+            .collect();
+        let score = |w: &Transform, z: &Transform| {
+            let res = refine::residuals(&obs, w, z);
+            let noise = estimate(&res, &all, true, &spec);
+            let info = refine::information(&obs, w, z, &noise);
+            median(mahalanobis(&res, &info))
+        };
+        let (w0, z0) = starts
+            .into_iter()
+            .map(|(w, z)| (score(&w, &z), w, z))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, w, z)| (w, z))
+            .ok_or("no closed form to start from")?;
+        // 2. A first fit of all stations under a robust noise estimate.
+        let noise0 = estimate(&refine::residuals(&obs, &w0, &z0), &all, true, &spec);
+        let info0 = refine::information(&obs, &w0, &z0, &noise0);
+        let ones = vec![1.0; n];
+        let first = refine::fit(&obs, &info0, &ones, w0, z0);
+        // 3. Does any station look bad?
+        let res1 = refine::residuals(&obs, &first.w, &first.z);
+        let robust = estimate(&res1, &all, true, &spec);
+        let info_r = refine::information(&obs, &first.w, &first.z, &robust);
+        let suspect = mahalanobis(&res1, &info_r).iter().any(|&s| s > OUTLIER_CHI2);
+        let (mut w, mut z, mut inliers) = (first.w, first.z, all.clone());
+        let mut used_ransac = false;
+        if suspect && n > 3 {
+            if let Some((wh, zh)) = ransac(problem, &obs, &robust) {
+                used_ransac = true;
+                let res = refine::residuals(&obs, &wh, &zh);
+                let s_noise = estimate(&res, &all, true, &spec);
+                let info = refine::information(&obs, &wh, &zh, &s_noise);
+                let scale = if spec.sensor_rot.is_some() && spec.sensor_trans.is_some() {
+                    1.0
+                } else {
+                    (median(mahalanobis(&res, &info)) / MEDIAN_CHI2_6).max(1e-300)
+                };
+                inliers = mahalanobis(&res, &info).iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
+                (w, z) = (wh, zh);
+            }
+        }
+        // 4. Fit the inliers, re-estimate the noise, fit again; then settle the outliers once more.
+        let mut result = None;
+        for _ in 0..3 {
+            if inliers.iter().filter(|&&i| i).count() < 3 {
+                return Err("fewer than 3 stations agree with each other".into());
+            }
+            let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
+            let mut f = None;
+            let mut noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
+            for _ in 0..2 {
+                let info = refine::information(&obs, &w, &z, &noise);
+                let fitted = refine::fit(&obs, &info, &weights, w, z);
+                (w, z) = (fitted.w, fitted.z);
+                noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
+                f = Some(fitted);
+            }
+            let f = f.ok_or("refinement did not run")?;
+            let info = refine::information(&obs, &w, &z, &noise);
+            let next: Vec<bool> =
+                mahalanobis(&refine::residuals(&obs, &w, &z), &info).iter().map(|&v| v <= OUTLIER_CHI2).collect();
+            let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3;
+            result = Some((f, noise, inliers.clone()));
+            if settled {
+                break;
+            }
+            inliers = next;
+        }
+        let (f, noise, inliers) = result.ok_or("refinement did not run")?;
+        let refinement = Refinement {
+            noise,
+            noise_estimated: spec.sensor_rot.is_none() || spec.sensor_trans.is_none(),
+            uncertainty: refine::uncertainty(&f),
+            outliers: inliers.iter().enumerate().filter(|(_, i)| !**i).map(|(k, _)| k).collect(),
+            ransac: used_ransac,
+            iterations: f.iterations,
+        };
+        Ok(Solution { transform: f.w.inverse(), target: Some(f.z), notes: vec![], refinement: Some(refinement) })
+    }
+}

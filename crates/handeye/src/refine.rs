@@ -1,0 +1,334 @@
+//! Maximum-likelihood refinement of X and the second constant from the absolute poses (the A X = Z B
+//! form: no motion pairs), with its covariance.
+//!
+//! Model: station i predicts the sensor observation `Pᵢ = W Aᵢ Z`, with `W = X⁻¹`, `Aᵢ = T6ᵢ⁻¹` and Z
+//! the second constant. The measured observation `Mᵢ = OBJᵢ` differs by the sensor's noise,
+//! `R_M = exp([δᵢ]×) R_P` and `t_M = t_P + εᵢ`, with δ ~ N(0, σ_r² I) and ε ~ N(0, σ_t² I) (the model
+//! `handeye::simulate` draws from). With robot-pose noise (`base_T_gripper` perturbed the same way,
+//! σ_rr and σ_rt) each station's 6×6 residual covariance becomes `Σᵢ = diag(σ_r², σ_t²) + Gᵢ Σ_robot Gᵢᵀ`,
+//! `Gᵢ` the residual's derivative with respect to the robot pose (by central differences). The
+//! estimate minimises `Σᵢ wᵢ rᵢᵀ Σᵢ⁻¹ rᵢ` with `rᵢ = (δᵢ, εᵢ)` and station weights wᵢ (1, or Cauchy
+//! weights while outliers are sought).
+//!
+//! Parametrisation: W is perturbed on the left, `W ← (exp[ω_r], ω_t) W`, and Z on the right,
+//! `Z ← Z (exp[ζ_r], ζ_t)`: twelve parameters, each step a proper rotation, no Euler angles and no
+//! singularities. The Jacobian is analytic: for the rotation residual `∂δ/∂(ω_r, ζ_r) = −J_r⁻¹(δ)
+//! (I, R_P)` with `J_r` the right Jacobian of SO(3); for the translation residual
+//! `∂ε/∂(ω_r, ω_t, ζ_t) = ([t_P]×, −I, −R_P)`. Levenberg–Marquardt on these twelve parameters is a
+//! small, dependency-free loop; the maintained least-squares crates would need a dynamic-size residual
+//! vector of 6n rows per iteration, where this accumulates the 12×12 normal equations station by
+//! station, which is what makes 100,000 stations affordable.
+//!
+//! Covariance: `(Σᵢ Jᵢᵀ Σᵢ⁻¹ Jᵢ)⁻¹` at the optimum, whose (ω_r, ω_t) block maps to X by
+//! `δ_X = −R_X ω_r`, `δt_X = −R_X ω_t` (a left perturbation of W is a right perturbation of X).
+//! Reported as a rotation `R_true = exp([δ]×) R_est` and a translation offset, both in the axes of X's
+//! parent frame (the gripper frame eye-in-hand, the base frame eye-to-hand), order
+//! (δx, δy, δz, tx, ty, tz), units rad and m.
+
+use crate::rotation::{axis_angle, skew};
+use crate::simulate::exp_rotation;
+use crate::transform::Transform;
+use nalgebra::{Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
+
+/// 12 × 12 normal matrix of the refinement.
+type Normal = SMatrix<f64, 12, 12>;
+/// 12-vector of parameters or gradient.
+type Params = SVector<f64, 12>;
+/// 6 × 12 Jacobian of one station's residual.
+type Jacobian = SMatrix<f64, 6, 12>;
+
+/// Noise levels, σ per axis: radians and metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoiseModel {
+    /// Sensor rotation σ, radians.
+    pub sensor_rot: f64,
+    /// Sensor translation σ, metres.
+    pub sensor_trans: f64,
+    /// Robot rotation σ, radians (0: robot poses taken as exact).
+    pub robot_rot: f64,
+    /// Robot translation σ, metres.
+    pub robot_trans: f64,
+}
+
+/// The covariance of X at the optimum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Uncertainty {
+    /// 6×6 covariance of (δx, δy, δz, tx, ty, tz): rotation in rad, translation in m, parent-frame axes.
+    pub covariance: Matrix6<f64>,
+    /// 1σ of the rotation about each parent-frame axis, radians.
+    pub rotation_1sigma: Vector3<f64>,
+    /// 1σ of the translation along each parent-frame axis, metres.
+    pub translation_1sigma: Vector3<f64>,
+}
+
+/// One station as the refinement sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observation {
+    /// `Aᵢ = T6ᵢ⁻¹`.
+    pub a: Transform,
+    /// The measured `OBJᵢ`.
+    pub measured: Transform,
+    /// The robot pose `base_T_gripper` as recorded (its noise is what robot noise perturbs).
+    pub base_t_gripper: Transform,
+    /// Whether `Aᵢ` is the inverse of `base_T_gripper` (eye-in-hand) or equal to it (eye-to-hand).
+    pub a_is_inverse: bool,
+}
+
+/// The right-Jacobian inverse of SO(3) at φ: `log(exp(φ) exp(−u)) ≈ φ − J_r⁻¹(φ) u`.
+fn right_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
+    let theta = phi.norm();
+    let k = skew(phi);
+    let c = if theta < 1e-4 {
+        1.0 / 12.0 + theta * theta / 720.0
+    } else {
+        1.0 / (theta * theta) - (1.0 + theta.cos()) / (2.0 * theta * theta.sin())
+    };
+    Matrix3::identity() + 0.5 * k + c * k * k
+}
+
+/// The rotation vector log(R), in [0, π] about its axis.
+pub fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
+    let aa = axis_angle(r);
+    aa.axis * aa.angle
+}
+
+/// Residual of one observation for given W and Z: (δ, ε) and the prediction.
+fn residual(obs: &Observation, a: &Transform, w: &Transform, z: &Transform) -> (Vector6<f64>, Transform) {
+    let p = *w * *a * *z;
+    let delta = log_rotation(&(obs.measured.rotation * p.rotation.transpose()));
+    let eps = obs.measured.translation - p.translation;
+    (Vector6::new(delta.x, delta.y, delta.z, eps.x, eps.y, eps.z), p)
+}
+
+fn jacobian(r: &Vector6<f64>, p: &Transform) -> Jacobian {
+    let jinv = right_jacobian_inverse(&Vector3::new(r[0], r[1], r[2]));
+    let mut j = Jacobian::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0).copy_from(&-jinv);
+    j.fixed_view_mut::<3, 3>(0, 6).copy_from(&(-jinv * p.rotation));
+    j.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew(&p.translation));
+    j.fixed_view_mut::<3, 3>(3, 3).copy_from(&-Matrix3::identity());
+    j.fixed_view_mut::<3, 3>(3, 9).copy_from(&-p.rotation);
+    j
+}
+
+fn apply(w: &Transform, z: &Transform, d: &Params) -> (Transform, Transform) {
+    let e = Transform::new(exp_rotation(&Vector3::new(d[0], d[1], d[2])), Vector3::new(d[3], d[4], d[5]));
+    let f = Transform::new(exp_rotation(&Vector3::new(d[6], d[7], d[8])), Vector3::new(d[9], d[10], d[11]));
+    (e * *w, *z * f)
+}
+
+/// Inverse residual covariance (information) of each observation under a noise model at (W, Z).
+pub fn information(obs: &[Observation], w: &Transform, z: &Transform, noise: &NoiseModel) -> Vec<Matrix6<f64>> {
+    let sensor = Matrix6::from_diagonal(&Vector6::new(
+        noise.sensor_rot.powi(2),
+        noise.sensor_rot.powi(2),
+        noise.sensor_rot.powi(2),
+        noise.sensor_trans.powi(2),
+        noise.sensor_trans.powi(2),
+        noise.sensor_trans.powi(2),
+    ));
+    let robot = Vector6::new(
+        noise.robot_rot.powi(2),
+        noise.robot_rot.powi(2),
+        noise.robot_rot.powi(2),
+        noise.robot_trans.powi(2),
+        noise.robot_trans.powi(2),
+        noise.robot_trans.powi(2),
+    );
+    obs.iter()
+        .map(|o| {
+            let mut cov = sensor;
+            if robot.iter().any(|v| *v > 0.0) {
+                let g = robot_jacobian(o, w, z);
+                cov += g * Matrix6::from_diagonal(&robot) * g.transpose();
+            }
+            cov.try_inverse().unwrap_or_else(Matrix6::zeros)
+        })
+        .collect()
+}
+
+/// ∂(δ, ε)/∂(robot pose perturbation), by central differences.
+fn robot_jacobian(o: &Observation, w: &Transform, z: &Transform) -> Matrix6<f64> {
+    let h = 1e-6;
+    let mut g = Matrix6::zeros();
+    for k in 0..6 {
+        let mut step = [Vector6::zeros(), Vector6::zeros()];
+        for (s, sign) in step.iter_mut().zip([1.0, -1.0]) {
+            let mut d = Vector6::zeros();
+            d[k] = sign * h;
+            let r = exp_rotation(&Vector3::new(d[0], d[1], d[2]));
+            let t = &o.base_t_gripper;
+            let perturbed = Transform::new(r * t.rotation, t.translation + Vector3::new(d[3], d[4], d[5]));
+            let a = if o.a_is_inverse { perturbed.inverse() } else { perturbed };
+            *s = residual(o, &a, w, z).0;
+        }
+        g.set_column(k, &((step[0] - step[1]) / (2.0 * h)));
+    }
+    g
+}
+
+/// The result of a refinement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fit {
+    /// W = X⁻¹.
+    pub w: Transform,
+    /// Z, the second constant.
+    pub z: Transform,
+    /// The final cost `Σ wᵢ rᵢᵀ Σᵢ⁻¹ rᵢ`.
+    pub cost: f64,
+    /// Iterations taken.
+    pub iterations: usize,
+    /// The 12×12 normal matrix at the optimum (unit station weights).
+    pub normal: Normal,
+}
+
+/// Levenberg–Marquardt from (W, Z) over the stations with `weight > 0`.
+pub fn fit(
+    obs: &[Observation],
+    info: &[Matrix6<f64>],
+    weights: &[f64],
+    w0: Transform,
+    z0: Transform,
+) -> Fit {
+    let accumulate = |w: &Transform, z: &Transform, want_normal: bool| {
+        let mut h = Normal::zeros();
+        let mut g = Params::zeros();
+        let mut cost = 0.0;
+        for ((o, lam), &wt) in obs.iter().zip(info).zip(weights) {
+            if wt <= 0.0 {
+                continue;
+            }
+            let (r, p) = residual(o, &o.a, w, z);
+            cost += wt * (r.transpose() * lam * r)[0];
+            if want_normal {
+                let j = jacobian(&r, &p);
+                let jt_lam = j.transpose() * lam * wt;
+                h += jt_lam * j;
+                g += jt_lam * r;
+            }
+        }
+        (h, g, cost)
+    };
+    let (mut w, mut z) = (w0, z0);
+    let (mut h, mut g, mut cost) = accumulate(&w, &z, true);
+    let mut lambda = 1e-6;
+    let mut iterations = 0;
+    while iterations < 100 {
+        iterations += 1;
+        let mut damped = h;
+        for i in 0..12 {
+            damped[(i, i)] += lambda * h[(i, i)].max(1e-300);
+        }
+        let Some(ch) = damped.cholesky() else {
+            lambda *= 10.0;
+            if lambda > 1e12 {
+                break;
+            }
+            continue;
+        };
+        let step = -ch.solve(&g);
+        let (w1, z1) = apply(&w, &z, &step);
+        let (_, _, c1) = accumulate(&w1, &z1, false);
+        if c1 <= cost {
+            let small = step.norm() < 1e-14 * (1.0 + w.translation.norm() + z.translation.norm());
+            let converged = small || cost - c1 <= 1e-15 * cost;
+            (w, z) = (w1, z1);
+            (h, g, cost) = accumulate(&w, &z, true);
+            lambda = (lambda / 10.0).max(1e-12);
+            if converged {
+                break;
+            }
+        } else {
+            lambda *= 10.0;
+            if lambda > 1e12 {
+                break;
+            }
+        }
+    }
+    let unit: Vec<f64> = weights.iter().map(|&x| if x > 0.0 { 1.0 } else { 0.0 }).collect();
+    let normal = if weights.iter().all(|&x| x == 1.0 || x == 0.0) { h } else { fit_normal(obs, info, &unit, &w, &z) };
+    Fit { w, z, cost, iterations, normal }
+}
+
+fn fit_normal(obs: &[Observation], info: &[Matrix6<f64>], weights: &[f64], w: &Transform, z: &Transform) -> Normal {
+    let mut h = Normal::zeros();
+    for ((o, lam), &wt) in obs.iter().zip(info).zip(weights) {
+        if wt > 0.0 {
+            let (r, p) = residual(o, &o.a, w, z);
+            let j = jacobian(&r, &p);
+            h += j.transpose() * lam * j * wt;
+        }
+    }
+    h
+}
+
+/// Per-station residuals (δ, ε) at (W, Z).
+pub fn residuals(obs: &[Observation], w: &Transform, z: &Transform) -> Vec<Vector6<f64>> {
+    obs.iter().map(|o| residual(o, &o.a, w, z).0).collect()
+}
+
+/// The covariance of X from a fit's normal matrix (see the module notes), `None` if singular.
+pub fn uncertainty(fit: &Fit) -> Option<Uncertainty> {
+    let cov = fit.normal.try_inverse()?;
+    let omega: Matrix6<f64> = cov.fixed_view::<6, 6>(0, 0).into();
+    let r_x = fit.w.rotation.transpose();
+    let mut conv = Matrix6::zeros();
+    conv.fixed_view_mut::<3, 3>(0, 0).copy_from(&-r_x);
+    conv.fixed_view_mut::<3, 3>(3, 3).copy_from(&-r_x);
+    let covariance = conv * omega * conv.transpose();
+    let sd = |i: usize| covariance[(i, i)].max(0.0).sqrt();
+    Some(Uncertainty {
+        covariance,
+        rotation_1sigma: Vector3::new(sd(0), sd(1), sd(2)),
+        translation_1sigma: Vector3::new(sd(3), sd(4), sd(5)),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rotation::rot;
+
+    fn sample() -> (Observation, Transform, Transform) {
+        let w = Transform::new(rot(&Vector3::new(0.3, 0.2, 0.9).normalize(), 1.1), Vector3::new(0.1, -0.2, 0.05));
+        let z = Transform::new(rot(&Vector3::new(-0.5, 0.8, 0.1).normalize(), 2.0), Vector3::new(0.6, 0.1, -0.3));
+        let t = Transform::new(rot(&Vector3::new(0.0, 0.6, 0.8), 0.7), Vector3::new(0.3, 0.4, 0.5));
+        let a = t.inverse();
+        let exact = w * a * z;
+        let measured = Transform::new(exp_rotation(&Vector3::new(0.01, -0.02, 0.015)) * exact.rotation, exact.translation + Vector3::new(0.003, 0.0, -0.002));
+        (Observation { a, measured, base_t_gripper: t, a_is_inverse: true }, w, z)
+    }
+
+    /// The analytic Jacobian against central differences of the residual.
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let (o, w, z) = sample();
+        let (r, p) = residual(&o, &o.a, &w, &z);
+        let j = jacobian(&r, &p);
+        let h = 1e-7;
+        for k in 0..12 {
+            let mut d = Params::zeros();
+            d[k] = h;
+            let (w1, z1) = apply(&w, &z, &d);
+            let (w2, z2) = apply(&w, &z, &(-d));
+            let numeric = (residual(&o, &o.a, &w1, &z1).0 - residual(&o, &o.a, &w2, &z2).0) / (2.0 * h);
+            let err = (numeric - j.column(k)).norm();
+            assert!(err < 1e-7, "column {k}: {err:e}\n{numeric}\n{}", j.column(k));
+        }
+    }
+
+    #[test]
+    fn right_jacobian_inverse_is_the_log_derivative() {
+        let phi = Vector3::new(0.4, -0.3, 1.2);
+        let j = right_jacobian_inverse(&phi);
+        let h = 1e-7;
+        for k in 0..3 {
+            let mut u = Vector3::zeros();
+            u[k] = h;
+            let plus = log_rotation(&(exp_rotation(&phi) * exp_rotation(&-u)));
+            let minus = log_rotation(&(exp_rotation(&phi) * exp_rotation(&u)));
+            let numeric = -(plus - minus) / (2.0 * h);
+            assert!((numeric - j.column(k)).norm() < 1e-7);
+        }
+    }
+}
