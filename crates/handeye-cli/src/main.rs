@@ -5,6 +5,7 @@ mod output;
 
 use anyhow::{Context, bail};
 use clap::{Parser, Subcommand, ValueEnum};
+use handeye::maximum_likelihood::NoiseSpec;
 use handeye::simulate::{SimulationConfig, simulate};
 use handeye::{HandEyeError, Method, Setup, SolveOptions, calibrate, calibrate_all};
 use input::{COLUMNS, InputError};
@@ -63,9 +64,9 @@ enum Command {
         /// Where the sensor is.
         #[arg(long, value_enum, default_value = "eye-in-hand")]
         setup: SetupArg,
-        /// The solver: shiu-ahmad, tsai, park, horaud, andreff, daniilidis (A X = X B), shah, li (A X = Z B),
-        /// or all of them side by side.
-        #[arg(long, default_value = "shiu-ahmad", value_parser = parse_method)]
+        /// The solver: ml (maximum likelihood, with uncertainty and outlier rejection), shiu-ahmad, tsai,
+        /// park, horaud, andreff, daniilidis (A X = X B), shah, li (A X = Z B), or all of them side by side.
+        #[arg(long, default_value = "ml", value_parser = parse_method)]
         method: MethodChoice,
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
@@ -73,6 +74,18 @@ enum Command {
         /// Leave out motions that rotate less than this, degrees.
         #[arg(long, default_value_t = handeye::calibration::DEFAULT_MIN_MOTION_ANGLE_DEG, value_parser = parse_non_negative)]
         min_rotation_deg: f64,
+        /// Sensor rotation noise σ per axis, degrees (ml; estimated from the residuals if not given).
+        #[arg(long, value_parser = parse_positive)]
+        rot_noise_deg: Option<f64>,
+        /// Sensor translation noise σ per axis, millimetres (ml; estimated if not given).
+        #[arg(long, value_parser = parse_positive)]
+        trans_noise_mm: Option<f64>,
+        /// Robot rotation noise σ per axis, degrees (ml; 0 if not given).
+        #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+        robot_rot_noise_deg: f64,
+        /// Robot translation noise σ per axis, millimetres (ml; 0 if not given).
+        #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+        robot_trans_noise_mm: f64,
     },
     /// Write a simulated run (the same CSV format) and its true transforms.
     Simulate {
@@ -94,6 +107,10 @@ enum Command {
         /// Robot translation noise σ per axis, millimetres.
         #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
         robot_trans_noise_mm: f64,
+        /// Fraction of stations whose sensor pose is corrupted (up to 20° and 50 mm off), as a
+        /// mis-detected target would be; the truth file lists them.
+        #[arg(long, default_value_t = 0.0, value_parser = parse_fraction)]
+        outliers: f64,
         /// Random seed: the same seed gives the same run.
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -123,6 +140,20 @@ fn parse_method(s: &str) -> Result<MethodChoice, String> {
     s.parse::<Method>()
         .map(MethodChoice::One)
         .map_err(|e| format!("{e}, all"))
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(format!("'{s}' is not a finite number > 0")),
+    }
+}
+
+fn parse_fraction(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
+        _ => Err(format!("'{s}' is not a fraction between 0 and 1")),
+    }
 }
 
 fn parse_non_negative(s: &str) -> Result<f64, String> {
@@ -165,9 +196,19 @@ fn main() -> ExitCode {
             method,
             format,
             min_rotation_deg,
+            rot_noise_deg,
+            trans_noise_mm,
+            robot_rot_noise_deg,
+            robot_trans_noise_mm,
         } => {
             let options = SolveOptions {
                 min_motion_angle: min_rotation_deg.to_radians(),
+                noise: NoiseSpec {
+                    sensor_rot: rot_noise_deg.map(f64::to_radians),
+                    sensor_trans: trans_noise_mm.map(|v| v * 1e-3),
+                    robot_rot: robot_rot_noise_deg.to_radians(),
+                    robot_trans: robot_trans_noise_mm * 1e-3,
+                },
                 ..Default::default()
             };
             solve(&file, setup.into(), method, &options, format)
@@ -179,6 +220,7 @@ fn main() -> ExitCode {
             trans_noise_mm,
             robot_rot_noise_deg,
             robot_trans_noise_mm,
+            outliers,
             seed,
             out,
             truth,
@@ -192,6 +234,7 @@ fn main() -> ExitCode {
                 robot_rot_noise_deg,
                 robot_trans_noise_mm,
                 seed,
+                outlier_fraction: outliers,
             };
             run_simulate(&config, out.as_deref(), truth.as_deref(), force).map_err(Failure::from)
         }
@@ -337,6 +380,7 @@ fn run_simulate(
             "sensor_trans_noise_mm": config.sensor_trans_noise_mm,
             "robot_rot_noise_deg": config.robot_rot_noise_deg,
             "robot_trans_noise_mm": config.robot_trans_noise_mm,
+            "outliers": sim.outliers.iter().map(|i| i + 1).collect::<Vec<_>>(),
             "transform": output::transform_json(config.setup.transform_name(), &sim.transform),
             "target": output::transform_json(config.setup.target_name(), &sim.target),
         });

@@ -60,8 +60,40 @@ fn best_pair_stations(cal: &Calibration) -> [[usize; 2]; 2] {
     [rows(i), rows(j)]
 }
 
+/// `uncertainty`, `noise` and `outliers` of the report (null, null and [] for methods without them).
+fn refinement_json(cal: &Calibration) -> (Value, Value, Value) {
+    let Some(r) = &cal.refinement else {
+        return (Value::Null, Value::Null, json!([]));
+    };
+    let uncertainty = r.uncertainty.map_or(Value::Null, |u| {
+        let cov: Vec<Vec<f64>> = (0..6).map(|i| (0..6).map(|j| u.covariance[(i, j)]).collect()).collect();
+        json!({
+            "translation_mm_1sigma": (u.translation_1sigma * 1e3).as_slice(),
+            "rotation_deg_1sigma": u.rotation_1sigma.map(f64::to_degrees).as_slice(),
+            "covariance": cov,
+            "covariance_order": ["rot_x", "rot_y", "rot_z", "t_x", "t_y", "t_z"],
+            "covariance_units": "rad and m (rad², rad·m, m²); small rotation δ with R_true = exp([δ]×) R_est and translation offset, both in the parent frame's axes",
+        })
+    });
+    let noise = json!({
+        "sensor_rot_deg": r.noise.sensor_rot.to_degrees(),
+        "sensor_trans_mm": r.noise.sensor_trans * 1e3,
+        "robot_rot_deg": r.noise.robot_rot.to_degrees(),
+        "robot_trans_mm": r.noise.robot_trans * 1e3,
+        "estimated": r.noise_estimated,
+    });
+    let outliers: Vec<Value> = r
+        .outliers
+        .iter()
+        .filter_map(|&i| cal.residuals.stations.get(i))
+        .map(|s| json!({"station": s.station + 1, "rotation_deg": s.rotation.to_degrees(), "translation_mm": s.translation * 1e3}))
+        .collect();
+    (uncertainty, noise, Value::Array(outliers))
+}
+
 /// The JSON report.
 pub fn json_report(cal: &Calibration) -> Value {
+    let (uncertainty, noise, outliers) = refinement_json(cal);
     let ((angle_rms, angle_max), (axial_rms, axial_max)) = solvability_summary(cal);
     let listed = listed_motions(cal);
     let motions: Vec<Value> = listed
@@ -89,6 +121,9 @@ pub fn json_report(cal: &Calibration) -> Value {
         "motions_used": cal.motions_used,
         "transform": transform_json(cal.setup.transform_name(), &cal.transform),
         "target": transform_json(cal.setup.target_name(), &cal.target),
+        "uncertainty": uncertainty,
+        "noise": noise,
+        "outliers": outliers,
         "diagnostics": {
             "uniqueness": {
                 "largest_axis_angle_deg": cal.uniqueness.largest_axis_angle.to_degrees(),
@@ -177,6 +212,20 @@ pub fn text_report(cal: &Calibration) -> String {
         x_meaning,
         &cal.transform,
     );
+    if let Some(u) = cal.refinement.as_ref().and_then(|r| r.uncertainty) {
+        let t = u.translation_1sigma * 1e3;
+        let r = u.rotation_1sigma.map(f64::to_degrees);
+        let _ = writeln!(
+            out,
+            "  ± 1σ translation [mm]   {:>12.3} {:>12.3} {:>12.3}",
+            t.x, t.y, t.z
+        );
+        let _ = writeln!(
+            out,
+            "  ± 1σ rotation [deg]    {:>12.4} {:>12.4} {:>12.4}  (about the parent frame's x, y, z)",
+            r.x, r.y, r.z
+        );
+    }
     write_transform(&mut out, cal.setup.target_name(), target_meaning, &cal.target);
     let _ = writeln!(out);
     let [p1, p2] = best_pair_stations(cal);
@@ -206,16 +255,43 @@ pub fn text_report(cal: &Calibration) -> String {
     );
     let _ = writeln!(
         out,
-        "Residuals ({} per station vs their mean): {:.4}° RMS rotation, {:.3} mm RMS translation",
+        "Residuals (each station's {} against the estimate): {:.4}° RMS rotation, {:.3} mm RMS translation",
         cal.setup.target_name(),
         cal.residuals.rms_rotation.to_degrees(),
         cal.residuals.rms_translation * 1e3
     );
-    let _ = writeln!(out, "  station  rotation [deg]  translation [mm]");
-    for r in &cal.residuals.stations {
+    let outliers = cal.refinement.as_ref().map(|r| r.outliers.clone()).unwrap_or_default();
+    if let Some(r) = &cal.refinement {
         let _ = writeln!(
             out,
-            "  {:>7}  {:>14.4}  {:>16.3}",
+            "Noise ({}): sensor {:.4}° / {:.3} mm, robot {:.4}° / {:.3} mm (σ per axis)",
+            if r.noise_estimated {
+                "sensor estimated from the residuals"
+            } else {
+                "as given"
+            },
+            r.noise.sensor_rot.to_degrees(),
+            r.noise.sensor_trans * 1e3,
+            r.noise.robot_rot.to_degrees(),
+            r.noise.robot_trans * 1e3
+        );
+        if outliers.is_empty() {
+            let _ = writeln!(out, "Outliers: none");
+        } else {
+            let rows: Vec<String> = outliers.iter().map(|i| (i + 1).to_string()).collect();
+            let _ = writeln!(
+                out,
+                "Outliers: stations {} disagree with the rest beyond the noise and were left out of the estimate",
+                rows.join(", ")
+            );
+        }
+    }
+    let _ = writeln!(out, "  station  rotation [deg]  translation [mm]");
+    for r in &cal.residuals.stations {
+        let mark = if outliers.contains(&r.station) { "  outlier" } else { "" };
+        let _ = writeln!(
+            out,
+            "  {:>7}  {:>14.4}  {:>16.3}{mark}",
             r.station + 1,
             r.rotation.to_degrees(),
             r.translation * 1e3

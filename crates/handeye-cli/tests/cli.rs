@@ -53,7 +53,7 @@ fn simulated_runs_are_solved_exactly_in_both_setups() {
         let truth: Value = serde_json::from_str(&std::fs::read_to_string(truth).unwrap()).unwrap();
         let got = solve_json(&csv, setup);
         assert_eq!(got["setup"], setup);
-        assert_eq!(got["method"], "shiu-ahmad");
+        assert_eq!(got["method"], "ml", "the default method");
         assert_eq!(got["stations"], 12);
         assert_eq!(got["motions_used"], 66);
         for key in ["transform", "target"] {
@@ -323,7 +323,7 @@ fn unknown_method_and_setup_list_the_valid_ones() {
         .code(2)
         .stderr(
             predicate::str::contains("unknown method 'magic'").and(predicate::str::contains(
-                "shiu-ahmad, tsai, park, horaud, andreff, daniilidis, shah, li, all",
+                "ml, shiu-ahmad, tsai, park, horaud, andreff, daniilidis, shah, li, all",
             )),
         );
     handeye()
@@ -471,6 +471,7 @@ fn method_all_compares_every_method() {
     assert_eq!(
         names,
         [
+            "ml",
             "shiu-ahmad",
             "tsai",
             "park",

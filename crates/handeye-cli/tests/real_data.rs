@@ -185,6 +185,10 @@ fn camodocal_eye_to_hand() {
         })
         .unwrap();
     assert_eq!(worst["station"], 37, "{worst}");
+    // The default method (ml) names it as an outlier and leaves it out.
+    let outliers: Vec<&Value> = got["outliers"].as_array().unwrap().iter().map(|o| &o["station"]).collect();
+    assert!(outliers.contains(&&Value::from(37)), "{outliers:?}");
+    assert!(outliers.len() <= 4, "{outliers:?}");
     // And Lemma 4 is visibly broken for it: the solver says so.
     assert!(
         got["diagnostics"]["warnings"]
@@ -216,7 +220,7 @@ fn the_default_setup_on_eye_to_hand_data_is_questioned() {
 fn every_method_on_real_data() {
     let all = solve_as_method("moveit-eye-to-hand/stations.csv", "all");
     let items = all.as_array().unwrap();
-    assert_eq!(items.len(), 8);
+    assert_eq!(items.len(), 9);
     let (a, b, c) = (0.230, -2.540, 1.950);
     let r_ref = Rotation3::from_axis_angle(&Vector3::x_axis(), a)
         * Rotation3::from_axis_angle(&Vector3::y_axis(), b)

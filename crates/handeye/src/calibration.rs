@@ -196,8 +196,19 @@ pub fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Tra
 /// stations, no motion rotates, or all motion axes are parallel (Theorem 4) — the same for every
 /// method.
 pub fn calibrate(stations: &[Station], setup: Setup, options: &SolveOptions) -> Result<Calibration, HandEyeError> {
-    let budget = if options.method == Method::Ml { options.max_motions.min(ML_MAX_MOTIONS) } else { options.max_motions };
-    let prepared = prepare(stations, setup, &SolveOptions { max_motions: budget, ..*options })?;
+    let budget = if options.method == Method::Ml {
+        options.max_motions.min(ML_MAX_MOTIONS)
+    } else {
+        options.max_motions
+    };
+    let prepared = prepare(
+        stations,
+        setup,
+        &SolveOptions {
+            max_motions: budget,
+            ..*options
+        },
+    )?;
     let mut cal = solve_prepared(&prepared, options.method)?;
     if let Some(w) = setup_warning(stations, &cal, options) {
         cal.warnings.push(w);

@@ -104,7 +104,12 @@ fn parts(r: &Vector6<f64>) -> (f64, f64) {
 
 /// Noise from residuals: robust (medians) or by the dof-corrected mean over the active stations.
 fn estimate(res: &[Vector6<f64>], active: &[bool], robust: bool, spec: &NoiseSpec) -> NoiseModel {
-    let (rot, trans): (Vec<f64>, Vec<f64>) = res.iter().zip(active).filter(|(_, a)| **a).map(|(r, _)| parts(r)).unzip();
+    let (rot, trans): (Vec<f64>, Vec<f64>) = res
+        .iter()
+        .zip(active)
+        .filter(|(_, a)| **a)
+        .map(|(r, _)| parts(r))
+        .unzip();
     let n = rot.len() as f64;
     let (sr2, st2) = if robust {
         (median(rot) / MEDIAN_CHI2_3, median(trans) / MEDIAN_CHI2_3)
@@ -131,7 +136,10 @@ fn hypothesis(problem: &Problem, idx: [usize; 3]) -> Option<(Transform, Transfor
         .map(|&(i, j)| {
             let (a, b) = (idx[i], idx[j]);
             let t6 = [&problem.robot_poses[a], &problem.robot_poses[b]];
-            let obj = [&problem.stations[a].sensor_T_target, &problem.stations[b].sensor_T_target];
+            let obj = [
+                &problem.stations[a].sensor_T_target,
+                &problem.stations[b].sensor_T_target,
+            ];
             GeneralSolution::new(&Motion::between(a, b, t6, obj))
         })
         .filter(|f| f.a.angle > 0.05 && f.b.angle > 0.05)
@@ -144,7 +152,11 @@ fn hypothesis(problem: &Problem, idx: [usize; 3]) -> Option<(Transform, Transfor
     if spread < 2f64.to_radians() {
         return None;
     }
-    let r_x = crate::rotation::procrustes(families.iter().map(|f| (f.a.angle * f.a.axis, f.b.angle * f.b.axis, 1.0)))?;
+    let r_x = crate::rotation::procrustes(
+        families
+            .iter()
+            .map(|f| (f.a.angle * f.a.axis, f.b.angle * f.b.axis, 1.0)),
+    )?;
     let x = Transform::new(r_x, translation_least_squares(&families, &r_x)?);
     let z = Transform::mean(&idx.map(|i| problem.robot_poses[i] * x * problem.stations[i].sensor_T_target))?;
     Some((x.inverse(), z))
@@ -161,7 +173,9 @@ fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<
     for _ in 0..RANSAC_SAMPLES {
         let pick = rand::seq::index::sample(&mut rng, n, 3);
         let idx = [order[pick.index(0)], order[pick.index(1)], order[pick.index(2)]];
-        let Some((w, z)) = hypothesis(problem, idx) else { continue };
+        let Some((w, z)) = hypothesis(problem, idx) else {
+            continue;
+        };
         let costs: Vec<f64> = scored
             .iter()
             .map(|&i| {
@@ -183,6 +197,26 @@ pub struct MaximumLikelihood;
 
 impl Solver for MaximumLikelihood {
     fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+        // Work in the canonical station order, so that sums, samples and stopping points, and so the
+        // answer, do not depend on the order of the rows.
+        let order = canonical_order(problem.stations);
+        let stations: Vec<_> = order.iter().map(|&i| problem.stations[i]).collect();
+        let canonical = Problem {
+            stations: &stations,
+            robot_poses: order.iter().map(|&i| problem.robot_poses[i]).collect(),
+            ..problem.clone()
+        };
+        let mut solution = solve_in_order(&canonical)?;
+        if let Some(r) = solution.refinement.as_mut() {
+            r.outliers = r.outliers.iter().map(|&k| order[k]).collect();
+            r.outliers.sort_unstable();
+        }
+        Ok(solution)
+    }
+}
+
+fn solve_in_order(problem: &Problem) -> Result<Solution, String> {
+    {
         let obs = observations(problem);
         let spec = problem.noise;
         let n = obs.len();
@@ -194,7 +228,12 @@ impl Solver for MaximumLikelihood {
             .map(|s| {
                 let z = s.target.or_else(|| {
                     Transform::mean(
-                        &problem.robot_poses.iter().zip(problem.stations).map(|(t6, st)| *t6 * s.transform * st.sensor_T_target).collect::<Vec<_>>(),
+                        &problem
+                            .robot_poses
+                            .iter()
+                            .zip(problem.stations)
+                            .map(|(t6, st)| *t6 * s.transform * st.sensor_T_target)
+                            .collect::<Vec<_>>(),
                     )
                 });
                 (s.transform.inverse(), z.unwrap_or_else(Transform::identity))
@@ -235,7 +274,10 @@ impl Solver for MaximumLikelihood {
                 } else {
                     (median(mahalanobis(&res, &info)) / MEDIAN_CHI2_6).max(1e-300)
                 };
-                inliers = mahalanobis(&res, &info).iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
+                inliers = mahalanobis(&res, &info)
+                    .iter()
+                    .map(|&s| s / scale <= OUTLIER_CHI2)
+                    .collect();
                 (w, z) = (wh, zh);
             }
         }
@@ -257,8 +299,10 @@ impl Solver for MaximumLikelihood {
             }
             let f = f.ok_or("refinement did not run")?;
             let info = refine::information(&obs, &w, &z, &noise);
-            let next: Vec<bool> =
-                mahalanobis(&refine::residuals(&obs, &w, &z), &info).iter().map(|&v| v <= OUTLIER_CHI2).collect();
+            let next: Vec<bool> = mahalanobis(&refine::residuals(&obs, &w, &z), &info)
+                .iter()
+                .map(|&v| v <= OUTLIER_CHI2)
+                .collect();
             let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3;
             result = Some((f, noise, inliers.clone()));
             if settled {
@@ -271,10 +315,20 @@ impl Solver for MaximumLikelihood {
             noise,
             noise_estimated: spec.sensor_rot.is_none() || spec.sensor_trans.is_none(),
             uncertainty: refine::uncertainty(&f),
-            outliers: inliers.iter().enumerate().filter(|(_, i)| !**i).map(|(k, _)| k).collect(),
+            outliers: inliers
+                .iter()
+                .enumerate()
+                .filter(|(_, i)| !**i)
+                .map(|(k, _)| k)
+                .collect(),
             ransac: used_ransac,
             iterations: f.iterations,
         };
-        Ok(Solution { transform: f.w.inverse(), target: Some(f.z), notes: vec![], refinement: Some(refinement) })
+        Ok(Solution {
+            transform: f.w.inverse(),
+            target: Some(f.z),
+            notes: vec![],
+            refinement: Some(refinement),
+        })
     }
 }

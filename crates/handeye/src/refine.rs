@@ -112,8 +112,14 @@ fn jacobian(r: &Vector6<f64>, p: &Transform) -> Jacobian {
 }
 
 fn apply(w: &Transform, z: &Transform, d: &Params) -> (Transform, Transform) {
-    let e = Transform::new(exp_rotation(&Vector3::new(d[0], d[1], d[2])), Vector3::new(d[3], d[4], d[5]));
-    let f = Transform::new(exp_rotation(&Vector3::new(d[6], d[7], d[8])), Vector3::new(d[9], d[10], d[11]));
+    let e = Transform::new(
+        exp_rotation(&Vector3::new(d[0], d[1], d[2])),
+        Vector3::new(d[3], d[4], d[5]),
+    );
+    let f = Transform::new(
+        exp_rotation(&Vector3::new(d[6], d[7], d[8])),
+        Vector3::new(d[9], d[10], d[11]),
+    );
     (e * *w, *z * f)
 }
 
@@ -183,13 +189,7 @@ pub struct Fit {
 }
 
 /// Levenberg–Marquardt from (W, Z) over the stations with `weight > 0`.
-pub fn fit(
-    obs: &[Observation],
-    info: &[Matrix6<f64>],
-    weights: &[f64],
-    w0: Transform,
-    z0: Transform,
-) -> Fit {
+pub fn fit(obs: &[Observation], info: &[Matrix6<f64>], weights: &[f64], w0: Transform, z0: Transform) -> Fit {
     let accumulate = |w: &Transform, z: &Transform, want_normal: bool| {
         let mut h = Normal::zeros();
         let mut g = Params::zeros();
@@ -246,8 +246,18 @@ pub fn fit(
         }
     }
     let unit: Vec<f64> = weights.iter().map(|&x| if x > 0.0 { 1.0 } else { 0.0 }).collect();
-    let normal = if weights.iter().all(|&x| x == 1.0 || x == 0.0) { h } else { fit_normal(obs, info, &unit, &w, &z) };
-    Fit { w, z, cost, iterations, normal }
+    let normal = if weights.iter().all(|&x| x == 1.0 || x == 0.0) {
+        h
+    } else {
+        fit_normal(obs, info, &unit, &w, &z)
+    };
+    Fit {
+        w,
+        z,
+        cost,
+        iterations,
+        normal,
+    }
 }
 
 fn fit_normal(obs: &[Observation], info: &[Matrix6<f64>], weights: &[f64], w: &Transform, z: &Transform) -> Normal {
@@ -290,13 +300,31 @@ mod tests {
     use crate::rotation::rot;
 
     fn sample() -> (Observation, Transform, Transform) {
-        let w = Transform::new(rot(&Vector3::new(0.3, 0.2, 0.9).normalize(), 1.1), Vector3::new(0.1, -0.2, 0.05));
-        let z = Transform::new(rot(&Vector3::new(-0.5, 0.8, 0.1).normalize(), 2.0), Vector3::new(0.6, 0.1, -0.3));
+        let w = Transform::new(
+            rot(&Vector3::new(0.3, 0.2, 0.9).normalize(), 1.1),
+            Vector3::new(0.1, -0.2, 0.05),
+        );
+        let z = Transform::new(
+            rot(&Vector3::new(-0.5, 0.8, 0.1).normalize(), 2.0),
+            Vector3::new(0.6, 0.1, -0.3),
+        );
         let t = Transform::new(rot(&Vector3::new(0.0, 0.6, 0.8), 0.7), Vector3::new(0.3, 0.4, 0.5));
         let a = t.inverse();
         let exact = w * a * z;
-        let measured = Transform::new(exp_rotation(&Vector3::new(0.01, -0.02, 0.015)) * exact.rotation, exact.translation + Vector3::new(0.003, 0.0, -0.002));
-        (Observation { a, measured, base_t_gripper: t, a_is_inverse: true }, w, z)
+        let measured = Transform::new(
+            exp_rotation(&Vector3::new(0.01, -0.02, 0.015)) * exact.rotation,
+            exact.translation + Vector3::new(0.003, 0.0, -0.002),
+        );
+        (
+            Observation {
+                a,
+                measured,
+                base_t_gripper: t,
+                a_is_inverse: true,
+            },
+            w,
+            z,
+        )
     }
 
     /// The analytic Jacobian against central differences of the residual.

@@ -144,7 +144,9 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
         ));
     }
     if !(0.0..=1.0).contains(&config.outlier_fraction) {
-        return Err(HandEyeError::InvalidSimulation("the outlier fraction must be between 0 and 1".into()));
+        return Err(HandEyeError::InvalidSimulation(
+            "the outlier fraction must be between 0 and 1".into(),
+        ));
     }
     if config.stations == 0 {
         return Err(HandEyeError::InvalidSimulation("at least one station is needed".into()));
@@ -217,7 +219,12 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
         let s = &mut stations[i].sensor_T_target;
         *s = Transform::new(rot(&axis, angle) * s.rotation, s.translation + shift);
     }
-    Ok(Simulation { stations, transform, target, outliers })
+    Ok(Simulation {
+        stations,
+        transform,
+        target,
+        outliers,
+    })
 }
 
 #[cfg(test)]

@@ -9,10 +9,10 @@
 //! read `Problem::robot_poses` and the stations' sensor poses, and return the second constant too.
 
 use crate::error::HandEyeError;
+use crate::maximum_likelihood::{NoiseSpec, Refinement};
 use crate::one_equation::GeneralSolution;
 use crate::station::{Setup, Station};
 use crate::transform::Transform;
-use crate::maximum_likelihood::{NoiseSpec, Refinement};
 use crate::{andreff, daniilidis, horaud_dornaika, li, maximum_likelihood, park_martin, shah, shiu_ahmad, tsai_lenz};
 use nalgebra::Matrix3;
 use std::fmt;

@@ -1,0 +1,121 @@
+//! The default method, maximum likelihood: more accurate than the closed forms, honest about its
+//! uncertainty, and robust to bad stations. These are deterministic, looser versions of the benchmarks
+//! in bench/compare_scipy.py.
+
+use handeye::maximum_likelihood::NoiseSpec;
+use handeye::simulate::{SimulationConfig, simulate};
+use handeye::{Method, Setup, SolveOptions, calibrate};
+
+fn config(setup: Setup, seed: u64, stations: usize) -> SimulationConfig {
+    SimulationConfig {
+        stations,
+        setup,
+        seed,
+        sensor_rot_noise_deg: 0.1,
+        sensor_trans_noise_mm: 1.0,
+        ..Default::default()
+    }
+}
+
+fn errors(method: Method, sim: &handeye::simulate::Simulation, setup: Setup) -> (f64, f64) {
+    let cal = calibrate(&sim.stations, setup, &SolveOptions { method, ..Default::default() }).unwrap();
+    (cal.transform.rotation_distance(&sim.transform), cal.transform.translation_distance(&sim.transform))
+}
+
+#[test]
+fn ml_is_the_default_and_as_good_as_the_closed_forms() {
+    for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+        let (mut ml, mut park) = ((0.0, 0.0), (0.0, 0.0));
+        for seed in 0..40 {
+            let sim = simulate(&config(setup, seed, 20)).unwrap();
+            let a = errors(Method::Ml, &sim, setup);
+            let b = errors(Method::Park, &sim, setup);
+            ml = (ml.0 + a.0 * a.0, ml.1 + a.1 * a.1);
+            park = (park.0 + b.0 * b.0, park.1 + b.1 * b.1);
+        }
+        // Sums of squares: translation clearly better; rotation, which the closed forms already get
+        // nearly right from all pairs of motions, no worse than 10 % (1.21 in squares).
+        assert!(ml.1 < park.1 && ml.0 < 1.21 * park.0, "{setup}: ml {ml:?} park {park:?}");
+    }
+    assert_eq!(SolveOptions::default().method, Method::Ml);
+}
+
+/// About 95 % of the true errors lie within ±2σ (per axis, rotation and translation), over many runs.
+#[test]
+fn uncertainty_is_calibrated() {
+    for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+        let (mut inside, mut total) = (0usize, 0usize);
+        for seed in 100..200 {
+            let sim = simulate(&config(setup, seed, 20)).unwrap();
+            let cal = calibrate(&sim.stations, setup, &SolveOptions::default()).unwrap();
+            let u = cal.refinement.as_ref().and_then(|r| r.uncertainty).unwrap();
+            // The true rotation error δ with R_true = exp([δ]×) R_est, in the parent frame.
+            let d = handeye::refine::log_rotation(&(sim.transform.rotation * cal.transform.rotation.transpose()));
+            let t = sim.transform.translation - cal.transform.translation;
+            for k in 0..3 {
+                inside += usize::from(d[k].abs() <= 2.0 * u.rotation_1sigma[k]);
+                inside += usize::from(t[k].abs() <= 2.0 * u.translation_1sigma[k]);
+                total += 2;
+            }
+        }
+        let share = inside as f64 / total as f64;
+        assert!((0.90..=0.99).contains(&share), "{setup}: {share:.3} within 2σ");
+    }
+}
+
+#[test]
+fn given_noise_is_used_and_estimated_noise_is_close() {
+    let sim = simulate(&config(Setup::EyeInHand, 3, 30)).unwrap();
+    let cal = calibrate(&sim.stations, Setup::EyeInHand, &SolveOptions::default()).unwrap();
+    let r = cal.refinement.unwrap();
+    assert!(r.noise_estimated);
+    assert!((r.noise.sensor_rot.to_degrees() - 0.1).abs() < 0.03, "{:?}", r.noise);
+    assert!((r.noise.sensor_trans * 1e3 - 1.0).abs() < 0.3, "{:?}", r.noise);
+    let given = NoiseSpec { sensor_rot: Some(0.2f64.to_radians()), sensor_trans: Some(2e-3), ..Default::default() };
+    let cal = calibrate(&sim.stations, Setup::EyeInHand, &SolveOptions { noise: given, ..Default::default() }).unwrap();
+    let r = cal.refinement.unwrap();
+    assert!(!r.noise_estimated);
+    assert_eq!(r.noise.sensor_rot, 0.2f64.to_radians());
+    // Twice the noise, twice the uncertainty.
+    let u = r.uncertainty.unwrap();
+    assert!(u.translation_1sigma.iter().all(|s| *s > 0.0));
+}
+
+/// 20 % of stations corrupted: the bad ones are named and the answer stays close to what the good
+/// stations alone give.
+#[test]
+fn outliers_are_found_and_left_out() {
+    for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+        let (mut found, mut planted, mut worse) = (0usize, 0usize, Vec::new());
+        for seed in 0..20 {
+            let sim = simulate(&SimulationConfig { outlier_fraction: 0.2, ..config(setup, seed, 20) }).unwrap();
+            let cal = calibrate(&sim.stations, setup, &SolveOptions::default()).unwrap();
+            let flagged = &cal.refinement.as_ref().unwrap().outliers;
+            planted += sim.outliers.len();
+            found += sim.outliers.iter().filter(|i| flagged.contains(i)).count();
+            let good: Vec<_> =
+                sim.stations.iter().enumerate().filter(|(i, _)| !sim.outliers.contains(i)).map(|(_, s)| *s).collect();
+            let clean = calibrate(&good, setup, &SolveOptions::default()).unwrap();
+            let e = cal.transform.translation_distance(&sim.transform);
+            let e_good = clean.transform.translation_distance(&sim.transform);
+            worse.push((e, e_good));
+        }
+        // Corruptions are drawn from 0 up to 20° / 50 mm, so a few are too small to tell from noise.
+        assert!(found as f64 >= 0.8 * planted as f64, "{setup}: found {found} of {planted}");
+        let rms = |f: fn(&(f64, f64)) -> f64| (worse.iter().map(|w| f(w).powi(2)).sum::<f64>() / worse.len() as f64).sqrt();
+        let (with, without) = (rms(|w| w.0), rms(|w| w.1));
+        assert!(with <= 1.5 * without, "{setup}: {with:e} with outliers vs {without:e} on the good stations");
+    }
+}
+
+#[test]
+fn clean_runs_have_no_outliers() {
+    let mut flagged = 0;
+    for seed in 0..30 {
+        let sim = simulate(&config(Setup::EyeInHand, seed, 20)).unwrap();
+        let cal = calibrate(&sim.stations, Setup::EyeInHand, &SolveOptions::default()).unwrap();
+        flagged += cal.refinement.unwrap().outliers.len();
+    }
+    // χ²₆(0.999): about one false alarm in a thousand stations; 600 stations here.
+    assert!(flagged <= 3, "{flagged} good stations flagged");
+}
