@@ -186,7 +186,12 @@ fn camodocal_eye_to_hand() {
         .unwrap();
     assert_eq!(worst["station"], 37, "{worst}");
     // The default method (ml) names it as an outlier and leaves it out.
-    let outliers: Vec<&Value> = got["outliers"].as_array().unwrap().iter().map(|o| &o["station"]).collect();
+    let outliers: Vec<&Value> = got["outliers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| &o["station"])
+        .collect();
     assert!(outliers.contains(&&Value::from(37)), "{outliers:?}");
     assert!(outliers.len() <= 4, "{outliers:?}");
     // And Lemma 4 is visibly broken for it: the solver says so.

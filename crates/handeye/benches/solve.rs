@@ -1,5 +1,5 @@
-//! Solve time of `calibrate` on simulated runs: the default method at 20, 1,000 and 10,000 stations,
-//! and every method at 20 stations.
+//! Solve time of `calibrate` on simulated runs: shiu-ahmad at 20, 1,000 and 10,000 stations,
+//! every method at 20 stations, and the default pipeline (ml) at 20, 1,000 and 100,000 stations.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use handeye::simulate::{SimulationConfig, simulate};
@@ -26,8 +26,12 @@ fn by_size(c: &mut Criterion) {
         if n >= 1000 {
             group.sample_size(10);
         }
+        let options = SolveOptions {
+            method: Method::ShiuAhmad,
+            ..Default::default()
+        };
         group.bench_with_input(BenchmarkId::new("shiu-ahmad", n), &stations, |b, stations| {
-            b.iter(|| calibrate(black_box(stations), Setup::EyeInHand, &SolveOptions::default()))
+            b.iter(|| calibrate(black_box(stations), Setup::EyeInHand, &options))
         });
     }
     group.finish();
@@ -48,5 +52,20 @@ fn by_method(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, by_size, by_method);
+/// The default pipeline (ml): the targets are 1 ms for 20 stations, 50 ms for 1,000, 1 s for 100,000.
+fn default_pipeline(c: &mut Criterion) {
+    let mut group = c.benchmark_group("default");
+    for &n in &[20usize, 1000, 100_000] {
+        let stations = run(n);
+        if n >= 1000 {
+            group.sample_size(10);
+        }
+        group.bench_with_input(BenchmarkId::new("ml", n), &stations, |b, stations| {
+            b.iter(|| calibrate(black_box(stations), Setup::EyeInHand, &SolveOptions::default()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, by_size, by_method, default_pipeline);
 criterion_main!(benches);

@@ -125,8 +125,8 @@ fn estimate(res: &[Vector6<f64>], active: &[bool], robust: bool, spec: &NoiseSpe
     }
 }
 
-fn mahalanobis(res: &[Vector6<f64>], info: &[nalgebra::Matrix6<f64>]) -> Vec<f64> {
-    res.iter().zip(info).map(|(r, l)| (r.transpose() * l * r)[0]).collect()
+fn mahalanobis(res: &[Vector6<f64>], info: &refine::Information) -> Vec<f64> {
+    info.mahalanobis(res)
 }
 
 /// A closed-form (W, Z) from three stations, or `None` if their motions do not determine one.

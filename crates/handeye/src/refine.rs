@@ -123,34 +123,64 @@ fn apply(w: &Transform, z: &Transform, d: &Params) -> (Transform, Transform) {
     (e * *w, *z * f)
 }
 
-/// Inverse residual covariance (information) of each observation under a noise model at (W, Z).
-pub fn information(obs: &[Observation], w: &Transform, z: &Transform, noise: &NoiseModel) -> Vec<Matrix6<f64>> {
-    let sensor = Matrix6::from_diagonal(&Vector6::new(
-        noise.sensor_rot.powi(2),
-        noise.sensor_rot.powi(2),
-        noise.sensor_rot.powi(2),
-        noise.sensor_trans.powi(2),
-        noise.sensor_trans.powi(2),
-        noise.sensor_trans.powi(2),
-    ));
-    let robot = Vector6::new(
-        noise.robot_rot.powi(2),
-        noise.robot_rot.powi(2),
-        noise.robot_rot.powi(2),
-        noise.robot_trans.powi(2),
-        noise.robot_trans.powi(2),
-        noise.robot_trans.powi(2),
-    );
-    obs.iter()
-        .map(|o| {
-            let mut cov = sensor;
-            if robot.iter().any(|v| *v > 0.0) {
-                let g = robot_jacobian(o, w, z);
-                cov += g * Matrix6::from_diagonal(&robot) * g.transpose();
+/// The inverse residual covariance of every observation: one shared diagonal when only the sensor is
+/// noisy (the common case, and the cheap one), or a full 6×6 matrix per station with robot noise.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Information {
+    /// The same diagonal for every station.
+    Shared(Vector6<f64>),
+    /// One matrix per station.
+    PerStation(Vec<Matrix6<f64>>),
+}
+
+impl Information {
+    /// `rᵀ Λᵢ r`.
+    pub fn quadratic(&self, i: usize, r: &Vector6<f64>) -> f64 {
+        match self {
+            Information::Shared(d) => r.component_mul(r).dot(d),
+            Information::PerStation(m) => (r.transpose() * m[i] * r)[0],
+        }
+    }
+
+    /// `Jᵀ Λᵢ`.
+    fn weighted_transpose(&self, i: usize, j: &Jacobian) -> SMatrix<f64, 12, 6> {
+        match self {
+            Information::Shared(d) => {
+                let mut t = j.transpose();
+                for k in 0..6 {
+                    t.column_mut(k).scale_mut(d[k]);
+                }
+                t
             }
-            cov.try_inverse().unwrap_or_else(Matrix6::zeros)
-        })
-        .collect()
+            Information::PerStation(m) => j.transpose() * m[i],
+        }
+    }
+
+    /// `rᵢᵀ Λᵢ rᵢ` for every station.
+    pub fn mahalanobis(&self, res: &[Vector6<f64>]) -> Vec<f64> {
+        res.iter().enumerate().map(|(i, r)| self.quadratic(i, r)).collect()
+    }
+}
+
+/// The information of each observation under a noise model at (W, Z).
+pub fn information(obs: &[Observation], w: &Transform, z: &Transform, noise: &NoiseModel) -> Information {
+    let (r2, t2) = (noise.sensor_rot.powi(2), noise.sensor_trans.powi(2));
+    if noise.robot_rot == 0.0 && noise.robot_trans == 0.0 {
+        return Information::Shared(Vector6::new(1.0 / r2, 1.0 / r2, 1.0 / r2, 1.0 / t2, 1.0 / t2, 1.0 / t2));
+    }
+    let sensor = Matrix6::from_diagonal(&Vector6::new(r2, r2, r2, t2, t2, t2));
+    let (rr2, rt2) = (noise.robot_rot.powi(2), noise.robot_trans.powi(2));
+    let robot = Matrix6::from_diagonal(&Vector6::new(rr2, rr2, rr2, rt2, rt2, rt2));
+    Information::PerStation(
+        obs.iter()
+            .map(|o| {
+                let g = robot_jacobian(o, w, z);
+                (sensor + g * robot * g.transpose())
+                    .try_inverse()
+                    .unwrap_or_else(Matrix6::zeros)
+            })
+            .collect(),
+    )
 }
 
 /// ∂(δ, ε)/∂(robot pose perturbation), by central differences.
@@ -189,20 +219,20 @@ pub struct Fit {
 }
 
 /// Levenberg–Marquardt from (W, Z) over the stations with `weight > 0`.
-pub fn fit(obs: &[Observation], info: &[Matrix6<f64>], weights: &[f64], w0: Transform, z0: Transform) -> Fit {
+pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transform, z0: Transform) -> Fit {
     let accumulate = |w: &Transform, z: &Transform, want_normal: bool| {
         let mut h = Normal::zeros();
         let mut g = Params::zeros();
         let mut cost = 0.0;
-        for ((o, lam), &wt) in obs.iter().zip(info).zip(weights) {
+        for (i, (o, &wt)) in obs.iter().zip(weights).enumerate() {
             if wt <= 0.0 {
                 continue;
             }
             let (r, p) = residual(o, &o.a, w, z);
-            cost += wt * (r.transpose() * lam * r)[0];
+            cost += wt * info.quadratic(i, &r);
             if want_normal {
                 let j = jacobian(&r, &p);
-                let jt_lam = j.transpose() * lam * wt;
+                let jt_lam = info.weighted_transpose(i, &j) * wt;
                 h += jt_lam * j;
                 g += jt_lam * r;
             }
@@ -260,13 +290,13 @@ pub fn fit(obs: &[Observation], info: &[Matrix6<f64>], weights: &[f64], w0: Tran
     }
 }
 
-fn fit_normal(obs: &[Observation], info: &[Matrix6<f64>], weights: &[f64], w: &Transform, z: &Transform) -> Normal {
+fn fit_normal(obs: &[Observation], info: &Information, weights: &[f64], w: &Transform, z: &Transform) -> Normal {
     let mut h = Normal::zeros();
-    for ((o, lam), &wt) in obs.iter().zip(info).zip(weights) {
+    for (i, (o, &wt)) in obs.iter().zip(weights).enumerate() {
         if wt > 0.0 {
             let (r, p) = residual(o, &o.a, w, z);
             let j = jacobian(&r, &p);
-            h += j.transpose() * lam * j * wt;
+            h += info.weighted_transpose(i, &j) * j * wt;
         }
     }
     h

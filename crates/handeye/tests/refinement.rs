@@ -18,8 +18,19 @@ fn config(setup: Setup, seed: u64, stations: usize) -> SimulationConfig {
 }
 
 fn errors(method: Method, sim: &handeye::simulate::Simulation, setup: Setup) -> (f64, f64) {
-    let cal = calibrate(&sim.stations, setup, &SolveOptions { method, ..Default::default() }).unwrap();
-    (cal.transform.rotation_distance(&sim.transform), cal.transform.translation_distance(&sim.transform))
+    let cal = calibrate(
+        &sim.stations,
+        setup,
+        &SolveOptions {
+            method,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    (
+        cal.transform.rotation_distance(&sim.transform),
+        cal.transform.translation_distance(&sim.transform),
+    )
 }
 
 #[test]
@@ -35,7 +46,10 @@ fn ml_is_the_default_and_as_good_as_the_closed_forms() {
         }
         // Sums of squares: translation clearly better; rotation, which the closed forms already get
         // nearly right from all pairs of motions, no worse than 10 % (1.21 in squares).
-        assert!(ml.1 < park.1 && ml.0 < 1.21 * park.0, "{setup}: ml {ml:?} park {park:?}");
+        assert!(
+            ml.1 < park.1 && ml.0 < 1.21 * park.0,
+            "{setup}: ml {ml:?} park {park:?}"
+        );
     }
     assert_eq!(SolveOptions::default().method, Method::Ml);
 }
@@ -71,8 +85,20 @@ fn given_noise_is_used_and_estimated_noise_is_close() {
     assert!(r.noise_estimated);
     assert!((r.noise.sensor_rot.to_degrees() - 0.1).abs() < 0.03, "{:?}", r.noise);
     assert!((r.noise.sensor_trans * 1e3 - 1.0).abs() < 0.3, "{:?}", r.noise);
-    let given = NoiseSpec { sensor_rot: Some(0.2f64.to_radians()), sensor_trans: Some(2e-3), ..Default::default() };
-    let cal = calibrate(&sim.stations, Setup::EyeInHand, &SolveOptions { noise: given, ..Default::default() }).unwrap();
+    let given = NoiseSpec {
+        sensor_rot: Some(0.2f64.to_radians()),
+        sensor_trans: Some(2e-3),
+        ..Default::default()
+    };
+    let cal = calibrate(
+        &sim.stations,
+        Setup::EyeInHand,
+        &SolveOptions {
+            noise: given,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let r = cal.refinement.unwrap();
     assert!(!r.noise_estimated);
     assert_eq!(r.noise.sensor_rot, 0.2f64.to_radians());
@@ -88,23 +114,39 @@ fn outliers_are_found_and_left_out() {
     for setup in [Setup::EyeInHand, Setup::EyeToHand] {
         let (mut found, mut planted, mut worse) = (0usize, 0usize, Vec::new());
         for seed in 0..20 {
-            let sim = simulate(&SimulationConfig { outlier_fraction: 0.2, ..config(setup, seed, 20) }).unwrap();
+            let sim = simulate(&SimulationConfig {
+                outlier_fraction: 0.2,
+                ..config(setup, seed, 20)
+            })
+            .unwrap();
             let cal = calibrate(&sim.stations, setup, &SolveOptions::default()).unwrap();
             let flagged = &cal.refinement.as_ref().unwrap().outliers;
             planted += sim.outliers.len();
             found += sim.outliers.iter().filter(|i| flagged.contains(i)).count();
-            let good: Vec<_> =
-                sim.stations.iter().enumerate().filter(|(i, _)| !sim.outliers.contains(i)).map(|(_, s)| *s).collect();
+            let good: Vec<_> = sim
+                .stations
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| !sim.outliers.contains(i))
+                .map(|(_, s)| *s)
+                .collect();
             let clean = calibrate(&good, setup, &SolveOptions::default()).unwrap();
             let e = cal.transform.translation_distance(&sim.transform);
             let e_good = clean.transform.translation_distance(&sim.transform);
             worse.push((e, e_good));
         }
         // Corruptions are drawn from 0 up to 20° / 50 mm, so a few are too small to tell from noise.
-        assert!(found as f64 >= 0.8 * planted as f64, "{setup}: found {found} of {planted}");
-        let rms = |f: fn(&(f64, f64)) -> f64| (worse.iter().map(|w| f(w).powi(2)).sum::<f64>() / worse.len() as f64).sqrt();
+        assert!(
+            found as f64 >= 0.8 * planted as f64,
+            "{setup}: found {found} of {planted}"
+        );
+        let rms =
+            |f: fn(&(f64, f64)) -> f64| (worse.iter().map(|w| f(w).powi(2)).sum::<f64>() / worse.len() as f64).sqrt();
         let (with, without) = (rms(|w| w.0), rms(|w| w.1));
-        assert!(with <= 1.5 * without, "{setup}: {with:e} with outliers vs {without:e} on the good stations");
+        assert!(
+            with <= 1.5 * without,
+            "{setup}: {with:e} with outliers vs {without:e} on the good stations"
+        );
     }
 }
 
