@@ -94,8 +94,8 @@ fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() {
         return 0.0;
     }
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+    let mid = v.len() / 2;
+    *v.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
 fn parts(r: &Vector6<f64>) -> (f64, f64) {
@@ -260,51 +260,54 @@ fn solve_in_order(problem: &Problem) -> Result<Solution, String> {
         let res1 = refine::residuals(&obs, &first.w, &first.z);
         let robust = estimate(&res1, &all, true, &spec);
         let info_r = refine::information(&obs, &first.w, &first.z, &robust);
-        let suspect = mahalanobis(&res1, &info_r).iter().any(|&s| s > OUTLIER_CHI2);
+        // Good data exceed the threshold by chance in one station of a thousand; only more than
+        // chance allows (three standard deviations of the binomial count, and at least two) is
+        // suspicious enough to search for a consensus.
+        let exceeding = mahalanobis(&res1, &info_r)
+            .iter()
+            .filter(|&&s| s > OUTLIER_CHI2)
+            .count() as f64;
+        let chance = 1e-3 * n as f64;
+        let suspect = exceeding >= 2.0 && exceeding > chance + 3.0 * chance.sqrt();
         let (mut w, mut z, mut inliers) = (first.w, first.z, all.clone());
         let mut used_ransac = false;
-        if suspect && n > 3 {
-            if let Some((wh, zh)) = ransac(problem, &obs, &robust) {
-                used_ransac = true;
-                let res = refine::residuals(&obs, &wh, &zh);
-                let s_noise = estimate(&res, &all, true, &spec);
-                let info = refine::information(&obs, &wh, &zh, &s_noise);
-                let scale = if spec.sensor_rot.is_some() && spec.sensor_trans.is_some() {
-                    1.0
-                } else {
-                    (median(mahalanobis(&res, &info)) / MEDIAN_CHI2_6).max(1e-300)
-                };
-                inliers = mahalanobis(&res, &info)
-                    .iter()
-                    .map(|&s| s / scale <= OUTLIER_CHI2)
-                    .collect();
-                (w, z) = (wh, zh);
-            }
+        if suspect
+            && n > 3
+            && let Some((wh, zh)) = ransac(problem, &obs, &robust)
+        {
+            used_ransac = true;
+            let res = refine::residuals(&obs, &wh, &zh);
+            let s_noise = estimate(&res, &all, true, &spec);
+            let info = refine::information(&obs, &wh, &zh, &s_noise);
+            let scale = if spec.sensor_rot.is_some() && spec.sensor_trans.is_some() {
+                1.0
+            } else {
+                (median(mahalanobis(&res, &info)) / MEDIAN_CHI2_6).max(1e-300)
+            };
+            inliers = mahalanobis(&res, &info)
+                .iter()
+                .map(|&s| s / scale <= OUTLIER_CHI2)
+                .collect();
+            (w, z) = (wh, zh);
         }
-        // 4. Fit the inliers, re-estimate the noise, fit again; then settle the outliers once more.
+        // 4. Fit the inliers with the noise they show, then settle the outliers once more.
         let mut result = None;
-        for _ in 0..3 {
+        for round in 0..2 {
             if inliers.iter().filter(|&&i| i).count() < 3 {
                 return Err("fewer than 3 stations agree with each other".into());
             }
             let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
-            let mut f = None;
-            let mut noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
-            for _ in 0..2 {
-                let info = refine::information(&obs, &w, &z, &noise);
-                let fitted = refine::fit(&obs, &info, &weights, w, z);
-                (w, z) = (fitted.w, fitted.z);
-                noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
-                f = Some(fitted);
-            }
-            let f = f.ok_or("refinement did not run")?;
+            let noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
+            let f = refine::fit(&obs, &refine::information(&obs, &w, &z, &noise), &weights, w, z);
+            (w, z) = (f.w, f.z);
+            let res = refine::residuals(&obs, &w, &z);
+            let noise = estimate(&res, &inliers, false, &spec);
             let info = refine::information(&obs, &w, &z, &noise);
-            let next: Vec<bool> = mahalanobis(&refine::residuals(&obs, &w, &z), &info)
-                .iter()
-                .map(|&v| v <= OUTLIER_CHI2)
-                .collect();
-            let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3;
-            result = Some((f, noise, inliers.clone()));
+            let next: Vec<bool> = mahalanobis(&res, &info).iter().map(|&v| v <= OUTLIER_CHI2).collect();
+            let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3 || round == 1;
+            // The covariance is taken with the noise the inliers show at the optimum.
+            let normal = refine::normal_matrix(&obs, &info, &weights, &w, &z);
+            result = Some((refine::Fit { normal, ..f }, noise, inliers.clone()));
             if settled {
                 break;
             }

@@ -31,7 +31,7 @@ use crate::transform::Transform;
 use nalgebra::{Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 /// 12 × 12 normal matrix of the refinement.
-type Normal = SMatrix<f64, 12, 12>;
+pub type Normal = SMatrix<f64, 12, 12>;
 /// 12-vector of parameters or gradient.
 type Params = SVector<f64, 12>;
 /// 6 × 12 Jacobian of one station's residual.
@@ -257,6 +257,13 @@ pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transfo
             continue;
         };
         let step = -ch.solve(&g);
+        // The decrease of the cost the linearised model predicts for this step; once it is below
+        // rounding level of the cost there is nothing left to gain, and comparing costs that differ
+        // only by rounding would reject good steps forever.
+        let predicted = -(2.0 * g.dot(&step) + (step.transpose() * h * step)[0]);
+        if predicted <= 1e-12 * cost {
+            break;
+        }
         let (w1, z1) = apply(&w, &z, &step);
         let (_, _, c1) = accumulate(&w1, &z1, false);
         if c1 <= cost {
@@ -279,7 +286,7 @@ pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transfo
     let normal = if weights.iter().all(|&x| x == 1.0 || x == 0.0) {
         h
     } else {
-        fit_normal(obs, info, &unit, &w, &z)
+        normal_matrix(obs, info, &unit, &w, &z)
     };
     Fit {
         w,
@@ -290,7 +297,8 @@ pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transfo
     }
 }
 
-fn fit_normal(obs: &[Observation], info: &Information, weights: &[f64], w: &Transform, z: &Transform) -> Normal {
+/// The normal matrix `Σᵢ wᵢ Jᵢᵀ Λᵢ Jᵢ` at (W, Z).
+pub fn normal_matrix(obs: &[Observation], info: &Information, weights: &[f64], w: &Transform, z: &Transform) -> Normal {
     let mut h = Normal::zeros();
     for (i, (o, &wt)) in obs.iter().zip(weights).enumerate() {
         if wt > 0.0 {
