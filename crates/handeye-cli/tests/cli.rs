@@ -18,7 +18,12 @@ fn simulate(dir: &Path, setup: &str, extra: &[&str]) -> (PathBuf, PathBuf) {
         dir.join(format!("{setup}.truth.json")),
     );
     handeye()
-        .args(["simulate", "--stations", "12", "--setup", setup, "--seed", "5"])
+        .args(["simulate", "--setup", setup, "--seed", "5"])
+        .args(if extra.contains(&"--stations") {
+            &[][..]
+        } else {
+            &["--stations", "12"][..]
+        })
         .args(extra)
         .arg("--out")
         .arg(&out)
@@ -556,4 +561,129 @@ fn every_method_refuses_parallel_axes() {
         assert!(out.stdout.is_empty());
         assert!(String::from_utf8_lossy(&out.stderr).contains("parallel"), "{method}");
     }
+}
+
+/// The default method's report: uncertainty, noise and outliers, with the stations the simulation
+/// corrupted named as outliers.
+#[test]
+fn default_method_reports_uncertainty_and_outliers() {
+    let dir = TempDir::new().unwrap();
+    let (csv, truth) = simulate(
+        dir.path(),
+        "eye-in-hand",
+        &[
+            "--stations",
+            "20",
+            "--rot-noise-deg",
+            "0.1",
+            "--trans-noise-mm",
+            "1",
+            "--outliers",
+            "0.2",
+        ],
+    );
+    let truth: Value = serde_json::from_str(&std::fs::read_to_string(truth).unwrap()).unwrap();
+    let planted: Vec<u64> = truth["outliers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(planted.len(), 4);
+    let got = solve_json(&csv, "eye-in-hand");
+    assert_eq!(got["method"], "ml");
+    let u = &got["uncertainty"];
+    for key in ["translation_mm_1sigma", "rotation_deg_1sigma"] {
+        let v: Vec<f64> = u[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert!(
+            v.len() == 3 && v.iter().all(|s| *s > 0.0 && s.is_finite()),
+            "{key}: {v:?}"
+        );
+    }
+    let cov = u["covariance"].as_array().unwrap();
+    assert_eq!(cov.len(), 6);
+    for (i, row) in cov.iter().enumerate() {
+        assert_eq!(row.as_array().unwrap().len(), 6);
+        // The 1σ figures are the square roots of the diagonal (translation in mm, rotation in deg).
+        let d = row[i].as_f64().unwrap().sqrt();
+        let shown = if i < 3 {
+            u["rotation_deg_1sigma"][i].as_f64().unwrap().to_radians()
+        } else {
+            u["translation_mm_1sigma"][i - 3].as_f64().unwrap() * 1e-3
+        };
+        assert!((d - shown).abs() <= 1e-12 + 1e-9 * d, "{i}: {d} vs {shown}");
+    }
+    let found: Vec<u64> = got["outliers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| o["station"].as_u64().unwrap())
+        .collect();
+    let caught = planted.iter().filter(|p| found.contains(p)).count();
+    assert!(caught >= 3, "planted {planted:?}, found {found:?}");
+    assert!(found.len() <= planted.len() + 1, "planted {planted:?}, found {found:?}");
+    assert_eq!(got["noise"]["estimated"], true);
+    let text = String::from_utf8(handeye().arg("solve").arg(&csv).output().unwrap().stdout).unwrap();
+    assert!(
+        text.contains("± 1σ translation [mm]") && text.contains("Outliers: stations"),
+        "{text}"
+    );
+    assert!(text.lines().filter(|l| l.ends_with("outlier")).count() == found.len());
+}
+
+#[test]
+fn noise_levels_can_be_given() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(
+        dir.path(),
+        "eye-to-hand",
+        &["--rot-noise-deg", "0.1", "--trans-noise-mm", "1"],
+    );
+    let out = handeye()
+        .arg("solve")
+        .arg(&csv)
+        .args([
+            "--setup",
+            "eye-to-hand",
+            "--format",
+            "json",
+            "--rot-noise-deg",
+            "0.1",
+            "--trans-noise-mm",
+            "1",
+        ])
+        .args(["--robot-rot-noise-deg", "0.01", "--robot-trans-noise-mm", "0.1"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(got["noise"]["estimated"], false);
+    assert!((got["noise"]["sensor_rot_deg"].as_f64().unwrap() - 0.1).abs() < 1e-12);
+    assert!((got["noise"]["robot_trans_mm"].as_f64().unwrap() - 0.1).abs() < 1e-12);
+    for bad in [
+        ["--rot-noise-deg", "0"],
+        ["--trans-noise-mm", "-1"],
+        ["--robot-rot-noise-deg", "nan"],
+    ] {
+        handeye().arg("solve").arg(&csv).args(bad).assert().code(2);
+    }
+    handeye()
+        .args(["simulate", "--stations", "5", "--outliers", "1.5"])
+        .assert()
+        .code(2);
+}
+
+#[test]
+fn other_methods_report_no_uncertainty() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(dir.path(), "eye-in-hand", &["--rot-noise-deg", "0.1"]);
+    let out = handeye()
+        .arg("solve")
+        .arg(&csv)
+        .args(["--method", "park", "--format", "json"])
+        .output()
+        .unwrap();
+    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(got["uncertainty"].is_null() && got["noise"].is_null());
+    assert_eq!(got["outliers"], serde_json::json!([]));
 }

@@ -161,3 +161,49 @@ fn clean_runs_have_no_outliers() {
     // χ²₆(0.999): about one false alarm in a thousand stations; 600 stations here.
     assert!(flagged <= 3, "{flagged} good stations flagged");
 }
+
+/// With robot-pose noise given, each station's covariance grows by the robot's share and so does
+/// the reported uncertainty; the estimate stays as good.
+#[test]
+fn robot_noise_enters_the_weights() {
+    let sim = simulate(&SimulationConfig {
+        robot_rot_noise_deg: 0.05,
+        robot_trans_noise_mm: 0.5,
+        ..config(Setup::EyeToHand, 4, 25)
+    })
+    .unwrap();
+    let sensor_only = NoiseSpec {
+        sensor_rot: Some(0.1f64.to_radians()),
+        sensor_trans: Some(1e-3),
+        ..Default::default()
+    };
+    let with_robot = NoiseSpec {
+        robot_rot: 0.05f64.to_radians(),
+        robot_trans: 0.5e-3,
+        ..sensor_only
+    };
+    let a = calibrate(
+        &sim.stations,
+        Setup::EyeToHand,
+        &SolveOptions {
+            noise: sensor_only,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let b = calibrate(
+        &sim.stations,
+        Setup::EyeToHand,
+        &SolveOptions {
+            noise: with_robot,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let ua = a.refinement.as_ref().unwrap().uncertainty.unwrap();
+    let ub = b.refinement.as_ref().unwrap().uncertainty.unwrap();
+    assert!(ub.translation_1sigma.norm() > ua.translation_1sigma.norm());
+    assert!(ub.rotation_1sigma.norm() > ua.rotation_1sigma.norm());
+    let eb = b.transform.translation_distance(&sim.transform);
+    assert!(eb < 3e-3, "{eb}");
+}
