@@ -28,7 +28,8 @@ HAND_EYE = {
     "daniilidis": cv2.CALIB_HAND_EYE_DANIILIDIS,
 }
 ROBOT_WORLD = {"shah": cv2.CALIB_ROBOT_WORLD_HAND_EYE_SHAH, "li": cv2.CALIB_ROBOT_WORLD_HAND_EYE_LI}
-METHODS = ["shiu-ahmad"] + list(HAND_EYE) + list(ROBOT_WORLD)
+OURS_ONLY = ["ml", "shiu-ahmad"]
+METHODS = OURS_ONLY + list(HAND_EYE) + list(ROBOT_WORLD)
 CONFIGS = [
     # label, stations, sensor rot deg, sensor trans mm, robot rot deg, robot trans mm
     ("20 st., sensor 0.1°/1 mm, robot 0.01°/0.1 mm", 20, 0.1, 1.0, 0.01, 0.1),
@@ -140,7 +141,7 @@ def main():
                     cq[m][1] += t * t
             for m in METHODS:
                 s_r, s_t = (math.sqrt(v / args.seeds) for v in sq[m])
-                if m == "shiu-ahmad":
+                if m in OURS_ONLY:
                     print(f"| {setup} | {label} | {m} | {s_r:.4f} | – | – | {s_t:.3f} | – | – | – |")
                     continue
                 good = max(args.seeds - fails[m], 1)
@@ -183,7 +184,7 @@ def main():
                 r, t = error(x, x_true)
                 bad_cv[m] += (math.radians(r) > 1e-6 or t * 1e-3 > 1e-6)
         for m in METHODS:
-            print(f"| {setup} | {m} | {bad_ours[m]} | {bad_cv[m] if m != 'shiu-ahmad' else '–'} |")
+            print(f"| {setup} | {m} | {bad_ours[m]} | {bad_cv[m] if m not in OURS_ONLY else '–'} |")
     return 0 if worst <= 1.1 else 1
 
 
