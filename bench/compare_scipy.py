@@ -22,13 +22,12 @@ import subprocess
 import sys
 import tempfile
 
-import cv2
 import numpy as np
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_opencv import error, read_stations  # noqa: E402
+from compare_opencv import error, opencv_solutions, read_stations  # noqa: E402
 
 
 def reference(stations, setup, sr, st, x0):
@@ -66,14 +65,9 @@ def reference(stations, setup, sr, st, x0):
 
 
 def park(stations, setup):
-    t6 = [p[0] if setup == "eye-in-hand" else np.linalg.inv(p[0]) for p in stations]
-    obj = [p[1] for p in stations]
-    r, t = cv2.calibrateHandEye([m[:3, :3] for m in t6], [m[:3, 3].reshape(3, 1) for m in t6],
-                                [m[:3, :3] for m in obj], [m[:3, 3].reshape(3, 1) for m in obj],
-                                method=cv2.CALIB_HAND_EYE_PARK)
-    x = np.eye(4)
-    x[:3, :3] = r
-    x[:3, 3] = t.ravel()
+    x = opencv_solutions(stations, setup)["park"]
+    if x is None:
+        raise RuntimeError("OpenCV's Park failed; the reference needs a starting point")
     return x
 
 
