@@ -216,122 +216,120 @@ impl Solver for MaximumLikelihood {
 }
 
 fn solve_in_order(problem: &Problem) -> Result<Solution, String> {
-    {
-        let obs = observations(problem);
-        let spec = problem.noise;
-        let n = obs.len();
-        let all = vec![true; n];
-        // 1. The better of two closed forms.
-        let starts: Vec<(Transform, Transform)> = [ParkMartin.solve(problem), Shah.solve(problem)]
-            .into_iter()
-            .flatten()
-            .map(|s| {
-                let z = s.target.or_else(|| {
-                    Transform::mean(
-                        &problem
-                            .robot_poses
-                            .iter()
-                            .zip(problem.stations)
-                            .map(|(t6, st)| *t6 * s.transform * st.sensor_T_target)
-                            .collect::<Vec<_>>(),
-                    )
-                });
-                (s.transform.inverse(), z.unwrap_or_else(Transform::identity))
-            })
-            .collect();
-        let score = |w: &Transform, z: &Transform| {
-            let res = refine::residuals(&obs, w, z);
-            let noise = estimate(&res, &all, true, &spec);
-            let info = refine::information(&obs, w, z, &noise);
-            median(mahalanobis(&res, &info))
-        };
-        let (w0, z0) = starts
-            .into_iter()
-            .map(|(w, z)| (score(&w, &z), w, z))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, w, z)| (w, z))
-            .ok_or("no closed form to start from")?;
-        // 2. A first fit of all stations under a robust noise estimate.
-        let noise0 = estimate(&refine::residuals(&obs, &w0, &z0), &all, true, &spec);
-        let info0 = refine::information(&obs, &w0, &z0, &noise0);
-        let ones = vec![1.0; n];
-        let first = refine::fit(&obs, &info0, &ones, w0, z0);
-        // 3. Does any station look bad?
-        let res1 = refine::residuals(&obs, &first.w, &first.z);
-        let robust = estimate(&res1, &all, true, &spec);
-        let info_r = refine::information(&obs, &first.w, &first.z, &robust);
-        // Good data exceed the threshold by chance in one station of a thousand; only more than
-        // chance allows (three standard deviations of the binomial count, and at least two) is
-        // suspicious enough to search for a consensus.
-        let exceeding = mahalanobis(&res1, &info_r)
-            .iter()
-            .filter(|&&s| s > OUTLIER_CHI2)
-            .count() as f64;
-        let chance = 1e-3 * n as f64;
-        let suspect = exceeding >= 2.0 && exceeding > chance + 3.0 * chance.sqrt();
-        let (mut w, mut z, mut inliers) = (first.w, first.z, all.clone());
-        let mut used_ransac = false;
-        if suspect
-            && n > 3
-            && let Some((wh, zh)) = ransac(problem, &obs, &robust)
-        {
-            used_ransac = true;
-            let res = refine::residuals(&obs, &wh, &zh);
-            let s_noise = estimate(&res, &all, true, &spec);
-            let info = refine::information(&obs, &wh, &zh, &s_noise);
-            let scale = if spec.sensor_rot.is_some() && spec.sensor_trans.is_some() {
-                1.0
-            } else {
-                (median(mahalanobis(&res, &info)) / MEDIAN_CHI2_6).max(1e-300)
-            };
-            inliers = mahalanobis(&res, &info)
-                .iter()
-                .map(|&s| s / scale <= OUTLIER_CHI2)
-                .collect();
-            (w, z) = (wh, zh);
-        }
-        // 4. Fit the inliers with the noise they show, then settle the outliers once more.
-        let mut result = None;
-        for round in 0..2 {
-            if inliers.iter().filter(|&&i| i).count() < 3 {
-                return Err("fewer than 3 stations agree with each other".into());
-            }
-            let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
-            let noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
-            let f = refine::fit(&obs, &refine::information(&obs, &w, &z, &noise), &weights, w, z);
-            (w, z) = (f.w, f.z);
-            let res = refine::residuals(&obs, &w, &z);
-            let noise = estimate(&res, &inliers, false, &spec);
-            let info = refine::information(&obs, &w, &z, &noise);
-            let next: Vec<bool> = mahalanobis(&res, &info).iter().map(|&v| v <= OUTLIER_CHI2).collect();
-            let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3 || round == 1;
-            // The covariance is taken with the noise the inliers show at the optimum.
-            let normal = refine::normal_matrix(&obs, &info, &weights, &w, &z);
-            result = Some((refine::Fit { normal, ..f }, noise, inliers.clone()));
-            if settled {
-                break;
-            }
-            inliers = next;
-        }
-        let (f, noise, inliers) = result.ok_or("refinement did not run")?;
-        let refinement = Refinement {
-            noise,
-            noise_estimated: spec.sensor_rot.is_none() || spec.sensor_trans.is_none(),
-            uncertainty: refine::uncertainty(&f),
-            outliers: inliers
-                .iter()
-                .enumerate()
-                .filter(|(_, i)| !**i)
-                .map(|(k, _)| k)
-                .collect(),
-            ransac: used_ransac,
-            iterations: f.iterations,
-        };
-        Ok(Solution {
-            transform: f.w.inverse(),
-            target: Some(f.z),
-            notes: vec![],
-            refinement: Some(refinement),
+    let obs = observations(problem);
+    let spec = problem.noise;
+    let n = obs.len();
+    let all = vec![true; n];
+    // 1. The better of two closed forms.
+    let starts: Vec<(Transform, Transform)> = [ParkMartin.solve(problem), Shah.solve(problem)]
+        .into_iter()
+        .flatten()
+        .map(|s| {
+            let z = s.target.or_else(|| {
+                Transform::mean(
+                    &problem
+                        .robot_poses
+                        .iter()
+                        .zip(problem.stations)
+                        .map(|(t6, st)| *t6 * s.transform * st.sensor_T_target)
+                        .collect::<Vec<_>>(),
+                )
+            });
+            (s.transform.inverse(), z.unwrap_or_else(Transform::identity))
         })
+        .collect();
+    let score = |w: &Transform, z: &Transform| {
+        let res = refine::residuals(&obs, w, z);
+        let noise = estimate(&res, &all, true, &spec);
+        let info = refine::information(&obs, w, z, &noise);
+        median(mahalanobis(&res, &info))
+    };
+    let (w0, z0) = starts
+        .into_iter()
+        .map(|(w, z)| (score(&w, &z), w, z))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, w, z)| (w, z))
+        .ok_or("no closed form to start from")?;
+    // 2. A first fit of all stations under a robust noise estimate.
+    let noise0 = estimate(&refine::residuals(&obs, &w0, &z0), &all, true, &spec);
+    let info0 = refine::information(&obs, &w0, &z0, &noise0);
+    let ones = vec![1.0; n];
+    let first = refine::fit(&obs, &info0, &ones, w0, z0);
+    // 3. Does any station look bad?
+    let res1 = refine::residuals(&obs, &first.w, &first.z);
+    let robust = estimate(&res1, &all, true, &spec);
+    let info_r = refine::information(&obs, &first.w, &first.z, &robust);
+    // Good data exceed the threshold by chance in one station of a thousand; only more than
+    // chance allows (three standard deviations of the binomial count, and at least two) is
+    // suspicious enough to search for a consensus.
+    let exceeding = mahalanobis(&res1, &info_r)
+        .iter()
+        .filter(|&&s| s > OUTLIER_CHI2)
+        .count() as f64;
+    let chance = 1e-3 * n as f64;
+    let suspect = exceeding >= 2.0 && exceeding > chance + 3.0 * chance.sqrt();
+    let (mut w, mut z, mut inliers) = (first.w, first.z, all.clone());
+    let mut used_ransac = false;
+    if suspect
+        && n > 3
+        && let Some((wh, zh)) = ransac(problem, &obs, &robust)
+    {
+        used_ransac = true;
+        let res = refine::residuals(&obs, &wh, &zh);
+        let s_noise = estimate(&res, &all, true, &spec);
+        let info = refine::information(&obs, &wh, &zh, &s_noise);
+        let scale = if spec.sensor_rot.is_some() && spec.sensor_trans.is_some() {
+            1.0
+        } else {
+            (median(mahalanobis(&res, &info)) / MEDIAN_CHI2_6).max(1e-300)
+        };
+        inliers = mahalanobis(&res, &info)
+            .iter()
+            .map(|&s| s / scale <= OUTLIER_CHI2)
+            .collect();
+        (w, z) = (wh, zh);
     }
+    // 4. Fit the inliers with the noise they show, then settle the outliers once more.
+    let mut result = None;
+    for round in 0..2 {
+        if inliers.iter().filter(|&&i| i).count() < 3 {
+            return Err("fewer than 3 stations agree with each other".into());
+        }
+        let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
+        let noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
+        let f = refine::fit(&obs, &refine::information(&obs, &w, &z, &noise), &weights, w, z);
+        (w, z) = (f.w, f.z);
+        let res = refine::residuals(&obs, &w, &z);
+        let noise = estimate(&res, &inliers, false, &spec);
+        let info = refine::information(&obs, &w, &z, &noise);
+        let next: Vec<bool> = mahalanobis(&res, &info).iter().map(|&v| v <= OUTLIER_CHI2).collect();
+        let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3 || round == 1;
+        // The covariance is taken with the noise the inliers show at the optimum.
+        let normal = refine::normal_matrix(&obs, &info, &weights, &w, &z);
+        result = Some((refine::Fit { normal, ..f }, noise, inliers.clone()));
+        if settled {
+            break;
+        }
+        inliers = next;
+    }
+    let (f, noise, inliers) = result.ok_or("refinement did not run")?;
+    let refinement = Refinement {
+        noise,
+        noise_estimated: spec.sensor_rot.is_none() || spec.sensor_trans.is_none(),
+        uncertainty: refine::uncertainty(&f),
+        outliers: inliers
+            .iter()
+            .enumerate()
+            .filter(|(_, i)| !**i)
+            .map(|(k, _)| k)
+            .collect(),
+        ransac: used_ransac,
+        iterations: f.iterations,
+    };
+    Ok(Solution {
+        transform: f.w.inverse(),
+        target: Some(f.z),
+        notes: vec![],
+        refinement: Some(refinement),
+    })
 }
