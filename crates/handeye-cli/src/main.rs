@@ -17,6 +17,8 @@ use std::process::ExitCode;
 const EXIT_NOT_UNIQUE: u8 = 3;
 /// Exit status for bad input or any other failure.
 const EXIT_FAILURE: u8 = 1;
+/// Exit status for a command line that cannot be carried out (as clap uses for its own errors).
+const EXIT_USAGE: u8 = 2;
 
 const EXIT_HELP: &str = "Exit status: 0 success; 1 bad input (FILE:LINE: what is wrong) or other failure; \
 2 bad command line; 3 the motions do not determine the answer (all rotation axes parallel, or no rotation).";
@@ -51,6 +53,12 @@ enum Format {
     Text,
     /// One JSON object on stdout.
     Json,
+    /// The JSON report's keys, as YAML.
+    Yaml,
+    /// A ROS 2 static_transform_publisher command and launch snippet publishing X.
+    Ros2,
+    /// A URDF fixed joint placing the sensor by X.
+    Urdf,
 }
 
 #[derive(Subcommand)]
@@ -71,6 +79,12 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
+        /// Parent frame name for --format ros2|urdf (default: tool0 eye-in-hand, base_link eye-to-hand).
+        #[arg(long)]
+        parent_frame: Option<String>,
+        /// Child frame name for --format ros2|urdf (default: camera).
+        #[arg(long, default_value = "camera")]
+        child_frame: String,
         /// Leave out motions that rotate less than this, degrees.
         #[arg(long, default_value_t = handeye::calibration::DEFAULT_MIN_MOTION_ANGLE_DEG, value_parser = parse_non_negative)]
         min_rotation_deg: f64,
@@ -195,6 +209,8 @@ fn main() -> ExitCode {
             setup,
             method,
             format,
+            parent_frame,
+            child_frame,
             min_rotation_deg,
             rot_noise_deg,
             trans_noise_mm,
@@ -211,7 +227,19 @@ fn main() -> ExitCode {
                 },
                 ..Default::default()
             };
-            solve(&file, setup.into(), method, &options, format)
+            let setup: Setup = setup.into();
+            let parent = parent_frame.unwrap_or_else(|| {
+                match setup {
+                    Setup::EyeInHand => "tool0",
+                    Setup::EyeToHand => "base_link",
+                }
+                .to_string()
+            });
+            let frames = output::Frames {
+                parent: &parent,
+                child: &child_frame,
+            };
+            solve(&file, setup, method, &options, format, &frames)
         }
         Command::Simulate {
             stations,
@@ -283,7 +311,14 @@ fn solve(
     method: MethodChoice,
     options: &SolveOptions,
     format: Format,
+    frames: &output::Frames,
 ) -> Result<(), Failure> {
+    if matches!(method, MethodChoice::All) && matches!(format, Format::Ros2 | Format::Urdf) {
+        return Err(Failure {
+            status: EXIT_USAGE,
+            message: "--format ros2 and urdf publish one transform: pick one --method, not all".into(),
+        });
+    }
     let data = input::read_stations(file)?;
     let (text, warnings) = match method {
         MethodChoice::One(method) => {
@@ -291,7 +326,10 @@ fn solve(
             let calibration = calibrate(&data.stations, setup, &options).map_err(|e| failure(&data, e))?;
             let text = match format {
                 Format::Json => pretty(&output::json_report(&calibration))?,
+                Format::Yaml => yaml(&output::json_report(&calibration))?,
                 Format::Text => output::text_report(&calibration),
+                Format::Ros2 => output::ros2_report(&calibration, frames),
+                Format::Urdf => output::urdf_report(&calibration, frames),
             };
             (text, calibration.warnings)
         }
@@ -305,18 +343,23 @@ fn solve(
                 .unwrap_or_default();
             let text = match format {
                 Format::Json => pretty(&output::json_comparison(&all))?,
-                Format::Text => output::text_comparison(&all),
+                Format::Yaml => yaml(&output::json_comparison(&all))?,
+                Format::Text | Format::Ros2 | Format::Urdf => output::text_comparison(&all),
             };
             (text, warnings)
         }
     };
     write_stdout(&text)?;
-    if matches!(format, Format::Json) {
+    if !matches!(format, Format::Text) {
         for w in &warnings {
             eprintln!("handeye: warning: {}", w.message);
         }
     }
     Ok(())
+}
+
+fn yaml(value: &serde_json::Value) -> anyhow::Result<String> {
+    yaml_serde::to_string(value).context("formatting the YAML report")
 }
 
 fn pretty(value: &serde_json::Value) -> anyhow::Result<String> {

@@ -687,3 +687,85 @@ fn other_methods_report_no_uncertainty() {
     assert!(got["uncertainty"].is_null() && got["noise"].is_null());
     assert_eq!(got["outliers"], serde_json::json!([]));
 }
+
+/// YAML, ROS 2 and URDF carry the same numbers as the JSON report.
+#[test]
+fn every_output_format_carries_the_same_transform() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(
+        dir.path(),
+        "eye-to-hand",
+        &["--rot-noise-deg", "0.1", "--trans-noise-mm", "1"],
+    );
+    let run = |args: &[&str]| {
+        let out = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args(["--setup", "eye-to-hand"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let json: Value = serde_json::from_str(&run(&["--format", "json"])).unwrap();
+    let x = matrix(&json["transform"]);
+    // YAML: the same keys and the same values.
+    let yaml: Value = yaml_serde::from_str(&run(&["--format", "yaml"])).unwrap();
+    assert_eq!(yaml, json);
+    // ROS 2: translation and quaternion in the static_transform_publisher arguments.
+    let ros = run(&["--format", "ros2", "--parent-frame", "world", "--child-frame", "cam0"]);
+    let line = ros
+        .lines()
+        .find(|l| l.starts_with("ros2 run tf2_ros static_transform_publisher"))
+        .unwrap();
+    let words: Vec<&str> = line.split(' ').collect();
+    let arg = |name: &str| words[words.iter().position(|w| *w == name).unwrap() + 1];
+    let num = |name: &str| arg(name).parse::<f64>().unwrap();
+    let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        num("--qw"),
+        num("--qx"),
+        num("--qy"),
+        num("--qz"),
+    ));
+    let r = q.to_rotation_matrix();
+    for i in 0..3 {
+        assert!((num(["--x", "--y", "--z"][i]) - x[(i, 3)]).abs() < 1e-15);
+        for j in 0..3 {
+            assert!((r[(i, j)] - x[(i, j)]).abs() < 1e-12);
+        }
+    }
+    assert_eq!((arg("--frame-id"), arg("--child-frame-id")), ("world", "cam0"));
+    assert!(ros.contains("executable='static_transform_publisher'"));
+    // URDF: xyz and fixed-axis rpy, R = Rz(yaw) Ry(pitch) Rx(roll).
+    let urdf = run(&["--format", "urdf"]);
+    let attr = |name: &str| -> Vec<f64> {
+        let start = urdf.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+        let end = start + urdf[start..].find('"').unwrap();
+        urdf[start..end].split(' ').map(|v| v.parse().unwrap()).collect()
+    };
+    let (xyz, rpy) = (attr("xyz"), attr("rpy"));
+    let r = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), rpy[2])
+        * nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::y_axis(), rpy[1])
+        * nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), rpy[0]);
+    for i in 0..3 {
+        assert!((xyz[i] - x[(i, 3)]).abs() < 1e-15);
+        for j in 0..3 {
+            assert!((r[(i, j)] - x[(i, j)]).abs() < 1e-12, "rpy {rpy:?}");
+        }
+    }
+    assert!(urdf.contains("<parent link=\"base_link\"/>") && urdf.contains("<child link=\"camera\"/>"));
+    // One transform per ROS output: not with --method all.
+    handeye()
+        .arg("solve")
+        .arg(&csv)
+        .args(["--method", "all", "--format", "urdf"])
+        .assert()
+        .code(2);
+    let all: Value = yaml_serde::from_str(&run(&["--method", "all", "--format", "yaml"])).unwrap();
+    assert_eq!(all.as_array().unwrap().len(), 9);
+}
