@@ -1,12 +1,12 @@
 //! Reading stations from CSV or JSON files. Every error names the file and line.
 
 use handeye::{Station, Transform};
-use nalgebra::Vector3;
+use nalgebra::{Rotation3, Vector3};
 use serde_json::value::RawValue;
 use std::fmt;
 use std::path::Path;
 
-/// The input columns, in the order the contract lists them.
+/// The input columns of the core format, in the order the contract lists them.
 pub const COLUMNS: [&str; 14] = [
     "robot_tx",
     "robot_ty",
@@ -23,6 +23,71 @@ pub const COLUMNS: [&str; 14] = [
     "sensor_qy",
     "sensor_qz",
 ];
+
+/// How the robot pose columns are written: the core format, or a controller's own convention.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RobotFormat {
+    /// `robot_tx robot_ty robot_tz` (m) and `robot_qw robot_qx robot_qy robot_qz` (unit quaternion).
+    Quaternion,
+    /// Universal Robots: `robot_x robot_y robot_z` (m) and `robot_rx robot_ry robot_rz`, the rotation
+    /// vector (axis times angle, rad) that the controller's TCP pose shows.
+    Ur,
+    /// KUKA: `robot_X robot_Y robot_Z` (mm) and `robot_A robot_B robot_C` (deg), R = Rz(A)·Ry(B)·Rx(C).
+    Kuka,
+    /// ABB: `robot_x robot_y robot_z` (mm) and `robot_q1 robot_q2 robot_q3 robot_q4`, the quaternion
+    /// w x y z of RAPID's orient.
+    Abb,
+    /// FANUC: `robot_X robot_Y robot_Z` (mm) and `robot_W robot_P robot_R` (deg), rotations about the
+    /// fixed X, Y and Z axes in that order: R = Rz(R)·Ry(P)·Rx(W).
+    Fanuc,
+}
+
+impl RobotFormat {
+    /// The robot pose columns this format reads.
+    pub fn columns(self) -> &'static [&'static str] {
+        match self {
+            RobotFormat::Quaternion => &COLUMNS[..7],
+            RobotFormat::Ur => &["robot_x", "robot_y", "robot_z", "robot_rx", "robot_ry", "robot_rz"],
+            RobotFormat::Kuka => &["robot_X", "robot_Y", "robot_Z", "robot_A", "robot_B", "robot_C"],
+            RobotFormat::Abb => &[
+                "robot_x", "robot_y", "robot_z", "robot_q1", "robot_q2", "robot_q3", "robot_q4",
+            ],
+            RobotFormat::Fanuc => &["robot_X", "robot_Y", "robot_Z", "robot_W", "robot_P", "robot_R"],
+        }
+    }
+
+    /// All columns of a station file in this format: the robot's, then the core sensor columns.
+    pub fn all_columns(self) -> Vec<&'static str> {
+        self.columns().iter().chain(&COLUMNS[7..]).copied().collect()
+    }
+
+    /// `base_T_gripper` from this format's values (in [`RobotFormat::columns`] order).
+    pub fn pose(self, v: &[f64]) -> Result<Transform, String> {
+        let mm = Vector3::new(v[0], v[1], v[2]) * 1e-3;
+        let m = Vector3::new(v[0], v[1], v[2]);
+        let euler_zyx = |z: f64, y: f64, x: f64| {
+            *(Rotation3::from_axis_angle(&Vector3::z_axis(), z.to_radians())
+                * Rotation3::from_axis_angle(&Vector3::y_axis(), y.to_radians())
+                * Rotation3::from_axis_angle(&Vector3::x_axis(), x.to_radians()))
+            .matrix()
+        };
+        let quaternion = |t, q: [f64; 4], names: &str| {
+            Transform::from_quaternion(t, q).map_err(|e| format!("robot quaternion ({names}): {e}"))
+        };
+        match self {
+            RobotFormat::Quaternion => {
+                quaternion(m, [v[3], v[4], v[5], v[6]], "robot_qw, robot_qx, robot_qy, robot_qz")
+            }
+            RobotFormat::Ur => Ok(Transform::new(
+                *Rotation3::new(Vector3::new(v[3], v[4], v[5])).matrix(),
+                m,
+            )),
+            RobotFormat::Kuka => Ok(Transform::new(euler_zyx(v[3], v[4], v[5]), mm)),
+            RobotFormat::Abb => quaternion(mm, [v[3], v[4], v[5], v[6]], "robot_q1, robot_q2, robot_q3, robot_q4"),
+            RobotFormat::Fanuc => Ok(Transform::new(euler_zyx(v[5], v[4], v[3]), mm)),
+        }
+    }
+}
 
 /// An input problem: `FILE:LINE: message`.
 #[derive(Debug, Clone, PartialEq)]
@@ -70,18 +135,15 @@ impl StationFile {
     }
 }
 
-/// Builds a station from the 14 values in [`COLUMNS`] order.
-fn station_from(v: &[f64; 14]) -> Result<Station, String> {
-    let pose = |o: usize, who: &str| {
-        Transform::from_quaternion(
-            Vector3::new(v[o], v[o + 1], v[o + 2]),
-            [v[o + 3], v[o + 4], v[o + 5], v[o + 6]],
-        )
-        .map_err(|e| format!("{who} quaternion ({who}_qw, {who}_qx, {who}_qy, {who}_qz): {e}"))
-    };
+/// Builds a station from the values of [`RobotFormat::all_columns`], in that order.
+fn station_from(format: RobotFormat, v: &[f64]) -> Result<Station, String> {
+    let n = format.columns().len();
+    let s = &v[n..];
+    let sensor = Transform::from_quaternion(Vector3::new(s[0], s[1], s[2]), [s[3], s[4], s[5], s[6]])
+        .map_err(|e| format!("sensor quaternion (sensor_qw, sensor_qx, sensor_qy, sensor_qz): {e}"))?;
     Ok(Station {
-        base_T_gripper: pose(0, "robot")?,
-        sensor_T_target: pose(7, "sensor")?,
+        base_T_gripper: format.pose(&v[..n])?,
+        sensor_T_target: sensor,
     })
 }
 
@@ -94,7 +156,7 @@ fn finite(text: &str, column: &str) -> Result<f64, String> {
 }
 
 /// Reads a station file: `.json` by its extension, CSV otherwise.
-pub fn read_stations(path: &Path) -> Result<StationFile, InputError> {
+pub fn read_stations(path: &Path, format: RobotFormat) -> Result<StationFile, InputError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| InputError {
         file: file.clone(),
@@ -103,15 +165,16 @@ pub fn read_stations(path: &Path) -> Result<StationFile, InputError> {
     })?;
     let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     if is_json {
-        parse_json(&file, &text)
+        parse_json(&file, &text, format)
     } else {
-        parse_csv(&file, &text)
+        parse_csv(&file, &text, format)
     }
 }
 
 /// Parses CSV text: a header naming the columns (any order, extra columns ignored), one station per row.
 /// Lines starting with `#` are comments.
-pub fn parse_csv(file: &str, text: &str) -> Result<StationFile, InputError> {
+pub fn parse_csv(file: &str, text: &str, format: RobotFormat) -> Result<StationFile, InputError> {
+    let columns = format.all_columns();
     let err = |line: Option<usize>, message: String| InputError {
         file: file.to_string(),
         line,
@@ -138,8 +201,8 @@ pub fn parse_csv(file: &str, text: &str) -> Result<StationFile, InputError> {
             "empty file: expected a header line naming the columns".into(),
         ));
     }
-    let mut index = [0usize; 14];
-    for (k, name) in COLUMNS.iter().enumerate() {
+    let mut index = vec![0usize; columns.len()];
+    for (k, name) in columns.iter().enumerate() {
         let found: Vec<usize> = headers
             .iter()
             .enumerate()
@@ -189,20 +252,21 @@ pub fn parse_csv(file: &str, text: &str) -> Result<StationFile, InputError> {
                 ),
             ));
         }
-        let mut values = [0.0; 14];
+        let mut values = vec![0.0; columns.len()];
         for (k, &i) in index.iter().enumerate() {
-            values[k] = finite(&record[i], COLUMNS[k]).map_err(|m| err(Some(line), m))?;
+            values[k] = finite(&record[i], columns[k]).map_err(|m| err(Some(line), m))?;
         }
         out.stations
-            .push(station_from(&values).map_err(|m| err(Some(line), m))?);
+            .push(station_from(format, &values).map_err(|m| err(Some(line), m))?);
         out.lines.push(line);
         out.last_line = line;
     }
     Ok(out)
 }
 
-/// Parses JSON text: an array of objects with the [`COLUMNS`] as keys, or `{"stations": [...]}`.
-pub fn parse_json(file: &str, text: &str) -> Result<StationFile, InputError> {
+/// Parses JSON text: an array of objects with the format's columns as keys, or `{"stations": [...]}`.
+pub fn parse_json(file: &str, text: &str, format: RobotFormat) -> Result<StationFile, InputError> {
+    let columns = format.all_columns();
     let err = |line: Option<usize>, message: String| InputError {
         file: file.to_string(),
         line,
@@ -246,8 +310,8 @@ pub fn parse_json(file: &str, text: &str) -> Result<StationFile, InputError> {
                 "a station must be an object with keys robot_tx … sensor_qz".into(),
             )
         })?;
-        let mut values = [0.0; 14];
-        for (k, name) in COLUMNS.iter().enumerate() {
+        let mut values = vec![0.0; columns.len()];
+        for (k, name) in columns.iter().enumerate() {
             values[k] = match object.get(*name) {
                 None => return Err(err(Some(line), format!("missing key '{name}'"))),
                 Some(serde_json::Value::Number(n)) => n
@@ -261,7 +325,7 @@ pub fn parse_json(file: &str, text: &str) -> Result<StationFile, InputError> {
             };
         }
         out.stations
-            .push(station_from(&values).map_err(|m| err(Some(line), m))?);
+            .push(station_from(format, &values).map_err(|m| err(Some(line), m))?);
         out.lines.push(line);
         out.last_line = line;
     }
@@ -274,11 +338,77 @@ mod tests {
 
     const HEADER: &str = "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";
 
+    /// Worked examples, one per controller convention: a rotation of 90° about base z, then one
+    /// whose axis and angle are known in closed form.
+    #[test]
+    fn vendor_conventions() {
+        let rz90 = nalgebra::Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        let close = |t: &Transform, r: &nalgebra::Matrix3<f64>, p: [f64; 3]| {
+            assert!((t.rotation - r).abs().max() < 1e-15, "{}", t.rotation);
+            assert!((t.translation - Vector3::from(p)).norm() < 1e-15, "{}", t.translation);
+        };
+        let h = std::f64::consts::FRAC_PI_2;
+        close(
+            &RobotFormat::Ur.pose(&[0.1, 0.2, 0.3, 0.0, 0.0, h]).unwrap(),
+            &rz90,
+            [0.1, 0.2, 0.3],
+        );
+        close(
+            &RobotFormat::Kuka.pose(&[100.0, 200.0, 300.0, 90.0, 0.0, 0.0]).unwrap(),
+            &rz90,
+            [0.1, 0.2, 0.3],
+        );
+        let s = 0.5f64.sqrt();
+        close(
+            &RobotFormat::Abb.pose(&[100.0, 200.0, 300.0, s, 0.0, 0.0, s]).unwrap(),
+            &rz90,
+            [0.1, 0.2, 0.3],
+        );
+        close(
+            &RobotFormat::Fanuc.pose(&[100.0, 200.0, 300.0, 0.0, 0.0, 90.0]).unwrap(),
+            &rz90,
+            [0.1, 0.2, 0.3],
+        );
+        // KUKA A, B, C = 0, 90, 0 is a quarter turn about y; FANUC W, P, R = 90, 0, 0 one about x.
+        let ry90 = nalgebra::Matrix3::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0);
+        let rx90 = nalgebra::Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0);
+        close(
+            &RobotFormat::Kuka.pose(&[0.0, 0.0, 0.0, 0.0, 90.0, 0.0]).unwrap(),
+            &ry90,
+            [0.0; 3],
+        );
+        close(
+            &RobotFormat::Fanuc.pose(&[0.0, 0.0, 0.0, 90.0, 0.0, 0.0]).unwrap(),
+            &rx90,
+            [0.0; 3],
+        );
+        // Order matters: KUKA (A, B, C) = (90, 90, 0) is Rz(90)·Ry(90), not Ry(90)·Rz(90).
+        close(
+            &RobotFormat::Kuka.pose(&[0.0, 0.0, 0.0, 90.0, 90.0, 0.0]).unwrap(),
+            &(rz90 * ry90),
+            [0.0; 3],
+        );
+        // UR: the rotation vector (1, 1, 1)·(2π/3)/√3 is the cyclic permutation x → y → z.
+        let a = 2.0 * std::f64::consts::PI / 3.0 / 3f64.sqrt();
+        let cyclic = nalgebra::Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+        close(
+            &RobotFormat::Ur.pose(&[0.0, 0.0, 0.0, a, a, a]).unwrap(),
+            &cyclic,
+            [0.0; 3],
+        );
+        assert!(
+            RobotFormat::Abb
+                .pose(&[0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0])
+                .unwrap_err()
+                .contains("robot_q1")
+        );
+    }
+
     #[test]
     fn columns_in_any_order_and_extra_ignored() {
         let text = "note,sensor_qz,sensor_qy,sensor_qx,sensor_qw,sensor_tz,sensor_ty,sensor_tx,robot_qz,robot_qy,robot_qx,robot_qw,robot_tz,robot_ty,robot_tx\n\
                     a,0,0,0,1,3,2,1,0,0,0,1,0.3,0.2,0.1\n";
-        let f = parse_csv("f.csv", text).unwrap();
+        let f = parse_csv("f.csv", text, RobotFormat::Quaternion).unwrap();
         assert_eq!(f.lines, vec![2]);
         assert_eq!(f.stations[0].base_T_gripper.translation, Vector3::new(0.1, 0.2, 0.3));
         assert_eq!(f.stations[0].sensor_T_target.translation, Vector3::new(1.0, 2.0, 3.0));
@@ -287,19 +417,22 @@ mod tests {
     #[test]
     fn line_numbers_count_comments_and_blank_lines() {
         let text = format!("# comment\n{HEADER}\n\n0,0,0,1,0,0,0,0,0,0,1,0,0,0\n0,0,0,1,0,0,0,0,0,0,1,0,nan,0\n");
-        let e = parse_csv("f.csv", &text).unwrap_err();
+        let e = parse_csv("f.csv", &text, RobotFormat::Quaternion).unwrap_err();
         assert_eq!(e.to_string(), "f.csv:5: column sensor_qy: 'nan' is not a finite number");
     }
 
     #[test]
     fn json_lines_point_at_the_station() {
         let text = "[\n {\"robot_tx\":0,\"robot_ty\":0,\"robot_tz\":0,\"robot_qw\":1,\"robot_qx\":0,\"robot_qy\":0,\"robot_qz\":0,\n  \"sensor_tx\":0,\"sensor_ty\":0,\"sensor_tz\":0,\"sensor_qw\":1,\"sensor_qx\":0,\"sensor_qy\":0,\"sensor_qz\":0},\n {\"robot_tx\":0}\n]";
-        let e = parse_json("f.json", text).unwrap_err();
+        let e = parse_json("f.json", text, RobotFormat::Quaternion).unwrap_err();
         assert_eq!(e.to_string(), "f.json:4: missing key 'robot_ty'");
         let wrapped = format!(
             "{{\"stations\": {}}}",
             text[..text.rfind(',').unwrap()].to_string() + "]"
         );
-        assert_eq!(parse_json("f.json", &wrapped).unwrap().lines, vec![2]);
+        assert_eq!(
+            parse_json("f.json", &wrapped, RobotFormat::Quaternion).unwrap().lines,
+            vec![2]
+        );
     }
 }

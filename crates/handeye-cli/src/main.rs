@@ -72,6 +72,10 @@ enum Command {
         /// Where the sensor is.
         #[arg(long, value_enum, default_value = "eye-in-hand")]
         setup: SetupArg,
+        /// How the robot pose columns are written: the core quaternion columns, or a controller's own
+        /// convention (see README); the sensor columns stay as in the core format.
+        #[arg(long, value_enum, default_value = "quaternion")]
+        robot_format: input::RobotFormat,
         /// The solver: ml (maximum likelihood, with uncertainty and outlier rejection), shiu-ahmad, tsai,
         /// park, horaud, andreff, daniilidis (A X = X B), shah, li (A X = Z B), or all of them side by side.
         #[arg(long, default_value = "ml", value_parser = parse_method)]
@@ -207,6 +211,7 @@ fn main() -> ExitCode {
         Command::Solve {
             file,
             setup,
+            robot_format,
             method,
             format,
             parent_frame,
@@ -239,7 +244,11 @@ fn main() -> ExitCode {
                 parent: &parent,
                 child: &child_frame,
             };
-            solve(&file, setup, method, &options, format, &frames)
+            let input = Input {
+                file: &file,
+                robot_format,
+            };
+            solve(&input, setup, method, &options, format, &frames)
         }
         Command::Simulate {
             stations,
@@ -305,8 +314,14 @@ fn failure(data: &input::StationFile, e: HandEyeError) -> Failure {
     }
 }
 
+/// Where the stations come from and how they are written.
+struct Input<'a> {
+    file: &'a Path,
+    robot_format: input::RobotFormat,
+}
+
 fn solve(
-    file: &Path,
+    input: &Input,
     setup: Setup,
     method: MethodChoice,
     options: &SolveOptions,
@@ -319,7 +334,7 @@ fn solve(
             message: "--format ros2 and urdf publish one transform: pick one --method, not all".into(),
         });
     }
-    let data = input::read_stations(file)?;
+    let data = input::read_stations(input.file, input.robot_format)?;
     let (text, warnings) = match method {
         MethodChoice::One(method) => {
             let options = SolveOptions { method, ..*options };

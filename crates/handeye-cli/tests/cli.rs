@@ -769,3 +769,35 @@ fn every_output_format_carries_the_same_transform() {
     let all: Value = yaml_serde::from_str(&run(&["--method", "all", "--format", "yaml"])).unwrap();
     assert_eq!(all.as_array().unwrap().len(), 9);
 }
+
+#[test]
+fn robot_formats_name_their_own_columns() {
+    let dir = TempDir::new().unwrap();
+    let path = dir.path().join("core.csv");
+    std::fs::write(&path, format!("{HEADER}\n{ROW}\n{ROW}\n{ROW}\n")).unwrap();
+    for (format, column) in [
+        ("ur", "robot_x"),
+        ("kuka", "robot_X"),
+        ("abb", "robot_q1"),
+        ("fanuc", "robot_W"),
+    ] {
+        let out = handeye()
+            .arg("solve")
+            .arg(&path)
+            .args(["--robot-format", format])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{format}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!(":1: missing column '{column}'")),
+            "{format}: {err}"
+        );
+    }
+    handeye()
+        .arg("solve")
+        .arg(&path)
+        .args(["--robot-format", "staubli"])
+        .assert()
+        .code(2);
+}

@@ -262,3 +262,77 @@ fn every_method_on_real_data() {
         );
     }
 }
+
+/// The MoveIt recording rewritten in each controller's convention gives the same X as the core CSV.
+#[test]
+fn every_robot_format_gives_the_core_answer() {
+    let stations = csv_stations("moveit-eye-to-hand/stations.csv");
+    let core = solve("moveit-eye-to-hand/stations.csv");
+    let dir = tempfile::TempDir::new().unwrap();
+    let sensor_header = "sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";
+    for format in ["ur", "kuka", "abb", "fanuc"] {
+        let header = match format {
+            "ur" => "robot_x,robot_y,robot_z,robot_rx,robot_ry,robot_rz",
+            "kuka" => "robot_X,robot_Y,robot_Z,robot_A,robot_B,robot_C",
+            "abb" => "robot_x,robot_y,robot_z,robot_q1,robot_q2,robot_q3,robot_q4",
+            _ => "robot_X,robot_Y,robot_Z,robot_W,robot_P,robot_R",
+        };
+        let mut csv = format!("{header},{sensor_header}\n");
+        for (robot, sensor) in &stations {
+            let r = Rotation3::from_matrix_unchecked(robot.fixed_view::<3, 3>(0, 0).into_owned());
+            let t: Vector3<f64> = robot.fixed_view::<3, 1>(0, 3).into();
+            let (roll, pitch, yaw) = r.euler_angles();
+            let q = UnitQuaternion::from_rotation_matrix(&r);
+            let robot_fields: Vec<f64> = match format {
+                "ur" => [t.as_slice(), r.scaled_axis().as_slice()].concat(),
+                "kuka" => vec![
+                    t.x * 1e3,
+                    t.y * 1e3,
+                    t.z * 1e3,
+                    yaw.to_degrees(),
+                    pitch.to_degrees(),
+                    roll.to_degrees(),
+                ],
+                "abb" => vec![t.x * 1e3, t.y * 1e3, t.z * 1e3, q.w, q.i, q.j, q.k],
+                _ => vec![
+                    t.x * 1e3,
+                    t.y * 1e3,
+                    t.z * 1e3,
+                    roll.to_degrees(),
+                    pitch.to_degrees(),
+                    yaw.to_degrees(),
+                ],
+            };
+            let s = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+                sensor.fixed_view::<3, 3>(0, 0).into_owned(),
+            ));
+            let sensor_fields = [sensor[(0, 3)], sensor[(1, 3)], sensor[(2, 3)], s.w, s.i, s.j, s.k];
+            let all: Vec<String> = robot_fields.iter().chain(&sensor_fields).map(f64::to_string).collect();
+            csv.push_str(&(all.join(",") + "\n"));
+        }
+        let path = dir.path().join(format!("{format}.csv"));
+        std::fs::write(&path, csv).unwrap();
+        let out = Command::cargo_bin("handeye")
+            .unwrap()
+            .arg("solve")
+            .arg(&path)
+            .args(["--setup", "eye-to-hand", "--format", "json", "--robot-format", format])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{format}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+        // Entry-wise: an angle from acos near zero would only be good to ~1e-8 rad itself.
+        let dr = (rotation_of(&got["transform"]) - rotation_of(&core["transform"]))
+            .abs()
+            .max();
+        let dt = (translation_of(&got["transform"]) - translation_of(&core["transform"])).norm();
+        assert!(
+            dr < 1e-12 && dt < 1e-12,
+            "{format}: {dr:e} (rotation entries), {dt:e} m"
+        );
+    }
+}
