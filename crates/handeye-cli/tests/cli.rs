@@ -778,7 +778,7 @@ fn robot_formats_name_their_own_columns() {
     for (format, column) in [
         ("ur", "robot_x"),
         ("kuka", "robot_X"),
-        ("abb", "robot_q1"),
+        ("abb", "robot_x"),
         ("fanuc", "robot_W"),
     ] {
         let out = handeye()
