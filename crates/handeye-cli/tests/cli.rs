@@ -779,7 +779,7 @@ fn robot_formats_name_their_own_columns() {
         ("ur", "robot_x"),
         ("kuka", "robot_X"),
         ("abb", "robot_x"),
-        ("fanuc", "robot_W"),
+        ("fanuc", "robot_X"),
     ] {
         let out = handeye()
             .arg("solve")
