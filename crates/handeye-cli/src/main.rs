@@ -105,6 +105,21 @@ enum Command {
         #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
         robot_trans_noise_mm: f64,
     },
+    /// Diagnose a station file before trusting an answer: coverage, parallel axes, unit and convention
+    /// mistakes, bad stations. Exits 0 whatever the verdict (it is in the output); 1 on unreadable input.
+    Check {
+        /// Station file, as for solve.
+        file: PathBuf,
+        /// Where the sensor is.
+        #[arg(long, value_enum, default_value = "eye-in-hand")]
+        setup: SetupArg,
+        /// How the robot pose columns are written (as for solve).
+        #[arg(long, value_enum, default_value = "quaternion")]
+        robot_format: input::RobotFormat,
+        /// Output format: text or json.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
     /// Write a simulated run (the same CSV format) and its true transforms.
     Simulate {
         /// Number of stations.
@@ -250,6 +265,19 @@ fn main() -> ExitCode {
             };
             solve(&input, setup, method, &options, format, &frames)
         }
+        Command::Check {
+            file,
+            setup,
+            robot_format,
+            format,
+        } => check(
+            &Input {
+                file: &file,
+                robot_format,
+            },
+            setup.into(),
+            format,
+        ),
         Command::Simulate {
             stations,
             setup,
@@ -370,6 +398,24 @@ fn solve(
             eprintln!("handeye: warning: {}", w.message);
         }
     }
+    Ok(())
+}
+
+fn check(input: &Input, setup: Setup, format: Format) -> Result<(), Failure> {
+    let data = input::read_stations(input.file, input.robot_format)?;
+    let diagnosis = handeye::diagnosis::diagnose(&data.stations, setup);
+    let text = match format {
+        Format::Json => pretty(&output::check_json(&diagnosis, setup))?,
+        Format::Yaml => yaml(&output::check_json(&diagnosis, setup))?,
+        Format::Text => output::check_text(&diagnosis, setup),
+        Format::Ros2 | Format::Urdf => {
+            return Err(Failure {
+                status: EXIT_USAGE,
+                message: "check reports as text, json or yaml".into(),
+            });
+        }
+    };
+    write_stdout(&text)?;
     Ok(())
 }
 

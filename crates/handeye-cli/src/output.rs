@@ -457,6 +457,68 @@ pub fn urdf_report(cal: &Calibration, frames: &Frames) -> String {
     )
 }
 
+fn next_motion_text(d: &handeye::diagnosis::Diagnosis, setup: Setup) -> Option<String> {
+    let k = d.next_axis?;
+    Some(format!(
+        "the next station worth recording rotates the wrist by 30° or more about [{:.2}, {:.2}, {:.2}] in the {} \
+         frame, the axis the motions so far cover least",
+        k.x,
+        k.y,
+        k.z,
+        setup.motion_frame()
+    ))
+}
+
+/// `handeye check` as JSON: `verdict`, `findings` (`kind`, `stations` 1-based, `message`) and, when the
+/// verdict is not ok, `next_motion`.
+pub fn check_json(d: &handeye::diagnosis::Diagnosis, setup: Setup) -> Value {
+    let findings: Vec<Value> = d
+        .findings
+        .iter()
+        .map(|f| {
+            json!({
+                "kind": f.kind,
+                "stations": f.stations.iter().map(|i| i + 1).collect::<Vec<_>>(),
+                "message": f.message,
+                "severity": match f.severity { handeye::diagnosis::Severity::Fail => "fail", handeye::diagnosis::Severity::Warning => "warning" },
+            })
+        })
+        .collect();
+    let next = if d.verdict() == "ok" {
+        Value::Null
+    } else {
+        d.next_axis.map_or(
+            Value::Null,
+            |k| json!({"axis": [k.x, k.y, k.z], "frame": setup.motion_frame(), "message": next_motion_text(d, setup)}),
+        )
+    };
+    json!({"verdict": d.verdict(), "findings": findings, "next_motion": next})
+}
+
+/// `handeye check` for a person.
+pub fn check_text(d: &handeye::diagnosis::Diagnosis, setup: Setup) -> String {
+    let mut out = String::new();
+    for f in &d.findings {
+        let level = match f.severity {
+            handeye::diagnosis::Severity::Fail => "fail",
+            handeye::diagnosis::Severity::Warning => "warning",
+        };
+        let _ = writeln!(out, "{level} [{}]: {}", f.kind, f.message);
+    }
+    let verdict = match d.verdict() {
+        "ok" => "Verdict: ok — nothing found that would make the answer wrong or poorly determined.",
+        "warning" => "Verdict: warning — an answer can be computed, but read the findings above first.",
+        _ => "Verdict: fail — fix the data before trusting any answer.",
+    };
+    let _ = writeln!(out, "{verdict}");
+    if d.verdict() != "ok"
+        && let Some(t) = next_motion_text(d, setup)
+    {
+        let _ = writeln!(out, "Next: {t}.");
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

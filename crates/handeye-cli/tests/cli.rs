@@ -801,3 +801,96 @@ fn robot_formats_name_their_own_columns() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn check_reports_coverage_problems() {
+    let dir = TempDir::new().unwrap();
+    let run = |name: &str, content: String| -> Value {
+        let path = dir.path().join(name);
+        std::fs::write(&path, content).unwrap();
+        let out = handeye()
+            .arg("check")
+            .arg(&path)
+            .args(["--format", "json"])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let kinds = |v: &Value| -> Vec<String> {
+        v["findings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f["kind"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let few = run("few.csv", format!("{HEADER}\n{ROW}\n{ROW}\n"));
+    assert_eq!(few["verdict"], "fail");
+    assert_eq!(kinds(&few), ["too-few-stations"]);
+    // Rotations about one axis only.
+    let mut parallel = format!("{HEADER}\n");
+    for i in 0..5 {
+        let (s, c) = (0.2 * (i + 1) as f64).sin_cos();
+        parallel.push_str(&format!("0.1,0,0,{c},0,0,{s},0,0,0.5,{c},0,0,{}\n", -s));
+    }
+    let p = run("parallel.csv", parallel);
+    assert_eq!(p["verdict"], "fail");
+    assert_eq!(kinds(&p), ["parallel-axes"]);
+    // Small rotations: consistent stations (X and the target both identity) within a few degrees of
+    // each other, about varied axes.
+    let mut small = format!("{HEADER}\n");
+    for i in 1..9 {
+        let f = i as f64;
+        let k = nalgebra::Vector3::new(f.cos(), f.sin(), 0.5).normalize();
+        let robot = nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(0.05 * f, 0.0, 0.4),
+            nalgebra::UnitQuaternion::from_scaled_axis(k * 0.008 * f),
+        );
+        let sensor = robot.inverse();
+        let row: Vec<String> = [robot, sensor]
+            .iter()
+            .flat_map(|p| {
+                let (t, q) = (p.translation.vector, p.rotation);
+                [t.x, t.y, t.z, q.w, q.i, q.j, q.k]
+            })
+            .map(|v| v.to_string())
+            .collect();
+        small.push_str(&(row.join(",") + "\n"));
+    }
+    let sm = run("small.csv", small);
+    assert!(kinds(&sm).contains(&"small-rotations".to_string()), "{sm}");
+    assert_ne!(sm["verdict"], "ok");
+    // A good simulated run: ok, and the text says so in words.
+    let (csv, _) = simulate(
+        dir.path(),
+        "eye-in-hand",
+        &["--stations", "20", "--rot-noise-deg", "0.1", "--trans-noise-mm", "1"],
+    );
+    let out = handeye().arg("check").arg(&csv).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("Verdict: ok"), "{text}");
+    let j: Value = serde_json::from_slice(
+        &handeye()
+            .arg("check")
+            .arg(&csv)
+            .args(["--format", "json"])
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .unwrap();
+    assert_eq!(j["verdict"], "ok");
+    assert!(j["findings"].as_array().unwrap().is_empty());
+    handeye()
+        .arg("check")
+        .arg(&csv)
+        .args(["--format", "urdf"])
+        .assert()
+        .code(2);
+    handeye()
+        .args(["check", "/nonexistent.csv"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("/nonexistent.csv: cannot read"));
+}

@@ -336,3 +336,125 @@ fn every_robot_format_gives_the_core_answer() {
         );
     }
 }
+
+/// `handeye check`: every convention error injected into the MoveIt recording is named with the right
+/// kind, and the recording as shipped raises none of them.
+#[test]
+fn check_names_each_injected_mistake() {
+    let stations = csv_stations("moveit-eye-to-hand/stations.csv");
+    let dir = tempfile::TempDir::new().unwrap();
+    let header = "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";
+    let fields = |m: &Matrix4<f64>, xyzw: bool, scale: f64| -> Vec<String> {
+        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+            m.fixed_view::<3, 3>(0, 0).into_owned(),
+        ));
+        let t = [m[(0, 3)] * scale, m[(1, 3)] * scale, m[(2, 3)] * scale];
+        let q = if xyzw {
+            [q.i, q.j, q.k, q.w]
+        } else {
+            [q.w, q.i, q.j, q.k]
+        };
+        t.iter().chain(&q).map(f64::to_string).collect()
+    };
+    type Edit = fn(usize, &Matrix4<f64>, &Matrix4<f64>) -> (Matrix4<f64>, Matrix4<f64>);
+    let write = |name: &str, robot_xyzw: bool, sensor_scale: f64, edit: Edit, swap: Option<(usize, usize)>| {
+        let mut rows: Vec<(Matrix4<f64>, Matrix4<f64>)> =
+            stations.iter().enumerate().map(|(i, (r, s))| edit(i, r, s)).collect();
+        if let Some((a, b)) = swap {
+            let (sa, sb) = (rows[a].1, rows[b].1);
+            rows[a].1 = sb;
+            rows[b].1 = sa;
+        }
+        let mut csv = format!("{header}\n");
+        for (r, s) in &rows {
+            let line = [fields(r, robot_xyzw, 1.0), fields(s, false, sensor_scale)]
+                .concat()
+                .join(",");
+            csv.push_str(&(line + "\n"));
+        }
+        let path = dir.path().join(name);
+        std::fs::write(&path, csv).unwrap();
+        path
+    };
+    let same: Edit = |_, r, s| (*r, *s);
+    let check = |path: &std::path::Path| -> Value {
+        let out = Command::cargo_bin("handeye")
+            .unwrap()
+            .arg("check")
+            .arg(path)
+            .args(["--setup", "eye-to-hand", "--format", "json"])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let kinds = |v: &Value| -> Vec<String> {
+        v["findings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f["kind"].as_str().unwrap().to_string())
+            .collect()
+    };
+    // As shipped: no convention or outlier finding.
+    let clean = check(&write("clean.csv", false, 1.0, same, None));
+    let conventions = [
+        "unit-mismatch",
+        "inverted-robot-poses",
+        "inverted-sensor-poses",
+        "quaternion-order",
+        "outlier-stations",
+    ];
+    assert!(
+        kinds(&clean).iter().all(|k| !conventions.contains(&k.as_str())),
+        "{clean}"
+    );
+    assert_eq!(clean["verdict"], "ok", "{clean}");
+    /// File name, robot quaternions as x y z w, sensor translation scale, pose edit, sensor poses to
+    /// swap, the kind `check` must name.
+    type Case<'a> = (&'a str, bool, f64, Edit, Option<(usize, usize)>, &'a str);
+    let cases: [Case; 5] = [
+        ("mm.csv", false, 1e3, same, None, "unit-mismatch"),
+        (
+            "inverted-robot.csv",
+            false,
+            1.0,
+            |_, r, s| (r.try_inverse().unwrap(), *s),
+            None,
+            "inverted-robot-poses",
+        ),
+        (
+            "inverted-sensor.csv",
+            false,
+            1.0,
+            |_, r, s| (*r, s.try_inverse().unwrap()),
+            None,
+            "inverted-sensor-poses",
+        ),
+        ("xyzw.csv", true, 1.0, same, None, "quaternion-order"),
+        ("swapped.csv", false, 1.0, same, Some((10, 30)), "outlier-stations"),
+    ];
+    for (name, xyzw, scale, edit, swap, kind) in cases {
+        let got = check(&write(name, xyzw, scale, edit, swap));
+        assert!(
+            kinds(&got).contains(&kind.to_string()),
+            "{name}: wanted {kind}, got {got}"
+        );
+        assert_ne!(got["verdict"], "ok", "{name}");
+        if kind == "outlier-stations" {
+            let f = got["findings"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|f| f["kind"] == kind)
+                .unwrap();
+            let rows: Vec<u64> = f["stations"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| s.as_u64().unwrap())
+                .collect();
+            assert!(rows.contains(&11) && rows.contains(&31), "{rows:?}");
+        }
+    }
+}

@@ -20,6 +20,7 @@
 //! - [`uniqueness`]: Theorem 4 and eq. 4.13–4.14.
 //! - [`refine`] and [`maximum_likelihood`]: the default method, maximum likelihood from the absolute
 //!   poses, with noise estimation, covariance and outlier rejection.
+//! - [`diagnosis`]: what is wrong with a recording (conventions, coverage, bad stations).
 //! - [`calibration`]: the whole pipeline, stations → motions → solver → estimate → residuals.
 //! - [`simulate`]: realistic simulated runs with known truth.
 //!
@@ -29,6 +30,7 @@
 pub mod andreff;
 pub mod calibration;
 pub mod daniilidis;
+pub mod diagnosis;
 pub mod error;
 pub mod horaud_dornaika;
 pub mod li;
