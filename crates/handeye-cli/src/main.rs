@@ -2,6 +2,7 @@
 
 mod input;
 mod output;
+mod report;
 
 use anyhow::{Context, bail};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -119,6 +120,24 @@ enum Command {
         /// Output format: text or json.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
+    },
+    /// Write one self-contained HTML page with the result, its uncertainty, the residuals, the motion
+    /// axes, every method side by side and the diagnosis.
+    Report {
+        /// Station file, as for solve.
+        file: PathBuf,
+        /// Where to write the page.
+        #[arg(long)]
+        html: PathBuf,
+        /// Where the sensor is.
+        #[arg(long, value_enum, default_value = "eye-in-hand")]
+        setup: SetupArg,
+        /// How the robot pose columns are written (as for solve).
+        #[arg(long, value_enum, default_value = "quaternion")]
+        robot_format: input::RobotFormat,
+        /// Replace the page if it exists.
+        #[arg(long)]
+        force: bool,
     },
     /// Write a simulated run (the same CSV format) and its true transforms.
     Simulate {
@@ -265,6 +284,21 @@ fn main() -> ExitCode {
             };
             solve(&input, setup, method, &options, format, &frames)
         }
+        Command::Report {
+            file,
+            html,
+            setup,
+            robot_format,
+            force,
+        } => write_report(
+            &Input {
+                file: &file,
+                robot_format,
+            },
+            setup.into(),
+            &html,
+            force,
+        ),
         Command::Check {
             file,
             setup,
@@ -398,6 +432,41 @@ fn solve(
             eprintln!("handeye: warning: {}", w.message);
         }
     }
+    Ok(())
+}
+
+fn write_report(input: &Input, setup: Setup, html: &Path, force: bool) -> Result<(), Failure> {
+    refuse_overwrite(html, force)?;
+    let data = input::read_stations(input.file, input.robot_format)?;
+    let options = SolveOptions::default();
+    let cal = calibrate(&data.stations, setup, &options).map_err(|e| failure(&data, e))?;
+    let all = calibrate_all(
+        &data.stations,
+        setup,
+        &SolveOptions {
+            max_motions: handeye::calibration::ML_MAX_MOTIONS,
+            ..options
+        },
+    )
+    .map_err(|e| failure(&data, e))?;
+    let diagnosis = handeye::diagnosis::diagnose(&data.stations, setup);
+    let prepared = handeye::calibration::prepare(
+        &data.stations,
+        setup,
+        &SolveOptions {
+            max_motions: 2000,
+            ..options
+        },
+    )
+    .map_err(|e| failure(&data, e))?;
+    let axes: Vec<[f64; 3]> = prepared
+        .problem
+        .families
+        .iter()
+        .map(|f| [f.a.axis.x, f.a.axis.y, f.a.axis.z])
+        .collect();
+    let page = report::html(&data.file, &cal, &all, &diagnosis, &axes);
+    std::fs::write(html, page).with_context(|| format!("{}: cannot write", html.display()))?;
     Ok(())
 }
 

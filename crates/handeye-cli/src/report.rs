@@ -1,0 +1,252 @@
+//! `handeye report`: one self-contained HTML page (inline SVG and CSS, no script, no network) with the
+//! result and its uncertainty, per-station residual bars with outliers marked, the motion rotation
+//! axes (their spread is Theorem 4's uniqueness condition), the methods side by side, and the diagnosis.
+
+use handeye::diagnosis::{Diagnosis, Severity};
+use handeye::{Calibration, HandEyeError, Method, Transform};
+use std::fmt::Write;
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn transform_rows(out: &mut String, name: &str, t: &Transform, sigma: Option<(&[f64], &[f64])>) {
+    let p = t.translation;
+    let [w, x, y, z] = t.quaternion_wxyz();
+    let _ = write!(
+        out,
+        "<tr><th>{}</th><td>{:.6}</td><td>{:.6}</td><td>{:.6}</td>",
+        esc(name),
+        p.x,
+        p.y,
+        p.z
+    );
+    let _ = write!(out, "<td>{w:.6}</td><td>{x:.6}</td><td>{y:.6}</td><td>{z:.6}</td>");
+    match sigma {
+        Some((st, sr)) => {
+            let _ = write!(
+                out,
+                "<td>±{:.3} / ±{:.3} / ±{:.3} mm<br>±{:.4} / ±{:.4} / ±{:.4}°</td></tr>",
+                st[0], st[1], st[2], sr[0], sr[1], sr[2]
+            );
+        }
+        None => out.push_str("<td>–</td></tr>"),
+    }
+}
+
+/// Bars of each station's rotation and translation residual; outliers in red.
+fn residual_svg(cal: &Calibration) -> String {
+    let stations = &cal.residuals.stations;
+    let outliers = cal.refinement.as_ref().map(|r| r.outliers.clone()).unwrap_or_default();
+    let n = stations.len().max(1) as f64;
+    let (w, h, pad) = (760.0, 140.0, 30.0);
+    let bar = (w - 2.0 * pad) / n;
+    let mut svg = String::new();
+    for (label, values, unit) in [
+        (
+            "rotation",
+            stations.iter().map(|s| s.rotation.to_degrees()).collect::<Vec<_>>(),
+            "°",
+        ),
+        (
+            "translation",
+            stations.iter().map(|s| s.translation * 1e3).collect::<Vec<_>>(),
+            "mm",
+        ),
+    ] {
+        let max = values.iter().copied().fold(0.0, f64::max).max(1e-12);
+        let _ = write!(
+            svg,
+            "<svg class=\"bars\" viewBox=\"0 0 {w} {}\" width=\"{w}\" height=\"{}\" role=\"img\" aria-label=\"{label} residual per station\">",
+            h + 30.0,
+            h + 30.0
+        );
+        let _ = write!(
+            svg,
+            "<text x=\"{pad}\" y=\"14\">{label} residual per station (max {max:.3} {unit})</text>"
+        );
+        for (i, v) in values.iter().enumerate() {
+            let bh = (v / max) * (h - 30.0);
+            let x = pad + i as f64 * bar;
+            let class = if outliers.contains(&i) { "outlier" } else { "ok" };
+            let _ = write!(
+                svg,
+                "<rect class=\"{class}\" x=\"{x:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{bh:.2}\"><title>station {}: {v:.4} {unit}{}</title></rect>",
+                h - bh,
+                (bar * 0.8).max(0.5),
+                i + 1,
+                if class == "outlier" { " (outlier)" } else { "" }
+            );
+        }
+        let _ = write!(
+            svg,
+            "<line x1=\"{pad}\" y1=\"{h}\" x2=\"{}\" y2=\"{h}\" stroke=\"#444\"/>",
+            w - pad
+        );
+        svg.push_str("</svg>");
+    }
+    svg
+}
+
+/// The motion rotation axes k_A as points of the upper hemisphere (antipodal axes are the same line),
+/// in an equal-area azimuthal projection: a tight cluster means nearly parallel axes.
+fn axes_svg(axes: &[[f64; 3]], frame: &str) -> String {
+    let (size, r) = (320.0, 140.0);
+    let c = size / 2.0;
+    let mut svg = format!(
+        "<svg class=\"axes\" viewBox=\"0 0 {size} {size}\" width=\"{size}\" height=\"{size}\" role=\"img\" aria-label=\"motion rotation axes\">\
+         <circle cx=\"{c}\" cy=\"{c}\" r=\"{r}\" fill=\"none\" stroke=\"#888\"/>\
+         <line x1=\"{}\" y1=\"{c}\" x2=\"{}\" y2=\"{c}\" stroke=\"#ccc\"/><line x1=\"{c}\" y1=\"{}\" x2=\"{c}\" y2=\"{}\" stroke=\"#ccc\"/>\
+         <text x=\"{}\" y=\"{}\">x</text><text x=\"{}\" y=\"{}\">y</text><text x=\"6\" y=\"16\">axes in the {frame} frame (z up, seen from above)</text>",
+        c - r,
+        c + r,
+        c - r,
+        c + r,
+        c + r + 4.0,
+        c + 4.0,
+        c - 4.0,
+        c - r - 6.0
+    );
+    let step = (axes.len() / 2000).max(1);
+    for k in axes.iter().step_by(step) {
+        let s = if k[2] < 0.0 { -1.0 } else { 1.0 };
+        let (x, y, z) = (s * k[0], s * k[1], s * k[2]);
+        // Lambert azimuthal equal-area: radius √2 sin(θ/2) for polar angle θ, scaled so the equator is r.
+        let rho = (1.0 - z.min(1.0)).max(0.0).sqrt() * r;
+        let norm = (x * x + y * y).sqrt().max(1e-12);
+        let _ = write!(
+            svg,
+            "<circle class=\"axis\" cx=\"{:.2}\" cy=\"{:.2}\" r=\"2\"/>",
+            c + rho * x / norm,
+            c - rho * y / norm
+        );
+    }
+    svg.push_str("</svg>");
+    svg
+}
+
+/// The whole page.
+pub fn html(
+    file: &str,
+    cal: &Calibration,
+    all: &[Result<Calibration, HandEyeError>],
+    diagnosis: &Diagnosis,
+    axes: &[[f64; 3]],
+) -> String {
+    let mut out = String::new();
+    let _ = write!(
+        out,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>handeye report: {}</title>\n<style>\
+         body{{font-family:sans-serif;margin:2em;max-width:60em;color:#222}} table{{border-collapse:collapse;margin:1em 0}}\
+         td,th{{border:1px solid #ccc;padding:.3em .6em;text-align:right}} th{{background:#f4f4f4}}\
+         rect.ok{{fill:#4a7ebb}} rect.outlier{{fill:#d33}} circle.axis{{fill:#4a7ebb;opacity:.6}}\
+         .fail{{color:#b00}} .warning{{color:#a60}} .ok{{color:#070}} svg{{display:block;margin:.5em 0}}\
+         </style></head><body>\n",
+        esc(file)
+    );
+    let _ = write!(
+        out,
+        "<h1>Hand-eye calibration</h1><p>{} — {} setup, method {}, {} stations, {} motions.</p>",
+        esc(file),
+        cal.setup,
+        cal.method,
+        cal.stations,
+        cal.motions_used
+    );
+    let verdict = diagnosis.verdict();
+    let _ = write!(
+        out,
+        "<h2>Diagnosis: <span class=\"{verdict}\" id=\"verdict\">{verdict}</span></h2><ul id=\"findings\">"
+    );
+    for f in &diagnosis.findings {
+        let level = if f.severity == Severity::Fail {
+            "fail"
+        } else {
+            "warning"
+        };
+        let _ = write!(out, "<li class=\"{level}\"><b>{}</b>: {}</li>", f.kind, esc(&f.message));
+    }
+    if diagnosis.findings.is_empty() {
+        out.push_str("<li class=\"ok\">nothing found that would make the answer wrong or poorly determined</li>");
+    }
+    out.push_str("</ul>");
+    out.push_str("<h2>Result</h2><table id=\"result\"><tr><th></th><th>x [m]</th><th>y [m]</th><th>z [m]</th><th>qw</th><th>qx</th><th>qy</th><th>qz</th><th>±1σ (parent-frame axes)</th></tr>");
+    let sigma = cal.refinement.as_ref().and_then(|r| r.uncertainty).map(|u| {
+        (
+            [
+                u.translation_1sigma.x * 1e3,
+                u.translation_1sigma.y * 1e3,
+                u.translation_1sigma.z * 1e3,
+            ],
+            [
+                u.rotation_1sigma.x.to_degrees(),
+                u.rotation_1sigma.y.to_degrees(),
+                u.rotation_1sigma.z.to_degrees(),
+            ],
+        )
+    });
+    transform_rows(
+        &mut out,
+        &format!("X = {}", cal.setup.transform_name()),
+        &cal.transform,
+        sigma.as_ref().map(|(a, b)| (&a[..], &b[..])),
+    );
+    transform_rows(&mut out, cal.setup.target_name(), &cal.target, None);
+    out.push_str("</table>");
+    let _ = write!(
+        out,
+        "<h2>Residuals</h2><p>Each station's {} against the estimate: {:.4}° / {:.3} mm RMS.</p>{}",
+        cal.setup.target_name(),
+        cal.residuals.rms_rotation.to_degrees(),
+        cal.residuals.rms_translation * 1e3,
+        residual_svg(cal)
+    );
+    let _ = write!(
+        out,
+        "<h2>Motion rotation axes</h2><p>Theorem 4: X is unique only if the axes are not all parallel. Largest angle between two axes: {:.2}°; det(C′ᵀC′) = {:.3} (0 to 12).</p>{}",
+        cal.uniqueness.largest_axis_angle.to_degrees(),
+        cal.uniqueness.det_ctc,
+        axes_svg(axes, cal.setup.motion_frame())
+    );
+    out.push_str("<h2>Methods side by side</h2><table id=\"methods\"><tr><th>method</th><th>x [m]</th><th>y [m]</th><th>z [m]</th><th>residual [deg]</th><th>residual [mm]</th><th>Δ from this result [deg / mm]</th></tr>");
+    for (r, m) in all.iter().zip(Method::ALL) {
+        match r {
+            Ok(c) => {
+                let p = c.transform.translation;
+                let _ = write!(
+                    out,
+                    "<tr><th>{}</th><td>{:.6}</td><td>{:.6}</td><td>{:.6}</td><td>{:.4}</td><td>{:.3}</td><td>{:.4} / {:.3}</td></tr>",
+                    m.name(),
+                    p.x,
+                    p.y,
+                    p.z,
+                    c.residuals.rms_rotation.to_degrees(),
+                    c.residuals.rms_translation * 1e3,
+                    cal.transform.rotation_distance(&c.transform).to_degrees(),
+                    cal.transform.translation_distance(&c.transform) * 1e3
+                );
+            }
+            Err(e) => {
+                let _ = write!(
+                    out,
+                    "<tr><th>{}</th><td colspan=\"6\">{}</td></tr>",
+                    m.name(),
+                    esc(&e.to_string())
+                );
+            }
+        }
+    }
+    out.push_str("</table>");
+    if !cal.warnings.is_empty() {
+        out.push_str("<h2>Warnings</h2><ul>");
+        for w in &cal.warnings {
+            let _ = write!(out, "<li class=\"warning\">{}</li>", esc(&w.message));
+        }
+        out.push_str("</ul>");
+    }
+    out.push_str("</body></html>\n");
+    out
+}

@@ -1,0 +1,127 @@
+//! `handeye report`: one self-contained HTML page, checked as text and, where Debian's chromium is
+//! installed (`.ci/run` installs it), rendered headless without console errors.
+
+use assert_cmd::Command;
+use std::path::{Path, PathBuf};
+use tempfile::TempDir;
+
+fn data(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data")
+        .join(path)
+}
+
+fn report(out: &Path) -> String {
+    Command::cargo_bin("handeye")
+        .unwrap()
+        .arg("report")
+        .arg(data("camodocal-eye-to-hand/stations.csv"))
+        .args(["--setup", "eye-to-hand", "--html"])
+        .arg(out)
+        .assert()
+        .success();
+    std::fs::read_to_string(out).unwrap()
+}
+
+#[test]
+fn the_page_is_self_contained_and_complete() {
+    let dir = TempDir::new().unwrap();
+    let page = report(&dir.path().join("r.html"));
+    assert!(page.starts_with("<!DOCTYPE html>"));
+    for needle in [
+        "id=\"verdict\"",
+        "id=\"result\"",
+        "id=\"methods\"",
+        "<svg class=\"bars\"",
+        "<svg class=\"axes\"",
+        "±",
+    ] {
+        assert!(page.contains(needle), "missing {needle}");
+    }
+    // No network: nothing loaded from elsewhere.
+    for banned in ["http://", "https://", "<script", "<link", "src="] {
+        assert!(!page.contains(banned), "found {banned}");
+    }
+    // Every method has a row; the outliers the default method found are the red bars (two plots).
+    for m in [
+        "ml",
+        "shiu-ahmad",
+        "tsai",
+        "park",
+        "horaud",
+        "andreff",
+        "daniilidis",
+        "shah",
+        "li",
+    ] {
+        assert!(page.contains(&format!("<tr><th>{m}</th>")), "no row for {m}");
+    }
+    assert!(page.contains("station 37: ") && page.contains("(outlier)"));
+    let red = page.matches("class=\"outlier\"").count();
+    assert!(red >= 2 && red % 2 == 0, "{red}");
+    assert!(!page.contains("NaN"));
+}
+
+#[test]
+fn an_existing_page_is_not_replaced_without_force() {
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("mine.html");
+    std::fs::write(&out, "precious").unwrap();
+    Command::cargo_bin("handeye")
+        .unwrap()
+        .arg("report")
+        .arg(data("camodocal-eye-to-hand/stations.csv"))
+        .arg("--html")
+        .arg(&out)
+        .assert()
+        .code(1);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "precious");
+}
+
+fn chromium() -> Option<PathBuf> {
+    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.exists())
+}
+
+#[test]
+fn the_page_renders_in_headless_chromium_without_console_errors() {
+    let Some(browser) = chromium() else {
+        println!("skipping: chromium is not installed (.ci/run installs Debian's chromium)");
+        return;
+    };
+    let dir = TempDir::new().unwrap();
+    let page = dir.path().join("r.html");
+    report(&page);
+    let profile = dir.path().join("profile");
+    let out = std::process::Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg("--dump-dom")
+        .arg(format!("file://{}", page.display()))
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        dom.contains("id=\"verdict\"") && dom.contains("<svg"),
+        "chromium did not render the page:\n{log}"
+    );
+    let console: Vec<&str> = log
+        .lines()
+        .filter(|l| l.contains("CONSOLE") || l.contains("Uncaught"))
+        .collect();
+    assert!(console.is_empty(), "console messages: {console:?}");
+}
