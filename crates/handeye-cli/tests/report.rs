@@ -58,7 +58,7 @@ fn the_page_is_self_contained_and_complete() {
     }
     assert!(page.contains("station 37: ") && page.contains("(outlier)"));
     let red = page.matches("class=\"outlier\"").count();
-    assert!(red >= 2 && red % 2 == 0, "{red}");
+    assert!(red >= 2 && red.is_multiple_of(2), "{red}");
     assert!(!page.contains("NaN"));
 }
 
