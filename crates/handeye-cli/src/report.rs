@@ -95,12 +95,13 @@ fn residual_svg(cal: &Calibration) -> String {
 /// in an equal-area azimuthal projection: a tight cluster means nearly parallel axes.
 fn axes_svg(axes: &[[f64; 3]], frame: &str) -> String {
     let (size, r) = (320.0, 140.0);
+    let caption = format!("<p>Each dot is one motion's rotation axis in the {frame} frame, z up, seen from above.</p>");
     let c = size / 2.0;
     let mut svg = format!(
         "<svg class=\"axes\" viewBox=\"0 0 {size} {size}\" width=\"{size}\" height=\"{size}\" role=\"img\" aria-label=\"motion rotation axes\">\
          <circle cx=\"{c}\" cy=\"{c}\" r=\"{r}\" fill=\"none\" stroke=\"#888\"/>\
          <line x1=\"{}\" y1=\"{c}\" x2=\"{}\" y2=\"{c}\" stroke=\"#ccc\"/><line x1=\"{c}\" y1=\"{}\" x2=\"{c}\" y2=\"{}\" stroke=\"#ccc\"/>\
-         <text x=\"{}\" y=\"{}\">x</text><text x=\"{}\" y=\"{}\">y</text><text x=\"6\" y=\"16\">axes in the {frame} frame (z up, seen from above)</text>",
+         <text x=\"{}\" y=\"{}\">x</text><text x=\"{}\" y=\"{}\">y</text>",
         c - r,
         c + r,
         c - r,
@@ -125,7 +126,7 @@ fn axes_svg(axes: &[[f64; 3]], frame: &str) -> String {
         );
     }
     svg.push_str("</svg>");
-    svg
+    caption + &svg
 }
 
 /// The whole page.
