@@ -2,6 +2,7 @@
 
 mod input;
 mod output;
+mod progress;
 mod report;
 
 use anyhow::{Context, bail};
@@ -400,7 +401,8 @@ fn solve(
     let (text, warnings) = match method {
         MethodChoice::One(method) => {
             let options = SolveOptions { method, ..*options };
-            let calibration = calibrate(&data.stations, setup, &options).map_err(|e| failure(&data, e))?;
+            let calibration = progress::with_spinner("calibrating", || calibrate(&data.stations, setup, &options))
+                .map_err(|e| failure(&data, e))?;
             let text = match format {
                 Format::Json => pretty(&output::json_report(&calibration))?,
                 Format::Yaml => yaml(&output::json_report(&calibration))?,
@@ -411,7 +413,10 @@ fn solve(
             (text, calibration.warnings)
         }
         MethodChoice::All => {
-            let all = calibrate_all(&data.stations, setup, options).map_err(|e| failure(&data, e))?;
+            let all = progress::with_spinner("calibrating with every method", || {
+                calibrate_all(&data.stations, setup, options)
+            })
+            .map_err(|e| failure(&data, e))?;
             let warnings = all
                 .iter()
                 .flatten()
@@ -438,41 +443,32 @@ fn solve(
 fn write_report(input: &Input, setup: Setup, html: &Path, force: bool) -> Result<(), Failure> {
     refuse_overwrite(html, force)?;
     let data = input::read_stations(input.file, input.robot_format)?;
-    let options = SolveOptions::default();
-    let cal = calibrate(&data.stations, setup, &options).map_err(|e| failure(&data, e))?;
-    let all = calibrate_all(
-        &data.stations,
-        setup,
-        &SolveOptions {
+    let page = progress::with_spinner("building the report", || -> Result<String, HandEyeError> {
+        let options = SolveOptions::default();
+        let cal = calibrate(&data.stations, setup, &options)?;
+        let budget = SolveOptions {
             max_motions: handeye::calibration::ML_MAX_MOTIONS,
             ..options
-        },
-    )
+        };
+        let all = calibrate_all(&data.stations, setup, &budget)?;
+        let diagnosis = handeye::diagnosis::diagnose(&data.stations, setup);
+        let prepared = handeye::calibration::prepare(&data.stations, setup, &budget)?;
+        let axes: Vec<[f64; 3]> = prepared
+            .problem
+            .families
+            .iter()
+            .map(|f| [f.a.axis.x, f.a.axis.y, f.a.axis.z])
+            .collect();
+        Ok(report::html(&data.file, &cal, &all, &diagnosis, &axes))
+    })
     .map_err(|e| failure(&data, e))?;
-    let diagnosis = handeye::diagnosis::diagnose(&data.stations, setup);
-    let prepared = handeye::calibration::prepare(
-        &data.stations,
-        setup,
-        &SolveOptions {
-            max_motions: 2000,
-            ..options
-        },
-    )
-    .map_err(|e| failure(&data, e))?;
-    let axes: Vec<[f64; 3]> = prepared
-        .problem
-        .families
-        .iter()
-        .map(|f| [f.a.axis.x, f.a.axis.y, f.a.axis.z])
-        .collect();
-    let page = report::html(&data.file, &cal, &all, &diagnosis, &axes);
     std::fs::write(html, page).with_context(|| format!("{}: cannot write", html.display()))?;
     Ok(())
 }
 
 fn check(input: &Input, setup: Setup, format: Format) -> Result<(), Failure> {
     let data = input::read_stations(input.file, input.robot_format)?;
-    let diagnosis = handeye::diagnosis::diagnose(&data.stations, setup);
+    let diagnosis = progress::with_spinner("checking", || handeye::diagnosis::diagnose(&data.stations, setup));
     let text = match format {
         Format::Json => pretty(&output::check_json(&diagnosis, setup))?,
         Format::Yaml => yaml(&output::check_json(&diagnosis, setup))?,
