@@ -1,5 +1,7 @@
 //! The `handeye` command as other programs use it: its contract, and every error path.
 
+mod common;
+
 use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
@@ -817,14 +819,7 @@ fn check_reports_coverage_problems() {
         assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         serde_json::from_slice(&out.stdout).unwrap()
     };
-    let kinds = |v: &Value| -> Vec<String> {
-        v["findings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|f| f["kind"].as_str().unwrap().to_string())
-            .collect()
-    };
+    let kinds = common::finding_kinds;
     let few = run("few.csv", format!("{HEADER}\n{ROW}\n{ROW}\n"));
     assert_eq!(few["verdict"], "fail");
     assert_eq!(kinds(&few), ["too-few-stations"]);

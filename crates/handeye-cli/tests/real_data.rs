@@ -7,6 +7,8 @@ use nalgebra::{Matrix3, Matrix4, Quaternion, Rotation3, UnitQuaternion, Vector3}
 use serde_json::Value;
 use std::path::PathBuf;
 
+mod common;
+
 fn data(path: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../tests/data")
@@ -388,14 +390,7 @@ fn check_names_each_injected_mistake() {
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         serde_json::from_slice(&out.stdout).unwrap()
     };
-    let kinds = |v: &Value| -> Vec<String> {
-        v["findings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|f| f["kind"].as_str().unwrap().to_string())
-            .collect()
-    };
+    let kinds = common::finding_kinds;
     // As shipped: no convention or outlier finding.
     let clean = check(&write("clean.csv", false, 1.0, same, None));
     let conventions = [
