@@ -163,7 +163,14 @@ pub fn read_stations(path: &Path, format: RobotFormat) -> Result<StationFile, In
         line: None,
         message: format!("cannot read: {e}"),
     })?;
-    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    if ext == "yaml" || ext == "yml" {
+        return parse_yaml(&file, &text, format);
+    }
+    let is_json = ext == "json";
     if is_json {
         parse_json(&file, &text, format)
     } else {
@@ -264,6 +271,79 @@ pub fn parse_csv(file: &str, text: &str, format: RobotFormat) -> Result<StationF
     Ok(out)
 }
 
+/// A station from one JSON or YAML object keyed by the format's columns.
+fn station_from_object(
+    object: &serde_json::Map<String, serde_json::Value>,
+    format: RobotFormat,
+    columns: &[&str],
+) -> Result<Station, String> {
+    let mut values = vec![0.0; columns.len()];
+    for (k, name) in columns.iter().enumerate() {
+        values[k] = match object.get(*name) {
+            None => return Err(format!("missing key '{name}'")),
+            Some(serde_json::Value::Number(n)) => n
+                .as_f64()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("key {name}: {n} is not a finite number"))?,
+            Some(serde_json::Value::String(s)) => finite(s, name)?,
+            Some(other) => return Err(format!("key {name}: {other} is not a number")),
+        };
+    }
+    station_from(format, &values)
+}
+
+/// Parses YAML text: a list of mappings with the format's columns as keys, or `stations:` holding one.
+/// A station's line is the line of its `- ` item.
+pub fn parse_yaml(file: &str, text: &str, format: RobotFormat) -> Result<StationFile, InputError> {
+    let columns = format.all_columns();
+    let err = |line: Option<usize>, message: String| InputError {
+        file: file.to_string(),
+        line,
+        message,
+    };
+    let shape = "expected a list of mappings with keys robot_tx … sensor_qz, or stations: holding one";
+    let doc: serde_json::Value = yaml_serde::from_str(text).map_err(|e| {
+        err(
+            e.location().map(|l| l.line()),
+            format!("not a station list: {e} ({shape})"),
+        )
+    })?;
+    let items = match doc {
+        serde_json::Value::Array(a) => a,
+        serde_json::Value::Object(mut o) => match o.remove("stations") {
+            Some(serde_json::Value::Array(a)) => a,
+            _ => return Err(err(Some(1), format!("not a station list ({shape})"))),
+        },
+        _ => return Err(err(Some(1), format!("not a station list ({shape})"))),
+    };
+    // Items of the station list are the `- ` lines at the shallowest indentation any `- ` line has.
+    let dashes: Vec<(usize, usize)> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim_start().starts_with("- ") || l.trim() == "-")
+        .map(|(i, l)| (i + 1, l.len() - l.trim_start().len()))
+        .collect();
+    let indent = dashes.iter().map(|d| d.1).min().unwrap_or(0);
+    let item_lines: Vec<usize> = dashes.iter().filter(|d| d.1 == indent).map(|d| d.0).collect();
+    let mut out = StationFile {
+        file: file.to_string(),
+        stations: vec![],
+        lines: vec![],
+        last_line: 1,
+    };
+    for (i, item) in items.iter().enumerate() {
+        let line = item_lines.get(i).copied().unwrap_or(out.last_line);
+        let object = item
+            .as_object()
+            .ok_or_else(|| err(Some(line), format!("a station must be a mapping ({shape})")))?;
+        out.stations
+            .push(station_from_object(object, format, &columns).map_err(|m| err(Some(line), m))?);
+        out.lines.push(line);
+        out.last_line = line;
+    }
+    Ok(out)
+}
+
 /// Parses JSON text: an array of objects with the format's columns as keys, or `{"stations": [...]}`.
 pub fn parse_json(file: &str, text: &str, format: RobotFormat) -> Result<StationFile, InputError> {
     let columns = format.all_columns();
@@ -310,22 +390,8 @@ pub fn parse_json(file: &str, text: &str, format: RobotFormat) -> Result<Station
                 "a station must be an object with keys robot_tx … sensor_qz".into(),
             )
         })?;
-        let mut values = vec![0.0; columns.len()];
-        for (k, name) in columns.iter().enumerate() {
-            values[k] = match object.get(*name) {
-                None => return Err(err(Some(line), format!("missing key '{name}'"))),
-                Some(serde_json::Value::Number(n)) => n
-                    .as_f64()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| err(Some(line), format!("key {name}: {n} is not a finite number")))?,
-                Some(serde_json::Value::String(s)) => finite(s, name).map_err(|m| err(Some(line), m))?,
-                Some(other) => {
-                    return Err(err(Some(line), format!("key {name}: {other} is not a number")));
-                }
-            };
-        }
         out.stations
-            .push(station_from(format, &values).map_err(|m| err(Some(line), m))?);
+            .push(station_from_object(&object, format, &columns).map_err(|m| err(Some(line), m))?);
         out.lines.push(line);
         out.last_line = line;
     }
@@ -401,6 +467,46 @@ mod tests {
                 .pose(&[0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0])
                 .unwrap_err()
                 .contains("robot_q1")
+        );
+    }
+
+    #[test]
+    fn yaml_stations_and_their_lines() {
+        let station = |tx: &str| {
+            format!(
+                "- robot_tx: {tx}\n  robot_ty: 0\n  robot_tz: 0\n  robot_qw: 1\n  robot_qx: 0\n  robot_qy: 0\n  robot_qz: 0\n  \
+                 sensor_tx: 0\n  sensor_ty: 0\n  sensor_tz: 0\n  sensor_qw: 1\n  sensor_qx: 0\n  sensor_qy: 0\n  sensor_qz: 0\n"
+            )
+        };
+        let text = format!("# comment\n{}{}", station("0.1"), station("0.2"));
+        let f = parse_yaml("f.yaml", &text, RobotFormat::Quaternion).unwrap();
+        assert_eq!(f.lines, vec![2, 16]);
+        assert_eq!(f.stations[1].base_T_gripper.translation.x, 0.2);
+        let wrapped = format!(
+            "stations:\n{}",
+            station("0.1").lines().map(|l| format!("  {l}\n")).collect::<String>()
+        );
+        assert_eq!(
+            parse_yaml("f.yaml", &wrapped, RobotFormat::Quaternion).unwrap().lines,
+            vec![2]
+        );
+        let bad = format!("{}{}", station("0.1"), station("abc"));
+        assert_eq!(
+            parse_yaml("f.yaml", &bad, RobotFormat::Quaternion)
+                .unwrap_err()
+                .to_string(),
+            "f.yaml:15: column robot_tx: 'abc' is not a number"
+        );
+        let syntax = parse_yaml("f.yaml", "- robot_tx: [1, 2\n", RobotFormat::Quaternion).unwrap_err();
+        assert!(
+            syntax.to_string().starts_with("f.yaml:") && syntax.to_string().contains("not a station list"),
+            "{syntax}"
+        );
+        assert!(
+            parse_yaml("f.yaml", "42\n", RobotFormat::Quaternion)
+                .unwrap_err()
+                .to_string()
+                .starts_with("f.yaml:1: not a station list")
         );
     }
 

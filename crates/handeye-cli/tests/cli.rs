@@ -889,3 +889,28 @@ fn check_reports_coverage_problems() {
         .code(1)
         .stderr(predicate::str::contains("/nonexistent.csv: cannot read"));
 }
+
+#[test]
+fn yaml_input_gives_the_same_answer_as_csv() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(
+        dir.path(),
+        "eye-in-hand",
+        &["--rot-noise-deg", "0.1", "--trans-noise-mm", "1"],
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut yaml = String::from("stations:\n");
+    for l in lines {
+        for (k, (name, v)) in names.iter().zip(l.split(',')).enumerate() {
+            yaml.push_str(&format!("{}{name}: {v}\n", if k == 0 { "  - " } else { "    " }));
+        }
+    }
+    let path = dir.path().join("stations.yaml");
+    std::fs::write(&path, yaml).unwrap();
+    assert_eq!(
+        solve_json(&path, "eye-in-hand")["transform"],
+        solve_json(&csv, "eye-in-hand")["transform"]
+    );
+}
