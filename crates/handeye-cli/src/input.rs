@@ -178,95 +178,239 @@ pub fn read_stations(path: &Path, format: RobotFormat) -> Result<StationFile, In
     }
 }
 
-/// Parses CSV text: a header naming the columns (any order, extra columns ignored), one station per row.
-/// Lines starting with `#` are comments.
-pub fn parse_csv(file: &str, text: &str, format: RobotFormat) -> Result<StationFile, InputError> {
-    let columns = format.all_columns();
-    let err = |line: Option<usize>, message: String| InputError {
-        file: file.to_string(),
-        line,
-        message,
-    };
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    // The header is the first line that is neither blank nor a comment; the reader skips those too.
-    let header_line = text
-        .lines()
-        .position(|l| !l.trim().is_empty() && !l.starts_with('#'))
-        .map_or(1, |i| i + 1);
-    let headers = reader
-        .headers()
-        .map_err(|e| err(Some(header_line), format!("cannot read the header: {e}")))?
-        .clone();
-    if headers.is_empty() || headers.iter().all(str::is_empty) {
-        return Err(err(
-            Some(header_line),
-            "empty file: expected a header line naming the columns".into(),
-        ));
+/// A CSV file read into rows of text, each with its line.
+struct Table {
+    file: String,
+    header_line: usize,
+    headers: Vec<String>,
+    rows: Vec<(usize, Vec<String>)>,
+}
+
+impl Table {
+    fn err(&self, line: Option<usize>, message: String) -> InputError {
+        InputError {
+            file: self.file.clone(),
+            line,
+            message,
+        }
     }
-    let mut index = vec![0usize; columns.len()];
-    for (k, name) in columns.iter().enumerate() {
-        let found: Vec<usize> = headers
+
+    /// Reads CSV text: a header naming the columns, then rows of as many fields. Lines starting
+    /// with `#` are comments.
+    fn read(file: &str, text: &str) -> Result<Table, InputError> {
+        let err = |line: Option<usize>, message: String| InputError {
+            file: file.to_string(),
+            line,
+            message,
+        };
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        // The header is the first line that is neither blank nor a comment; the reader skips those too.
+        let header_line = text
+            .lines()
+            .position(|l| !l.trim().is_empty() && !l.starts_with('#'))
+            .map_or(1, |i| i + 1);
+        let headers = reader
+            .headers()
+            .map_err(|e| err(Some(header_line), format!("cannot read the header: {e}")))?
+            .clone();
+        if headers.is_empty() || headers.iter().all(str::is_empty) {
+            return Err(err(
+                Some(header_line),
+                "empty file: expected a header line naming the columns".into(),
+            ));
+        }
+        let mut rows = Vec::new();
+        let mut last = header_line;
+        for record in reader.records() {
+            let record = record.map_err(|e| {
+                err(
+                    e.position().map(|p| p.line() as usize),
+                    format!("cannot read the row: {e}"),
+                )
+            })?;
+            let line = record.position().map_or(last + 1, |p| p.line() as usize);
+            rows.push((line, record.iter().map(str::to_string).collect()));
+            last = line;
+        }
+        Ok(Table {
+            file: file.to_string(),
+            header_line,
+            headers: headers.iter().map(str::to_string).collect(),
+            rows,
+        })
+    }
+
+    /// The index of a column, which must appear exactly once.
+    fn column(&self, name: &str) -> Result<usize, InputError> {
+        let found: Vec<usize> = self
+            .headers
             .iter()
             .enumerate()
-            .filter(|(_, h)| h == name)
+            .filter(|(_, h)| *h == name)
             .map(|(i, _)| i)
             .collect();
         match found.as_slice() {
-            [i] => index[k] = *i,
-            [] => {
-                return Err(err(
-                    Some(header_line),
-                    format!(
-                        "missing column '{name}' (the header has: {})",
-                        headers.iter().collect::<Vec<_>>().join(", ")
-                    ),
-                ));
-            }
-            _ => {
-                return Err(err(
-                    Some(header_line),
-                    format!("column '{name}' appears more than once"),
-                ));
-            }
+            [i] => Ok(*i),
+            [] => Err(self.err(
+                Some(self.header_line),
+                format!("missing column '{name}' (the header has: {})", self.headers.join(", ")),
+            )),
+            _ => Err(self.err(
+                Some(self.header_line),
+                format!("column '{name}' appears more than once"),
+            )),
         }
     }
+
+    /// The first row with a different number of fields than the header, as an error. Checked after
+    /// the columns, so that a header missing a column is reported as that.
+    fn check_shape(&self) -> Result<(), InputError> {
+        match self.rows.iter().find(|(_, r)| r.len() != self.headers.len()) {
+            Some((line, r)) => Err(self.err(
+                Some(*line),
+                format!(
+                    "this row has {} fields but the header has {}",
+                    r.len(),
+                    self.headers.len()
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    fn last_line(&self) -> usize {
+        self.rows.last().map_or(self.header_line, |r| r.0)
+    }
+}
+
+/// Parses CSV text: a header naming the columns (any order, extra columns ignored), one station per row.
+/// Lines starting with `#` are comments.
+pub fn parse_csv(file: &str, text: &str, format: RobotFormat) -> Result<StationFile, InputError> {
+    let table = Table::read(file, text)?;
+    let columns = format.all_columns();
+    let index = columns.iter().map(|c| table.column(c)).collect::<Result<Vec<_>, _>>()?;
+    table.check_shape()?;
     let mut out = StationFile {
         file: file.to_string(),
         stations: vec![],
         lines: vec![],
-        last_line: header_line,
+        last_line: table.last_line(),
     };
-    for record in reader.records() {
-        let record = record.map_err(|e| {
-            err(
-                e.position().map(|p| p.line() as usize),
-                format!("cannot read the row: {e}"),
-            )
-        })?;
-        let line = record.position().map_or(out.last_line + 1, |p| p.line() as usize);
-        if record.len() != headers.len() {
-            return Err(err(
-                Some(line),
-                format!(
-                    "this row has {} fields but the header has {}",
-                    record.len(),
-                    headers.len()
-                ),
-            ));
-        }
-        let mut values = vec![0.0; columns.len()];
-        for (k, &i) in index.iter().enumerate() {
-            values[k] = finite(&record[i], columns[k]).map_err(|m| err(Some(line), m))?;
-        }
+    for (line, row) in &table.rows {
+        let values = index
+            .iter()
+            .zip(&columns)
+            .map(|(&i, c)| finite(&row[i], c))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|m| table.err(Some(*line), m))?;
         out.stations
-            .push(station_from(format, &values).map_err(|m| err(Some(line), m))?);
-        out.lines.push(line);
-        out.last_line = line;
+            .push(station_from(format, &values).map_err(|m| table.err(Some(*line), m))?);
+        out.lines.push(*line);
+    }
+    Ok(out)
+}
+
+/// How the rows of separate robot and sensor files belong together.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Join {
+    /// Row k of one with row k of the other.
+    Row,
+    /// Rows with the same value in this column, present in both files.
+    Column(String),
+}
+
+/// Reads robot poses and sensor poses from two CSV files and joins them into stations. Errors name
+/// the file and line they are in; station lines are the robot file's.
+pub fn read_joined(robot: &Path, sensor: &Path, format: RobotFormat, join: &Join) -> Result<StationFile, InputError> {
+    let read = |p: &Path| {
+        let file = p.display().to_string();
+        let text = std::fs::read_to_string(p).map_err(|e| InputError {
+            file: file.clone(),
+            line: None,
+            message: format!("cannot read: {e}"),
+        })?;
+        Table::read(&file, &text)
+    };
+    let (rt, st) = (read(robot)?, read(sensor)?);
+    let robot_cols = format.columns();
+    let sensor_cols = &COLUMNS[7..];
+    let ri = robot_cols.iter().map(|c| rt.column(c)).collect::<Result<Vec<_>, _>>()?;
+    let si = sensor_cols
+        .iter()
+        .map(|c| st.column(c))
+        .collect::<Result<Vec<_>, _>>()?;
+    rt.check_shape()?;
+    st.check_shape()?;
+    let pairs: Vec<(usize, usize)> = match join {
+        Join::Row => {
+            if rt.rows.len() != st.rows.len() {
+                return Err(st.err(
+                    Some(st.last_line()),
+                    format!(
+                        "{} sensor rows but {} robot rows in {}: joined by row they must match",
+                        st.rows.len(),
+                        rt.rows.len(),
+                        rt.file
+                    ),
+                ));
+            }
+            (0..rt.rows.len()).map(|k| (k, k)).collect()
+        }
+        Join::Column(name) => {
+            let (rc, sc) = (rt.column(name)?, st.column(name)?);
+            let mut by_id = std::collections::HashMap::new();
+            for (k, (line, row)) in st.rows.iter().enumerate() {
+                if by_id.insert(row[sc].clone(), k).is_some() {
+                    return Err(st.err(Some(*line), format!("{name} '{}' appears more than once", row[sc])));
+                }
+            }
+            let mut seen = std::collections::HashSet::new();
+            let mut pairs = Vec::new();
+            for (k, (line, row)) in rt.rows.iter().enumerate() {
+                let id = &row[rc];
+                if !seen.insert(id.clone()) {
+                    return Err(rt.err(Some(*line), format!("{name} '{id}' appears more than once")));
+                }
+                let Some(&j) = by_id.get(id) else {
+                    return Err(rt.err(Some(*line), format!("{name} '{id}' has no row in {}", st.file)));
+                };
+                pairs.push((k, j));
+            }
+            if let Some((line, row)) = st.rows.iter().find(|(_, row)| !seen.contains(&row[sc])) {
+                return Err(st.err(Some(*line), format!("{name} '{}' has no row in {}", row[sc], rt.file)));
+            }
+            pairs
+        }
+    };
+    let mut out = StationFile {
+        file: rt.file.clone(),
+        stations: vec![],
+        lines: vec![],
+        last_line: rt.last_line(),
+    };
+    for (k, j) in pairs {
+        let ((rl, rrow), (sl, srow)) = (&rt.rows[k], &st.rows[j]);
+        let mut values = Vec::with_capacity(ri.len() + si.len());
+        for (&i, c) in ri.iter().zip(robot_cols) {
+            values.push(finite(&rrow[i], c).map_err(|m| rt.err(Some(*rl), m))?);
+        }
+        for (&i, c) in si.iter().zip(sensor_cols) {
+            values.push(finite(&srow[i], c).map_err(|m| st.err(Some(*sl), m))?);
+        }
+        let station = station_from(format, &values).map_err(|m| {
+            if m.starts_with("sensor") {
+                st.err(Some(*sl), m)
+            } else {
+                rt.err(Some(*rl), m)
+            }
+        })?;
+        out.stations.push(station);
+        out.lines.push(*rl);
     }
     Ok(out)
 }

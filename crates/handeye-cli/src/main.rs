@@ -78,6 +78,12 @@ enum Command {
         /// convention (see README); the sensor columns stay as in the core format.
         #[arg(long, value_enum, default_value = "quaternion")]
         robot_format: input::RobotFormat,
+        /// Read the sensor poses from this CSV file instead; FILE then holds the robot poses.
+        #[arg(long)]
+        sensor_file: Option<PathBuf>,
+        /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
+        #[arg(long, default_value = "row", value_parser = parse_join)]
+        join: input::Join,
         /// The solver: ml (maximum likelihood, with uncertainty and outlier rejection), shiu-ahmad, tsai,
         /// park, horaud, andreff, daniilidis (A X = X B), shah, li (A X = Z B), or all of them side by side.
         #[arg(long, default_value = "ml", value_parser = parse_method)]
@@ -118,6 +124,12 @@ enum Command {
         /// How the robot pose columns are written (as for solve).
         #[arg(long, value_enum, default_value = "quaternion")]
         robot_format: input::RobotFormat,
+        /// Read the sensor poses from this CSV file instead; FILE then holds the robot poses.
+        #[arg(long)]
+        sensor_file: Option<PathBuf>,
+        /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
+        #[arg(long, default_value = "row", value_parser = parse_join)]
+        join: input::Join,
         /// Output format: text or json.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
@@ -136,6 +148,12 @@ enum Command {
         /// How the robot pose columns are written (as for solve).
         #[arg(long, value_enum, default_value = "quaternion")]
         robot_format: input::RobotFormat,
+        /// Read the sensor poses from this CSV file instead; FILE then holds the robot poses.
+        #[arg(long)]
+        sensor_file: Option<PathBuf>,
+        /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
+        #[arg(long, default_value = "row", value_parser = parse_join)]
+        join: input::Join,
         /// Replace the page if it exists.
         #[arg(long)]
         force: bool,
@@ -247,6 +265,8 @@ fn main() -> ExitCode {
             file,
             setup,
             robot_format,
+            sensor_file,
+            join,
             method,
             format,
             parent_frame,
@@ -282,6 +302,8 @@ fn main() -> ExitCode {
             let input = Input {
                 file: &file,
                 robot_format,
+                sensor_file: sensor_file.as_deref(),
+                join,
             };
             solve(&input, setup, method, &options, format, &frames)
         }
@@ -290,11 +312,15 @@ fn main() -> ExitCode {
             html,
             setup,
             robot_format,
+            sensor_file,
+            join,
             force,
         } => write_report(
             &Input {
                 file: &file,
                 robot_format,
+                sensor_file: sensor_file.as_deref(),
+                join,
             },
             setup.into(),
             &html,
@@ -304,11 +330,15 @@ fn main() -> ExitCode {
             file,
             setup,
             robot_format,
+            sensor_file,
+            join,
             format,
         } => check(
             &Input {
                 file: &file,
                 robot_format,
+                sensor_file: sensor_file.as_deref(),
+                join,
             },
             setup.into(),
             format,
@@ -381,6 +411,25 @@ fn failure(data: &input::StationFile, e: HandEyeError) -> Failure {
 struct Input<'a> {
     file: &'a Path,
     robot_format: input::RobotFormat,
+    sensor_file: Option<&'a Path>,
+    join: input::Join,
+}
+
+impl Input<'_> {
+    fn read(&self) -> Result<input::StationFile, InputError> {
+        match self.sensor_file {
+            Some(sensor) => input::read_joined(self.file, sensor, self.robot_format, &self.join),
+            None => input::read_stations(self.file, self.robot_format),
+        }
+    }
+}
+
+fn parse_join(s: &str) -> Result<input::Join, String> {
+    match s {
+        "row" => Ok(input::Join::Row),
+        "" => Err("--join needs 'row' or a column name".into()),
+        name => Ok(input::Join::Column(name.to_string())),
+    }
 }
 
 fn solve(
@@ -397,7 +446,7 @@ fn solve(
             message: "--format ros2 and urdf publish one transform: pick one --method, not all".into(),
         });
     }
-    let data = input::read_stations(input.file, input.robot_format)?;
+    let data = input.read()?;
     let (text, warnings) = match method {
         MethodChoice::One(method) => {
             let options = SolveOptions { method, ..*options };
@@ -442,7 +491,7 @@ fn solve(
 
 fn write_report(input: &Input, setup: Setup, html: &Path, force: bool) -> Result<(), Failure> {
     refuse_overwrite(html, force)?;
-    let data = input::read_stations(input.file, input.robot_format)?;
+    let data = input.read()?;
     let page = progress::with_spinner("building the report", || -> Result<String, HandEyeError> {
         let options = SolveOptions::default();
         let cal = calibrate(&data.stations, setup, &options)?;
@@ -467,7 +516,7 @@ fn write_report(input: &Input, setup: Setup, html: &Path, force: bool) -> Result
 }
 
 fn check(input: &Input, setup: Setup, format: Format) -> Result<(), Failure> {
-    let data = input::read_stations(input.file, input.robot_format)?;
+    let data = input.read()?;
     let diagnosis = progress::with_spinner("checking", || handeye::diagnosis::diagnose(&data.stations, setup));
     let text = match format {
         Format::Json => pretty(&output::check_json(&diagnosis, setup))?,

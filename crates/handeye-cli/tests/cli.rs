@@ -914,3 +914,103 @@ fn yaml_input_gives_the_same_answer_as_csv() {
         solve_json(&csv, "eye-in-hand")["transform"]
     );
 }
+
+/// Robot and sensor poses in separate files, paired by row or by a station id column.
+#[test]
+fn separate_robot_and_sensor_files() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(
+        dir.path(),
+        "eye-in-hand",
+        &["--rot-noise-deg", "0.1", "--trans-noise-mm", "1"],
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let (robot_header, sensor_header) = (
+        HEADER.split(',').take(7).collect::<Vec<_>>(),
+        HEADER.split(',').skip(7).collect::<Vec<_>>(),
+    );
+    let mut robot = format!("id,{}\n", robot_header.join(","));
+    let mut sensor = format!("{},id\n", sensor_header.join(","));
+    let mut sensor_by_row = format!("{}\n", sensor_header.join(","));
+    for (i, r) in rows.iter().enumerate() {
+        robot.push_str(&format!("s{i},{}\n", r[..7].join(",")));
+        sensor_by_row.push_str(&format!("{}\n", r[7..].join(",")));
+    }
+    // The sensor file in another order: joined by id it must not matter.
+    for (i, r) in rows.iter().enumerate().rev() {
+        sensor.push_str(&format!("{},s{i}\n", r[7..].join(",")));
+    }
+    let write = |name: &str, content: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, content).unwrap();
+        p
+    };
+    let (rp, sp, sr) = (
+        write("robot.csv", &robot),
+        write("sensor.csv", &sensor),
+        write("sensor_rows.csv", &sensor_by_row),
+    );
+    let run = |args: &[&std::ffi::OsStr]| {
+        handeye()
+            .arg("solve")
+            .arg(&rp)
+            .args(args)
+            .args(["--format", "json"])
+            .output()
+            .unwrap()
+    };
+    let want = solve_json(&csv, "eye-in-hand")["transform"].clone();
+    let by_id = run(&[
+        "--sensor-file".as_ref(),
+        sp.as_os_str(),
+        "--join".as_ref(),
+        "id".as_ref(),
+    ]);
+    assert!(by_id.status.success(), "{}", String::from_utf8_lossy(&by_id.stderr));
+    let got: Value = serde_json::from_slice(&by_id.stdout).unwrap();
+    assert!((matrix(&got["transform"]) - matrix(&want)).abs().max() < 1e-12);
+    let by_row = run(&["--sensor-file".as_ref(), sr.as_os_str()]);
+    let got: Value = serde_json::from_slice(&by_row.stdout).unwrap();
+    assert!((matrix(&got["transform"]) - matrix(&want)).abs().max() < 1e-12);
+    // Errors name the right file and line.
+    let short = write(
+        "short.csv",
+        &sensor_by_row.lines().take(5).collect::<Vec<_>>().join("\n"),
+    );
+    let out = run(&["--sensor-file".as_ref(), short.as_os_str()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("short.csv:5: 4 sensor rows but 12 robot rows"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let missing = write("missing.csv", &sensor.replace(",s3\n", ",s99\n"));
+    let out = run(&[
+        "--sensor-file".as_ref(),
+        missing.as_os_str(),
+        "--join".as_ref(),
+        "id".as_ref(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.code() == Some(1) && err.contains("robot.csv:5: id 's3' has no row in"),
+        "{err}"
+    );
+    let out = run(&[
+        "--sensor-file".as_ref(),
+        sp.as_os_str(),
+        "--join".as_ref(),
+        "station".as_ref(),
+    ]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("robot.csv:1: missing column 'station'"));
+    // A ragged sensor row: an extra field at the start of the first data row.
+    let bad = write("bad.csv", &sensor_by_row.replacen("\n", "\nnan,", 1));
+    let out = run(&["--sensor-file".as_ref(), bad.as_os_str()]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("bad.csv:2:"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
