@@ -56,11 +56,6 @@ impl RobotFormat {
         }
     }
 
-    /// All columns of a station file in this format: the robot's, then the core sensor columns.
-    pub fn all_columns(self) -> Vec<&'static str> {
-        self.columns().iter().chain(&COLUMNS[7..]).copied().collect()
-    }
-
     /// `base_T_gripper` from this format's values (in [`RobotFormat::columns`] order).
     pub fn pose(self, v: &[f64]) -> Result<Transform, String> {
         let mm = Vector3::new(v[0], v[1], v[2]) * 1e-3;
@@ -86,6 +81,211 @@ impl RobotFormat {
             RobotFormat::Abb => quaternion(mm, [v[3], v[4], v[5], v[6]], "robot_q1, robot_q2, robot_q3, robot_q4"),
             RobotFormat::Fanuc => Ok(Transform::new(euler_zyx(v[5], v[4], v[3]), mm)),
         }
+    }
+}
+
+/// How a pose's rotation is written in generic columns (prefix `robot_` or `sensor_`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RotationSpec {
+    /// `_qw _qx _qy _qz`: a unit quaternion, columns named by component.
+    Quaternion,
+    /// `_q1 _q2 _q3 _q4`: a unit quaternion in w x y z order (`false`) or x y z w order (`true`).
+    Ordered {
+        /// Scalar last.
+        xyzw: bool,
+    },
+    /// `_rx _ry _rz`: a rotation vector (axis times angle).
+    RotationVector,
+    /// `_a1 _a2 _a3`: Euler angles about the axes given (0 = x, 1 = y, 2 = z), in that order, each
+    /// about the rotated frame's axis (intrinsic, `R = R₁(a1)·R₂(a2)·R₃(a3)`) or about the fixed
+    /// frame's (extrinsic, `R = R₃(a3)·R₂(a2)·R₁(a1)`).
+    Euler {
+        /// The three axes, in the order the rotations are named.
+        axes: [usize; 3],
+        /// About the moving axes.
+        intrinsic: bool,
+    },
+    /// `_r11 … _r33`: the 3×3 rotation matrix, row by row.
+    Matrix3,
+    /// `_m11 … _m44`: the whole 4×4 homogeneous matrix, row by row (no `_t` columns).
+    Matrix4,
+}
+
+impl RotationSpec {
+    /// Parses `quaternion`, `quaternion-wxyz`, `quaternion-xyzw`, `rotvec`, `euler-zyx-intrinsic`
+    /// (any three of x, y, z; `-extrinsic` for fixed axes), `matrix3`, `matrix4`.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "quaternion" => return Ok(RotationSpec::Quaternion),
+            "quaternion-wxyz" => return Ok(RotationSpec::Ordered { xyzw: false }),
+            "quaternion-xyzw" => return Ok(RotationSpec::Ordered { xyzw: true }),
+            "rotvec" => return Ok(RotationSpec::RotationVector),
+            "matrix3" => return Ok(RotationSpec::Matrix3),
+            "matrix4" => return Ok(RotationSpec::Matrix4),
+            _ => {}
+        }
+        let usage = || {
+            format!(
+                "'{s}' is not a rotation layout: use quaternion, quaternion-wxyz, quaternion-xyzw, rotvec, \
+                 euler-<three of x y z>-intrinsic|extrinsic (e.g. euler-zyx-intrinsic), matrix3 or matrix4"
+            )
+        };
+        let parts: Vec<&str> = s.split('-').collect();
+        let ["euler", seq, kind] = parts.as_slice() else {
+            return Err(usage());
+        };
+        let intrinsic = match *kind {
+            "intrinsic" => true,
+            "extrinsic" => false,
+            _ => return Err(usage()),
+        };
+        let axes: Vec<usize> = seq.chars().filter_map(|c| "xyz".find(c)).collect();
+        if seq.len() != 3 || axes.len() != 3 || axes[0] == axes[1] || axes[1] == axes[2] {
+            return Err(usage());
+        }
+        Ok(RotationSpec::Euler {
+            axes: [axes[0], axes[1], axes[2]],
+            intrinsic,
+        })
+    }
+}
+
+/// A pose in generic columns: translation `_tx _ty _tz` (except for 4×4 matrices) and a rotation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PoseSpec {
+    /// How the rotation is written.
+    pub rotation: RotationSpec,
+    /// Translations in millimetres (else metres).
+    pub millimetres: bool,
+    /// Angles (rotation vectors, Euler angles) in degrees (else radians).
+    pub degrees: bool,
+}
+
+impl PoseSpec {
+    /// The core format: metres and a `_qw _qx _qy _qz` quaternion.
+    #[cfg(test)]
+    pub const CORE: PoseSpec = PoseSpec {
+        rotation: RotationSpec::Quaternion,
+        millimetres: false,
+        degrees: false,
+    };
+
+    fn columns(&self, prefix: &str) -> Vec<String> {
+        let names: Vec<String> = match self.rotation {
+            RotationSpec::Quaternion => ["qw", "qx", "qy", "qz"].map(String::from).to_vec(),
+            RotationSpec::Ordered { .. } => ["q1", "q2", "q3", "q4"].map(String::from).to_vec(),
+            RotationSpec::RotationVector => ["rx", "ry", "rz"].map(String::from).to_vec(),
+            RotationSpec::Euler { .. } => ["a1", "a2", "a3"].map(String::from).to_vec(),
+            RotationSpec::Matrix3 => (1..=3).flat_map(|i| (1..=3).map(move |j| format!("r{i}{j}"))).collect(),
+            RotationSpec::Matrix4 => (1..=4).flat_map(|i| (1..=4).map(move |j| format!("m{i}{j}"))).collect(),
+        };
+        let translation = if self.rotation == RotationSpec::Matrix4 {
+            vec![]
+        } else {
+            vec!["tx", "ty", "tz"]
+        };
+        translation
+            .into_iter()
+            .map(String::from)
+            .chain(names)
+            .map(|n| format!("{prefix}_{n}"))
+            .collect()
+    }
+
+    fn pose(&self, prefix: &str, v: &[f64]) -> Result<Transform, String> {
+        let unit = if self.millimetres { 1e-3 } else { 1.0 };
+        let angle = |a: f64| if self.degrees { a.to_radians() } else { a };
+        let t = Vector3::new(v[0], v[1], v[2]) * unit;
+        let checked = |r: nalgebra::Matrix3<f64>, t: Vector3<f64>| match handeye::rotation::rotation_defect(&r) {
+            None => Ok(Transform::new(r, t)),
+            Some(why) => Err(format!("{prefix} rotation columns are not a rotation matrix: {why}")),
+        };
+        let names = self.columns(prefix).join(", ");
+        match self.rotation {
+            RotationSpec::Quaternion | RotationSpec::Ordered { xyzw: false } => {
+                Transform::from_quaternion(t, [v[3], v[4], v[5], v[6]])
+                    .map_err(|e| format!("{prefix} quaternion ({names}): {e}"))
+            }
+            RotationSpec::Ordered { xyzw: true } => Transform::from_quaternion(t, [v[6], v[3], v[4], v[5]])
+                .map_err(|e| format!("{prefix} quaternion ({names}): {e}")),
+            RotationSpec::RotationVector => {
+                let r = Vector3::new(angle(v[3]), angle(v[4]), angle(v[5]));
+                Ok(Transform::new(*Rotation3::new(r).matrix(), t))
+            }
+            RotationSpec::Euler { axes, intrinsic } => {
+                let unit_axes = [Vector3::x_axis(), Vector3::y_axis(), Vector3::z_axis()];
+                let r = |k: usize| Rotation3::from_axis_angle(&unit_axes[axes[k]], angle(v[3 + k]));
+                let m = if intrinsic {
+                    r(0) * r(1) * r(2)
+                } else {
+                    r(2) * r(1) * r(0)
+                };
+                Ok(Transform::new(*m.matrix(), t))
+            }
+            RotationSpec::Matrix3 => checked(nalgebra::Matrix3::from_row_slice(&v[3..12]), t),
+            RotationSpec::Matrix4 => {
+                let m = nalgebra::Matrix4::from_row_slice(&v[..16]);
+                let bottom = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]];
+                if (bottom[0].abs() + bottom[1].abs() + bottom[2].abs() + (bottom[3] - 1.0).abs()) > 1e-9 {
+                    return Err(format!("{prefix} matrix bottom row is {bottom:?}, not [0, 0, 0, 1]"));
+                }
+                let t = Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]) * unit;
+                checked(m.fixed_view::<3, 3>(0, 0).into_owned(), t)
+            }
+        }
+    }
+}
+
+/// Every column of a station file and how to read them: the robot pose (a controller's convention,
+/// or generic columns) and the sensor pose (generic columns).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    /// A controller's convention for the robot pose; `Quaternion` means the generic `robot` spec.
+    pub robot_format: RobotFormat,
+    /// The robot pose's generic columns, when `robot_format` is `Quaternion`.
+    pub robot: PoseSpec,
+    /// The sensor pose's generic columns.
+    pub sensor: PoseSpec,
+}
+
+impl Layout {
+    /// The core format.
+    #[cfg(test)]
+    pub const CORE: Layout = Layout {
+        robot_format: RobotFormat::Quaternion,
+        robot: PoseSpec::CORE,
+        sensor: PoseSpec::CORE,
+    };
+
+    /// The robot pose columns.
+    pub fn robot_columns(&self) -> Vec<String> {
+        match self.robot_format {
+            RobotFormat::Quaternion => self.robot.columns("robot"),
+            f => f.columns().iter().map(|c| c.to_string()).collect(),
+        }
+    }
+
+    /// The sensor pose columns.
+    pub fn sensor_columns(&self) -> Vec<String> {
+        self.sensor.columns("sensor")
+    }
+
+    /// All columns: the robot's, then the sensor's.
+    pub fn columns(&self) -> Vec<String> {
+        [self.robot_columns(), self.sensor_columns()].concat()
+    }
+
+    /// A station from the values of [`Layout::columns`], in that order.
+    pub fn station(&self, v: &[f64]) -> Result<Station, String> {
+        let n = self.robot_columns().len();
+        let robot = match self.robot_format {
+            RobotFormat::Quaternion => self.robot.pose("robot", &v[..n])?,
+            f => f.pose(&v[..n])?,
+        };
+        Ok(Station {
+            base_T_gripper: robot,
+            sensor_T_target: self.sensor.pose("sensor", &v[n..])?,
+        })
     }
 }
 
@@ -135,18 +335,6 @@ impl StationFile {
     }
 }
 
-/// Builds a station from the values of [`RobotFormat::all_columns`], in that order.
-fn station_from(format: RobotFormat, v: &[f64]) -> Result<Station, String> {
-    let n = format.columns().len();
-    let s = &v[n..];
-    let sensor = Transform::from_quaternion(Vector3::new(s[0], s[1], s[2]), [s[3], s[4], s[5], s[6]])
-        .map_err(|e| format!("sensor quaternion (sensor_qw, sensor_qx, sensor_qy, sensor_qz): {e}"))?;
-    Ok(Station {
-        base_T_gripper: format.pose(&v[..n])?,
-        sensor_T_target: sensor,
-    })
-}
-
 fn finite(text: &str, column: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
@@ -156,7 +344,7 @@ fn finite(text: &str, column: &str) -> Result<f64, String> {
 }
 
 /// Reads a station file: `.json` by its extension, CSV otherwise.
-pub fn read_stations(path: &Path, format: RobotFormat) -> Result<StationFile, InputError> {
+pub fn read_stations(path: &Path, layout: &Layout) -> Result<StationFile, InputError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| InputError {
         file: file.clone(),
@@ -168,13 +356,13 @@ pub fn read_stations(path: &Path, format: RobotFormat) -> Result<StationFile, In
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
         .unwrap_or_default();
     if ext == "yaml" || ext == "yml" {
-        return parse_yaml(&file, &text, format);
+        return parse_yaml(&file, &text, layout);
     }
     let is_json = ext == "json";
     if is_json {
-        parse_json(&file, &text, format)
+        parse_json(&file, &text, layout)
     } else {
-        parse_csv(&file, &text, format)
+        parse_csv(&file, &text, layout)
     }
 }
 
@@ -290,9 +478,9 @@ impl Table {
 
 /// Parses CSV text: a header naming the columns (any order, extra columns ignored), one station per row.
 /// Lines starting with `#` are comments.
-pub fn parse_csv(file: &str, text: &str, format: RobotFormat) -> Result<StationFile, InputError> {
+pub fn parse_csv(file: &str, text: &str, layout: &Layout) -> Result<StationFile, InputError> {
     let table = Table::read(file, text)?;
-    let columns = format.all_columns();
+    let columns = layout.columns();
     let index = columns.iter().map(|c| table.column(c)).collect::<Result<Vec<_>, _>>()?;
     table.check_shape()?;
     let mut out = StationFile {
@@ -309,7 +497,7 @@ pub fn parse_csv(file: &str, text: &str, format: RobotFormat) -> Result<StationF
             .collect::<Result<Vec<_>, _>>()
             .map_err(|m| table.err(Some(*line), m))?;
         out.stations
-            .push(station_from(format, &values).map_err(|m| table.err(Some(*line), m))?);
+            .push(layout.station(&values).map_err(|m| table.err(Some(*line), m))?);
         out.lines.push(*line);
     }
     Ok(out)
@@ -326,7 +514,7 @@ pub enum Join {
 
 /// Reads robot poses and sensor poses from two CSV files and joins them into stations. Errors name
 /// the file and line they are in; station lines are the robot file's.
-pub fn read_joined(robot: &Path, sensor: &Path, format: RobotFormat, join: &Join) -> Result<StationFile, InputError> {
+pub fn read_joined(robot: &Path, sensor: &Path, layout: &Layout, join: &Join) -> Result<StationFile, InputError> {
     let read = |p: &Path| {
         let file = p.display().to_string();
         let text = std::fs::read_to_string(p).map_err(|e| InputError {
@@ -337,8 +525,7 @@ pub fn read_joined(robot: &Path, sensor: &Path, format: RobotFormat, join: &Join
         Table::read(&file, &text)
     };
     let (rt, st) = (read(robot)?, read(sensor)?);
-    let robot_cols = format.columns();
-    let sensor_cols = &COLUMNS[7..];
+    let (robot_cols, sensor_cols) = (layout.robot_columns(), layout.sensor_columns());
     let ri = robot_cols.iter().map(|c| rt.column(c)).collect::<Result<Vec<_>, _>>()?;
     let si = sensor_cols
         .iter()
@@ -396,13 +583,13 @@ pub fn read_joined(robot: &Path, sensor: &Path, format: RobotFormat, join: &Join
     for (k, j) in pairs {
         let ((rl, rrow), (sl, srow)) = (&rt.rows[k], &st.rows[j]);
         let mut values = Vec::with_capacity(ri.len() + si.len());
-        for (&i, c) in ri.iter().zip(robot_cols) {
+        for (&i, c) in ri.iter().zip(&robot_cols) {
             values.push(finite(&rrow[i], c).map_err(|m| rt.err(Some(*rl), m))?);
         }
-        for (&i, c) in si.iter().zip(sensor_cols) {
+        for (&i, c) in si.iter().zip(&sensor_cols) {
             values.push(finite(&srow[i], c).map_err(|m| st.err(Some(*sl), m))?);
         }
-        let station = station_from(format, &values).map_err(|m| {
+        let station = layout.station(&values).map_err(|m| {
             if m.starts_with("sensor") {
                 st.err(Some(*sl), m)
             } else {
@@ -418,12 +605,12 @@ pub fn read_joined(robot: &Path, sensor: &Path, format: RobotFormat, join: &Join
 /// A station from one JSON or YAML object keyed by the format's columns.
 fn station_from_object(
     object: &serde_json::Map<String, serde_json::Value>,
-    format: RobotFormat,
-    columns: &[&str],
+    layout: &Layout,
+    columns: &[String],
 ) -> Result<Station, String> {
     let mut values = vec![0.0; columns.len()];
     for (k, name) in columns.iter().enumerate() {
-        values[k] = match object.get(*name) {
+        values[k] = match object.get(name.as_str()) {
             None => return Err(format!("missing key '{name}'")),
             Some(serde_json::Value::Number(n)) => n
                 .as_f64()
@@ -433,13 +620,13 @@ fn station_from_object(
             Some(other) => return Err(format!("key {name}: {other} is not a number")),
         };
     }
-    station_from(format, &values)
+    layout.station(&values)
 }
 
 /// Parses YAML text: a list of mappings with the format's columns as keys, or `stations:` holding one.
 /// A station's line is the line of its `- ` item.
-pub fn parse_yaml(file: &str, text: &str, format: RobotFormat) -> Result<StationFile, InputError> {
-    let columns = format.all_columns();
+pub fn parse_yaml(file: &str, text: &str, layout: &Layout) -> Result<StationFile, InputError> {
+    let columns = layout.columns();
     let err = |line: Option<usize>, message: String| InputError {
         file: file.to_string(),
         line,
@@ -481,7 +668,7 @@ pub fn parse_yaml(file: &str, text: &str, format: RobotFormat) -> Result<Station
             .as_object()
             .ok_or_else(|| err(Some(line), format!("a station must be a mapping ({shape})")))?;
         out.stations
-            .push(station_from_object(object, format, &columns).map_err(|m| err(Some(line), m))?);
+            .push(station_from_object(object, layout, &columns).map_err(|m| err(Some(line), m))?);
         out.lines.push(line);
         out.last_line = line;
     }
@@ -489,8 +676,8 @@ pub fn parse_yaml(file: &str, text: &str, format: RobotFormat) -> Result<Station
 }
 
 /// Parses JSON text: an array of objects with the format's columns as keys, or `{"stations": [...]}`.
-pub fn parse_json(file: &str, text: &str, format: RobotFormat) -> Result<StationFile, InputError> {
-    let columns = format.all_columns();
+pub fn parse_json(file: &str, text: &str, layout: &Layout) -> Result<StationFile, InputError> {
+    let columns = layout.columns();
     let err = |line: Option<usize>, message: String| InputError {
         file: file.to_string(),
         line,
@@ -535,7 +722,7 @@ pub fn parse_json(file: &str, text: &str, format: RobotFormat) -> Result<Station
             )
         })?;
         out.stations
-            .push(station_from_object(&object, format, &columns).map_err(|m| err(Some(line), m))?);
+            .push(station_from_object(&object, layout, &columns).map_err(|m| err(Some(line), m))?);
         out.lines.push(line);
         out.last_line = line;
     }
@@ -623,31 +810,26 @@ mod tests {
             )
         };
         let text = format!("# comment\n{}{}", station("0.1"), station("0.2"));
-        let f = parse_yaml("f.yaml", &text, RobotFormat::Quaternion).unwrap();
+        let f = parse_yaml("f.yaml", &text, &Layout::CORE).unwrap();
         assert_eq!(f.lines, vec![2, 16]);
         assert_eq!(f.stations[1].base_T_gripper.translation.x, 0.2);
         let wrapped = format!(
             "stations:\n{}",
             station("0.1").lines().map(|l| format!("  {l}\n")).collect::<String>()
         );
-        assert_eq!(
-            parse_yaml("f.yaml", &wrapped, RobotFormat::Quaternion).unwrap().lines,
-            vec![2]
-        );
+        assert_eq!(parse_yaml("f.yaml", &wrapped, &Layout::CORE).unwrap().lines, vec![2]);
         let bad = format!("{}{}", station("0.1"), station("abc"));
         assert_eq!(
-            parse_yaml("f.yaml", &bad, RobotFormat::Quaternion)
-                .unwrap_err()
-                .to_string(),
+            parse_yaml("f.yaml", &bad, &Layout::CORE).unwrap_err().to_string(),
             "f.yaml:15: column robot_tx: 'abc' is not a number"
         );
-        let syntax = parse_yaml("f.yaml", "- robot_tx: [1, 2\n", RobotFormat::Quaternion).unwrap_err();
+        let syntax = parse_yaml("f.yaml", "- robot_tx: [1, 2\n", &Layout::CORE).unwrap_err();
         assert!(
             syntax.to_string().starts_with("f.yaml:") && syntax.to_string().contains("not a station list"),
             "{syntax}"
         );
         assert!(
-            parse_yaml("f.yaml", "42\n", RobotFormat::Quaternion)
+            parse_yaml("f.yaml", "42\n", &Layout::CORE)
                 .unwrap_err()
                 .to_string()
                 .starts_with("f.yaml:1: not a station list")
@@ -655,10 +837,84 @@ mod tests {
     }
 
     #[test]
+    fn generic_rotation_layouts() {
+        assert_eq!(
+            RotationSpec::parse("euler-zyx-intrinsic"),
+            Ok(RotationSpec::Euler {
+                axes: [2, 1, 0],
+                intrinsic: true
+            })
+        );
+        assert_eq!(
+            RotationSpec::parse("euler-zxz-extrinsic"),
+            Ok(RotationSpec::Euler {
+                axes: [2, 0, 2],
+                intrinsic: false
+            })
+        );
+        for bad in [
+            "euler-zzx-intrinsic",
+            "euler-zy-intrinsic",
+            "euler-zyx",
+            "euler-abc-intrinsic",
+            "quat",
+            "",
+        ] {
+            assert!(RotationSpec::parse(bad).is_err(), "{bad}");
+        }
+        // Intrinsic z-y-x equals extrinsic x-y-z with the angles reversed.
+        let spec = |rotation| PoseSpec {
+            rotation,
+            millimetres: false,
+            degrees: true,
+        };
+        let a = spec(RotationSpec::parse("euler-zyx-intrinsic").unwrap())
+            .pose("robot", &[0.0, 0.0, 0.0, 30.0, 20.0, 10.0])
+            .unwrap();
+        let b = spec(RotationSpec::parse("euler-xyz-extrinsic").unwrap())
+            .pose("robot", &[0.0, 0.0, 0.0, 10.0, 20.0, 30.0])
+            .unwrap();
+        assert!((a.rotation - b.rotation).abs().max() < 1e-15);
+        // Matrices must be rotations, and a 4×4 must end in 0 0 0 1.
+        let m3 = spec(RotationSpec::Matrix3);
+        let err = m3
+            .pose("sensor", &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0])
+            .unwrap_err();
+        assert!(
+            err.contains("sensor rotation columns are not a rotation matrix") && err.contains("determinant"),
+            "{err}"
+        );
+        let m4 = PoseSpec {
+            rotation: RotationSpec::Matrix4,
+            millimetres: true,
+            degrees: false,
+        };
+        let mut v = [
+            1.0, 0.0, 0.0, 100.0, 0.0, 1.0, 0.0, 200.0, 0.0, 0.0, 1.0, 300.0, 0.0, 0.0, 0.0, 1.0,
+        ];
+        assert_eq!(m4.pose("robot", &v).unwrap().translation, Vector3::new(0.1, 0.2, 0.3));
+        v[15] = 2.0;
+        assert!(m4.pose("robot", &v).unwrap_err().contains("bottom row"));
+        let xyzw = PoseSpec {
+            rotation: RotationSpec::Ordered { xyzw: true },
+            millimetres: false,
+            degrees: false,
+        };
+        let s = 0.5f64.sqrt();
+        let q = xyzw.pose("robot", &[0.0, 0.0, 0.0, 0.0, 0.0, s, s]).unwrap();
+        assert!(
+            (q.rotation - nalgebra::Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0))
+                .abs()
+                .max()
+                < 1e-15
+        );
+    }
+
+    #[test]
     fn columns_in_any_order_and_extra_ignored() {
         let text = "note,sensor_qz,sensor_qy,sensor_qx,sensor_qw,sensor_tz,sensor_ty,sensor_tx,robot_qz,robot_qy,robot_qx,robot_qw,robot_tz,robot_ty,robot_tx\n\
                     a,0,0,0,1,3,2,1,0,0,0,1,0.3,0.2,0.1\n";
-        let f = parse_csv("f.csv", text, RobotFormat::Quaternion).unwrap();
+        let f = parse_csv("f.csv", text, &Layout::CORE).unwrap();
         assert_eq!(f.lines, vec![2]);
         assert_eq!(f.stations[0].base_T_gripper.translation, Vector3::new(0.1, 0.2, 0.3));
         assert_eq!(f.stations[0].sensor_T_target.translation, Vector3::new(1.0, 2.0, 3.0));
@@ -667,22 +923,19 @@ mod tests {
     #[test]
     fn line_numbers_count_comments_and_blank_lines() {
         let text = format!("# comment\n{HEADER}\n\n0,0,0,1,0,0,0,0,0,0,1,0,0,0\n0,0,0,1,0,0,0,0,0,0,1,0,nan,0\n");
-        let e = parse_csv("f.csv", &text, RobotFormat::Quaternion).unwrap_err();
+        let e = parse_csv("f.csv", &text, &Layout::CORE).unwrap_err();
         assert_eq!(e.to_string(), "f.csv:5: column sensor_qy: 'nan' is not a finite number");
     }
 
     #[test]
     fn json_lines_point_at_the_station() {
         let text = "[\n {\"robot_tx\":0,\"robot_ty\":0,\"robot_tz\":0,\"robot_qw\":1,\"robot_qx\":0,\"robot_qy\":0,\"robot_qz\":0,\n  \"sensor_tx\":0,\"sensor_ty\":0,\"sensor_tz\":0,\"sensor_qw\":1,\"sensor_qx\":0,\"sensor_qy\":0,\"sensor_qz\":0},\n {\"robot_tx\":0}\n]";
-        let e = parse_json("f.json", text, RobotFormat::Quaternion).unwrap_err();
+        let e = parse_json("f.json", text, &Layout::CORE).unwrap_err();
         assert_eq!(e.to_string(), "f.json:4: missing key 'robot_ty'");
         let wrapped = format!(
             "{{\"stations\": {}}}",
             text[..text.rfind(',').unwrap()].to_string() + "]"
         );
-        assert_eq!(
-            parse_json("f.json", &wrapped, RobotFormat::Quaternion).unwrap().lines,
-            vec![2]
-        );
+        assert_eq!(parse_json("f.json", &wrapped, &Layout::CORE).unwrap().lines, vec![2]);
     }
 }

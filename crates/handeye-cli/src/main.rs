@@ -49,6 +49,71 @@ impl From<SetupArg> for Setup {
     }
 }
 
+/// How the station file's columns are written (shared by solve, check and report).
+#[derive(clap::Args)]
+struct ColumnArgs {
+    /// How the robot pose columns are written: the core (or generic) columns, or a controller's own
+    /// convention: ur, kuka, abb, fanuc (see README).
+    #[arg(long, value_enum, default_value = "quaternion")]
+    robot_format: input::RobotFormat,
+    /// Rotation columns of the robot pose when no controller is named: quaternion (_qw _qx _qy _qz),
+    /// quaternion-wxyz / quaternion-xyzw (_q1.._q4), rotvec (_rx _ry _rz), euler-zyx-intrinsic and the
+    /// like (_a1 _a2 _a3), matrix3 (_r11.._r33), matrix4 (_m11.._m44).
+    #[arg(long, default_value = "quaternion", value_parser = input::RotationSpec::parse)]
+    robot_rotation: input::RotationSpec,
+    /// Rotation columns of the sensor pose, as for --robot-rotation.
+    #[arg(long, default_value = "quaternion", value_parser = input::RotationSpec::parse)]
+    sensor_rotation: input::RotationSpec,
+    /// Unit of the generic translation columns (robot unless a controller is named, and sensor).
+    #[arg(long, value_enum, default_value = "m")]
+    units: Units,
+    /// Unit of generic rotation vectors and Euler angles.
+    #[arg(long, value_enum, default_value = "rad")]
+    angles: Angles,
+    /// Read the sensor poses from this CSV file instead; FILE then holds the robot poses.
+    #[arg(long)]
+    sensor_file: Option<PathBuf>,
+    /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
+    #[arg(long, default_value = "row", value_parser = parse_join)]
+    join: input::Join,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Units {
+    /// Metres.
+    M,
+    /// Millimetres.
+    Mm,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Angles {
+    /// Radians.
+    Rad,
+    /// Degrees.
+    Deg,
+}
+
+impl ColumnArgs {
+    fn input<'a>(&'a self, file: &'a Path) -> Input<'a> {
+        let spec = |rotation| input::PoseSpec {
+            rotation,
+            millimetres: self.units == Units::Mm,
+            degrees: self.angles == Angles::Deg,
+        };
+        Input {
+            file,
+            layout: input::Layout {
+                robot_format: self.robot_format,
+                robot: spec(self.robot_rotation),
+                sensor: spec(self.sensor_rotation),
+            },
+            sensor_file: self.sensor_file.as_deref(),
+            join: self.join.clone(),
+        }
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum Format {
     /// For a person.
@@ -74,16 +139,8 @@ enum Command {
         /// Where the sensor is.
         #[arg(long, value_enum, default_value = "eye-in-hand")]
         setup: SetupArg,
-        /// How the robot pose columns are written: the core quaternion columns, or a controller's own
-        /// convention (see README); the sensor columns stay as in the core format.
-        #[arg(long, value_enum, default_value = "quaternion")]
-        robot_format: input::RobotFormat,
-        /// Read the sensor poses from this CSV file instead; FILE then holds the robot poses.
-        #[arg(long)]
-        sensor_file: Option<PathBuf>,
-        /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
-        #[arg(long, default_value = "row", value_parser = parse_join)]
-        join: input::Join,
+        #[command(flatten)]
+        columns: ColumnArgs,
         /// The solver: ml (maximum likelihood, with uncertainty and outlier rejection), shiu-ahmad, tsai,
         /// park, horaud, andreff, daniilidis (A X = X B), shah, li (A X = Z B), or all of them side by side.
         #[arg(long, default_value = "ml", value_parser = parse_method)]
@@ -121,15 +178,8 @@ enum Command {
         /// Where the sensor is.
         #[arg(long, value_enum, default_value = "eye-in-hand")]
         setup: SetupArg,
-        /// How the robot pose columns are written (as for solve).
-        #[arg(long, value_enum, default_value = "quaternion")]
-        robot_format: input::RobotFormat,
-        /// Read the sensor poses from this CSV file instead; FILE then holds the robot poses.
-        #[arg(long)]
-        sensor_file: Option<PathBuf>,
-        /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
-        #[arg(long, default_value = "row", value_parser = parse_join)]
-        join: input::Join,
+        #[command(flatten)]
+        columns: ColumnArgs,
         /// Output format: text or json.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
@@ -145,15 +195,8 @@ enum Command {
         /// Where the sensor is.
         #[arg(long, value_enum, default_value = "eye-in-hand")]
         setup: SetupArg,
-        /// How the robot pose columns are written (as for solve).
-        #[arg(long, value_enum, default_value = "quaternion")]
-        robot_format: input::RobotFormat,
-        /// Read the sensor poses from this CSV file instead; FILE then holds the robot poses.
-        #[arg(long)]
-        sensor_file: Option<PathBuf>,
-        /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
-        #[arg(long, default_value = "row", value_parser = parse_join)]
-        join: input::Join,
+        #[command(flatten)]
+        columns: ColumnArgs,
         /// Replace the page if it exists.
         #[arg(long)]
         force: bool,
@@ -264,9 +307,7 @@ fn main() -> ExitCode {
         Command::Solve {
             file,
             setup,
-            robot_format,
-            sensor_file,
-            join,
+            columns,
             method,
             format,
             parent_frame,
@@ -299,50 +340,21 @@ fn main() -> ExitCode {
                 parent: &parent,
                 child: &child_frame,
             };
-            let input = Input {
-                file: &file,
-                robot_format,
-                sensor_file: sensor_file.as_deref(),
-                join,
-            };
-            solve(&input, setup, method, &options, format, &frames)
+            solve(&columns.input(&file), setup, method, &options, format, &frames)
         }
         Command::Report {
             file,
             html,
             setup,
-            robot_format,
-            sensor_file,
-            join,
+            columns,
             force,
-        } => write_report(
-            &Input {
-                file: &file,
-                robot_format,
-                sensor_file: sensor_file.as_deref(),
-                join,
-            },
-            setup.into(),
-            &html,
-            force,
-        ),
+        } => write_report(&columns.input(&file), setup.into(), &html, force),
         Command::Check {
             file,
             setup,
-            robot_format,
-            sensor_file,
-            join,
+            columns,
             format,
-        } => check(
-            &Input {
-                file: &file,
-                robot_format,
-                sensor_file: sensor_file.as_deref(),
-                join,
-            },
-            setup.into(),
-            format,
-        ),
+        } => check(&columns.input(&file), setup.into(), format),
         Command::Simulate {
             stations,
             setup,
@@ -410,7 +422,7 @@ fn failure(data: &input::StationFile, e: HandEyeError) -> Failure {
 /// Where the stations come from and how they are written.
 struct Input<'a> {
     file: &'a Path,
-    robot_format: input::RobotFormat,
+    layout: input::Layout,
     sensor_file: Option<&'a Path>,
     join: input::Join,
 }
@@ -418,8 +430,8 @@ struct Input<'a> {
 impl Input<'_> {
     fn read(&self) -> Result<input::StationFile, InputError> {
         match self.sensor_file {
-            Some(sensor) => input::read_joined(self.file, sensor, self.robot_format, &self.join),
-            None => input::read_stations(self.file, self.robot_format),
+            Some(sensor) => input::read_joined(self.file, sensor, &self.layout, &self.join),
+            None => input::read_stations(self.file, &self.layout),
         }
     }
 }

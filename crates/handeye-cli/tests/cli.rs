@@ -1014,3 +1014,45 @@ fn separate_robot_and_sensor_files() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn generic_layout_errors() {
+    let dir = TempDir::new().unwrap();
+    let path = dir.path().join("m.csv");
+    let header = "robot_tx,robot_ty,robot_tz,robot_r11,robot_r12,robot_r13,robot_r21,robot_r22,robot_r23,robot_r31,robot_r32,robot_r33,sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";
+    let good = "0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0";
+    let reflection = "0,0,0,1,0,0,0,1,0,0,0,-1,0,0,0,1,0,0,0";
+    std::fs::write(&path, format!("{header}\n{good}\n{reflection}\n{good}\n")).unwrap();
+    let out = handeye()
+        .arg("solve")
+        .arg(&path)
+        .args(["--robot-rotation", "matrix3"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("m.csv:3: robot rotation columns are not a rotation matrix"),
+        "{err}"
+    );
+    handeye()
+        .arg("solve")
+        .arg(&path)
+        .args(["--robot-rotation", "euler-xx-intrinsic"])
+        .assert()
+        .code(2);
+    handeye()
+        .arg("solve")
+        .arg(&path)
+        .args(["--units", "cm"])
+        .assert()
+        .code(2);
+    // The generic columns are named by the layout: a missing one is reported as such.
+    let out = handeye()
+        .arg("solve")
+        .arg(&path)
+        .args(["--robot-rotation", "rotvec"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("m.csv:1: missing column 'robot_rx'"));
+}

@@ -453,3 +453,136 @@ fn check_names_each_injected_mistake() {
         }
     }
 }
+
+/// The MoveIt recording rewritten in each generic layout (units, angles, quaternion order, Euler
+/// sequences spelled out, rotation vectors, 3×3 and 4×4 matrices) gives the core X.
+#[test]
+fn every_generic_layout_gives_the_core_answer() {
+    let stations = csv_stations("moveit-eye-to-hand/stations.csv");
+    let core = solve("moveit-eye-to-hand/stations.csv");
+    let dir = tempfile::TempDir::new().unwrap();
+    // (rotation layout, units, angles, column suffixes, values from (R, t in the file's unit))
+    type Fields = fn(&Rotation3<f64>, Vector3<f64>, bool) -> Vec<f64>;
+    let layouts: [(&str, &str, &str, &[&str], Fields); 6] = [
+        (
+            "rotvec",
+            "mm",
+            "deg",
+            &["tx", "ty", "tz", "rx", "ry", "rz"],
+            |r, t, deg| {
+                let v = r.scaled_axis() * if deg { 180.0 / std::f64::consts::PI } else { 1.0 };
+                vec![t.x, t.y, t.z, v.x, v.y, v.z]
+            },
+        ),
+        (
+            "euler-zyx-intrinsic",
+            "m",
+            "deg",
+            &["tx", "ty", "tz", "a1", "a2", "a3"],
+            |r, t, _| {
+                let (roll, pitch, yaw) = r.euler_angles();
+                vec![t.x, t.y, t.z, yaw.to_degrees(), pitch.to_degrees(), roll.to_degrees()]
+            },
+        ),
+        (
+            "euler-xyz-extrinsic",
+            "mm",
+            "rad",
+            &["tx", "ty", "tz", "a1", "a2", "a3"],
+            |r, t, _| {
+                let (roll, pitch, yaw) = r.euler_angles();
+                vec![t.x, t.y, t.z, roll, pitch, yaw]
+            },
+        ),
+        (
+            "quaternion-xyzw",
+            "m",
+            "rad",
+            &["tx", "ty", "tz", "q1", "q2", "q3", "q4"],
+            |r, t, _| {
+                let q = UnitQuaternion::from_rotation_matrix(r);
+                vec![t.x, t.y, t.z, q.i, q.j, q.k, q.w]
+            },
+        ),
+        (
+            "matrix3",
+            "m",
+            "rad",
+            &[
+                "tx", "ty", "tz", "r11", "r12", "r13", "r21", "r22", "r23", "r31", "r32", "r33",
+            ],
+            |r, t, _| {
+                let m = r.matrix();
+                [t.x, t.y, t.z]
+                    .into_iter()
+                    .chain((0..3).flat_map(|i| (0..3).map(move |j| m[(i, j)])))
+                    .collect()
+            },
+        ),
+        (
+            "matrix4",
+            "mm",
+            "rad",
+            &[
+                "m11", "m12", "m13", "m14", "m21", "m22", "m23", "m24", "m31", "m32", "m33", "m34", "m41", "m42",
+                "m43", "m44",
+            ],
+            |r, t, _| {
+                let mut m = Matrix4::identity();
+                m.fixed_view_mut::<3, 3>(0, 0).copy_from(r.matrix());
+                m.fixed_view_mut::<3, 1>(0, 3).copy_from(&t);
+                (0..4).flat_map(|i| (0..4).map(move |j| m[(i, j)])).collect()
+            },
+        ),
+    ];
+    for (rotation, units, angles, names, fields) in layouts {
+        let header: Vec<String> = ["robot", "sensor"]
+            .iter()
+            .flat_map(|p| names.iter().map(move |n| format!("{p}_{n}")))
+            .collect();
+        let mut csv = header.join(",") + "\n";
+        let scale = if units == "mm" { 1e3 } else { 1.0 };
+        for (robot, sensor) in &stations {
+            let mut row = Vec::new();
+            for m in [robot, sensor] {
+                let r = Rotation3::from_matrix_unchecked(m.fixed_view::<3, 3>(0, 0).into_owned());
+                let t: Vector3<f64> = m.fixed_view::<3, 1>(0, 3).into_owned() * scale;
+                row.extend(fields(&r, t, angles == "deg").iter().map(f64::to_string));
+            }
+            csv.push_str(&(row.join(",") + "\n"));
+        }
+        let path = dir.path().join(format!("{rotation}.csv"));
+        std::fs::write(&path, csv).unwrap();
+        let out = Command::cargo_bin("handeye")
+            .unwrap()
+            .arg("solve")
+            .arg(&path)
+            .args([
+                "--setup",
+                "eye-to-hand",
+                "--format",
+                "json",
+                "--units",
+                units,
+                "--angles",
+                angles,
+            ])
+            .args(["--robot-rotation", rotation, "--sensor-rotation", rotation])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{rotation}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let dr = (rotation_of(&got["transform"]) - rotation_of(&core["transform"]))
+            .abs()
+            .max();
+        let dt = (translation_of(&got["transform"]) - translation_of(&core["transform"])).norm();
+        assert!(
+            dr < 1e-10 && dt < 1e-10,
+            "{rotation}: {dr:e} (rotation entries), {dt:e} m"
+        );
+    }
+}
