@@ -832,6 +832,17 @@ fn check_reports_coverage_problems() {
     let p = run("parallel.csv", parallel);
     assert_eq!(p["verdict"], "fail");
     assert_eq!(kinds(&p), ["parallel-axes"]);
+    // The motion to add rotates about an axis perpendicular to the one all motions share (z here).
+    let next: Vec<f64> = p["next_motion"]["axis"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!(
+        next[2].abs() < 1e-9 && (next[0].hypot(next[1]) - 1.0).abs() < 1e-9,
+        "{next:?}"
+    );
     // Small rotations: consistent stations (X and the target both identity) within a few degrees of
     // each other, about varied axes.
     let mut small = format!("{HEADER}\n");

@@ -129,6 +129,12 @@ pub fn diagnose(stations: &[Station], setup: Setup) -> Diagnosis {
             } else {
                 "parallel-axes"
             };
+            // All axes along one line: any rotation about a perpendicular axis is the motion to add.
+            if let HandEyeError::ParallelAxes { axis, .. } = &e {
+                let k = Vector3::from(*axis);
+                let helper = if k.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+                next_axis = Some(k.cross(&helper).normalize());
+            }
             findings.push(Finding {
                 kind,
                 stations: vec![],
