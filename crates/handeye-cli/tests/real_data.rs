@@ -83,6 +83,15 @@ fn translation_of(v: &Value) -> Vector3<f64> {
     Vector3::from_fn(|i, _| v["translation"][i].as_f64().unwrap())
 }
 
+/// Two reports' X agree entry by entry (an angle from acos near zero is itself only good to ~1e-8 rad).
+fn assert_same_transform(got: &Value, want: &Value, tol: f64, label: &str) {
+    let dr = (rotation_of(&got["transform"]) - rotation_of(&want["transform"]))
+        .abs()
+        .max();
+    let dt = (translation_of(&got["transform"]) - translation_of(&want["transform"])).norm();
+    assert!(dr < tol && dt < tol, "{label}: {dr:e} (rotation entries), {dt:e} m");
+}
+
 fn angle_deg(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
     Rotation3::from_matrix_unchecked(a.transpose() * b).angle().to_degrees()
 }
@@ -327,15 +336,7 @@ fn every_robot_format_gives_the_core_answer() {
             String::from_utf8_lossy(&out.stderr)
         );
         let got: Value = serde_json::from_slice(&out.stdout).unwrap();
-        // Entry-wise: an angle from acos near zero would only be good to ~1e-8 rad itself.
-        let dr = (rotation_of(&got["transform"]) - rotation_of(&core["transform"]))
-            .abs()
-            .max();
-        let dt = (translation_of(&got["transform"]) - translation_of(&core["transform"])).norm();
-        assert!(
-            dr < 1e-12 && dt < 1e-12,
-            "{format}: {dr:e} (rotation entries), {dt:e} m"
-        );
+        assert_same_transform(&got, &core, 1e-12, format);
     }
 }
 
@@ -576,13 +577,6 @@ fn every_generic_layout_gives_the_core_answer() {
             String::from_utf8_lossy(&out.stderr)
         );
         let got: Value = serde_json::from_slice(&out.stdout).unwrap();
-        let dr = (rotation_of(&got["transform"]) - rotation_of(&core["transform"]))
-            .abs()
-            .max();
-        let dt = (translation_of(&got["transform"]) - translation_of(&core["transform"])).norm();
-        assert!(
-            dr < 1e-10 && dt < 1e-10,
-            "{rotation}: {dr:e} (rotation entries), {dt:e} m"
-        );
+        assert_same_transform(&got, &core, 1e-10, rotation);
     }
 }
