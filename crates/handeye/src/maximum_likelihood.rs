@@ -125,10 +125,6 @@ fn estimate(res: &[Vector6<f64>], active: &[bool], robust: bool, spec: &NoiseSpe
     }
 }
 
-fn mahalanobis(res: &[Vector6<f64>], info: &refine::Information) -> Vec<f64> {
-    info.mahalanobis(res)
-}
-
 /// A closed-form (W, Z) from three stations, or `None` if their motions do not determine one.
 fn hypothesis(problem: &Problem, idx: [usize; 3]) -> Option<(Transform, Transform)> {
     let families: Vec<GeneralSolution> = [(0, 1), (0, 2), (1, 2)]
@@ -242,7 +238,7 @@ fn solve_in_order(problem: &Problem) -> Result<Solution, String> {
         let res = refine::residuals(&obs, w, z);
         let noise = estimate(&res, &all, true, &spec);
         let info = refine::information(&obs, w, z, &noise);
-        median(mahalanobis(&res, &info))
+        median(info.mahalanobis(&res))
     };
     let (w0, z0) = starts
         .into_iter()
@@ -262,10 +258,7 @@ fn solve_in_order(problem: &Problem) -> Result<Solution, String> {
     // Good data exceed the threshold by chance in one station of a thousand; only more than
     // chance allows (three standard deviations of the binomial count, and at least two) is
     // suspicious enough to search for a consensus.
-    let exceeding = mahalanobis(&res1, &info_r)
-        .iter()
-        .filter(|&&s| s > OUTLIER_CHI2)
-        .count() as f64;
+    let exceeding = info_r.mahalanobis(&res1).iter().filter(|&&s| s > OUTLIER_CHI2).count() as f64;
     let chance = 1e-3 * n as f64;
     let suspect = exceeding >= 2.0 && exceeding > chance + 3.0 * chance.sqrt();
     let (mut w, mut z, mut inliers) = (first.w, first.z, all.clone());
@@ -277,16 +270,13 @@ fn solve_in_order(problem: &Problem) -> Result<Solution, String> {
         used_ransac = true;
         let res = refine::residuals(&obs, &wh, &zh);
         let s_noise = estimate(&res, &all, true, &spec);
-        let info = refine::information(&obs, &wh, &zh, &s_noise);
+        let costs = refine::information(&obs, &wh, &zh, &s_noise).mahalanobis(&res);
         let scale = if spec.sensor_rot.is_some() && spec.sensor_trans.is_some() {
             1.0
         } else {
-            (median(mahalanobis(&res, &info)) / MEDIAN_CHI2_6).max(1e-300)
+            (median(costs.clone()) / MEDIAN_CHI2_6).max(1e-300)
         };
-        inliers = mahalanobis(&res, &info)
-            .iter()
-            .map(|&s| s / scale <= OUTLIER_CHI2)
-            .collect();
+        inliers = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
         (w, z) = (wh, zh);
     }
     // 4. Fit the inliers with the noise they show, then settle the outliers once more.
@@ -302,7 +292,7 @@ fn solve_in_order(problem: &Problem) -> Result<Solution, String> {
         let res = refine::residuals(&obs, &w, &z);
         let noise = estimate(&res, &inliers, false, &spec);
         let info = refine::information(&obs, &w, &z, &noise);
-        let next: Vec<bool> = mahalanobis(&res, &info).iter().map(|&v| v <= OUTLIER_CHI2).collect();
+        let next: Vec<bool> = info.mahalanobis(&res).iter().map(|&v| v <= OUTLIER_CHI2).collect();
         let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3 || round == 1;
         // The covariance is taken with the noise the inliers show at the optimum.
         let normal = refine::normal_matrix(&obs, &info, &weights, &w, &z);

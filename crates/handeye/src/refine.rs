@@ -7,8 +7,8 @@
 //! `handeye::simulate` draws from). With robot-pose noise (`base_T_gripper` perturbed the same way,
 //! σ_rr and σ_rt) each station's 6×6 residual covariance becomes `Σᵢ = diag(σ_r², σ_t²) + Gᵢ Σ_robot Gᵢᵀ`,
 //! `Gᵢ` the residual's derivative with respect to the robot pose (by central differences). The
-//! estimate minimises `Σᵢ wᵢ rᵢᵀ Σᵢ⁻¹ rᵢ` with `rᵢ = (δᵢ, εᵢ)` and station weights wᵢ (1, or Cauchy
-//! weights while outliers are sought).
+//! estimate minimises `Σᵢ wᵢ rᵢᵀ Σᵢ⁻¹ rᵢ` with `rᵢ = (δᵢ, εᵢ)` and station weights wᵢ: 1, or 0 for a
+//! station left out as an outlier.
 //!
 //! Parametrisation: W is perturbed on the left, `W ← (exp[ω_r], ω_t) W`, and Z on the right,
 //! `Z ← Z (exp[ζ_r], ζ_t)`: twelve parameters, each step a proper rotation, no Euler angles and no
@@ -214,7 +214,7 @@ pub struct Fit {
     pub cost: f64,
     /// Iterations taken.
     pub iterations: usize,
-    /// The 12×12 normal matrix at the optimum (unit station weights).
+    /// The 12×12 normal matrix at the optimum.
     pub normal: Normal,
 }
 
@@ -282,18 +282,12 @@ pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transfo
             }
         }
     }
-    let unit: Vec<f64> = weights.iter().map(|&x| if x > 0.0 { 1.0 } else { 0.0 }).collect();
-    let normal = if weights.iter().all(|&x| x == 1.0 || x == 0.0) {
-        h
-    } else {
-        normal_matrix(obs, info, &unit, &w, &z)
-    };
     Fit {
         w,
         z,
         cost,
         iterations,
-        normal,
+        normal: h,
     }
 }
 
