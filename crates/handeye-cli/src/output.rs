@@ -480,7 +480,7 @@ pub fn check_json(d: &handeye::diagnosis::Diagnosis, setup: Setup) -> Value {
                 "kind": f.kind,
                 "stations": f.stations.iter().map(|i| i + 1).collect::<Vec<_>>(),
                 "message": f.message,
-                "severity": match f.severity { handeye::diagnosis::Severity::Fail => "fail", handeye::diagnosis::Severity::Warning => "warning" },
+                "severity": f.severity.name(),
             })
         })
         .collect();
@@ -499,10 +499,7 @@ pub fn check_json(d: &handeye::diagnosis::Diagnosis, setup: Setup) -> Value {
 pub fn check_text(d: &handeye::diagnosis::Diagnosis, setup: Setup) -> String {
     let mut out = String::new();
     for f in &d.findings {
-        let level = match f.severity {
-            handeye::diagnosis::Severity::Fail => "fail",
-            handeye::diagnosis::Severity::Warning => "warning",
-        };
+        let level = f.severity.name();
         let _ = writeln!(out, "{level} [{}]: {}", f.kind, f.message);
     }
     let verdict = match d.verdict() {

@@ -2,7 +2,7 @@
 //! result and its uncertainty, per-station residual bars with outliers marked, the motion rotation
 //! axes (their spread is Theorem 4's uniqueness condition), the methods side by side, and the diagnosis.
 
-use handeye::diagnosis::{Diagnosis, Severity};
+use handeye::diagnosis::Diagnosis;
 use handeye::{Calibration, HandEyeError, Method, Transform};
 use std::fmt::Write;
 
@@ -163,11 +163,7 @@ pub fn html(
         "<h2>Diagnosis: <span class=\"{verdict}\" id=\"verdict\">{verdict}</span></h2><ul id=\"findings\">"
     );
     for f in &diagnosis.findings {
-        let level = if f.severity == Severity::Fail {
-            "fail"
-        } else {
-            "warning"
-        };
+        let level = f.severity.name();
         let _ = write!(out, "<li class=\"{level}\"><b>{}</b>: {}</li>", f.kind, esc(&f.message));
     }
     if diagnosis.findings.is_empty() {

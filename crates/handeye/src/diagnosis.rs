@@ -27,6 +27,16 @@ pub enum Severity {
     Fail,
 }
 
+impl Severity {
+    /// `warning` or `fail`, as reports spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Severity::Warning => "warning",
+            Severity::Fail => "fail",
+        }
+    }
+}
+
 /// One thing found wrong with the data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Finding {
@@ -54,11 +64,11 @@ pub struct Diagnosis {
 impl Diagnosis {
     /// `ok`, `warning` or `fail`.
     pub fn verdict(&self) -> &'static str {
-        match self.findings.iter().map(|f| f.severity).max() {
-            None => "ok",
-            Some(Severity::Warning) => "warning",
-            Some(Severity::Fail) => "fail",
-        }
+        self.findings
+            .iter()
+            .map(|f| f.severity)
+            .max()
+            .map_or("ok", Severity::name)
     }
 }
 
@@ -122,6 +132,7 @@ pub fn diagnose(stations: &[Station], setup: Setup) -> Diagnosis {
         max_motions: 2000,
         ..Default::default()
     };
+    let mut as_given = None;
     match prepare(stations, setup, &options) {
         Err(e @ (HandEyeError::ParallelAxes { .. } | HandEyeError::NoRotation { .. })) => {
             let kind = if matches!(e, HandEyeError::NoRotation { .. }) {
@@ -145,6 +156,9 @@ pub fn diagnose(stations: &[Station], setup: Setup) -> Diagnosis {
         // Invalid poses: the caller's parser or `calibrate` reports those, with their station.
         Err(_) => return Diagnosis { findings, next_axis },
         Ok(p) => {
+            as_given = solve_prepared(&p, Method::Park)
+                .ok()
+                .map(|c| (c.residuals.rms_rotation, c.residuals.rms_translation));
             let axes: Vec<Vector3<f64>> = p.problem.families.iter().map(|f| f.a.axis).collect();
             let scatter = axes.iter().fold(Matrix3::zeros(), |s, k| s + k * k.transpose());
             let eig = SymmetricEigen::new(scatter);
@@ -188,7 +202,7 @@ pub fn diagnose(stations: &[Station], setup: Setup) -> Diagnosis {
     if findings.iter().any(|f| f.severity == Severity::Fail) {
         return Diagnosis { findings, next_axis };
     }
-    let Some((r0, t0)) = closed_form_residuals(stations, setup) else {
+    let Some((r0, t0)) = as_given else {
         return Diagnosis { findings, next_axis };
     };
     type Rewrite = fn(&Station) -> Station;
