@@ -196,21 +196,19 @@ pub fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Tra
 /// stations, no motion rotates, or all motion axes are parallel (Theorem 4) — the same for every
 /// method.
 pub fn calibrate(stations: &[Station], setup: Setup, options: &SolveOptions) -> Result<Calibration, HandEyeError> {
+    // ml needs motions only for its start and the diagnostics; the other setup, when tried, too.
     let budget = if options.method == Method::Ml {
         options.max_motions.min(ML_MAX_MOTIONS)
     } else {
         options.max_motions
     };
-    let prepared = prepare(
-        stations,
-        setup,
-        &SolveOptions {
-            max_motions: budget,
-            ..*options
-        },
-    )?;
+    let options = SolveOptions {
+        max_motions: budget,
+        ..*options
+    };
+    let prepared = prepare(stations, setup, &options)?;
     let mut cal = solve_prepared(&prepared, options.method)?;
-    if let Some(w) = setup_warning(stations, &cal, options) {
+    if let Some(w) = setup_warning(stations, &cal, &options) {
         cal.warnings.push(w);
     }
     Ok(cal)
