@@ -505,13 +505,14 @@ fn write_report(input: &Input, setup: Setup, html: &Path, force: bool) -> Result
     refuse_overwrite(html, force)?;
     let data = input.read()?;
     let page = progress::with_spinner("building the report", || -> Result<String, HandEyeError> {
-        let options = SolveOptions::default();
-        let cal = calibrate(&data.stations, setup, &options)?;
         let budget = SolveOptions {
             max_motions: handeye::calibration::ML_MAX_MOTIONS,
-            ..options
+            ..SolveOptions::default()
         };
         let all = calibrate_all(&data.stations, setup, &budget)?;
+        // The page's result is the default method's, the first of every method computed anyway:
+        // Method::ALL starts with ml, so the first result is always there.
+        let cal = all[0].clone()?;
         let diagnosis = handeye::diagnosis::diagnose(&data.stations, setup);
         let prepared = handeye::calibration::prepare(&data.stations, setup, &budget)?;
         let axes: Vec<[f64; 3]> = prepared
