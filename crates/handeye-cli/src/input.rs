@@ -202,12 +202,15 @@ impl PoseSpec {
         };
         let names = self.columns(prefix).join(", ");
         match self.rotation {
-            RotationSpec::Quaternion | RotationSpec::Ordered { xyzw: false } => {
-                Transform::from_quaternion(t, [v[3], v[4], v[5], v[6]])
-                    .map_err(|e| format!("{prefix} quaternion ({names}): {e}"))
+            RotationSpec::Quaternion | RotationSpec::Ordered { .. } => {
+                let scalar_last = self.rotation == RotationSpec::Ordered { xyzw: true };
+                let wxyz = if scalar_last {
+                    [v[6], v[3], v[4], v[5]]
+                } else {
+                    [v[3], v[4], v[5], v[6]]
+                };
+                Transform::from_quaternion(t, wxyz).map_err(|e| format!("{prefix} quaternion ({names}): {e}"))
             }
-            RotationSpec::Ordered { xyzw: true } => Transform::from_quaternion(t, [v[6], v[3], v[4], v[5]])
-                .map_err(|e| format!("{prefix} quaternion ({names}): {e}")),
             RotationSpec::RotationVector => {
                 let r = Vector3::new(angle(v[3]), angle(v[4]), angle(v[5]));
                 Ok(Transform::new(*Rotation3::new(r).matrix(), t))
