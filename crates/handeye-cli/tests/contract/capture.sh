@@ -43,8 +43,7 @@ for entry in "${inputs[@]}"; do
   for f in text json yaml; do
     record "$name.check.$f" check "$file" --setup "$setup" --format "$f"
   done
-  record "$name.report.status" report "$file" --setup "$setup" --html "$out/$name.report.html"
-  rm "$out/$name.report.status"
+  "$bin" report "$file" --setup "$setup" --html "$out/$name.report.html"
 done
 # JSON fixtures are kept compact: the tests compare them by value, not by layout.
 python3 - "$out" <<'PY'

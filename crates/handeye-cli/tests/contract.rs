@@ -1,0 +1,253 @@
+//! The command's contract held against the previous release: every output recorded in
+//! `tests/contract/outputs` (see its README) must come out again. JSON and YAML equal by value (numbers
+//! to 1e-12, relative to their size when above 1), everything else byte for byte, with the same exit
+//! status and stderr.
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::path::PathBuf;
+
+/// Keys a build may print that the recorded release did not (dotted paths below the report's root):
+/// additions to the contract, never renames.
+const ADDED_KEYS: &[&str] = &["diagnostics.fit"];
+
+const METHODS: [&str; 9] = [
+    "ml",
+    "shiu-ahmad",
+    "tsai",
+    "park",
+    "horaud",
+    "andreff",
+    "daniilidis",
+    "shah",
+    "li",
+];
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn outputs() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/contract/outputs")
+}
+
+/// The inputs of capture.sh: (station file as named from the repository root, setup). The report
+/// shows the name as given, so it is given the same way.
+fn input(name: &str) -> (PathBuf, &'static str) {
+    match name {
+        "moveit" => ("tests/data/moveit-eye-to-hand/stations.csv".into(), "eye-to-hand"),
+        "camodocal" => ("tests/data/camodocal-eye-to-hand/stations.csv".into(), "eye-to-hand"),
+        "moveit-as-eye-in-hand" => ("tests/data/moveit-eye-to-hand/stations.csv".into(), "eye-in-hand"),
+        "sim" => ("crates/handeye-cli/tests/contract/outputs/sim.csv".into(), "eye-in-hand"),
+        _ => unreachable!("no input {name}"),
+    }
+}
+
+fn fixture(name: &str) -> String {
+    std::fs::read_to_string(outputs().join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+fn fixture_json(name: &str) -> Value {
+    serde_json::from_str(&fixture(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// Runs `handeye ARGS` from the repository root and checks its status and stderr against
+/// `NAME.status` (the status on the first line, stderr after it); returns stdout.
+fn run_as_recorded(name: &str, args: &[&std::ffi::OsStr]) -> String {
+    let out = Command::cargo_bin("handeye")
+        .unwrap()
+        .current_dir(root())
+        .args(args)
+        .output()
+        .unwrap();
+    let recorded = fixture(&format!("{name}.status"));
+    let (status, stderr) = recorded.split_once('\n').unwrap_or((recorded.as_str(), ""));
+    assert_eq!(out.status.code(), Some(status.parse().unwrap()), "{name}: exit status");
+    assert_eq!(String::from_utf8_lossy(&out.stderr), stderr, "{name}: stderr");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// `got` equals `want` by value; `path` names the place for messages and for [`ADDED_KEYS`].
+fn assert_same(got: &Value, want: &Value, path: &str) {
+    match (got, want) {
+        (Value::Object(g), Value::Object(w)) => {
+            for (k, wv) in w {
+                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                let gv = g.get(k).unwrap_or_else(|| panic!("{p}: missing"));
+                assert_same(gv, wv, &p);
+            }
+            for k in g.keys().filter(|k| !w.contains_key(*k)) {
+                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                let relative = p.split_once("].").map_or(p.as_str(), |(_, rest)| rest);
+                assert!(ADDED_KEYS.contains(&relative), "{p}: not in the recorded output");
+            }
+        }
+        (Value::Array(g), Value::Array(w)) => {
+            assert_eq!(g.len(), w.len(), "{path}: length");
+            for (i, (gv, wv)) in g.iter().zip(w).enumerate() {
+                assert_same(gv, wv, &format!("{path}[{i}]"));
+            }
+        }
+        (Value::Number(g), Value::Number(w)) => match (g.as_i64(), w.as_i64()) {
+            (Some(a), Some(b)) => assert_eq!(a, b, "{path}"),
+            _ => {
+                let (a, b) = (g.as_f64().unwrap(), w.as_f64().unwrap());
+                assert!(close(a, b), "{path}: {a} vs {b}");
+            }
+        },
+        _ => assert_eq!(got, want, "{path}"),
+    }
+}
+
+/// The recorded JSON for `name`; `--method all` as the array of the nine single-method reports.
+fn want_json(input: &str, method: &str) -> Value {
+    if method == "all" {
+        Value::Array(METHODS.iter().map(|m| fixture_json(&format!("{input}.{m}.json"))).collect())
+    } else {
+        fixture_json(&format!("{input}.{method}.json"))
+    }
+}
+
+fn check_solve(input_name: &str) {
+    let (file, setup) = input(input_name);
+    for method in METHODS.iter().copied().chain(["all"]) {
+        for format in ["text", "json", "yaml", "ros2", "urdf"] {
+            let name = format!("{input_name}.{method}.{format}");
+            let stdout = run_as_recorded(
+                &name,
+                &[
+                    "solve".as_ref(),
+                    file.as_os_str(),
+                    "--setup".as_ref(),
+                    setup.as_ref(),
+                    "--method".as_ref(),
+                    method.as_ref(),
+                    "--format".as_ref(),
+                    format.as_ref(),
+                ],
+            );
+            match format {
+                "json" => assert_same(&serde_json::from_str(&stdout).unwrap(), &want_json(input_name, method), &name),
+                "yaml" => assert_same(
+                    &yaml_serde::from_str(&stdout).unwrap(),
+                    &want_json(input_name, method),
+                    &name,
+                ),
+                _ => assert_eq!(stdout, fixture(&name), "{name}"),
+            }
+        }
+    }
+    for format in ["text", "json", "yaml"] {
+        let name = format!("{input_name}.check.{format}");
+        let stdout = run_as_recorded(
+            &name,
+            &[
+                "check".as_ref(),
+                file.as_os_str(),
+                "--setup".as_ref(),
+                setup.as_ref(),
+                "--format".as_ref(),
+                format.as_ref(),
+            ],
+        );
+        match format {
+            "json" => assert_same(&serde_json::from_str(&stdout).unwrap(), &fixture_json(&name), &name),
+            "yaml" => assert_same(
+                &yaml_serde::from_str(&stdout).unwrap(),
+                &fixture_json(&format!("{input_name}.check.json")),
+                &name,
+            ),
+            _ => assert_eq!(stdout, fixture(&name), "{name}"),
+        }
+    }
+    let dir = tempfile::TempDir::new().unwrap();
+    let page = dir.path().join("report.html");
+    Command::cargo_bin("handeye")
+        .unwrap()
+        .current_dir(root())
+        .arg("report")
+        .arg(&file)
+        .args(["--setup", setup, "--html"])
+        .arg(&page)
+        .assert()
+        .success();
+    assert_eq!(
+        std::fs::read_to_string(&page).unwrap(),
+        fixture(&format!("{input_name}.report.html")),
+        "{input_name}: report"
+    );
+}
+
+#[test]
+fn moveit_outputs_are_as_recorded() {
+    check_solve("moveit");
+}
+
+#[test]
+fn camodocal_outputs_are_as_recorded() {
+    check_solve("camodocal");
+}
+
+#[test]
+fn wrong_setup_outputs_are_as_recorded() {
+    check_solve("moveit-as-eye-in-hand");
+}
+
+#[test]
+fn simulated_run_outputs_are_as_recorded() {
+    check_solve("sim");
+}
+
+#[test]
+fn simulate_writes_the_recorded_run() {
+    let dir = tempfile::TempDir::new().unwrap();
+    let (csv, truth) = (dir.path().join("sim.csv"), dir.path().join("sim.truth.json"));
+    Command::cargo_bin("handeye")
+        .unwrap()
+        .args([
+            "simulate",
+            "--stations",
+            "20",
+            "--seed",
+            "5",
+            "--rot-noise-deg",
+            "0.1",
+            "--trans-noise-mm",
+            "1",
+            "--outliers",
+            "0.1",
+            "--out",
+        ])
+        .arg(&csv)
+        .arg("--truth")
+        .arg(&truth)
+        .assert()
+        .success();
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), fixture("sim.csv"));
+    let got: Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+    assert_same(&got, &fixture_json("sim.truth.json"), "truth");
+}
+
+/// The fixtures themselves are whole: a missing or empty one would make a check above vacuous.
+#[test]
+fn every_recorded_output_is_there() {
+    let count = |suffix: &str| {
+        std::fs::read_dir(outputs())
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().ends_with(suffix))
+            .count()
+    };
+    // 4 inputs × (10 methods × 5 formats + 3 check formats) status files; reports; 9 JSON + 1 check each.
+    assert_eq!(count(".status"), 4 * (10 * 5 + 3));
+    assert_eq!(count(".report.html"), 4);
+    assert_eq!(count(".json"), 4 * 10 + 1);
+    for input in ["moveit", "camodocal", "moveit-as-eye-in-hand", "sim"] {
+        for m in METHODS {
+            assert!(fixture(&format!("{input}.{m}.json")).len() > 1000, "{input}.{m}.json");
+        }
+    }
+}
