@@ -406,8 +406,10 @@ fn simulate_to_stdout_is_reproducible() {
 #[test]
 fn near_parallel_axes_are_solved_with_a_warning() {
     use handeye::Transform;
-    use handeye::rotation::rot;
-    use nalgebra::Vector3;
+    use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+    let rot = |k: &Vector3<f64>, theta: f64| -> Matrix3<f64> {
+        *Rotation3::from_axis_angle(&Unit::new_normalize(*k), theta).matrix()
+    };
     let x = Transform::new(
         rot(&Vector3::new(0.3, -0.8, 0.5).normalize(), 2.2),
         Vector3::new(0.05, -0.02, 0.1),

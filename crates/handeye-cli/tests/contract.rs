@@ -38,7 +38,10 @@ fn input(name: &str) -> (PathBuf, &'static str) {
         "moveit" => ("tests/data/moveit-eye-to-hand/stations.csv".into(), "eye-to-hand"),
         "camodocal" => ("tests/data/camodocal-eye-to-hand/stations.csv".into(), "eye-to-hand"),
         "moveit-as-eye-in-hand" => ("tests/data/moveit-eye-to-hand/stations.csv".into(), "eye-in-hand"),
-        "sim" => ("crates/handeye-cli/tests/contract/outputs/sim.csv".into(), "eye-in-hand"),
+        "sim" => (
+            "crates/handeye-cli/tests/contract/outputs/sim.csv".into(),
+            "eye-in-hand",
+        ),
         _ => unreachable!("no input {name}"),
     }
 }
@@ -71,42 +74,62 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0)
 }
 
-/// `got` equals `want` by value; `path` names the place for messages and for [`ADDED_KEYS`].
-fn assert_same(got: &Value, want: &Value, path: &str) {
+/// `got` equals `want` by value; `label` names the output in messages.
+fn assert_same(got: &Value, want: &Value, label: &str) {
+    same(got, want, label, "");
+}
+
+/// [`assert_same`] below `path`, the dotted place in the report ([`ADDED_KEYS`] are named so).
+fn same(got: &Value, want: &Value, label: &str, path: &str) {
+    let below = |k: &str| {
+        if path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
     match (got, want) {
         (Value::Object(g), Value::Object(w)) => {
             for (k, wv) in w {
-                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
-                let gv = g.get(k).unwrap_or_else(|| panic!("{p}: missing"));
-                assert_same(gv, wv, &p);
+                let gv = g.get(k).unwrap_or_else(|| panic!("{label}: {}: missing", below(k)));
+                same(gv, wv, label, &below(k));
             }
             for k in g.keys().filter(|k| !w.contains_key(*k)) {
-                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                let p = below(k);
+                // Inside `--method all`'s array the place is relative to each report.
                 let relative = p.split_once("].").map_or(p.as_str(), |(_, rest)| rest);
-                assert!(ADDED_KEYS.contains(&relative), "{p}: not in the recorded output");
+                assert!(
+                    ADDED_KEYS.contains(&relative),
+                    "{label}: {p}: not in the recorded output"
+                );
             }
         }
         (Value::Array(g), Value::Array(w)) => {
-            assert_eq!(g.len(), w.len(), "{path}: length");
+            assert_eq!(g.len(), w.len(), "{label}: {path}: length");
             for (i, (gv, wv)) in g.iter().zip(w).enumerate() {
-                assert_same(gv, wv, &format!("{path}[{i}]"));
+                same(gv, wv, label, &format!("{path}[{i}]"));
             }
         }
         (Value::Number(g), Value::Number(w)) => match (g.as_i64(), w.as_i64()) {
-            (Some(a), Some(b)) => assert_eq!(a, b, "{path}"),
+            (Some(a), Some(b)) => assert_eq!(a, b, "{label}: {path}"),
             _ => {
                 let (a, b) = (g.as_f64().unwrap(), w.as_f64().unwrap());
-                assert!(close(a, b), "{path}: {a} vs {b}");
+                assert!(close(a, b), "{label}: {path}: {a} vs {b}");
             }
         },
-        _ => assert_eq!(got, want, "{path}"),
+        _ => assert_eq!(got, want, "{label}: {path}"),
     }
 }
 
 /// The recorded JSON for `name`; `--method all` as the array of the nine single-method reports.
 fn want_json(input: &str, method: &str) -> Value {
     if method == "all" {
-        Value::Array(METHODS.iter().map(|m| fixture_json(&format!("{input}.{m}.json"))).collect())
+        Value::Array(
+            METHODS
+                .iter()
+                .map(|m| fixture_json(&format!("{input}.{m}.json")))
+                .collect(),
+        )
     } else {
         fixture_json(&format!("{input}.{method}.json"))
     }
@@ -131,7 +154,11 @@ fn check_solve(input_name: &str) {
                 ],
             );
             match format {
-                "json" => assert_same(&serde_json::from_str(&stdout).unwrap(), &want_json(input_name, method), &name),
+                "json" => assert_same(
+                    &serde_json::from_str(&stdout).unwrap(),
+                    &want_json(input_name, method),
+                    &name,
+                ),
                 "yaml" => assert_same(
                     &yaml_serde::from_str(&stdout).unwrap(),
                     &want_json(input_name, method),

@@ -2,8 +2,7 @@
 //! every method at 20 stations, and the default pipeline (ml) at 20, 1,000 and 100,000 stations.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use handeye::simulate::{SimulationConfig, simulate};
-use handeye::{Method, Setup, SolveOptions, Station, calibrate};
+use handeye::{Method, Setup, SimulationConfig, SolveOptions, Station, calibrate, simulate};
 use std::hint::black_box;
 
 fn run(n: usize) -> Vec<Station> {

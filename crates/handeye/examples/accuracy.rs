@@ -2,8 +2,7 @@
 //!
 //! `cargo run --release -p handeye --example accuracy`
 
-use handeye::simulate::{SimulationConfig, simulate};
-use handeye::{Setup, SolveOptions, calibrate};
+use handeye::{Setup, SimulationConfig, SolveOptions, calibrate, simulate};
 
 fn main() {
     let cases = [

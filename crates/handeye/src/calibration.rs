@@ -1,14 +1,23 @@
 //! The whole calibration: stations → motions → solvability and uniqueness → solver → estimate →
 //! residuals. This is the entry point for callers that have stations in hand.
+//!
+//! One rule says how many motions a method gets ([`SolveOptions::motion_budget`]), and it holds for
+//! [`calibrate`], for every row of [`calibrate_all`] and for the diagnosis: each row of
+//! `calibrate_all` is computed exactly as `calibrate` computes that method alone. Preparations (the
+//! motions, their checks, the uniqueness test) are shared between methods that get the same budget.
 
-use crate::error::HandEyeError;
-use crate::maximum_likelihood::{NoiseSpec, Refinement};
-use crate::motion::{self, MAX_ALL_PAIRS};
+use crate::error::{HandEyeError, Undetermined};
+use crate::methods::Method;
+use crate::motion;
+pub use crate::motion::MAX_ALL_PAIRS;
 use crate::one_equation::{GeneralSolution, Solvability, align_half_turns};
-use crate::solver::{Method, Problem};
-use crate::station::{self, Setup, Station};
+use crate::refine::{LmOptions, NoiseSpec, Refinement};
+use crate::rotation::rotation_defect;
+use crate::solver::{MethodNote, Problem, SolverError};
+use crate::station::{PoseSide, Setup, Station};
 use crate::transform::Transform;
 use crate::uniqueness::{self, PARALLEL_AXES_DEG, Uniqueness};
+use nalgebra::Vector3;
 
 /// Fewest stations that can give two motions.
 pub const MIN_STATIONS: usize = 3;
@@ -23,6 +32,10 @@ pub const ANGLE_MISMATCH_WARN_DEG: f64 = 1.0;
 /// RMS axial translation mismatch (metres) above which the units are questioned.
 pub const AXIAL_MISMATCH_WARN_M: f64 = 0.01;
 
+/// Motions formed for the `ml` method at most: its answer comes from the stations themselves, and
+/// motions only start it and feed the diagnostics.
+pub const ML_MAX_MOTIONS: usize = 2000;
+
 /// Choices that change how a calibration is computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolveOptions {
@@ -31,15 +44,26 @@ pub struct SolveOptions {
     /// Motions whose robot or sensor rotation is smaller than this (radians) are left out: their axis
     /// is undefined (Theorem 1 needs R_A ≠ I) or dominated by noise.
     pub min_motion_angle: f64,
-    /// At most about this many motions are formed ([`crate::motion`]). The `ml` method needs motions
-    /// only for its starting point and the diagnostics, and forms at most [`ML_MAX_MOTIONS`].
+    /// At most about this many motions are formed: every pair of stations up to it, a spread subset
+    /// beyond ([`SolveOptions::motion_budget`] says how many each method gets).
     pub max_motions: usize,
     /// Noise levels, where known (the `ml` method estimates the sensor's otherwise).
     pub noise: NoiseSpec,
+    /// When the `ml` method's Levenberg–Marquardt stops.
+    pub lm: LmOptions,
 }
 
-/// Motions formed for the `ml` method: its answer comes from the stations themselves.
-pub const ML_MAX_MOTIONS: usize = 2000;
+impl SolveOptions {
+    /// The motions formed for `method`, the one rule every entry point follows: methods that solve
+    /// from the motions get [`SolveOptions::max_motions`]; `ml`, which solves from the absolute poses
+    /// and needs motions only for its start and the diagnostics, at most [`ML_MAX_MOTIONS`].
+    pub fn motion_budget(&self, method: Method) -> usize {
+        match method {
+            Method::Ml => self.max_motions.min(ML_MAX_MOTIONS),
+            _ => self.max_motions,
+        }
+    }
+}
 
 impl Default for SolveOptions {
     fn default() -> Self {
@@ -48,6 +72,7 @@ impl Default for SolveOptions {
             min_motion_angle: DEFAULT_MIN_MOTION_ANGLE_DEG.to_radians(),
             max_motions: MAX_ALL_PAIRS,
             noise: NoiseSpec::default(),
+            lm: LmOptions::default(),
         }
     }
 }
@@ -61,6 +86,8 @@ pub struct MotionCheck {
     pub to: usize,
     /// Robot rotation angle θ_A, radians.
     pub angle_a: f64,
+    /// Robot rotation axis k_A (unit, in [`Setup::motion_frame`]), half-turns aligned.
+    pub axis_a: Vector3<f64>,
     /// Sensor rotation angle θ_B, radians.
     pub angle_b: f64,
     /// The mismatches; zero for exact data.
@@ -89,8 +116,28 @@ pub struct Residuals {
     pub rms_translation: f64,
 }
 
+impl Residuals {
+    /// The two RMS figures.
+    pub fn rms(&self) -> RmsResiduals {
+        RmsResiduals {
+            rotation: self.rms_rotation,
+            translation: self.rms_translation,
+        }
+    }
+}
+
+/// RMS residuals over the stations: how well they agree with one constant transform.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RmsResiduals {
+    /// Rotation, radians.
+    pub rotation: f64,
+    /// Translation, metres.
+    pub translation: f64,
+}
+
 /// What a warning is about, for callers that act on it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum WarningKind {
     /// The motion axes are close to parallel: the rotation about them is poorly determined.
     NearParallelAxes,
@@ -117,13 +164,70 @@ impl WarningKind {
     }
 }
 
-/// Something the user should know about the answer.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Warning {
-    /// What it is about.
-    pub kind: WarningKind,
-    /// What to tell a person.
-    pub message: String,
+/// Something the user should know about the answer, with the figures that show it (radians, metres,
+/// 0-based stations); reports phrase it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Warning {
+    /// The largest angle between two motion axes is below
+    /// [`uniqueness::NEAR_PARALLEL_AXES_DEG`]: the rotation about them and the translation along
+    /// them are poorly determined.
+    NearParallelAxes {
+        /// That angle, radians.
+        largest_axis_angle: f64,
+    },
+    /// More than a tenth of the motions rotate less than the minimum and were left out.
+    SmallRotationsLeftOut {
+        /// Motions left out.
+        left_out: usize,
+        /// Motions formed.
+        formed: usize,
+        /// The minimum rotation, radians.
+        min_angle: f64,
+    },
+    /// Robot and sensor rotate by different angles (Lemma 4): poses paired wrongly, or inverted.
+    AngleMismatch {
+        /// RMS of θ_A − θ_B over the motions, radians.
+        rms: f64,
+        /// The largest |θ_A − θ_B|, radians.
+        worst: f64,
+        /// The motion with it: (from, to) stations.
+        stations: (usize, usize),
+    },
+    /// Robot and sensor translate by different amounts along the rotation axes (eq. 3.9): units
+    /// mixed, or poses paired wrongly.
+    AxialMismatch {
+        /// RMS of the mismatch over the motions, metres.
+        rms: f64,
+        /// The largest |mismatch|, metres.
+        worst: f64,
+        /// The motion with it: (from, to) stations.
+        stations: (usize, usize),
+    },
+    /// The stations agree poorly with the setup asked for and far better with the other.
+    SetupMismatch {
+        /// The setup asked for.
+        asked: Setup,
+        /// Its residuals.
+        asked_residuals: RmsResiduals,
+        /// The other setup, solved with the same method.
+        fits: Setup,
+        /// Its residuals.
+        fits_residuals: RmsResiduals,
+    },
+}
+
+impl Warning {
+    /// What the warning is about.
+    pub fn kind(&self) -> WarningKind {
+        match self {
+            Warning::NearParallelAxes { .. } => WarningKind::NearParallelAxes,
+            Warning::SmallRotationsLeftOut { .. } => WarningKind::SmallRotationsLeftOut,
+            Warning::AngleMismatch { .. } => WarningKind::AngleMismatch,
+            Warning::AxialMismatch { .. } => WarningKind::AxialMismatch,
+            Warning::SetupMismatch { .. } => WarningKind::SetupMismatch,
+        }
+    }
 }
 
 /// The result of a calibration.
@@ -154,7 +258,7 @@ pub struct Calibration {
     /// What the user should know.
     pub warnings: Vec<Warning>,
     /// What the method did of its own that the user should know.
-    pub method_notes: Vec<String>,
+    pub method_notes: Vec<MethodNote>,
     /// Noise, uncertainty and outliers (the `ml` method).
     pub refinement: Option<Refinement>,
 }
@@ -165,7 +269,7 @@ fn rms(values: impl Iterator<Item = f64>) -> f64 {
 }
 
 /// The constant transform implied by X at each station: `T6ᵢ · X · OBJᵢ`.
-pub fn implied_targets(stations: &[Station], setup: Setup, x: &Transform) -> Vec<Transform> {
+pub(crate) fn implied_targets(stations: &[Station], setup: Setup, x: &Transform) -> Vec<Transform> {
     stations
         .iter()
         .map(|s| setup.robot_pose(s) * *x * s.sensor_T_target)
@@ -173,7 +277,7 @@ pub fn implied_targets(stations: &[Station], setup: Setup, x: &Transform) -> Vec
 }
 
 /// Per-station residuals of X against the constant transform `target`.
-pub fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Transform) -> Residuals {
+pub(crate) fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Transform) -> Residuals {
     let per: Vec<StationResidual> = implied_targets(stations, setup, x)
         .iter()
         .enumerate()
@@ -196,44 +300,32 @@ pub fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Tra
 /// stations, no motion rotates, or all motion axes are parallel (Theorem 4) — the same for every
 /// method.
 pub fn calibrate(stations: &[Station], setup: Setup, options: &SolveOptions) -> Result<Calibration, HandEyeError> {
-    // ml needs motions only for its start and the diagnostics; the other setup, when tried, too.
-    let budget = if options.method == Method::Ml {
-        options.max_motions.min(ML_MAX_MOTIONS)
-    } else {
-        options.max_motions
-    };
-    let options = SolveOptions {
-        max_motions: budget,
-        ..*options
-    };
-    let prepared = prepare(stations, setup, &options)?;
-    let mut cal = solve_prepared(&prepared, options.method)?;
-    if let Some(w) = setup_warning(stations, &cal, &options) {
-        cal.warnings.push(w);
-    }
-    Ok(cal)
+    Preparations::new(stations, options).calibrate(setup, options.method)
 }
 
-/// Calibrates with every method in [`Method::ALL`] on the same prepared motions. A method that fails on
-/// its own (its system singular where the shared test passed) gives its error in its place.
+/// One method's row of [`calibrate_all`]: its calibration, or why it failed.
+pub type MethodResult = (Method, Result<Calibration, HandEyeError>);
+
+/// Calibrates with every method in [`Method::ALL`], each exactly as [`calibrate`] would (same
+/// motions, same answer), sharing the preparations methods have in common. A method that fails on its
+/// own (its system singular where the shared test passed) gives its error in its place; when every
+/// method is refused for the same reason (the data themselves), that reason is the error.
 pub fn calibrate_all(
     stations: &[Station],
     setup: Setup,
     options: &SolveOptions,
-) -> Result<Vec<Result<Calibration, HandEyeError>>, HandEyeError> {
-    let prepared = prepare(stations, setup, options)?;
-    let mut all: Vec<_> = Method::ALL.iter().map(|&m| solve_prepared(&prepared, m)).collect();
-    let setup_note = all
+) -> Result<Vec<MethodResult>, HandEyeError> {
+    let mut preparations = Preparations::new(stations, options);
+    let rows: Vec<_> = Method::ALL
         .iter()
-        .flatten()
-        .next()
-        .and_then(|c| setup_warning(stations, c, options));
-    if let Some(w) = setup_note {
-        for c in all.iter_mut().flatten() {
-            c.warnings.push(w.clone());
-        }
+        .map(|&m| (m, preparations.calibrate(setup, m)))
+        .collect();
+    let refused =
+        |r: &Result<Calibration, HandEyeError>| matches!(r, Err(e) if !matches!(e, HandEyeError::MethodFailed { .. }));
+    match rows.first() {
+        Some((_, Err(e))) if rows.iter().all(|(_, r)| refused(r)) => Err(e.clone()),
+        _ => Ok(rows),
     }
-    Ok(all)
 }
 
 /// Residuals above these (RMS; degrees, metres) make the other setup worth trying.
@@ -244,74 +336,120 @@ const SETUP_SUSPECT_M: f64 = 0.01;
 /// for the setup to be questioned.
 const SETUP_BETTER_FRACTION: f64 = 0.25;
 
-/// Mixing up eye-in-hand and eye-to-hand gives an answer with large residuals and no other sign: when
-/// the residuals are large, solve the other setup too (same method) and say so if it fits far better.
-fn setup_warning(stations: &[Station], cal: &Calibration, options: &SolveOptions) -> Option<Warning> {
-    let r = &cal.residuals;
-    if r.rms_rotation.to_degrees() <= SETUP_SUSPECT_DEG && r.rms_translation <= SETUP_SUSPECT_M {
-        return None;
+/// The preparations of one set of stations, made once for each (setup, motion budget) asked of them.
+pub(crate) struct Preparations<'a> {
+    stations: &'a [Station],
+    options: SolveOptions,
+    made: Vec<(Setup, usize, Result<Prepared<'a>, HandEyeError>)>,
+}
+
+impl<'a> Preparations<'a> {
+    pub(crate) fn new(stations: &'a [Station], options: &SolveOptions) -> Self {
+        Self {
+            stations,
+            options: *options,
+            made: vec![],
+        }
     }
-    let other = match cal.setup {
-        Setup::EyeInHand => Setup::EyeToHand,
-        Setup::EyeToHand => Setup::EyeInHand,
-    };
-    let alt = solve_prepared(&prepare(stations, other, options).ok()?, cal.method)
-        .ok()?
-        .residuals;
-    let far_better = alt.rms_rotation < SETUP_BETTER_FRACTION * r.rms_rotation
-        && alt.rms_translation < SETUP_BETTER_FRACTION * r.rms_translation;
-    far_better.then(|| Warning {
-        kind: WarningKind::SetupMismatch,
-        message: format!(
-            "the stations agree poorly with the {} setup ({:.2}° / {:.1} mm RMS residuals) but well with the {} \
-             setup ({:.2}° / {:.1} mm): is the sensor {}? If so, solve with setup {}",
-            cal.setup,
-            r.rms_rotation.to_degrees(),
-            r.rms_translation * 1e3,
-            other,
-            alt.rms_rotation.to_degrees(),
-            alt.rms_translation * 1e3,
-            match other {
-                Setup::EyeToHand => "fixed, with the target on the gripper",
-                Setup::EyeInHand => "on the gripper, with the target fixed",
-            },
-            other
-        ),
-    })
+
+    /// The stations prepared for `setup` with `budget` motions.
+    pub(crate) fn get(&mut self, setup: Setup, budget: usize) -> Result<&Prepared<'a>, HandEyeError> {
+        let i = match self.made.iter().position(|(s, b, _)| (*s, *b) == (setup, budget)) {
+            Some(i) => i,
+            None => {
+                let prepared = prepare(self.stations, setup, &self.options, budget);
+                self.made.push((setup, budget, prepared));
+                self.made.len() - 1
+            }
+        };
+        self.made[i].2.as_ref().map_err(Clone::clone)
+    }
+
+    /// One method, as [`calibrate`] describes.
+    pub(crate) fn calibrate(&mut self, setup: Setup, method: Method) -> Result<Calibration, HandEyeError> {
+        let budget = self.options.motion_budget(method);
+        let mut cal = solve_prepared(self.get(setup, budget)?, method)?;
+        if let Some(w) = self.setup_warning(&cal, budget) {
+            cal.warnings.push(w);
+        }
+        Ok(cal)
+    }
+
+    /// Mixing up eye-in-hand and eye-to-hand gives an answer with large residuals and no other sign:
+    /// when the residuals are large, solve the other setup too (same method, same budget) and say so
+    /// if it fits far better.
+    fn setup_warning(&mut self, cal: &Calibration, budget: usize) -> Option<Warning> {
+        let r = &cal.residuals;
+        if r.rms_rotation.to_degrees() <= SETUP_SUSPECT_DEG && r.rms_translation <= SETUP_SUSPECT_M {
+            return None;
+        }
+        let other = cal.setup.other();
+        let alt = solve_prepared(self.get(other, budget).ok()?, cal.method)
+            .ok()?
+            .residuals;
+        let far_better = alt.rms_rotation < SETUP_BETTER_FRACTION * r.rms_rotation
+            && alt.rms_translation < SETUP_BETTER_FRACTION * r.rms_translation;
+        far_better.then_some(Warning::SetupMismatch {
+            asked: cal.setup,
+            asked_residuals: r.rms(),
+            fits: other,
+            fits_residuals: alt.rms(),
+        })
+    }
 }
 
 /// The shared part of every calibration: validated stations, the motions formed and kept, their
 /// solvability, the half-turn alignment and the uniqueness test. Methods solve from this.
 #[derive(Debug, Clone)]
-pub struct Prepared<'a> {
+pub(crate) struct Prepared<'a> {
     /// What the solvers see.
-    pub problem: Problem<'a>,
+    pub(crate) problem: Problem<'a>,
     /// Motions formed from station pairs.
-    pub motions_formed: usize,
+    pub(crate) motions_formed: usize,
     /// Whether every pair of stations was formed into a motion.
-    pub all_pairs: bool,
+    pub(crate) all_pairs: bool,
     /// Theorem 4's measure over the motions kept.
-    pub uniqueness: Uniqueness,
+    pub(crate) uniqueness: Uniqueness,
     /// Solvability of every motion kept.
-    pub motion_checks: Vec<MotionCheck>,
+    pub(crate) motion_checks: Vec<MotionCheck>,
     /// Warnings that hold whatever the method.
-    pub warnings: Vec<Warning>,
+    pub(crate) warnings: Vec<Warning>,
 }
 
-/// Validates the stations, forms and selects motions, and refuses data that determine no X.
-pub fn prepare<'a>(
+/// Checks that every pose is finite and every rotation a rotation matrix; names the first bad station.
+fn validate(stations: &[Station]) -> Result<(), HandEyeError> {
+    for (station, s) in stations.iter().enumerate() {
+        for (side, t) in [
+            (PoseSide::Robot, &s.base_T_gripper),
+            (PoseSide::Sensor, &s.sensor_T_target),
+        ] {
+            if t.rotation.iter().chain(t.translation.iter()).any(|x| !x.is_finite()) {
+                return Err(HandEyeError::NonFinite { station, side });
+            }
+            if let Some(defect) = rotation_defect(&t.rotation) {
+                return Err(HandEyeError::InvalidRotation { station, side, defect });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Validates the stations, forms and selects at most about `budget` motions, and refuses data that
+/// determine no X.
+fn prepare<'a>(
     stations: &'a [Station],
     setup: Setup,
     options: &SolveOptions,
+    budget: usize,
 ) -> Result<Prepared<'a>, HandEyeError> {
-    station::validate(stations)?;
+    validate(stations)?;
     if stations.len() < MIN_STATIONS {
         return Err(HandEyeError::TooFewStations {
             got: stations.len(),
             need: MIN_STATIONS,
         });
     }
-    let pairs = motion::select_pairs(stations, options.max_motions);
+    let pairs = motion::select_pairs(stations, budget);
     let all_pairs = pairs.len() == stations.len() * (stations.len() - 1) / 2;
     let mut used = Vec::with_capacity(pairs.len());
     let mut families = Vec::with_capacity(pairs.len());
@@ -324,10 +462,11 @@ pub fn prepare<'a>(
     }
     let left_out = pairs.len() - used.len();
     if families.is_empty() {
-        return Err(HandEyeError::NoRotation {
+        return Err(Undetermined::NoRotation {
             excluded: left_out,
             min_angle_deg: options.min_motion_angle.to_degrees(),
-        });
+        }
+        .into());
     }
     let axes: Vec<_> = families.iter().map(|f| f.a.axis).collect();
     let uniq = uniqueness::assess(&axes).ok_or(HandEyeError::TooFewStations {
@@ -345,6 +484,7 @@ pub fn prepare<'a>(
             from,
             to,
             angle_a: f.a.angle,
+            axis_a: f.a.axis,
             angle_b: f.b.angle,
             solvability: f.solvability(),
         })
@@ -359,6 +499,7 @@ pub fn prepare<'a>(
             families,
             reference_rotation,
             noise: options.noise,
+            lm: options.lm,
         },
         motions_formed: pairs.len(),
         all_pairs,
@@ -369,21 +510,13 @@ pub fn prepare<'a>(
 }
 
 /// Solves prepared motions with one method and reports the estimate with its residuals.
-pub fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Calibration, HandEyeError> {
+pub(crate) fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Calibration, HandEyeError> {
     let problem = &prepared.problem;
-    let solution = method
-        .solver()
-        .solve(problem)
-        .map_err(|reason| HandEyeError::MethodFailed {
-            method: method.name().to_string(),
-            reason,
-        })?;
+    let failed = |source| HandEyeError::MethodFailed { method, source };
+    let solution = method.solver().solve(problem).map_err(failed)?;
     let x = solution.transform;
     if !x.rotation.iter().chain(x.translation.iter()).all(|v| v.is_finite()) {
-        return Err(HandEyeError::MethodFailed {
-            method: method.name().to_string(),
-            reason: "non-finite result".into(),
-        });
+        return Err(failed(SolverError::NonFinite));
     }
     let stations = problem.stations;
     let target = solution
@@ -411,12 +544,13 @@ pub fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Calibration
 
 fn parallel_error(u: &Uniqueness, setup: Setup) -> HandEyeError {
     let a = u.principal_axis;
-    HandEyeError::ParallelAxes {
+    Undetermined::ParallelAxes {
         largest_angle_deg: u.largest_axis_angle.to_degrees(),
         threshold_deg: PARALLEL_AXES_DEG,
         axis: [a.x, a.y, a.z],
         frame: setup.motion_frame(),
     }
+    .into()
 }
 
 fn warnings(
@@ -428,26 +562,16 @@ fn warnings(
 ) -> Vec<Warning> {
     let mut out = Vec::new();
     if u.is_near_parallel() {
-        out.push(Warning {
-            kind: WarningKind::NearParallelAxes,
-            message: format!(
-                "the motion rotation axes are nearly parallel (largest angle between them {:.2}°, below {}°): \
-                 the rotation about that axis and the translation along it are poorly determined; add \
-                 stations that rotate the wrist about a perpendicular axis",
-                u.largest_axis_angle.to_degrees(),
-                uniqueness::NEAR_PARALLEL_AXES_DEG
-            ),
+        out.push(Warning::NearParallelAxes {
+            largest_axis_angle: u.largest_axis_angle,
         });
     }
     // A few tiny motions among many are routine and stay in the counts; a large share is worth a word.
     if left_out * 10 > formed {
-        out.push(Warning {
-            kind: WarningKind::SmallRotationsLeftOut,
-            message: format!(
-                "{left_out} of {formed} motions rotate less than {:.2}° and were left out (their rotation axis is \
-                 undefined or dominated by noise)",
-                options.min_motion_angle.to_degrees()
-            ),
+        out.push(Warning::SmallRotationsLeftOut {
+            left_out,
+            formed,
+            min_angle: options.min_motion_angle,
         });
     }
     let worst = |key: fn(&MotionCheck) -> f64| {
@@ -456,37 +580,24 @@ fn warnings(
             .max_by(|a, b| key(a).abs().total_cmp(&key(b).abs()))
             .copied()
     };
-    let angle_rms = rms(checks.iter().map(|c| c.solvability.angle_mismatch)).to_degrees();
-    if angle_rms > ANGLE_MISMATCH_WARN_DEG
+    let angle_rms = rms(checks.iter().map(|c| c.solvability.angle_mismatch));
+    if angle_rms.to_degrees() > ANGLE_MISMATCH_WARN_DEG
         && let Some(w) = worst(|c| c.solvability.angle_mismatch)
     {
-        out.push(Warning {
-            kind: WarningKind::AngleMismatch,
-            message: format!(
-                "robot and sensor rotate by different angles: {angle_rms:.2}° RMS over the motions, up to {:.2}° \
-                 between stations {} and {} (they must be equal, Lemma 4): check that each robot pose is paired \
-                 with the sensor pose taken at the same moment, and that neither pose is inverted",
-                w.solvability.angle_mismatch.abs().to_degrees(),
-                w.from + 1,
-                w.to + 1
-            ),
+        out.push(Warning::AngleMismatch {
+            rms: angle_rms,
+            worst: w.solvability.angle_mismatch.abs(),
+            stations: (w.from, w.to),
         });
     }
     let axial_rms = rms(checks.iter().map(|c| c.solvability.axial_mismatch));
     if axial_rms > AXIAL_MISMATCH_WARN_M
         && let Some(w) = worst(|c| c.solvability.axial_mismatch)
     {
-        out.push(Warning {
-            kind: WarningKind::AxialMismatch,
-            message: format!(
-                "robot and sensor translate by different amounts along the rotation axes: {:.1} mm RMS, up to \
-                 {:.1} mm between stations {} and {} (they must be equal, eq. 3.9): check that both are in \
-                 metres, and the pairing of the poses",
-                axial_rms * 1e3,
-                w.solvability.axial_mismatch.abs() * 1e3,
-                w.from + 1,
-                w.to + 1
-            ),
+        out.push(Warning::AxialMismatch {
+            rms: axial_rms,
+            worst: w.solvability.axial_mismatch.abs(),
+            stations: (w.from, w.to),
         });
     }
     out

@@ -1,38 +1,35 @@
-//! Errors of the library. Station indices are 0-based positions in the slice the caller passed;
+//! Errors of the calibration. Station indices are 0-based positions in the slice the caller passed;
 //! callers that read files map them back to line numbers.
 
+use crate::methods::Method;
+use crate::rotation::RotationDefect;
+use crate::solver::SolverError;
+use crate::station::{Frame, PoseSide};
 use thiserror::Error;
 
 /// Everything that can make a calibration refuse to give an answer.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum HandEyeError {
     /// A number in a pose is NaN or infinite.
-    #[error("station {station}: {what} contains a non-finite number")]
+    #[error("station {station}: {side} pose contains a non-finite number")]
     NonFinite {
         /// 0-based station index.
         station: usize,
-        /// Which pose: "robot pose" or "sensor pose".
-        what: &'static str,
+        /// Which pose.
+        side: PoseSide,
     },
     /// A rotation matrix is not orthonormal with determinant +1.
-    #[error("station {station}: {what} rotation is not a rotation matrix: {reason}")]
+    #[error("station {station}: {side} pose rotation is not a rotation matrix: {defect}")]
     InvalidRotation {
         /// 0-based station index.
         station: usize,
-        /// Which pose: "robot pose" or "sensor pose".
-        what: &'static str,
+        /// Which pose.
+        side: PoseSide,
         /// What is wrong with it.
-        reason: String,
+        defect: RotationDefect,
     },
-    /// A quaternion is too far from unit length to be a rotation.
-    #[error("quaternion has norm {norm}, more than {tolerance} away from 1")]
-    NonUnitQuaternion {
-        /// Its Euclidean norm.
-        norm: f64,
-        /// The tolerance that was exceeded.
-        tolerance: f64,
-    },
-    /// Fewer stations than the method needs.
+    /// Fewer stations than any method needs.
     #[error("{got} stations given; at least {need} are needed (two motions with non-parallel rotation axes)")]
     TooFewStations {
         /// Stations given.
@@ -40,6 +37,24 @@ pub enum HandEyeError {
         /// Stations needed.
         need: usize,
     },
+    /// The motions do not determine X, whatever the method.
+    #[error(transparent)]
+    Undetermined(#[from] Undetermined),
+    /// A method could not solve data that the shared checks accepted.
+    #[error("method {method} failed: {source}")]
+    MethodFailed {
+        /// The method.
+        method: Method,
+        /// Why.
+        source: SolverError,
+    },
+}
+
+/// Why the motions determine no X (Theorems 1 and 4): no method can answer, and more motions of the
+/// right kind are what is missing.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum Undetermined {
     /// No motion rotates enough to carry a rotation axis (Theorem 1 needs R_A ≠ I).
     #[error(
         "no motion rotates the robot by more than {min_angle_deg}° ({excluded} motions left out): \
@@ -68,32 +83,7 @@ pub enum HandEyeError {
         threshold_deg: f64,
         /// The common axis.
         axis: [f64; 3],
-        /// The frame the axis is expressed in ("gripper" or "base").
-        frame: &'static str,
+        /// The frame the axis is expressed in.
+        frame: Frame,
     },
-    /// A method name that does not exist.
-    #[error("unknown method '{name}'; valid methods: {valid}")]
-    UnknownMethod {
-        /// What was asked for.
-        name: String,
-        /// The valid names, comma separated.
-        valid: String,
-    },
-    /// A method could not solve data that the shared checks accepted.
-    #[error("method {method} failed: {reason}")]
-    MethodFailed {
-        /// The method's name.
-        method: String,
-        /// Why.
-        reason: String,
-    },
-    /// A setup name that does not exist.
-    #[error("unknown setup '{name}'; valid setups: eye-in-hand, eye-to-hand")]
-    UnknownSetup {
-        /// What was asked for.
-        name: String,
-    },
-    /// A simulation was asked for with impossible parameters.
-    #[error("invalid simulation: {0}")]
-    InvalidSimulation(String),
 }

@@ -1,58 +1,86 @@
 //! Hand-eye calibration: finding where a sensor is mounted on a robot (eye-in-hand), or where a fixed
 //! sensor stands relative to the robot base (eye-to-hand), from recorded robot and sensor poses.
 //!
+//! ```
+//! use handeye::{Setup, SimulationConfig, SolveOptions, calibrate, simulate};
+//!
+//! // A camera on the wrist, 20 stations, 0.1° / 1 mm of sensor noise.
+//! let run = simulate(&SimulationConfig {
+//!     stations: 20,
+//!     setup: Setup::EyeInHand,
+//!     sensor_rot_noise_deg: 0.1,
+//!     sensor_trans_noise_mm: 1.0,
+//!     seed: 7,
+//!     ..SimulationConfig::default()
+//! })?;
+//! let cal = calibrate(&run.stations, Setup::EyeInHand, &SolveOptions::default())?;
+//! // X = gripper_T_sensor, within millimetres of the truth, with its uncertainty.
+//! assert!(cal.transform.translation_distance(&run.transform) < 0.005);
+//! assert!(cal.transform.rotation_distance(&run.transform).to_degrees() < 0.2);
+//! let sigma = cal.refinement.and_then(|r| r.uncertainty).expect("ml reports its covariance");
+//! assert!(sigma.translation_1sigma.iter().all(|s| *s > 0.0 && *s < 0.005));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! The method follows Y. C. Shiu and S. Ahmad, "Finding the Mounting Position of a Sensor by Solving a
-//! Homogeneous Transform Equation of the Form AX = XB". Module names follow the paper's sections and
-//! the code cites its equation numbers:
+//! Homogeneous Transform Equation of the Form AX = XB", whose section and equation numbers the code
+//! cites. The default method is maximum likelihood from the absolute poses ([`Method::Ml`]); every
+//! method users know from OpenCV is there too ([`Method::ALL`]).
 //!
-//! - [`rotation`]: §2, `Rot(k, θ)` (eq. 2.2) and the axis–angle of a rotation matrix (eq. 2.5–2.8).
-//! - [`transform`]: homogeneous transforms (eq. 2.1) as rotation + translation.
-//! - [`station`]: one robot pose `base_T_gripper` (the paper's T6) and one sensor observation
-//!   `sensor_T_target` (the paper's OBJ), and the two setups.
-//! - [`motion`]: §1, a motion between two stations, A = T6ᵢ⁻¹ T6ⱼ and B = OBJᵢ OBJⱼ⁻¹, and which pairs
-//!   of stations are used.
-//! - [`one_equation`]: §3, the two-degree-of-freedom general solution of one A X = X B and its
-//!   solvability (Lemma 4).
-//! - [`shiu_ahmad`]: §4, the unique solution from two or more motions (eq. 4.5–4.8).
-//! - [`solver`]: the abstraction every method implements, and the other methods users know:
-//!   [`tsai_lenz`], [`park_martin`], [`horaud_dornaika`], [`andreff`], [`daniilidis`] (A X = X B) and
-//!   [`shah`], [`li`] (A X = Z B).
-//! - [`uniqueness`]: Theorem 4 and eq. 4.13–4.14.
-//! - [`refine`] and [`maximum_likelihood`]: the default method, maximum likelihood from the absolute
-//!   poses, with noise estimation, covariance and outlier rejection.
-//! - [`diagnosis`]: what is wrong with a recording (conventions, coverage, bad stations).
-//! - [`calibration`]: the whole pipeline, stations → motions → solver → estimate → residuals.
-//! - [`simulate`]: realistic simulated runs with known truth.
+//! What a caller uses: [`Station`]s (a `base_T_gripper` and a `sensor_T_target` each) and a [`Setup`]
+//! go into [`calibrate`] (one [`Method`], chosen in [`SolveOptions`]) or [`calibrate_all`] (every
+//! method); a [`Calibration`] comes out, with X, the second constant, residuals, [`Warning`]s and, for
+//! `ml`, a [`Refinement`] with noise, uncertainty and outliers. [`diagnose`] says what is wrong with a
+//! recording; [`simulate()`] makes one with known truth. Errors are [`HandEyeError`]. Warnings and
+//! findings carry figures, not sentences: the `handeye-io` crate phrases them.
 //!
-//! Data flows one way: stations → motions → solver → estimate → report. The library does no I/O.
+//! Inside, data flows one way, stations → motions → solver → estimate → refinement, and each module
+//! depends only on those listed before it:
+//!
+//! 1. `rotation` — §2: `Rot(k, θ)` (eq. 2.2), axis–angle (eq. 2.5–2.8), exp/log, projections.
+//! 2. `transform` — homogeneous transforms (eq. 2.1).
+//! 3. `station` — a station (the paper's T6 and OBJ), the two setups.
+//! 4. `motion` — §1: A = T6ᵢ⁻¹ T6ⱼ, B = OBJᵢ OBJⱼ⁻¹, which pairs of stations are used.
+//! 5. `one_equation` — §3: the general solution of one A X = X B, solvability (Lemma 4).
+//! 6. `linear` — least-squares systems several methods share (eq. 4.5, eq. 4.7–4.8, A X = Z B).
+//! 7. `uniqueness` — Theorem 4, eq. 4.13–4.14.
+//! 8. `refine` — maximum-likelihood refinement and its covariance; `simulate` — simulated runs.
+//! 9. `solver` — the trait every method implements.
+//! 10. `methods` — one file per method, and the list of them ([`Method`]).
+//! 11. `error` — what can go wrong.
+//! 12. `calibration` — the pipeline; `diagnosis` — what is wrong with a recording, on top of it.
+//!
+//! The library does no I/O and prints nothing.
 #![deny(missing_docs)]
 
-pub mod andreff;
-pub mod calibration;
-pub mod daniilidis;
-pub mod diagnosis;
-pub mod error;
-pub mod horaud_dornaika;
-pub mod li;
-pub mod maximum_likelihood;
-pub mod motion;
-pub mod one_equation;
-pub mod park_martin;
-pub mod refine;
-pub mod rotation;
-pub mod shah;
-pub mod shiu_ahmad;
-pub mod simulate;
-pub mod solver;
-pub mod station;
-pub mod transform;
-pub mod tsai_lenz;
-pub mod uniqueness;
+mod calibration;
+mod diagnosis;
+mod error;
+mod linear;
+mod methods;
+mod motion;
+mod one_equation;
+mod refine;
+mod rotation;
+mod simulate;
+mod solver;
+mod station;
+mod transform;
+mod uniqueness;
 
 pub use calibration::{
-    Calibration, Residuals, SolveOptions, StationResidual, Warning, WarningKind, calibrate, calibrate_all,
+    ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, Calibration, DEFAULT_MIN_MOTION_ANGLE_DEG, MAX_ALL_PAIRS,
+    MIN_STATIONS, ML_MAX_MOTIONS, MethodResult, MotionCheck, Residuals, RmsResiduals, SolveOptions, StationResidual,
+    Warning, WarningKind, calibrate, calibrate_all,
 };
-pub use error::HandEyeError;
-pub use solver::{Method, Solver};
-pub use station::{Setup, Station};
-pub use transform::Transform;
+pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose};
+pub use error::{HandEyeError, Undetermined};
+pub use methods::{Method, UnknownMethod};
+pub use one_equation::Solvability;
+pub use refine::{FitStatus, LmOptions, NoiseModel, NoiseSpec, Refinement, Uncertainty};
+pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
+pub use simulate::{OUTLIER_MAX_DEG, OUTLIER_MAX_MM, Simulation, SimulationConfig, SimulationError, simulate};
+pub use solver::{LinearSystem, MethodNote, SolverError};
+pub use station::{Frame, PoseSide, Setup, Station, UnknownSetup};
+pub use transform::{QUATERNION_NORM_TOLERANCE, QuaternionNormError, Transform};
+pub use uniqueness::{NEAR_PARALLEL_AXES_DEG, PARALLEL_AXES_DEG, Uniqueness};

@@ -46,6 +46,9 @@ pub struct GeneralSolution {
 }
 
 /// The translations that solve eq. 3.9 for one R_X: `point + t · direction` for every t.
+// The family's members (eq. 3.5, Theorem 2) are formed only to check it: §4 and the methods use the
+// family through `basis`, `axial_part` and the motion's own parts.
+#[cfg(test)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TranslationLine {
     /// The minimum-norm solution p₀, metres.
@@ -97,6 +100,7 @@ impl GeneralSolution {
     }
 
     /// A member of the rotation family, eq. 3.5: `Rot(k_A, β) R_XP`.
+    #[cfg(test)]
     pub fn rotation(&self, beta: f64) -> Matrix3<f64> {
         rot(&self.a.axis, beta) * self.particular_rotation
     }
@@ -118,6 +122,7 @@ impl GeneralSolution {
     }
 
     /// The β of the family member nearest (Frobenius) to `r_x`.
+    #[cfg(test)]
     pub fn beta_nearest(&self, r_x: &Matrix3<f64>) -> f64 {
         let (m, n) = self.basis();
         let d = r_x - self.axial_part();
@@ -141,6 +146,7 @@ impl GeneralSolution {
     }
 
     /// The translations that solve eq. 3.9 for a rotation `r_x` of the family (Theorem 2).
+    #[cfg(test)]
     pub fn translation(&self, r_x: &Matrix3<f64>) -> TranslationLine {
         let k = self.a.axis;
         let w = r_x * self.p_b - self.p_a;
@@ -189,6 +195,7 @@ mod tests {
     use super::*;
     use crate::transform::Transform;
     use approx::assert_relative_eq;
+    use proptest::prelude::*;
 
     /// A consistent motion: A = X B X⁻¹ for a known X.
     fn consistent_motion(x: &Transform, b: Transform) -> Motion {
@@ -303,5 +310,41 @@ mod tests {
         assert!(g.is_sign_ambiguous());
         g.align_to(&x.rotation);
         assert_relative_eq!(x.rotation * g.b.axis, g.a.axis, epsilon = 1e-12);
+    }
+
+    fn unit() -> impl Strategy<Value = Vector3<f64>> {
+        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
+            .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.01)
+            .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
+    }
+
+    fn transform() -> impl Strategy<Value = Transform> {
+        (
+            unit(),
+            0.0..std::f64::consts::PI,
+            -1.0..1.0f64,
+            -1.0..1.0f64,
+            -1.0..1.0f64,
+        )
+            .prop_map(|(k, a, x, y, z)| Transform::new(rot(&k, a), Vector3::new(x, y, z)))
+    }
+
+    proptest! {
+        /// §3: every member of the two-parameter family solves A X = X B (checked on the 4×4 products),
+        /// and R_XP maps k_B onto k_A.
+        #[test]
+        fn the_family_solves_the_equation(x in transform(), b in transform(), beta in -3.2..3.2f64, t in -2.0..2.0f64) {
+            prop_assume!(axis_angle(&b.rotation).angle > 1e-3);
+            let m = consistent_motion(&x, b);
+            let g = GeneralSolution::new(&m);
+            prop_assert!((g.particular_rotation * g.b.axis - g.a.axis).norm() < 1e-12);
+            let r = g.rotation(beta);
+            let line = g.translation(&r);
+            let cand = Transform::new(r, line.point + t * line.direction);
+            let err = ((m.a * cand).to_matrix() - (cand * m.b).to_matrix()).abs().max();
+            prop_assert!(err < 1e-11, "residual {err:e}");
+            let s = g.solvability();
+            prop_assert!(s.angle_mismatch.abs() < 1e-12 && s.axial_mismatch.abs() < 1e-12);
+        }
     }
 }

@@ -25,8 +25,7 @@
 //! parent frame (the gripper frame eye-in-hand, the base frame eye-to-hand), order
 //! (δx, δy, δz, tx, ty, tz), units rad and m.
 
-use crate::rotation::{axis_angle, skew};
-use crate::simulate::exp_rotation;
+use crate::rotation::{exp_rotation, log_rotation, skew};
 use crate::transform::Transform;
 use nalgebra::{Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
@@ -36,6 +35,96 @@ pub type Normal = SMatrix<f64, 12, 12>;
 type Params = SVector<f64, 12>;
 /// 6 × 12 Jacobian of one station's residual.
 type Jacobian = SMatrix<f64, 6, 12>;
+
+/// The noise the user gave: sensor levels may be missing (then estimated), robot levels default to 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NoiseSpec {
+    /// Sensor rotation σ, radians, if known.
+    pub sensor_rot: Option<f64>,
+    /// Sensor translation σ, metres, if known.
+    pub sensor_trans: Option<f64>,
+    /// Robot rotation σ, radians.
+    pub robot_rot: f64,
+    /// Robot translation σ, metres.
+    pub robot_trans: f64,
+}
+
+/// When Levenberg–Marquardt stops. The defaults stop at rounding level: the fit converges in a few
+/// iterations on any data the closed forms start well.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LmOptions {
+    /// Iterations (steps tried) at most.
+    pub max_iterations: usize,
+    /// The first damping λ, relative to the normal matrix's diagonal.
+    pub initial_damping: f64,
+    /// λ is never lowered below this after a good step.
+    pub min_damping: f64,
+    /// Past this λ no step that lowers the cost is looked for any more.
+    pub max_damping: f64,
+    /// Converged when the decrease the linearised model predicts is below this fraction of the cost:
+    /// nothing is left to gain, and costs that differ by rounding only cannot be compared.
+    pub predicted_decrease: f64,
+    /// Converged when an accepted step lowers the cost by less than this fraction of it.
+    pub cost_decrease: f64,
+    /// Converged when an accepted step is shorter than this times (1 + |t_W| + |t_Z|).
+    pub step: f64,
+}
+
+impl Default for LmOptions {
+    fn default() -> Self {
+        Self {
+            max_iterations: 100,
+            initial_damping: 1e-6,
+            min_damping: 1e-12,
+            max_damping: 1e12,
+            predicted_decrease: 1e-12,
+            cost_decrease: 1e-15,
+            step: 1e-14,
+        }
+    }
+}
+
+/// How a fit ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum FitStatus {
+    /// A stopping test of [`LmOptions`] was met.
+    Converged,
+    /// [`LmOptions::max_iterations`] ran out first.
+    IterationLimit,
+    /// No step lowered the cost even at [`LmOptions::max_damping`].
+    StepLimit,
+}
+
+impl FitStatus {
+    /// `converged`, `iteration-limit` or `step-limit`, as reports spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            FitStatus::Converged => "converged",
+            FitStatus::IterationLimit => "iteration-limit",
+            FitStatus::StepLimit => "step-limit",
+        }
+    }
+}
+
+/// What the refinement of the `ml` method found beyond X and the second constant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refinement {
+    /// The noise used for the weights and the covariance.
+    pub noise: NoiseModel,
+    /// Whether the sensor noise was estimated from the residuals (else given).
+    pub noise_estimated: bool,
+    /// Covariance of X, if the final normal matrix is invertible.
+    pub uncertainty: Option<Uncertainty>,
+    /// 0-based indices of stations judged bad and left out.
+    pub outliers: Vec<usize>,
+    /// Whether RANSAC ran (some station looked bad at first).
+    pub ransac: bool,
+    /// Levenberg–Marquardt iterations of the final fit.
+    pub iterations: usize,
+    /// How the final fit ended.
+    pub status: FitStatus,
+}
 
 /// Noise levels, σ per axis: radians and metres.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,12 +173,6 @@ fn right_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
         1.0 / (theta * theta) - (1.0 + theta.cos()) / (2.0 * theta * theta.sin())
     };
     Matrix3::identity() + 0.5 * k + c * k * k
-}
-
-/// The rotation vector log(R), in [0, π] about its axis.
-pub fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
-    let aa = axis_angle(r);
-    aa.axis * aa.angle
 }
 
 /// Residual of one observation for given W and Z: (δ, ε) and the prediction.
@@ -214,12 +297,21 @@ pub struct Fit {
     pub cost: f64,
     /// Iterations taken.
     pub iterations: usize,
+    /// Why it stopped.
+    pub status: FitStatus,
     /// The 12×12 normal matrix at the optimum.
     pub normal: Normal,
 }
 
-/// Levenberg–Marquardt from (W, Z) over the stations with `weight > 0`.
-pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transform, z0: Transform) -> Fit {
+/// Levenberg–Marquardt from (W, Z) over the stations with `weight > 0`, stopping as `options` say.
+pub fn fit(
+    obs: &[Observation],
+    info: &Information,
+    weights: &[f64],
+    w0: Transform,
+    z0: Transform,
+    options: &LmOptions,
+) -> Fit {
     let accumulate = |w: &Transform, z: &Transform, want_normal: bool| {
         let mut h = Normal::zeros();
         let mut g = Params::zeros();
@@ -241,9 +333,10 @@ pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transfo
     };
     let (mut w, mut z) = (w0, z0);
     let (mut h, mut g, mut cost) = accumulate(&w, &z, true);
-    let mut lambda = 1e-6;
+    let mut lambda = options.initial_damping;
     let mut iterations = 0;
-    while iterations < 100 {
+    let mut status = FitStatus::IterationLimit;
+    while iterations < options.max_iterations {
         iterations += 1;
         let mut damped = h;
         for i in 0..12 {
@@ -251,7 +344,8 @@ pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transfo
         }
         let Some(ch) = damped.cholesky() else {
             lambda *= 10.0;
-            if lambda > 1e12 {
+            if lambda > options.max_damping {
+                status = FitStatus::StepLimit;
                 break;
             }
             continue;
@@ -261,23 +355,26 @@ pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transfo
         // rounding level of the cost there is nothing left to gain, and comparing costs that differ
         // only by rounding would reject good steps forever.
         let predicted = -(2.0 * g.dot(&step) + (step.transpose() * h * step)[0]);
-        if predicted <= 1e-12 * cost {
+        if predicted <= options.predicted_decrease * cost {
+            status = FitStatus::Converged;
             break;
         }
         let (w1, z1) = apply(&w, &z, &step);
         let (_, _, c1) = accumulate(&w1, &z1, false);
         if c1 <= cost {
-            let small = step.norm() < 1e-14 * (1.0 + w.translation.norm() + z.translation.norm());
-            let converged = small || cost - c1 <= 1e-15 * cost;
+            let small = step.norm() < options.step * (1.0 + w.translation.norm() + z.translation.norm());
+            let converged = small || cost - c1 <= options.cost_decrease * cost;
             (w, z) = (w1, z1);
             (h, g, cost) = accumulate(&w, &z, true);
-            lambda = (lambda / 10.0).max(1e-12);
+            lambda = (lambda / 10.0).max(options.min_damping);
             if converged {
+                status = FitStatus::Converged;
                 break;
             }
         } else {
             lambda *= 10.0;
-            if lambda > 1e12 {
+            if lambda > options.max_damping {
+                status = FitStatus::StepLimit;
                 break;
             }
         }
@@ -287,6 +384,7 @@ pub fn fit(obs: &[Observation], info: &Information, weights: &[f64], w0: Transfo
         z,
         cost,
         iterations,
+        status,
         normal: h,
     }
 }
@@ -330,6 +428,7 @@ pub fn uncertainty(fit: &Fit) -> Option<Uncertainty> {
 mod tests {
     use super::*;
     use crate::rotation::rot;
+    use approx::assert_relative_eq;
 
     fn sample() -> (Observation, Transform, Transform) {
         let w = Transform::new(
@@ -390,5 +489,49 @@ mod tests {
             let numeric = -(plus - minus) / (2.0 * h);
             assert!((numeric - j.column(k)).norm() < 1e-7);
         }
+    }
+
+    /// Exact observations from a perturbed start: the fit converges back to the truth, and says so;
+    /// with no iterations allowed it says that instead.
+    #[test]
+    fn fit_converges_and_reports_how_it_stopped() {
+        let (_, w, z) = sample();
+        let obs: Vec<Observation> = (0..6)
+            .map(|i| {
+                let k = Vector3::new(1.0, 0.3 * i as f64, -0.5).normalize();
+                let t = Transform::new(rot(&k, 0.3 + 0.4 * i as f64), Vector3::new(0.1 * i as f64, 0.2, -0.1));
+                let a = t.inverse();
+                Observation {
+                    a,
+                    measured: w * a * z,
+                    base_t_gripper: t,
+                    a_is_inverse: true,
+                }
+            })
+            .collect();
+        let noise = NoiseModel {
+            sensor_rot: 1e-3,
+            sensor_trans: 1e-3,
+            robot_rot: 0.0,
+            robot_trans: 0.0,
+        };
+        let nudge = Transform::new(
+            exp_rotation(&Vector3::new(0.02, -0.01, 0.03)),
+            Vector3::new(0.01, 0.0, -0.02),
+        );
+        let info = information(&obs, &w, &z, &noise);
+        let ones = vec![1.0; obs.len()];
+        let f = fit(&obs, &info, &ones, nudge * w, z, &LmOptions::default());
+        assert_eq!(f.status, FitStatus::Converged);
+        assert!(f.iterations > 1 && f.iterations < 20, "{}", f.iterations);
+        assert_relative_eq!(f.w.to_matrix(), w.to_matrix(), epsilon = 1e-10);
+        assert_relative_eq!(f.z.to_matrix(), z.to_matrix(), epsilon = 1e-10);
+        let none = LmOptions {
+            max_iterations: 1,
+            ..LmOptions::default()
+        };
+        let g = fit(&obs, &info, &ones, nudge * w, z, &none);
+        assert_eq!((g.status, g.iterations), (FitStatus::IterationLimit, 1));
+        assert!(g.cost < f64::MAX && g.cost > f.cost);
     }
 }

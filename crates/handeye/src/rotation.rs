@@ -1,4 +1,5 @@
-//! §2 of Shiu & Ahmad: rotation about an arbitrary axis.
+//! §2 of Shiu & Ahmad: rotation about an arbitrary axis, and the rotation helpers the rest of the
+//! crate shares (the exponential and logarithm of SO(3), projection onto it, Procrustes, quaternions).
 //!
 //! A rotation matrix is written `[n o a]` (its columns, eq. 2.1). `Rot(k, θ)` is eq. 2.2; the inverse
 //! map, from a matrix to its axis `k` and angle `θ ∈ [0, π]`, is eq. 2.5–2.8.
@@ -14,6 +15,7 @@
 //!   `sgn(0) = +1`), which is accurate up to and at `θ = π`.
 
 use nalgebra::{Matrix3, Vector3};
+use thiserror::Error;
 
 /// The axis returned for the identity rotation (θ = 0), where every axis is correct: +z.
 pub const IDENTITY_AXIS: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
@@ -113,24 +115,57 @@ pub fn axis_angle(r: &Matrix3<f64>) -> AxisAngle {
     }
 }
 
+/// Why a matrix is not accepted as a rotation.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum RotationDefect {
+    /// An entry is NaN or infinite.
+    #[error("it contains a non-finite number")]
+    NonFinite,
+    /// `‖RᵀR − I‖_F` exceeds [`ROTATION_TOLERANCE`].
+    #[error("its columns are not orthonormal (‖RᵀR − I‖ = {error:.3e}, tolerance {tolerance:e})", tolerance = ROTATION_TOLERANCE)]
+    NotOrthonormal {
+        /// `‖RᵀR − I‖_F`.
+        error: f64,
+    },
+    /// Orthonormal, but the determinant is not +1.
+    #[error("its determinant is {determinant:.6}, not +1 (a reflection, not a rotation)")]
+    Reflection {
+        /// det R.
+        determinant: f64,
+    },
+}
+
 /// Why a matrix is not accepted as a rotation, or `None` when it is one within [`ROTATION_TOLERANCE`].
-pub fn rotation_defect(r: &Matrix3<f64>) -> Option<String> {
+pub fn rotation_defect(r: &Matrix3<f64>) -> Option<RotationDefect> {
     if r.iter().any(|x| !x.is_finite()) {
-        return Some("it contains a non-finite number".into());
+        return Some(RotationDefect::NonFinite);
     }
-    let orth = (r.transpose() * r - Matrix3::identity()).norm();
-    if orth > ROTATION_TOLERANCE {
-        return Some(format!(
-            "its columns are not orthonormal (‖RᵀR − I‖ = {orth:.3e}, tolerance {ROTATION_TOLERANCE:e})"
-        ));
+    let error = (r.transpose() * r - Matrix3::identity()).norm();
+    if error > ROTATION_TOLERANCE {
+        return Some(RotationDefect::NotOrthonormal { error });
     }
-    let det = r.determinant();
-    if (det - 1.0).abs() > ROTATION_TOLERANCE {
-        return Some(format!(
-            "its determinant is {det:.6}, not +1 (a reflection, not a rotation)"
-        ));
+    let determinant = r.determinant();
+    if (determinant - 1.0).abs() > ROTATION_TOLERANCE {
+        return Some(RotationDefect::Reflection { determinant });
     }
     None
+}
+
+/// The rotation `exp([v]×)`: `angle = |v|` about `v / |v|`.
+pub fn exp_rotation(v: &Vector3<f64>) -> Matrix3<f64> {
+    let angle = v.norm();
+    if angle == 0.0 {
+        Matrix3::identity()
+    } else {
+        rot(&(v / angle), angle)
+    }
+}
+
+/// The rotation vector log(R), in [0, π] about its axis (eq. 2.5–2.8).
+pub fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
+    let aa = axis_angle(r);
+    aa.axis * aa.angle
 }
 
 /// The rotation nearest to `m` in the Frobenius norm (SVD projection onto SO(3)).
@@ -203,6 +238,7 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use nalgebra::{Rotation3, Unit};
+    use proptest::prelude::*;
     use std::f64::consts::PI;
 
     /// Independent reference: nalgebra's own axis-angle constructor.
@@ -288,15 +324,16 @@ mod tests {
     fn rejects_non_rotations() {
         assert!(rotation_defect(&Matrix3::identity()).is_none());
         let reflection = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
-        assert!(rotation_defect(&reflection).unwrap().contains("determinant"));
-        assert!(
-            rotation_defect(&(Matrix3::identity() * 1.01))
-                .unwrap()
-                .contains("orthonormal")
-        );
+        assert!(matches!(
+            rotation_defect(&reflection),
+            Some(RotationDefect::Reflection { determinant }) if (determinant + 1.0).abs() < 1e-15
+        ));
+        let stretched = rotation_defect(&(Matrix3::identity() * 1.01)).unwrap();
+        assert!(matches!(stretched, RotationDefect::NotOrthonormal { .. }));
+        assert!(stretched.to_string().contains("orthonormal"), "{stretched}");
         let mut nan = Matrix3::identity();
         nan[(0, 1)] = f64::NAN;
-        assert!(rotation_defect(&nan).unwrap().contains("non-finite"));
+        assert_eq!(rotation_defect(&nan), Some(RotationDefect::NonFinite));
     }
 
     #[test]
@@ -336,5 +373,47 @@ mod tests {
         assert!(rotation_defect(&p).is_none());
         assert!(angle_between(&p, &r) < 3e-3);
         assert_relative_eq!(project_to_rotation(&r), r, epsilon = 1e-14);
+    }
+
+    /// Exp and log invert each other, and exp is eq. 2.2 about the normalised vector.
+    #[test]
+    fn exp_and_log_invert_each_other() {
+        for v in [
+            Vector3::new(0.3, -0.2, 0.9),
+            Vector3::new(1e-9, 0.0, 0.0),
+            Vector3::new(0.0, 3.0, 0.1),
+        ] {
+            assert_relative_eq!(log_rotation(&exp_rotation(&v)), v, epsilon = 1e-13);
+            assert_relative_eq!(exp_rotation(&v), reference(&v, v.norm()), epsilon = 1e-15);
+        }
+        assert_eq!(exp_rotation(&Vector3::zeros()), Matrix3::identity());
+    }
+
+    fn unit() -> impl Strategy<Value = Vector3<f64>> {
+        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
+            .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.01)
+            .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
+    }
+
+    proptest! {
+        #[test]
+        fn rot_is_nalgebras_axis_angle(k in unit(), theta in 0.0..PI) {
+            prop_assert!((rot(&k, theta) - reference(&k, theta)).abs().max() < 1e-15);
+        }
+
+        #[test]
+        fn axis_angle_inverts_rot(k in unit(), theta in prop_oneof![0.0..PI, 0.0..1e-6, (PI - 1e-6)..PI]) {
+            let aa = axis_angle(&rot(&k, theta));
+            prop_assert!((aa.angle - theta).abs() < 1e-15);
+            // At θ the matrix determines its axis to about 1e-16/sin θ; near π only up to sign; at
+            // θ = 0 not at all (the identity has every axis; `identity_has_documented_axis` checks
+            // which one is returned).
+            if theta > 0.0 {
+                let tol = (4e-16 / theta.sin()).max(1e-14);
+                let err = if theta > PI / 2.0 { (aa.axis - k).norm().min((aa.axis + k).norm()) } else { (aa.axis - k).norm() };
+                prop_assert!(err < tol.min(1.0), "θ = {theta}: error {err:e}");
+            }
+            prop_assert!((rot(&aa.axis, aa.angle) - rot(&k, theta)).abs().max() < 1e-15);
+        }
     }
 }

@@ -13,8 +13,7 @@
 //! `exp([δ]×) R` with δ ~ N(0, σ_rot²) per component, and `t + ε` with ε ~ N(0, σ_trans²) per
 //! component, applied to the sensor observations and, separately, to the robot poses.
 
-use crate::error::HandEyeError;
-use crate::rotation::rot;
+use crate::rotation::{exp_rotation, rot};
 use crate::station::{Setup, Station};
 use crate::transform::Transform;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
@@ -22,6 +21,22 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use std::f64::consts::PI;
+use thiserror::Error;
+
+/// A simulation asked for with impossible parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+#[non_exhaustive]
+pub enum SimulationError {
+    /// A noise level is negative, NaN or infinite.
+    #[error("invalid simulation: noise levels must be finite and not negative")]
+    Noise,
+    /// The outlier fraction is outside [0, 1].
+    #[error("invalid simulation: the outlier fraction must be between 0 and 1")]
+    OutlierFraction,
+    /// No stations asked for.
+    #[error("invalid simulation: at least one station is needed")]
+    NoStations,
+}
 
 /// What to simulate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,7 +94,7 @@ pub struct Simulation {
 }
 
 /// A rotation drawn uniformly from SO(3) (a normalised 4-D Gaussian is a uniform unit quaternion).
-pub fn random_rotation(rng: &mut impl Rng) -> Matrix3<f64> {
+fn random_rotation(rng: &mut impl Rng) -> Matrix3<f64> {
     let mut g = || rng.sample::<f64, _>(StandardNormal);
     let q = Quaternion::new(g(), g(), g(), g());
     *UnitQuaternion::from_quaternion(q).to_rotation_matrix().matrix()
@@ -93,18 +108,8 @@ fn gaussian3(rng: &mut impl Rng, sigma: f64) -> Vector3<f64> {
     Vector3::from_fn(|_, _| sigma * rng.sample::<f64, _>(StandardNormal))
 }
 
-/// The rotation `exp([v]×)`.
-pub fn exp_rotation(v: &Vector3<f64>) -> Matrix3<f64> {
-    let angle = v.norm();
-    if angle == 0.0 {
-        Matrix3::identity()
-    } else {
-        rot(&(v / angle), angle)
-    }
-}
-
 /// `t` with Gaussian noise: rotation `exp([δ]×) R`, translation `t + ε` (σ in radians and metres).
-pub fn perturb(t: &Transform, rot_sigma: f64, trans_sigma: f64, rng: &mut impl Rng) -> Transform {
+fn perturb(t: &Transform, rot_sigma: f64, trans_sigma: f64, rng: &mut impl Rng) -> Transform {
     let delta = gaussian3(rng, rot_sigma);
     let eps = gaussian3(rng, trans_sigma);
     Transform::new(exp_rotation(&delta) * t.rotation, t.translation + eps)
@@ -131,7 +136,7 @@ fn random_mounting(rng: &mut impl Rng) -> Transform {
 }
 
 /// Simulates a calibration run.
-pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
+pub fn simulate(config: &SimulationConfig) -> Result<Simulation, SimulationError> {
     let noise = [
         config.sensor_rot_noise_deg,
         config.sensor_trans_noise_mm,
@@ -139,17 +144,13 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
         config.robot_trans_noise_mm,
     ];
     if noise.iter().any(|s| !s.is_finite() || *s < 0.0) {
-        return Err(HandEyeError::InvalidSimulation(
-            "noise levels must be finite and not negative".into(),
-        ));
+        return Err(SimulationError::Noise);
     }
     if !(0.0..=1.0).contains(&config.outlier_fraction) {
-        return Err(HandEyeError::InvalidSimulation(
-            "the outlier fraction must be between 0 and 1".into(),
-        ));
+        return Err(SimulationError::OutlierFraction);
     }
     if config.stations == 0 {
-        return Err(HandEyeError::InvalidSimulation("at least one station is needed".into()));
+        return Err(SimulationError::NoStations);
     }
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let mounting = random_mounting(&mut rng);
@@ -230,7 +231,6 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, HandEyeError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::calibration::implied_targets;
 
     #[test]
     fn exact_runs_satisfy_the_setup_equations() {
@@ -242,10 +242,6 @@ mod tests {
                 ..Default::default()
             })
             .unwrap();
-            for c in implied_targets(&sim.stations, setup, &sim.transform) {
-                assert!(c.rotation_distance(&sim.target) < 1e-12);
-                assert!(c.translation_distance(&sim.target) < 1e-12);
-            }
             // The written-out relations of each setup, not through Setup::robot_pose.
             for s in &sim.stations {
                 let (lhs, rhs) = match setup {
@@ -303,26 +299,34 @@ mod tests {
 
     #[test]
     fn bad_configs_are_refused() {
-        assert!(
-            simulate(&SimulationConfig {
+        let refused = |config: SimulationConfig| simulate(&config).unwrap_err();
+        assert_eq!(
+            refused(SimulationConfig {
                 stations: 0,
                 ..Default::default()
-            })
-            .is_err()
+            }),
+            SimulationError::NoStations
         );
-        assert!(
-            simulate(&SimulationConfig {
+        assert_eq!(
+            refused(SimulationConfig {
                 sensor_rot_noise_deg: -1.0,
                 ..Default::default()
-            })
-            .is_err()
+            }),
+            SimulationError::Noise
         );
-        assert!(
-            simulate(&SimulationConfig {
+        assert_eq!(
+            refused(SimulationConfig {
                 robot_trans_noise_mm: f64::NAN,
                 ..Default::default()
-            })
-            .is_err()
+            }),
+            SimulationError::Noise
+        );
+        assert_eq!(
+            refused(SimulationConfig {
+                outlier_fraction: 1.5,
+                ..Default::default()
+            }),
+            SimulationError::OutlierFraction
         );
     }
 }

@@ -1,4 +1,5 @@
-//! What every method implements, and the list of methods.
+//! What every method implements: a [`Solver`] gets a prepared [`Problem`] and returns a [`Solution`] or
+//! a [`SolverError`]. The list of methods is [`crate::methods`].
 //!
 //! All methods share one motion selection ([`crate::motion`]), one exclusion of small rotations, one
 //! alignment of half-turn axes ([`crate::one_equation::align_half_turns`]) and one degeneracy test
@@ -8,15 +9,13 @@
 //! Methods of the form A X = X B read `Problem::families` (the motions); methods of the form A X = Z B
 //! read `Problem::robot_poses` and the stations' sensor poses, and return the second constant too.
 
-use crate::error::HandEyeError;
-use crate::maximum_likelihood::{NoiseSpec, Refinement};
 use crate::one_equation::GeneralSolution;
+use crate::refine::{LmOptions, NoiseSpec, Refinement};
 use crate::station::{Setup, Station};
 use crate::transform::Transform;
-use crate::{andreff, daniilidis, horaud_dornaika, li, maximum_likelihood, park_martin, shah, shiu_ahmad, tsai_lenz};
 use nalgebra::Matrix3;
 use std::fmt;
-use std::str::FromStr;
+use thiserror::Error;
 
 /// Everything a solver may use, prepared once for all methods.
 #[derive(Debug, Clone)]
@@ -33,6 +32,20 @@ pub struct Problem<'a> {
     pub reference_rotation: Option<Matrix3<f64>>,
     /// The noise levels the user gave.
     pub noise: NoiseSpec,
+    /// When iterative refinement stops.
+    pub lm: LmOptions,
+}
+
+/// What a method did of its own accord that the user should know.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum MethodNote {
+    /// Tsai's tan(θ/2) parametrisation fails at θ = 180°: X rotates by `mounting_angle` (radians), so
+    /// the rotation was solved in a sensor frame pre-rotated by the motion-axis estimate.
+    TsaiPreRotated {
+        /// The rotation angle of that estimate, radians.
+        mounting_angle: f64,
+    },
 }
 
 /// What a solver found.
@@ -43,8 +56,8 @@ pub struct Solution {
     /// The second constant, for methods that solve for it (A X = Z B); the others leave it to the
     /// caller, who averages `T6ᵢ X OBJᵢ`.
     pub target: Option<Transform>,
-    /// What the method did that the user should know (e.g. how it avoided its own singularity).
-    pub notes: Vec<String>,
+    /// What the method did that the user should know.
+    pub notes: Vec<MethodNote>,
     /// Noise, uncertainty and outliers, for the method that estimates them (`ml`).
     pub refinement: Option<Refinement>,
 }
@@ -59,99 +72,88 @@ impl Solution {
             refinement: None,
         }
     }
+
+    /// A solution with X and the second constant, for methods of the form A X = Z B.
+    pub fn with_target(transform: Transform, target: Transform) -> Self {
+        Self {
+            target: Some(target),
+            ..Self::from_transform(transform)
+        }
+    }
+}
+
+/// The linear systems methods solve, for naming the one that failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum LinearSystem {
+    /// Shiu & Ahmad's eq. 4.5 stacked over all motions.
+    StackedRotation,
+    /// Tsai's rotation step (modified Rodrigues vectors).
+    TsaiRotation,
+    /// Eq. 4.7–4.8, or the A X = Z B translations.
+    Translation,
+    /// Andreff's Kronecker system.
+    Andreff,
+    /// Li's Kronecker system.
+    Li,
+}
+
+impl fmt::Display for LinearSystem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            LinearSystem::StackedRotation => "the stacked system of eq. 4.5",
+            LinearSystem::TsaiRotation => "Tsai's rotation system",
+            LinearSystem::Translation => "the translation system",
+            LinearSystem::Andreff => "Andreff's linear system",
+            LinearSystem::Li => "Li's linear system",
+        })
+    }
+}
+
+/// Why a method could not solve data that the shared checks accepted.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SolverError {
+    /// A linear system has no unique solution.
+    #[error("{system} is singular")]
+    Singular {
+        /// Which one.
+        system: LinearSystem,
+    },
+    /// A linear system's solution is too far from a rotation to be projected onto one.
+    #[error("{system} gives no rotation")]
+    NoRotation {
+        /// Which one.
+        system: LinearSystem,
+    },
+    /// Park & Martin: the log-rotation vectors lie on a line.
+    #[error("the log-rotation vectors do not span a plane")]
+    LogRotationsOnALine,
+    /// Horaud & Dornaika: the smallest eigenvalue is not single.
+    #[error("the quaternion system does not single out a rotation")]
+    QuaternionNotUnique,
+    /// Daniilidis: more than two singular values vanish.
+    #[error("the dual-quaternion system has more than a two-dimensional null space")]
+    DualQuaternionNullSpace,
+    /// Daniilidis: no combination of the two null vectors is a unit dual quaternion.
+    #[error("the dual-quaternion constraints have no solution")]
+    DualQuaternionConstraints,
+    /// Shah: the SVD did not return its factors.
+    #[error("SVD failed")]
+    Svd,
+    /// `ml`: neither closed form gave a starting point.
+    #[error("no closed form to start from")]
+    NoStart,
+    /// `ml`: fewer than three stations agree with each other.
+    #[error("fewer than 3 stations agree with each other")]
+    NoConsensus,
+    /// The answer contains NaN or infinity.
+    #[error("non-finite result")]
+    NonFinite,
 }
 
 /// A hand-eye method.
 pub trait Solver: Sync {
     /// Solves the prepared problem, or says why this method cannot.
-    fn solve(&self, problem: &Problem) -> Result<Solution, String>;
-}
-
-/// The methods, by the names users know them from (OpenCV's `calibrateHandEye` and
-/// `calibrateRobotWorldHandEye` offer all but the first).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// Maximum likelihood from the absolute poses, with noise, uncertainty and outliers
-    /// ([`crate::maximum_likelihood`]): the default.
-    Ml,
-    /// Shiu & Ahmad 1989 ([`crate::shiu_ahmad`]).
-    ShiuAhmad,
-    /// Tsai & Lenz 1989 ([`crate::tsai_lenz`]).
-    Tsai,
-    /// Park & Martin 1994 ([`crate::park_martin`]).
-    Park,
-    /// Horaud & Dornaika 1995 ([`crate::horaud_dornaika`]).
-    Horaud,
-    /// Andreff, Horaud & Espiau 2001 ([`crate::andreff`]).
-    Andreff,
-    /// Daniilidis 1999 ([`crate::daniilidis`]).
-    Daniilidis,
-    /// Shah 2013, A X = Z B ([`crate::shah`]).
-    Shah,
-    /// Li, Wang & Wu 2010, A X = Z B ([`crate::li`]).
-    Li,
-}
-
-impl Method {
-    /// Every method, in the order they are listed to users.
-    pub const ALL: [Method; 9] = [
-        Method::Ml,
-        Method::ShiuAhmad,
-        Method::Tsai,
-        Method::Park,
-        Method::Horaud,
-        Method::Andreff,
-        Method::Daniilidis,
-        Method::Shah,
-        Method::Li,
-    ];
-
-    /// The name used on the command line and in reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Ml => "ml",
-            Method::ShiuAhmad => "shiu-ahmad",
-            Method::Tsai => "tsai",
-            Method::Park => "park",
-            Method::Horaud => "horaud",
-            Method::Andreff => "andreff",
-            Method::Daniilidis => "daniilidis",
-            Method::Shah => "shah",
-            Method::Li => "li",
-        }
-    }
-
-    /// The method's implementation.
-    pub fn solver(self) -> &'static dyn Solver {
-        match self {
-            Method::Ml => &maximum_likelihood::MaximumLikelihood,
-            Method::ShiuAhmad => &shiu_ahmad::ShiuAhmad,
-            Method::Tsai => &tsai_lenz::TsaiLenz,
-            Method::Park => &park_martin::ParkMartin,
-            Method::Horaud => &horaud_dornaika::HoraudDornaika,
-            Method::Andreff => &andreff::Andreff,
-            Method::Daniilidis => &daniilidis::Daniilidis,
-            Method::Shah => &shah::Shah,
-            Method::Li => &li::Li,
-        }
-    }
-}
-
-impl fmt::Display for Method {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Method {
-    type Err = HandEyeError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| HandEyeError::UnknownMethod {
-                name: s.to_string(),
-                valid: Method::ALL.map(Method::name).join(", "),
-            })
-    }
+    fn solve(&self, problem: &Problem) -> Result<Solution, SolverError>;
 }

@@ -1,10 +1,10 @@
-//! Stations (§1): one robot pose and one sensor observation taken at the same moment, and the two setups.
+//! Stations (§1): one robot pose and one sensor observation taken at the same moment, the two
+//! setups, and the words for the two sides of a station and the frames motions are seen in.
 
-use crate::error::HandEyeError;
-use crate::rotation::rotation_defect;
 use crate::transform::Transform;
 use std::fmt;
 use std::str::FromStr;
+use thiserror::Error;
 
 /// One station: where the robot's wrist was and where the sensor saw the target.
 // The field names keep the frame notation `a_T_b` users read in papers and ROS, capital T included.
@@ -17,7 +17,66 @@ pub struct Station {
     pub sensor_T_target: Transform,
 }
 
+/// The two poses of a station.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PoseSide {
+    /// `base_T_gripper`, from the robot controller.
+    Robot,
+    /// `sensor_T_target`, from the sensor.
+    Sensor,
+}
+
+impl PoseSide {
+    /// `robot` or `sensor`, as column prefixes and messages spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            PoseSide::Robot => "robot",
+            PoseSide::Sensor => "sensor",
+        }
+    }
+}
+
+impl fmt::Display for PoseSide {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A frame of the robot that motion rotation axes are expressed in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Frame {
+    /// The gripper (flange) frame.
+    Gripper,
+    /// The robot base frame.
+    Base,
+}
+
+impl Frame {
+    /// `gripper` or `base`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Frame::Gripper => "gripper",
+            Frame::Base => "base",
+        }
+    }
+}
+
+impl fmt::Display for Frame {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A setup name that does not exist.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("unknown setup '{name}'; valid setups: eye-in-hand, eye-to-hand")]
+pub struct UnknownSetup {
+    /// What was asked for.
+    pub name: String,
+}
+
 /// Where the sensor is, and so what the unknown X is.
+// Closed sets, not #[non_exhaustive]: there are two setups, two poses to a station, two frames.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Setup {
     /// The sensor rides on the gripper: X = `gripper_T_sensor`, and
@@ -54,10 +113,18 @@ impl Setup {
     }
 
     /// The frame in which motion rotation axes k_A are expressed (see [`Setup::robot_pose`]).
-    pub fn motion_frame(self) -> &'static str {
+    pub fn motion_frame(self) -> Frame {
         match self {
-            Setup::EyeInHand => "gripper",
-            Setup::EyeToHand => "base",
+            Setup::EyeInHand => Frame::Gripper,
+            Setup::EyeToHand => Frame::Base,
+        }
+    }
+
+    /// The other setup: the one a mix-up would have meant.
+    pub fn other(self) -> Setup {
+        match self {
+            Setup::EyeInHand => Setup::EyeToHand,
+            Setup::EyeToHand => Setup::EyeInHand,
         }
     }
 
@@ -80,76 +147,32 @@ impl fmt::Display for Setup {
 }
 
 impl FromStr for Setup {
-    type Err = HandEyeError;
+    type Err = UnknownSetup;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s {
             "eye-in-hand" => Ok(Setup::EyeInHand),
             "eye-to-hand" => Ok(Setup::EyeToHand),
-            _ => Err(HandEyeError::UnknownSetup { name: s.to_string() }),
+            _ => Err(UnknownSetup { name: s.to_string() }),
         }
     }
-}
-
-/// Checks that every pose is finite and every rotation a rotation matrix; names the first bad station.
-pub fn validate(stations: &[Station]) -> Result<(), HandEyeError> {
-    for (i, s) in stations.iter().enumerate() {
-        for (what, t) in [("robot pose", &s.base_T_gripper), ("sensor pose", &s.sensor_T_target)] {
-            if t.rotation.iter().chain(t.translation.iter()).any(|x| !x.is_finite()) {
-                return Err(HandEyeError::NonFinite { station: i, what });
-            }
-            if let Some(reason) = rotation_defect(&t.rotation) {
-                return Err(HandEyeError::InvalidRotation {
-                    station: i,
-                    what,
-                    reason,
-                });
-            }
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Matrix3, Vector3};
 
     #[test]
     fn names_round_trip() {
         for s in [Setup::EyeInHand, Setup::EyeToHand] {
             assert_eq!(s.name().parse::<Setup>().unwrap(), s);
         }
-        assert!("eye-on-hand".parse::<Setup>().is_err());
-    }
-
-    #[test]
-    fn validation_names_the_station() {
-        let good = Station {
-            base_T_gripper: Transform::identity(),
-            sensor_T_target: Transform::identity(),
-        };
-        let mut bad = good;
-        bad.sensor_T_target.rotation = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
-        let err = validate(&[good, good, bad]).unwrap_err();
-        assert!(
-            matches!(
-                err,
-                HandEyeError::InvalidRotation {
-                    station: 2,
-                    what: "sensor pose",
-                    ..
-                }
-            ),
-            "{err}"
+        assert_eq!(
+            "eye-on-hand".parse::<Setup>().unwrap_err().to_string(),
+            "unknown setup 'eye-on-hand'; valid setups: eye-in-hand, eye-to-hand"
         );
-        let mut nan = good;
-        nan.base_T_gripper.translation.x = f64::NAN;
-        assert!(matches!(
-            validate(&[nan]),
-            Err(HandEyeError::NonFinite {
-                station: 0,
-                what: "robot pose"
-            })
-        ));
+        for s in [Setup::EyeInHand, Setup::EyeToHand] {
+            assert_eq!(s.other().other(), s);
+            assert_ne!(s.other(), s);
+        }
     }
 }

@@ -2,13 +2,21 @@
 //!
 //! `a_T_b` maps points in frame b into frame a: `p_a = R p_b + t`.
 
-use crate::error::HandEyeError;
-use crate::rotation::{self, project_to_rotation};
+use crate::rotation::{self, RotationDefect, project_to_rotation, rotation_defect};
 use nalgebra::{Matrix3, Matrix4, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use std::ops::Mul;
+use thiserror::Error;
 
 /// How far a quaternion's norm may be from 1 before it is refused rather than normalised.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+
+/// A quaternion too far from unit length to be taken for a rotation.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[error("quaternion has norm {norm}, more than {tolerance} away from 1", tolerance = QUATERNION_NORM_TOLERANCE)]
+pub struct QuaternionNormError {
+    /// Its Euclidean norm.
+    pub norm: f64,
+}
 
 /// A rigid transform: rotation `R` (3×3, orthonormal, det +1) and translation `t` (metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,22 +36,28 @@ impl Transform {
         }
     }
 
-    /// A transform from its parts; the rotation is taken as given (see [`rotation::rotation_defect`]).
+    /// A transform from its parts; the rotation is taken as given (see [`Transform::checked`]).
     pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Self {
         Self { rotation, translation }
+    }
+
+    /// A transform from its parts, if `rotation` is a rotation matrix to within
+    /// [`rotation::ROTATION_TOLERANCE`] (orthonormal, determinant +1).
+    pub fn checked(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Result<Self, RotationDefect> {
+        match rotation_defect(&rotation) {
+            None => Ok(Self::new(rotation, translation)),
+            Some(defect) => Err(defect),
+        }
     }
 
     /// A transform from a translation and a quaternion `[w, x, y, z]`. A quaternion whose norm is within
     /// [`QUATERNION_NORM_TOLERANCE`] of 1 is normalised; one farther away is an error, since it is more
     /// likely a mistyped or mis-ordered value than a rounding error.
-    pub fn from_quaternion(translation: Vector3<f64>, wxyz: [f64; 4]) -> Result<Self, HandEyeError> {
+    pub fn from_quaternion(translation: Vector3<f64>, wxyz: [f64; 4]) -> Result<Self, QuaternionNormError> {
         let q = Quaternion::new(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
         let norm = q.norm();
         if !norm.is_finite() || (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
-            return Err(HandEyeError::NonUnitQuaternion {
-                norm,
-                tolerance: QUATERNION_NORM_TOLERANCE,
-            });
+            return Err(QuaternionNormError { norm });
         }
         let r = UnitQuaternion::from_quaternion(q).to_rotation_matrix();
         Ok(Self {
@@ -160,11 +174,27 @@ mod tests {
     fn quaternion_norm_tolerance() {
         let z = Vector3::zeros();
         assert!(Transform::from_quaternion(z, [1.0 + 0.9e-6, 0.0, 0.0, 0.0]).is_ok());
-        assert!(matches!(
-            Transform::from_quaternion(z, [1.0 + 2e-6, 0.0, 0.0, 0.0]),
-            Err(HandEyeError::NonUnitQuaternion { .. })
-        ));
+        let err = Transform::from_quaternion(z, [1.0 + 2e-6, 0.0, 0.0, 0.0]).unwrap_err();
+        assert!((err.norm - (1.0 + 2e-6)).abs() < 1e-15);
+        assert_eq!(
+            err.to_string(),
+            format!("quaternion has norm {}, more than 0.000001 away from 1", 1.0 + 2e-6)
+        );
         assert!(Transform::from_quaternion(z, [f64::NAN, 0.0, 0.0, 0.0]).is_err());
+    }
+
+    #[test]
+    fn checked_refuses_what_is_not_a_rotation() {
+        let t = Vector3::new(1.0, 2.0, 3.0);
+        assert_eq!(
+            Transform::checked(Matrix3::identity(), t),
+            Ok(Transform::new(Matrix3::identity(), t))
+        );
+        let flip = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
+        assert!(matches!(
+            Transform::checked(flip, t),
+            Err(RotationDefect::Reflection { .. })
+        ));
     }
 
     #[test]

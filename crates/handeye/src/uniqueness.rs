@@ -9,7 +9,7 @@
 //! finds at least half the true largest angle (the farthest point from any point is at least half the
 //! diameter away) and in practice the largest.
 
-use crate::shiu_ahmad::system_from_axes;
+use crate::linear::two_family_system;
 use nalgebra::{Matrix3, SMatrix, SymmetricEigen, Vector3};
 
 /// Axes closer than this (degrees) count as parallel: X is then not unique and no answer is given.
@@ -52,7 +52,7 @@ impl Uniqueness {
 /// of `ky₂² − ky₁²`.)
 pub fn reduced_system(k1: &Vector3<f64>, k2: &Vector3<f64>) -> SMatrix<f64, 9, 4> {
     let id = Matrix3::identity();
-    -system_from_axes([k1, k2], [&id, &id]).0
+    -two_family_system([k1, k2], [&id, &id]).0
 }
 
 /// det(C′ᵀC′) computed from the matrix of eq. 4.13.
@@ -62,6 +62,7 @@ pub fn det_ctc(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
 }
 
 /// det(C′ᵀC′) by the closed form of eq. 4.14.
+#[cfg(test)]
 pub fn det_ctc_closed_form(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
     let s2 = k1.cross(k2).norm_squared();
     let d = k1.dot(k2);
@@ -137,6 +138,7 @@ pub fn assess(axes: &[Vector3<f64>]) -> Option<Uniqueness> {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use proptest::prelude::*;
 
     /// Eq. 4.13 typed out entry by entry from the paper (row 5 right-hand side corrected).
     fn printed_4_13(k1: &Vector3<f64>, k2: &Vector3<f64>) -> SMatrix<f64, 9, 4> {
@@ -244,5 +246,22 @@ mod tests {
             u.largest_axis_angle,
             exact
         );
+    }
+
+    fn unit() -> impl Strategy<Value = Vector3<f64>> {
+        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
+            .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.01)
+            .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
+    }
+
+    proptest! {
+        /// Theorem 4: det(C′ᵀC′) of the matrix equals the closed form of eq. 4.14.
+        #[test]
+        fn determinant_closed_form(k1 in unit(), k2 in unit()) {
+            let numeric = det_ctc(&k1, &k2);
+            let closed = det_ctc_closed_form(&k1, &k2);
+            prop_assert!((numeric - closed).abs() < 1e-11 * closed.abs().max(1.0), "{numeric} vs {closed}");
+            prop_assert!((-1e-12..=12.0 + 1e-9).contains(&numeric));
+        }
     }
 }

@@ -1,14 +1,15 @@
 //! Every method, on the same data: exact on clean data in both setups (3 stations included), close on
 //! noisy data, and refused alike on degenerate data.
 
-use handeye::rotation::rot;
-use handeye::simulate::{SimulationConfig, simulate};
-use handeye::{HandEyeError, Method, Setup, SolveOptions, Station, Transform, calibrate, calibrate_all};
+use handeye::{
+    HandEyeError, Method, MethodNote, Setup, SimulationConfig, SolveOptions, Station, Transform, Undetermined,
+    calibrate, calibrate_all, simulate,
+};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
 mod common;
-use common::{random_transform, station};
+use common::{random_transform, rot, station};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -29,8 +30,9 @@ proptest! {
         let x = random_transform(&mut rng, 0.5);
         let c = random_transform(&mut rng, 1.0);
         let stations: Vec<Station> = (0..n).map(|_| station(setup, &x, &c, random_transform(&mut rng, 1.0))).collect();
-        for result in calibrate_all(&stations, setup, &SolveOptions::default()).unwrap() {
+        for (method, result) in calibrate_all(&stations, setup, &SolveOptions::default()).unwrap() {
             let cal = result.unwrap();
+            prop_assert_eq!(cal.method, method);
             let (r, t) = (cal.transform.rotation_distance(&x), cal.transform.translation_distance(&x));
             prop_assert!(r < 1e-9 && t < 1e-9, "{}: {r:e} rad, {t:e} m", cal.method);
             let (r, t) = (cal.target.rotation_distance(&c), cal.target.translation_distance(&c));
@@ -76,7 +78,9 @@ fn tsai_near_a_half_turn_mounting() {
         let cal = calibrate(&stations, Setup::EyeInHand, &with(Method::Tsai)).unwrap();
         assert!(cal.transform.rotation_distance(&x) < 1e-9 && cal.transform.translation_distance(&x) < 1e-9);
         assert!(
-            cal.method_notes.iter().any(|n| n.contains("tsai")),
+            cal.method_notes.iter().any(
+                |n| matches!(n, MethodNote::TsaiPreRotated { mounting_angle } if (mounting_angle - angle).abs() < 0.01)
+            ),
             "{:?}",
             cal.method_notes
         );
@@ -97,7 +101,7 @@ fn noisy_runs_agree_across_methods() {
             ..Default::default()
         })
         .unwrap();
-        for result in calibrate_all(&sim.stations, setup, &SolveOptions::default()).unwrap() {
+        for (_, result) in calibrate_all(&sim.stations, setup, &SolveOptions::default()).unwrap() {
             let cal = result.unwrap();
             let r = cal.transform.rotation_distance(&sim.transform).to_degrees();
             let t = cal.transform.translation_distance(&sim.transform) * 1e3;
@@ -128,7 +132,48 @@ fn every_method_refuses_parallel_axes_with_the_same_error() {
         .iter()
         .map(|&m| calibrate(&stations, Setup::EyeInHand, &with(m)).unwrap_err())
         .collect();
-    assert!(matches!(errors[0], HandEyeError::ParallelAxes { .. }), "{}", errors[0]);
+    assert!(
+        matches!(errors[0], HandEyeError::Undetermined(Undetermined::ParallelAxes { .. })),
+        "{}",
+        errors[0]
+    );
     assert!(errors.iter().all(|e| *e == errors[0]));
-    assert!(calibrate_all(&stations, Setup::EyeInHand, &SolveOptions::default()).is_err());
+    assert_eq!(
+        calibrate_all(&stations, Setup::EyeInHand, &SolveOptions::default()).unwrap_err(),
+        errors[0]
+    );
+}
+
+/// Each row of `calibrate_all` is what `calibrate` gives for that method alone — the same motions,
+/// the same answer, the same warnings — including where the methods get different motion budgets
+/// (`ml` at most 2,000 motions, the others all 4,950 pairs here) and where the wrong setup is asked
+/// for, so that every method questions it with its own residuals.
+#[test]
+fn every_row_of_calibrate_all_is_the_method_alone() {
+    let sim = simulate(&SimulationConfig {
+        stations: 100,
+        setup: Setup::EyeToHand,
+        seed: 2,
+        sensor_rot_noise_deg: 0.1,
+        sensor_trans_noise_mm: 1.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let options = SolveOptions::default();
+    for setup in [Setup::EyeToHand, Setup::EyeInHand] {
+        let rows = calibrate_all(&sim.stations, setup, &options).unwrap();
+        assert_eq!(rows.iter().map(|r| r.0).collect::<Vec<_>>(), Method::ALL);
+        for (method, row) in rows {
+            let alone = calibrate(&sim.stations, setup, &with(method));
+            assert_eq!(row, alone, "{setup} {method}");
+            let cal = row.unwrap();
+            let expected = if method == Method::Ml { 2000 } else { 4950 };
+            assert_eq!(cal.motions_used + cal.motions_left_out, expected, "{method}");
+            let questioned = cal
+                .warnings
+                .iter()
+                .any(|w| w.kind() == handeye::WarningKind::SetupMismatch);
+            assert_eq!(questioned, setup == Setup::EyeInHand, "{setup} {method}");
+        }
+    }
 }

@@ -1,15 +1,15 @@
 //! End-to-end properties of `calibrate` on exact and noisy data, both setups. The stations here are
 //! built directly from the setup equations, not by `handeye::simulate`, so the two check each other.
 
-use handeye::calibration::MIN_STATIONS;
-use handeye::rotation::rot;
-use handeye::simulate::{SimulationConfig, random_rotation, simulate};
-use handeye::{HandEyeError, Setup, SolveOptions, Station, Transform, WarningKind, calibrate};
+use handeye::{
+    HandEyeError, MIN_STATIONS, Setup, SimulationConfig, SolveOptions, Station, Transform, Undetermined, Warning,
+    WarningKind, calibrate, simulate,
+};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
 mod common;
-use common::{exact_run, random_transform, station};
+use common::{exact_run, random_rotation, random_transform, rot, station};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
@@ -99,7 +99,7 @@ proptest! {
             })
             .collect();
         let err = calibrate(&stations, setup, &SolveOptions::default()).unwrap_err();
-        prop_assert!(matches!(err, HandEyeError::ParallelAxes { .. }), "{err}");
+        prop_assert!(matches!(err, HandEyeError::Undetermined(Undetermined::ParallelAxes { .. })), "{err}");
         prop_assert!(err.to_string().contains("parallel"));
     }
 }
@@ -133,7 +133,7 @@ fn near_parallel_axes_solve_with_a_warning() {
         "{:?}",
         cal.uniqueness
     );
-    assert!(cal.warnings.iter().any(|w| w.kind == WarningKind::NearParallelAxes));
+    assert!(cal.warnings.iter().any(|w| w.kind() == WarningKind::NearParallelAxes));
     assert_close(&cal.transform, &x, 1e-8, "X");
 }
 
@@ -153,7 +153,13 @@ fn pure_translations_are_refused() {
         })
         .collect();
     let err = calibrate(&stations, Setup::EyeInHand, &SolveOptions::default()).unwrap_err();
-    assert!(matches!(err, HandEyeError::NoRotation { excluded: 10, .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            HandEyeError::Undetermined(Undetermined::NoRotation { excluded: 10, .. })
+        ),
+        "{err}"
+    );
 }
 
 #[test]
@@ -230,15 +236,16 @@ fn the_wrong_setup_is_named() {
         })
         .unwrap();
         let wrong = calibrate(&sim.stations, asked, &SolveOptions::default()).unwrap();
-        let w = wrong.warnings.iter().find(|w| w.kind == WarningKind::SetupMismatch);
+        let w = wrong.warnings.iter().find(|w| w.kind() == WarningKind::SetupMismatch);
         assert!(
-            w.is_some_and(|w| w.message.contains(truth.name())),
+            matches!(w, Some(Warning::SetupMismatch { asked: a, fits, asked_residuals, fits_residuals })
+                if *a == asked && *fits == truth && fits_residuals.translation < 0.25 * asked_residuals.translation),
             "{truth}: {:?}",
             wrong.warnings
         );
         let right = calibrate(&sim.stations, truth, &SolveOptions::default()).unwrap();
         assert!(
-            right.warnings.iter().all(|w| w.kind != WarningKind::SetupMismatch),
+            right.warnings.iter().all(|w| w.kind() != WarningKind::SetupMismatch),
             "{:?}",
             right.warnings
         );

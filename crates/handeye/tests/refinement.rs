@@ -2,9 +2,8 @@
 //! uncertainty, and robust to bad stations. These are deterministic, looser versions of the benchmarks
 //! in bench/compare_scipy.py.
 
-use handeye::maximum_likelihood::NoiseSpec;
-use handeye::simulate::{SimulationConfig, simulate};
-use handeye::{Method, Setup, SolveOptions, calibrate};
+use handeye::{FitStatus, Method, NoiseSpec, Setup, Simulation, SimulationConfig, SolveOptions, calibrate, simulate};
+use nalgebra::Rotation3;
 
 fn config(setup: Setup, seed: u64, stations: usize) -> SimulationConfig {
     SimulationConfig {
@@ -17,7 +16,7 @@ fn config(setup: Setup, seed: u64, stations: usize) -> SimulationConfig {
     }
 }
 
-fn errors(method: Method, sim: &handeye::simulate::Simulation, setup: Setup) -> (f64, f64) {
+fn errors(method: Method, sim: &Simulation, setup: Setup) -> (f64, f64) {
     let cal = calibrate(
         &sim.stations,
         setup,
@@ -64,7 +63,8 @@ fn uncertainty_is_calibrated() {
             let cal = calibrate(&sim.stations, setup, &SolveOptions::default()).unwrap();
             let u = cal.refinement.as_ref().and_then(|r| r.uncertainty).unwrap();
             // The true rotation error δ with R_true = exp([δ]×) R_est, in the parent frame.
-            let d = handeye::refine::log_rotation(&(sim.transform.rotation * cal.transform.rotation.transpose()));
+            let d = Rotation3::from_matrix_unchecked(sim.transform.rotation * cal.transform.rotation.transpose())
+                .scaled_axis();
             let t = sim.transform.translation - cal.transform.translation;
             for k in 0..3 {
                 inside += usize::from(d[k].abs() <= 2.0 * u.rotation_1sigma[k]);
@@ -206,4 +206,25 @@ fn robot_noise_enters_the_weights() {
     assert!(ub.rotation_1sigma.norm() > ua.rotation_1sigma.norm());
     let eb = b.transform.translation_distance(&sim.transform);
     assert!(eb < 3e-3, "{eb}");
+}
+
+/// The final fit says how it stopped: converged on ordinary data, at the iteration limit when the
+/// options allow a single step.
+#[test]
+fn the_fit_reports_how_it_stopped() {
+    let sim = simulate(&config(Setup::EyeToHand, 6, 20)).unwrap();
+    let cal = calibrate(&sim.stations, Setup::EyeToHand, &SolveOptions::default()).unwrap();
+    let r = cal.refinement.unwrap();
+    assert_eq!(r.status, FitStatus::Converged);
+    assert!(r.iterations >= 1 && r.iterations < 100, "{}", r.iterations);
+    let one_step = SolveOptions {
+        lm: handeye::LmOptions {
+            max_iterations: 1,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let cal = calibrate(&sim.stations, Setup::EyeToHand, &one_step).unwrap();
+    let r = cal.refinement.unwrap();
+    assert_eq!((r.status, r.iterations), (FitStatus::IterationLimit, 1));
 }

@@ -2,11 +2,23 @@
 //! through `handeye::simulate`, so the two check each other.
 #![allow(dead_code)]
 
-use handeye::simulate::random_rotation;
 use handeye::{Setup, Station, Transform};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Quaternion, Rotation3, Unit, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+
+/// `Rot(k, θ)` by nalgebra, not by the crate under test.
+pub fn rot(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
+    *Rotation3::from_axis_angle(&Unit::new_normalize(*k), theta).matrix()
+}
+
+/// A rotation drawn uniformly from SO(3) (a normalised 4-D Gaussian is a uniform unit quaternion).
+pub fn random_rotation(rng: &mut impl Rng) -> Matrix3<f64> {
+    let mut g = || rng.sample::<f64, _>(StandardNormal);
+    let q = Quaternion::new(g(), g(), g(), g());
+    *UnitQuaternion::from_quaternion(q).to_rotation_matrix().matrix()
+}
 
 /// A uniformly random rotation with a translation in [−reach, reach]³.
 pub fn random_transform(rng: &mut impl Rng, reach: f64) -> Transform {

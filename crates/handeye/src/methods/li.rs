@@ -1,7 +1,7 @@
 //! Li, Wang & Wu, "Simultaneous robot-world and hand-eye calibration using dual-quaternions and
 //! Kronecker product", Int. J. Physical Sciences 5(10), 2010. Method name `li`. Form A X = Z B, from
-//! absolute poses, written as in [`crate::shah`] (`Aᵢ = OBJᵢ`, `Bᵢ = T6ᵢ⁻¹`; the unknowns here named
-//! X and Z are that module's W = C⁻¹ and Y = X⁻¹).
+//! absolute poses, written as Shah's is ([`crate::linear::absolute_pairs`]: `Aᵢ = OBJᵢ`,
+//! `Bᵢ = T6ᵢ⁻¹`; the unknowns here named X and Z are W = C⁻¹ and Y = X⁻¹ there).
 //!
 //! The Kronecker formulation, written for column-major vec: each station gives
 //! `(I₃ ⊗ R_A) vec R_X − (R_Bᵀ ⊗ I₃) vec R_Z = 0` and
@@ -10,9 +10,9 @@
 //! rescaled to det +1 and projected onto SO(3), and — departing from the paper — the translations are
 //! solved again with the projected rotations (on exact data they are the same).
 
+use crate::linear::{absolute_pairs, ax_zb_translations};
 use crate::rotation::project_scaled_to_rotation;
-use crate::shah::{absolute_pairs, solution_from, translations_least_squares};
-use crate::solver::{Problem, Solution, Solver};
+use crate::solver::{LinearSystem, Problem, Solution, Solver, SolverError};
 use crate::transform::Transform;
 use nalgebra::{Matrix3, SMatrix, SVector};
 
@@ -20,8 +20,8 @@ use nalgebra::{Matrix3, SMatrix, SVector};
 pub struct Li;
 
 impl Solver for Li {
-    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
-        let pairs = absolute_pairs(problem);
+    fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {
+        let pairs = absolute_pairs(&problem.robot_poses, problem.stations);
         let id = Matrix3::<f64>::identity();
         let mut normal = SMatrix::<f64, 24, 24>::zeros();
         let mut rhs = SVector::<f64, 24>::zeros();
@@ -39,14 +39,25 @@ impl Solver for Li {
             normal += m.transpose() * m;
             rhs += m.transpose() * d;
         }
-        let x = normal.cholesky().ok_or("Li's linear system is singular")?.solve(&rhs);
+        let x = normal
+            .cholesky()
+            .ok_or(SolverError::Singular {
+                system: LinearSystem::Li,
+            })?
+            .solve(&rhs);
         let r_x = Matrix3::from_column_slice(&x.as_slice()[..9]);
         let r_z = Matrix3::from_column_slice(&x.as_slice()[9..18]);
         if r_x.determinant().abs() < 1e-12 || r_z.determinant().abs() < 1e-12 {
-            return Err("Li's linear system gives no rotation".into());
+            return Err(SolverError::NoRotation {
+                system: LinearSystem::Li,
+            });
         }
         let (r_x, r_z) = (project_scaled_to_rotation(&r_x), project_scaled_to_rotation(&r_z));
-        let (t_x, t_z) = translations_least_squares(&pairs, &r_z).ok_or("the translation system is singular")?;
-        Ok(solution_from(Transform::new(r_x, t_x), Transform::new(r_z, t_z)))
+        let (t_x, t_z) = ax_zb_translations(&pairs, &r_z).ok_or(SolverError::Singular {
+            system: LinearSystem::Translation,
+        })?;
+        // X and Z here are W = C⁻¹ and Y = X⁻¹ of the hand-eye problem.
+        let (w, y) = (Transform::new(r_x, t_x), Transform::new(r_z, t_z));
+        Ok(Solution::with_target(y.inverse(), w.inverse()))
     }
 }

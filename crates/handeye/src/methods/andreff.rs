@@ -9,9 +9,9 @@
 //! departs from the paper — t_X is solved again with that rotation, since the linear t_X belongs to
 //! the unprojected matrix; on exact data both are the same.
 
+use crate::linear::translation_least_squares;
 use crate::rotation::project_scaled_to_rotation;
-use crate::shiu_ahmad::translation_least_squares;
-use crate::solver::{Problem, Solution, Solver};
+use crate::solver::{LinearSystem, Problem, Solution, Solver, SolverError};
 use crate::transform::Transform;
 use nalgebra::{Matrix3, SMatrix, SVector};
 
@@ -19,7 +19,7 @@ use nalgebra::{Matrix3, SMatrix, SVector};
 pub struct Andreff;
 
 impl Solver for Andreff {
-    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+    fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {
         let families = &problem.families;
         let id = Matrix3::<f64>::identity();
         let mut normal = SMatrix::<f64, 12, 12>::zeros();
@@ -38,14 +38,20 @@ impl Solver for Andreff {
         }
         let x = normal
             .cholesky()
-            .ok_or("Andreff's linear system is singular")?
+            .ok_or(SolverError::Singular {
+                system: LinearSystem::Andreff,
+            })?
             .solve(&rhs);
         let r = Matrix3::from_column_slice(&x.as_slice()[..9]);
         if !r.iter().all(|v| v.is_finite()) || r.determinant().abs() < 1e-12 {
-            return Err("Andreff's linear system gives no rotation".into());
+            return Err(SolverError::NoRotation {
+                system: LinearSystem::Andreff,
+            });
         }
         let r_x = project_scaled_to_rotation(&r);
-        let t = translation_least_squares(families, &r_x).ok_or("the translation system is singular")?;
+        let t = translation_least_squares(families, &r_x).ok_or(SolverError::Singular {
+            system: LinearSystem::Translation,
+        })?;
         Ok(Solution::from_transform(Transform::new(r_x, t)))
     }
 }

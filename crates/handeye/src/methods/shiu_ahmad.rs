@@ -4,8 +4,9 @@
 //! `Rot(k_A1, β1) R_XP1 = Rot(k_A2, β2) R_XP2` (eq. 4.3), is linear in `Y = (cos β1, sin β1, cos β2,
 //! sin β2)`: nine equations `C Y = D` (eq. 4.5), solved in the least-squares sense `Ŷ = (CᵀC)⁻¹ CᵀD`
 //! (eq. 4.6); then `R_X = Rot(k_A1, β1) R_XP1` with `β1 = atan2(sin β1, cos β1)`. The translation
-//! follows from `E P_X = F` (eq. 4.7), `P̂_X = (EᵀE)⁻¹ EᵀF` (eq. 4.8). See [`two_motion_system`] and
-//! [`solve_two_motions`].
+//! follows from `E P_X = F` (eq. 4.7), `P̂_X = (EᵀE)⁻¹ EᵀF` (eq. 4.8). The system of eq. 4.5 is
+//! [`crate::linear::two_family_system`]; the tests solve two motions exactly as printed and check the
+//! n-motion form below against it.
 //!
 //! **n motions: where this departs from the paper.** The paper stops at two motions. With n motions we
 //! have unknowns β₁…βₙ and ask every pair of families to agree, in the least-squares sense of eq. 4.6:
@@ -22,67 +23,12 @@
 //! Motions near a half-turn have an axis sign that noise can flip (see [`crate::one_equation`]); the
 //! shared motion preparation puts them on the branch the other motions agree with before any solver runs.
 
-use crate::motion::Motion;
+use crate::linear::translation_least_squares;
 use crate::one_equation::GeneralSolution;
-use crate::rotation::{project_to_rotation, rot};
-use crate::solver::{Problem, Solution, Solver};
+use crate::rotation::project_to_rotation;
+use crate::solver::{LinearSystem, Problem, Solution, Solver, SolverError};
 use crate::transform::Transform;
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector4};
-
-/// C (9×4) and D (9) of eq. 4.5 for two motions' families, rows in the paper's order
-/// (n_x, o_x, a_x, n_y, o_y, a_y, n_z, o_z, a_z), where n, o, a are the columns of R_XPᵢ.
-pub fn two_motion_system(f1: &GeneralSolution, f2: &GeneralSolution) -> (SMatrix<f64, 9, 4>, SVector<f64, 9>) {
-    system_from_axes(
-        [&f1.a.axis, &f2.a.axis],
-        [&f1.particular_rotation, &f2.particular_rotation],
-    )
-}
-
-/// Eq. 4.5 from the two axes k_Aᵢ and particular solutions R_XPᵢ.
-pub fn system_from_axes(
-    k: [&Vector3<f64>; 2],
-    particular: [&Matrix3<f64>; 2],
-) -> (SMatrix<f64, 9, 4>, SVector<f64, 9>) {
-    let (k1, k2) = (k[0], k[1]);
-    let mut c = SMatrix::<f64, 9, 4>::zeros();
-    let mut d = SVector::<f64, 9>::zeros();
-    for comp in 0..3 {
-        for col in 0..3 {
-            let row = 3 * comp + col;
-            let v1: Vector3<f64> = particular[0].column(col).into();
-            let v2: Vector3<f64> = particular[1].column(col).into();
-            c[(row, 0)] = -v1[comp] + k1[comp] * v1.dot(k1);
-            c[(row, 1)] = v1.cross(k1)[comp];
-            c[(row, 2)] = v2[comp] - k2[comp] * v2.dot(k2);
-            c[(row, 3)] = (-v2).cross(k2)[comp];
-            d[row] = -k2[comp] * v2.dot(k2) + k1[comp] * v1.dot(k1);
-        }
-    }
-    (c, d)
-}
-
-/// X from exactly two motions, as the paper prints it (eq. 4.5–4.8). `None` when CᵀC or EᵀE is
-/// singular (parallel axes, Theorem 4).
-pub fn solve_two_motions(m1: &Motion, m2: &Motion) -> Option<Transform> {
-    let f1 = GeneralSolution::new(m1);
-    let f2 = GeneralSolution::new(m2);
-    let (c, d) = two_motion_system(&f1, &f2);
-    // eq. 4.6
-    let y: Vector4<f64> = (c.transpose() * c).try_inverse()? * c.transpose() * d;
-    let beta1 = y[1].atan2(y[0]);
-    let r_x = rot(&f1.a.axis, beta1) * f1.particular_rotation;
-    // eq. 4.7–4.8
-    let mut e = SMatrix::<f64, 6, 3>::zeros();
-    let mut f = SVector::<f64, 6>::zeros();
-    for (k, m) in [m1, m2].into_iter().enumerate() {
-        e.fixed_view_mut::<3, 3>(3 * k, 0)
-            .copy_from(&(m.a.rotation - Matrix3::identity()));
-        f.fixed_view_mut::<3, 1>(3 * k, 0)
-            .copy_from(&(r_x * m.b.translation - m.a.translation));
-    }
-    let p_x = (e.transpose() * e).try_inverse()? * e.transpose() * f;
-    Some(Transform::new(r_x, p_x))
-}
+use nalgebra::{Matrix3, SMatrix, SVector};
 
 fn flat(m: &Matrix3<f64>) -> SVector<f64, 9> {
     SVector::<f64, 9>::from_column_slice(m.as_slice())
@@ -107,22 +53,10 @@ fn rotation_least_squares<'a>(families: impl Iterator<Item = &'a GeneralSolution
     Some(project_to_rotation(&Matrix3::from_column_slice(r.as_slice())))
 }
 
-/// Eq. 4.7–4.8 stacked over all motions: the P_X that best solves `(R_A − I) P_X = R_X P_B − P_A`.
-pub fn translation_least_squares(families: &[GeneralSolution], r_x: &Matrix3<f64>) -> Option<Vector3<f64>> {
-    let mut ete = Matrix3::zeros();
-    let mut etf = Vector3::zeros();
-    for f in families {
-        let e = f.r_a - Matrix3::identity();
-        ete += e.transpose() * e;
-        etf += e.transpose() * (r_x * f.p_b - f.p_a);
-    }
-    Some(ete.cholesky()?.solve(&etf))
-}
-
 /// X from any number (≥ 2) of motion families, each of a motion whose rotation carries an axis, with
 /// half-turns already on one branch ([`crate::one_equation::align_half_turns`]). `None` when the
 /// motions do not determine X; the caller checks Theorem 4 first to say why.
-pub fn solve(families: &[GeneralSolution]) -> Option<Transform> {
+fn solve(families: &[GeneralSolution]) -> Option<Transform> {
     let r_x = rotation_least_squares(families.iter())?;
     Some(Transform::new(r_x, translation_least_squares(families, &r_x)?))
 }
@@ -131,17 +65,56 @@ pub fn solve(families: &[GeneralSolution]) -> Option<Transform> {
 pub struct ShiuAhmad;
 
 impl Solver for ShiuAhmad {
-    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+    fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {
         solve(&problem.families)
             .map(Solution::from_transform)
-            .ok_or_else(|| "the stacked system of eq. 4.5 is singular".to_string())
+            .ok_or(SolverError::Singular {
+                system: LinearSystem::StackedRotation,
+            })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::linear::two_family_system;
+    use crate::motion::Motion;
+    use crate::rotation::rot;
     use approx::assert_relative_eq;
+    use nalgebra::{Vector3, Vector4};
+    use proptest::prelude::*;
+
+    /// C (9×4) and D (9) of eq. 4.5 for two motions' families ([`crate::linear::two_family_system`]).
+    fn two_motion_system(f1: &GeneralSolution, f2: &GeneralSolution) -> (SMatrix<f64, 9, 4>, SVector<f64, 9>) {
+        two_family_system(
+            [&f1.a.axis, &f2.a.axis],
+            [&f1.particular_rotation, &f2.particular_rotation],
+        )
+    }
+
+    /// X from exactly two motions, as the paper prints it (eq. 4.5–4.8). `None` when CᵀC or EᵀE is
+    /// singular (parallel axes, Theorem 4). The method itself uses the n-motion form ([`solve`]); this one
+    /// is kept to check it against.
+    fn solve_two_motions(m1: &Motion, m2: &Motion) -> Option<Transform> {
+        let f1 = GeneralSolution::new(m1);
+        let f2 = GeneralSolution::new(m2);
+        let (c, d) = two_motion_system(&f1, &f2);
+        // eq. 4.6
+        let y: Vector4<f64> = (c.transpose() * c).try_inverse()? * c.transpose() * d;
+        let beta1 = y[1].atan2(y[0]);
+        let r_x = rot(&f1.a.axis, beta1) * f1.particular_rotation;
+        // eq. 4.7–4.8
+        let mut e = SMatrix::<f64, 6, 3>::zeros();
+        let mut f = SVector::<f64, 6>::zeros();
+        for (k, m) in [m1, m2].into_iter().enumerate() {
+            e.fixed_view_mut::<3, 3>(3 * k, 0)
+                .copy_from(&(m.a.rotation - Matrix3::identity()));
+            f.fixed_view_mut::<3, 1>(3 * k, 0)
+                .copy_from(&(r_x * m.b.translation - m.a.translation));
+        }
+        let p_x = (e.transpose() * e).try_inverse()? * e.transpose() * f;
+        Some(Transform::new(r_x, p_x))
+    }
 
     fn x_true() -> Transform {
         Transform::new(
@@ -222,5 +195,43 @@ mod tests {
         crate::one_equation::align_half_turns(&mut fam).unwrap();
         let got = solve(&fam).unwrap();
         assert_relative_eq!(got.to_matrix(), x.to_matrix(), epsilon = 1e-12);
+    }
+
+    fn unit() -> impl Strategy<Value = Vector3<f64>> {
+        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
+            .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.01)
+            .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
+    }
+
+    fn transform() -> impl Strategy<Value = Transform> {
+        (
+            unit(),
+            0.0..std::f64::consts::PI,
+            -1.0..1.0f64,
+            -1.0..1.0f64,
+            -1.0..1.0f64,
+        )
+            .prop_map(|(k, a, x, y, z)| Transform::new(rot(&k, a), Vector3::new(x, y, z)))
+    }
+
+    proptest! {
+        /// §4: the true (cos β, sin β) of both families satisfy eq. 4.5, and eq. 4.6–4.8 give back X.
+        #[test]
+        fn two_motions_give_x(x in transform(), b1 in transform(), b2 in transform()) {
+            use crate::rotation::axis_angle;
+            use std::f64::consts::PI;
+            let (a1, a2) = (axis_angle(&b1.rotation), axis_angle(&b2.rotation));
+            prop_assume!(a1.angle > 0.1 && a2.angle > 0.1 && a1.angle < PI - 0.1 && a2.angle < PI - 0.1);
+            prop_assume!(a1.axis.cross(&a2.axis).norm() > 0.1);
+            let consistent = |b: Transform| Motion { from: 0, to: 1, a: x * b * x.inverse(), b };
+            let (m1, m2) = (consistent(b1), consistent(b2));
+            let (f1, f2) = (GeneralSolution::new(&m1), GeneralSolution::new(&m2));
+            let (c1, c2) = (f1.beta_nearest(&x.rotation), f2.beta_nearest(&x.rotation));
+            let y = Vector4::new(c1.cos(), c1.sin(), c2.cos(), c2.sin());
+            let (c, d) = two_motion_system(&f1, &f2);
+            prop_assert!((c * y - d).abs().max() < 1e-12);
+            let got = solve_two_motions(&m1, &m2).unwrap();
+            prop_assert!((got.to_matrix() - x.to_matrix()).abs().max() < 1e-9);
+        }
     }
 }

@@ -1,7 +1,8 @@
 //! Maximum likelihood: the most accurate answer the data allow, the default method. Method name `ml`.
 //!
-//! 1. Start from the better (by median residual) of two closed forms that see the data differently:
-//!    Park & Martin (motions) and Shah (absolute poses).
+//! 1. Start from the better (by median residual) of two closed forms that see the data differently
+//!    (Park & Martin, from the motions, and Shah, from the absolute poses: [`crate::methods`] wires
+//!    them in as [`MaximumLikelihood::starts`]).
 //! 2. Refine X and the second constant together from the absolute poses ([`crate::refine`]),
 //!    weighting each station by the sensor noise (and the robot's, if given).
 //! 3. Noise: σ as given; otherwise estimated from the residuals, `σ_r² = Σ|δᵢ|² / (3n − 6)` and
@@ -20,13 +21,11 @@
 //! 5. Uncertainty: the covariance at the optimum ([`crate::refine::uncertainty`]), with the noise as
 //!    given or estimated.
 
+use crate::linear::translation_least_squares;
 use crate::motion::{Motion, canonical_order};
 use crate::one_equation::GeneralSolution;
-use crate::park_martin::ParkMartin;
-use crate::refine::{self, NoiseModel, Observation, Uncertainty};
-use crate::shah::Shah;
-use crate::shiu_ahmad::translation_least_squares;
-use crate::solver::{Problem, Solution, Solver};
+use crate::refine::{self, NoiseModel, NoiseSpec, Observation, Refinement};
+use crate::solver::{Problem, Solution, Solver, SolverError};
 use crate::station::Setup;
 use crate::transform::Transform;
 use crate::uniqueness::line_angle;
@@ -45,36 +44,6 @@ const NOISE_FLOOR: f64 = 1e-10;
 /// RANSAC samples drawn, and at most this many stations score each.
 const RANSAC_SAMPLES: usize = 200;
 const RANSAC_SCORED: usize = 1000;
-
-/// The noise the user gave: sensor levels may be missing (then estimated), robot levels default to 0.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct NoiseSpec {
-    /// Sensor rotation σ, radians, if known.
-    pub sensor_rot: Option<f64>,
-    /// Sensor translation σ, metres, if known.
-    pub sensor_trans: Option<f64>,
-    /// Robot rotation σ, radians.
-    pub robot_rot: f64,
-    /// Robot translation σ, metres.
-    pub robot_trans: f64,
-}
-
-/// What the refinement found beyond X and the second constant.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Refinement {
-    /// The noise used for the weights and the covariance.
-    pub noise: NoiseModel,
-    /// Whether the sensor noise was estimated from the residuals (else given).
-    pub noise_estimated: bool,
-    /// Covariance of X, if the final normal matrix is invertible.
-    pub uncertainty: Option<Uncertainty>,
-    /// 0-based indices of stations judged bad and left out.
-    pub outliers: Vec<usize>,
-    /// Whether RANSAC ran (some station looked bad at first).
-    pub ransac: bool,
-    /// Levenberg–Marquardt iterations of the final fit.
-    pub iterations: usize,
-}
 
 fn observations(problem: &Problem) -> Vec<Observation> {
     problem
@@ -189,10 +158,13 @@ fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<
 }
 
 /// Maximum likelihood as a [`Solver`].
-pub struct MaximumLikelihood;
+pub struct MaximumLikelihood {
+    /// The closed forms whose better answer starts the refinement.
+    pub starts: [&'static dyn Solver; 2],
+}
 
 impl Solver for MaximumLikelihood {
-    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+    fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {
         // Work in the canonical station order, so that sums, samples and stopping points, and so the
         // answer, do not depend on the order of the rows.
         let order = canonical_order(problem.stations);
@@ -202,7 +174,7 @@ impl Solver for MaximumLikelihood {
             robot_poses: order.iter().map(|&i| problem.robot_poses[i]).collect(),
             ..problem.clone()
         };
-        let mut solution = solve_in_order(&canonical)?;
+        let mut solution = self.solve_in_order(&canonical)?;
         if let Some(r) = solution.refinement.as_mut() {
             r.outliers = r.outliers.iter().map(|&k| order[k]).collect();
             r.outliers.sort_unstable();
@@ -211,115 +183,127 @@ impl Solver for MaximumLikelihood {
     }
 }
 
-fn solve_in_order(problem: &Problem) -> Result<Solution, String> {
-    let obs = observations(problem);
-    let spec = problem.noise;
-    let n = obs.len();
-    let all = vec![true; n];
-    // 1. The better of two closed forms.
-    let starts: Vec<(Transform, Transform)> = [ParkMartin.solve(problem), Shah.solve(problem)]
-        .into_iter()
-        .flatten()
-        .map(|s| {
-            let z = s.target.or_else(|| {
-                Transform::mean(
-                    &problem
-                        .robot_poses
-                        .iter()
-                        .zip(problem.stations)
-                        .map(|(t6, st)| *t6 * s.transform * st.sensor_T_target)
-                        .collect::<Vec<_>>(),
-                )
-            });
-            (s.transform.inverse(), z.unwrap_or_else(Transform::identity))
-        })
-        .collect();
-    let score = |w: &Transform, z: &Transform| {
-        let res = refine::residuals(&obs, w, z);
-        let noise = estimate(&res, &all, true, &spec);
-        let info = refine::information(&obs, w, z, &noise);
-        median(info.mahalanobis(&res))
-    };
-    let (w0, z0) = starts
-        .into_iter()
-        .map(|(w, z)| (score(&w, &z), w, z))
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, w, z)| (w, z))
-        .ok_or("no closed form to start from")?;
-    // 2. A first fit of all stations under a robust noise estimate.
-    let noise0 = estimate(&refine::residuals(&obs, &w0, &z0), &all, true, &spec);
-    let info0 = refine::information(&obs, &w0, &z0, &noise0);
-    let ones = vec![1.0; n];
-    let first = refine::fit(&obs, &info0, &ones, w0, z0);
-    // 3. Does any station look bad?
-    let res1 = refine::residuals(&obs, &first.w, &first.z);
-    let robust = estimate(&res1, &all, true, &spec);
-    let info_r = refine::information(&obs, &first.w, &first.z, &robust);
-    // Good data exceed the threshold by chance in one station of a thousand; only more than
-    // chance allows (three standard deviations of the binomial count, and at least two) is
-    // suspicious enough to search for a consensus.
-    let exceeding = info_r.mahalanobis(&res1).iter().filter(|&&s| s > OUTLIER_CHI2).count() as f64;
-    let chance = 1e-3 * n as f64;
-    let suspect = exceeding >= 2.0 && exceeding > chance + 3.0 * chance.sqrt();
-    let (mut w, mut z, mut inliers) = (first.w, first.z, all.clone());
-    let mut used_ransac = false;
-    if suspect
-        && n > 3
-        && let Some((wh, zh)) = ransac(problem, &obs, &robust)
-    {
-        used_ransac = true;
-        let res = refine::residuals(&obs, &wh, &zh);
-        let s_noise = estimate(&res, &all, true, &spec);
-        let costs = refine::information(&obs, &wh, &zh, &s_noise).mahalanobis(&res);
-        let scale = if spec.sensor_rot.is_some() && spec.sensor_trans.is_some() {
-            1.0
-        } else {
-            (median(costs.clone()) / MEDIAN_CHI2_6).max(1e-300)
-        };
-        inliers = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
-        (w, z) = (wh, zh);
-    }
-    // 4. Fit the inliers with the noise they show, then settle the outliers once more.
-    let mut result = None;
-    for round in 0..2 {
-        if inliers.iter().filter(|&&i| i).count() < 3 {
-            return Err("fewer than 3 stations agree with each other".into());
-        }
-        let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
-        let noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
-        let f = refine::fit(&obs, &refine::information(&obs, &w, &z, &noise), &weights, w, z);
-        (w, z) = (f.w, f.z);
-        let res = refine::residuals(&obs, &w, &z);
-        let noise = estimate(&res, &inliers, false, &spec);
-        let info = refine::information(&obs, &w, &z, &noise);
-        let next: Vec<bool> = info.mahalanobis(&res).iter().map(|&v| v <= OUTLIER_CHI2).collect();
-        let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3 || round == 1;
-        // The covariance is taken with the noise the inliers show at the optimum.
-        let normal = refine::normal_matrix(&obs, &info, &weights, &w, &z);
-        result = Some((refine::Fit { normal, ..f }, noise, inliers.clone()));
-        if settled {
-            break;
-        }
-        inliers = next;
-    }
-    let (f, noise, inliers) = result.ok_or("refinement did not run")?;
-    let refinement = Refinement {
-        noise,
-        noise_estimated: spec.sensor_rot.is_none() || spec.sensor_trans.is_none(),
-        uncertainty: refine::uncertainty(&f),
-        outliers: inliers
+impl MaximumLikelihood {
+    fn solve_in_order(&self, problem: &Problem) -> Result<Solution, SolverError> {
+        let obs = observations(problem);
+        let spec = problem.noise;
+        let n = obs.len();
+        let all = vec![true; n];
+        // 1. The better of two closed forms.
+        let starts: Vec<(Transform, Transform)> = self
+            .starts
             .iter()
-            .enumerate()
-            .filter(|(_, i)| !**i)
-            .map(|(k, _)| k)
-            .collect(),
-        ransac: used_ransac,
-        iterations: f.iterations,
-    };
-    Ok(Solution {
-        transform: f.w.inverse(),
-        target: Some(f.z),
-        notes: vec![],
-        refinement: Some(refinement),
-    })
+            .flat_map(|start| start.solve(problem))
+            .map(|s| {
+                let z = s.target.or_else(|| {
+                    Transform::mean(
+                        &problem
+                            .robot_poses
+                            .iter()
+                            .zip(problem.stations)
+                            .map(|(t6, st)| *t6 * s.transform * st.sensor_T_target)
+                            .collect::<Vec<_>>(),
+                    )
+                });
+                (s.transform.inverse(), z.unwrap_or_else(Transform::identity))
+            })
+            .collect();
+        let score = |w: &Transform, z: &Transform| {
+            let res = refine::residuals(&obs, w, z);
+            let noise = estimate(&res, &all, true, &spec);
+            let info = refine::information(&obs, w, z, &noise);
+            median(info.mahalanobis(&res))
+        };
+        let (w0, z0) = starts
+            .into_iter()
+            .map(|(w, z)| (score(&w, &z), w, z))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, w, z)| (w, z))
+            .ok_or(SolverError::NoStart)?;
+        // 2. A first fit of all stations under a robust noise estimate.
+        let noise0 = estimate(&refine::residuals(&obs, &w0, &z0), &all, true, &spec);
+        let info0 = refine::information(&obs, &w0, &z0, &noise0);
+        let ones = vec![1.0; n];
+        let first = refine::fit(&obs, &info0, &ones, w0, z0, &problem.lm);
+        // 3. Does any station look bad?
+        let res1 = refine::residuals(&obs, &first.w, &first.z);
+        let robust = estimate(&res1, &all, true, &spec);
+        let info_r = refine::information(&obs, &first.w, &first.z, &robust);
+        // Good data exceed the threshold by chance in one station of a thousand; only more than
+        // chance allows (three standard deviations of the binomial count, and at least two) is
+        // suspicious enough to search for a consensus.
+        let exceeding = info_r.mahalanobis(&res1).iter().filter(|&&s| s > OUTLIER_CHI2).count() as f64;
+        let chance = 1e-3 * n as f64;
+        let suspect = exceeding >= 2.0 && exceeding > chance + 3.0 * chance.sqrt();
+        let (mut w, mut z, mut inliers) = (first.w, first.z, all.clone());
+        let mut used_ransac = false;
+        if suspect
+            && n > 3
+            && let Some((wh, zh)) = ransac(problem, &obs, &robust)
+        {
+            used_ransac = true;
+            let res = refine::residuals(&obs, &wh, &zh);
+            let s_noise = estimate(&res, &all, true, &spec);
+            let costs = refine::information(&obs, &wh, &zh, &s_noise).mahalanobis(&res);
+            let scale = if spec.sensor_rot.is_some() && spec.sensor_trans.is_some() {
+                1.0
+            } else {
+                (median(costs.clone()) / MEDIAN_CHI2_6).max(1e-300)
+            };
+            inliers = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
+            (w, z) = (wh, zh);
+        }
+        // 4. Fit the inliers with the noise they show, then settle the outliers once more.
+        let mut result = None;
+        for round in 0..2 {
+            if inliers.iter().filter(|&&i| i).count() < 3 {
+                return Err(SolverError::NoConsensus);
+            }
+            let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
+            let noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
+            let f = refine::fit(
+                &obs,
+                &refine::information(&obs, &w, &z, &noise),
+                &weights,
+                w,
+                z,
+                &problem.lm,
+            );
+            (w, z) = (f.w, f.z);
+            let res = refine::residuals(&obs, &w, &z);
+            let noise = estimate(&res, &inliers, false, &spec);
+            let info = refine::information(&obs, &w, &z, &noise);
+            let next: Vec<bool> = info.mahalanobis(&res).iter().map(|&v| v <= OUTLIER_CHI2).collect();
+            let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3 || round == 1;
+            // The covariance is taken with the noise the inliers show at the optimum.
+            let normal = refine::normal_matrix(&obs, &info, &weights, &w, &z);
+            result = Some((refine::Fit { normal, ..f }, noise, inliers.clone()));
+            if settled {
+                break;
+            }
+            inliers = next;
+        }
+        // The loop above runs at least once and always sets it.
+        let (f, noise, inliers) = result.ok_or(SolverError::NoConsensus)?;
+        let refinement = Refinement {
+            noise,
+            noise_estimated: spec.sensor_rot.is_none() || spec.sensor_trans.is_none(),
+            uncertainty: refine::uncertainty(&f),
+            outliers: inliers
+                .iter()
+                .enumerate()
+                .filter(|(_, i)| !**i)
+                .map(|(k, _)| k)
+                .collect(),
+            ransac: used_ransac,
+            iterations: f.iterations,
+            status: f.status,
+        };
+        Ok(Solution {
+            transform: f.w.inverse(),
+            target: Some(f.z),
+            notes: vec![],
+            refinement: Some(refinement),
+        })
+    }
 }

@@ -17,10 +17,10 @@
 //!   the shared selection below its minimum motion angle, as for every method.
 //! - All pairs of stations are used (OpenCV uses consecutive ones), so 3 stations give 3 motions.
 
+use crate::linear::translation_least_squares;
 use crate::one_equation::GeneralSolution;
 use crate::rotation::{rot, skew};
-use crate::shiu_ahmad::translation_least_squares;
-use crate::solver::{Problem, Solution, Solver};
+use crate::solver::{LinearSystem, MethodNote, Problem, Solution, Solver, SolverError};
 use crate::transform::Transform;
 use nalgebra::{Matrix3, Vector3};
 
@@ -47,11 +47,15 @@ fn rotation_of(x: &Vector3<f64>) -> Matrix3<f64> {
     }
 }
 
+const SINGULAR_ROTATION: SolverError = SolverError::Singular {
+    system: LinearSystem::TsaiRotation,
+};
+
 /// Tsai & Lenz as a [`Solver`].
 pub struct TsaiLenz;
 
 impl Solver for TsaiLenz {
-    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+    fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {
         let families = &problem.families;
         let direct = rodrigues_least_squares(families, &Matrix3::identity());
         let mut notes = vec![];
@@ -59,18 +63,18 @@ impl Solver for TsaiLenz {
             // |x| ≤ 1 ⇔ θ_X ≤ 90°: far enough from Tsai's singularity.
             (Some(x), _) if x.norm() <= 1.0 => rotation_of(&x),
             (_, Some(c)) => {
-                let x = rodrigues_least_squares(families, &c).ok_or("Tsai's rotation system is singular")?;
-                notes.push(format!(
-                    "tsai: X rotates by {:.0}°, near the 180° where Tsai's tan(θ/2) parametrisation fails; solved in a \
-                     sensor frame pre-rotated by the motion-axis estimate",
-                    crate::rotation::angle(&c).to_degrees()
-                ));
+                let x = rodrigues_least_squares(families, &c).ok_or(SINGULAR_ROTATION)?;
+                notes.push(MethodNote::TsaiPreRotated {
+                    mounting_angle: crate::rotation::angle(&c),
+                });
                 rotation_of(&x) * c
             }
             (Some(x), None) => rotation_of(&x),
-            (None, None) => return Err("Tsai's rotation system is singular".into()),
+            (None, None) => return Err(SINGULAR_ROTATION),
         };
-        let t = translation_least_squares(families, &r_x).ok_or("the translation system is singular")?;
+        let t = translation_least_squares(families, &r_x).ok_or(SolverError::Singular {
+            system: LinearSystem::Translation,
+        })?;
         Ok(Solution {
             transform: Transform::new(r_x, t),
             target: None,

@@ -8,9 +8,9 @@
 //! agree (the quaternion sign alignment OpenCV also does). Translation: `(R_A − I) t_X = R_X t_B − t_A`
 //! by least squares.
 
+use crate::linear::translation_least_squares;
 use crate::rotation::{is_clearly_nonzero, quaternion_of, quaternion_products, rotation_of_quaternion};
-use crate::shiu_ahmad::translation_least_squares;
-use crate::solver::{Problem, Solution, Solver};
+use crate::solver::{LinearSystem, Problem, Solution, Solver, SolverError};
 use crate::transform::Transform;
 use nalgebra::{Matrix4, Quaternion, SymmetricEigen};
 
@@ -18,7 +18,7 @@ use nalgebra::{Matrix4, Quaternion, SymmetricEigen};
 pub struct HoraudDornaika;
 
 impl Solver for HoraudDornaika {
-    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+    fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {
         let families = &problem.families;
         let mut normal = Matrix4::zeros();
         for f in families {
@@ -32,11 +32,13 @@ impl Solver for HoraudDornaika {
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         let (smallest, next) = (eig.eigenvalues[order[0]], eig.eigenvalues[order[1]]);
         if !is_clearly_nonzero(next, eig.eigenvalues[order[3]]) || smallest.is_nan() {
-            return Err("the quaternion system does not single out a rotation".into());
+            return Err(SolverError::QuaternionNotUnique);
         }
         let v = eig.eigenvectors.column(order[0]);
         let r_x = rotation_of_quaternion(&Quaternion::new(v[0], v[1], v[2], v[3]));
-        let t = translation_least_squares(families, &r_x).ok_or("the translation system is singular")?;
+        let t = translation_least_squares(families, &r_x).ok_or(SolverError::Singular {
+            system: LinearSystem::Translation,
+        })?;
         Ok(Solution::from_transform(Transform::new(r_x, t)))
     }
 }

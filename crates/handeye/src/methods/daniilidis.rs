@@ -20,7 +20,7 @@
 //! root the least-violating direction is taken. Quaternion signs come from the aligned axes.
 
 use crate::rotation::{is_clearly_nonzero, quaternion_of, quaternion_products, rotation_of_quaternion};
-use crate::solver::{Problem, Solution, Solver};
+use crate::solver::{Problem, Solution, Solver, SolverError};
 use crate::transform::Transform;
 use nalgebra::{Matrix2, Quaternion, SMatrix, SymmetricEigen, Vector2, Vector3, Vector4};
 
@@ -36,7 +36,7 @@ fn dual_part(rotation: &Quaternion<f64>, t: &Vector3<f64>) -> Quaternion<f64> {
 pub struct Daniilidis;
 
 impl Solver for Daniilidis {
-    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+    fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {
         let mut normal = SMatrix::<f64, 8, 8>::zeros();
         for f in &problem.families {
             let (a, b) = (quaternion_of(&f.a), quaternion_of(&f.b));
@@ -57,7 +57,7 @@ impl Solver for Daniilidis {
         let mut order: Vec<usize> = (0..8).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         if !is_clearly_nonzero(eig.eigenvalues[order[2]], eig.eigenvalues[order[7]]) {
-            return Err("the dual-quaternion system has more than a two-dimensional null space".into());
+            return Err(SolverError::DualQuaternionNullSpace);
         }
         let v1 = eig.eigenvectors.column(order[0]).into_owned();
         let v2 = eig.eigenvectors.column(order[1]).into_owned();
@@ -96,7 +96,7 @@ impl Solver for Daniilidis {
             })
             .max_by(|a, b| a.0.total_cmp(&b.0))
             .filter(|(norm2, _)| *norm2 > 0.0)
-            .ok_or("the dual-quaternion constraints have no solution")?;
+            .ok_or(SolverError::DualQuaternionConstraints)?;
         let l = best.1 / best.0.sqrt();
         let q = u1 * l[0] + u2 * l[1];
         let q_d = w1 * l[0] + w2 * l[1];

@@ -2,8 +2,7 @@
 //! result and its uncertainty, per-station residual bars with outliers marked, the motion rotation
 //! axes (their spread is Theorem 4's uniqueness condition), the methods side by side, and the diagnosis.
 
-use handeye::diagnosis::Diagnosis;
-use handeye::{Calibration, HandEyeError, Method, Transform};
+use super::{CheckReport, Comparison, Outcome, Report, TransformReport, UncertaintyReport};
 use std::fmt::Write;
 
 fn esc(s: &str) -> String {
@@ -13,24 +12,43 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn transform_rows(out: &mut String, name: &str, t: &Transform, sigma: Option<(&[f64], &[f64])>) {
-    let p = t.translation;
-    let [w, x, y, z] = t.quaternion_wxyz();
-    let _ = write!(
+// `write!` into a String cannot fail; its Result is dropped in one place.
+macro_rules! put {
+    ($out:expr, $($arg:tt)*) => {
+        let _ = write!($out, $($arg)*);
+    };
+}
+
+fn transform_rows(out: &mut String, name: &str, t: &TransformReport, sigma: Option<&UncertaintyReport>) {
+    let (p, q) = (t.translation, t.quaternion);
+    put!(
         out,
         "<tr><th>{}</th><td>{:.6}</td><td>{:.6}</td><td>{:.6}</td>",
         esc(name),
-        p.x,
-        p.y,
-        p.z
+        p[0],
+        p[1],
+        p[2]
     );
-    let _ = write!(out, "<td>{w:.6}</td><td>{x:.6}</td><td>{y:.6}</td><td>{z:.6}</td>");
+    put!(
+        out,
+        "<td>{:.6}</td><td>{:.6}</td><td>{:.6}</td><td>{:.6}</td>",
+        q.w,
+        q.x,
+        q.y,
+        q.z
+    );
     match sigma {
-        Some((st, sr)) => {
-            let _ = write!(
+        Some(u) => {
+            let (st, sr) = (u.translation_mm_1sigma, u.rotation_deg_1sigma);
+            put!(
                 out,
                 "<td>±{:.3} / ±{:.3} / ±{:.3} mm<br>±{:.4} / ±{:.4} / ±{:.4}°</td></tr>",
-                st[0], st[1], st[2], sr[0], sr[1], sr[2]
+                st[0],
+                st[1],
+                st[2],
+                sr[0],
+                sr[1],
+                sr[2]
             );
         }
         None => out.push_str("<td>–</td></tr>"),
@@ -38,9 +56,8 @@ fn transform_rows(out: &mut String, name: &str, t: &Transform, sigma: Option<(&[
 }
 
 /// Bars of each station's rotation and translation residual; outliers in red.
-fn residual_svg(cal: &Calibration) -> String {
-    let stations = &cal.residuals.stations;
-    let outliers = cal.refinement.as_ref().map(|r| r.outliers.clone()).unwrap_or_default();
+fn residual_svg(report: &Report) -> String {
+    let stations = &report.residuals.stations;
     let n = stations.len().max(1) as f64;
     let (w, h, pad) = (760.0, 140.0, 30.0);
     let bar = (w - 2.0 * pad) / n;
@@ -48,40 +65,41 @@ fn residual_svg(cal: &Calibration) -> String {
     for (label, values, unit) in [
         (
             "rotation",
-            stations.iter().map(|s| s.rotation.to_degrees()).collect::<Vec<_>>(),
+            stations.iter().map(|s| s.rotation_deg).collect::<Vec<_>>(),
             "°",
         ),
         (
             "translation",
-            stations.iter().map(|s| s.translation * 1e3).collect::<Vec<_>>(),
+            stations.iter().map(|s| s.translation_mm).collect::<Vec<_>>(),
             "mm",
         ),
     ] {
         let max = values.iter().copied().fold(0.0, f64::max).max(1e-12);
-        let _ = write!(
+        put!(
             svg,
             "<svg class=\"bars\" viewBox=\"0 0 {w} {}\" width=\"{w}\" height=\"{}\" role=\"img\" aria-label=\"{label} residual per station\">",
             h + 30.0,
             h + 30.0
         );
-        let _ = write!(
+        put!(
             svg,
             "<text x=\"{pad}\" y=\"14\">{label} residual per station (max {max:.3} {unit})</text>"
         );
-        for (i, v) in values.iter().enumerate() {
+        for (i, (s, v)) in stations.iter().zip(&values).enumerate() {
             let bh = (v / max) * (h - 30.0);
             let x = pad + i as f64 * bar;
-            let class = if outliers.contains(&i) { "outlier" } else { "ok" };
-            let _ = write!(
+            let outlier = report.is_outlier(s.station);
+            let class = if outlier { "outlier" } else { "ok" };
+            put!(
                 svg,
                 "<rect class=\"{class}\" x=\"{x:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{bh:.2}\"><title>station {}: {v:.4} {unit}{}</title></rect>",
                 h - bh,
                 (bar * 0.8).max(0.5),
-                i + 1,
-                if class == "outlier" { " (outlier)" } else { "" }
+                s.station,
+                if outlier { " (outlier)" } else { "" }
             );
         }
-        let _ = write!(
+        put!(
             svg,
             "<line x1=\"{pad}\" y1=\"{h}\" x2=\"{}\" y2=\"{h}\" stroke=\"#444\"/>",
             w - pad
@@ -118,7 +136,7 @@ fn axes_svg(axes: &[[f64; 3]], frame: &str) -> String {
         // Lambert azimuthal equal-area: radius √2 sin(θ/2) for polar angle θ, scaled so the equator is r.
         let rho = (1.0 - z.min(1.0)).max(0.0).sqrt() * r;
         let norm = (x * x + y * y).sqrt().max(1e-12);
-        let _ = write!(
+        put!(
             svg,
             "<circle class=\"axis\" cx=\"{:.2}\" cy=\"{:.2}\" r=\"2\"/>",
             c + rho * x / norm,
@@ -129,16 +147,11 @@ fn axes_svg(axes: &[[f64; 3]], frame: &str) -> String {
     caption + &svg
 }
 
-/// The whole page.
-pub fn html(
-    file: &str,
-    cal: &Calibration,
-    all: &[Result<Calibration, HandEyeError>],
-    diagnosis: &Diagnosis,
-    axes: &[[f64; 3]],
-) -> String {
+/// The whole page for station file `file`: `report` is the default method's, the first of
+/// `comparison`, and `check` the diagnosis of the same stations.
+pub fn html_page(file: &str, report: &Report, comparison: &Comparison, check: &CheckReport) -> String {
     let mut out = String::new();
-    let _ = write!(
+    put!(
         out,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>handeye report: {}</title>\n<style>\
          body{{font-family:sans-serif;margin:2em;max-width:60em;color:#222}} table{{border-collapse:collapse;margin:1em 0}}\
@@ -148,99 +161,92 @@ pub fn html(
          </style></head><body>\n",
         esc(file)
     );
-    let _ = write!(
+    put!(
         out,
         "<h1>Hand-eye calibration</h1><p>{} — {} setup, method {}, {} stations, {} motions.</p>",
         esc(file),
-        cal.setup,
-        cal.method,
-        cal.stations,
-        cal.motions_used
+        report.setup,
+        report.method,
+        report.stations,
+        report.motions_used
     );
-    let verdict = diagnosis.verdict();
-    let _ = write!(
+    let verdict = check.verdict.name();
+    put!(
         out,
         "<h2>Diagnosis: <span class=\"{verdict}\" id=\"verdict\">{verdict}</span></h2><ul id=\"findings\">"
     );
-    for f in &diagnosis.findings {
-        let level = f.severity.name();
-        let _ = write!(out, "<li class=\"{level}\"><b>{}</b>: {}</li>", f.kind, esc(&f.message));
+    for f in &check.findings {
+        put!(
+            out,
+            "<li class=\"{}\"><b>{}</b>: {}</li>",
+            f.severity.name(),
+            f.kind.name(),
+            esc(&f.message)
+        );
     }
-    if diagnosis.findings.is_empty() {
+    if check.findings.is_empty() {
         out.push_str("<li class=\"ok\">nothing found that would make the answer wrong or poorly determined</li>");
     }
     out.push_str("</ul>");
     out.push_str("<h2>Result</h2><table id=\"result\"><tr><th></th><th>x [m]</th><th>y [m]</th><th>z [m]</th><th>qw</th><th>qx</th><th>qy</th><th>qz</th><th>±1σ (parent-frame axes)</th></tr>");
-    let sigma = cal.refinement.as_ref().and_then(|r| r.uncertainty).map(|u| {
-        (
-            [
-                u.translation_1sigma.x * 1e3,
-                u.translation_1sigma.y * 1e3,
-                u.translation_1sigma.z * 1e3,
-            ],
-            [
-                u.rotation_1sigma.x.to_degrees(),
-                u.rotation_1sigma.y.to_degrees(),
-                u.rotation_1sigma.z.to_degrees(),
-            ],
-        )
-    });
     transform_rows(
         &mut out,
-        &format!("X = {}", cal.setup.transform_name()),
-        &cal.transform,
-        sigma.as_ref().map(|(a, b)| (&a[..], &b[..])),
+        &format!("X = {}", report.transform.name),
+        &report.transform,
+        report.uncertainty.as_ref(),
     );
-    transform_rows(&mut out, cal.setup.target_name(), &cal.target, None);
+    transform_rows(&mut out, report.target.name, &report.target, None);
     out.push_str("</table>");
-    let _ = write!(
+    put!(
         out,
         "<h2>Residuals</h2><p>Each station's {} against the estimate: {:.4}° / {:.3} mm RMS.</p>{}",
-        cal.setup.target_name(),
-        cal.residuals.rms_rotation.to_degrees(),
-        cal.residuals.rms_translation * 1e3,
-        residual_svg(cal)
+        report.target.name,
+        report.residuals.rms_rotation_deg,
+        report.residuals.rms_translation_mm,
+        residual_svg(report)
     );
-    let _ = write!(
+    let u = &report.diagnostics.uniqueness;
+    put!(
         out,
         "<h2>Motion rotation axes</h2><p>Theorem 4: X is unique only if the axes are not all parallel. Largest angle between two axes: {:.2}°; det(C′ᵀC′) = {:.3} (0 to 12).</p>{}",
-        cal.uniqueness.largest_axis_angle.to_degrees(),
-        cal.uniqueness.det_ctc,
-        axes_svg(axes, cal.setup.motion_frame())
+        u.largest_axis_angle_deg,
+        u.det_ctc,
+        axes_svg(&report.motion_axes, report.setup.motion_frame().name())
     );
     out.push_str("<h2>Methods side by side</h2><table id=\"methods\"><tr><th>method</th><th>x [m]</th><th>y [m]</th><th>z [m]</th><th>residual [deg]</th><th>residual [mm]</th><th>Δ from this result [deg / mm]</th></tr>");
-    for (r, m) in all.iter().zip(Method::ALL) {
-        match r {
-            Ok(c) => {
+    for (outcome, distance) in comparison.outcomes.iter().zip(&comparison.from_first) {
+        match outcome {
+            Outcome::Solved(c) => {
                 let p = c.transform.translation;
-                let _ = write!(
+                let (d_rot, d_t) = distance.map_or((0.0, 0.0), |d| (d.rotation_deg, d.translation_mm));
+                put!(
                     out,
                     "<tr><th>{}</th><td>{:.6}</td><td>{:.6}</td><td>{:.6}</td><td>{:.4}</td><td>{:.3}</td><td>{:.4} / {:.3}</td></tr>",
-                    m.name(),
-                    p.x,
-                    p.y,
-                    p.z,
-                    c.residuals.rms_rotation.to_degrees(),
-                    c.residuals.rms_translation * 1e3,
-                    cal.transform.rotation_distance(&c.transform).to_degrees(),
-                    cal.transform.translation_distance(&c.transform) * 1e3
+                    c.method.name(),
+                    p[0],
+                    p[1],
+                    p[2],
+                    c.residuals.rms_rotation_deg,
+                    c.residuals.rms_translation_mm,
+                    d_rot,
+                    d_t
                 );
             }
-            Err(e) => {
-                let _ = write!(
+            Outcome::Failed { method, error } => {
+                put!(
                     out,
                     "<tr><th>{}</th><td colspan=\"6\">{}</td></tr>",
-                    m.name(),
-                    esc(&e.to_string())
+                    method.name(),
+                    esc(error)
                 );
             }
         }
     }
     out.push_str("</table>");
-    if !cal.warnings.is_empty() {
+    if !report.diagnostics.warnings.is_empty() {
         out.push_str("<h2>Warnings</h2><ul>");
-        for w in &cal.warnings {
-            let _ = write!(out, "<li class=\"warning\">{}</li>", esc(&w.message));
+        for w in &report.diagnostics.warnings {
+            put!(out, "<li class=\"warning\">{}</li>", esc(&w.message));
         }
         out.push_str("</ul>");
     }

@@ -7,24 +7,26 @@
 //! well-conditioned and stays a proper rotation when it is not. Translation: `(R_A − I) t_X =
 //! R_X t_B − t_A` stacked and solved by least squares.
 
+use crate::linear::translation_least_squares;
 use crate::rotation::procrustes;
-use crate::shiu_ahmad::translation_least_squares;
-use crate::solver::{Problem, Solution, Solver};
+use crate::solver::{LinearSystem, Problem, Solution, Solver, SolverError};
 use crate::transform::Transform;
 
 /// Park & Martin as a [`Solver`].
 pub struct ParkMartin;
 
 impl Solver for ParkMartin {
-    fn solve(&self, problem: &Problem) -> Result<Solution, String> {
+    fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {
         let families = &problem.families;
         let r_x = procrustes(
             families
                 .iter()
                 .map(|f| (f.a.angle * f.a.axis, f.b.angle * f.b.axis, 1.0)),
         )
-        .ok_or("the log-rotation vectors do not span a plane")?;
-        let t = translation_least_squares(families, &r_x).ok_or("the translation system is singular")?;
+        .ok_or(SolverError::LogRotationsOnALine)?;
+        let t = translation_least_squares(families, &r_x).ok_or(SolverError::Singular {
+            system: LinearSystem::Translation,
+        })?;
         Ok(Solution::from_transform(Transform::new(r_x, t)))
     }
 }

@@ -1,0 +1,374 @@
+//! The command line: clap's view of the options, and their translation into the libraries' types.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use handeye::{DEFAULT_MIN_MOTION_ANGLE_DEG, Method, NoiseSpec, Setup, SimulationConfig, SolveOptions, UnknownMethod};
+use handeye_io::{Join, Layout, PoseSpec, RobotFormat, RotationSpec, StationSource};
+use std::fmt;
+use std::path::PathBuf;
+
+const EXIT_HELP: &str = "Exit status: 0 success; 1 bad input (FILE:LINE: what is wrong) or other failure; \
+2 bad command line; 3 the motions do not determine the answer (all rotation axes parallel, or no rotation).";
+
+#[derive(Parser)]
+#[command(name = "handeye", version, about = "Hand-eye calibration (AX = XB, Shiu & Ahmad)", after_help = EXIT_HELP)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum SetupArg {
+    /// The sensor rides on the gripper; X = gripper_T_sensor.
+    EyeInHand,
+    /// The sensor is fixed, the target rides on the gripper; X = base_T_sensor.
+    EyeToHand,
+}
+
+impl From<SetupArg> for Setup {
+    fn from(s: SetupArg) -> Setup {
+        match s {
+            SetupArg::EyeInHand => Setup::EyeInHand,
+            SetupArg::EyeToHand => Setup::EyeToHand,
+        }
+    }
+}
+
+/// The robot controllers whose conventions are known (see [`RobotFormat`]).
+#[derive(Clone, Copy, ValueEnum)]
+pub enum RobotFormatArg {
+    /// `robot_tx robot_ty robot_tz` (m) and `robot_qw robot_qx robot_qy robot_qz` (unit quaternion).
+    Quaternion,
+    /// Universal Robots: `robot_x robot_y robot_z` (m) and `robot_rx robot_ry robot_rz`, the rotation
+    /// vector (axis times angle, rad) that the controller's TCP pose shows.
+    Ur,
+    /// KUKA: `robot_X robot_Y robot_Z` (mm) and `robot_A robot_B robot_C` (deg), R = Rz(A)·Ry(B)·Rx(C).
+    Kuka,
+    /// ABB: `robot_x robot_y robot_z` (mm) and `robot_q1 robot_q2 robot_q3 robot_q4`, the quaternion
+    /// w x y z of RAPID's orient.
+    Abb,
+    /// FANUC: `robot_X robot_Y robot_Z` (mm) and `robot_W robot_P robot_R` (deg), rotations about the
+    /// fixed X, Y and Z axes in that order: R = Rz(R)·Ry(P)·Rx(W).
+    Fanuc,
+}
+
+impl From<RobotFormatArg> for RobotFormat {
+    fn from(f: RobotFormatArg) -> RobotFormat {
+        match f {
+            RobotFormatArg::Quaternion => RobotFormat::Quaternion,
+            RobotFormatArg::Ur => RobotFormat::Ur,
+            RobotFormatArg::Kuka => RobotFormat::Kuka,
+            RobotFormatArg::Abb => RobotFormat::Abb,
+            RobotFormatArg::Fanuc => RobotFormat::Fanuc,
+        }
+    }
+}
+
+/// How the station file's columns are written (shared by solve, check and report).
+#[derive(Args)]
+pub struct ColumnArgs {
+    /// How the robot pose columns are written: the core (or generic) columns, or a controller's own
+    /// convention: ur, kuka, abb, fanuc (see README).
+    #[arg(long, value_enum, default_value = "quaternion")]
+    robot_format: RobotFormatArg,
+    /// Rotation columns of the robot pose when no controller is named: quaternion (_qw _qx _qy _qz),
+    /// quaternion-wxyz / quaternion-xyzw (_q1.._q4), rotvec (_rx _ry _rz), euler-zyx-intrinsic and the
+    /// like (_a1 _a2 _a3), matrix3 (_r11.._r33), matrix4 (_m11.._m44).
+    #[arg(long, default_value = "quaternion", value_parser = RotationSpec::parse)]
+    robot_rotation: RotationSpec,
+    /// Rotation columns of the sensor pose, as for --robot-rotation.
+    #[arg(long, default_value = "quaternion", value_parser = RotationSpec::parse)]
+    sensor_rotation: RotationSpec,
+    /// Unit of the generic translation columns (robot unless a controller is named, and sensor).
+    #[arg(long, value_enum, default_value = "m")]
+    units: Units,
+    /// Unit of generic rotation vectors and Euler angles.
+    #[arg(long, value_enum, default_value = "rad")]
+    angles: Angles,
+    /// Read the sensor poses from this CSV file instead; FILE then holds the robot poses.
+    #[arg(long)]
+    sensor_file: Option<PathBuf>,
+    /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
+    #[arg(long, default_value = "row", value_parser = parse_join)]
+    join: Join,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Units {
+    /// Metres.
+    M,
+    /// Millimetres.
+    Mm,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Angles {
+    /// Radians.
+    Rad,
+    /// Degrees.
+    Deg,
+}
+
+impl ColumnArgs {
+    /// Where the stations of `file` come from.
+    pub fn source(&self, file: PathBuf) -> StationSource {
+        let spec = |rotation| PoseSpec {
+            rotation,
+            millimetres: self.units == Units::Mm,
+            degrees: self.angles == Angles::Deg,
+        };
+        StationSource {
+            file,
+            layout: Layout {
+                robot_format: self.robot_format.into(),
+                robot: spec(self.robot_rotation),
+                sensor: spec(self.sensor_rotation),
+            },
+            sensor_file: self.sensor_file.clone(),
+            join: self.join.clone(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Format {
+    /// For a person.
+    Text,
+    /// One JSON object on stdout.
+    Json,
+    /// The JSON report's keys, as YAML.
+    Yaml,
+    /// A ROS 2 static_transform_publisher command and launch snippet publishing X.
+    Ros2,
+    /// A URDF fixed joint placing the sensor by X.
+    Urdf,
+}
+
+/// The noise options of solve, in the units users give them.
+#[derive(Args)]
+pub struct NoiseArgs {
+    /// Sensor rotation noise σ per axis, degrees (ml; estimated from the residuals if not given).
+    #[arg(long, value_parser = parse_positive)]
+    rot_noise_deg: Option<f64>,
+    /// Sensor translation noise σ per axis, millimetres (ml; estimated if not given).
+    #[arg(long, value_parser = parse_positive)]
+    trans_noise_mm: Option<f64>,
+    /// Robot rotation noise σ per axis, degrees (ml; 0 if not given).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    robot_rot_noise_deg: f64,
+    /// Robot translation noise σ per axis, millimetres (ml; 0 if not given).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    robot_trans_noise_mm: f64,
+}
+
+impl NoiseArgs {
+    /// In the library's units, radians and metres.
+    pub fn spec(&self) -> NoiseSpec {
+        NoiseSpec {
+            sensor_rot: self.rot_noise_deg.map(f64::to_radians),
+            sensor_trans: self.trans_noise_mm.map(|v| v * 1e-3),
+            robot_rot: self.robot_rot_noise_deg.to_radians(),
+            robot_trans: self.robot_trans_noise_mm * 1e-3,
+        }
+    }
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Find X from a station file (CSV with a header, or .json).
+    #[command(after_help = EXIT_HELP)]
+    Solve {
+        /// Station file: one row per station with robot_tx robot_ty robot_tz robot_qw robot_qx robot_qy robot_qz
+        /// (base_T_gripper) and sensor_tx … sensor_qz (sensor_T_target); metres, unit quaternions.
+        file: PathBuf,
+        /// Where the sensor is.
+        #[arg(long, value_enum, default_value = "eye-in-hand")]
+        setup: SetupArg,
+        #[command(flatten)]
+        columns: ColumnArgs,
+        /// The solver: ml (maximum likelihood, with uncertainty and outlier rejection), shiu-ahmad, tsai,
+        /// park, horaud, andreff, daniilidis (A X = X B), shah, li (A X = Z B), or all of them side by side.
+        #[arg(long, default_value = "ml", value_parser = parse_method)]
+        method: MethodChoice,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+        /// Parent frame name for --format ros2|urdf (default: tool0 eye-in-hand, base_link eye-to-hand).
+        #[arg(long)]
+        parent_frame: Option<String>,
+        /// Child frame name for --format ros2|urdf (default: camera).
+        #[arg(long, default_value = "camera")]
+        child_frame: String,
+        /// Leave out motions that rotate less than this, degrees.
+        #[arg(long, default_value_t = DEFAULT_MIN_MOTION_ANGLE_DEG, value_parser = parse_non_negative)]
+        min_rotation_deg: f64,
+        #[command(flatten)]
+        noise: NoiseArgs,
+    },
+    /// Diagnose a station file before trusting an answer: coverage, parallel axes, unit and convention
+    /// mistakes, bad stations. Exits 0 whatever the verdict (it is in the output); 1 on unreadable input.
+    Check {
+        /// Station file, as for solve.
+        file: PathBuf,
+        /// Where the sensor is.
+        #[arg(long, value_enum, default_value = "eye-in-hand")]
+        setup: SetupArg,
+        #[command(flatten)]
+        columns: ColumnArgs,
+        /// Output format: text or json.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
+    /// Write one self-contained HTML page with the result, its uncertainty, the residuals, the motion
+    /// axes, every method side by side and the diagnosis.
+    Report {
+        /// Station file, as for solve.
+        file: PathBuf,
+        /// Where to write the page.
+        #[arg(long)]
+        html: PathBuf,
+        /// Where the sensor is.
+        #[arg(long, value_enum, default_value = "eye-in-hand")]
+        setup: SetupArg,
+        #[command(flatten)]
+        columns: ColumnArgs,
+        /// Replace the page if it exists.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Write a simulated run (the same CSV format) and its true transforms.
+    Simulate {
+        #[command(flatten)]
+        run: SimulationArgs,
+        /// Write the stations here instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write the true transforms here, as JSON.
+        #[arg(long)]
+        truth: Option<PathBuf>,
+        /// Replace --out and --truth files that already exist.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+/// `solve`'s options in the library's terms.
+pub fn solve_options(min_rotation_deg: f64, noise: &NoiseArgs) -> SolveOptions {
+    SolveOptions {
+        min_motion_angle: min_rotation_deg.to_radians(),
+        noise: noise.spec(),
+        ..SolveOptions::default()
+    }
+}
+
+/// What `simulate` simulates.
+#[derive(Args)]
+pub struct SimulationArgs {
+    /// Number of stations.
+    #[arg(long)]
+    stations: usize,
+    /// Where the sensor is.
+    #[arg(long, value_enum, default_value = "eye-in-hand")]
+    setup: SetupArg,
+    /// Sensor rotation noise σ per axis, degrees.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    rot_noise_deg: f64,
+    /// Sensor translation noise σ per axis, millimetres.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    trans_noise_mm: f64,
+    /// Robot rotation noise σ per axis, degrees.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    robot_rot_noise_deg: f64,
+    /// Robot translation noise σ per axis, millimetres.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    robot_trans_noise_mm: f64,
+    /// Fraction of stations whose sensor pose is corrupted (up to 20° and 50 mm off), as a
+    /// mis-detected target would be; the truth file lists them.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_fraction)]
+    outliers: f64,
+    /// Random seed: the same seed gives the same run.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+impl SimulationArgs {
+    /// In the library's terms.
+    pub fn config(&self) -> SimulationConfig {
+        SimulationConfig {
+            stations: self.stations,
+            setup: self.setup.into(),
+            sensor_rot_noise_deg: self.rot_noise_deg,
+            sensor_trans_noise_mm: self.trans_noise_mm,
+            robot_rot_noise_deg: self.robot_rot_noise_deg,
+            robot_trans_noise_mm: self.robot_trans_noise_mm,
+            seed: self.seed,
+            outlier_fraction: self.outliers,
+        }
+    }
+}
+
+/// One method, or every method for comparison.
+#[derive(Clone, Copy)]
+pub enum MethodChoice {
+    One(Method),
+    All,
+}
+
+/// A value on the command line that clap cannot take.
+#[derive(Debug)]
+pub enum ArgError {
+    Method(UnknownMethod),
+    NotPositive(String),
+    NotNonNegative(String),
+    NotAFraction(String),
+    EmptyJoin,
+}
+
+impl fmt::Display for ArgError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ArgError::Method(e) => write!(f, "{e}, all"),
+            ArgError::NotPositive(s) => write!(f, "'{s}' is not a finite number > 0"),
+            ArgError::NotNonNegative(s) => write!(f, "'{s}' is not a finite number ≥ 0"),
+            ArgError::NotAFraction(s) => write!(f, "'{s}' is not a fraction between 0 and 1"),
+            ArgError::EmptyJoin => f.write_str("--join needs 'row' or a column name"),
+        }
+    }
+}
+
+impl std::error::Error for ArgError {}
+
+fn parse_method(s: &str) -> Result<MethodChoice, ArgError> {
+    if s == "all" {
+        return Ok(MethodChoice::All);
+    }
+    s.parse::<Method>().map(MethodChoice::One).map_err(ArgError::Method)
+}
+
+fn parse_positive(s: &str) -> Result<f64, ArgError> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(ArgError::NotPositive(s.to_string())),
+    }
+}
+
+fn parse_fraction(s: &str) -> Result<f64, ArgError> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
+        _ => Err(ArgError::NotAFraction(s.to_string())),
+    }
+}
+
+fn parse_non_negative(s: &str) -> Result<f64, ArgError> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(ArgError::NotNonNegative(s.to_string())),
+    }
+}
+
+fn parse_join(s: &str) -> Result<Join, ArgError> {
+    match s {
+        "row" => Ok(Join::Row),
+        "" => Err(ArgError::EmptyJoin),
+        name => Ok(Join::Column(name.to_string())),
+    }
+}

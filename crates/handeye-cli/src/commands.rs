@@ -1,0 +1,207 @@
+//! The commands: read through `handeye-io`, compute with `handeye`, write through `handeye-io`.
+
+use crate::args::{Format, MethodChoice};
+use crate::progress::with_spinner;
+use anyhow::{Context, bail};
+use handeye::{HandEyeError, Setup, SimulationConfig, SolveOptions, calibrate, calibrate_all};
+use handeye_io::{
+    CheckReport, Comparison, Frames, InputError, Reason, Report, StationFile, StationSource, TruthReport,
+};
+use std::io::Write;
+use std::path::Path;
+
+/// Exit status when the data do not determine X (parallel motion axes, no rotation).
+const EXIT_NOT_UNIQUE: u8 = 3;
+/// Exit status for bad input or any other failure.
+const EXIT_FAILURE: u8 = 1;
+/// Exit status for a command line that cannot be carried out (as clap uses for its own errors).
+pub const EXIT_USAGE: u8 = 2;
+
+/// A failure with the exit status it deserves.
+pub struct Failure {
+    pub status: u8,
+    pub message: String,
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Self {
+        Failure {
+            status: EXIT_FAILURE,
+            message: format!("{e:#}"),
+        }
+    }
+}
+
+impl From<InputError> for Failure {
+    fn from(e: InputError) -> Self {
+        let status = match e.reason {
+            Reason::Calibration(HandEyeError::Undetermined(_)) => EXIT_NOT_UNIQUE,
+            _ => EXIT_FAILURE,
+        };
+        Failure {
+            status,
+            message: e.to_string(),
+        }
+    }
+}
+
+fn usage(message: &str) -> Failure {
+    Failure {
+        status: EXIT_USAGE,
+        message: message.into(),
+    }
+}
+
+/// A calibration's refusal at the file and line it concerns.
+fn refused(data: &StationFile) -> impl Fn(HandEyeError) -> Failure + '_ {
+    |e| Failure::from(data.locate(e))
+}
+
+/// The default parent frame of the ROS outputs.
+pub fn default_parent_frame(setup: Setup) -> &'static str {
+    match setup {
+        Setup::EyeInHand => "tool0",
+        Setup::EyeToHand => "base_link",
+    }
+}
+
+pub fn solve(
+    source: &StationSource,
+    setup: Setup,
+    method: MethodChoice,
+    options: &SolveOptions,
+    format: Format,
+    frames: &Frames,
+) -> Result<(), Failure> {
+    if matches!(method, MethodChoice::All) && matches!(format, Format::Ros2 | Format::Urdf) {
+        return Err(usage(
+            "--format ros2 and urdf publish one transform: pick one --method, not all",
+        ));
+    }
+    let data = source.read()?;
+    let (text, warnings) = match method {
+        MethodChoice::One(method) => {
+            let options = SolveOptions { method, ..*options };
+            let cal =
+                with_spinner("calibrating", || calibrate(&data.stations, setup, &options)).map_err(refused(&data))?;
+            let report = Report::new(&cal);
+            let text = match format {
+                Format::Json => handeye_io::to_json(&report).map_err(anyhow::Error::from)?,
+                Format::Yaml => handeye_io::to_yaml(&report).map_err(anyhow::Error::from)?,
+                Format::Text => handeye_io::solve_text(&report),
+                Format::Ros2 => handeye_io::ros2(&report, frames),
+                Format::Urdf => handeye_io::urdf(&report, frames),
+            };
+            (text, report.diagnostics.warnings)
+        }
+        MethodChoice::All => {
+            let rows = with_spinner("calibrating with every method", || {
+                calibrate_all(&data.stations, setup, options)
+            })
+            .map_err(refused(&data))?;
+            let comparison = Comparison::new(&rows);
+            let warnings = comparison
+                .first()
+                .map(|r| r.diagnostics.warnings.clone())
+                .unwrap_or_default();
+            let text = match format {
+                Format::Json => handeye_io::to_json(&comparison).map_err(anyhow::Error::from)?,
+                Format::Yaml => handeye_io::to_yaml(&comparison).map_err(anyhow::Error::from)?,
+                Format::Text | Format::Ros2 | Format::Urdf => handeye_io::comparison_text(&comparison),
+            };
+            (text, warnings)
+        }
+    };
+    write_stdout(&text)?;
+    if !matches!(format, Format::Text) {
+        for w in &warnings {
+            eprintln!("handeye: warning: {}", w.message);
+        }
+    }
+    Ok(())
+}
+
+pub fn report(source: &StationSource, setup: Setup, html: &Path, force: bool) -> Result<(), Failure> {
+    refuse_overwrite(html, force)?;
+    let data = source.read()?;
+    let page = with_spinner("building the report", || -> Result<String, HandEyeError> {
+        // The page shows every method; they are held to the default method's motion budget.
+        let budget = SolveOptions {
+            max_motions: handeye::ML_MAX_MOTIONS,
+            ..SolveOptions::default()
+        };
+        let rows = calibrate_all(&data.stations, setup, &budget)?;
+        // The page's result is the default method's: Method::ALL starts with it, and every method's
+        // row is there.
+        let (_, default) = &rows[0];
+        let default = Report::new(default.as_ref().map_err(Clone::clone)?);
+        let check = CheckReport::new(&handeye::diagnose(&data.stations, setup), setup);
+        Ok(handeye_io::html_page(
+            &data.file,
+            &default,
+            &Comparison::new(&rows),
+            &check,
+        ))
+    })
+    .map_err(refused(&data))?;
+    std::fs::write(html, page).with_context(|| format!("{}: cannot write", html.display()))?;
+    Ok(())
+}
+
+pub fn check(source: &StationSource, setup: Setup, format: Format) -> Result<(), Failure> {
+    let data = source.read()?;
+    let diagnosis = with_spinner("checking", || handeye::diagnose(&data.stations, setup));
+    let report = CheckReport::new(&diagnosis, setup);
+    let text = match format {
+        Format::Json => handeye_io::to_json(&report).map_err(anyhow::Error::from)?,
+        Format::Yaml => handeye_io::to_yaml(&report).map_err(anyhow::Error::from)?,
+        Format::Text => handeye_io::check_text(&report),
+        Format::Ros2 | Format::Urdf => return Err(usage("check reports as text, json or yaml")),
+    };
+    write_stdout(&text)?;
+    Ok(())
+}
+
+pub fn simulate(
+    config: &SimulationConfig,
+    out: Option<&Path>,
+    truth: Option<&Path>,
+    force: bool,
+) -> anyhow::Result<()> {
+    if let (Some(o), Some(t)) = (out, truth)
+        && o == t
+    {
+        bail!("--out and --truth name the same file {}", o.display());
+    }
+    for p in [out, truth].into_iter().flatten() {
+        refuse_overwrite(p, force)?;
+    }
+    let sim = handeye::simulate(config)?;
+    let csv = handeye_io::stations_csv(&sim.stations);
+    match out {
+        Some(p) => std::fs::write(p, csv).with_context(|| format!("{}: cannot write", p.display()))?,
+        None => write_stdout(&csv)?,
+    }
+    if let Some(p) = truth {
+        let doc = handeye_io::to_json(&TruthReport::new(config, &sim))?;
+        std::fs::write(p, doc).with_context(|| format!("{}: cannot write", p.display()))?;
+    }
+    Ok(())
+}
+
+fn write_stdout(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|_| out.flush())
+        .context("writing to stdout")
+}
+
+fn refuse_overwrite(path: &Path, force: bool) -> anyhow::Result<()> {
+    if path.exists() && !force {
+        bail!(
+            "{}: already exists; not overwriting it (pass --force to replace it)",
+            path.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,265 @@
+//! What can be wrong with an input, as data: the file, the line, the side of the station and the
+//! reason. [`InputError`]'s `Display` is the `FILE:LINE: what is wrong` users read.
+
+use handeye::{HandEyeError, PoseSide, QuaternionNormError, RotationDefect};
+use std::fmt;
+
+/// An input problem, located.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError {
+    /// The file as the user named it.
+    pub file: String,
+    /// 1-based line, when the problem has one.
+    pub line: Option<usize>,
+    /// The pose the problem is in, when it is in one.
+    pub side: Option<PoseSide>,
+    /// What is wrong.
+    pub reason: Reason,
+}
+
+/// The document shapes a station list comes in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Document {
+    /// A JSON array of objects, or `{"stations": [...]}`.
+    Json,
+    /// A YAML list of mappings, or `stations:` holding one.
+    Yaml,
+}
+
+/// What is wrong with an input.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Reason {
+    /// The file could not be read.
+    CannotRead {
+        /// The operating system's words.
+        error: String,
+    },
+    /// Nothing but blank or comment lines.
+    EmptyFile,
+    /// The CSV header could not be read.
+    Header {
+        /// The CSV reader's words.
+        error: String,
+    },
+    /// A CSV row could not be read.
+    Row {
+        /// The CSV reader's words.
+        error: String,
+    },
+    /// A column the layout needs is not in the header.
+    MissingColumn {
+        /// The column.
+        column: String,
+        /// The header as it is.
+        header: Vec<String>,
+    },
+    /// A column appears more than once.
+    DuplicateColumn {
+        /// The column.
+        column: String,
+    },
+    /// A row with another number of fields than the header.
+    FieldCount {
+        /// Fields in the row.
+        fields: usize,
+        /// Fields in the header.
+        header: usize,
+    },
+    /// A field that is not a number.
+    NotANumber {
+        /// Its column (or key).
+        column: String,
+        /// What it holds.
+        text: String,
+    },
+    /// A field that is NaN or infinite.
+    NotFinite {
+        /// Its column (or key).
+        column: String,
+        /// What it holds.
+        text: String,
+    },
+    /// A JSON or YAML number that is not finite.
+    KeyNotFinite {
+        /// The key.
+        key: String,
+        /// The value as written.
+        value: String,
+    },
+    /// A JSON or YAML value that is neither a number nor a string.
+    KeyNotANumber {
+        /// The key.
+        key: String,
+        /// The value as written.
+        value: String,
+    },
+    /// A key the layout needs is missing from a station.
+    MissingKey {
+        /// The key.
+        key: String,
+    },
+    /// The document is not a list of stations.
+    NotAStationList {
+        /// JSON or YAML.
+        document: Document,
+        /// The parser's words, when it has any.
+        error: Option<String>,
+    },
+    /// An item of the station list is not an object (mapping).
+    StationNotAnObject {
+        /// JSON or YAML.
+        document: Document,
+    },
+    /// A quaternion too far from unit length.
+    Quaternion {
+        /// Its columns, in the order read.
+        columns: Vec<String>,
+        /// Its norm.
+        error: QuaternionNormError,
+    },
+    /// Rotation columns that are not a rotation matrix.
+    NotARotation {
+        /// What is wrong with it.
+        defect: RotationDefect,
+    },
+    /// A 4×4 matrix whose bottom row is not 0 0 0 1.
+    BottomRow {
+        /// The row as given.
+        row: [f64; 4],
+    },
+    /// Robot and sensor files of different lengths, joined by row.
+    RowCounts {
+        /// Rows in the sensor file.
+        sensor_rows: usize,
+        /// Rows in the robot file.
+        robot_rows: usize,
+        /// The robot file.
+        robot_file: String,
+    },
+    /// A station id that appears twice in one file.
+    DuplicateId {
+        /// The join column.
+        column: String,
+        /// The id.
+        id: String,
+    },
+    /// A station id with no row in the other file.
+    UnmatchedId {
+        /// The join column.
+        column: String,
+        /// The id.
+        id: String,
+        /// The other file.
+        other_file: String,
+    },
+    /// Fewer stations than any method needs.
+    TooFewStations {
+        /// Stations read.
+        got: usize,
+        /// Stations needed.
+        need: usize,
+    },
+    /// The calibration refused the stations.
+    Calibration(HandEyeError),
+}
+
+/// A problem in one pose of a station: which pose, and what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoseError {
+    /// The pose.
+    pub side: PoseSide,
+    /// What is wrong.
+    pub reason: Reason,
+}
+
+impl InputError {
+    /// A problem of the whole file, or at a line.
+    pub fn new(file: impl Into<String>, line: Option<usize>, reason: Reason) -> Self {
+        Self {
+            file: file.into(),
+            line,
+            side: None,
+            reason,
+        }
+    }
+
+    /// A problem in one pose, at a line.
+    pub fn in_pose(file: impl Into<String>, line: Option<usize>, pose: PoseError) -> Self {
+        Self {
+            file: file.into(),
+            line,
+            side: Some(pose.side),
+            reason: pose.reason,
+        }
+    }
+
+    /// What is wrong, in words (without the file and line).
+    pub fn message(&self) -> String {
+        let side = self.side.map_or("", PoseSide::name);
+        match &self.reason {
+            Reason::CannotRead { error } => format!("cannot read: {error}"),
+            Reason::EmptyFile => "empty file: expected a header line naming the columns".into(),
+            Reason::Header { error } => format!("cannot read the header: {error}"),
+            Reason::Row { error } => format!("cannot read the row: {error}"),
+            Reason::MissingColumn { column, header } => {
+                format!("missing column '{column}' (the header has: {})", header.join(", "))
+            }
+            Reason::DuplicateColumn { column } => format!("column '{column}' appears more than once"),
+            Reason::FieldCount { fields, header } => {
+                format!("this row has {fields} fields but the header has {header}")
+            }
+            Reason::NotANumber { column, text } => format!("column {column}: '{text}' is not a number"),
+            Reason::NotFinite { column, text } => format!("column {column}: '{text}' is not a finite number"),
+            Reason::KeyNotFinite { key, value } => format!("key {key}: {value} is not a finite number"),
+            Reason::KeyNotANumber { key, value } => format!("key {key}: {value} is not a number"),
+            Reason::MissingKey { key } => format!("missing key '{key}'"),
+            Reason::NotAStationList { document, error } => {
+                let error = error.as_ref().map_or(String::new(), |e| format!(": {e}"));
+                match document {
+                    Document::Json => format!(
+                        "not a station list{error} (expected an array of objects with keys robot_tx … sensor_qz, \
+                         or {{\"stations\": [...]}})"
+                    ),
+                    Document::Yaml => format!("not a station list{error} ({YAML_SHAPE})"),
+                }
+            }
+            Reason::StationNotAnObject { document } => match document {
+                Document::Json => "a station must be an object with keys robot_tx … sensor_qz".into(),
+                Document::Yaml => format!("a station must be a mapping ({YAML_SHAPE})"),
+            },
+            Reason::Quaternion { columns, error } => format!("{side} quaternion ({}): {error}", columns.join(", ")),
+            Reason::NotARotation { defect } => {
+                format!("{side} rotation columns are not a rotation matrix: {defect}")
+            }
+            Reason::BottomRow { row } => format!("{side} matrix bottom row is {row:?}, not [0, 0, 0, 1]"),
+            Reason::RowCounts {
+                sensor_rows,
+                robot_rows,
+                robot_file,
+            } => format!(
+                "{sensor_rows} sensor rows but {robot_rows} robot rows in {robot_file}: joined by row they must match"
+            ),
+            Reason::DuplicateId { column, id } => format!("{column} '{id}' appears more than once"),
+            Reason::UnmatchedId { column, id, other_file } => format!("{column} '{id}' has no row in {other_file}"),
+            Reason::TooFewStations { got, need } => {
+                format!("only {got} stations; at least {need} are needed (two motions with non-parallel rotation axes)")
+            }
+            Reason::Calibration(e) => e.to_string(),
+        }
+    }
+}
+
+const YAML_SHAPE: &str = "expected a list of mappings with keys robot_tx … sensor_qz, or stations: holding one";
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{}: {}", self.file, l, self.message()),
+            None => write!(f, "{}: {}", self.file, self.message()),
+        }
+    }
+}
+
+impl std::error::Error for InputError {}

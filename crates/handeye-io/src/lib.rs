@@ -1,0 +1,35 @@
+//! File formats, robot conventions and reports for `handeye`: everything that turns files into
+//! [`handeye::Station`]s and calibrations into text. The `handeye` command, the Python package and
+//! the image pipeline read and write through this crate, so that they agree.
+//!
+//! - Reading: [`StationSource`] (or [`read_stations`], [`read_joined`], [`parse_csv`],
+//!   [`parse_json`], [`parse_yaml`]) with a [`Layout`] of columns: the core layout, a robot
+//!   controller's convention ([`RobotFormat`]) or a generic one ([`RotationSpec`], [`PoseSpec`]).
+//!   Errors are [`InputError`]s: file, line, side and [`Reason`] as data; their `Display` is
+//!   `FILE:LINE: what is wrong`. [`StationFile::locate`] places a calibration's refusal the same way.
+//! - Reporting: [`Report`] (one calibration), [`Comparison`] (every method), [`CheckReport`] (the
+//!   diagnosis) and [`TruthReport`] (a simulation), in display units with every message phrased; JSON
+//!   and YAML by serde ([`to_json`], [`to_yaml`]), and [`solve_text`], [`comparison_text`],
+//!   [`check_text`], [`ros2`], [`urdf`] and [`html_page`] reading the same structs.
+//! - Writing stations: [`stations_csv`].
+//!
+//! To add a file format: a parser in `read/` returning a [`StationFile`]. To add an output format: a
+//! writer in `report/` that reads [`Report`].
+#![deny(missing_docs)]
+
+mod error;
+mod layout;
+mod read;
+mod report;
+mod write;
+
+pub use error::{Document, InputError, PoseError, Reason};
+pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RotationSpec, UnknownRotationLayout};
+pub use read::{Join, StationFile, StationSource, parse_csv, parse_json, parse_yaml, read_joined, read_stations};
+pub use report::{
+    CheckReport, Comparison, DiagnosticsReport, Distance, FindingReport, FitReport, FormatError, Frames,
+    MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport, Outcome, QuaternionReport, Report, ResidualsReport,
+    SolvabilityReport, StationReport, TransformReport, TruthReport, UncertaintyReport, UniquenessReport, WarningReport,
+    check_text, comparison_text, html_page, ros2, solve_text, to_json, to_yaml, urdf, urdf_rpy,
+};
+pub use write::stations_csv;

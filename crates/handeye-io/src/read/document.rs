@@ -1,0 +1,157 @@
+//! JSON and YAML station files: a list of objects keyed like the CSV columns, or that list under
+//! `stations`. A station's line is where its object starts.
+
+use super::{StationFile, finite};
+use crate::error::{Document, InputError, Reason};
+use crate::layout::Layout;
+use handeye::{PoseSide, Station};
+use serde_json::value::RawValue;
+
+/// A station from one JSON or YAML object keyed by the layout's columns.
+fn station_from_object(
+    object: &serde_json::Map<String, serde_json::Value>,
+    layout: &Layout,
+    columns: &[String],
+) -> Result<Station, (PoseSide, Reason)> {
+    let robot_count = layout.robot_columns().len();
+    let mut values = vec![0.0; columns.len()];
+    for (k, name) in columns.iter().enumerate() {
+        let side = if k < robot_count {
+            PoseSide::Robot
+        } else {
+            PoseSide::Sensor
+        };
+        let key = || name.clone();
+        values[k] = match object.get(name.as_str()) {
+            None => return Err((side, Reason::MissingKey { key: key() })),
+            Some(serde_json::Value::Number(n)) => n.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                (
+                    side,
+                    Reason::KeyNotFinite {
+                        key: key(),
+                        value: n.to_string(),
+                    },
+                )
+            })?,
+            Some(serde_json::Value::String(s)) => finite(s, name).map_err(|r| (side, r))?,
+            Some(other) => {
+                return Err((
+                    side,
+                    Reason::KeyNotANumber {
+                        key: key(),
+                        value: other.to_string(),
+                    },
+                ));
+            }
+        };
+    }
+    layout.station(&values).map_err(|pose| (pose.side, pose.reason))
+}
+
+fn located(file: &str, line: usize, (side, reason): (PoseSide, Reason)) -> InputError {
+    InputError {
+        side: Some(side),
+        ..InputError::new(file, Some(line), reason)
+    }
+}
+
+/// Parses YAML text: a list of mappings with the layout's columns as keys, or `stations:` holding one.
+/// A station's line is the line of its `- ` item.
+pub fn parse_yaml(file: &str, text: &str, layout: &Layout) -> Result<StationFile, InputError> {
+    let columns = layout.columns();
+    let not_a_list = |line: Option<usize>, error: Option<String>| {
+        InputError::new(
+            file,
+            line,
+            Reason::NotAStationList {
+                document: Document::Yaml,
+                error,
+            },
+        )
+    };
+    let doc: serde_json::Value =
+        yaml_serde::from_str(text).map_err(|e| not_a_list(e.location().map(|l| l.line()), Some(e.to_string())))?;
+    let items = match doc {
+        serde_json::Value::Array(a) => a,
+        serde_json::Value::Object(mut o) => match o.remove("stations") {
+            Some(serde_json::Value::Array(a)) => a,
+            _ => return Err(not_a_list(Some(1), None)),
+        },
+        _ => return Err(not_a_list(Some(1), None)),
+    };
+    // Items of the station list are the `- ` lines at the shallowest indentation any `- ` line has.
+    let dashes: Vec<(usize, usize)> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim_start().starts_with("- ") || l.trim() == "-")
+        .map(|(i, l)| (i + 1, l.len() - l.trim_start().len()))
+        .collect();
+    let indent = dashes.iter().map(|d| d.1).min().unwrap_or(0);
+    let item_lines: Vec<usize> = dashes.iter().filter(|d| d.1 == indent).map(|d| d.0).collect();
+    let mut out = StationFile::empty(file, 1);
+    for (i, item) in items.iter().enumerate() {
+        let line = item_lines.get(i).copied().unwrap_or(out.last_line);
+        let object = item.as_object().ok_or_else(|| {
+            InputError::new(
+                file,
+                Some(line),
+                Reason::StationNotAnObject {
+                    document: Document::Yaml,
+                },
+            )
+        })?;
+        let station = station_from_object(object, layout, &columns).map_err(|e| located(file, line, e))?;
+        out.stations.push(station);
+        out.lines.push(line);
+        out.last_line = line;
+    }
+    Ok(out)
+}
+
+/// Parses JSON text: an array of objects with the layout's columns as keys, or `{"stations": [...]}`.
+pub fn parse_json(file: &str, text: &str, layout: &Layout) -> Result<StationFile, InputError> {
+    let columns = layout.columns();
+    let line_of = |raw: &RawValue| {
+        let offset = (raw.get().as_ptr() as usize).saturating_sub(text.as_ptr() as usize);
+        text[..offset.min(text.len())].matches('\n').count() + 1
+    };
+    #[derive(serde::Deserialize)]
+    struct Wrapped<'a> {
+        #[serde(borrow)]
+        stations: Vec<&'a RawValue>,
+    }
+    let shape_error = |e: serde_json::Error| {
+        let line = (e.line() > 0).then_some(e.line());
+        InputError::new(
+            file,
+            line,
+            Reason::NotAStationList {
+                document: Document::Json,
+                error: Some(e.to_string()),
+            },
+        )
+    };
+    let items: Vec<&RawValue> = if text.trim_start().starts_with('{') {
+        serde_json::from_str::<Wrapped>(text).map_err(shape_error)?.stations
+    } else {
+        serde_json::from_str(text).map_err(shape_error)?
+    };
+    let mut out = StationFile::empty(file, 1);
+    for raw in items {
+        let line = line_of(raw);
+        let object: serde_json::Map<String, serde_json::Value> = serde_json::from_str(raw.get()).map_err(|_| {
+            InputError::new(
+                file,
+                Some(line),
+                Reason::StationNotAnObject {
+                    document: Document::Json,
+                },
+            )
+        })?;
+        let station = station_from_object(&object, layout, &columns).map_err(|e| located(file, line, e))?;
+        out.stations.push(station);
+        out.lines.push(line);
+        out.last_line = line;
+    }
+    Ok(out)
+}

@@ -1,0 +1,247 @@
+//! Stations from files: CSV (one station per row, columns by name), JSON and YAML (a list of objects
+//! keyed like the columns), or robot and sensor poses in two CSV files joined by row or by an id
+//! column. Every error names the file and line.
+
+mod document;
+mod table;
+
+pub use document::{parse_json, parse_yaml};
+pub use table::{parse_csv, read_joined};
+
+use crate::error::{InputError, Reason};
+use crate::layout::Layout;
+use handeye::{HandEyeError, Station};
+use std::path::{Path, PathBuf};
+
+/// Stations read from a file, with the line each came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StationFile {
+    /// The file as the user named it.
+    pub file: String,
+    /// The stations, in file order.
+    pub stations: Vec<Station>,
+    /// The 1-based line of each station.
+    pub lines: Vec<usize>,
+    /// The last line of the file that holds data (for errors about the whole file).
+    pub last_line: usize,
+}
+
+impl StationFile {
+    fn empty(file: &str, last_line: usize) -> Self {
+        Self {
+            file: file.to_string(),
+            stations: vec![],
+            lines: vec![],
+            last_line,
+        }
+    }
+
+    /// A calibration's refusal, located: a bad pose at its station's line, too few stations at the
+    /// last line, anything else at the file.
+    pub fn locate(&self, error: HandEyeError) -> InputError {
+        match error {
+            HandEyeError::NonFinite { station, side } | HandEyeError::InvalidRotation { station, side, .. } => {
+                InputError {
+                    file: self.file.clone(),
+                    line: self.lines.get(station).copied(),
+                    side: Some(side),
+                    reason: Reason::Calibration(error),
+                }
+            }
+            HandEyeError::TooFewStations { got, need } => {
+                InputError::new(&self.file, Some(self.last_line), Reason::TooFewStations { got, need })
+            }
+            other => InputError::new(&self.file, None, Reason::Calibration(other)),
+        }
+    }
+}
+
+/// How the rows of separate robot and sensor files belong together.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Join {
+    /// Row k of one with row k of the other.
+    Row,
+    /// Rows with the same value in this column, present in both files.
+    Column(String),
+}
+
+/// Where stations come from and how their columns are written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StationSource {
+    /// The station file, or the robot file when there is a sensor file.
+    pub file: PathBuf,
+    /// How the columns are written.
+    pub layout: Layout,
+    /// Sensor poses from this CSV file instead; `file` then holds the robot poses.
+    pub sensor_file: Option<PathBuf>,
+    /// How robot and sensor rows pair up when they are in two files.
+    pub join: Join,
+}
+
+impl StationSource {
+    /// The core layout from one file.
+    pub fn file(file: impl Into<PathBuf>) -> Self {
+        Self {
+            file: file.into(),
+            layout: Layout::CORE,
+            sensor_file: None,
+            join: Join::Row,
+        }
+    }
+
+    /// Reads the stations.
+    pub fn read(&self) -> Result<StationFile, InputError> {
+        match &self.sensor_file {
+            Some(sensor) => read_joined(&self.file, sensor, &self.layout, &self.join),
+            None => read_stations(&self.file, &self.layout),
+        }
+    }
+}
+
+/// The text of a file, or the error that says why not.
+fn read_text(path: &Path) -> Result<(String, String), InputError> {
+    let file = path.display().to_string();
+    match std::fs::read_to_string(path) {
+        Ok(text) => Ok((file, text)),
+        Err(e) => Err(InputError::new(file, None, Reason::CannotRead { error: e.to_string() })),
+    }
+}
+
+/// Reads a station file: `.json`, `.yaml` or `.yml` by its extension, CSV otherwise.
+pub fn read_stations(path: &Path, layout: &Layout) -> Result<StationFile, InputError> {
+    let (file, text) = read_text(path)?;
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    match ext.as_str() {
+        "yaml" | "yml" => parse_yaml(&file, &text, layout),
+        "json" => parse_json(&file, &text, layout),
+        _ => parse_csv(&file, &text, layout),
+    }
+}
+
+/// A field's number: finite, or the reason it is not.
+fn finite(text: &str, column: &str) -> Result<f64, Reason> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(Reason::NotFinite {
+            column: column.to_string(),
+            text: text.to_string(),
+        }),
+        Err(_) => Err(Reason::NotANumber {
+            column: column.to_string(),
+            text: text.to_string(),
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    const HEADER: &str = "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";
+
+    #[test]
+    fn yaml_stations_and_their_lines() {
+        let station = |tx: &str| {
+            format!(
+                "- robot_tx: {tx}\n  robot_ty: 0\n  robot_tz: 0\n  robot_qw: 1\n  robot_qx: 0\n  robot_qy: 0\n  robot_qz: 0\n  \
+                 sensor_tx: 0\n  sensor_ty: 0\n  sensor_tz: 0\n  sensor_qw: 1\n  sensor_qx: 0\n  sensor_qy: 0\n  sensor_qz: 0\n"
+            )
+        };
+        let text = format!("# comment\n{}{}", station("0.1"), station("0.2"));
+        let f = parse_yaml("f.yaml", &text, &Layout::CORE).unwrap();
+        assert_eq!(f.lines, vec![2, 16]);
+        assert_eq!(f.stations[1].base_T_gripper.translation.x, 0.2);
+        let wrapped = format!(
+            "stations:\n{}",
+            station("0.1").lines().map(|l| format!("  {l}\n")).collect::<String>()
+        );
+        assert_eq!(parse_yaml("f.yaml", &wrapped, &Layout::CORE).unwrap().lines, vec![2]);
+        let bad = format!("{}{}", station("0.1"), station("abc"));
+        assert_eq!(
+            parse_yaml("f.yaml", &bad, &Layout::CORE).unwrap_err().to_string(),
+            "f.yaml:15: column robot_tx: 'abc' is not a number"
+        );
+        let syntax = parse_yaml("f.yaml", "- robot_tx: [1, 2\n", &Layout::CORE).unwrap_err();
+        assert!(
+            syntax.to_string().starts_with("f.yaml:") && syntax.to_string().contains("not a station list"),
+            "{syntax}"
+        );
+        assert!(
+            parse_yaml("f.yaml", "42\n", &Layout::CORE)
+                .unwrap_err()
+                .to_string()
+                .starts_with("f.yaml:1: not a station list")
+        );
+    }
+
+    #[test]
+    fn columns_in_any_order_and_extra_ignored() {
+        let text = "note,sensor_qz,sensor_qy,sensor_qx,sensor_qw,sensor_tz,sensor_ty,sensor_tx,robot_qz,robot_qy,robot_qx,robot_qw,robot_tz,robot_ty,robot_tx\n\
+                    a,0,0,0,1,3,2,1,0,0,0,1,0.3,0.2,0.1\n";
+        let f = parse_csv("f.csv", text, &Layout::CORE).unwrap();
+        assert_eq!(f.lines, vec![2]);
+        assert_eq!(f.stations[0].base_T_gripper.translation, Vector3::new(0.1, 0.2, 0.3));
+        assert_eq!(f.stations[0].sensor_T_target.translation, Vector3::new(1.0, 2.0, 3.0));
+    }
+
+    #[test]
+    fn line_numbers_count_comments_and_blank_lines() {
+        let text = format!("# comment\n{HEADER}\n\n0,0,0,1,0,0,0,0,0,0,1,0,0,0\n0,0,0,1,0,0,0,0,0,0,1,0,nan,0\n");
+        let e = parse_csv("f.csv", &text, &Layout::CORE).unwrap_err();
+        assert_eq!(e.to_string(), "f.csv:5: column sensor_qy: 'nan' is not a finite number");
+    }
+
+    #[test]
+    fn json_lines_point_at_the_station() {
+        let text = "[\n {\"robot_tx\":0,\"robot_ty\":0,\"robot_tz\":0,\"robot_qw\":1,\"robot_qx\":0,\"robot_qy\":0,\"robot_qz\":0,\n  \"sensor_tx\":0,\"sensor_ty\":0,\"sensor_tz\":0,\"sensor_qw\":1,\"sensor_qx\":0,\"sensor_qy\":0,\"sensor_qz\":0},\n {\"robot_tx\":0}\n]";
+        let e = parse_json("f.json", text, &Layout::CORE).unwrap_err();
+        assert_eq!(e.to_string(), "f.json:4: missing key 'robot_ty'");
+        let wrapped = format!(
+            "{{\"stations\": {}}}",
+            text[..text.rfind(',').unwrap()].to_string() + "]"
+        );
+        assert_eq!(parse_json("f.json", &wrapped, &Layout::CORE).unwrap().lines, vec![2]);
+    }
+
+    /// Errors carry their side as data: a bad sensor field is on the sensor side.
+    #[test]
+    fn errors_carry_their_side() {
+        let text = format!("{HEADER}\n0,0,0,1,0,0,0,0,0,0,1,0,x,0\n");
+        let e = parse_csv("f.csv", &text, &Layout::CORE).unwrap_err();
+        assert_eq!((e.line, e.side), (Some(2), Some(handeye::PoseSide::Sensor)));
+        assert!(matches!(&e.reason, Reason::NotANumber { column, text } if column == "sensor_qy" && text == "x"));
+        let text = format!("{HEADER}\n0,0,0,1,0.5,0,0,0,0,0,1,0,0,0\n");
+        let e = parse_csv("f.csv", &text, &Layout::CORE).unwrap_err();
+        assert_eq!(e.side, Some(handeye::PoseSide::Robot));
+        assert!(
+            e.to_string()
+                .starts_with("f.csv:2: robot quaternion (robot_qw, robot_qx, robot_qy, robot_qz): quaternion has norm"),
+            "{e}"
+        );
+    }
+
+    /// A calibration's refusal is placed at the station it names, or at the file.
+    #[test]
+    fn refusals_are_located() {
+        let text = format!("# c\n{HEADER}\n0,0,0,1,0,0,0,0,0,0,1,0,0,0\n0,0,0,1,0,0,0,0,0,0,1,0,0,0\n");
+        let f = parse_csv("f.csv", &text, &Layout::CORE).unwrap();
+        let bad = f.locate(handeye::HandEyeError::NonFinite {
+            station: 1,
+            side: handeye::PoseSide::Sensor,
+        });
+        assert_eq!(
+            bad.to_string(),
+            "f.csv:4: station 1: sensor pose contains a non-finite number"
+        );
+        let few = f.locate(handeye::HandEyeError::TooFewStations { got: 2, need: 3 });
+        assert_eq!(
+            few.to_string(),
+            "f.csv:4: only 2 stations; at least 3 are needed (two motions with non-parallel rotation axes)"
+        );
+    }
+}

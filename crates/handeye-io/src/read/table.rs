@@ -1,0 +1,257 @@
+//! CSV station files: a header naming the columns (any order, extra columns ignored), one station per
+//! row, `#` comment lines; and robot and sensor poses in two such files.
+
+use super::{StationFile, finite, read_text};
+use crate::error::{InputError, Reason};
+use crate::layout::Layout;
+use handeye::PoseSide;
+use std::collections::{HashMap, HashSet};
+use std::path::Path;
+
+/// A CSV file read into rows of text, each with its line.
+struct Table {
+    file: String,
+    header_line: usize,
+    headers: Vec<String>,
+    rows: Vec<(usize, Vec<String>)>,
+}
+
+impl Table {
+    fn err(&self, line: Option<usize>, reason: Reason) -> InputError {
+        InputError::new(&self.file, line, reason)
+    }
+
+    /// Reads CSV text: a header naming the columns, then rows of as many fields. Lines starting
+    /// with `#` are comments.
+    fn read(file: &str, text: &str) -> Result<Table, InputError> {
+        let err = |line: Option<usize>, reason| InputError::new(file, line, reason);
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        // The header is the first line that is neither blank nor a comment; the reader skips those too.
+        let header_line = text
+            .lines()
+            .position(|l| !l.trim().is_empty() && !l.starts_with('#'))
+            .map_or(1, |i| i + 1);
+        let headers = reader
+            .headers()
+            .map_err(|e| err(Some(header_line), Reason::Header { error: e.to_string() }))?
+            .clone();
+        if headers.is_empty() || headers.iter().all(str::is_empty) {
+            return Err(err(Some(header_line), Reason::EmptyFile));
+        }
+        let mut rows = Vec::new();
+        let mut last = header_line;
+        for record in reader.records() {
+            let record = record.map_err(|e| {
+                err(
+                    e.position().map(|p| p.line() as usize),
+                    Reason::Row { error: e.to_string() },
+                )
+            })?;
+            let line = record.position().map_or(last + 1, |p| p.line() as usize);
+            rows.push((line, record.iter().map(str::to_string).collect()));
+            last = line;
+        }
+        Ok(Table {
+            file: file.to_string(),
+            header_line,
+            headers: headers.iter().map(str::to_string).collect(),
+            rows,
+        })
+    }
+
+    /// The index of a column, which must appear exactly once.
+    fn column(&self, name: &str) -> Result<usize, InputError> {
+        let found: Vec<usize> = self
+            .headers
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| *h == name)
+            .map(|(i, _)| i)
+            .collect();
+        match found.as_slice() {
+            [i] => Ok(*i),
+            [] => Err(self.err(
+                Some(self.header_line),
+                Reason::MissingColumn {
+                    column: name.to_string(),
+                    header: self.headers.clone(),
+                },
+            )),
+            _ => Err(self.err(
+                Some(self.header_line),
+                Reason::DuplicateColumn {
+                    column: name.to_string(),
+                },
+            )),
+        }
+    }
+
+    fn columns(&self, names: &[String]) -> Result<Vec<usize>, InputError> {
+        names.iter().map(|c| self.column(c)).collect()
+    }
+
+    /// The first row with a different number of fields than the header, as an error. Checked after
+    /// the columns, so that a header missing a column is reported as that.
+    fn check_shape(&self) -> Result<(), InputError> {
+        match self.rows.iter().find(|(_, r)| r.len() != self.headers.len()) {
+            Some((line, r)) => Err(self.err(
+                Some(*line),
+                Reason::FieldCount {
+                    fields: r.len(),
+                    header: self.headers.len(),
+                },
+            )),
+            None => Ok(()),
+        }
+    }
+
+    fn last_line(&self) -> usize {
+        self.rows.last().map_or(self.header_line, |r| r.0)
+    }
+
+    /// The numbers of one row in the given columns, or the first field's error (on that side).
+    fn values(
+        &self,
+        (line, row): &(usize, Vec<String>),
+        index: &[usize],
+        names: &[String],
+        side: impl Fn(usize) -> PoseSide,
+    ) -> Result<Vec<f64>, InputError> {
+        index
+            .iter()
+            .zip(names)
+            .enumerate()
+            .map(|(k, (&i, c))| {
+                finite(&row[i], c).map_err(|reason| InputError {
+                    side: Some(side(k)),
+                    ..self.err(Some(*line), reason)
+                })
+            })
+            .collect()
+    }
+}
+
+/// Parses CSV text: a header naming the columns (any order, extra columns ignored), one station per row.
+/// Lines starting with `#` are comments.
+pub fn parse_csv(file: &str, text: &str, layout: &Layout) -> Result<StationFile, InputError> {
+    let table = Table::read(file, text)?;
+    let columns = layout.columns();
+    let robot_count = layout.robot_columns().len();
+    let index = table.columns(&columns)?;
+    table.check_shape()?;
+    let mut out = StationFile::empty(file, table.last_line());
+    let side = |k: usize| {
+        if k < robot_count {
+            PoseSide::Robot
+        } else {
+            PoseSide::Sensor
+        }
+    };
+    for row in &table.rows {
+        let values = table.values(row, &index, &columns, side)?;
+        let station = layout
+            .station(&values)
+            .map_err(|pose| InputError::in_pose(file, Some(row.0), pose))?;
+        out.stations.push(station);
+        out.lines.push(row.0);
+    }
+    Ok(out)
+}
+
+/// Reads robot poses and sensor poses from two CSV files and joins them into stations. Errors name
+/// the file and line they are in; station lines are the robot file's.
+pub fn read_joined(
+    robot: &Path,
+    sensor: &Path,
+    layout: &Layout,
+    join: &super::Join,
+) -> Result<StationFile, InputError> {
+    let read = |p: &Path| read_text(p).and_then(|(file, text)| Table::read(&file, &text));
+    let (rt, st) = (read(robot)?, read(sensor)?);
+    let (robot_cols, sensor_cols) = (layout.robot_columns(), layout.sensor_columns());
+    let ri = rt.columns(&robot_cols)?;
+    let si = st.columns(&sensor_cols)?;
+    rt.check_shape()?;
+    st.check_shape()?;
+    let pairs: Vec<(usize, usize)> = match join {
+        super::Join::Row => {
+            if rt.rows.len() != st.rows.len() {
+                return Err(st.err(
+                    Some(st.last_line()),
+                    Reason::RowCounts {
+                        sensor_rows: st.rows.len(),
+                        robot_rows: rt.rows.len(),
+                        robot_file: rt.file.clone(),
+                    },
+                ));
+            }
+            (0..rt.rows.len()).map(|k| (k, k)).collect()
+        }
+        super::Join::Column(name) => {
+            let (rc, sc) = (rt.column(name)?, st.column(name)?);
+            let duplicate = |t: &Table, line: usize, id: &str| {
+                t.err(
+                    Some(line),
+                    Reason::DuplicateId {
+                        column: name.clone(),
+                        id: id.to_string(),
+                    },
+                )
+            };
+            let unmatched = |t: &Table, line: usize, id: &str, other: &Table| {
+                t.err(
+                    Some(line),
+                    Reason::UnmatchedId {
+                        column: name.clone(),
+                        id: id.to_string(),
+                        other_file: other.file.clone(),
+                    },
+                )
+            };
+            let mut by_id = HashMap::new();
+            for (k, (line, row)) in st.rows.iter().enumerate() {
+                if by_id.insert(row[sc].clone(), k).is_some() {
+                    return Err(duplicate(&st, *line, &row[sc]));
+                }
+            }
+            let mut seen = HashSet::new();
+            let mut pairs = Vec::new();
+            for (k, (line, row)) in rt.rows.iter().enumerate() {
+                let id = &row[rc];
+                if !seen.insert(id.clone()) {
+                    return Err(duplicate(&rt, *line, id));
+                }
+                let Some(&j) = by_id.get(id) else {
+                    return Err(unmatched(&rt, *line, id, &st));
+                };
+                pairs.push((k, j));
+            }
+            if let Some((line, row)) = st.rows.iter().find(|(_, row)| !seen.contains(&row[sc])) {
+                return Err(unmatched(&st, *line, &row[sc], &rt));
+            }
+            pairs
+        }
+    };
+    let mut out = StationFile::empty(&rt.file, rt.last_line());
+    for (k, j) in pairs {
+        let (robot_row, sensor_row) = (&rt.rows[k], &st.rows[j]);
+        let mut values = rt.values(robot_row, &ri, &robot_cols, |_| PoseSide::Robot)?;
+        values.extend(st.values(sensor_row, &si, &sensor_cols, |_| PoseSide::Sensor)?);
+        // The pose a problem is in says which file, and so which line, it belongs to.
+        let station = layout.station(&values).map_err(|pose| {
+            let (table, line) = match pose.side {
+                PoseSide::Robot => (&rt, robot_row.0),
+                PoseSide::Sensor => (&st, sensor_row.0),
+            };
+            InputError::in_pose(&table.file, Some(line), pose)
+        })?;
+        out.stations.push(station);
+        out.lines.push(robot_row.0);
+    }
+    Ok(out)
+}

@@ -1,0 +1,215 @@
+//! Warnings, findings and method notes in words: the library hands over figures (radians, metres,
+//! 0-based stations), and these sentences are what every report prints.
+
+use handeye::{Finding, Frame, MethodNote, Mistake, NEAR_PARALLEL_AXES_DEG, PoseSide, Setup, Warning};
+use nalgebra::Vector3;
+
+/// A calibration warning.
+pub(super) fn warning(w: &Warning) -> String {
+    match *w {
+        Warning::NearParallelAxes { largest_axis_angle } => format!(
+            "the motion rotation axes are nearly parallel (largest angle between them {:.2}°, below {}°): the \
+             rotation about that axis and the translation along it are poorly determined; add stations that rotate \
+             the wrist about a perpendicular axis",
+            largest_axis_angle.to_degrees(),
+            NEAR_PARALLEL_AXES_DEG
+        ),
+        Warning::SmallRotationsLeftOut {
+            left_out,
+            formed,
+            min_angle,
+        } => format!(
+            "{left_out} of {formed} motions rotate less than {:.2}° and were left out (their rotation axis is \
+             undefined or dominated by noise)",
+            min_angle.to_degrees()
+        ),
+        Warning::AngleMismatch {
+            rms,
+            worst,
+            stations: (from, to),
+        } => format!(
+            "robot and sensor rotate by different angles: {:.2}° RMS over the motions, up to {:.2}° between stations \
+             {} and {} (they must be equal, Lemma 4): check that each robot pose is paired with the sensor pose \
+             taken at the same moment, and that neither pose is inverted",
+            rms.to_degrees(),
+            worst.to_degrees(),
+            from + 1,
+            to + 1
+        ),
+        Warning::AxialMismatch {
+            rms,
+            worst,
+            stations: (from, to),
+        } => format!(
+            "robot and sensor translate by different amounts along the rotation axes: {:.1} mm RMS, up to {:.1} mm \
+             between stations {} and {} (they must be equal, eq. 3.9): check that both are in metres, and the \
+             pairing of the poses",
+            rms * 1e3,
+            worst * 1e3,
+            from + 1,
+            to + 1
+        ),
+        Warning::SetupMismatch {
+            asked,
+            asked_residuals,
+            fits,
+            fits_residuals,
+        } => format!(
+            "the stations agree poorly with the {asked} setup ({:.2}° / {:.1} mm RMS residuals) but well with the \
+             {fits} setup ({:.2}° / {:.1} mm): is the sensor {}? If so, solve with setup {fits}",
+            asked_residuals.rotation.to_degrees(),
+            asked_residuals.translation * 1e3,
+            fits_residuals.rotation.to_degrees(),
+            fits_residuals.translation * 1e3,
+            match fits {
+                Setup::EyeToHand => "fixed, with the target on the gripper",
+                Setup::EyeInHand => "on the gripper, with the target fixed",
+            },
+        ),
+        _ => format!("{w:?}"),
+    }
+}
+
+/// What a method did of its own.
+pub(super) fn note(n: &MethodNote) -> String {
+    match *n {
+        MethodNote::TsaiPreRotated { mounting_angle } => format!(
+            "tsai: X rotates by {:.0}°, near the 180° where Tsai's tan(θ/2) parametrisation fails; solved in a sensor \
+             frame pre-rotated by the motion-axis estimate",
+            mounting_angle.to_degrees()
+        ),
+        _ => format!("{n:?}"),
+    }
+}
+
+/// The reading a convention mistake names.
+fn mistake(m: Mistake) -> &'static str {
+    match m {
+        Mistake::TranslationsInMillimetres { side: PoseSide::Sensor } => {
+            "the sensor translations look like millimetres, not metres"
+        }
+        Mistake::TranslationsTooSmall { side: PoseSide::Sensor } => {
+            "the sensor translations look 1000× too small (millimetres expected as metres?)"
+        }
+        Mistake::TranslationsInMillimetres { side: PoseSide::Robot } => {
+            "the robot translations look like millimetres, not metres"
+        }
+        Mistake::TranslationsTooSmall { side: PoseSide::Robot } => "the robot translations look 1000× too small",
+        Mistake::InvertedPoses { side: PoseSide::Robot } => {
+            "the robot poses are inverted (gripper_T_base instead of base_T_gripper) — or the setup is the other one"
+        }
+        Mistake::InvertedPoses { side: PoseSide::Sensor } => {
+            "the sensor poses are inverted (target_T_sensor instead of sensor_T_target)"
+        }
+        Mistake::QuaternionOrder { side: PoseSide::Robot } => "the robot quaternions are in x y z w order, not w x y z",
+        Mistake::QuaternionOrder { side: PoseSide::Sensor } => {
+            "the sensor quaternions are in x y z w order, not w x y z"
+        }
+        _ => "the data read another way fit far better",
+    }
+}
+
+/// A finding of the diagnosis.
+pub(super) fn finding(f: &Finding) -> String {
+    match f {
+        Finding::TooFewStations { got, need } => {
+            format!("{got} stations: at least {need} are needed, and 15 or more give a trustworthy answer")
+        }
+        Finding::Undetermined(u) => u.to_string(),
+        Finding::NearParallelAxes { largest_axis_angle } => format!(
+            "the motion rotation axes are nearly parallel (at most {:.1}° apart): the rotation about them and the \
+             translation along them are poorly determined",
+            largest_axis_angle.to_degrees()
+        ),
+        Finding::SmallRotations {
+            largest_angle,
+            left_out,
+            formed,
+            min_angle,
+        } => format!(
+            "the robot rotates little between stations (at most {:.1}°; {left_out} of {formed} motions below \
+             {:.1}°): rotations of 20° to 90° between stations determine X far better",
+            largest_angle.to_degrees(),
+            min_angle.to_degrees()
+        ),
+        Finding::Convention {
+            mistake: m,
+            others_fit_too,
+            as_given,
+            read_so,
+        } => {
+            let what = if *others_fit_too {
+                "the poses look inverted: either the robot poses (gripper_T_base instead of base_T_gripper) or the \
+                 sensor poses (target_T_sensor instead of sensor_T_target), or the setup is the other one — the data \
+                 fit all of these; this reading gives the shorter mounting"
+            } else {
+                mistake(*m)
+            };
+            format!(
+                "{what}: read that way the stations agree to {:.3}° / {:.2} mm RMS, as given only to {:.3}° / {:.2} mm",
+                read_so.rotation.to_degrees(),
+                read_so.translation * 1e3,
+                as_given.rotation.to_degrees(),
+                as_given.translation * 1e3
+            )
+        }
+        Finding::OutlierStations { stations } => {
+            let rows: Vec<String> = stations.iter().map(|i| (i + 1).to_string()).collect();
+            format!(
+                "stations {} disagree with the others beyond the noise (a mis-detected target, a pose read before the \
+                 robot settled, or robot and sensor poses paired with the wrong station); the default method leaves \
+                 them out",
+                rows.join(", ")
+            )
+        }
+        _ => format!("{f:?}"),
+    }
+}
+
+/// The next station worth recording.
+pub(super) fn next_motion(axis: &Vector3<f64>, frame: Frame) -> String {
+    format!(
+        "the next station worth recording rotates the wrist by 30° or more about [{:.2}, {:.2}, {:.2}] in the {frame} \
+         frame, the axis the motions so far cover least",
+        axis.x, axis.y, axis.z
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use handeye::RmsResiduals;
+
+    /// The figures go where the words say: stations 1-based, radians as degrees, metres as millimetres.
+    #[test]
+    fn figures_are_converted_once_and_placed() {
+        let w = warning(&Warning::AngleMismatch {
+            rms: 2f64.to_radians(),
+            worst: 10f64.to_radians(),
+            stations: (0, 4),
+        });
+        assert!(
+            w.contains("2.00° RMS") && w.contains("up to 10.00° between stations 1 and 5"),
+            "{w}"
+        );
+        let f = finding(&Finding::Convention {
+            mistake: Mistake::TranslationsInMillimetres { side: PoseSide::Sensor },
+            others_fit_too: false,
+            as_given: RmsResiduals {
+                rotation: 0.01,
+                translation: 0.5,
+            },
+            read_so: RmsResiduals {
+                rotation: 0.01,
+                translation: 0.002,
+            },
+        });
+        assert!(f.starts_with("the sensor translations look like millimetres"), "{f}");
+        assert!(
+            f.contains("agree to 0.573° / 2.00 mm RMS, as given only to 0.573° / 500.00 mm"),
+            "{f}"
+        );
+        let outliers = finding(&Finding::OutlierStations { stations: vec![2, 9] });
+        assert!(outliers.starts_with("stations 3, 10 disagree"), "{outliers}");
+    }
+}

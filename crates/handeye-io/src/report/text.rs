@@ -1,0 +1,283 @@
+//! Reports for a person: the same facts as the JSON.
+
+use super::{CheckReport, Comparison, Outcome, Report, TransformReport};
+use handeye::{Setup, Verdict};
+use std::fmt::Write;
+
+/// What X and the second constant map, in words.
+fn describe(setup: Setup) -> (&'static str, &'static str) {
+    match setup {
+        Setup::EyeInHand => (
+            "maps points in the sensor frame into the gripper frame",
+            "maps points in the target frame into the robot base frame",
+        ),
+        Setup::EyeToHand => (
+            "maps points in the sensor frame into the robot base frame",
+            "maps points in the target frame into the gripper frame",
+        ),
+    }
+}
+
+// `write!` into a String cannot fail; its Result is dropped in one place.
+macro_rules! line {
+    ($out:expr) => {
+        let _ = writeln!($out);
+    };
+    ($out:expr, $($arg:tt)*) => {
+        let _ = writeln!($out, $($arg)*);
+    };
+}
+
+fn write_transform(out: &mut String, name: &str, meaning: &str, t: &TransformReport) {
+    let (p, q, m) = (t.translation, t.quaternion, t.matrix);
+    line!(out, "{name} ({meaning}):");
+    line!(
+        out,
+        "  translation [m]        {:>12.6} {:>12.6} {:>12.6}",
+        p[0],
+        p[1],
+        p[2]
+    );
+    line!(
+        out,
+        "  quaternion (w x y z)   {:>12.8} {:>12.8} {:>12.8} {:>12.8}",
+        q.w,
+        q.x,
+        q.y,
+        q.z
+    );
+    line!(out, "  matrix (rotation | translation [m]):");
+    for row in &m[..3] {
+        line!(
+            out,
+            "    {:>11.8} {:>11.8} {:>11.8} | {:>10.6}",
+            row[0],
+            row[1],
+            row[2],
+            row[3]
+        );
+    }
+}
+
+/// `handeye solve` for a person.
+pub fn solve_text(report: &Report) -> String {
+    let mut out = String::new();
+    let d = &report.diagnostics;
+    let (x_meaning, target_meaning) = describe(report.setup);
+    line!(
+        out,
+        "Hand-eye calibration, {} setup, method {}: {} stations, {} motions used{}",
+        report.setup,
+        report.method,
+        report.stations,
+        report.motions_used,
+        if d.all_pairs {
+            " (all pairs of stations)"
+        } else {
+            " (a spread subset of the station pairs)"
+        }
+    );
+    line!(out);
+    write_transform(
+        &mut out,
+        &format!("X = {}", report.transform.name),
+        x_meaning,
+        &report.transform,
+    );
+    if let Some(u) = &report.uncertainty {
+        let (t, r) = (u.translation_mm_1sigma, u.rotation_deg_1sigma);
+        line!(
+            out,
+            "  ± 1σ translation [mm]   {:>12.3} {:>12.3} {:>12.3}",
+            t[0],
+            t[1],
+            t[2]
+        );
+        line!(
+            out,
+            "  ± 1σ rotation [deg]    {:>12.4} {:>12.4} {:>12.4}  (about the parent frame's x, y, z)",
+            r[0],
+            r[1],
+            r[2]
+        );
+    }
+    write_transform(&mut out, report.target.name, target_meaning, &report.target);
+    line!(out);
+    let u = &d.uniqueness;
+    let [p1, p2] = u.best_pair;
+    line!(
+        out,
+        "Uniqueness (Theorem 4): largest angle between motion rotation axes {:.2}° (motions {}→{} and {}→{}); \
+         det(C′ᵀC′) = {:.4} (0 = not unique, 12 = perpendicular axes)",
+        u.largest_axis_angle_deg,
+        p1[0],
+        p1[1],
+        p2[0],
+        p2[1],
+        u.det_ctc
+    );
+    if d.motions_left_out_small_rotation > 0 {
+        line!(
+            out,
+            "Motions left out for rotating too little: {}",
+            d.motions_left_out_small_rotation
+        );
+    }
+    let s = &d.solvability;
+    line!(
+        out,
+        "Solvability (Lemma 4, eq. 3.9): robot vs sensor rotation angle differ by {:.4}° RMS, {:.4}° max; \
+         translation along the axis by {:.3} mm RMS, {:.3} mm max",
+        s.rms_angle_mismatch_deg,
+        s.max_angle_mismatch_deg,
+        s.rms_axial_mismatch_mm,
+        s.max_axial_mismatch_mm
+    );
+    line!(
+        out,
+        "Residuals (each station's {} against the estimate): {:.4}° RMS rotation, {:.3} mm RMS translation",
+        report.target.name,
+        report.residuals.rms_rotation_deg,
+        report.residuals.rms_translation_mm
+    );
+    if let Some(n) = &report.noise {
+        line!(
+            out,
+            "Noise ({}): sensor {:.4}° / {:.3} mm, robot {:.4}° / {:.3} mm (σ per axis)",
+            if n.estimated {
+                "sensor estimated from the residuals"
+            } else {
+                "as given"
+            },
+            n.sensor_rot_deg,
+            n.sensor_trans_mm,
+            n.robot_rot_deg,
+            n.robot_trans_mm
+        );
+        if report.outliers.is_empty() {
+            line!(out, "Outliers: none");
+        } else {
+            let rows: Vec<String> = report.outliers.iter().map(|o| o.station.to_string()).collect();
+            line!(
+                out,
+                "Outliers: stations {} disagree with the rest beyond the noise and were left out of the estimate",
+                rows.join(", ")
+            );
+        }
+    }
+    line!(out, "  station  rotation [deg]  translation [mm]");
+    for r in &report.residuals.stations {
+        let mark = if report.is_outlier(r.station) { "  outlier" } else { "" };
+        line!(
+            out,
+            "  {:>7}  {:>14.4}  {:>16.3}{mark}",
+            r.station,
+            r.rotation_deg,
+            r.translation_mm
+        );
+    }
+    for note in &d.method_notes {
+        line!(out, "note: {note}");
+    }
+    if !d.warnings.is_empty() {
+        line!(out);
+        for w in &d.warnings {
+            line!(out, "warning: {}", w.message);
+        }
+    }
+    out
+}
+
+/// `--method all` for a person: the methods side by side, and how far each is from the first.
+pub fn comparison_text(comparison: &Comparison) -> String {
+    let mut out = String::new();
+    let first = comparison.first();
+    if let Some(f) = first {
+        line!(
+            out,
+            "Hand-eye calibration, {} setup: {} stations, {} motions; X = {}, every method on the same motions\n",
+            f.setup,
+            f.stations,
+            f.motions_used,
+            f.transform.name
+        );
+    }
+    line!(
+        out,
+        "{:<11} {:>10} {:>10} {:>10}  {:>9} {:>9} {:>9} {:>9}  {:>10} {:>10}  {:>10} {:>10}",
+        "method",
+        "tx [m]",
+        "ty [m]",
+        "tz [m]",
+        "qw",
+        "qx",
+        "qy",
+        "qz",
+        "res [deg]",
+        "res [mm]",
+        "Δrot [deg]",
+        "Δt [mm]"
+    );
+    for (outcome, distance) in comparison.outcomes.iter().zip(&comparison.from_first) {
+        match outcome {
+            Outcome::Solved(c) => {
+                let (t, q) = (c.transform.translation, c.transform.quaternion);
+                let (d_rot, d_t) = distance.map_or((0.0, 0.0), |d| (d.rotation_deg, d.translation_mm));
+                line!(
+                    out,
+                    "{:<11} {:>10.6} {:>10.6} {:>10.6}  {:>9.6} {:>9.6} {:>9.6} {:>9.6}  {:>10.4} {:>10.3}  {d_rot:>10.4} {d_t:>10.3}",
+                    c.method.name(),
+                    t[0],
+                    t[1],
+                    t[2],
+                    q.w,
+                    q.x,
+                    q.y,
+                    q.z,
+                    c.residuals.rms_rotation_deg,
+                    c.residuals.rms_translation_mm
+                );
+            }
+            Outcome::Failed { method, error } => {
+                line!(out, "{:<11} failed: {error}", method.name());
+            }
+        }
+    }
+    if let Some(f) = first {
+        line!(
+            out,
+            "\nres: RMS residuals of {} over the stations; Δ: distance from {}'s X.",
+            f.target.name,
+            f.method
+        );
+        for outcome in &comparison.outcomes {
+            if let Outcome::Solved(c) = outcome {
+                for note in &c.diagnostics.method_notes {
+                    line!(out, "note: {note}");
+                }
+            }
+        }
+        for w in &f.diagnostics.warnings {
+            line!(out, "warning: {}", w.message);
+        }
+    }
+    out
+}
+
+/// `handeye check` for a person.
+pub fn check_text(report: &CheckReport) -> String {
+    let mut out = String::new();
+    for f in &report.findings {
+        line!(out, "{} [{}]: {}", f.severity.name(), f.kind.name(), f.message);
+    }
+    let verdict = match report.verdict {
+        Verdict::Ok => "Verdict: ok — nothing found that would make the answer wrong or poorly determined.",
+        Verdict::Warning => "Verdict: warning — an answer can be computed, but read the findings above first.",
+        _ => "Verdict: fail — fix the data before trusting any answer.",
+    };
+    line!(out, "{verdict}");
+    if let Some(next) = &report.next_motion {
+        line!(out, "Next: {}.", next.message);
+    }
+    out
+}

@@ -1,0 +1,242 @@
+//! What a diagnosis can find, as data: each finding carries the figures that show it, and reports
+//! phrase it.
+
+use crate::calibration::RmsResiduals;
+use crate::error::Undetermined;
+use crate::station::PoseSide;
+use nalgebra::Vector3;
+
+/// How bad a finding is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[non_exhaustive]
+pub enum Severity {
+    /// Worth knowing; the answer can still be trusted with care.
+    Warning,
+    /// The answer cannot be trusted.
+    Fail,
+}
+
+impl Severity {
+    /// `warning` or `fail`, as reports spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Severity::Warning => "warning",
+            Severity::Fail => "fail",
+        }
+    }
+}
+
+/// The diagnosis in one word: the worst severity found, or ok.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Verdict {
+    /// Nothing found.
+    Ok,
+    /// Something worth reading before trusting the answer.
+    Warning,
+    /// Fix the data first.
+    Fail,
+}
+
+impl Verdict {
+    /// `ok`, `warning` or `fail`, as reports spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Ok => "ok",
+            Verdict::Warning => "warning",
+            Verdict::Fail => "fail",
+        }
+    }
+}
+
+impl From<Severity> for Verdict {
+    fn from(s: Severity) -> Self {
+        match s {
+            Severity::Warning => Verdict::Warning,
+            Severity::Fail => Verdict::Fail,
+        }
+    }
+}
+
+/// What a finding is about, for callers that act on it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum FindingKind {
+    /// Fewer stations than any method needs.
+    TooFewStations,
+    /// The robot rotates little, or not at all, between stations.
+    SmallRotations,
+    /// The motion axes are parallel or nearly so (Theorem 4).
+    ParallelAxes,
+    /// Translations in the wrong unit on one side.
+    UnitMismatch,
+    /// `gripper_T_base` given for `base_T_gripper`.
+    InvertedRobotPoses,
+    /// `target_T_sensor` given for `sensor_T_target`.
+    InvertedSensorPoses,
+    /// Quaternions written x y z w, read w x y z.
+    QuaternionOrder,
+    /// Stations that disagree with the rest beyond the noise.
+    OutlierStations,
+}
+
+impl FindingKind {
+    /// The stable name reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            FindingKind::TooFewStations => "too-few-stations",
+            FindingKind::SmallRotations => "small-rotations",
+            FindingKind::ParallelAxes => "parallel-axes",
+            FindingKind::UnitMismatch => "unit-mismatch",
+            FindingKind::InvertedRobotPoses => "inverted-robot-poses",
+            FindingKind::InvertedSensorPoses => "inverted-sensor-poses",
+            FindingKind::QuaternionOrder => "quaternion-order",
+            FindingKind::OutlierStations => "outlier-stations",
+        }
+    }
+}
+
+/// A convention mistake that, undone, makes the stations agree far better.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Mistake {
+    /// That side's translations read as metres are millimetres (÷1000 fits).
+    TranslationsInMillimetres {
+        /// Which pose.
+        side: PoseSide,
+    },
+    /// That side's translations are 1000× too small (×1000 fits).
+    TranslationsTooSmall {
+        /// Which pose.
+        side: PoseSide,
+    },
+    /// That side's poses are inverted.
+    InvertedPoses {
+        /// Which pose.
+        side: PoseSide,
+    },
+    /// That side's quaternions are in x y z w order, read as w x y z.
+    QuaternionOrder {
+        /// Which pose.
+        side: PoseSide,
+    },
+}
+
+impl Mistake {
+    /// The kind of finding it makes.
+    pub fn kind(self) -> FindingKind {
+        match self {
+            Mistake::TranslationsInMillimetres { .. } | Mistake::TranslationsTooSmall { .. } => {
+                FindingKind::UnitMismatch
+            }
+            Mistake::InvertedPoses { side: PoseSide::Robot } => FindingKind::InvertedRobotPoses,
+            Mistake::InvertedPoses { side: PoseSide::Sensor } => FindingKind::InvertedSensorPoses,
+            Mistake::QuaternionOrder { .. } => FindingKind::QuaternionOrder,
+        }
+    }
+}
+
+/// One thing found wrong with the data, with the figures that show it (radians, metres, 0-based
+/// stations).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Finding {
+    /// Fewer stations than any method needs.
+    TooFewStations {
+        /// Stations given.
+        got: usize,
+        /// Stations needed.
+        need: usize,
+    },
+    /// The motions determine no X (no rotation, or parallel axes).
+    Undetermined(Undetermined),
+    /// The motion axes are at most `largest_axis_angle` apart: X is poorly determined about them.
+    NearParallelAxes {
+        /// The largest angle between two motion axes, radians.
+        largest_axis_angle: f64,
+    },
+    /// The robot rotates little between stations.
+    SmallRotations {
+        /// The largest motion rotation, radians.
+        largest_angle: f64,
+        /// Motions left out for rotating less than `min_angle`.
+        left_out: usize,
+        /// Motions formed.
+        formed: usize,
+        /// The smallest rotation a motion must have to be used, radians.
+        min_angle: f64,
+    },
+    /// Read with `mistake` undone, the stations agree far better.
+    Convention {
+        /// The reading that fits.
+        mistake: Mistake,
+        /// Other readings fit about as well (inverted robot poses, inverted sensor poses and the other
+        /// setup explain the same data); `mistake` is the one with the shorter mounting.
+        others_fit_too: bool,
+        /// Residuals of the data as given (Park & Martin's closed form).
+        as_given: RmsResiduals,
+        /// Residuals of the data read that way.
+        read_so: RmsResiduals,
+    },
+    /// These stations disagree with the others beyond the noise; the default method leaves them out.
+    OutlierStations {
+        /// 0-based stations, ascending.
+        stations: Vec<usize>,
+    },
+}
+
+impl Finding {
+    /// What it is about.
+    pub fn kind(&self) -> FindingKind {
+        match self {
+            Finding::TooFewStations { .. } => FindingKind::TooFewStations,
+            Finding::Undetermined(Undetermined::NoRotation { .. }) | Finding::SmallRotations { .. } => {
+                FindingKind::SmallRotations
+            }
+            Finding::Undetermined(Undetermined::ParallelAxes { .. }) | Finding::NearParallelAxes { .. } => {
+                FindingKind::ParallelAxes
+            }
+            Finding::Convention { mistake, .. } => mistake.kind(),
+            Finding::OutlierStations { .. } => FindingKind::OutlierStations,
+        }
+    }
+
+    /// How bad it is.
+    pub fn severity(&self) -> Severity {
+        match self {
+            Finding::TooFewStations { .. } | Finding::Undetermined(_) | Finding::Convention { .. } => Severity::Fail,
+            Finding::NearParallelAxes { .. } | Finding::SmallRotations { .. } | Finding::OutlierStations { .. } => {
+                Severity::Warning
+            }
+        }
+    }
+
+    /// The 0-based stations concerned (empty: all of them).
+    pub fn stations(&self) -> &[usize] {
+        match self {
+            Finding::OutlierStations { stations } => stations,
+            _ => &[],
+        }
+    }
+}
+
+/// The diagnosis of a recording.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnosis {
+    /// Everything found.
+    pub findings: Vec<Finding>,
+    /// The rotation axis (unit, in [`crate::Setup::motion_frame`]) least covered by the motions: rotating
+    /// about it would shrink the uncertainty most.
+    pub next_axis: Option<Vector3<f64>>,
+}
+
+impl Diagnosis {
+    /// The worst severity found, or ok.
+    pub fn verdict(&self) -> Verdict {
+        self.findings
+            .iter()
+            .map(Finding::severity)
+            .max()
+            .map_or(Verdict::Ok, Verdict::from)
+    }
+}
