@@ -16,6 +16,7 @@
 //! To add a file format: a parser in `read/` returning a [`StationFile`]. To add an output format: a
 //! writer in `report/` that reads [`Report`].
 #![deny(missing_docs)]
+#![warn(unreachable_pub)]
 
 mod error;
 mod layout;

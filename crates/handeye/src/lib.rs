@@ -52,6 +52,7 @@
 //!
 //! The library does no I/O and prints nothing.
 #![deny(missing_docs)]
+#![warn(unreachable_pub)]
 
 mod calibration;
 mod diagnosis;

@@ -16,7 +16,7 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// C (9×4) and D (9) of eq. 4.5 from the two axes k_Aᵢ and particular solutions R_XPᵢ, rows in the
 /// paper's order (n_x, o_x, a_x, n_y, o_y, a_y, n_z, o_z, a_z), where n, o, a are the columns of R_XPᵢ.
-pub fn two_family_system(
+pub(crate) fn two_family_system(
     k: [&Vector3<f64>; 2],
     particular: [&Matrix3<f64>; 2],
 ) -> (SMatrix<f64, 9, 4>, SVector<f64, 9>) {
@@ -40,7 +40,7 @@ pub fn two_family_system(
 
 /// Eq. 4.7–4.8 stacked over all motions: the P_X that best solves `(R_A − I) P_X = R_X P_B − P_A`,
 /// or `None` when the stacked EᵀE is singular.
-pub fn translation_least_squares(families: &[GeneralSolution], r_x: &Matrix3<f64>) -> Option<Vector3<f64>> {
+pub(crate) fn translation_least_squares(families: &[GeneralSolution], r_x: &Matrix3<f64>) -> Option<Vector3<f64>> {
     let mut ete = Matrix3::zeros();
     let mut etf = Vector3::zeros();
     for f in families {
@@ -55,7 +55,7 @@ pub fn translation_least_squares(families: &[GeneralSolution], r_x: &Matrix3<f64
 /// `W = C⁻¹` (C the second constant) and `Y = X⁻¹`. The noisy sensor pose is used as measured, not
 /// inverted, so that its translation noise is not mixed with its rotation noise times the working
 /// distance.
-pub fn absolute_pairs(robot_poses: &[Transform], stations: &[Station]) -> Vec<(Transform, Transform)> {
+pub(crate) fn absolute_pairs(robot_poses: &[Transform], stations: &[Station]) -> Vec<(Transform, Transform)> {
     robot_poses
         .iter()
         .zip(stations)
@@ -65,7 +65,7 @@ pub fn absolute_pairs(robot_poses: &[Transform], stations: &[Station]) -> Vec<(T
 
 /// `R_A t_W − t_Y = R_Y t_B − t_A` over all pairs by least squares, given R_Y: (t_W, t_Y), or `None`
 /// when the system is singular.
-pub fn ax_zb_translations(
+pub(crate) fn ax_zb_translations(
     pairs: &[(Transform, Transform)],
     r_y: &Matrix3<f64>,
 ) -> Option<(Vector3<f64>, Vector3<f64>)> {

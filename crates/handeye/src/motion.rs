@@ -23,7 +23,7 @@ pub const MAX_ALL_PAIRS: usize = 500_000;
 
 /// One robot motion and the sensor motion it caused.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Motion {
+pub(crate) struct Motion {
     /// 0-based index of the first station.
     pub from: usize,
     /// 0-based index of the second station.
@@ -36,7 +36,7 @@ pub struct Motion {
 
 impl Motion {
     /// The motion between two stations given as (T6, OBJ) pairs, §1.
-    pub fn between(from: usize, to: usize, t6: [&Transform; 2], obj: [&Transform; 2]) -> Self {
+    pub(crate) fn between(from: usize, to: usize, t6: [&Transform; 2], obj: [&Transform; 2]) -> Self {
         Self {
             from,
             to,
@@ -53,7 +53,7 @@ fn pose_key(s: &Station) -> impl Iterator<Item = f64> + '_ {
 }
 
 /// Station indices in the canonical order described in the module notes.
-pub fn canonical_order(stations: &[Station]) -> Vec<usize> {
+pub(crate) fn canonical_order(stations: &[Station]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..stations.len()).collect();
     order.sort_by(|&i, &j| {
         pose_key(&stations[i])
@@ -67,7 +67,7 @@ pub fn canonical_order(stations: &[Station]) -> Vec<usize> {
 
 /// The pairs of station indices (from, to) to turn into motions, at most about `budget` of them
 /// (see the module notes).
-pub fn select_pairs(stations: &[Station], budget: usize) -> Vec<(usize, usize)> {
+pub(crate) fn select_pairs(stations: &[Station], budget: usize) -> Vec<(usize, usize)> {
     let order = canonical_order(stations);
     let n = order.len();
     let all = n * n.saturating_sub(1) / 2;
@@ -100,7 +100,7 @@ pub fn select_pairs(stations: &[Station], budget: usize) -> Vec<(usize, usize)> 
 
 /// The motions for the given pairs, with T6 taken per setup ([`Setup::robot_pose`]), formed one at a
 /// time so that half a million of them need not be held at once.
-pub fn motions<'a>(
+pub(crate) fn motions<'a>(
     stations: &'a [Station],
     setup: Setup,
     pairs: &'a [(usize, usize)],

@@ -24,11 +24,11 @@ use crate::rotation::{AxisAngle, axis_angle, procrustes, rot, skew};
 use nalgebra::{Matrix3, Vector3};
 
 /// Motions whose rotation angle is within this of π (radians) have an axis whose sign is not reliable.
-pub const AMBIGUOUS_SIGN_MARGIN: f64 = 0.1;
+pub(crate) const AMBIGUOUS_SIGN_MARGIN: f64 = 0.1;
 
 /// The two-degree-of-freedom family of solutions of one A X = X B.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GeneralSolution {
+pub(crate) struct GeneralSolution {
     /// Axis k_A and angle θ_A of R_A.
     pub a: AxisAngle,
     /// Axis k_B and angle θ_B of R_B.
@@ -50,7 +50,7 @@ pub struct GeneralSolution {
 // family through `basis`, `axial_part` and the motion's own parts.
 #[cfg(test)]
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TranslationLine {
+pub(crate) struct TranslationLine {
     /// The minimum-norm solution p₀, metres.
     pub point: Vector3<f64>,
     /// The free direction, k_A (unit).
@@ -67,7 +67,7 @@ pub struct Solvability {
 }
 
 /// R_XP of eq. 3.17: the rotation about k_B × k_A that maps k_B onto k_A.
-pub fn particular_rotation(k_a: &Vector3<f64>, k_b: &Vector3<f64>) -> Matrix3<f64> {
+pub(crate) fn particular_rotation(k_a: &Vector3<f64>, k_b: &Vector3<f64>) -> Matrix3<f64> {
     let v = k_b.cross(k_a);
     let vn = v.norm();
     let omega = vn.atan2(k_b.dot(k_a));
@@ -85,7 +85,7 @@ pub fn particular_rotation(k_a: &Vector3<f64>, k_b: &Vector3<f64>) -> Matrix3<f6
 impl GeneralSolution {
     /// The general solution for one motion. Theorem 1 needs R_A ≠ I: the caller leaves out motions whose
     /// rotation is too small to carry an axis.
-    pub fn new(motion: &Motion) -> Self {
+    pub(crate) fn new(motion: &Motion) -> Self {
         let a = axis_angle(&motion.a.rotation);
         let b = axis_angle(&motion.b.rotation);
         Self {
@@ -101,18 +101,18 @@ impl GeneralSolution {
 
     /// A member of the rotation family, eq. 3.5: `Rot(k_A, β) R_XP`.
     #[cfg(test)]
-    pub fn rotation(&self, beta: f64) -> Matrix3<f64> {
+    pub(crate) fn rotation(&self, beta: f64) -> Matrix3<f64> {
         rot(&self.a.axis, beta) * self.particular_rotation
     }
 
     /// Is this a motion near a half-turn, where the axis sign cannot be trusted?
-    pub fn is_sign_ambiguous(&self) -> bool {
+    pub(crate) fn is_sign_ambiguous(&self) -> bool {
         self.a.angle > std::f64::consts::PI - AMBIGUOUS_SIGN_MARGIN
     }
 
     /// Chooses the sign of k_B so that `r_x k_B` points along k_A, for a rotation `r_x` known from other
     /// motions. Returns whether it flipped.
-    pub fn align_to(&mut self, r_x: &Matrix3<f64>) -> bool {
+    pub(crate) fn align_to(&mut self, r_x: &Matrix3<f64>) -> bool {
         if (r_x * self.b.axis).dot(&self.a.axis) >= 0.0 {
             return false;
         }
@@ -123,7 +123,7 @@ impl GeneralSolution {
 
     /// The β of the family member nearest (Frobenius) to `r_x`.
     #[cfg(test)]
-    pub fn beta_nearest(&self, r_x: &Matrix3<f64>) -> f64 {
+    pub(crate) fn beta_nearest(&self, r_x: &Matrix3<f64>) -> f64 {
         let (m, n) = self.basis();
         let d = r_x - self.axial_part();
         d.dot(&n).atan2(d.dot(&m))
@@ -132,7 +132,7 @@ impl GeneralSolution {
     /// The family as an affine plane in the 9 matrix entries: `Rot(k_A, β) R_XP = cos β M + sin β N + P`
     /// with `M = (I − k kᵀ) R_XP` and `N = K R_XP` (K of eq. 2.9). This is what makes eq. 4.5 linear in
     /// (cos β, sin β).
-    pub fn basis(&self) -> (Matrix3<f64>, Matrix3<f64>) {
+    pub(crate) fn basis(&self) -> (Matrix3<f64>, Matrix3<f64>) {
         let k = self.a.axis;
         let m = (Matrix3::identity() - k * k.transpose()) * self.particular_rotation;
         let n = skew(&k) * self.particular_rotation;
@@ -140,14 +140,14 @@ impl GeneralSolution {
     }
 
     /// The constant part `P = k kᵀ R_XP` of the family (see [`GeneralSolution::basis`]).
-    pub fn axial_part(&self) -> Matrix3<f64> {
+    pub(crate) fn axial_part(&self) -> Matrix3<f64> {
         let k = self.a.axis;
         k * k.transpose() * self.particular_rotation
     }
 
     /// The translations that solve eq. 3.9 for a rotation `r_x` of the family (Theorem 2).
     #[cfg(test)]
-    pub fn translation(&self, r_x: &Matrix3<f64>) -> TranslationLine {
+    pub(crate) fn translation(&self, r_x: &Matrix3<f64>) -> TranslationLine {
         let k = self.a.axis;
         let w = r_x * self.p_b - self.p_a;
         let w_perp = w - k * k.dot(&w);
@@ -161,7 +161,7 @@ impl GeneralSolution {
     }
 
     /// Lemma 4 and the axial translation condition for this motion.
-    pub fn solvability(&self) -> Solvability {
+    pub(crate) fn solvability(&self) -> Solvability {
         let along_a = self.a.axis.dot(&self.p_a);
         let along_b = self.b.axis.dot(&self.p_b);
         let mut axial = along_a - along_b;
@@ -180,7 +180,7 @@ impl GeneralSolution {
 /// ([`GeneralSolution::align_to`]). Every solver then sees consistent axes, and quaternions built from
 /// them (`cos θ/2 ≥ 0`) carry consistent signs. Returns the rough R_X, `None` when the axes do not
 /// determine one.
-pub fn align_half_turns(families: &mut [GeneralSolution]) -> Option<Matrix3<f64>> {
+pub(crate) fn align_half_turns(families: &mut [GeneralSolution]) -> Option<Matrix3<f64>> {
     let firm = |f: &&GeneralSolution| !f.is_sign_ambiguous();
     let reference = procrustes(families.iter().filter(firm).map(|f| (f.a.axis, f.b.axis, 1.0)))
         .or_else(|| procrustes(families.iter().map(|f| (f.a.axis, f.b.axis, 1.0))))?;

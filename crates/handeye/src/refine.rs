@@ -30,7 +30,7 @@ use crate::transform::Transform;
 use nalgebra::{Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 /// 12 × 12 normal matrix of the refinement.
-pub type Normal = SMatrix<f64, 12, 12>;
+pub(crate) type Normal = SMatrix<f64, 12, 12>;
 /// 12-vector of parameters or gradient.
 type Params = SVector<f64, 12>;
 /// 6 × 12 Jacobian of one station's residual.
@@ -152,7 +152,7 @@ pub struct Uncertainty {
 
 /// One station as the refinement sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Observation {
+pub(crate) struct Observation {
     /// `Aᵢ = T6ᵢ⁻¹`.
     pub a: Transform,
     /// The measured `OBJᵢ`.
@@ -209,7 +209,7 @@ fn apply(w: &Transform, z: &Transform, d: &Params) -> (Transform, Transform) {
 /// The inverse residual covariance of every observation: one shared diagonal when only the sensor is
 /// noisy (the common case, and the cheap one), or a full 6×6 matrix per station with robot noise.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Information {
+pub(crate) enum Information {
     /// The same diagonal for every station.
     Shared(Vector6<f64>),
     /// One matrix per station.
@@ -218,7 +218,7 @@ pub enum Information {
 
 impl Information {
     /// `rᵀ Λᵢ r`.
-    pub fn quadratic(&self, i: usize, r: &Vector6<f64>) -> f64 {
+    pub(crate) fn quadratic(&self, i: usize, r: &Vector6<f64>) -> f64 {
         match self {
             Information::Shared(d) => r.component_mul(r).dot(d),
             Information::PerStation(m) => (r.transpose() * m[i] * r)[0],
@@ -240,13 +240,13 @@ impl Information {
     }
 
     /// `rᵢᵀ Λᵢ rᵢ` for every station.
-    pub fn mahalanobis(&self, res: &[Vector6<f64>]) -> Vec<f64> {
+    pub(crate) fn mahalanobis(&self, res: &[Vector6<f64>]) -> Vec<f64> {
         res.iter().enumerate().map(|(i, r)| self.quadratic(i, r)).collect()
     }
 }
 
 /// The information of each observation under a noise model at (W, Z).
-pub fn information(obs: &[Observation], w: &Transform, z: &Transform, noise: &NoiseModel) -> Information {
+pub(crate) fn information(obs: &[Observation], w: &Transform, z: &Transform, noise: &NoiseModel) -> Information {
     let (r2, t2) = (noise.sensor_rot.powi(2), noise.sensor_trans.powi(2));
     if noise.robot_rot == 0.0 && noise.robot_trans == 0.0 {
         return Information::Shared(Vector6::new(1.0 / r2, 1.0 / r2, 1.0 / r2, 1.0 / t2, 1.0 / t2, 1.0 / t2));
@@ -288,7 +288,7 @@ fn robot_jacobian(o: &Observation, w: &Transform, z: &Transform) -> Matrix6<f64>
 
 /// The result of a refinement.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Fit {
+pub(crate) struct Fit {
     /// W = X⁻¹.
     pub w: Transform,
     /// Z, the second constant.
@@ -304,7 +304,7 @@ pub struct Fit {
 }
 
 /// Levenberg–Marquardt from (W, Z) over the stations with `weight > 0`, stopping as `options` say.
-pub fn fit(
+pub(crate) fn fit(
     obs: &[Observation],
     info: &Information,
     weights: &[f64],
@@ -390,7 +390,13 @@ pub fn fit(
 }
 
 /// The normal matrix `Σᵢ wᵢ Jᵢᵀ Λᵢ Jᵢ` at (W, Z).
-pub fn normal_matrix(obs: &[Observation], info: &Information, weights: &[f64], w: &Transform, z: &Transform) -> Normal {
+pub(crate) fn normal_matrix(
+    obs: &[Observation],
+    info: &Information,
+    weights: &[f64],
+    w: &Transform,
+    z: &Transform,
+) -> Normal {
     let mut h = Normal::zeros();
     for (i, (o, &wt)) in obs.iter().zip(weights).enumerate() {
         if wt > 0.0 {
@@ -403,12 +409,12 @@ pub fn normal_matrix(obs: &[Observation], info: &Information, weights: &[f64], w
 }
 
 /// Per-station residuals (δ, ε) at (W, Z).
-pub fn residuals(obs: &[Observation], w: &Transform, z: &Transform) -> Vec<Vector6<f64>> {
+pub(crate) fn residuals(obs: &[Observation], w: &Transform, z: &Transform) -> Vec<Vector6<f64>> {
     obs.iter().map(|o| residual(o, &o.a, w, z).0).collect()
 }
 
 /// The covariance of X from a fit's normal matrix (see the module notes), `None` if singular.
-pub fn uncertainty(fit: &Fit) -> Option<Uncertainty> {
+pub(crate) fn uncertainty(fit: &Fit) -> Option<Uncertainty> {
     let cov = fit.normal.try_inverse()?;
     let omega: Matrix6<f64> = cov.fixed_view::<6, 6>(0, 0).into();
     let r_x = fit.w.rotation.transpose();

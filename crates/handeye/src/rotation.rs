@@ -18,7 +18,7 @@ use nalgebra::{Matrix3, Vector3};
 use thiserror::Error;
 
 /// The axis returned for the identity rotation (θ = 0), where every axis is correct: +z.
-pub const IDENTITY_AXIS: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
+pub(crate) const IDENTITY_AXIS: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
 /// Tolerance on `‖RᵀR − I‖_F` and `|det R − 1|` for a matrix to be accepted as a rotation. It admits
 /// matrices printed with about seven significant digits.
@@ -26,7 +26,7 @@ pub const ROTATION_TOLERANCE: f64 = 1e-6;
 
 /// An axis–angle pair: a right-hand rotation of `angle` radians about the unit vector `axis`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AxisAngle {
+pub(crate) struct AxisAngle {
     /// Unit rotation axis k.
     pub axis: Vector3<f64>,
     /// Rotation angle θ in [0, π] radians.
@@ -34,17 +34,17 @@ pub struct AxisAngle {
 }
 
 /// The paper's sgn: +1 for e ≥ 0 (so also for 0, unlike Paul's text), −1 otherwise.
-pub fn sgn(e: f64) -> f64 {
+pub(crate) fn sgn(e: f64) -> f64 {
     if e >= 0.0 { 1.0 } else { -1.0 }
 }
 
 /// The skew-symmetric matrix K of eq. 2.9, so that `K v = k × v`.
-pub fn skew(k: &Vector3<f64>) -> Matrix3<f64> {
+pub(crate) fn skew(k: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -k.z, k.y, k.z, 0.0, -k.x, -k.y, k.x, 0.0)
 }
 
 /// `Rot(k, θ)`, eq. 2.2. `k` must be a unit vector.
-pub fn rot(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
+pub(crate) fn rot(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
     let (s, c) = theta.sin_cos();
     let v = 1.0 - c;
     let (kx, ky, kz) = (k.x, k.y, k.z);
@@ -67,7 +67,7 @@ fn skew_part(r: &Matrix3<f64>) -> Vector3<f64> {
 }
 
 /// The rotation angle alone, eq. 2.5: `θ = atan2(|w|, n_x + o_y + a_z − 1)` in [0, π].
-pub fn angle(r: &Matrix3<f64>) -> f64 {
+pub(crate) fn angle(r: &Matrix3<f64>) -> f64 {
     skew_part(r).norm().atan2(r.trace() - 1.0)
 }
 
@@ -75,7 +75,7 @@ pub fn angle(r: &Matrix3<f64>) -> f64 {
 ///
 /// θ = 0 gives [`IDENTITY_AXIS`]. θ = π gives the one axis whose most positive diagonal component is
 /// positive (sgn(0) = +1).
-pub fn axis_angle(r: &Matrix3<f64>) -> AxisAngle {
+pub(crate) fn axis_angle(r: &Matrix3<f64>) -> AxisAngle {
     let w = skew_part(r);
     let wn = w.norm();
     let cos_arg = r.trace() - 1.0;
@@ -137,7 +137,7 @@ pub enum RotationDefect {
 }
 
 /// Why a matrix is not accepted as a rotation, or `None` when it is one within [`ROTATION_TOLERANCE`].
-pub fn rotation_defect(r: &Matrix3<f64>) -> Option<RotationDefect> {
+pub(crate) fn rotation_defect(r: &Matrix3<f64>) -> Option<RotationDefect> {
     if r.iter().any(|x| !x.is_finite()) {
         return Some(RotationDefect::NonFinite);
     }
@@ -153,7 +153,7 @@ pub fn rotation_defect(r: &Matrix3<f64>) -> Option<RotationDefect> {
 }
 
 /// The rotation `exp([v]×)`: `angle = |v|` about `v / |v|`.
-pub fn exp_rotation(v: &Vector3<f64>) -> Matrix3<f64> {
+pub(crate) fn exp_rotation(v: &Vector3<f64>) -> Matrix3<f64> {
     let angle = v.norm();
     if angle == 0.0 {
         Matrix3::identity()
@@ -163,13 +163,13 @@ pub fn exp_rotation(v: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// The rotation vector log(R), in [0, π] about its axis (eq. 2.5–2.8).
-pub fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
+pub(crate) fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
     let aa = axis_angle(r);
     aa.axis * aa.angle
 }
 
 /// The rotation nearest to `m` in the Frobenius norm (SVD projection onto SO(3)).
-pub fn project_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
+pub(crate) fn project_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
     let svd = m.svd(true, true);
     // Both factors were requested above, so they are present.
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
@@ -181,19 +181,19 @@ pub fn project_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
 
 /// Whether `value` stands clearly above rounding noise relative to `scale` (false for NaN), as used to
 /// decide the rank of small systems.
-pub fn is_clearly_nonzero(value: f64, scale: f64) -> bool {
+pub(crate) fn is_clearly_nonzero(value: f64, scale: f64) -> bool {
     value > 1e-12 * scale.abs().max(1e-300)
 }
 
 /// The rotation nearest to `m` after fixing the sign of its determinant: for a matrix known only up to
 /// scale (a null vector of a linear system), `R ∝ m` with det R = +1.
-pub fn project_scaled_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
+pub(crate) fn project_scaled_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
     project_to_rotation(&(m * m.determinant().signum()))
 }
 
 /// The rotation R minimising `Σ wᵢ ‖aᵢ − R bᵢ‖²` (orthogonal Procrustes / Kabsch, by SVD), or `None`
 /// when the vectors do not span a plane, which leaves R undetermined.
-pub fn procrustes(pairs: impl Iterator<Item = (Vector3<f64>, Vector3<f64>, f64)>) -> Option<Matrix3<f64>> {
+pub(crate) fn procrustes(pairs: impl Iterator<Item = (Vector3<f64>, Vector3<f64>, f64)>) -> Option<Matrix3<f64>> {
     let m = pairs.fold(Matrix3::zeros(), |m, (a, b, w)| m + w * a * b.transpose());
     let svd = m.svd(true, true);
     let mut s = svd.singular_values;
@@ -208,20 +208,20 @@ pub fn procrustes(pairs: impl Iterator<Item = (Vector3<f64>, Vector3<f64>, f64)>
 
 /// The unit quaternion (w, x, y, z) of an axis–angle, `(cos θ/2, sin θ/2 k)`: w ≥ 0 for θ ∈ [0, π], so
 /// the quaternions of two rotations with equal angles and matching axes carry matching signs.
-pub fn quaternion_of(aa: &AxisAngle) -> nalgebra::Quaternion<f64> {
+pub(crate) fn quaternion_of(aa: &AxisAngle) -> nalgebra::Quaternion<f64> {
     let (s, c) = (aa.angle / 2.0).sin_cos();
     nalgebra::Quaternion::new(c, s * aa.axis.x, s * aa.axis.y, s * aa.axis.z)
 }
 
 /// The rotation matrix of a (not necessarily unit) quaternion, normalised first.
-pub fn rotation_of_quaternion(q: &nalgebra::Quaternion<f64>) -> Matrix3<f64> {
+pub(crate) fn rotation_of_quaternion(q: &nalgebra::Quaternion<f64>) -> Matrix3<f64> {
     *nalgebra::UnitQuaternion::from_quaternion(*q)
         .to_rotation_matrix()
         .matrix()
 }
 
 /// 4×4 matrices of quaternion multiplication in (w, x, y, z) order: `p q = left(p) q = right(q) p`.
-pub fn quaternion_products(q: &nalgebra::Quaternion<f64>) -> (nalgebra::Matrix4<f64>, nalgebra::Matrix4<f64>) {
+pub(crate) fn quaternion_products(q: &nalgebra::Quaternion<f64>) -> (nalgebra::Matrix4<f64>, nalgebra::Matrix4<f64>) {
     let (w, x, y, z) = (q.w, q.i, q.j, q.k);
     let left = nalgebra::Matrix4::new(w, -x, -y, -z, x, w, -z, y, y, z, w, -x, z, -y, x, w);
     let right = nalgebra::Matrix4::new(w, -x, -y, -z, x, w, z, -y, y, -z, w, x, z, y, -x, w);
@@ -229,7 +229,7 @@ pub fn quaternion_products(q: &nalgebra::Quaternion<f64>) -> (nalgebra::Matrix4<
 }
 
 /// The angle of `r1ᵀ r2`, radians: how far apart two rotations are.
-pub fn angle_between(r1: &Matrix3<f64>, r2: &Matrix3<f64>) -> f64 {
+pub(crate) fn angle_between(r1: &Matrix3<f64>, r2: &Matrix3<f64>) -> f64 {
     angle(&(r1.transpose() * r2))
 }
 

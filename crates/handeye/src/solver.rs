@@ -19,7 +19,7 @@ use thiserror::Error;
 
 /// Everything a solver may use, prepared once for all methods.
 #[derive(Debug, Clone)]
-pub struct Problem<'a> {
+pub(crate) struct Problem<'a> {
     /// The stations as given.
     pub stations: &'a [Station],
     /// The setup.
@@ -50,7 +50,7 @@ pub enum MethodNote {
 
 /// What a solver found.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Solution {
+pub(crate) struct Solution {
     /// X.
     pub transform: Transform,
     /// The second constant, for methods that solve for it (A X = Z B); the others leave it to the
@@ -64,7 +64,7 @@ pub struct Solution {
 
 impl Solution {
     /// A solution with X only and nothing to note.
-    pub fn from_transform(transform: Transform) -> Self {
+    pub(crate) fn from_transform(transform: Transform) -> Self {
         Self {
             transform,
             target: None,
@@ -74,7 +74,7 @@ impl Solution {
     }
 
     /// A solution with X and the second constant, for methods of the form A X = Z B.
-    pub fn with_target(transform: Transform, target: Transform) -> Self {
+    pub(crate) fn with_target(transform: Transform, target: Transform) -> Self {
         Self {
             target: Some(target),
             ..Self::from_transform(transform)
@@ -153,7 +153,7 @@ pub enum SolverError {
 }
 
 /// A hand-eye method.
-pub trait Solver: Sync {
+pub(crate) trait Solver: Sync {
     /// Solves the prepared problem, or says why this method cannot.
     fn solve(&self, problem: &Problem) -> Result<Solution, SolverError>;
 }

@@ -19,7 +19,7 @@ pub const PARALLEL_AXES_DEG: f64 = 0.5;
 pub const NEAR_PARALLEL_AXES_DEG: f64 = 5.0;
 
 /// Above this many axes the farthest pair is searched for, not found by comparing every pair.
-pub const EXACT_SEARCH_LIMIT: usize = 3000;
+pub(crate) const EXACT_SEARCH_LIMIT: usize = 3000;
 
 /// How well a set of motion axes determines X.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,27 +50,27 @@ impl Uniqueness {
 /// C′ of eq. 4.13: eq. 4.5 with both particular solutions the identity. (Eq. 4.13 as printed is the
 /// negative of that, which leaves C′ᵀC′ unchanged; its row 5 right-hand side `ky₂ − ky₁` is a misprint
 /// of `ky₂² − ky₁²`.)
-pub fn reduced_system(k1: &Vector3<f64>, k2: &Vector3<f64>) -> SMatrix<f64, 9, 4> {
+pub(crate) fn reduced_system(k1: &Vector3<f64>, k2: &Vector3<f64>) -> SMatrix<f64, 9, 4> {
     let id = Matrix3::identity();
     -two_family_system([k1, k2], [&id, &id]).0
 }
 
 /// det(C′ᵀC′) computed from the matrix of eq. 4.13.
-pub fn det_ctc(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
+pub(crate) fn det_ctc(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
     let c = reduced_system(k1, k2);
     (c.transpose() * c).determinant()
 }
 
 /// det(C′ᵀC′) by the closed form of eq. 4.14.
 #[cfg(test)]
-pub fn det_ctc_closed_form(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
+pub(crate) fn det_ctc_closed_form(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
     let s2 = k1.cross(k2).norm_squared();
     let d = k1.dot(k2);
     4.0 * s2 * (s2 - 4.0) * (d + 1.0) * (d - 1.0)
 }
 
 /// The angle between two axes taken as lines, radians in [0, π/2].
-pub fn line_angle(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
+pub(crate) fn line_angle(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
     k1.cross(k2).norm().atan2(k1.dot(k2).abs())
 }
 
@@ -91,7 +91,7 @@ fn farthest_from(axes: &[Vector3<f64>], from: usize) -> (usize, f64) {
 }
 
 /// Theorem 4's measure for a set of unit axes; `None` for an empty set.
-pub fn assess(axes: &[Vector3<f64>]) -> Option<Uniqueness> {
+pub(crate) fn assess(axes: &[Vector3<f64>]) -> Option<Uniqueness> {
     if axes.is_empty() {
         return None;
     }

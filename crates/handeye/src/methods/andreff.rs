@@ -16,7 +16,7 @@ use crate::transform::Transform;
 use nalgebra::{Matrix3, SMatrix, SVector};
 
 /// Andreff et al. as a [`Solver`].
-pub struct Andreff;
+pub(super) struct Andreff;
 
 impl Solver for Andreff {
     fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {

@@ -33,7 +33,7 @@ fn dual_part(rotation: &Quaternion<f64>, t: &Vector3<f64>) -> Quaternion<f64> {
 }
 
 /// Daniilidis as a [`Solver`].
-pub struct Daniilidis;
+pub(super) struct Daniilidis;
 
 impl Solver for Daniilidis {
     fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {

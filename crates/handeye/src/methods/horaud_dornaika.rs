@@ -15,7 +15,7 @@ use crate::transform::Transform;
 use nalgebra::{Matrix4, Quaternion, SymmetricEigen};
 
 /// Horaud & Dornaika as a [`Solver`].
-pub struct HoraudDornaika;
+pub(super) struct HoraudDornaika;
 
 impl Solver for HoraudDornaika {
     fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {

@@ -17,7 +17,7 @@ use crate::transform::Transform;
 use nalgebra::{Matrix3, SMatrix, SVector};
 
 /// Li et al. as a [`Solver`].
-pub struct Li;
+pub(super) struct Li;
 
 impl Solver for Li {
     fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {

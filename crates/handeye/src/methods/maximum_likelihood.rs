@@ -34,7 +34,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 /// χ²₆ at 0.999: residuals beyond it mark a station as an outlier.
-pub const OUTLIER_CHI2: f64 = 22.458;
+pub(super) const OUTLIER_CHI2: f64 = 22.458;
 /// Median of χ²₆, to turn a median residual into a scale.
 const MEDIAN_CHI2_6: f64 = 5.348;
 /// Median of χ²₃.
@@ -158,7 +158,7 @@ fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<
 }
 
 /// Maximum likelihood as a [`Solver`].
-pub struct MaximumLikelihood {
+pub(super) struct MaximumLikelihood {
     /// The closed forms whose better answer starts the refinement.
     pub starts: [&'static dyn Solver; 2],
 }

@@ -13,7 +13,7 @@ use crate::solver::{LinearSystem, Problem, Solution, Solver, SolverError};
 use crate::transform::Transform;
 
 /// Park & Martin as a [`Solver`].
-pub struct ParkMartin;
+pub(super) struct ParkMartin;
 
 impl Solver for ParkMartin {
     fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {

@@ -19,7 +19,7 @@ use crate::transform::Transform;
 use nalgebra::{Matrix3, SMatrix};
 
 /// Shah as a [`Solver`].
-pub struct Shah;
+pub(super) struct Shah;
 
 impl Solver for Shah {
     fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {

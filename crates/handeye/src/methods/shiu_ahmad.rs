@@ -62,7 +62,7 @@ fn solve(families: &[GeneralSolution]) -> Option<Transform> {
 }
 
 /// The method as a [`Solver`].
-pub struct ShiuAhmad;
+pub(super) struct ShiuAhmad;
 
 impl Solver for ShiuAhmad {
     fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {

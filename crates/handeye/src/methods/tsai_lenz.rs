@@ -52,7 +52,7 @@ const SINGULAR_ROTATION: SolverError = SolverError::Singular {
 };
 
 /// Tsai & Lenz as a [`Solver`].
-pub struct TsaiLenz;
+pub(super) struct TsaiLenz;
 
 impl Solver for TsaiLenz {
     fn solve(&self, problem: &Problem) -> Result<Solution, SolverError> {
