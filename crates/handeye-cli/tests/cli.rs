@@ -533,6 +533,41 @@ fn method_all_compares_every_method() {
     }
 }
 
+/// `--method all` computes every row as `--method NAME` alone computes it: on 100 stations (4,950
+/// station pairs) the ml row forms the 2,000 motions `solve` forms for it, the others every pair, and
+/// each row's whole report is the single method's.
+#[test]
+fn method_all_rows_are_the_methods_alone() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(
+        dir.path(),
+        "eye-in-hand",
+        &["--stations", "100", "--rot-noise-deg", "0.1", "--trans-noise-mm", "1"],
+    );
+    let run = |method: &str| -> Value {
+        let out = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args(["--method", method, "--format", "json"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{method}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let all = run("all");
+    for row in all.as_array().unwrap() {
+        let method = row["method"].as_str().unwrap();
+        assert_eq!(*row, run(method), "{method}");
+        let formed = row["motions_used"].as_u64().unwrap()
+            + row["diagnostics"]["motions_left_out_small_rotation"].as_u64().unwrap();
+        assert_eq!(formed, if method == "ml" { 2000 } else { 4950 }, "{method}");
+    }
+}
+
 #[test]
 fn every_method_refuses_parallel_axes() {
     let dir = TempDir::new().unwrap();
@@ -627,6 +662,9 @@ fn default_method_reports_uncertainty_and_outliers() {
     assert!(caught >= 3, "planted {planted:?}, found {found:?}");
     assert!(found.len() <= planted.len() + 1, "planted {planted:?}, found {found:?}");
     assert_eq!(got["noise"]["estimated"], true);
+    let fit = &got["diagnostics"]["fit"];
+    assert_eq!(fit["status"], "converged", "{fit}");
+    assert!((1..100).contains(&fit["iterations"].as_u64().unwrap()), "{fit}");
     let text = String::from_utf8(handeye().arg("solve").arg(&csv).output().unwrap().stdout).unwrap();
     assert!(
         text.contains("± 1σ translation [mm]") && text.contains("Outliers: stations"),
@@ -688,7 +726,7 @@ fn other_methods_report_no_uncertainty() {
         .output()
         .unwrap();
     let got: Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert!(got["uncertainty"].is_null() && got["noise"].is_null());
+    assert!(got["uncertainty"].is_null() && got["noise"].is_null() && got["diagnostics"]["fit"].is_null());
     assert_eq!(got["outliers"], serde_json::json!([]));
 }
 
