@@ -1,8 +1,9 @@
 //! Solve time of `calibrate` on simulated runs: shiu-ahmad at 20, 1,000 and 10,000 stations,
-//! every method at 20 stations, and the default pipeline (ml) at 20, 1,000 and 100,000 stations.
+//! every method at 20 stations, the default pipeline (ml) at 20, 1,000 and 100,000 stations, and
+//! `calibrate_all` (every method, each as it runs alone) at 20 and 1,000 stations.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use handeye::{Method, Setup, SimulationConfig, SolveOptions, Station, calibrate, simulate};
+use handeye::{Method, Setup, SimulationConfig, SolveOptions, Station, calibrate, calibrate_all, simulate};
 use std::hint::black_box;
 
 fn run(n: usize) -> Vec<Station> {
@@ -66,5 +67,21 @@ fn default_pipeline(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, by_size, by_method, default_pipeline);
+/// Every method side by side (`--method all`): the closed forms on all pairs of stations, `ml` on the
+/// 2,000 motions it gets alone.
+fn every_method(c: &mut Criterion) {
+    let mut group = c.benchmark_group("calibrate_all");
+    for &n in &[20usize, 1000] {
+        let stations = run(n);
+        if n >= 1000 {
+            group.sample_size(10);
+        }
+        group.bench_with_input(BenchmarkId::new("every method", n), &stations, |b, stations| {
+            b.iter(|| calibrate_all(black_box(stations), Setup::EyeInHand, &SolveOptions::default()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, by_size, by_method, default_pipeline, every_method);
 criterion_main!(benches);

@@ -18,6 +18,7 @@ use crate::station::{PoseSide, Setup, Station};
 use crate::transform::Transform;
 use crate::uniqueness::{self, PARALLEL_AXES_DEG, Uniqueness};
 use nalgebra::Vector3;
+use std::sync::Arc;
 
 /// Fewest stations that can give two motions.
 pub const MIN_STATIONS: usize = 3;
@@ -251,8 +252,9 @@ pub struct Calibration {
     pub all_pairs: bool,
     /// Theorem 4's measure over the motions used.
     pub uniqueness: Uniqueness,
-    /// Solvability of every motion used.
-    pub motion_checks: Vec<MotionCheck>,
+    /// Solvability of every motion used (shared by the calibrations of one preparation: half a
+    /// million motions are not copied for every method).
+    pub motion_checks: Arc<[MotionCheck]>,
     /// Per-station consistency of the constant transform.
     pub residuals: Residuals,
     /// What the user should know.
@@ -411,7 +413,7 @@ pub(crate) struct Prepared<'a> {
     /// Theorem 4's measure over the motions kept.
     pub(crate) uniqueness: Uniqueness,
     /// Solvability of every motion kept.
-    pub(crate) motion_checks: Vec<MotionCheck>,
+    pub(crate) motion_checks: Arc<[MotionCheck]>,
     /// Warnings that hold whatever the method.
     pub(crate) warnings: Vec<Warning>,
 }
@@ -504,7 +506,7 @@ fn prepare<'a>(
         motions_formed: pairs.len(),
         all_pairs,
         uniqueness: uniq,
-        motion_checks,
+        motion_checks: motion_checks.into(),
         warnings,
     })
 }

@@ -33,7 +33,7 @@ proptest! {
         assert_close(&cal.transform, &x, 1e-9, "X");
         assert_close(&cal.target, &c, 1e-9, "target");
         prop_assert!(cal.residuals.rms_translation < 1e-9 && cal.residuals.rms_rotation < 1e-9);
-        for m in &cal.motion_checks {
+        for m in cal.motion_checks.iter() {
             prop_assert!(m.solvability.angle_mismatch.abs() < 1e-9);
             prop_assert!(m.solvability.axial_mismatch.abs() < 1e-9);
         }

@@ -253,14 +253,14 @@ impl MaximumLikelihood {
             inliers = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
             (w, z) = (wh, zh);
         }
-        // 4. Fit the inliers with the noise they show, then settle the outliers once more.
-        let mut result = None;
-        for round in 0..2 {
+        // 4. Fit the inliers with the noise they show; the stations within the threshold at that
+        // optimum are the inliers of one more round, if they differ.
+        let fit_inliers = |inliers: &[bool], w: Transform, z: Transform| {
             if inliers.iter().filter(|&&i| i).count() < 3 {
                 return Err(SolverError::NoConsensus);
             }
             let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
-            let noise = estimate(&refine::residuals(&obs, &w, &z), &inliers, false, &spec);
+            let noise = estimate(&refine::residuals(&obs, &w, &z), inliers, false, &spec);
             let f = refine::fit(
                 &obs,
                 &refine::information(&obs, &w, &z, &noise),
@@ -269,22 +269,19 @@ impl MaximumLikelihood {
                 z,
                 &problem.lm,
             );
-            (w, z) = (f.w, f.z);
-            let res = refine::residuals(&obs, &w, &z);
-            let noise = estimate(&res, &inliers, false, &spec);
-            let info = refine::information(&obs, &w, &z, &noise);
+            let res = refine::residuals(&obs, &f.w, &f.z);
+            let noise = estimate(&res, inliers, false, &spec);
+            let info = refine::information(&obs, &f.w, &f.z, &noise);
             let next: Vec<bool> = info.mahalanobis(&res).iter().map(|&v| v <= OUTLIER_CHI2).collect();
-            let settled = next == inliers || next.iter().filter(|&&i| i).count() < 3 || round == 1;
             // The covariance is taken with the noise the inliers show at the optimum.
-            let normal = refine::normal_matrix(&obs, &info, &weights, &w, &z);
-            result = Some((refine::Fit { normal, ..f }, noise, inliers.clone()));
-            if settled {
-                break;
-            }
+            let normal = refine::normal_matrix(&obs, &info, &weights, &f.w, &f.z);
+            Ok((refine::Fit { normal, ..f }, noise, next))
+        };
+        let (mut f, mut noise, next) = fit_inliers(&inliers, w, z)?;
+        if next != inliers && next.iter().filter(|&&i| i).count() >= 3 {
             inliers = next;
+            (f, noise, _) = fit_inliers(&inliers, f.w, f.z)?;
         }
-        // The loop above runs at least once and always sets it.
-        let (f, noise, inliers) = result.ok_or(SolverError::NoConsensus)?;
         let refinement = Refinement {
             noise,
             noise_estimated: spec.sensor_rot.is_none() || spec.sensor_trans.is_none(),
