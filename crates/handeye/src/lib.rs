@@ -66,6 +66,8 @@ mod rotation;
 mod simulate;
 mod solver;
 mod station;
+#[cfg(test)]
+mod testing;
 mod transform;
 mod uniqueness;
 

@@ -6,8 +6,8 @@
 //! - eq. 4.7–4.8 stacked over any number of motions: the translation of X once its rotation is known
 //!   ([`translation_least_squares`]), which every A X = X B method but Daniilidis's ends with;
 //! - the A X = Z B form of OpenCV's `calibrateRobotWorldHandEye`, `Aᵢ W = Y Bᵢ` with `Aᵢ = OBJᵢ` and
-//!   `Bᵢ = T6ᵢ⁻¹` ([`absolute_pairs`]), and its translations given R_Y ([`ax_zb_translations`]),
-//!   which Shah and Li share.
+//!   `Bᵢ = T6ᵢ⁻¹` ([`absolute_pairs`]), and its translations given the rotations
+//!   ([`ax_zb_translations`], [`ax_zb_solution`]), which Shah and Li share.
 
 use crate::one_equation::GeneralSolution;
 use crate::station::Station;
@@ -82,6 +82,18 @@ pub(crate) fn ax_zb_translations(
     Some((x.fixed_rows::<3>(0).into(), x.fixed_rows::<3>(3).into()))
 }
 
+/// X and the second constant C from the rotations R_W and R_Y of `A W = Y B` (W = C⁻¹, Y = X⁻¹), the
+/// translations solved by [`ax_zb_translations`]; `None` when that system is singular.
+pub(crate) fn ax_zb_solution(
+    pairs: &[(Transform, Transform)],
+    r_w: &Matrix3<f64>,
+    r_y: &Matrix3<f64>,
+) -> Option<(Transform, Transform)> {
+    let (t_w, t_y) = ax_zb_translations(pairs, r_y)?;
+    let (w, y) = (Transform::new(*r_w, t_w), Transform::new(*r_y, t_y));
+    Some((y.inverse(), w.inverse()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,5 +164,8 @@ mod tests {
         let (t_w, t_y) = ax_zb_translations(&pairs, &y.rotation).unwrap();
         assert_relative_eq!(t_w, w.translation, epsilon = 1e-12);
         assert_relative_eq!(t_y, y.translation, epsilon = 1e-12);
+        let (x_back, c_back) = ax_zb_solution(&pairs, &w.rotation, &y.rotation).unwrap();
+        assert_relative_eq!(x_back.to_matrix(), x.to_matrix(), epsilon = 1e-12);
+        assert_relative_eq!(c_back.to_matrix(), c.to_matrix(), epsilon = 1e-12);
     }
 }

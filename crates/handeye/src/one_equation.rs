@@ -193,6 +193,7 @@ pub(crate) fn align_half_turns(families: &mut [GeneralSolution]) -> Option<Matri
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::transform;
     use crate::transform::Transform;
     use approx::assert_relative_eq;
     use proptest::prelude::*;
@@ -310,23 +311,6 @@ mod tests {
         assert!(g.is_sign_ambiguous());
         g.align_to(&x.rotation);
         assert_relative_eq!(x.rotation * g.b.axis, g.a.axis, epsilon = 1e-12);
-    }
-
-    fn unit() -> impl Strategy<Value = Vector3<f64>> {
-        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
-            .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.01)
-            .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
-    }
-
-    fn transform() -> impl Strategy<Value = Transform> {
-        (
-            unit(),
-            0.0..std::f64::consts::PI,
-            -1.0..1.0f64,
-            -1.0..1.0f64,
-            -1.0..1.0f64,
-        )
-            .prop_map(|(k, a, x, y, z)| Transform::new(rot(&k, a), Vector3::new(x, y, z)))
     }
 
     proptest! {

@@ -236,6 +236,7 @@ pub(crate) fn angle_between(r1: &Matrix3<f64>, r2: &Matrix3<f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::unit;
     use approx::assert_relative_eq;
     use nalgebra::{Rotation3, Unit};
     use proptest::prelude::*;
@@ -387,12 +388,6 @@ mod tests {
             assert_relative_eq!(exp_rotation(&v), reference(&v, v.norm()), epsilon = 1e-15);
         }
         assert_eq!(exp_rotation(&Vector3::zeros()), Matrix3::identity());
-    }
-
-    fn unit() -> impl Strategy<Value = Vector3<f64>> {
-        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
-            .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.01)
-            .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
     }
 
     proptest! {

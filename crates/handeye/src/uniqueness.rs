@@ -137,6 +137,7 @@ pub(crate) fn assess(axes: &[Vector3<f64>]) -> Option<Uniqueness> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::unit;
     use approx::assert_relative_eq;
     use proptest::prelude::*;
 
@@ -246,12 +247,6 @@ mod tests {
             u.largest_axis_angle,
             exact
         );
-    }
-
-    fn unit() -> impl Strategy<Value = Vector3<f64>> {
-        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
-            .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.01)
-            .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
     }
 
     proptest! {

@@ -9,6 +9,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("rotation", 0),
     ("transform", 1),
     ("station", 2),
+    ("testing", 2),
     ("motion", 3),
     ("one_equation", 4),
     ("linear", 5),

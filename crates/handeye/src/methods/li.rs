@@ -10,10 +10,9 @@
 //! rescaled to det +1 and projected onto SO(3), and — departing from the paper — the translations are
 //! solved again with the projected rotations (on exact data they are the same).
 
-use crate::linear::{absolute_pairs, ax_zb_translations};
+use crate::linear::{absolute_pairs, ax_zb_solution};
 use crate::rotation::project_scaled_to_rotation;
 use crate::solver::{LinearSystem, Problem, Solution, Solver, SolverError};
-use crate::transform::Transform;
 use nalgebra::{Matrix3, SMatrix, SVector};
 
 /// Li et al. as a [`Solver`].
@@ -53,11 +52,9 @@ impl Solver for Li {
             });
         }
         let (r_x, r_z) = (project_scaled_to_rotation(&r_x), project_scaled_to_rotation(&r_z));
-        let (t_x, t_z) = ax_zb_translations(&pairs, &r_z).ok_or(SolverError::Singular {
+        let (x, target) = ax_zb_solution(&pairs, &r_x, &r_z).ok_or(SolverError::Singular {
             system: LinearSystem::Translation,
         })?;
-        // X and Z here are W = C⁻¹ and Y = X⁻¹ of the hand-eye problem.
-        let (w, y) = (Transform::new(r_x, t_x), Transform::new(r_z, t_z));
-        Ok(Solution::with_target(y.inverse(), w.inverse()))
+        Ok(Solution::with_target(x, target))
     }
 }

@@ -12,10 +12,9 @@
 //! projected onto SO(3). Translation: `R_A t_W − t_Y = R_Y t_B − t_A`, stacked and solved by least
 //! squares.
 
-use crate::linear::{absolute_pairs, ax_zb_translations};
+use crate::linear::{absolute_pairs, ax_zb_solution};
 use crate::rotation::project_scaled_to_rotation;
 use crate::solver::{LinearSystem, Problem, Solution, Solver, SolverError};
-use crate::transform::Transform;
 use nalgebra::{Matrix3, SMatrix};
 
 /// Shah as a [`Solver`].
@@ -33,11 +32,9 @@ impl Solver for Shah {
         let v = Matrix3::from_column_slice(v_t.row(top).transpose().as_slice());
         let u = Matrix3::from_column_slice(u.column(top).as_slice());
         let (r_x, r_z) = (project_scaled_to_rotation(&v), project_scaled_to_rotation(&u));
-        let (t_x, t_z) = ax_zb_translations(&pairs, &r_z).ok_or(SolverError::Singular {
+        let (x, target) = ax_zb_solution(&pairs, &r_x, &r_z).ok_or(SolverError::Singular {
             system: LinearSystem::Translation,
         })?;
-        // W = C⁻¹ and Y = X⁻¹.
-        let (w, y) = (Transform::new(r_x, t_x), Transform::new(r_z, t_z));
-        Ok(Solution::with_target(y.inverse(), w.inverse()))
+        Ok(Solution::with_target(x, target))
     }
 }

@@ -80,6 +80,7 @@ mod tests {
     use crate::linear::two_family_system;
     use crate::motion::Motion;
     use crate::rotation::rot;
+    use crate::testing::transform;
     use approx::assert_relative_eq;
     use nalgebra::{Vector3, Vector4};
     use proptest::prelude::*;
@@ -195,23 +196,6 @@ mod tests {
         crate::one_equation::align_half_turns(&mut fam).unwrap();
         let got = solve(&fam).unwrap();
         assert_relative_eq!(got.to_matrix(), x.to_matrix(), epsilon = 1e-12);
-    }
-
-    fn unit() -> impl Strategy<Value = Vector3<f64>> {
-        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
-            .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.01)
-            .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
-    }
-
-    fn transform() -> impl Strategy<Value = Transform> {
-        (
-            unit(),
-            0.0..std::f64::consts::PI,
-            -1.0..1.0f64,
-            -1.0..1.0f64,
-            -1.0..1.0f64,
-        )
-            .prop_map(|(k, a, x, y, z)| Transform::new(rot(&k, a), Vector3::new(x, y, z)))
     }
 
     proptest! {
