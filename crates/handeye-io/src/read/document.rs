@@ -1,7 +1,7 @@
 //! JSON and YAML station files: a list of objects keyed like the CSV columns, or that list under
 //! `stations`. A station's line is where its object starts.
 
-use super::{StationFile, finite};
+use super::station_file::{StationFile, finite};
 use crate::error::{Document, InputError, Reason};
 use crate::layout::Layout;
 use handeye::{PoseSide, Station};

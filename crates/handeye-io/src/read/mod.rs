@@ -3,143 +3,19 @@
 //! column. Every error names the file and line.
 
 mod document;
+mod source;
+mod station_file;
 mod table;
 
 pub use document::{parse_json, parse_yaml};
+pub use source::{StationSource, read_stations};
+pub use station_file::{Join, StationFile};
 pub use table::{parse_csv, read_joined};
-
-use crate::error::{InputError, Reason};
-use crate::layout::Layout;
-use handeye::{HandEyeError, Station};
-use std::path::{Path, PathBuf};
-
-/// Stations read from a file, with the line each came from.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StationFile {
-    /// The file as the user named it.
-    pub file: String,
-    /// The stations, in file order.
-    pub stations: Vec<Station>,
-    /// The 1-based line of each station.
-    pub lines: Vec<usize>,
-    /// The last line of the file that holds data (for errors about the whole file).
-    pub last_line: usize,
-}
-
-impl StationFile {
-    fn empty(file: &str, last_line: usize) -> Self {
-        Self {
-            file: file.to_string(),
-            stations: vec![],
-            lines: vec![],
-            last_line,
-        }
-    }
-
-    /// A calibration's refusal, located: a bad pose at its station's line, too few stations at the
-    /// last line, anything else at the file.
-    pub fn locate(&self, error: HandEyeError) -> InputError {
-        match error {
-            HandEyeError::NonFinite { station, side } | HandEyeError::InvalidRotation { station, side, .. } => {
-                InputError {
-                    file: self.file.clone(),
-                    line: self.lines.get(station).copied(),
-                    side: Some(side),
-                    reason: Reason::Calibration(error),
-                }
-            }
-            HandEyeError::TooFewStations { got, need } => {
-                InputError::new(&self.file, Some(self.last_line), Reason::TooFewStations { got, need })
-            }
-            other => InputError::new(&self.file, None, Reason::Calibration(other)),
-        }
-    }
-}
-
-/// How the rows of separate robot and sensor files belong together.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum Join {
-    /// Row k of one with row k of the other.
-    Row,
-    /// Rows with the same value in this column, present in both files.
-    Column(String),
-}
-
-/// Where stations come from and how their columns are written.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StationSource {
-    /// The station file, or the robot file when there is a sensor file.
-    pub file: PathBuf,
-    /// How the columns are written.
-    pub layout: Layout,
-    /// Sensor poses from this CSV file instead; `file` then holds the robot poses.
-    pub sensor_file: Option<PathBuf>,
-    /// How robot and sensor rows pair up when they are in two files.
-    pub join: Join,
-}
-
-impl StationSource {
-    /// The core layout from one file.
-    pub fn file(file: impl Into<PathBuf>) -> Self {
-        Self {
-            file: file.into(),
-            layout: Layout::CORE,
-            sensor_file: None,
-            join: Join::Row,
-        }
-    }
-
-    /// Reads the stations.
-    pub fn read(&self) -> Result<StationFile, InputError> {
-        match &self.sensor_file {
-            Some(sensor) => read_joined(&self.file, sensor, &self.layout, &self.join),
-            None => read_stations(&self.file, &self.layout),
-        }
-    }
-}
-
-/// The text of a file, or the error that says why not.
-fn read_text(path: &Path) -> Result<(String, String), InputError> {
-    let file = path.display().to_string();
-    match std::fs::read_to_string(path) {
-        Ok(text) => Ok((file, text)),
-        Err(e) => Err(InputError::new(file, None, Reason::CannotRead { error: e.to_string() })),
-    }
-}
-
-/// Reads a station file: `.json`, `.yaml` or `.yml` by its extension, CSV otherwise.
-pub fn read_stations(path: &Path, layout: &Layout) -> Result<StationFile, InputError> {
-    let (file, text) = read_text(path)?;
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default();
-    match ext.as_str() {
-        "yaml" | "yml" => parse_yaml(&file, &text, layout),
-        "json" => parse_json(&file, &text, layout),
-        _ => parse_csv(&file, &text, layout),
-    }
-}
-
-/// A field's number: finite, or the reason it is not.
-fn finite(text: &str, column: &str) -> Result<f64, Reason> {
-    match text.trim().parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        Ok(_) => Err(Reason::NotFinite {
-            column: column.to_string(),
-            text: text.to_string(),
-        }),
-        Err(_) => Err(Reason::NotANumber {
-            column: column.to_string(),
-            text: text.to_string(),
-        }),
-    }
-}
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{Layout, Reason};
     use nalgebra::Vector3;
 
     const HEADER: &str = "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";

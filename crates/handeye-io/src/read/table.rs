@@ -1,7 +1,7 @@
 //! CSV station files: a header naming the columns (any order, extra columns ignored), one station per
 //! row, `#` comment lines; and robot and sensor poses in two such files.
 
-use super::{StationFile, finite, read_text};
+use super::station_file::{Join, StationFile, finite, read_text};
 use crate::error::{InputError, Reason};
 use crate::layout::Layout;
 use handeye::PoseSide;
@@ -165,12 +165,7 @@ pub fn parse_csv(file: &str, text: &str, layout: &Layout) -> Result<StationFile,
 
 /// Reads robot poses and sensor poses from two CSV files and joins them into stations. Errors name
 /// the file and line they are in; station lines are the robot file's.
-pub fn read_joined(
-    robot: &Path,
-    sensor: &Path,
-    layout: &Layout,
-    join: &super::Join,
-) -> Result<StationFile, InputError> {
+pub fn read_joined(robot: &Path, sensor: &Path, layout: &Layout, join: &Join) -> Result<StationFile, InputError> {
     let read = |p: &Path| read_text(p).and_then(|(file, text)| Table::read(&file, &text));
     let (rt, st) = (read(robot)?, read(sensor)?);
     let (robot_cols, sensor_cols) = (layout.robot_columns(), layout.sensor_columns());
@@ -179,7 +174,7 @@ pub fn read_joined(
     rt.check_shape()?;
     st.check_shape()?;
     let pairs: Vec<(usize, usize)> = match join {
-        super::Join::Row => {
+        Join::Row => {
             if rt.rows.len() != st.rows.len() {
                 return Err(st.err(
                     Some(st.last_line()),
@@ -192,7 +187,7 @@ pub fn read_joined(
             }
             (0..rt.rows.len()).map(|k| (k, k)).collect()
         }
-        super::Join::Column(name) => {
+        Join::Column(name) => {
             let (rc, sc) = (rt.column(name)?, st.column(name)?);
             let duplicate = |t: &Table, line: usize, id: &str| {
                 t.err(

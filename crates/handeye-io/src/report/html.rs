@@ -2,7 +2,7 @@
 //! result and its uncertainty, per-station residual bars with outliers marked, the motion rotation
 //! axes (their spread is Theorem 4's uniqueness condition), the methods side by side, and the diagnosis.
 
-use super::{CheckReport, Comparison, Outcome, Report, TransformReport, UncertaintyReport};
+use super::model::{CheckReport, Comparison, Outcome, Report, TransformReport, UncertaintyReport};
 use std::fmt::Write;
 
 fn esc(s: &str) -> String {

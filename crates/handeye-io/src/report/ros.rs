@@ -1,7 +1,7 @@
 //! Outputs to paste into ROS: a ROS 2 `static_transform_publisher` command and launch snippet, and a
 //! URDF fixed joint, both publishing X between two named frames.
 
-use super::Report;
+use super::model::Report;
 use nalgebra::Matrix3;
 
 /// Frame names for the ROS outputs.

@@ -1,6 +1,6 @@
 //! Reports for a person: the same facts as the JSON.
 
-use super::{CheckReport, Comparison, Outcome, Report, TransformReport};
+use super::model::{CheckReport, Comparison, Outcome, Report, TransformReport};
 use handeye::{Setup, Verdict};
 use std::fmt::Write;
 

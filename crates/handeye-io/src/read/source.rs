@@ -1,0 +1,55 @@
+//! Where stations come from: one file read by its extension, or two joined.
+
+use super::document::{parse_json, parse_yaml};
+use super::station_file::{Join, StationFile, read_text};
+use super::table::{parse_csv, read_joined};
+use crate::error::InputError;
+use crate::layout::Layout;
+use std::path::{Path, PathBuf};
+
+/// Where stations come from and how their columns are written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StationSource {
+    /// The station file, or the robot file when there is a sensor file.
+    pub file: PathBuf,
+    /// How the columns are written.
+    pub layout: Layout,
+    /// Sensor poses from this CSV file instead; `file` then holds the robot poses.
+    pub sensor_file: Option<PathBuf>,
+    /// How robot and sensor rows pair up when they are in two files.
+    pub join: Join,
+}
+
+impl StationSource {
+    /// The core layout from one file.
+    pub fn file(file: impl Into<PathBuf>) -> Self {
+        Self {
+            file: file.into(),
+            layout: Layout::CORE,
+            sensor_file: None,
+            join: Join::Row,
+        }
+    }
+
+    /// Reads the stations.
+    pub fn read(&self) -> Result<StationFile, InputError> {
+        match &self.sensor_file {
+            Some(sensor) => read_joined(&self.file, sensor, &self.layout, &self.join),
+            None => read_stations(&self.file, &self.layout),
+        }
+    }
+}
+
+/// Reads a station file: `.json`, `.yaml` or `.yml` by its extension, CSV otherwise.
+pub fn read_stations(path: &Path, layout: &Layout) -> Result<StationFile, InputError> {
+    let (file, text) = read_text(path)?;
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    match ext.as_str() {
+        "yaml" | "yml" => parse_yaml(&file, &text, layout),
+        "json" => parse_json(&file, &text, layout),
+        _ => parse_csv(&file, &text, layout),
+    }
+}

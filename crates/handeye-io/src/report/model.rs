@@ -1,0 +1,589 @@
+//! The report model: what a calibration, a comparison of methods, a diagnosis or a simulation's truth
+//! says, in display units, with every warning and finding phrased.
+
+use super::phrases;
+use handeye::{
+    Calibration, Diagnosis, FitStatus, Frame, Method, MethodResult, MotionCheck, Setup, Simulation, SimulationConfig,
+    StationResidual, Transform, Verdict, WarningKind,
+};
+use serde::{Serialize, Serializer};
+
+/// At most this many motions are listed one by one in a report; beyond it, the worst ones.
+pub const MOTIONS_LISTED: usize = 1000;
+
+/// The core's enums as reports spell them.
+pub(super) trait Named {
+    fn name(&self) -> &'static str;
+}
+
+macro_rules! named {
+    ($($t:ty),*) => {$(
+        impl Named for $t {
+            fn name(&self) -> &'static str {
+                <$t>::name(*self)
+            }
+        }
+    )*};
+}
+named!(
+    Setup,
+    Method,
+    WarningKind,
+    handeye::FindingKind,
+    handeye::Severity,
+    Verdict,
+    FitStatus,
+    Frame
+);
+
+fn by_name<T: Named, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(value.name())
+}
+
+fn deg(rad: f64) -> f64 {
+    rad.to_degrees()
+}
+
+fn mm(m: f64) -> f64 {
+    m * 1e3
+}
+
+/// A transform as the contract shapes it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TransformReport {
+    /// `a_T_b`: `gripper_T_sensor`, `base_T_sensor`, `base_T_target` or `gripper_T_target`.
+    pub name: &'static str,
+    /// 4×4, row-major, metres.
+    pub matrix: [[f64; 4]; 4],
+    /// [x, y, z], metres.
+    pub translation: [f64; 3],
+    /// The rotation as a unit quaternion with w ≥ 0.
+    pub quaternion: QuaternionReport,
+}
+
+/// A unit quaternion, w ≥ 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct QuaternionReport {
+    /// Scalar part.
+    pub w: f64,
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+}
+
+impl TransformReport {
+    /// The report of transform `t` named `name`.
+    pub fn new(name: &'static str, t: &Transform) -> Self {
+        let m = t.to_matrix();
+        let [w, x, y, z] = t.quaternion_wxyz();
+        Self {
+            name,
+            matrix: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
+            translation: [t.translation.x, t.translation.y, t.translation.z],
+            quaternion: QuaternionReport { w, x, y, z },
+        }
+    }
+
+    /// The transform again (the matrix holds its entries exactly).
+    pub fn transform(&self) -> Transform {
+        Transform::from_matrix(&nalgebra::Matrix4::from_fn(|i, j| self.matrix[i][j]))
+    }
+}
+
+/// X's covariance, in display units.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UncertaintyReport {
+    /// 1σ along the parent frame's x, y, z, millimetres.
+    pub translation_mm_1sigma: [f64; 3],
+    /// 1σ about the parent frame's x, y, z, degrees.
+    pub rotation_deg_1sigma: [f64; 3],
+    /// 6×6, order [`UncertaintyReport::covariance_order`], rad and m.
+    pub covariance: [[f64; 6]; 6],
+    /// The order of the covariance's rows and columns.
+    pub covariance_order: [&'static str; 6],
+    /// The covariance's units and conventions, in words.
+    pub covariance_units: &'static str,
+}
+
+/// The noise the `ml` fit used, σ per axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct NoiseReport {
+    /// Sensor rotation, degrees.
+    pub sensor_rot_deg: f64,
+    /// Sensor translation, millimetres.
+    pub sensor_trans_mm: f64,
+    /// Robot rotation, degrees.
+    pub robot_rot_deg: f64,
+    /// Robot translation, millimetres.
+    pub robot_trans_mm: f64,
+    /// Whether the sensor noise was estimated from the residuals.
+    pub estimated: bool,
+}
+
+/// One station's residual.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StationReport {
+    /// 1-based station (data row) number.
+    pub station: usize,
+    /// Degrees.
+    pub rotation_deg: f64,
+    /// Millimetres.
+    pub translation_mm: f64,
+}
+
+impl From<&StationResidual> for StationReport {
+    fn from(r: &StationResidual) -> Self {
+        Self {
+            station: r.station + 1,
+            rotation_deg: deg(r.rotation),
+            translation_mm: mm(r.translation),
+        }
+    }
+}
+
+/// Theorem 4's measure.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct UniquenessReport {
+    /// The largest angle between two motion rotation axes, as lines, degrees.
+    pub largest_axis_angle_deg: f64,
+    /// det(C′ᵀC′) of eq. 4.13 for that pair: 0 not unique, 12 perpendicular.
+    pub det_ctc: f64,
+    /// The two motions, as 1-based (from, to) stations.
+    pub best_pair: [[usize; 2]; 2],
+}
+
+/// A warning, phrased.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WarningReport {
+    /// What it is about.
+    #[serde(serialize_with = "by_name")]
+    pub kind: WarningKind,
+    /// For a person.
+    pub message: String,
+}
+
+/// One motion's solvability.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MotionReport {
+    /// 1-based (from, to) stations.
+    pub stations: [usize; 2],
+    /// θ_A, degrees.
+    pub robot_angle_deg: f64,
+    /// θ_B, degrees.
+    pub sensor_angle_deg: f64,
+    /// θ_A − θ_B, degrees (Lemma 4).
+    pub angle_mismatch_deg: f64,
+    /// k_A · P_A − k_B · P_B, millimetres.
+    pub axial_mismatch_mm: f64,
+}
+
+/// The checks of every motion that need no X.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolvabilityReport {
+    /// Degrees.
+    pub rms_angle_mismatch_deg: f64,
+    /// Degrees.
+    pub max_angle_mismatch_deg: f64,
+    /// Millimetres.
+    pub rms_axial_mismatch_mm: f64,
+    /// Millimetres.
+    pub max_axial_mismatch_mm: f64,
+    /// False when only the worst [`MOTIONS_LISTED`] are listed.
+    pub all_motions_listed: bool,
+    /// The motions listed.
+    pub motions: Vec<MotionReport>,
+}
+
+/// How the `ml` method's final fit ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FitReport {
+    /// `converged`, `iteration-limit` or `step-limit`.
+    #[serde(serialize_with = "by_name")]
+    pub status: FitStatus,
+    /// Levenberg–Marquardt iterations.
+    pub iterations: usize,
+}
+
+/// What was checked and noticed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DiagnosticsReport {
+    /// Theorem 4.
+    pub uniqueness: UniquenessReport,
+    /// Motions left out for rotating too little.
+    pub motions_left_out_small_rotation: usize,
+    /// What the method did of its own, phrased.
+    pub method_notes: Vec<String>,
+    /// Whether every pair of stations was formed into a motion.
+    pub all_pairs: bool,
+    /// What the user should know.
+    pub warnings: Vec<WarningReport>,
+    /// Lemma 4 and the axial translation per motion.
+    pub solvability: SolvabilityReport,
+    /// `ml` only: how its fit ended.
+    pub fit: Option<FitReport>,
+}
+
+/// The stations' agreement with the answer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResidualsReport {
+    /// Degrees.
+    pub rms_rotation_deg: f64,
+    /// Millimetres.
+    pub rms_translation_mm: f64,
+    /// Every station, in the order given.
+    pub stations: Vec<StationReport>,
+}
+
+/// The report of one calibration: `handeye solve --format json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// The setup solved for.
+    #[serde(serialize_with = "by_name")]
+    pub setup: Setup,
+    /// The method.
+    #[serde(serialize_with = "by_name")]
+    pub method: Method,
+    /// Stations given.
+    pub stations: usize,
+    /// Motions that went into the answer.
+    pub motions_used: usize,
+    /// X.
+    pub transform: TransformReport,
+    /// The other constant.
+    pub target: TransformReport,
+    /// `ml` only.
+    pub uncertainty: Option<UncertaintyReport>,
+    /// `ml` only.
+    pub noise: Option<NoiseReport>,
+    /// Stations left out as outliers (`ml`), with their residuals.
+    pub outliers: Vec<StationReport>,
+    /// Checks and warnings.
+    pub diagnostics: DiagnosticsReport,
+    /// Per-station residuals.
+    pub residuals: ResidualsReport,
+    /// The rotation axis k_A of every motion used (for plotting; not in the JSON).
+    #[serde(skip)]
+    pub motion_axes: Vec<[f64; 3]>,
+}
+
+fn severity(c: &MotionCheck) -> f64 {
+    // A degree of angle mismatch weighs like 10 mm along the axis: both are gross on real data.
+    c.solvability.angle_mismatch.abs().to_degrees() + c.solvability.axial_mismatch.abs() * 100.0
+}
+
+fn rms_max(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+    let n = values.clone().count().max(1) as f64;
+    let rms = (values.clone().map(|v| v * v).sum::<f64>() / n).sqrt();
+    (rms, values.map(f64::abs).fold(0.0, f64::max))
+}
+
+fn solvability(cal: &Calibration) -> SolvabilityReport {
+    let mut listed: Vec<&MotionCheck> = cal.motion_checks.iter().collect();
+    if listed.len() > MOTIONS_LISTED {
+        listed.sort_by(|a, b| severity(b).total_cmp(&severity(a)));
+        listed.truncate(MOTIONS_LISTED);
+    }
+    let (rms_angle, max_angle) = rms_max(cal.motion_checks.iter().map(|c| deg(c.solvability.angle_mismatch)));
+    let (rms_axial, max_axial) = rms_max(cal.motion_checks.iter().map(|c| mm(c.solvability.axial_mismatch)));
+    SolvabilityReport {
+        rms_angle_mismatch_deg: rms_angle,
+        max_angle_mismatch_deg: max_angle,
+        rms_axial_mismatch_mm: rms_axial,
+        max_axial_mismatch_mm: max_axial,
+        all_motions_listed: listed.len() == cal.motion_checks.len(),
+        motions: listed
+            .iter()
+            .map(|c| MotionReport {
+                stations: [c.from + 1, c.to + 1],
+                robot_angle_deg: deg(c.angle_a),
+                sensor_angle_deg: deg(c.angle_b),
+                angle_mismatch_deg: deg(c.solvability.angle_mismatch),
+                axial_mismatch_mm: mm(c.solvability.axial_mismatch),
+            })
+            .collect(),
+    }
+}
+
+impl Report {
+    /// The report of a calibration.
+    pub fn new(cal: &Calibration) -> Self {
+        let r = cal.refinement.as_ref();
+        let uncertainty = r.and_then(|r| r.uncertainty).map(|u| UncertaintyReport {
+            translation_mm_1sigma: std::array::from_fn(|i| mm(u.translation_1sigma[i])),
+            rotation_deg_1sigma: std::array::from_fn(|i| deg(u.rotation_1sigma[i])),
+            covariance: std::array::from_fn(|i| std::array::from_fn(|j| u.covariance[(i, j)])),
+            covariance_order: ["rot_x", "rot_y", "rot_z", "t_x", "t_y", "t_z"],
+            covariance_units: "rad and m (rad², rad·m, m²); small rotation δ with R_true = exp([δ]×) R_est and \
+                               translation offset, both in the parent frame's axes",
+        });
+        let noise = r.map(|r| NoiseReport {
+            sensor_rot_deg: deg(r.noise.sensor_rot),
+            sensor_trans_mm: mm(r.noise.sensor_trans),
+            robot_rot_deg: deg(r.noise.robot_rot),
+            robot_trans_mm: mm(r.noise.robot_trans),
+            estimated: r.noise_estimated,
+        });
+        let outliers = r.map_or(vec![], |r| {
+            r.outliers
+                .iter()
+                .filter_map(|&i| cal.residuals.stations.get(i))
+                .map(StationReport::from)
+                .collect()
+        });
+        let (i, j) = cal.uniqueness.best_pair;
+        let rows = |k: usize| cal.motion_checks.get(k).map_or([0, 0], |c| [c.from + 1, c.to + 1]);
+        Self {
+            setup: cal.setup,
+            method: cal.method,
+            stations: cal.stations,
+            motions_used: cal.motions_used,
+            transform: TransformReport::new(cal.setup.transform_name(), &cal.transform),
+            target: TransformReport::new(cal.setup.target_name(), &cal.target),
+            uncertainty,
+            noise,
+            outliers,
+            diagnostics: DiagnosticsReport {
+                uniqueness: UniquenessReport {
+                    largest_axis_angle_deg: deg(cal.uniqueness.largest_axis_angle),
+                    det_ctc: cal.uniqueness.det_ctc,
+                    best_pair: [rows(i), rows(j)],
+                },
+                motions_left_out_small_rotation: cal.motions_left_out,
+                method_notes: cal.method_notes.iter().map(phrases::note).collect(),
+                all_pairs: cal.all_pairs,
+                warnings: cal
+                    .warnings
+                    .iter()
+                    .map(|w| WarningReport {
+                        kind: w.kind(),
+                        message: phrases::warning(w),
+                    })
+                    .collect(),
+                solvability: solvability(cal),
+                fit: r.map(|r| FitReport {
+                    status: r.status,
+                    iterations: r.iterations,
+                }),
+            },
+            residuals: ResidualsReport {
+                rms_rotation_deg: deg(cal.residuals.rms_rotation),
+                rms_translation_mm: mm(cal.residuals.rms_translation),
+                stations: cal.residuals.stations.iter().map(StationReport::from).collect(),
+            },
+            motion_axes: cal.motion_checks.iter().map(|c| c.axis_a.into()).collect(),
+        }
+    }
+
+    /// Whether a 1-based station was left out as an outlier.
+    pub fn is_outlier(&self, station: usize) -> bool {
+        self.outliers.iter().any(|o| o.station == station)
+    }
+}
+
+/// One method's outcome in a comparison: its report, or why it failed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Outcome {
+    /// It solved.
+    Solved(Box<Report>),
+    /// It could not.
+    Failed {
+        /// The method.
+        #[serde(serialize_with = "by_name")]
+        method: Method,
+        /// Why.
+        error: String,
+    },
+}
+
+/// How far a method's X is from the first method's that solved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Distance {
+    /// Rotation angle between the two, degrees.
+    pub rotation_deg: f64,
+    /// Translation between the two, millimetres.
+    pub translation_mm: f64,
+}
+
+/// `--method all`: every method's outcome in [`Method::ALL`] order; the JSON is the array of outcomes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct Comparison {
+    /// One per method.
+    pub outcomes: Vec<Outcome>,
+    /// For each outcome, its distance from the first method that solved (`None` for failures).
+    #[serde(skip)]
+    pub from_first: Vec<Option<Distance>>,
+}
+
+impl Comparison {
+    /// The comparison of the rows `calibrate_all` returns.
+    pub fn new(rows: &[MethodResult]) -> Self {
+        let first = rows.iter().find_map(|(_, r)| r.as_ref().ok());
+        Self {
+            outcomes: rows
+                .iter()
+                .map(|(method, r)| match r {
+                    Ok(cal) => Outcome::Solved(Box::new(Report::new(cal))),
+                    Err(e) => Outcome::Failed {
+                        method: *method,
+                        error: e.to_string(),
+                    },
+                })
+                .collect(),
+            from_first: rows
+                .iter()
+                .map(|(_, r)| {
+                    let (f, c) = (first?, r.as_ref().ok()?);
+                    Some(Distance {
+                        rotation_deg: deg(f.transform.rotation_distance(&c.transform)),
+                        translation_mm: mm(f.transform.translation_distance(&c.transform)),
+                    })
+                })
+                .collect(),
+        }
+    }
+
+    /// The first method that solved.
+    pub fn first(&self) -> Option<&Report> {
+        self.outcomes.iter().find_map(|o| match o {
+            Outcome::Solved(r) => Some(r.as_ref()),
+            Outcome::Failed { .. } => None,
+        })
+    }
+}
+
+/// One finding of `check`, phrased.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FindingReport {
+    /// What it is about.
+    #[serde(serialize_with = "by_name")]
+    pub kind: handeye::FindingKind,
+    /// 1-based stations concerned (empty: all).
+    pub stations: Vec<usize>,
+    /// For a person.
+    pub message: String,
+    /// `warning` or `fail`.
+    #[serde(serialize_with = "by_name")]
+    pub severity: handeye::Severity,
+}
+
+/// The next station worth recording.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NextMotion {
+    /// The rotation axis the motions cover least (unit).
+    pub axis: [f64; 3],
+    /// The frame it is in.
+    #[serde(serialize_with = "by_name")]
+    pub frame: Frame,
+    /// For a person.
+    pub message: String,
+}
+
+/// `handeye check`'s report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckReport {
+    /// `ok`, `warning` or `fail`.
+    #[serde(serialize_with = "by_name")]
+    pub verdict: Verdict,
+    /// Everything found.
+    pub findings: Vec<FindingReport>,
+    /// When the verdict is not ok.
+    pub next_motion: Option<NextMotion>,
+}
+
+impl CheckReport {
+    /// The report of a diagnosis for a setup.
+    pub fn new(d: &Diagnosis, setup: Setup) -> Self {
+        let verdict = d.verdict();
+        let frame = setup.motion_frame();
+        Self {
+            verdict,
+            findings: d
+                .findings
+                .iter()
+                .map(|f| FindingReport {
+                    kind: f.kind(),
+                    stations: f.stations().iter().map(|i| i + 1).collect(),
+                    message: phrases::finding(f),
+                    severity: f.severity(),
+                })
+                .collect(),
+            next_motion: d.next_axis.filter(|_| verdict != Verdict::Ok).map(|k| NextMotion {
+                axis: [k.x, k.y, k.z],
+                frame,
+                message: phrases::next_motion(&k, frame),
+            }),
+        }
+    }
+}
+
+/// The truth of a simulated run, as `handeye simulate --truth` writes it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TruthReport {
+    /// The setup.
+    #[serde(serialize_with = "by_name")]
+    pub setup: Setup,
+    /// Stations simulated.
+    pub stations: usize,
+    /// The random seed.
+    pub seed: u64,
+    /// σ per axis, degrees.
+    pub sensor_rot_noise_deg: f64,
+    /// σ per axis, millimetres.
+    pub sensor_trans_noise_mm: f64,
+    /// σ per axis, degrees.
+    pub robot_rot_noise_deg: f64,
+    /// σ per axis, millimetres.
+    pub robot_trans_noise_mm: f64,
+    /// 1-based stations whose sensor pose was corrupted.
+    pub outliers: Vec<usize>,
+    /// The true X.
+    pub transform: TransformReport,
+    /// The true second constant.
+    pub target: TransformReport,
+}
+
+impl TruthReport {
+    /// The truth of a simulation made from `config`.
+    pub fn new(config: &SimulationConfig, sim: &Simulation) -> Self {
+        Self {
+            setup: config.setup,
+            stations: config.stations,
+            seed: config.seed,
+            sensor_rot_noise_deg: config.sensor_rot_noise_deg,
+            sensor_trans_noise_mm: config.sensor_trans_noise_mm,
+            robot_rot_noise_deg: config.robot_rot_noise_deg,
+            robot_trans_noise_mm: config.robot_trans_noise_mm,
+            outliers: sim.outliers.iter().map(|i| i + 1).collect(),
+            transform: TransformReport::new(config.setup.transform_name(), &sim.transform),
+            target: TransformReport::new(config.setup.target_name(), &sim.target),
+        }
+    }
+}
+
+/// A report that could not be put into words of a format.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FormatError {
+    /// JSON.
+    #[error("formatting the JSON report: {0}")]
+    Json(#[from] serde_json::Error),
+    /// YAML.
+    #[error("formatting the YAML report: {0}")]
+    Yaml(#[from] yaml_serde::Error),
+}
+
+/// A report as pretty JSON, with a final newline.
+pub fn to_json<T: Serialize>(report: &T) -> Result<String, FormatError> {
+    Ok(serde_json::to_string_pretty(report)? + "\n")
+}
+
+/// A report as YAML: the JSON's keys and values.
+pub fn to_yaml<T: Serialize>(report: &T) -> Result<String, FormatError> {
+    // Through JSON's value, so that YAML says exactly what the JSON says (non-finite numbers as null).
+    Ok(yaml_serde::to_string(&serde_json::to_value(report)?)?)
+}
