@@ -50,6 +50,7 @@ const IO: &[(&str, u32)] = &[
     ("read::source", 4),
     ("read", 5),
     ("write", 2),
+    ("report::units", 1),
     ("report::phrases", 2),
     ("report::model", 3),
     ("report::text", 4),

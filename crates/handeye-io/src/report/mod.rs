@@ -1,13 +1,15 @@
 //! The one report model ([`model`]): what a calibration, a comparison of methods, a diagnosis or a
 //! simulation's truth says, in display units (degrees, millimetres, 1-based station numbers), with every
 //! warning and finding phrased ([`phrases`]). JSON and YAML are its serde form; the text, ROS 2, URDF
-//! and HTML writers read the same structs. All unit conversions happen in the model, once.
+//! and HTML writers read the same structs. Units are converted in one place ([`units`]), by the model
+//! and the phrases, never by a writer.
 
 mod html;
 mod model;
 mod phrases;
 mod ros;
 mod text;
+mod units;
 
 pub use html::html_page;
 pub use model::*;

@@ -2,6 +2,7 @@
 //! says, in display units, with every warning and finding phrased.
 
 use super::phrases;
+use super::units::{deg, mm};
 use handeye::{
     Calibration, Diagnosis, FitStatus, Frame, Method, MethodResult, MotionCheck, Setup, Simulation, SimulationConfig,
     StationResidual, Transform, Verdict, WarningKind,
@@ -38,14 +39,6 @@ named!(
 
 fn by_name<T: Named, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(value.name())
-}
-
-fn deg(rad: f64) -> f64 {
-    rad.to_degrees()
-}
-
-fn mm(m: f64) -> f64 {
-    m * 1e3
 }
 
 /// A transform as the contract shapes it.

@@ -4,6 +4,8 @@
 use handeye::{Finding, Frame, MethodNote, Mistake, NEAR_PARALLEL_AXES_DEG, PoseSide, Setup, Warning};
 use nalgebra::Vector3;
 
+use super::units::{deg, mm};
+
 /// A calibration warning.
 pub(super) fn warning(w: &Warning) -> String {
     match *w {
@@ -11,7 +13,7 @@ pub(super) fn warning(w: &Warning) -> String {
             "the motion rotation axes are nearly parallel (largest angle between them {:.2}°, below {}°): the \
              rotation about that axis and the translation along it are poorly determined; add stations that rotate \
              the wrist about a perpendicular axis",
-            largest_axis_angle.to_degrees(),
+            deg(largest_axis_angle),
             NEAR_PARALLEL_AXES_DEG
         ),
         Warning::SmallRotationsLeftOut {
@@ -21,7 +23,7 @@ pub(super) fn warning(w: &Warning) -> String {
         } => format!(
             "{left_out} of {formed} motions rotate less than {:.2}° and were left out (their rotation axis is \
              undefined or dominated by noise)",
-            min_angle.to_degrees()
+            deg(min_angle)
         ),
         Warning::AngleMismatch {
             rms,
@@ -31,8 +33,8 @@ pub(super) fn warning(w: &Warning) -> String {
             "robot and sensor rotate by different angles: {:.2}° RMS over the motions, up to {:.2}° between stations \
              {} and {} (they must be equal, Lemma 4): check that each robot pose is paired with the sensor pose \
              taken at the same moment, and that neither pose is inverted",
-            rms.to_degrees(),
-            worst.to_degrees(),
+            deg(rms),
+            deg(worst),
             from + 1,
             to + 1
         ),
@@ -44,8 +46,8 @@ pub(super) fn warning(w: &Warning) -> String {
             "robot and sensor translate by different amounts along the rotation axes: {:.1} mm RMS, up to {:.1} mm \
              between stations {} and {} (they must be equal, eq. 3.9): check that both are in metres, and the \
              pairing of the poses",
-            rms * 1e3,
-            worst * 1e3,
+            mm(rms),
+            mm(worst),
             from + 1,
             to + 1
         ),
@@ -57,10 +59,10 @@ pub(super) fn warning(w: &Warning) -> String {
         } => format!(
             "the stations agree poorly with the {asked} setup ({:.2}° / {:.1} mm RMS residuals) but well with the \
              {fits} setup ({:.2}° / {:.1} mm): is the sensor {}? If so, solve with setup {fits}",
-            asked_residuals.rotation.to_degrees(),
-            asked_residuals.translation * 1e3,
-            fits_residuals.rotation.to_degrees(),
-            fits_residuals.translation * 1e3,
+            deg(asked_residuals.rotation),
+            mm(asked_residuals.translation),
+            deg(fits_residuals.rotation),
+            mm(fits_residuals.translation),
             match fits {
                 Setup::EyeToHand => "fixed, with the target on the gripper",
                 Setup::EyeInHand => "on the gripper, with the target fixed",
@@ -76,7 +78,7 @@ pub(super) fn note(n: &MethodNote) -> String {
         MethodNote::TsaiPreRotated { mounting_angle } => format!(
             "tsai: X rotates by {:.0}°, near the 180° where Tsai's tan(θ/2) parametrisation fails; solved in a sensor \
              frame pre-rotated by the motion-axis estimate",
-            mounting_angle.to_degrees()
+            deg(mounting_angle)
         ),
         _ => format!("{n:?}"),
     }
@@ -119,7 +121,7 @@ pub(super) fn finding(f: &Finding) -> String {
         Finding::NearParallelAxes { largest_axis_angle } => format!(
             "the motion rotation axes are nearly parallel (at most {:.1}° apart): the rotation about them and the \
              translation along them are poorly determined",
-            largest_axis_angle.to_degrees()
+            deg(*largest_axis_angle)
         ),
         Finding::SmallRotations {
             largest_angle,
@@ -129,8 +131,8 @@ pub(super) fn finding(f: &Finding) -> String {
         } => format!(
             "the robot rotates little between stations (at most {:.1}°; {left_out} of {formed} motions below \
              {:.1}°): rotations of 20° to 90° between stations determine X far better",
-            largest_angle.to_degrees(),
-            min_angle.to_degrees()
+            deg(*largest_angle),
+            deg(*min_angle)
         ),
         Finding::Convention {
             mistake: m,
@@ -147,10 +149,10 @@ pub(super) fn finding(f: &Finding) -> String {
             };
             format!(
                 "{what}: read that way the stations agree to {:.3}° / {:.2} mm RMS, as given only to {:.3}° / {:.2} mm",
-                read_so.rotation.to_degrees(),
-                read_so.translation * 1e3,
-                as_given.rotation.to_degrees(),
-                as_given.translation * 1e3
+                deg(read_so.rotation),
+                mm(read_so.translation),
+                deg(as_given.rotation),
+                mm(as_given.translation)
             )
         }
         Finding::OutlierStations { stations } => {
