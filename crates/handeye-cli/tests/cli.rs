@@ -477,20 +477,7 @@ fn method_all_compares_every_method() {
         .iter()
         .map(|r| r["method"].as_str().unwrap())
         .collect();
-    assert_eq!(
-        names,
-        [
-            "ml",
-            "shiu-ahmad",
-            "tsai",
-            "park",
-            "horaud",
-            "andreff",
-            "daniilidis",
-            "shah",
-            "li"
-        ]
-    );
+    assert_eq!(names, common::METHODS);
     for r in all.as_array().unwrap() {
         assert!(
             (matrix(&r["transform"]) - matrix(&truth["transform"])).abs().max() < 1e-9,

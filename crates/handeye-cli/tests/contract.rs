@@ -3,25 +3,16 @@
 //! to 1e-12, relative to their size when above 1), everything else byte for byte, with the same exit
 //! status and stderr.
 
+mod common;
+
 use assert_cmd::Command;
+use common::METHODS;
 use serde_json::Value;
 use std::path::PathBuf;
 
 /// Keys a build may print that the recorded release did not (dotted paths below the report's root):
 /// additions to the contract, never renames.
 const ADDED_KEYS: &[&str] = &["diagnostics.fit"];
-
-const METHODS: [&str; 9] = [
-    "ml",
-    "shiu-ahmad",
-    "tsai",
-    "park",
-    "horaud",
-    "andreff",
-    "daniilidis",
-    "shah",
-    "li",
-];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")

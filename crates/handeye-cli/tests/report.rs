@@ -1,6 +1,8 @@
 //! `handeye report`: one self-contained HTML page, checked as text and, where Debian's chromium is
 //! installed (`.ci/run` installs it), rendered headless without console errors.
 
+mod common;
+
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
@@ -43,17 +45,7 @@ fn the_page_is_self_contained_and_complete() {
         assert!(!page.contains(banned), "found {banned}");
     }
     // Every method has a row; the outliers the default method found are the red bars (two plots).
-    for m in [
-        "ml",
-        "shiu-ahmad",
-        "tsai",
-        "park",
-        "horaud",
-        "andreff",
-        "daniilidis",
-        "shah",
-        "li",
-    ] {
+    for m in common::METHODS {
         assert!(page.contains(&format!("<tr><th>{m}</th>")), "no row for {m}");
     }
     assert!(page.contains("station 37: ") && page.contains("(outlier)"));
