@@ -1,0 +1,376 @@
+//! Finding the board in a picture, with `calib-targets` (pure Rust, ChESS corners, saddle-point
+//! refinement switched on: about twice as accurate as without), and what this crate adds around it:
+//!
+//! - **The whole board or nothing.** The detector labels a grid of corners; one window of COLS × ROWS
+//!   (or ROWS × COLS) corners must be in it, else the picture is refused. Corners beyond the board (the
+//!   detector sometimes adds one or two under noise, or mislabels one at a border) fall outside that
+//!   window and are dropped. When the best window lacks at most [`MAX_REPAIRED`] corners, each is
+//!   predicted from its neighbours and refined on the picture by the same saddle-point refiner; if the
+//!   refiner does not accept it, the picture is refused.
+//! - **The same label for the same corner in every picture.** The grid is turned into OpenCV's
+//!   labelling: corner k at column k % COLS, row k / COLS, with the square between corners 0, 1, COLS and
+//!   COLS + 1 black (what `cv2.findChessboardCorners` returns on every picture of the OpenCV sample).
+//!   A 180° turn changes that square's colour when COLS + ROWS is odd; when it is even the board is
+//!   symmetric, and the labelling whose corner 0 is nearer the picture's top-left is taken.
+//! - **Consistency.** Each corner is predicted from its eight neighbours by a local homography (local,
+//!   so that lens distortion does not matter); a detection with a corner more than
+//!   [`MAX_LOCAL_RESIDUAL_PX`] from its prediction is refused.
+//! - **Retries.** When the default parameters do not give a whole board, the detector's own sweep of
+//!   three parameter sets, then a 2× upscaled image, are tried.
+
+use crate::homography;
+use crate::target::Target;
+use calib_targets::chessboard::{ChessboardDetection, ChessboardParams};
+use calib_targets::detect as ct;
+use calib_targets::image::{self, GrayImage};
+use chess_corners::{ImageRefiner, UpscaleConfig};
+use nalgebra::Vector2;
+use std::collections::HashMap;
+use std::path::Path;
+use thiserror::Error;
+
+/// A corner this far (pixels) from where its neighbours put it makes a detection unusable.
+pub const MAX_LOCAL_RESIDUAL_PX: f64 = 3.0;
+
+/// At most this many corners of a board the detector missed are filled in.
+pub const MAX_REPAIRED: usize = 2;
+
+/// A grayscale picture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Picture(pub(crate) GrayImage);
+
+/// A picture that could not be read or written.
+#[derive(Debug, Error)]
+#[error("{0}")]
+pub struct PictureError(String);
+
+impl Picture {
+    /// Reads a picture (JPEG, PNG, …) as grey levels.
+    pub fn open(path: &Path) -> Result<Self, PictureError> {
+        let img = image::ImageReader::open(path)
+            .map_err(|e| PictureError(e.to_string()))?
+            .with_guessed_format()
+            .map_err(|e| PictureError(e.to_string()))?
+            .decode()
+            .map_err(|e| PictureError(e.to_string()))?;
+        Ok(Self(img.to_luma8()))
+    }
+
+    /// A picture from grey levels, row by row.
+    pub fn from_gray(width: u32, height: u32, pixels: Vec<u8>) -> Option<Self> {
+        GrayImage::from_raw(width, height, pixels).map(Self)
+    }
+
+    /// Width, pixels.
+    pub fn width(&self) -> u32 {
+        self.0.width()
+    }
+
+    /// Height, pixels.
+    pub fn height(&self) -> u32 {
+        self.0.height()
+    }
+
+    /// The grey level at integer coordinates, 0 outside.
+    pub fn at(&self, x: i64, y: i64) -> u8 {
+        if x < 0 || y < 0 || x >= self.width() as i64 || y >= self.height() as i64 {
+            return 0;
+        }
+        self.0.get_pixel(x as u32, y as u32).0[0]
+    }
+
+    /// Writes the picture as PNG.
+    pub fn save_png(&self, path: &Path) -> Result<(), PictureError> {
+        self.0
+            .save_with_format(path, image::ImageFormat::Png)
+            .map_err(|e| PictureError(e.to_string()))
+    }
+
+    /// Bilinear grey level at sub-pixel coordinates (pixel centres at integers).
+    fn sample(&self, p: &Vector2<f64>) -> f64 {
+        let (x0, y0) = (p.x.floor(), p.y.floor());
+        let (fx, fy) = (p.x - x0, p.y - y0);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let g = |x, y| self.at(x, y) as f64;
+        (1.0 - fy) * ((1.0 - fx) * g(x0, y0) + fx * g(x0 + 1, y0))
+            + fy * ((1.0 - fx) * g(x0, y0 + 1) + fx * g(x0 + 1, y0 + 1))
+    }
+}
+
+/// The board's corners found in one picture, in the target's labelling.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Detection {
+    /// Corner ids ([`Target::object_point`]), ascending.
+    pub ids: Vec<usize>,
+    /// Their pixels.
+    pub pixels: Vec<Vector2<f64>>,
+    /// The largest distance of a corner from where its neighbours put it, pixels.
+    pub worst_local_residual: f64,
+}
+
+/// Why a picture gave no usable board.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum DetectError {
+    /// No grid of corners at all.
+    #[error("no chessboard found")]
+    NoBoard,
+    /// A grid, but not one whole board.
+    #[error("the board is not whole: {found} corners found, the grid holds no complete {cols}×{rows} window")]
+    NotWhole {
+        /// Corners the detector labelled.
+        found: usize,
+        /// Expected corners along x.
+        cols: u32,
+        /// Expected corners along y.
+        rows: u32,
+    },
+    /// Corners that do not lie on a board.
+    #[error("corner {id} is {residual:.1} px from where its neighbours put it (more than {MAX_LOCAL_RESIDUAL_PX} px)")]
+    Inconsistent {
+        /// The worst corner.
+        id: usize,
+        /// Its distance, pixels.
+        residual: f64,
+    },
+}
+
+/// Finds `target` in `picture`.
+pub fn detect(picture: &Picture, target: &Target) -> Result<Detection, DetectError> {
+    let (cols, rows) = target.grid();
+    let base = ct::default_chess_config().with_refiner(ImageRefiner::saddle_point());
+    let validate =
+        |d: &ChessboardDetection| label(picture, d, cols, rows).and_then(|det| check_consistency(det, cols as usize));
+    let mut last = DetectError::NoBoard;
+    if let Ok(d) = ct::detect_chessboard(&picture.0, &base, &ChessboardParams::default()) {
+        match validate(&d) {
+            Ok(det) => return Ok(det),
+            Err(e) => last = e,
+        }
+    }
+    // The retries, the detections with the most corners first: a smaller board elsewhere in the
+    // picture (a monitor showing one) is taken only when nothing larger is a board.
+    let mut found: Vec<ChessboardDetection> = [base, base.with_upscale(UpscaleConfig::Fixed(2))]
+        .iter()
+        .flat_map(|chess| {
+            ChessboardParams::sweep_default()
+                .into_iter()
+                .filter_map(|p| ct::detect_chessboard(&picture.0, chess, &p).ok())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    found.sort_by_key(|d| std::cmp::Reverse(d.corners.len()));
+    for d in &found {
+        match validate(d) {
+            Ok(det) => return Ok(det),
+            Err(e) => last = e,
+        }
+    }
+    Err(last)
+}
+
+/// A corner refined on the picture from a seed, by the detector's saddle-point refiner.
+fn refine_corner(picture: &Picture, seed: &Vector2<f64>) -> Option<Vector2<f64>> {
+    use chess_corners_core::{
+        CornerRefiner, ImageView, RefineContext, RefineStatus, SaddlePointConfig, SaddlePointRefiner,
+    };
+    let view = ImageView::from_u8_slice(picture.width() as usize, picture.height() as usize, picture.0.as_raw())?;
+    let mut refiner = SaddlePointRefiner::new(SaddlePointConfig::default());
+    let r = refiner.refine([seed.x as f32, seed.y as f32], RefineContext::new(Some(view), None));
+    (r.status == RefineStatus::Accepted).then(|| Vector2::new(r.x as f64, r.y as f64))
+}
+
+/// Fills the grid cell `(u, v)` from the local homography of its present neighbours inside the window,
+/// refined on the picture.
+fn repair(
+    picture: &Picture,
+    grid: &HashMap<(i32, i32), Vector2<f64>>,
+    (u, v): (i32, i32),
+    inside: impl Fn(i32, i32) -> bool,
+) -> Option<Vector2<f64>> {
+    let (src, dst): (Vec<Vector2<f64>>, Vec<Vector2<f64>>) = (-1..=1)
+        .flat_map(|du| (-1..=1).map(move |dv| (du, dv)))
+        .filter(|&d| d != (0, 0) && inside(u + d.0, v + d.1))
+        .filter_map(|(du, dv)| {
+            grid.get(&(u + du, v + dv))
+                .map(|p| (Vector2::new(du as f64, dv as f64), *p))
+        })
+        .unzip();
+    let h = homography::fit(&src, &dst)?;
+    refine_corner(picture, &homography::apply(&h, &Vector2::zeros()))
+}
+
+/// A rotation of the detector's grid (a right, b down) onto the board's (col, row).
+#[derive(Debug, Clone, Copy)]
+enum Turn {
+    None,
+    Quarter,
+    Half,
+    ThreeQuarters,
+}
+
+impl Turn {
+    /// (col, row) of grid cell (a, b) on a board of `c` × `r` corners.
+    fn apply(self, a: i32, b: i32, c: i32, r: i32) -> (i32, i32) {
+        match self {
+            Turn::None => (a, b),
+            Turn::Half => (c - 1 - a, r - 1 - b),
+            Turn::Quarter => (b, r - 1 - a),
+            Turn::ThreeQuarters => (c - 1 - b, a),
+        }
+    }
+}
+
+/// The detection's corners in OpenCV's labelling (module notes).
+fn label(picture: &Picture, d: &ChessboardDetection, cols: u32, rows: u32) -> Result<Detection, DetectError> {
+    let grid: HashMap<(i32, i32), Vector2<f64>> = d
+        .corners
+        .iter()
+        .map(|c| {
+            (
+                (c.grid.u, c.grid.v),
+                Vector2::new(c.position.x as f64, c.position.y as f64),
+            )
+        })
+        .collect();
+    let not_whole = DetectError::NotWhole {
+        found: grid.len(),
+        cols,
+        rows,
+    };
+    let (umin, umax) = grid
+        .keys()
+        .map(|k| k.0)
+        .fold((i32::MAX, i32::MIN), |(a, b), u| (a.min(u), b.max(u)));
+    let (vmin, vmax) = grid
+        .keys()
+        .map(|k| k.1)
+        .fold((i32::MAX, i32::MIN), |(a, b), v| (a.min(v), b.max(v)));
+    let (c, r) = (cols as i32, rows as i32);
+    let shapes: &[(i32, i32)] = if c == r { &[(c, r)] } else { &[(c, r), (r, c)] };
+    // Every window of the board's shape, with how many of its corners are there.
+    let mut windows = vec![];
+    for &(w, h) in shapes {
+        for u0 in umin..=umax - w + 1 {
+            for v0 in vmin..=vmax - h + 1 {
+                let present = (0..w)
+                    .flat_map(|a| (0..h).map(move |b| (a, b)))
+                    .filter(|&(a, b)| grid.contains_key(&(u0 + a, v0 + b)))
+                    .count();
+                windows.push((present, (u0, v0, w, h)));
+            }
+        }
+    }
+    let most = windows.iter().map(|w| w.0).max().unwrap_or(0);
+    let best: Vec<_> = windows.iter().filter(|w| w.0 == most).map(|w| w.1).collect();
+    let [(u0, v0, w, h)] = best[..] else {
+        return Err(not_whole);
+    };
+    if most + MAX_REPAIRED < (w * h) as usize {
+        return Err(not_whole);
+    }
+    let mut grid = grid;
+    for a in 0..w {
+        for b in 0..h {
+            let cell = (u0 + a, v0 + b);
+            if !grid.contains_key(&cell) {
+                let inside = |x: i32, y: i32| (u0..u0 + w).contains(&x) && (v0..v0 + h).contains(&y);
+                let p = repair(picture, &grid, cell, inside).ok_or(not_whole.clone())?;
+                grid.insert(cell, p);
+            }
+        }
+    }
+    // The labellings that keep the board's handedness: (a, b) ↦ (col, row) by a rotation of 0° or
+    // 180° when the window lies along the board, 90° or 270° when across.
+    let turns: [Turn; 2] = if w == c {
+        [Turn::None, Turn::Half]
+    } else {
+        [Turn::Quarter, Turn::ThreeQuarters]
+    };
+    let labelled: Vec<Vec<Vector2<f64>>> = turns
+        .iter()
+        .map(|turn| {
+            let mut pixels = vec![Vector2::zeros(); (cols * rows) as usize];
+            for a in 0..w {
+                for b in 0..h {
+                    let (col, row) = turn.apply(a, b, c, r);
+                    pixels[(row * c + col) as usize] = grid[&(u0 + a, v0 + b)];
+                }
+            }
+            pixels
+        })
+        .collect();
+    // How much darker the square at corner 0 is than the square beside it.
+    let darkness = |p: &[Vector2<f64>]| {
+        let cell = |k: usize| {
+            let centre = (p[k] + p[k + 1] + p[k + cols as usize] + p[k + cols as usize + 1]) / 4.0;
+            let spread = (p[k + cols as usize + 1] - p[k]) * 0.15;
+            let across = Vector2::new(-spread.y, spread.x);
+            [Vector2::zeros(), spread, -spread, across, -across]
+                .iter()
+                .map(|d| picture.sample(&(centre + d)))
+                .sum::<f64>()
+                / 5.0
+        };
+        cell(1) - cell(0)
+    };
+    let scores: Vec<f64> = labelled.iter().map(|p| darkness(p)).collect();
+    let pick = if (scores[0] > 0.0) != (scores[1] > 0.0) {
+        if scores[0] > 0.0 { 0 } else { 1 }
+    } else {
+        // A symmetric board: corner 0 nearer the top-left of the picture.
+        let corner = |p: &[Vector2<f64>]| p[0].x + p[0].y;
+        if corner(&labelled[0]) <= corner(&labelled[1]) {
+            0
+        } else {
+            1
+        }
+    };
+    Ok(Detection {
+        ids: (0..(cols * rows) as usize).collect(),
+        pixels: labelled[pick].clone(),
+        worst_local_residual: 0.0,
+    })
+}
+
+/// Refuses a whole-board detection (`cols` corners a row) with a corner far from the local homography of
+/// its neighbours. Boards narrower than three corners have no neighbourhood to check.
+fn check_consistency(mut det: Detection, cols: usize) -> Result<Detection, DetectError> {
+    let rows = det.pixels.len() / cols;
+    if cols < 3 || rows < 3 {
+        return Ok(det);
+    }
+    let mut worst = (0usize, 0.0f64);
+    for row in 0..rows {
+        for col in 0..cols {
+            let c0 = col.saturating_sub(1).min(cols - 3);
+            let r0 = row.saturating_sub(1).min(rows - 3);
+            let mut src = vec![];
+            let mut dst = vec![];
+            for rr in r0..r0 + 3 {
+                for cc in c0..c0 + 3 {
+                    if (rr, cc) != (row, col) {
+                        src.push(Vector2::new(cc as f64, rr as f64));
+                        dst.push(det.pixels[rr * cols + cc]);
+                    }
+                }
+            }
+            let Some(h) = homography::fit(&src, &dst) else {
+                continue;
+            };
+            let residual =
+                (homography::apply(&h, &Vector2::new(col as f64, row as f64)) - det.pixels[row * cols + col]).norm();
+            if residual > worst.1 {
+                worst = (row * cols + col, residual);
+            }
+        }
+    }
+    det.worst_local_residual = worst.1;
+    if worst.1 > MAX_LOCAL_RESIDUAL_PX {
+        return Err(DetectError::Inconsistent {
+            id: worst.0,
+            residual: worst.1,
+        });
+    }
+    Ok(det)
+}

@@ -1,0 +1,25 @@
+//! Images for `handeye`: the camera model, calibration targets and their detection, board poses
+//! (PnP), intrinsic calibration, and the pixel-level hand-eye refinement. `handeye` itself stays free
+//! of image crates; this crate meets the detector (`calib-targets`) only at plain arrays and pixels.
+#![deny(missing_docs)]
+#![warn(unreachable_pub)]
+
+mod camera;
+mod camera_file;
+mod detect;
+mod handeye_fit;
+mod homography;
+mod intrinsics;
+mod lm;
+mod pnp;
+mod target;
+
+pub use camera::{Camera, PARAMETERS, Projection};
+pub use camera_file::{
+    CameraFileError, CameraFormat, CameraNotes, ValueProblem, parse_camera, read_camera, write_camera,
+};
+pub use detect::{DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED, Picture, PictureError, detect};
+pub use handeye_fit::{HUBER_SIGMAS, OUTLIER_RMS_FACTOR, PixelFit, PixelFitOptions, StationCorners, fit_pixels};
+pub use intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
+pub use pnp::solve_pnp;
+pub use target::{Field, Target, TargetError};

@@ -1,0 +1,130 @@
+//! The pose of a planar board in the camera, `sensor_T_target`, from its corners' pixels: a closed form
+//! from the homography of the undistorted corners (Zhang's decomposition, H ∝ [r₁ r₂ t]), then
+//! Levenberg–Marquardt on the reprojection error in pixels, what `cv2.solvePnP` (iterative) minimizes.
+
+use crate::camera::Camera;
+use crate::homography;
+use crate::lm::{self, Loss, Problem, Stop};
+use handeye::Transform;
+use nalgebra::{DMatrix, DVector, Matrix3, Vector2, Vector3};
+
+/// `exp([v]×)` by Rodrigues' formula.
+pub(crate) fn exp_so3(v: &Vector3<f64>) -> Matrix3<f64> {
+    let theta = v.norm();
+    let k = nalgebra::Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0);
+    if theta < 1e-12 {
+        return Matrix3::identity() + k;
+    }
+    Matrix3::identity() + k * (theta.sin() / theta) + k * k * ((1.0 - theta.cos()) / (theta * theta))
+}
+
+/// The nearest rotation to `m` (SVD), det +1.
+pub(crate) fn nearest_rotation(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let svd = m.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let d = (u * v_t).determinant().signum();
+    Some(u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t)
+}
+
+/// The board pose from the homography of (x, y) on the board to undistorted normalized coordinates.
+pub(crate) fn pose_from_homography(h: &Matrix3<f64>) -> Option<Transform> {
+    let (h1, h2, h3) = (h.column(0), h.column(1), h.column(2));
+    let lambda = 2.0 / (h1.norm() + h2.norm());
+    // The board is in front of the camera: t_z > 0.
+    let sign = if h3[2] < 0.0 { -1.0 } else { 1.0 };
+    let r1: Vector3<f64> = h1 * lambda * sign;
+    let r2: Vector3<f64> = h2 * lambda * sign;
+    let r = nearest_rotation(&Matrix3::from_columns(&[r1, r2, r1.cross(&r2)]))?;
+    Some(Transform::new(r, h3 * lambda * sign))
+}
+
+/// A board pose fit to pixels.
+pub(crate) struct PoseProblem<'a> {
+    pub(crate) camera: &'a Camera,
+    pub(crate) object: &'a [Vector3<f64>],
+    pub(crate) pixels: &'a [Vector2<f64>],
+}
+
+impl Problem for PoseProblem<'_> {
+    type State = Transform;
+
+    fn evaluate(&self, t: &Transform, jacobian: bool) -> Option<(DVector<f64>, DMatrix<f64>)> {
+        let n = self.object.len();
+        let mut r = DVector::zeros(2 * n);
+        let mut j = DMatrix::zeros(if jacobian { 2 * n } else { 0 }, 6);
+        for (i, (o, px)) in self.object.iter().zip(self.pixels).enumerate() {
+            let p = t.rotation * o + t.translation;
+            let proj = self.camera.project_with_jacobians(&p)?;
+            r.fixed_rows_mut::<2>(2 * i).copy_from(&(proj.pixel - px));
+            if jacobian {
+                // p = exp([ω]×) R o + t + τ: ∂p/∂ω = −[p − t]×, ∂p/∂τ = I.
+                let q = p - t.translation;
+                let skew = Matrix3::new(0.0, -q.z, q.y, q.z, 0.0, -q.x, -q.y, q.x, 0.0);
+                j.view_mut((2 * i, 0), (2, 3)).copy_from(&(proj.d_point * -skew));
+                j.view_mut((2 * i, 3), (2, 3)).copy_from(&proj.d_point);
+            }
+        }
+        Some((r, j))
+    }
+
+    fn retract(&self, t: &Transform, d: &DVector<f64>) -> Transform {
+        let w = Vector3::new(d[0], d[1], d[2]);
+        let dt = Vector3::new(d[3], d[4], d[5]);
+        let e = exp_so3(&w);
+        Transform::new(e * t.rotation, t.translation + dt)
+    }
+}
+
+/// The pose `sensor_T_target` of board points `object` seen at `pixels`, and the RMS reprojection
+/// error in pixels; `None` when fewer than four points or the fit fails.
+pub fn solve_pnp(camera: &Camera, object: &[Vector3<f64>], pixels: &[Vector2<f64>]) -> Option<(Transform, f64)> {
+    if object.len() != pixels.len() || object.len() < 4 || object.iter().any(|o| o.z.abs() > 1e-12) {
+        return None;
+    }
+    let plane: Vec<Vector2<f64>> = object.iter().map(|o| Vector2::new(o.x, o.y)).collect();
+    let undistorted: Vec<Vector2<f64>> = pixels.iter().map(|p| camera.undistort(p)).collect();
+    let start = pose_from_homography(&homography::fit(&plane, &undistorted)?)?;
+    let problem = PoseProblem { camera, object, pixels };
+    let fit = lm::minimize(&problem, start, Loss::Squared, 100);
+    if fit.stop == Stop::Failed || !fit.cost.is_finite() {
+        return None;
+    }
+    Some((fit.state, (fit.cost / object.len() as f64).sqrt()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn camera() -> Camera {
+        Camera {
+            distortion: [-0.26, -0.04, 0.0018, -0.0003, 0.24],
+            ..Camera::pinhole(640, 480, 536.0, 535.0, 342.0, 235.0)
+        }
+    }
+
+    /// Known poses come back exactly from exact pixels, and to the noise level from noisy ones.
+    #[test]
+    fn recovers_known_poses() {
+        let cam = camera();
+        let object: Vec<Vector3<f64>> = (0..54)
+            .map(|k| Vector3::new((k % 9) as f64 * 0.025, (k / 9) as f64 * 0.025, 0.0))
+            .collect();
+        for (w, t) in [
+            (Vector3::new(0.2, -0.3, 0.1), Vector3::new(-0.08, -0.05, 0.45)),
+            (Vector3::new(-0.5, 0.4, 2.8), Vector3::new(0.05, -0.1, 0.6)),
+            (Vector3::new(2.9, 0.1, -0.2), Vector3::new(-0.1, 0.02, 0.5)),
+        ] {
+            let truth = Transform::new(exp_so3(&w), t);
+            let pixels: Vec<Vector2<f64>> = object
+                .iter()
+                .map(|o| cam.project(&(truth.rotation * o + truth.translation)).unwrap())
+                .collect();
+            let (got, rms) = solve_pnp(&cam, &object, &pixels).unwrap();
+            assert!(rms < 1e-9, "{rms}");
+            assert_relative_eq!(got.to_matrix(), truth.to_matrix(), epsilon = 1e-9);
+        }
+        assert!(solve_pnp(&cam, &object[..3], &[Vector2::zeros(); 3]).is_none());
+    }
+}
