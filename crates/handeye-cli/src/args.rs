@@ -3,6 +3,7 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use handeye::{DEFAULT_MIN_MOTION_ANGLE_DEG, Method, NoiseSpec, Setup, SimulationConfig, SolveOptions, UnknownMethod};
 use handeye_io::{Join, Layout, PoseSpec, RobotFormat, RotationSpec, StationSource};
+use handeye_vision::{CalibrationFlags, CameraFormat, PixelFitOptions, Target};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -203,6 +204,8 @@ pub enum Command {
         min_rotation_deg: f64,
         #[command(flatten)]
         noise: NoiseArgs,
+        #[command(flatten)]
+        pictures: PictureArgs,
     },
     /// Diagnose a station file before trusting an answer: coverage, parallel axes, unit and convention
     /// mistakes, bad stations. Exits 0 whatever the verdict (it is in the output); 1 on unreadable input.
@@ -235,6 +238,49 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Find the board in every station's picture and write the stations with their sensor poses
+    /// (sensor_T_target by PnP) filled in.
+    Detect {
+        /// Station file (CSV) with robot columns and an `image` column (paths relative to the file).
+        file: PathBuf,
+        /// The board: chessboard:COLSxROWS:SQUARE (inner corners, square in metres).
+        #[arg(long, value_parser = parse_target)]
+        target: Target,
+        /// The camera: OpenCV FileStorage YAML, ROS camera_info YAML or ViSP XML.
+        #[arg(long)]
+        camera: PathBuf,
+        #[command(flatten)]
+        columns: ColumnArgs,
+        /// Where to write the stations.
+        #[arg(long)]
+        out: PathBuf,
+        /// Also write every picture's corners here, as JSON.
+        #[arg(long)]
+        corners: Option<PathBuf>,
+        /// Replace --out and --corners files that already exist.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Estimate a camera's intrinsics from pictures of a board.
+    Camera {
+        /// The pictures.
+        #[arg(required = true)]
+        images: Vec<PathBuf>,
+        /// The board: chessboard:COLSxROWS:SQUARE (inner corners, square in metres).
+        #[arg(long, value_parser = parse_target)]
+        target: Target,
+        /// Where to write the camera file.
+        #[arg(long)]
+        out: PathBuf,
+        /// opencv (FileStorage YAML) or ros (camera_info YAML).
+        #[arg(long, value_enum, default_value = "opencv")]
+        format: CameraFormatArg,
+        #[command(flatten)]
+        flags: IntrinsicFlags,
+        /// Replace --out if it exists.
+        #[arg(long)]
+        force: bool,
+    },
     /// Write a simulated run (the same CSV format) and its true transforms.
     Simulate {
         #[command(flatten)]
@@ -249,6 +295,84 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
+}
+
+/// The intrinsics held fixed, as OpenCV's calibrateCamera flags.
+#[derive(Args, Clone, Copy)]
+pub struct IntrinsicFlags {
+    /// Keep fx = fy (CALIB_FIX_ASPECT_RATIO).
+    #[arg(long)]
+    fix_aspect: bool,
+    /// No tangential distortion: p1 = p2 = 0 (CALIB_ZERO_TANGENT_DIST).
+    #[arg(long)]
+    no_tangential: bool,
+    /// No k3 (CALIB_FIX_K3).
+    #[arg(long)]
+    no_k3: bool,
+}
+
+impl IntrinsicFlags {
+    /// In the library's terms.
+    pub fn flags(&self) -> CalibrationFlags {
+        CalibrationFlags {
+            fix_aspect: self.fix_aspect,
+            no_tangential: self.no_tangential,
+            no_k3: self.no_k3,
+        }
+    }
+}
+
+/// Camera file formats that can be written.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum CameraFormatArg {
+    /// OpenCV FileStorage YAML.
+    Opencv,
+    /// ROS camera_info YAML.
+    Ros,
+}
+
+impl From<CameraFormatArg> for CameraFormat {
+    fn from(f: CameraFormatArg) -> CameraFormat {
+        match f {
+            CameraFormatArg::Opencv => CameraFormat::Opencv,
+            CameraFormatArg::Ros => CameraFormat::Ros,
+        }
+    }
+}
+
+/// `solve` from pictures.
+#[derive(Args)]
+pub struct PictureArgs {
+    /// Take the sensor poses from the pictures in the station file's `image` column, of this board:
+    /// chessboard:COLSxROWS:SQUARE (inner corners, square in metres). The sensor_* columns are then not
+    /// needed, and the default method fits the corners' pixels.
+    #[arg(long, value_parser = parse_target)]
+    pub target: Option<Target>,
+    /// The camera (with --target): OpenCV FileStorage YAML, ROS camera_info YAML or ViSP XML.
+    #[arg(long, requires = "target")]
+    pub camera: Option<PathBuf>,
+    /// Estimate the intrinsics from the same pictures instead of reading them (with --target).
+    #[arg(long, requires = "target", conflicts_with = "camera")]
+    pub calibrate_camera: bool,
+    /// Refine the intrinsics together with X in the pixel-level fit.
+    #[arg(long, requires = "target")]
+    pub refine_camera: bool,
+    /// Corner noise σ per pixel coordinate, pixels (estimated from the residuals if not given).
+    #[arg(long, requires = "target", value_parser = parse_positive)]
+    pub pixel_noise: Option<f64>,
+    #[command(flatten)]
+    pub flags: IntrinsicFlags,
+}
+
+impl PictureArgs {
+    /// The pixel-level fit's options.
+    pub fn pixel_options(&self) -> PixelFitOptions {
+        PixelFitOptions {
+            pixel_noise: self.pixel_noise,
+            refine_camera: self.refine_camera,
+            flags: self.flags.flags(),
+        }
+    }
 }
 
 /// `solve`'s options in the library's terms.
@@ -317,6 +441,7 @@ pub enum MethodChoice {
 #[derive(Debug)]
 pub enum ArgError {
     Method(UnknownMethod),
+    Target(handeye_vision::TargetError),
     NotPositive(String),
     NotNonNegative(String),
     NotAFraction(String),
@@ -327,6 +452,7 @@ impl fmt::Display for ArgError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ArgError::Method(e) => write!(f, "{e}, all"),
+            ArgError::Target(e) => write!(f, "{e}"),
             ArgError::NotPositive(s) => write!(f, "'{s}' is not a finite number > 0"),
             ArgError::NotNonNegative(s) => write!(f, "'{s}' is not a finite number ≥ 0"),
             ArgError::NotAFraction(s) => write!(f, "'{s}' is not a fraction between 0 and 1"),
@@ -342,6 +468,10 @@ fn parse_method(s: &str) -> Result<MethodChoice, ArgError> {
         return Ok(MethodChoice::All);
     }
     s.parse::<Method>().map(MethodChoice::One).map_err(ArgError::Method)
+}
+
+fn parse_target(s: &str) -> Result<Target, ArgError> {
+    s.parse().map_err(ArgError::Target)
 }
 
 fn parse_positive(s: &str) -> Result<f64, ArgError> {

@@ -45,7 +45,7 @@ impl From<InputError> for Failure {
     }
 }
 
-fn usage(message: &str) -> Failure {
+pub(crate) fn usage(message: &str) -> Failure {
     Failure {
         status: EXIT_USAGE,
         message: message.into(),
@@ -85,14 +85,7 @@ pub fn solve(
             let cal =
                 with_spinner("calibrating", || calibrate(&data.stations, setup, &options)).map_err(refused(&data))?;
             let report = Report::new(&cal);
-            let text = match format {
-                Format::Json => handeye_io::to_json(&report).map_err(anyhow::Error::from)?,
-                Format::Yaml => handeye_io::to_yaml(&report).map_err(anyhow::Error::from)?,
-                Format::Text => handeye_io::solve_text(&report),
-                Format::Ros2 => handeye_io::ros2(&report, frames),
-                Format::Urdf => handeye_io::urdf(&report, frames),
-            };
-            (text, report.diagnostics.warnings)
+            (render(&report, format, frames)?, report.diagnostics.warnings)
         }
         MethodChoice::All => {
             let rows = with_spinner("calibrating with every method", || {
@@ -119,6 +112,17 @@ pub fn solve(
         }
     }
     Ok(())
+}
+
+/// One report in a format.
+pub(crate) fn render(report: &Report, format: Format, frames: &Frames) -> Result<String, Failure> {
+    Ok(match format {
+        Format::Json => handeye_io::to_json(report).map_err(anyhow::Error::from)?,
+        Format::Yaml => handeye_io::to_yaml(report).map_err(anyhow::Error::from)?,
+        Format::Text => handeye_io::solve_text(report),
+        Format::Ros2 => handeye_io::ros2(report, frames),
+        Format::Urdf => handeye_io::urdf(report, frames),
+    })
 }
 
 pub fn report(source: &StationSource, setup: Setup, html: &Path, force: bool) -> Result<(), Failure> {
@@ -189,14 +193,14 @@ pub fn simulate(
     Ok(())
 }
 
-fn write_stdout(text: &str) -> anyhow::Result<()> {
+pub(crate) fn write_stdout(text: &str) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())
         .and_then(|_| out.flush())
         .context("writing to stdout")
 }
 
-fn refuse_overwrite(path: &Path, force: bool) -> anyhow::Result<()> {
+pub(crate) fn refuse_overwrite(path: &Path, force: bool) -> anyhow::Result<()> {
     if path.exists() && !force {
         bail!(
             "{}: already exists; not overwriting it (pass --force to replace it)",

@@ -3,6 +3,7 @@
 
 mod args;
 mod commands;
+mod pictures;
 mod progress;
 
 use args::{Cli, Command};
@@ -23,6 +24,7 @@ fn main() -> ExitCode {
             child_frame,
             min_rotation_deg,
             noise,
+            pictures,
         } => {
             let setup = setup.into();
             let parent = parent_frame.unwrap_or_else(|| commands::default_parent_frame(setup).to_string());
@@ -31,7 +33,19 @@ fn main() -> ExitCode {
                 child: &child_frame,
             };
             let options = args::solve_options(min_rotation_deg, &noise);
-            commands::solve(&columns.source(file), setup, method, &options, format, &frames)
+            match &pictures.target {
+                Some(target) => pictures::solve_pictures(
+                    &columns.source(file),
+                    setup,
+                    method,
+                    &options,
+                    format,
+                    &frames,
+                    &pictures,
+                    target,
+                ),
+                None => commands::solve(&columns.source(file), setup, method, &options, format, &frames),
+            }
         }
         Command::Report {
             file,
@@ -46,6 +60,23 @@ fn main() -> ExitCode {
             columns,
             format,
         } => commands::check(&columns.source(file), setup.into(), format),
+        Command::Detect {
+            file,
+            target,
+            camera,
+            columns,
+            out,
+            corners,
+            force,
+        } => pictures::detect(&columns.source(file), &target, &camera, &out, corners.as_deref(), force),
+        Command::Camera {
+            images,
+            target,
+            out,
+            format,
+            flags,
+            force,
+        } => pictures::camera(&images, &target, &out, format.into(), flags.flags(), force),
         Command::Simulate { run, out, truth, force } => {
             commands::simulate(&run.config(), out.as_deref(), truth.as_deref(), force).map_err(Failure::from)
         }

@@ -59,10 +59,30 @@ const IO: &[(&str, u32)] = &[
     ("report", 5),
 ];
 
-/// `handeye-cli`: the options and the spinner, then the commands over them.
-const CLI: &[(&str, u32)] = &[("args", 0), ("progress", 0), ("commands", 1)];
+/// `handeye-vision`: the camera, the board and the solvers' loop, then poses, detection and files,
+/// then intrinsics, the pixel-level fit, and the pipeline over all of them.
+const VISION: &[(&str, u32)] = &[
+    ("camera", 0),
+    ("target", 0),
+    ("homography", 0),
+    ("lm", 0),
+    ("pnp", 1),
+    ("detect", 1),
+    ("camera_file", 1),
+    ("intrinsics", 2),
+    ("handeye_fit", 3),
+    ("pipeline", 4),
+];
 
-const CRATES: [(&str, &[(&str, u32)]); 3] = [("handeye", CORE), ("handeye-io", IO), ("handeye-cli", CLI)];
+/// `handeye-cli`: the options and the spinner, then the commands over them.
+const CLI: &[(&str, u32)] = &[("args", 0), ("progress", 0), ("commands", 1), ("pictures", 2)];
+
+const CRATES: [(&str, &[(&str, u32)]); 4] = [
+    ("handeye", CORE),
+    ("handeye-io", IO),
+    ("handeye-vision", VISION),
+    ("handeye-cli", CLI),
+];
 
 fn src(krate: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -74,6 +74,11 @@ pub enum Reason {
         /// What it holds.
         text: String,
     },
+    /// A field that must hold something and is empty.
+    EmptyField {
+        /// Its column.
+        column: String,
+    },
     /// A field that is NaN or infinite.
     NotFinite {
         /// Its column (or key).
@@ -212,6 +217,7 @@ impl InputError {
             }
             Reason::NotANumber { column, text } => format!("column {column}: '{text}' is not a number"),
             Reason::NotFinite { column, text } => format!("column {column}: '{text}' is not a finite number"),
+            Reason::EmptyField { column } => format!("column {column}: empty"),
             Reason::KeyNotFinite { key, value } => format!("key {key}: {value} is not a finite number"),
             Reason::KeyNotANumber { key, value } => format!("key {key}: {value} is not a number"),
             Reason::MissingKey { key } => format!("missing key '{key}'"),

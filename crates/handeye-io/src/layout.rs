@@ -297,17 +297,22 @@ impl Layout {
         [self.robot_columns(), self.sensor_columns()].concat()
     }
 
+    /// The robot pose `base_T_gripper` from the values of [`Layout::robot_columns`], in that order.
+    pub fn robot_pose(&self, v: &[f64]) -> Result<Transform, PoseError> {
+        let robot = match self.robot_format {
+            RobotFormat::Quaternion => self.robot.pose(PoseSide::Robot, v),
+            f => f.pose(v),
+        };
+        robot.map_err(|reason| PoseError {
+            side: PoseSide::Robot,
+            reason,
+        })
+    }
+
     /// A station from the values of [`Layout::columns`], in that order.
     pub fn station(&self, v: &[f64]) -> Result<Station, PoseError> {
         let n = self.robot_columns().len();
-        let robot = match self.robot_format {
-            RobotFormat::Quaternion => self.robot.pose(PoseSide::Robot, &v[..n]),
-            f => f.pose(&v[..n]),
-        };
-        let robot = robot.map_err(|reason| PoseError {
-            side: PoseSide::Robot,
-            reason,
-        })?;
+        let robot = self.robot_pose(&v[..n])?;
         let sensor = self
             .sensor
             .pose(PoseSide::Sensor, &v[n..])

@@ -26,11 +26,15 @@ mod write;
 
 pub use error::{Document, InputError, PoseError, Reason};
 pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RotationSpec, UnknownRotationLayout};
-pub use read::{Join, StationFile, StationSource, parse_csv, parse_json, parse_yaml, read_joined, read_stations};
+pub use read::{
+    IMAGE_COLUMN, ImageStationFile, Join, StationFile, StationSource, parse_csv, parse_image_csv, parse_json,
+    parse_yaml, read_image_stations, read_joined, read_stations,
+};
 pub use report::{
-    CheckReport, Comparison, DiagnosticsReport, Distance, FindingReport, FitReport, FormatError, Frames,
-    MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport, Outcome, QuaternionReport, Report, ResidualsReport,
-    SolvabilityReport, StationReport, TransformReport, TruthReport, UncertaintyReport, UniquenessReport, WarningReport,
-    check_text, comparison_text, html_page, ros2, solve_text, to_json, to_yaml, urdf, urdf_rpy,
+    CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornersReport, DiagnosticsReport, Distance,
+    FindingReport, FitReport, FormatError, Frames, ImageReport, MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport,
+    Numbering, Outcome, PixelNoiseReport, QuaternionReport, Report, ResidualsReport, SolvabilityReport, StationReport,
+    TransformReport, TruthReport, UncertaintyReport, UniquenessReport, WarningReport, by_row, check_text,
+    comparison_text, html_page, ros2, solve_text, to_json, to_yaml, urdf, urdf_rpy,
 };
 pub use write::stations_csv;

@@ -42,17 +42,17 @@ pub struct Picture(pub(crate) GrayImage);
 /// A picture that could not be read or written.
 #[derive(Debug, Error)]
 #[error("{0}")]
-pub struct PictureError(String);
+pub struct PictureFileError(String);
 
 impl Picture {
     /// Reads a picture (JPEG, PNG, …) as grey levels.
-    pub fn open(path: &Path) -> Result<Self, PictureError> {
+    pub fn open(path: &Path) -> Result<Self, PictureFileError> {
         let img = image::ImageReader::open(path)
-            .map_err(|e| PictureError(e.to_string()))?
+            .map_err(|e| PictureFileError(e.to_string()))?
             .with_guessed_format()
-            .map_err(|e| PictureError(e.to_string()))?
+            .map_err(|e| PictureFileError(e.to_string()))?
             .decode()
-            .map_err(|e| PictureError(e.to_string()))?;
+            .map_err(|e| PictureFileError(e.to_string()))?;
         Ok(Self(img.to_luma8()))
     }
 
@@ -80,10 +80,10 @@ impl Picture {
     }
 
     /// Writes the picture as PNG.
-    pub fn save_png(&self, path: &Path) -> Result<(), PictureError> {
+    pub fn save_png(&self, path: &Path) -> Result<(), PictureFileError> {
         self.0
             .save_with_format(path, image::ImageFormat::Png)
-            .map_err(|e| PictureError(e.to_string()))
+            .map_err(|e| PictureFileError(e.to_string()))
     }
 
     /// Bilinear grey level at sub-pixel coordinates (pixel centres at integers).

@@ -11,6 +11,7 @@ mod handeye_fit;
 mod homography;
 mod intrinsics;
 mod lm;
+mod pipeline;
 mod pnp;
 mod target;
 
@@ -18,8 +19,12 @@ pub use camera::{Camera, PARAMETERS, Projection};
 pub use camera_file::{
     CameraFileError, CameraFormat, CameraNotes, ValueProblem, parse_camera, read_camera, write_camera,
 };
-pub use detect::{DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED, Picture, PictureError, detect};
+pub use detect::{DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED, Picture, PictureFileError, detect};
 pub use handeye_fit::{HUBER_SIGMAS, OUTLIER_RMS_FACTOR, PixelFit, PixelFitOptions, StationCorners, fit_pixels};
 pub use intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
+pub use pipeline::{
+    CameraChoice, DetectedRun, PictureCalibration, PictureCamera, PictureError, PictureOutcome, PictureStation,
+    calibrate_detected, calibrate_pictures, camera_from_pictures, camera_report, detect_run, picture_report,
+};
 pub use pnp::solve_pnp;
 pub use target::{Field, Target, TargetError};

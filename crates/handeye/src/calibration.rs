@@ -278,8 +278,9 @@ pub(crate) fn implied_targets(stations: &[Station], setup: Setup, x: &Transform)
         .collect()
 }
 
-/// Per-station residuals of X against the constant transform `target`.
-pub(crate) fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Transform) -> Residuals {
+/// Per-station residuals of X against the constant transform `target`: how far each station's
+/// `T6ᵢ · X · OBJᵢ` is from it.
+pub fn residuals(stations: &[Station], setup: Setup, x: &Transform, target: &Transform) -> Residuals {
     let per: Vec<StationResidual> = implied_targets(stations, setup, x)
         .iter()
         .enumerate()

@@ -8,9 +8,9 @@ mod station_file;
 mod table;
 
 pub use document::{parse_json, parse_yaml};
-pub use source::{StationSource, read_stations};
+pub use source::{StationSource, read_image_stations, read_stations};
 pub use station_file::{Join, StationFile};
-pub use table::{parse_csv, read_joined};
+pub use table::{IMAGE_COLUMN, ImageStationFile, parse_csv, parse_image_csv, read_joined};
 
 #[cfg(test)]
 mod tests {

@@ -2,7 +2,7 @@
 
 use super::document::{parse_json, parse_yaml};
 use super::station_file::{Join, StationFile, read_text};
-use super::table::{parse_csv, read_joined};
+use super::table::{ImageStationFile, parse_csv, parse_image_csv, read_joined};
 use crate::error::InputError;
 use crate::layout::Layout;
 use std::path::{Path, PathBuf};
@@ -52,4 +52,10 @@ pub fn read_stations(path: &Path, layout: &Layout) -> Result<StationFile, InputE
         "json" => parse_json(&file, &text, layout),
         _ => parse_csv(&file, &text, layout),
     }
+}
+
+/// Reads a CSV station file whose sensor poses are pictures (robot columns and `image`).
+pub fn read_image_stations(path: &Path, layout: &Layout) -> Result<ImageStationFile, InputError> {
+    let (file, text) = read_text(path)?;
+    parse_image_csv(&file, &text, layout)
 }

@@ -250,3 +250,55 @@ pub fn read_joined(robot: &Path, sensor: &Path, layout: &Layout, join: &Join) ->
     }
     Ok(out)
 }
+
+/// The column that names a station's picture, relative to the station file.
+pub const IMAGE_COLUMN: &str = "image";
+
+/// Robot poses and the picture taken at each, read from a CSV station file with an `image` column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImageStationFile {
+    /// The file as the user named it.
+    pub file: String,
+    /// `base_T_gripper` of each station, in file order.
+    pub robot: Vec<handeye::Transform>,
+    /// Each station's picture as written in the file.
+    pub images: Vec<String>,
+    /// The 1-based line of each station.
+    pub lines: Vec<usize>,
+}
+
+/// Parses a CSV station file whose sensor poses are pictures: the layout's robot columns and
+/// [`IMAGE_COLUMN`]; `sensor_*` columns are not needed (and ignored if present).
+pub fn parse_image_csv(file: &str, text: &str, layout: &Layout) -> Result<ImageStationFile, InputError> {
+    let table = Table::read(file, text)?;
+    let columns = layout.robot_columns();
+    let index = table.columns(&columns)?;
+    let image = table.column(IMAGE_COLUMN)?;
+    table.check_shape()?;
+    let mut out = ImageStationFile {
+        file: file.to_string(),
+        robot: vec![],
+        images: vec![],
+        lines: vec![],
+    };
+    for row in &table.rows {
+        let values = table.values(row, &index, &columns, |_| PoseSide::Robot)?;
+        let pose = layout
+            .robot_pose(&values)
+            .map_err(|pose| InputError::in_pose(file, Some(row.0), pose))?;
+        let name = row.1[image].trim();
+        if name.is_empty() {
+            return Err(InputError::new(
+                file,
+                Some(row.0),
+                Reason::EmptyField {
+                    column: IMAGE_COLUMN.into(),
+                },
+            ));
+        }
+        out.robot.push(pose);
+        out.images.push(name.to_string());
+        out.lines.push(row.0);
+    }
+    Ok(out)
+}

@@ -15,3 +15,4 @@ pub use html::html_page;
 pub use model::*;
 pub use ros::{Frames, ros2, urdf, urdf_rpy};
 pub use text::{check_text, comparison_text, solve_text};
+pub use units::{Numbering, by_row};

@@ -2,7 +2,7 @@
 //! says, in display units, with every warning and finding phrased.
 
 use super::phrases;
-use super::units::{deg, mm};
+use super::units::{Numbering, by_row, deg, mm};
 use handeye::{
     Calibration, Diagnosis, FitStatus, Frame, Method, MethodResult, MotionCheck, Setup, Simulation, SimulationConfig,
     StationResidual, Transform, Verdict, WarningKind,
@@ -127,10 +127,10 @@ pub struct StationReport {
     pub translation_mm: f64,
 }
 
-impl From<&StationResidual> for StationReport {
-    fn from(r: &StationResidual) -> Self {
+impl StationReport {
+    fn new(r: &StationResidual, number: &Numbering<'_>) -> Self {
         Self {
-            station: r.station + 1,
+            station: number(r.station),
             rotation_deg: deg(r.rotation),
             translation_mm: mm(r.translation),
         }
@@ -257,9 +257,118 @@ pub struct Report {
     pub diagnostics: DiagnosticsReport,
     /// Per-station residuals.
     pub residuals: ResidualsReport,
+    /// The camera, when the sensor poses came from pictures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub camera: Option<CameraReport>,
+    /// Every station's picture, when the sensor poses came from pictures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub images: Option<Vec<ImageReport>>,
+    /// RMS reprojection error of every corner of the stations kept, pixels (pictures only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reprojection_rms_px: Option<f64>,
+    /// The pixel noise of the pixel-level fit (pictures only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pixel_noise: Option<PixelNoiseReport>,
     /// The rotation axis k_A of every motion used (for plotting; not in the JSON).
     #[serde(skip)]
     pub motion_axes: Vec<[f64; 3]>,
+}
+
+/// 1σ of estimated intrinsics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CameraSigmaReport {
+    /// Pixels.
+    pub fx: f64,
+    /// Pixels.
+    pub fy: f64,
+    /// Pixels.
+    pub cx: f64,
+    /// Pixels.
+    pub cy: f64,
+    /// k1 k2 p1 p2 k3.
+    pub distortion: [f64; 5],
+}
+
+/// Where the camera came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum CameraSource {
+    /// A camera file.
+    File,
+    /// Estimated from the pictures.
+    Estimated,
+}
+
+/// The camera of a run from pictures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CameraReport {
+    /// `plumb_bob`: pinhole with k1 k2 p1 p2 k3, OpenCV's and ROS's model.
+    pub model: &'static str,
+    /// Pixels.
+    pub width: u32,
+    /// Pixels.
+    pub height: u32,
+    /// Pixels.
+    pub fx: f64,
+    /// Pixels.
+    pub fy: f64,
+    /// Pixels.
+    pub cx: f64,
+    /// Pixels.
+    pub cy: f64,
+    /// k1 k2 p1 p2 k3.
+    pub distortion: [f64; 5],
+    /// `file` or `estimated`.
+    pub source: CameraSource,
+    /// 1σ, when estimated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sigma: Option<CameraSigmaReport>,
+}
+
+/// One station's picture.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ImageReport {
+    /// 1-based station (data row) number.
+    pub station: usize,
+    /// The picture as the station file names it.
+    pub file: String,
+    /// Whether a whole board was found.
+    pub detected: bool,
+    /// Corners found.
+    pub corners: usize,
+    /// Its corners' RMS reprojection error at the answer, pixels (null when not detected).
+    pub reprojection_rms_px: Option<f64>,
+    /// The board pose in the camera from this picture alone (PnP), null when not detected.
+    #[serde(rename = "sensor_T_target")]
+    pub sensor_t_target: Option<TransformReport>,
+    /// Why the picture was skipped, when it was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub skipped: Option<String>,
+    /// Whether the fit left it out as an outlier.
+    pub outlier: bool,
+}
+
+/// One picture's corners, as `handeye detect --corners` writes them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CornersReport {
+    /// 1-based station (data row) number.
+    pub station: usize,
+    /// The picture as the station file names it.
+    pub image: String,
+    /// Corner ids: k is the board's column k % COLS, row k / COLS.
+    pub ids: Vec<usize>,
+    /// Their pixels, [x, y], the centre of the top-left pixel at (0, 0).
+    pub pixels: Vec<[f64; 2]>,
+}
+
+/// The pixel noise of a fit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PixelNoiseReport {
+    /// σ per pixel coordinate, pixels.
+    pub px: f64,
+    /// Whether it was estimated from the residuals (else given).
+    pub estimated: bool,
 }
 
 fn severity(c: &MotionCheck) -> f64 {
@@ -273,7 +382,7 @@ fn rms_max(values: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
     (rms, values.map(f64::abs).fold(0.0, f64::max))
 }
 
-fn solvability(cal: &Calibration) -> SolvabilityReport {
+fn solvability(cal: &Calibration, number: &Numbering<'_>) -> SolvabilityReport {
     let mut listed: Vec<&MotionCheck> = cal.motion_checks.iter().collect();
     if listed.len() > MOTIONS_LISTED {
         listed.sort_by(|a, b| severity(b).total_cmp(&severity(a)));
@@ -290,7 +399,7 @@ fn solvability(cal: &Calibration) -> SolvabilityReport {
         motions: listed
             .iter()
             .map(|c| MotionReport {
-                stations: [c.from + 1, c.to + 1],
+                stations: [number(c.from), number(c.to)],
                 robot_angle_deg: deg(c.angle_a),
                 sensor_angle_deg: deg(c.angle_b),
                 angle_mismatch_deg: deg(c.solvability.angle_mismatch),
@@ -301,8 +410,14 @@ fn solvability(cal: &Calibration) -> SolvabilityReport {
 }
 
 impl Report {
-    /// The report of a calibration.
+    /// The report of a calibration, stations numbered as data rows.
     pub fn new(cal: &Calibration) -> Self {
+        Self::numbered(cal, &by_row)
+    }
+
+    /// The report of a calibration of a subset of a file's stations: `number` gives station i's
+    /// number in the file.
+    pub fn numbered(cal: &Calibration, number: &Numbering<'_>) -> Self {
         let r = cal.refinement.as_ref();
         let uncertainty = r.and_then(|r| r.uncertainty).map(|u| UncertaintyReport {
             translation_mm_1sigma: std::array::from_fn(|i| mm(u.translation_1sigma[i])),
@@ -323,11 +438,15 @@ impl Report {
             r.outliers
                 .iter()
                 .filter_map(|&i| cal.residuals.stations.get(i))
-                .map(StationReport::from)
+                .map(|r| StationReport::new(r, number))
                 .collect()
         });
         let (i, j) = cal.uniqueness.best_pair;
-        let rows = |k: usize| cal.motion_checks.get(k).map_or([0, 0], |c| [c.from + 1, c.to + 1]);
+        let rows = |k: usize| {
+            cal.motion_checks
+                .get(k)
+                .map_or([0, 0], |c| [number(c.from), number(c.to)])
+        };
         Self {
             setup: cal.setup,
             method: cal.method,
@@ -352,10 +471,10 @@ impl Report {
                     .iter()
                     .map(|w| WarningReport {
                         kind: w.kind(),
-                        message: phrases::warning(w),
+                        message: phrases::warning(w, number),
                     })
                     .collect(),
-                solvability: solvability(cal),
+                solvability: solvability(cal, number),
                 fit: r.map(|r| FitReport {
                     status: r.status,
                     iterations: r.iterations,
@@ -364,8 +483,17 @@ impl Report {
             residuals: ResidualsReport {
                 rms_rotation_deg: deg(cal.residuals.rms_rotation),
                 rms_translation_mm: mm(cal.residuals.rms_translation),
-                stations: cal.residuals.stations.iter().map(StationReport::from).collect(),
+                stations: cal
+                    .residuals
+                    .stations
+                    .iter()
+                    .map(|r| StationReport::new(r, number))
+                    .collect(),
             },
+            camera: None,
+            images: None,
+            reprojection_rms_px: None,
+            pixel_noise: None,
             motion_axes: cal.motion_checks.iter().map(|c| c.axis_a.into()).collect(),
         }
     }
@@ -415,28 +543,38 @@ pub struct Comparison {
 impl Comparison {
     /// The comparison of the rows `calibrate_all` returns.
     pub fn new(rows: &[MethodResult]) -> Self {
-        let first = rows.iter().find_map(|(_, r)| r.as_ref().ok());
+        Self::of_reports(
+            rows.iter()
+                .map(|(method, r)| (*method, r.as_ref().map(Report::new).map_err(|e| e.to_string())))
+                .collect(),
+        )
+    }
+
+    /// The comparison of one report (or failure) per method.
+    pub fn of_reports(rows: Vec<(Method, Result<Report, String>)>) -> Self {
+        let first = rows
+            .iter()
+            .find_map(|(_, r)| r.as_ref().ok())
+            .map(|r| r.transform.transform());
+        let from_first = rows
+            .iter()
+            .map(|(_, r)| {
+                let (f, c) = (first?, r.as_ref().ok()?.transform.transform());
+                Some(Distance {
+                    rotation_deg: deg(f.rotation_distance(&c)),
+                    translation_mm: mm(f.translation_distance(&c)),
+                })
+            })
+            .collect();
         Self {
             outcomes: rows
-                .iter()
+                .into_iter()
                 .map(|(method, r)| match r {
-                    Ok(cal) => Outcome::Solved(Box::new(Report::new(cal))),
-                    Err(e) => Outcome::Failed {
-                        method: *method,
-                        error: e.to_string(),
-                    },
+                    Ok(report) => Outcome::Solved(Box::new(report)),
+                    Err(error) => Outcome::Failed { method, error },
                 })
                 .collect(),
-            from_first: rows
-                .iter()
-                .map(|(_, r)| {
-                    let (f, c) = (first?, r.as_ref().ok()?);
-                    Some(Distance {
-                        rotation_deg: deg(f.transform.rotation_distance(&c.transform)),
-                        translation_mm: mm(f.transform.translation_distance(&c.transform)),
-                    })
-                })
-                .collect(),
+            from_first,
         }
     }
 
@@ -500,8 +638,8 @@ impl CheckReport {
                 .iter()
                 .map(|f| FindingReport {
                     kind: f.kind(),
-                    stations: f.stations().iter().map(|i| i + 1).collect(),
-                    message: phrases::finding(f),
+                    stations: f.stations().iter().map(|&i| by_row(i)).collect(),
+                    message: phrases::finding(f, &by_row),
                     severity: f.severity(),
                 })
                 .collect(),
@@ -551,7 +689,7 @@ impl TruthReport {
             sensor_trans_noise_mm: config.sensor_trans_noise_mm,
             robot_rot_noise_deg: config.robot_rot_noise_deg,
             robot_trans_noise_mm: config.robot_trans_noise_mm,
-            outliers: sim.outliers.iter().map(|i| i + 1).collect(),
+            outliers: sim.outliers.iter().map(|&i| by_row(i)).collect(),
             transform: TransformReport::new(config.setup.transform_name(), &sim.transform),
             target: TransformReport::new(config.setup.target_name(), &sim.target),
         }

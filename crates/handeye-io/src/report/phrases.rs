@@ -4,10 +4,10 @@
 use handeye::{Finding, Frame, MethodNote, Mistake, NEAR_PARALLEL_AXES_DEG, PoseSide, Setup, Warning};
 use nalgebra::Vector3;
 
-use super::units::{deg, mm};
+use super::units::{Numbering, deg, mm};
 
-/// A calibration warning.
-pub(super) fn warning(w: &Warning) -> String {
+/// A calibration warning, stations numbered by `number`.
+pub(super) fn warning(w: &Warning, number: &Numbering<'_>) -> String {
     match *w {
         Warning::NearParallelAxes { largest_axis_angle } => format!(
             "the motion rotation axes are nearly parallel (largest angle between them {:.2}°, below {}°): the \
@@ -35,8 +35,8 @@ pub(super) fn warning(w: &Warning) -> String {
              taken at the same moment, and that neither pose is inverted",
             deg(rms),
             deg(worst),
-            from + 1,
-            to + 1
+            number(from),
+            number(to)
         ),
         Warning::AxialMismatch {
             rms,
@@ -48,8 +48,8 @@ pub(super) fn warning(w: &Warning) -> String {
              pairing of the poses",
             mm(rms),
             mm(worst),
-            from + 1,
-            to + 1
+            number(from),
+            number(to)
         ),
         Warning::SetupMismatch {
             asked,
@@ -111,8 +111,8 @@ fn mistake(m: Mistake) -> &'static str {
     }
 }
 
-/// A finding of the diagnosis.
-pub(super) fn finding(f: &Finding) -> String {
+/// A finding of the diagnosis, stations numbered by `number`.
+pub(super) fn finding(f: &Finding, number: &Numbering<'_>) -> String {
     match f {
         Finding::TooFewStations { got, need } => {
             format!("{got} stations: at least {need} are needed, and 15 or more give a trustworthy answer")
@@ -156,7 +156,7 @@ pub(super) fn finding(f: &Finding) -> String {
             )
         }
         Finding::OutlierStations { stations } => {
-            let rows: Vec<String> = stations.iter().map(|i| (i + 1).to_string()).collect();
+            let rows: Vec<String> = stations.iter().map(|&i| number(i).to_string()).collect();
             format!(
                 "stations {} disagree with the others beyond the noise (a mis-detected target, a pose read before the \
                  robot settled, or robot and sensor poses paired with the wrong station); the default method leaves \
@@ -180,38 +180,45 @@ pub(super) fn next_motion(axis: &Vector3<f64>, frame: Frame) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::units::by_row;
     use handeye::RmsResiduals;
 
     /// The figures go where the words say: stations 1-based, radians as degrees, metres as millimetres.
     #[test]
     fn figures_are_converted_once_and_placed() {
-        let w = warning(&Warning::AngleMismatch {
-            rms: 2f64.to_radians(),
-            worst: 10f64.to_radians(),
-            stations: (0, 4),
-        });
+        let w = warning(
+            &Warning::AngleMismatch {
+                rms: 2f64.to_radians(),
+                worst: 10f64.to_radians(),
+                stations: (0, 4),
+            },
+            &by_row,
+        );
         assert!(
             w.contains("2.00° RMS") && w.contains("up to 10.00° between stations 1 and 5"),
             "{w}"
         );
-        let f = finding(&Finding::Convention {
-            mistake: Mistake::TranslationsInMillimetres { side: PoseSide::Sensor },
-            others_fit_too: false,
-            as_given: RmsResiduals {
-                rotation: 0.01,
-                translation: 0.5,
+        let f = finding(
+            &Finding::Convention {
+                mistake: Mistake::TranslationsInMillimetres { side: PoseSide::Sensor },
+                others_fit_too: false,
+                as_given: RmsResiduals {
+                    rotation: 0.01,
+                    translation: 0.5,
+                },
+                read_so: RmsResiduals {
+                    rotation: 0.01,
+                    translation: 0.002,
+                },
             },
-            read_so: RmsResiduals {
-                rotation: 0.01,
-                translation: 0.002,
-            },
-        });
+            &by_row,
+        );
         assert!(f.starts_with("the sensor translations look like millimetres"), "{f}");
         assert!(
             f.contains("agree to 0.573° / 2.00 mm RMS, as given only to 0.573° / 500.00 mm"),
             "{f}"
         );
-        let outliers = finding(&Finding::OutlierStations { stations: vec![2, 9] });
+        let outliers = finding(&Finding::OutlierStations { stations: vec![2, 9] }, &by_row);
         assert!(outliers.starts_with("stations 3, 10 disagree"), "{outliers}");
     }
 }

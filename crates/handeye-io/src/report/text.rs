@@ -1,6 +1,8 @@
 //! Reports for a person: the same facts as the JSON.
 
-use super::model::{CheckReport, Comparison, Outcome, Report, TransformReport};
+use super::model::{
+    CameraReport, CameraSource, CheckReport, Comparison, ImageReport, Outcome, Report, TransformReport,
+};
 use handeye::{Setup, Verdict};
 use std::fmt::Write;
 
@@ -176,6 +178,9 @@ pub fn solve_text(report: &Report) -> String {
             r.translation_mm
         );
     }
+    if let (Some(camera), Some(images)) = (&report.camera, &report.images) {
+        write_pictures(&mut out, report, camera, images);
+    }
     for note in &d.method_notes {
         line!(out, "note: {note}");
     }
@@ -186,6 +191,57 @@ pub fn solve_text(report: &Report) -> String {
         }
     }
     out
+}
+
+/// The camera and every picture's reprojection error.
+fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, images: &[ImageReport]) {
+    let source = match camera.source {
+        CameraSource::File => "from the camera file",
+        _ => "estimated from the pictures",
+    };
+    line!(out);
+    line!(
+        out,
+        "Camera ({source}): {}×{} px, fx {:.3} fy {:.3} cx {:.3} cy {:.3}, distortion k1 k2 p1 p2 k3 = {:.5} {:.5} {:.5} {:.5} {:.5}",
+        camera.width,
+        camera.height,
+        camera.fx,
+        camera.fy,
+        camera.cx,
+        camera.cy,
+        camera.distortion[0],
+        camera.distortion[1],
+        camera.distortion[2],
+        camera.distortion[3],
+        camera.distortion[4]
+    );
+    let detected = images.iter().filter(|i| i.detected).count();
+    match (report.reprojection_rms_px, &report.pixel_noise) {
+        (Some(rms), Some(noise)) => {
+            line!(
+                out,
+                "Pictures: {detected} of {} with the whole board; reprojection {rms:.3} px RMS; pixel noise {:.3} px ({})",
+                images.len(),
+                noise.px,
+                if noise.estimated { "estimated" } else { "as given" }
+            );
+        }
+        _ => {
+            line!(out, "Pictures: {detected} of {} with the whole board", images.len());
+        }
+    }
+    line!(out, "  station  corners  RMS [px]  image");
+    for i in images {
+        let rms = i
+            .reprojection_rms_px
+            .map_or("       –".to_string(), |r| format!("{r:>8.3}"));
+        let note = match (&i.skipped, i.outlier) {
+            (Some(why), _) => format!("  skipped: {why}"),
+            (None, true) => "  outlier".to_string(),
+            (None, false) => String::new(),
+        };
+        line!(out, "  {:>7}  {:>7}  {rms}  {}{note}", i.station, i.corners, i.file);
+    }
 }
 
 /// `--method all` for a person: the methods side by side, and how far each is from the first.

@@ -1,0 +1,265 @@
+//! The commands that read pictures: `solve --target`, `detect` and `camera`.
+
+use crate::args::{Format, MethodChoice, PictureArgs};
+use crate::commands::{Failure, refuse_overwrite, usage, write_stdout};
+use crate::progress::with_spinner;
+use anyhow::Context;
+use handeye::{HandEyeError, Method, Setup, SolveOptions};
+use handeye_io::{
+    COLUMNS, Comparison, CornersReport, Frames, ImageStationFile, Report, StationSource, read_image_stations,
+};
+use handeye_vision::{
+    CalibrationFlags, CameraChoice, CameraFormat, CameraNotes, PictureError, PictureStation, Target,
+    calibrate_detected, camera_from_pictures, detect_run, picture_report, read_camera, write_camera,
+};
+use std::path::{Path, PathBuf};
+
+/// Exit status when the data do not determine X.
+const EXIT_NOT_UNIQUE: u8 = 3;
+
+fn failed(message: String) -> Failure {
+    Failure { status: 1, message }
+}
+
+/// The stations of a station file with an `image` column, pictures found beside it.
+fn picture_stations(source: &StationSource) -> Result<(ImageStationFile, Vec<PictureStation>), Failure> {
+    if source.sensor_file.is_some() {
+        return Err(usage(
+            "--target reads the sensor poses from the pictures; --sensor-file does not apply",
+        ));
+    }
+    let file = read_image_stations(&source.file, &source.layout)?;
+    let dir = source.file.parent().map(Path::to_path_buf).unwrap_or_default();
+    let stations = file
+        .robot
+        .iter()
+        .zip(&file.images)
+        .map(|(r, name)| PictureStation {
+            base_t_gripper: *r,
+            path: dir.join(name),
+            name: name.clone(),
+        })
+        .collect();
+    Ok((file, stations))
+}
+
+/// The camera the options name.
+fn camera_choice(camera: Option<&Path>, estimate: bool, flags: CalibrationFlags) -> Result<CameraChoice, Failure> {
+    match (camera, estimate) {
+        (Some(path), _) => read_camera(path)
+            .map(CameraChoice::Given)
+            .map_err(|e| failed(format!("{}: {e}", path.display()))),
+        (None, true) => Ok(CameraChoice::Estimate(flags)),
+        (None, false) => Err(usage(
+            "--target needs the camera: --camera FILE, or --calibrate-camera to estimate it",
+        )),
+    }
+}
+
+/// A refusal of the pictures, at the file and line it concerns.
+fn picture_failure(file: &ImageStationFile, e: PictureError) -> Failure {
+    let at = |station: usize| match file.lines.get(station) {
+        Some(line) => format!("{}:{line}", file.file),
+        None => file.file.clone(),
+    };
+    match e {
+        PictureError::Unreadable { station, .. } | PictureError::WrongSize { station, .. } => {
+            failed(format!("{}: {e}", at(station)))
+        }
+        PictureError::Calibration(HandEyeError::Undetermined(u)) => Failure {
+            status: EXIT_NOT_UNIQUE,
+            message: format!("{}: {u}", file.file),
+        },
+        other => failed(format!("{}: {other}", file.file)),
+    }
+}
+
+/// Names the pictures that were skipped, on stderr.
+fn report_skipped(file: &ImageStationFile, skipped: &[(usize, &handeye_vision::DetectError)]) {
+    for (i, e) in skipped {
+        eprintln!(
+            "handeye: {}:{}: image '{}' skipped: {e}",
+            file.file,
+            file.lines.get(*i).copied().unwrap_or(0),
+            file.images[*i]
+        );
+    }
+}
+
+/// `solve --target`.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_pictures(
+    source: &StationSource,
+    setup: Setup,
+    method: MethodChoice,
+    options: &SolveOptions,
+    format: Format,
+    frames: &Frames,
+    pictures: &PictureArgs,
+    target: &Target,
+) -> Result<(), Failure> {
+    if matches!(method, MethodChoice::All) && matches!(format, Format::Ros2 | Format::Urdf) {
+        return Err(usage(
+            "--format ros2 and urdf publish one transform: pick one --method, not all",
+        ));
+    }
+    let (file, stations) = picture_stations(source)?;
+    let camera = camera_choice(
+        pictures.camera.as_deref(),
+        pictures.calibrate_camera,
+        pictures.flags.flags(),
+    )?;
+    let run = with_spinner("finding the board", || detect_run(&stations, target, &camera))
+        .map_err(|e| picture_failure(&file, e))?;
+    report_skipped(&file, &run.skipped());
+    let one = |method: Method| {
+        let options = SolveOptions { method, ..*options };
+        calibrate_detected(
+            setup,
+            &stations,
+            target,
+            run.clone(),
+            &options,
+            &pictures.pixel_options(),
+        )
+        .map(|pc| picture_report(&pc, &stations))
+    };
+    let (text, warnings) = match method {
+        MethodChoice::One(m) => {
+            let report = with_spinner("calibrating", || one(m)).map_err(|e| picture_failure(&file, e))?;
+            let text = crate::commands::render(&report, format, frames)?;
+            (text, report.diagnostics.warnings)
+        }
+        MethodChoice::All => {
+            let rows: Vec<(Method, Result<Report, String>)> = with_spinner("calibrating with every method", || {
+                Method::ALL
+                    .iter()
+                    .map(|&m| (m, one(m).map_err(|e| e.to_string())))
+                    .collect()
+            });
+            let comparison = Comparison::of_reports(rows);
+            let Some(first) = comparison.first() else {
+                return Err(failed(format!("{}: no method could solve the stations", file.file)));
+            };
+            let warnings = first.diagnostics.warnings.clone();
+            let text = match format {
+                Format::Json => handeye_io::to_json(&comparison).map_err(anyhow::Error::from)?,
+                Format::Yaml => handeye_io::to_yaml(&comparison).map_err(anyhow::Error::from)?,
+                Format::Text | Format::Ros2 | Format::Urdf => handeye_io::comparison_text(&comparison),
+            };
+            (text, warnings)
+        }
+    };
+    write_stdout(&text)?;
+    if !matches!(format, Format::Text) {
+        for w in &warnings {
+            eprintln!("handeye: warning: {}", w.message);
+        }
+    }
+    Ok(())
+}
+
+/// `detect`: the stations with their sensor poses filled in from the pictures.
+pub fn detect(
+    source: &StationSource,
+    target: &Target,
+    camera: &Path,
+    out: &Path,
+    corners: Option<&Path>,
+    force: bool,
+) -> Result<(), Failure> {
+    if let Some(c) = corners
+        && c == out
+    {
+        return Err(failed(format!(
+            "--out and --corners name the same file {}",
+            out.display()
+        )));
+    }
+    for p in [Some(out), corners].into_iter().flatten() {
+        refuse_overwrite(p, force)?;
+    }
+    let (file, stations) = picture_stations(source)?;
+    let choice = camera_choice(Some(camera), false, CalibrationFlags::default())?;
+    let run = with_spinner("finding the board", || detect_run(&stations, target, &choice))
+        .map_err(|e| picture_failure(&file, e))?;
+    report_skipped(&file, &run.skipped());
+    let mut csv = COLUMNS.join(",") + ",image\n";
+    let mut listed = vec![];
+    for (i, detection, pose) in run.detected() {
+        let mut fields: Vec<String> = vec![];
+        for t in [&stations[i].base_t_gripper, &pose] {
+            fields.extend(t.translation.iter().map(f64::to_string));
+            fields.extend(t.quaternion_wxyz().iter().map(f64::to_string));
+        }
+        fields.push(csv_field(&stations[i].name));
+        csv.push_str(&(fields.join(",") + "\n"));
+        listed.push(CornersReport {
+            station: i + 1,
+            image: stations[i].name.clone(),
+            ids: detection.ids.clone(),
+            pixels: detection.pixels.iter().map(|p| [p.x, p.y]).collect(),
+        });
+    }
+    std::fs::write(out, csv).with_context(|| format!("{}: cannot write", out.display()))?;
+    if let Some(c) = corners {
+        let text = handeye_io::to_json(&listed).map_err(anyhow::Error::from)?;
+        std::fs::write(c, text).with_context(|| format!("{}: cannot write", c.display()))?;
+    }
+    Ok(())
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// `camera`: intrinsics from pictures.
+pub fn camera(
+    images: &[PathBuf],
+    target: &Target,
+    out: &Path,
+    format: CameraFormat,
+    flags: CalibrationFlags,
+    force: bool,
+) -> Result<(), Failure> {
+    refuse_overwrite(out, force)?;
+    let names: Vec<String> = images.iter().map(|p| p.display().to_string()).collect();
+    let cam = with_spinner("calibrating the camera", || {
+        camera_from_pictures(images, &names, target, flags)
+    })
+    .map_err(|e| failed(e.to_string()))?;
+    for (i, e) in &cam.skipped {
+        eprintln!("handeye: image '{}' skipped: {e}", names[*i]);
+    }
+    let views: Vec<(String, f64)> = cam
+        .used
+        .iter()
+        .zip(&cam.calibration.view_rms)
+        .map(|(&i, &r)| (names[i].clone(), r))
+        .collect();
+    let notes = CameraNotes {
+        sigma: &cam.calibration.sigma,
+        rms: cam.calibration.rms,
+        views: &views,
+    };
+    let text = write_camera(&cam.calibration.camera, format, &notes);
+    std::fs::write(out, text).with_context(|| format!("{}: cannot write", out.display()))?;
+    let c = &cam.calibration.camera;
+    eprintln!(
+        "handeye: {} of {} images; RMS {:.3} px; fx {:.3} fy {:.3} cx {:.3} cy {:.3}; written to {}",
+        cam.used.len(),
+        images.len(),
+        cam.calibration.rms,
+        c.fx,
+        c.fy,
+        c.cx,
+        c.cy,
+        out.display()
+    );
+    Ok(())
+}

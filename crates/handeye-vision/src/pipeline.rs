@@ -1,0 +1,462 @@
+//! From pictures to X: every station's picture read and searched for the board (in parallel), the
+//! camera taken from a file or estimated from the same pictures, each board pose by PnP, the
+//! pose-level answer of `handeye` (its `ml` by default) as the start, and then — for `ml` — the
+//! pixel-level fit. A picture without a whole board is skipped and named, never fatal; fewer than
+//! three usable stations is an error that names the skipped ones.
+
+use crate::camera::Camera;
+use crate::detect::{DetectError, Detection, Picture, detect};
+use crate::handeye_fit::{PixelFit, PixelFitOptions, StationCorners, fit_pixels};
+use crate::intrinsics::{CalibrationError, CalibrationFlags, View, calibrate_camera};
+use crate::pnp::solve_pnp;
+use crate::target::Target;
+use handeye::{
+    Calibration, FitStatus, HandEyeError, MIN_STATIONS, Method, Refinement, Setup, SolveOptions, Station, Transform,
+    Uncertainty, calibrate, residuals,
+};
+use handeye_io::{
+    CameraReport, CameraSigmaReport, CameraSource, ImageReport, PixelNoiseReport, Report, TransformReport,
+};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// One station as a file gives it: the robot pose and the picture taken there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PictureStation {
+    /// `base_T_gripper`.
+    pub base_t_gripper: Transform,
+    /// Where the picture is.
+    pub path: PathBuf,
+    /// The picture as the file names it (for reports).
+    pub name: String,
+}
+
+/// Where the camera comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CameraChoice {
+    /// A calibrated camera (from a file).
+    Given(Camera),
+    /// Estimated from the pictures themselves, with these options.
+    Estimate(CalibrationFlags),
+}
+
+/// What became of one station's picture.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PictureOutcome {
+    /// A whole board, and its pose by PnP.
+    Detected {
+        /// The corners.
+        detection: Detection,
+        /// `sensor_T_target` from this picture alone.
+        pose: Transform,
+    },
+    /// No usable board: the station is left out.
+    Skipped(DetectError),
+}
+
+/// Every picture searched and posed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DetectedRun {
+    /// One per station, in file order.
+    pub outcomes: Vec<PictureOutcome>,
+    /// The camera used.
+    pub camera: Camera,
+    /// Its 1σ when estimated from the pictures (fx, fy, cx, cy, k1, k2, p1, p2, k3).
+    pub camera_sigma: Option<[f64; 9]>,
+}
+
+impl DetectedRun {
+    /// The stations with a detected board: 0-based station, corners, pose.
+    pub fn detected(&self) -> Vec<(usize, &Detection, Transform)> {
+        self.outcomes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, o)| match o {
+                PictureOutcome::Detected { detection, pose } => Some((i, detection, *pose)),
+                PictureOutcome::Skipped(_) => None,
+            })
+            .collect()
+    }
+
+    /// The 0-based stations with a detected board.
+    pub fn used(&self) -> Vec<usize> {
+        self.detected().iter().map(|d| d.0).collect()
+    }
+
+    /// The stations skipped, with why.
+    pub fn skipped(&self) -> Vec<(usize, &DetectError)> {
+        self.outcomes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, o)| match o {
+                PictureOutcome::Skipped(e) => Some((i, e)),
+                PictureOutcome::Detected { .. } => None,
+            })
+            .collect()
+    }
+}
+
+/// Why pictures gave no answer. Stations are 0-based in the file's order.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum PictureError {
+    /// A picture could not be read.
+    #[error("cannot read image '{name}': {error}")]
+    Unreadable {
+        /// The station.
+        station: usize,
+        /// The picture as named.
+        name: String,
+        /// Why.
+        error: String,
+    },
+    /// A picture of another size than the camera's.
+    #[error("image '{name}' is {width}×{height} pixels but the camera is {camera_width}×{camera_height}")]
+    WrongSize {
+        /// The station.
+        station: usize,
+        /// The picture as named.
+        name: String,
+        /// Its width.
+        width: u32,
+        /// Its height.
+        height: u32,
+        /// The camera's width.
+        camera_width: u32,
+        /// The camera's height.
+        camera_height: u32,
+    },
+    /// Fewer than three stations with a whole board.
+    #[error(
+        "only {usable} of {stations} images show the whole board; at least {MIN_STATIONS} are needed. Skipped: {}",
+        list(skipped)
+    )]
+    TooFewBoards {
+        /// Usable stations.
+        usable: usize,
+        /// All stations.
+        stations: usize,
+        /// The skipped pictures, with why.
+        skipped: Vec<(String, DetectError)>,
+    },
+    /// The intrinsics could not be estimated.
+    #[error("{0}")]
+    Camera(#[from] CalibrationError),
+    /// The calibration refused the posed stations.
+    #[error("{0}")]
+    Calibration(HandEyeError),
+}
+
+fn list(skipped: &[(String, DetectError)]) -> String {
+    skipped
+        .iter()
+        .map(|(n, e)| format!("{n} ({e})"))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// A picture and what the search for the board in it found.
+type Searched = (Picture, Result<Detection, DetectError>);
+
+/// Reads every picture, finds the board, settles the camera and poses each board.
+pub fn detect_run(
+    stations: &[PictureStation],
+    target: &Target,
+    camera: &CameraChoice,
+) -> Result<DetectedRun, PictureError> {
+    let pictures: Vec<Result<Searched, PictureError>> = stations
+        .par_iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let picture = Picture::open(&s.path).map_err(|e| PictureError::Unreadable {
+                station: i,
+                name: s.name.clone(),
+                error: e.to_string(),
+            })?;
+            let found = detect(&picture, target);
+            Ok((picture, found))
+        })
+        .collect();
+    let pictures: Vec<Searched> = pictures.into_iter().collect::<Result<_, _>>()?;
+    // Every picture must be of the camera's size (or of the first picture's, when estimating).
+    let (width, height) = match camera {
+        CameraChoice::Given(c) => (c.width, c.height),
+        CameraChoice::Estimate(_) => pictures.first().map_or((0, 0), |(p, _)| (p.width(), p.height())),
+    };
+    for (i, (p, _)) in pictures.iter().enumerate() {
+        if (p.width(), p.height()) != (width, height) {
+            return Err(PictureError::WrongSize {
+                station: i,
+                name: stations[i].name.clone(),
+                width: p.width(),
+                height: p.height(),
+                camera_width: width,
+                camera_height: height,
+            });
+        }
+    }
+    let detections: Vec<Result<Detection, DetectError>> = pictures.into_iter().map(|(_, d)| d).collect();
+    let usable = detections.iter().filter(|d| d.is_ok()).count();
+    if usable < MIN_STATIONS {
+        return Err(PictureError::TooFewBoards {
+            usable,
+            stations: stations.len(),
+            skipped: detections
+                .iter()
+                .zip(stations)
+                .filter_map(|(d, s)| d.as_ref().err().map(|e| (s.name.clone(), e.clone())))
+                .collect(),
+        });
+    }
+    let views = |d: &Detection| View {
+        object: d.ids.iter().map(|&k| target.object_point(k)).collect(),
+        pixels: d.pixels.clone(),
+    };
+    let (camera, camera_sigma) = match camera {
+        CameraChoice::Given(c) => (*c, None),
+        CameraChoice::Estimate(flags) => {
+            let all: Vec<View> = detections.iter().flatten().map(views).collect();
+            let cal = calibrate_camera(&all, width, height, *flags)?;
+            (cal.camera, Some(cal.sigma))
+        }
+    };
+    let outcomes = detections
+        .into_iter()
+        .map(|d| match d {
+            Ok(detection) => {
+                let v = views(&detection);
+                match solve_pnp(&camera, &v.object, &v.pixels) {
+                    Some((pose, _)) => PictureOutcome::Detected { detection, pose },
+                    None => PictureOutcome::Skipped(DetectError::NoBoard),
+                }
+            }
+            Err(e) => PictureOutcome::Skipped(e),
+        })
+        .collect();
+    Ok(DetectedRun {
+        outcomes,
+        camera,
+        camera_sigma,
+    })
+}
+
+/// A calibration from pictures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PictureCalibration {
+    /// The pictures, the camera, the boards.
+    pub run: DetectedRun,
+    /// The answer over the stations with a board (`run.used()`, in that order): for `ml` the
+    /// pixel-level fit's, for the other methods the pose-level one.
+    pub calibration: Calibration,
+    /// The pixel-level fit (`ml` only).
+    pub pixel: Option<PixelFit>,
+}
+
+/// Calibrates from pictures: `options.method` on the PnP poses, then, for `ml`, the pixel-level fit.
+pub fn calibrate_pictures(
+    setup: Setup,
+    stations: &[PictureStation],
+    target: &Target,
+    camera: &CameraChoice,
+    options: &SolveOptions,
+    pixel: &PixelFitOptions,
+) -> Result<PictureCalibration, PictureError> {
+    let run = detect_run(stations, target, camera)?;
+    calibrate_detected(setup, stations, target, run, options, pixel)
+}
+
+/// [`calibrate_pictures`] on pictures already searched ([`detect_run`]), so that several methods can
+/// share one detection.
+pub fn calibrate_detected(
+    setup: Setup,
+    stations: &[PictureStation],
+    target: &Target,
+    run: DetectedRun,
+    options: &SolveOptions,
+    pixel: &PixelFitOptions,
+) -> Result<PictureCalibration, PictureError> {
+    let detected = run.detected();
+    let posed: Vec<Station> = detected
+        .iter()
+        .map(|&(i, _, pose)| Station {
+            base_T_gripper: stations[i].base_t_gripper,
+            sensor_T_target: pose,
+        })
+        .collect();
+    let mut cal = calibrate(&posed, setup, options).map_err(PictureError::Calibration)?;
+    if options.method != Method::Ml {
+        return Ok(PictureCalibration {
+            run,
+            calibration: cal,
+            pixel: None,
+        });
+    }
+    let corners: Vec<StationCorners> = detected
+        .iter()
+        .map(|&(i, detection, _)| StationCorners {
+            base_t_gripper: stations[i].base_t_gripper,
+            object: detection.ids.iter().map(|&k| target.object_point(k)).collect(),
+            pixels: detection.pixels.clone(),
+        })
+        .collect();
+    let fit = fit_pixels(setup, &corners, &run.camera, &cal.transform, &cal.target, pixel);
+    if let Some(fit) = &fit {
+        cal.transform = fit.transform;
+        cal.target = fit.target;
+        cal.residuals = residuals(&posed, setup, &fit.transform, &fit.target);
+        let uncertainty = fit.covariance.map(|covariance| {
+            let sd = |i: usize| covariance[(i, i)].max(0.0).sqrt();
+            Uncertainty {
+                covariance,
+                rotation_1sigma: Vector3::new(sd(0), sd(1), sd(2)),
+                translation_1sigma: Vector3::new(sd(3), sd(4), sd(5)),
+            }
+        });
+        let pose_level = cal.refinement.take();
+        cal.refinement = pose_level.map(|r| Refinement {
+            uncertainty,
+            outliers: fit.outliers.clone(),
+            ransac: false,
+            iterations: fit.iterations,
+            status: if fit.converged {
+                FitStatus::Converged
+            } else {
+                FitStatus::IterationLimit
+            },
+            ..r
+        });
+    }
+    Ok(PictureCalibration {
+        run,
+        calibration: cal,
+        pixel: fit,
+    })
+}
+
+/// The camera as a report.
+pub fn camera_report(camera: &Camera, sigma: Option<&[f64; 9]>) -> CameraReport {
+    CameraReport {
+        model: "plumb_bob",
+        width: camera.width,
+        height: camera.height,
+        fx: camera.fx,
+        fy: camera.fy,
+        cx: camera.cx,
+        cy: camera.cy,
+        distortion: camera.distortion,
+        source: if sigma.is_some() {
+            CameraSource::Estimated
+        } else {
+            CameraSource::File
+        },
+        sigma: sigma.map(|s| CameraSigmaReport {
+            fx: s[0],
+            fy: s[1],
+            cx: s[2],
+            cy: s[3],
+            distortion: [s[4], s[5], s[6], s[7], s[8]],
+        }),
+    }
+}
+
+/// The report of a calibration from pictures: the pose-level report's keys, the stations numbered as
+/// the file's rows, and the camera, the pictures, the reprojection error and the pixel noise.
+pub fn picture_report(pc: &PictureCalibration, stations: &[PictureStation]) -> Report {
+    let used = pc.run.used();
+    let mut report = Report::numbered(&pc.calibration, &|i| used[i] + 1);
+    let pixel = pc.pixel.as_ref();
+    let rms_of = |i: usize| {
+        let k = used.iter().position(|&u| u == i)?;
+        pixel.map(|f| f.station_rms[k])
+    };
+    let outlier = |i: usize| {
+        used.iter()
+            .position(|&u| u == i)
+            .is_some_and(|k| pixel.is_some_and(|f| f.outliers.contains(&k)))
+    };
+    report.camera = Some(camera_report(&pc.run.camera, pc.run.camera_sigma.as_ref()));
+    report.images = Some(
+        pc.run
+            .outcomes
+            .iter()
+            .zip(stations)
+            .enumerate()
+            .map(|(i, (o, s))| match o {
+                PictureOutcome::Detected { detection, pose } => ImageReport {
+                    station: i + 1,
+                    file: s.name.clone(),
+                    detected: true,
+                    corners: detection.ids.len(),
+                    reprojection_rms_px: rms_of(i),
+                    sensor_t_target: Some(TransformReport::new("sensor_T_target", pose)),
+                    skipped: None,
+                    outlier: outlier(i),
+                },
+                PictureOutcome::Skipped(e) => ImageReport {
+                    station: i + 1,
+                    file: s.name.clone(),
+                    detected: false,
+                    corners: 0,
+                    reprojection_rms_px: None,
+                    sensor_t_target: None,
+                    skipped: Some(e.to_string()),
+                    outlier: false,
+                },
+            })
+            .collect(),
+    );
+    if let Some(f) = pixel {
+        report.reprojection_rms_px = Some(f.rms);
+        report.pixel_noise = Some(PixelNoiseReport {
+            px: f.pixel_noise,
+            estimated: f.noise_estimated,
+        });
+    }
+    report
+}
+
+/// A camera estimated from pictures alone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PictureCamera {
+    /// The estimate, its 1σ and its fit (per-view figures in the order of `used`).
+    pub calibration: crate::intrinsics::CameraCalibration,
+    /// The pictures used, 0-based.
+    pub used: Vec<usize>,
+    /// The pictures skipped, with why.
+    pub skipped: Vec<(usize, DetectError)>,
+}
+
+/// Estimates the intrinsics from pictures of `target` (`names` for messages, in the order of `paths`).
+pub fn camera_from_pictures(
+    paths: &[PathBuf],
+    names: &[String],
+    target: &Target,
+    flags: CalibrationFlags,
+) -> Result<PictureCamera, PictureError> {
+    let stations: Vec<PictureStation> = paths
+        .iter()
+        .zip(names)
+        .map(|(p, n)| PictureStation {
+            base_t_gripper: Transform::identity(),
+            path: p.clone(),
+            name: n.clone(),
+        })
+        .collect();
+    let run = detect_run(&stations, target, &CameraChoice::Estimate(flags))?;
+    let detected = run.detected();
+    let views: Vec<View> = detected
+        .iter()
+        .map(|(_, d, _)| View {
+            object: d.ids.iter().map(|&k| target.object_point(k)).collect(),
+            pixels: d.pixels.clone(),
+        })
+        .collect();
+    let calibration = calibrate_camera(&views, run.camera.width, run.camera.height, flags)?;
+    Ok(PictureCamera {
+        calibration,
+        used: run.used(),
+        skipped: run.skipped().into_iter().map(|(i, e)| (i, e.clone())).collect(),
+    })
+}

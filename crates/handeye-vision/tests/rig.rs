@@ -1,0 +1,62 @@
+//! The OpenCV stereo sample as a hand-eye problem (tests/data/opencv-stereo-chessboard, SOURCE.md):
+//! the left camera is the robot, the right camera the sensor, X = left_T_right, which
+//! `cv2.stereoCalibrate` measured.
+
+use handeye::{Setup, SolveOptions, Transform};
+use handeye_io::{Layout, read_image_stations};
+use handeye_vision::*;
+use nalgebra::{Rotation3, Vector3};
+use std::path::PathBuf;
+
+fn data() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/opencv-stereo-chessboard")
+}
+
+fn stations() -> Vec<PictureStation> {
+    let file = read_image_stations(&data().join("stations.csv"), &Layout::CORE).unwrap();
+    file.robot
+        .iter()
+        .zip(&file.images)
+        .map(|(r, name)| PictureStation {
+            base_t_gripper: *r,
+            path: data().join(name),
+            name: name.clone(),
+        })
+        .collect()
+}
+
+/// stereoCalibrate's right_T_left (SOURCE.md), inverted.
+fn left_t_right() -> Transform {
+    let r = Rotation3::from_scaled_axis(Vector3::new(0.0155, 0.2023, -0.2366).map(f64::to_radians));
+    let right_t_left = Transform::new(*r.matrix(), Vector3::new(-83.606, 1.043, 1.324) * 1e-3);
+    right_t_left.inverse()
+}
+
+#[test]
+fn the_rig_as_hand_eye() {
+    let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+    let camera = read_camera(&data().join("right_intrinsics.yml")).unwrap();
+    let pc = calibrate_pictures(
+        Setup::EyeInHand,
+        &stations(),
+        &target,
+        &CameraChoice::Given(camera),
+        &SolveOptions::default(),
+        &PixelFitOptions::default(),
+    )
+    .unwrap();
+    let x = pc.calibration.transform;
+    let truth = left_t_right();
+    let dt = x.translation_distance(&truth) * 1e3;
+    let dr = x.rotation_distance(&truth).to_degrees();
+    let f = pc.pixel.as_ref().unwrap();
+    eprintln!(
+        "rig: X t = {:?} mm, {dt:.3} mm / {dr:.4}° from stereoCalibrate; rms {:.3} px, σ {:.3} px, outliers {:?}",
+        x.translation * 1e3,
+        f.rms,
+        f.pixel_noise,
+        f.outliers
+    );
+    assert_eq!(pc.run.used().len(), 13);
+    assert!(dt < 1.0 && dr < 0.2, "{dt:.3} mm / {dr:.4}°");
+}
