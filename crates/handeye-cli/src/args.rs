@@ -291,10 +291,33 @@ pub enum Command {
         /// Write the true transforms here, as JSON.
         #[arg(long)]
         truth: Option<PathBuf>,
-        /// Replace --out and --truth files that already exist.
+        /// Replace --out and --truth files (and pictures) that already exist.
         #[arg(long)]
         force: bool,
+        #[command(flatten)]
+        pictures: SimulatedPictures,
     },
+}
+
+/// `simulate --images`: the pictures each station's camera takes of the board.
+#[derive(Args)]
+pub struct SimulatedPictures {
+    /// Render each station's picture of the board into this folder (PNG); the stations then carry an
+    /// `image` column instead of the sensor columns.
+    #[arg(long)]
+    pub images: Option<PathBuf>,
+    /// The board to render (with --images): chessboard:COLSxROWS:SQUARE.
+    #[arg(long, value_parser = parse_target, requires = "images", default_value = "chessboard:9x6:0.025")]
+    pub target: Target,
+    /// The camera to render with (with --images; default 640×480, f = 610 px, mild barrel distortion).
+    #[arg(long, requires = "images")]
+    pub camera: Option<PathBuf>,
+    /// Blur σ of the pictures, pixels.
+    #[arg(long, default_value_t = 0.7, value_parser = parse_non_negative, requires = "images")]
+    pub blur_px: f64,
+    /// Gaussian noise σ of the pictures, grey levels (of 255).
+    #[arg(long, default_value_t = 2.0, value_parser = parse_non_negative, requires = "images")]
+    pub image_noise: f64,
 }
 
 /// The intrinsics held fixed, as OpenCV's calibrateCamera flags.

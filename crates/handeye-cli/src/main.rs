@@ -77,9 +77,16 @@ fn main() -> ExitCode {
             flags,
             force,
         } => pictures::camera(&images, &target, &out, format.into(), flags.flags(), force),
-        Command::Simulate { run, out, truth, force } => {
-            commands::simulate(&run.config(), out.as_deref(), truth.as_deref(), force).map_err(Failure::from)
-        }
+        Command::Simulate {
+            run,
+            out,
+            truth,
+            force,
+            pictures,
+        } => match &pictures.images {
+            Some(dir) => pictures::simulate(&run.config(), dir, &pictures, out.as_deref(), truth.as_deref(), force),
+            None => commands::simulate(&run.config(), out.as_deref(), truth.as_deref(), force).map_err(Failure::from),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,16 +1,17 @@
 //! The commands that read pictures: `solve --target`, `detect` and `camera`.
 
-use crate::args::{Format, MethodChoice, PictureArgs};
+use crate::args::{Format, MethodChoice, PictureArgs, SimulatedPictures};
 use crate::commands::{Failure, refuse_overwrite, usage, write_stdout};
 use crate::progress::with_spinner;
 use anyhow::Context;
-use handeye::{HandEyeError, Method, Setup, SolveOptions};
+use handeye::{HandEyeError, Method, Setup, SimulationConfig, SolveOptions};
 use handeye_io::{
-    COLUMNS, Comparison, CornersReport, Frames, ImageStationFile, Report, StationSource, read_image_stations,
+    COLUMNS, Comparison, CornersReport, Frames, ImageStationFile, Report, StationSource, TruthReport,
+    read_image_stations,
 };
 use handeye_vision::{
-    CalibrationFlags, CameraChoice, CameraFormat, CameraNotes, PictureError, PictureStation, Target,
-    calibrate_detected, camera_from_pictures, detect_run, picture_report, read_camera, write_camera,
+    CalibrationFlags, Camera, CameraChoice, CameraFormat, CameraNotes, PictureError, PictureStation, Rendering, Target,
+    calibrate_detected, camera_from_pictures, detect_run, picture_report, read_camera, simulate_pictures, write_camera,
 };
 use std::path::{Path, PathBuf};
 
@@ -261,5 +262,77 @@ pub fn camera(
         c.cy,
         out.display()
     );
+    Ok(())
+}
+
+/// The camera simulated pictures are taken with when none is named.
+fn default_camera() -> Camera {
+    Camera {
+        distortion: [-0.12, 0.03, 0.0, 0.0, 0.0],
+        ..Camera::pinhole(640, 480, 610.0, 610.0, 320.0, 240.0)
+    }
+}
+
+/// `simulate --images`: a run, its pictures, its stations (robot columns and `image`) and its truth.
+pub fn simulate(
+    config: &SimulationConfig,
+    dir: &Path,
+    options: &SimulatedPictures,
+    out: Option<&Path>,
+    truth: Option<&Path>,
+    force: bool,
+) -> Result<(), Failure> {
+    if let (Some(o), Some(t)) = (out, truth)
+        && o == t
+    {
+        return Err(failed(format!("--out and --truth name the same file {}", o.display())));
+    }
+    for p in [out, truth].into_iter().flatten() {
+        refuse_overwrite(p, force)?;
+    }
+    let camera = match &options.camera {
+        Some(path) => read_camera(path).map_err(|e| failed(format!("{}: {e}", path.display())))?,
+        None => default_camera(),
+    };
+    let rendering = Rendering {
+        blur_px: options.blur_px,
+        noise_grey: options.image_noise,
+    };
+    let run = with_spinner("rendering", || {
+        simulate_pictures(config, &camera, &options.target, &rendering)
+    })
+    .map_err(anyhow::Error::from)?;
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    // Pictures are named from the station files' point of view: relative to the stations file's folder
+    // when the folder of pictures is inside it, else as given.
+    let base = out.and_then(Path::parent).filter(|p| !p.as_os_str().is_empty());
+    let mut csv = COLUMNS[..7].join(",") + ",image\n";
+    for (k, (picture, s)) in run.pictures.iter().zip(&run.simulation.stations).enumerate() {
+        let path = dir.join(format!("station{:03}.png", k + 1));
+        refuse_overwrite(&path, force)?;
+        picture
+            .save_png(&path)
+            .map_err(|e| failed(format!("{}: cannot write: {e}", path.display())))?;
+        let named = match base {
+            Some(b) => path
+                .strip_prefix(b)
+                .map(Path::to_path_buf)
+                .unwrap_or_else(|_| path.clone()),
+            None => path.clone(),
+        };
+        let t = &s.base_T_gripper;
+        let mut fields: Vec<String> = t.translation.iter().map(f64::to_string).collect();
+        fields.extend(t.quaternion_wxyz().iter().map(f64::to_string));
+        fields.push(csv_field(&named.display().to_string()));
+        csv.push_str(&(fields.join(",") + "\n"));
+    }
+    match out {
+        Some(p) => std::fs::write(p, csv).with_context(|| format!("{}: cannot write", p.display()))?,
+        None => write_stdout(&csv)?,
+    }
+    if let Some(p) = truth {
+        let doc = handeye_io::to_json(&TruthReport::new(config, &run.simulation)).map_err(anyhow::Error::from)?;
+        std::fs::write(p, doc).with_context(|| format!("{}: cannot write", p.display()))?;
+    }
     Ok(())
 }

@@ -70,6 +70,8 @@ const VISION: &[(&str, u32)] = &[
     ("detect", 1),
     ("camera_file", 1),
     ("intrinsics", 2),
+    ("render", 2),
+    ("simulation", 3),
     ("handeye_fit", 3),
     ("pipeline", 4),
 ];

@@ -13,6 +13,8 @@ mod intrinsics;
 mod lm;
 mod pipeline;
 mod pnp;
+mod render;
+mod simulation;
 mod target;
 
 pub use camera::{Camera, PARAMETERS, Projection};
@@ -27,4 +29,6 @@ pub use pipeline::{
     calibrate_detected, calibrate_pictures, camera_from_pictures, camera_report, detect_run, picture_report,
 };
 pub use pnp::solve_pnp;
+pub use render::{RayGrid, Rendering, board_in_view, render};
+pub use simulation::{PictureSimulation, VIEW_MARGIN_PX, simulate_pictures};
 pub use target::{Field, Target, TargetError};

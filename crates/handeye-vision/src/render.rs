@@ -1,0 +1,190 @@
+//! Pictures of a board as a camera would take them, for simulated runs with known corners:
+//! each pixel's colour is the board seen along the rays through a 3 × 3 grid of points inside it
+//! (through the lens distortion, so straight edges bend as they do in a real lens), averaged
+//! (anti-aliasing), then blurred (a Gaussian of σ pixels, as defocus and the lens do) and noised
+//! (Gaussian, in grey levels).
+//!
+//! The board is printed on white paper with a margin of half a square around its outer squares, on
+//! a mid-grey background; the square between corners 0, 1, COLS and COLS + 1 is black, as OpenCV's
+//! labelling has it.
+
+use crate::camera::Camera;
+use crate::detect::Picture;
+use crate::target::Target;
+use calib_targets::image::{GrayImage, Luma, imageops};
+use handeye::Transform;
+use nalgebra::{Vector2, Vector3};
+use rand::Rng;
+use rand_distr::StandardNormal;
+
+/// Sub-samples per pixel along each axis.
+const SUPERSAMPLE: usize = 3;
+
+/// How a picture is degraded.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rendering {
+    /// Gaussian blur σ, pixels (0: none).
+    pub blur_px: f64,
+    /// Gaussian noise σ, grey levels (0: none).
+    pub noise_grey: f64,
+}
+
+impl Default for Rendering {
+    fn default() -> Self {
+        Self {
+            blur_px: 0.7,
+            noise_grey: 2.0,
+        }
+    }
+}
+
+/// Undistorted normalized coordinates of a camera's sub-sample grid, computed once per camera.
+pub struct RayGrid {
+    camera: Camera,
+    rays: Vec<Vector2<f64>>,
+}
+
+impl RayGrid {
+    /// The rays of every sub-sample of `camera`'s pixels.
+    pub fn new(camera: &Camera) -> Self {
+        let (w, h) = (
+            camera.width as usize * SUPERSAMPLE,
+            camera.height as usize * SUPERSAMPLE,
+        );
+        let step = 1.0 / SUPERSAMPLE as f64;
+        let rays = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let px = Vector2::new((x as f64 + 0.5) * step - 0.5, (y as f64 + 0.5) * step - 0.5);
+                camera.undistort(&px)
+            })
+            .collect();
+        Self { camera: *camera, rays }
+    }
+}
+
+/// The grey level of the board at board coordinates (metres).
+fn shade(target: &Target, q: &Vector2<f64>) -> f64 {
+    let Target::Chessboard { cols, rows, square } = target;
+    let (i, j) = ((q.x / square).floor() as i64 + 1, (q.y / square).floor() as i64 + 1);
+    let squares = (0..=*cols as i64, 0..=*rows as i64);
+    if squares.0.contains(&i) && squares.1.contains(&j) {
+        return if (i + j) % 2 == 0 { 20.0 } else { 235.0 };
+    }
+    let margin = 0.5 * square;
+    let (lo_x, hi_x) = (-square - margin, *cols as f64 * square + margin);
+    let (lo_y, hi_y) = (-square - margin, *rows as f64 * square + margin);
+    if q.x >= lo_x && q.x <= hi_x && q.y >= lo_y && q.y <= hi_y {
+        235.0
+    } else {
+        110.0
+    }
+}
+
+/// The picture `camera` takes of `target` at `sensor_T_target`.
+pub fn render(
+    grid: &RayGrid,
+    target: &Target,
+    sensor_t_target: &Transform,
+    rendering: &Rendering,
+    rng: &mut impl Rng,
+) -> Picture {
+    let cam = &grid.camera;
+    let (w, h) = (cam.width as usize, cam.height as usize);
+    let normal = sensor_t_target.rotation.column(2).into_owned();
+    let along = normal.dot(&sensor_t_target.translation);
+    let to_board = sensor_t_target.inverse();
+    let mut sums = vec![0.0f64; w * h];
+    let row_len = w * SUPERSAMPLE;
+    for (k, ray) in grid.rays.iter().enumerate() {
+        let (sx, sy) = (k % row_len, k / row_len);
+        let d = Vector3::new(ray.x, ray.y, 1.0);
+        let facing = normal.dot(&d);
+        let grey = if facing.abs() > 1e-12 && along / facing > 0.0 {
+            let p = d * (along / facing);
+            let q = to_board.rotation * p + to_board.translation;
+            shade(target, &Vector2::new(q.x, q.y))
+        } else {
+            110.0
+        };
+        sums[(sy / SUPERSAMPLE) * w + sx / SUPERSAMPLE] += grey;
+    }
+    let n = (SUPERSAMPLE * SUPERSAMPLE) as f64;
+    let mut img = GrayImage::from_fn(cam.width, cam.height, |x, y| {
+        Luma([(sums[y as usize * w + x as usize] / n).round().clamp(0.0, 255.0) as u8])
+    });
+    if rendering.blur_px > 0.0 {
+        img = imageops::blur(&img, rendering.blur_px as f32);
+    }
+    if rendering.noise_grey > 0.0 {
+        for p in img.pixels_mut() {
+            let v = p.0[0] as f64 + rendering.noise_grey * rng.sample::<f64, _>(StandardNormal);
+            p.0[0] = v.round().clamp(0.0, 255.0) as u8;
+        }
+    }
+    Picture(img)
+}
+
+/// Whether every corner of `target` at `sensor_T_target` projects inside `camera`'s picture with
+/// `margin` pixels to spare, and the board faces the camera.
+pub fn board_in_view(camera: &Camera, target: &Target, sensor_t_target: &Transform, margin: f64) -> bool {
+    let facing = sensor_t_target.rotation.column(2).dot(&sensor_t_target.translation) > 0.0;
+    facing
+        && target.object_points().iter().all(|o| {
+            camera
+                .project(&(sensor_t_target.rotation * o + sensor_t_target.translation))
+                .is_some_and(|p| {
+                    p.x >= margin
+                        && p.y >= margin
+                        && p.x <= camera.width as f64 - 1.0 - margin
+                        && p.y <= camera.height as f64 - 1.0 - margin
+                })
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::detect::detect;
+    use crate::pnp::exp_so3;
+    use rand::SeedableRng;
+
+    /// A clean render is found with corners within 0.05 px RMS of where they project.
+    #[test]
+    fn clean_renders_are_detected_at_the_true_corners() {
+        let camera = Camera {
+            distortion: [-0.1, 0.02, 0.0, 0.0, 0.0],
+            ..Camera::pinhole(640, 480, 600.0, 600.0, 320.0, 240.0)
+        };
+        let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+        let grid = RayGrid::new(&camera);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let pose = Transform::new(exp_so3(&Vector3::new(0.3, -0.25, 0.2)), Vector3::new(-0.1, -0.06, 0.45));
+        assert!(board_in_view(&camera, &target, &pose, 10.0));
+        let picture = render(
+            &grid,
+            &target,
+            &pose,
+            &Rendering {
+                blur_px: 0.7,
+                noise_grey: 0.0,
+            },
+            &mut rng,
+        );
+        let d = detect(&picture, &target).unwrap();
+        let truth: Vec<Vector2<f64>> = target
+            .object_points()
+            .iter()
+            .map(|o| camera.project(&(pose.rotation * o + pose.translation)).unwrap())
+            .collect();
+        let rms = (d
+            .pixels
+            .iter()
+            .zip(&truth)
+            .map(|(a, b)| (a - b).norm_squared())
+            .sum::<f64>()
+            / 54.0)
+            .sqrt();
+        assert!(rms < 0.05, "{rms} px RMS");
+    }
+}

@@ -1,0 +1,188 @@
+//! Simulated runs with pictures: `handeye::simulate`'s stations (exact, the target frame turned to the
+//! board's convention), each re-aimed when the board
+//! would leave the picture — the camera turned towards the board's centre (eye-in-hand) or the board
+//! moved onto the camera's axis (eye-to-hand), then drawn back until every corner is in view, as an
+//! operator would — then rendered ([`crate::render`]), and the robot poses perturbed by the robot
+//! noise asked for (the sensor's noise is the pictures' own: blur and grey-level noise).
+
+use crate::camera::Camera;
+use crate::detect::Picture;
+use crate::pnp::exp_so3;
+use crate::render::{RayGrid, Rendering, board_in_view, render};
+use crate::target::Target;
+use handeye::{Setup, Simulation, SimulationConfig, SimulationError, Station, Transform, simulate};
+use nalgebra::{Matrix3, Vector2, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_distr::StandardNormal;
+
+/// Corners must be this many pixels inside the picture.
+pub const VIEW_MARGIN_PX: f64 = 8.0;
+
+/// A simulated run with its pictures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PictureSimulation {
+    /// The stations (robot poses with robot noise; sensor poses exact) and the truth.
+    pub simulation: Simulation,
+    /// Each station's picture.
+    pub pictures: Vec<Picture>,
+    /// Each station's true corner pixels, in id order.
+    pub corners: Vec<Vec<Vector2<f64>>>,
+}
+
+/// The rotation that turns the z axis onto `d` (unit) by the shortest way.
+fn turn_z_to(d: &Vector3<f64>) -> Matrix3<f64> {
+    let z = Vector3::z();
+    let axis = z.cross(d);
+    let s = axis.norm();
+    if s < 1e-15 {
+        return Matrix3::identity();
+    }
+    exp_so3(&(axis / s * s.atan2(z.dot(d))))
+}
+
+fn board_centre(target: &Target) -> Vector3<f64> {
+    let points = target.object_points();
+    points.iter().sum::<Vector3<f64>>() / points.len() as f64
+}
+
+/// The station re-aimed so that the whole board is in view, or `None` when that fails.
+fn reaim(setup: Setup, sim: &Simulation, s: &Station, camera: &Camera, target: &Target) -> Option<Station> {
+    let mut obj = s.sensor_T_target;
+    if board_in_view(camera, target, &obj, VIEW_MARGIN_PX) {
+        return Some(*s);
+    }
+    let centre = obj.rotation * board_centre(target) + obj.translation;
+    obj = match setup {
+        // Turn the camera: camera′_T_target = R⁻¹ · camera_T_target.
+        Setup::EyeInHand => {
+            let r = turn_z_to(&centre.normalize());
+            Transform::new(r.transpose() * obj.rotation, r.transpose() * obj.translation)
+        }
+        // Move the board onto the axis at the same depth.
+        Setup::EyeToHand => Transform::new(obj.rotation, obj.translation + Vector3::new(-centre.x, -centre.y, 0.0)),
+    };
+    for _ in 0..40 {
+        if board_in_view(camera, target, &obj, VIEW_MARGIN_PX) {
+            let (x, c) = (sim.transform, sim.target);
+            let base_t_gripper = match setup {
+                // C = base_T_target = base_T_camera · OBJ, X = gripper_T_camera.
+                Setup::EyeInHand => c * obj.inverse() * x.inverse(),
+                // X · OBJ = base_T_target = base_T_gripper · C.
+                Setup::EyeToHand => x * obj * c.inverse(),
+            };
+            return Some(Station {
+                base_T_gripper: base_t_gripper,
+                sensor_T_target: obj,
+            });
+        }
+        obj.translation += Vector3::z() * 0.03;
+    }
+    None
+}
+
+fn perturb(t: &Transform, rot_sigma: f64, trans_sigma: f64, rng: &mut impl Rng) -> Transform {
+    let mut g = || rng.sample::<f64, _>(StandardNormal);
+    let delta = Vector3::new(g(), g(), g()) * rot_sigma;
+    let eps = Vector3::new(g(), g(), g()) * trans_sigma;
+    Transform::new(exp_so3(&delta) * t.rotation, t.translation + eps)
+}
+
+/// Simulates `config` with pictures taken by `camera` of `target`.
+pub fn simulate_pictures(
+    config: &SimulationConfig,
+    camera: &Camera,
+    target: &Target,
+    rendering: &Rendering,
+) -> Result<PictureSimulation, SimulationError> {
+    let mut exact = simulate(&SimulationConfig {
+        sensor_rot_noise_deg: 0.0,
+        sensor_trans_noise_mm: 0.0,
+        robot_rot_noise_deg: 0.0,
+        robot_trans_noise_mm: 0.0,
+        outlier_fraction: 0.0,
+        ..*config
+    })?;
+    // `simulate`'s target frame has z out of the target, towards the camera; a board's frame (OpenCV's)
+    // has z into it. A half-turn about x makes one the other, and keeps every station's equation.
+    let flip = Transform::new(exp_so3(&Vector3::new(std::f64::consts::PI, 0.0, 0.0)), Vector3::zeros());
+    exact.target = exact.target * flip;
+    for s in &mut exact.stations {
+        s.sensor_T_target = s.sensor_T_target * flip;
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(config.seed ^ 0x9e37_79b9_7f4a_7c15);
+    let grid = RayGrid::new(camera);
+    let mut stations = vec![];
+    let mut pictures = vec![];
+    let mut corners = vec![];
+    for s in &exact.stations {
+        let Some(s) = reaim(config.setup, &exact, s, camera, target) else {
+            continue;
+        };
+        let obj = s.sensor_T_target;
+        pictures.push(render(&grid, target, &obj, rendering, &mut rng));
+        corners.push(
+            target
+                .object_points()
+                .iter()
+                .filter_map(|o| camera.project(&(obj.rotation * o + obj.translation)))
+                .collect(),
+        );
+        stations.push(Station {
+            base_T_gripper: perturb(
+                &s.base_T_gripper,
+                config.robot_rot_noise_deg.to_radians(),
+                config.robot_trans_noise_mm * 1e-3,
+                &mut rng,
+            ),
+            sensor_T_target: obj,
+        });
+    }
+    Ok(PictureSimulation {
+        simulation: Simulation {
+            stations,
+            outliers: vec![],
+            ..exact
+        },
+        pictures,
+        corners,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_station_shows_the_whole_board_and_keeps_the_setup_equations() {
+        let camera = Camera {
+            distortion: [-0.1, 0.02, 0.0, 0.0, 0.0],
+            ..Camera::pinhole(320, 240, 300.0, 300.0, 160.0, 120.0)
+        };
+        let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+        for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+            let config = SimulationConfig {
+                stations: 6,
+                setup,
+                seed: 4,
+                ..Default::default()
+            };
+            let run = simulate_pictures(&config, &camera, &target, &Rendering::default()).unwrap();
+            assert_eq!(run.pictures.len(), 6, "{setup}");
+            for (s, c) in run.simulation.stations.iter().zip(&run.corners) {
+                assert!(board_in_view(&camera, &target, &s.sensor_T_target, VIEW_MARGIN_PX));
+                assert_eq!(c.len(), 54);
+                let (lhs, rhs) = match setup {
+                    Setup::EyeInHand => (
+                        s.base_T_gripper * run.simulation.transform * s.sensor_T_target,
+                        run.simulation.target,
+                    ),
+                    Setup::EyeToHand => (
+                        s.base_T_gripper * run.simulation.target,
+                        run.simulation.transform * s.sensor_T_target,
+                    ),
+                };
+                assert!((lhs.to_matrix() - rhs.to_matrix()).abs().max() < 1e-9, "{setup}");
+            }
+        }
+    }
+}
