@@ -1,0 +1,366 @@
+//! `handeye` from pictures: solve --target, detect, camera, simulate --images, and every error path.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use tempfile::TempDir;
+
+fn handeye() -> Command {
+    Command::cargo_bin("handeye").unwrap()
+}
+
+fn rig() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/opencv-stereo-chessboard")
+}
+
+const BOARD: &str = "chessboard:9x6:0.025";
+
+fn matrix(v: &Value) -> nalgebra::Matrix4<f64> {
+    let rows = v["matrix"].as_array().unwrap();
+    nalgebra::Matrix4::from_fn(|i, j| rows[i][j].as_f64().unwrap())
+}
+
+/// stereoCalibrate's left_T_right (SOURCE.md): translation (83.614, −0.698, −1.029) mm.
+const LEFT_T_RIGHT_MM: [f64; 3] = [83.614, -0.698, -1.029];
+
+#[test]
+fn the_rig_solved_from_its_pictures() {
+    let out = handeye()
+        .arg("solve")
+        .arg(rig().join("stations.csv"))
+        .args(["--target", BOARD, "--camera"])
+        .arg(rig().join("right_intrinsics.yml"))
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(got["method"], "ml");
+    let t = matrix(&got["transform"]);
+    let off = ((0..3)
+        .map(|i| (t[(i, 3)] * 1e3 - LEFT_T_RIGHT_MM[i]).powi(2))
+        .sum::<f64>())
+    .sqrt();
+    assert!(off < 0.3, "{off} mm from stereoCalibrate");
+    assert_eq!(got["camera"]["source"], "file");
+    assert_eq!(got["camera"]["model"], "plumb_bob");
+    assert_eq!(got["images"].as_array().unwrap().len(), 13);
+    let first = &got["images"][0];
+    assert_eq!(
+        (
+            first["station"].as_u64(),
+            first["file"].as_str(),
+            first["corners"].as_u64()
+        ),
+        (Some(1), Some("right01.jpg"), Some(54))
+    );
+    assert!(first["reprojection_rms_px"].as_f64().unwrap() < 1.0);
+    assert!(first["sensor_T_target"]["matrix"].is_array());
+    let rms = got["reprojection_rms_px"].as_f64().unwrap();
+    assert!(rms > 0.1 && rms < 0.6, "{rms}");
+    assert_eq!(got["pixel_noise"]["estimated"], true);
+    assert!(got["uncertainty"]["translation_mm_1sigma"][0].as_f64().unwrap() > 0.0);
+    // Text shows each picture's RMS.
+    handeye()
+        .arg("solve")
+        .arg(rig().join("stations.csv"))
+        .args(["--target", BOARD, "--camera"])
+        .arg(rig().join("right_intrinsics.yml"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("right01.jpg").and(predicate::str::contains("RMS [px]")));
+    // Every method on the same detections; the closed forms from the PnP poses.
+    let all = handeye()
+        .arg("solve")
+        .arg(rig().join("stations.csv"))
+        .args([
+            "--target",
+            BOARD,
+            "--calibrate-camera",
+            "--method",
+            "all",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(all.status.success(), "{}", String::from_utf8_lossy(&all.stderr));
+    let all: Value = serde_json::from_slice(&all.stdout).unwrap();
+    assert_eq!(all.as_array().unwrap().len(), 9);
+    assert_eq!(all[0]["camera"]["source"], "estimated");
+    assert!(all[0]["camera"]["sigma"]["fx"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn detect_writes_the_sensor_poses_and_the_corners() {
+    let dir = TempDir::new().unwrap();
+    let (poses, corners) = (dir.path().join("poses.csv"), dir.path().join("corners.json"));
+    handeye()
+        .arg("detect")
+        .arg(rig().join("stations.csv"))
+        .args(["--target", BOARD, "--camera"])
+        .arg(rig().join("right_intrinsics.yml"))
+        .arg("--out")
+        .arg(&poses)
+        .arg("--corners")
+        .arg(&corners)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&poses).unwrap();
+    assert!(text.starts_with("robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,sensor_tx"));
+    assert_eq!(text.lines().count(), 14);
+    let list: Value = serde_json::from_str(&std::fs::read_to_string(&corners).unwrap()).unwrap();
+    assert_eq!(list.as_array().unwrap().len(), 13);
+    assert_eq!(list[0]["ids"].as_array().unwrap().len(), 54);
+    // The posed stations solve at the pose level, near the pixel-level answer.
+    let out = handeye()
+        .arg("solve")
+        .arg(&poses)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let t = matrix(&got["transform"]);
+    let off = ((0..3)
+        .map(|i| (t[(i, 3)] * 1e3 - LEFT_T_RIGHT_MM[i]).powi(2))
+        .sum::<f64>())
+    .sqrt();
+    assert!(off < 1.0, "{off} mm");
+    // Nothing is overwritten without --force.
+    handeye()
+        .arg("detect")
+        .arg(rig().join("stations.csv"))
+        .args(["--target", BOARD, "--camera"])
+        .arg(rig().join("right_intrinsics.yml"))
+        .arg("--out")
+        .arg(&poses)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("already exists"));
+}
+
+#[test]
+fn camera_estimates_intrinsics_in_both_formats() {
+    let dir = TempDir::new().unwrap();
+    let images: Vec<PathBuf> = [1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14]
+        .iter()
+        .map(|k| rig().join(format!("left{k:02}.jpg")))
+        .collect();
+    for format in ["opencv", "ros"] {
+        let out = dir.path().join(format!("left-{format}.yml"));
+        handeye()
+            .arg("camera")
+            .args(&images)
+            .args(["--target", BOARD, "--format", format, "--out"])
+            .arg(&out)
+            .assert()
+            .success()
+            .stderr(predicate::str::contains("13 of 13 images"));
+        // What is written is a camera file that solve reads.
+        let cam = handeye_vision::read_camera(&out).unwrap();
+        assert_eq!((cam.width, cam.height), (640, 480));
+        assert!(
+            (cam.fx - 533.16).abs() < 0.5 && (cam.cy - 233.74).abs() < 0.5,
+            "{cam:?}"
+        );
+    }
+}
+
+#[test]
+fn simulated_pictures_solve_in_both_setups() {
+    let dir = TempDir::new().unwrap();
+    for setup in ["eye-in-hand", "eye-to-hand"] {
+        let (csv, truth) = (
+            dir.path().join(format!("{setup}.csv")),
+            dir.path().join(format!("{setup}.json")),
+        );
+        handeye()
+            .args([
+                "simulate",
+                "--stations",
+                "8",
+                "--seed",
+                "3",
+                "--setup",
+                setup,
+                "--images",
+            ])
+            .arg(dir.path().join(setup))
+            .arg("--out")
+            .arg(&csv)
+            .arg("--truth")
+            .arg(&truth)
+            .assert()
+            .success();
+        let out = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args([
+                "--setup",
+                setup,
+                "--target",
+                BOARD,
+                "--calibrate-camera",
+                "--format",
+                "json",
+            ])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let truth: Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+        let err = (matrix(&got["transform"]) - matrix(&truth["transform"])).abs().max();
+        // Eight pictures, the camera estimated from them too: about a millimetre.
+        assert!(err < 2e-3, "{setup}: {err}");
+    }
+}
+
+/// A blank picture: no board in it.
+fn blank(path: &Path, width: u32, height: u32) {
+    handeye_vision::Picture::from_gray(width, height, vec![128; (width * height) as usize])
+        .unwrap()
+        .save_png(path)
+        .unwrap();
+}
+
+/// The rig's stations with some pictures swapped for others, in `dir`.
+fn stations_with(dir: &Path, replace: &[(usize, &str)]) -> PathBuf {
+    let text = std::fs::read_to_string(rig().join("stations.csv")).unwrap();
+    let mut out = String::new();
+    let mut row = 0;
+    for line in text.lines() {
+        if line.starts_with('#') || line.starts_with("robot_") {
+            out.push_str(&format!("{line}\n"));
+            continue;
+        }
+        row += 1;
+        let (poses, image) = line.rsplit_once(',').unwrap();
+        let image = match replace.iter().find(|(r, _)| *r == row) {
+            Some((_, other)) => other.to_string(),
+            None => rig().join(image).display().to_string(),
+        };
+        out.push_str(&format!("{poses},{image}\n"));
+    }
+    let path = dir.join("stations.csv");
+    std::fs::write(&path, out).unwrap();
+    path
+}
+
+fn solve_fails(stations: &Path, camera: &Path, code: i32) -> String {
+    let out = handeye()
+        .arg("solve")
+        .arg(stations)
+        .args(["--target", BOARD, "--camera"])
+        .arg(camera)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+#[test]
+fn picture_errors_name_file_line_and_picture() {
+    let dir = TempDir::new().unwrap();
+    let camera = rig().join("right_intrinsics.yml");
+    // A missing picture: the station's line.
+    let missing = stations_with(dir.path(), &[(2, "nowhere.png")]);
+    let err = solve_fails(&missing, &camera, 1);
+    assert!(err.contains("stations.csv:4: cannot read image 'nowhere.png'"), "{err}");
+    // Pictures without a board are skipped and named; the rest still solves.
+    blank(&dir.path().join("blank.png"), 640, 480);
+    let blank_path = dir.path().join("blank.png").display().to_string();
+    let some_blank = stations_with(dir.path(), &[(3, &blank_path)]);
+    let out = handeye()
+        .arg("solve")
+        .arg(&some_blank)
+        .args(["--target", BOARD, "--camera"])
+        .arg(&camera)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("stations.csv:5: image") && err.contains("skipped: no chessboard found"),
+        "{err}"
+    );
+    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(got["images"][2]["detected"], false);
+    assert_eq!(got["stations"], 12);
+    // Fewer than three left: an error naming the skipped pictures.
+    let blanks: Vec<(usize, &str)> = (1..=11).map(|r| (r, blank_path.as_str())).collect();
+    let mostly_blank = stations_with(dir.path(), &blanks);
+    let err = solve_fails(&mostly_blank, &camera, 1);
+    assert!(
+        err.contains("only 2 of 13 images show the whole board") && err.contains("blank.png (no chessboard found)"),
+        "{err}"
+    );
+    // A picture of another size than the camera's: both sizes named.
+    blank(&dir.path().join("small.png"), 320, 240);
+    let small = dir.path().join("small.png").display().to_string();
+    let err = solve_fails(&stations_with(dir.path(), &[(1, &small)]), &camera, 1);
+    assert!(
+        err.contains("stations.csv:3: image") && err.contains("is 320×240 pixels but the camera is 640×480"),
+        "{err}"
+    );
+    // A camera file with a missing key.
+    let broken = dir.path().join("camera.yml");
+    std::fs::write(
+        &broken,
+        "image_width: 640\nimage_height: 480\ndistortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}\n",
+    )
+    .unwrap();
+    let err = solve_fails(&rig().join("stations.csv"), &broken, 1);
+    assert!(err.contains("camera.yml: missing key 'camera_matrix'"), "{err}");
+}
+
+#[test]
+fn picture_options_are_checked() {
+    let stations = rig().join("stations.csv");
+    // A bad target spec is a bad command line.
+    for bad in [
+        "chessboard:9x6",
+        "chessboard:0x6:0.025",
+        "square:9x6:0.025",
+        "charuco:5x7:0.04:0.03:DICT_4X4_50",
+    ] {
+        handeye()
+            .arg("solve")
+            .arg(&stations)
+            .args(["--target", bad, "--calibrate-camera"])
+            .assert()
+            .code(2);
+    }
+    // --target needs a camera, from a file or estimated.
+    handeye()
+        .arg("solve")
+        .arg(&stations)
+        .args(["--target", BOARD])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--calibrate-camera"));
+    // --camera without --target.
+    handeye()
+        .arg("solve")
+        .arg(&stations)
+        .args(["--camera", "x.yml"])
+        .assert()
+        .code(2);
+    // Without --target the image stations lack sensor columns.
+    handeye()
+        .arg("solve")
+        .arg(&stations)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("missing column 'sensor_tx'"));
+}
