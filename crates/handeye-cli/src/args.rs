@@ -237,6 +237,8 @@ pub enum Command {
         /// Replace the page if it exists.
         #[arg(long)]
         force: bool,
+        #[command(flatten)]
+        pictures: PictureArgs,
     },
     /// Find the board in every station's picture and write the stations with their sensor poses
     /// (sensor_T_target by PnP) filled in.

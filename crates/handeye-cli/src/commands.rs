@@ -145,6 +145,7 @@ pub fn report(source: &StationSource, setup: Setup, html: &Path, force: bool) ->
             &default,
             &Comparison::new(&rows),
             &check,
+            &[],
         ))
     })
     .map_err(refused(&data))?;

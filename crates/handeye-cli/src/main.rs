@@ -53,7 +53,11 @@ fn main() -> ExitCode {
             setup,
             columns,
             force,
-        } => commands::report(&columns.source(file), setup.into(), &html, force),
+            pictures,
+        } => match &pictures.target {
+            Some(target) => pictures::report(&columns.source(file), setup.into(), &html, force, &pictures, target),
+            None => commands::report(&columns.source(file), setup.into(), &html, force),
+        },
         Command::Check {
             file,
             setup,

@@ -336,3 +336,99 @@ pub fn simulate(
     }
     Ok(())
 }
+
+/// How many of the worst pictures the page shows with their corners.
+const WORST_SHOWN: usize = 3;
+
+/// `report --target`: the page, with every picture's RMS and the worst pictures drawn.
+pub fn report(
+    source: &StationSource,
+    setup: Setup,
+    html: &Path,
+    force: bool,
+    pictures: &PictureArgs,
+    target: &Target,
+) -> Result<(), Failure> {
+    refuse_overwrite(html, force)?;
+    let (file, stations) = picture_stations(source)?;
+    let camera = camera_choice(
+        pictures.camera.as_deref(),
+        pictures.calibrate_camera,
+        pictures.flags.flags(),
+    )?;
+    let page = with_spinner("building the report", || -> Result<String, PictureError> {
+        let run = detect_run(&stations, target, &camera)?;
+        let used = run.used();
+        let budget = SolveOptions {
+            max_motions: handeye::ML_MAX_MOTIONS,
+            ..SolveOptions::default()
+        };
+        let solve = |method: Method| {
+            calibrate_detected(
+                setup,
+                &stations,
+                target,
+                run.clone(),
+                &SolveOptions { method, ..budget },
+                &pictures.pixel_options(),
+            )
+        };
+        let default = solve(Method::Ml)?;
+        let report = picture_report(&default, &stations);
+        let rows: Vec<(Method, Result<Report, String>)> = Method::ALL
+            .iter()
+            .map(|&m| match m {
+                Method::Ml => (m, Ok(report.clone())),
+                _ => (
+                    m,
+                    solve(m)
+                        .map(|pc| picture_report(&pc, &stations))
+                        .map_err(|e| e.to_string()),
+                ),
+            })
+            .collect();
+        let posed: Vec<handeye::Station> = run
+            .detected()
+            .iter()
+            .map(|&(i, _, pose)| handeye::Station {
+                base_T_gripper: stations[i].base_t_gripper,
+                sensor_T_target: pose,
+            })
+            .collect();
+        let check = handeye_io::CheckReport::numbered(&handeye::diagnose(&posed, setup), setup, &|i| used[i] + 1);
+        let mut worst: Vec<(usize, f64)> = report
+            .images
+            .iter()
+            .flatten()
+            .filter_map(|im| im.reprojection_rms_px.map(|r| (im.station - 1, r)))
+            .collect();
+        worst.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let figures: Vec<handeye_io::Figure> = worst
+            .iter()
+            .take(WORST_SHOWN)
+            .filter_map(|&(i, rms)| {
+                let picture = handeye_vision::Picture::open(&stations[i].path).ok()?;
+                let (_, detection, _) = default.run.detected().into_iter().find(|d| d.0 == i)?;
+                let reprojected = default.reprojected(setup, &stations, target, i)?;
+                Some(handeye_io::Figure {
+                    caption: format!(
+                        "station {}, {}: {rms:.3} px RMS (green: detected corners, red: where the answer puts them)",
+                        i + 1,
+                        stations[i].name
+                    ),
+                    data_uri: handeye_vision::overlay_data_uri(&picture, &detection.pixels, &reprojected)?,
+                })
+            })
+            .collect();
+        Ok(handeye_io::html_page(
+            &file.file,
+            &report,
+            &Comparison::of_reports(rows),
+            &check,
+            &figures,
+        ))
+    })
+    .map_err(|e| picture_failure(&file, e))?;
+    std::fs::write(html, page).with_context(|| format!("{}: cannot write", html.display()))?;
+    Ok(())
+}

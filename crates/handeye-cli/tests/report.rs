@@ -117,3 +117,29 @@ fn the_page_renders_in_headless_chromium_without_console_errors() {
         .collect();
     assert!(console.is_empty(), "console messages: {console:?}");
 }
+
+/// From pictures, the page adds each picture's RMS and the worst three drawn with their corners,
+/// embedded (still nothing loaded from elsewhere).
+#[test]
+fn the_page_from_pictures_shows_the_worst_pictures() {
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("rig.html");
+    let rig = data("opencv-stereo-chessboard");
+    Command::cargo_bin("handeye")
+        .unwrap()
+        .arg("report")
+        .arg(rig.join("stations.csv"))
+        .args(["--target", "chessboard:9x6:0.025", "--camera"])
+        .arg(rig.join("right_intrinsics.yml"))
+        .arg("--html")
+        .arg(&out)
+        .assert()
+        .success();
+    let page = std::fs::read_to_string(&out).unwrap();
+    assert!(page.contains("id=\"image-rms\"") && page.contains("<h2>Pictures</h2>"));
+    assert_eq!(page.matches("<img src=\"data:image/png;base64,").count(), 3);
+    assert!(page.contains("right02.jpg: 0."), "the worst picture is named");
+    for banned in ["http://", "https://", "<script", "<link"] {
+        assert!(!page.contains(banned), "found {banned}");
+    }
+}

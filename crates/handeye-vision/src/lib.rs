@@ -11,6 +11,7 @@ mod handeye_fit;
 mod homography;
 mod intrinsics;
 mod lm;
+mod overlay;
 mod pipeline;
 mod pnp;
 mod render;
@@ -24,6 +25,7 @@ pub use camera_file::{
 pub use detect::{DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED, Picture, PictureFileError, detect};
 pub use handeye_fit::{HUBER_SIGMAS, OUTLIER_RMS_FACTOR, PixelFit, PixelFitOptions, StationCorners, fit_pixels};
 pub use intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
+pub use overlay::overlay_data_uri;
 pub use pipeline::{
     CameraChoice, DetectedRun, PictureCalibration, PictureCamera, PictureError, PictureOutcome, PictureStation,
     calibrate_detected, calibrate_pictures, camera_from_pictures, camera_report, detect_run, picture_report,

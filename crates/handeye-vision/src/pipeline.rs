@@ -460,3 +460,30 @@ pub fn camera_from_pictures(
         skipped: run.skipped().into_iter().map(|(i, e)| (i, e.clone())).collect(),
     })
 }
+
+impl PictureCalibration {
+    /// Where the answer puts station `i`'s corners (0-based in the file), for the pictures with a board.
+    pub fn reprojected(
+        &self,
+        setup: Setup,
+        stations: &[PictureStation],
+        target: &Target,
+        i: usize,
+    ) -> Option<Vec<nalgebra::Vector2<f64>>> {
+        let (_, detection, _) = self.run.detected().into_iter().find(|d| d.0 == i)?;
+        let camera = self.pixel.as_ref().map_or(self.run.camera, |f| f.camera);
+        let t6 = match setup {
+            Setup::EyeInHand => stations[i].base_t_gripper,
+            Setup::EyeToHand => stations[i].base_t_gripper.inverse(),
+        };
+        let obj = self.calibration.transform.inverse() * t6.inverse() * self.calibration.target;
+        detection
+            .ids
+            .iter()
+            .map(|&k| {
+                let o = target.object_point(k);
+                camera.project(&(obj.rotation * o + obj.translation))
+            })
+            .collect()
+    }
+}

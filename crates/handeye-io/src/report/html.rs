@@ -2,7 +2,7 @@
 //! result and its uncertainty, per-station residual bars with outliers marked, the motion rotation
 //! axes (their spread is Theorem 4's uniqueness condition), the methods side by side, and the diagnosis.
 
-use super::model::{CheckReport, Comparison, Outcome, Report, TransformReport, UncertaintyReport};
+use super::model::{CheckReport, Comparison, ImageReport, Outcome, Report, TransformReport, UncertaintyReport};
 use std::fmt::Write;
 
 fn esc(s: &str) -> String {
@@ -147,9 +147,77 @@ fn axes_svg(axes: &[[f64; 3]], frame: &str) -> String {
     caption + &svg
 }
 
+/// A picture for the page: an image already encoded as a `data:image/png;base64,…` URI.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Figure {
+    /// What it shows.
+    pub caption: String,
+    /// The image.
+    pub data_uri: String,
+}
+
+/// Bars of each picture's RMS reprojection error; skipped pictures have none, outliers are red.
+fn pictures_svg(images: &[ImageReport]) -> String {
+    let n = images.len().max(1) as f64;
+    let (w, h, pad) = (760.0, 140.0, 30.0);
+    let bar = (w - 2.0 * pad) / n;
+    let max = images
+        .iter()
+        .filter_map(|i| i.reprojection_rms_px)
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let mut svg = String::new();
+    put!(
+        svg,
+        "<svg class=\"bars\" id=\"image-rms\" viewBox=\"0 0 {w} {}\" width=\"{w}\" height=\"{}\" role=\"img\" aria-label=\"reprojection error per picture\">",
+        h + 30.0,
+        h + 30.0
+    );
+    put!(
+        svg,
+        "<text x=\"{pad}\" y=\"14\">reprojection RMS per picture (max {max:.3} px)</text>"
+    );
+    for (i, image) in images.iter().enumerate() {
+        let Some(v) = image.reprojection_rms_px else {
+            continue;
+        };
+        let bh = (v / max) * (h - 30.0);
+        let class = if image.outlier { "outlier" } else { "ok" };
+        put!(
+            svg,
+            "<rect class=\"{class}\" x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{bh:.2}\"><title>{}: {v:.3} px</title></rect>",
+            pad + i as f64 * bar,
+            h - bh,
+            (bar * 0.8).max(0.5),
+            esc(&image.file)
+        );
+    }
+    put!(
+        svg,
+        "<line x1=\"{pad}\" y1=\"{h}\" x2=\"{}\" y2=\"{h}\" stroke=\"#444\"/></svg>",
+        w - pad
+    );
+    svg
+}
+
+/// Whether a URI is a base64 PNG and nothing else: the page embeds it in an attribute.
+fn is_png_data_uri(uri: &str) -> bool {
+    uri.strip_prefix("data:image/png;base64,").is_some_and(|b| {
+        b.bytes()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, b'+' | b'/' | b'='))
+    })
+}
+
 /// The whole page for station file `file`: `report` is the default method's, the first of
-/// `comparison`, and `check` the diagnosis of the same stations.
-pub fn html_page(file: &str, report: &Report, comparison: &Comparison, check: &CheckReport) -> String {
+/// `comparison`, and `check` the diagnosis of the same stations; `figures` are shown under the
+/// pictures' section (runs from pictures).
+pub fn html_page(
+    file: &str,
+    report: &Report,
+    comparison: &Comparison,
+    check: &CheckReport,
+    figures: &[Figure],
+) -> String {
     let mut out = String::new();
     put!(
         out,
@@ -213,6 +281,27 @@ pub fn html_page(file: &str, report: &Report, comparison: &Comparison, check: &C
         u.det_ctc,
         axes_svg(&report.motion_axes, report.setup.motion_frame().name())
     );
+    if let Some(images) = &report.images {
+        put!(
+            out,
+            "<h2>Pictures</h2><p>{} of {} pictures show the whole board; reprojection error {} px RMS.</p>{}",
+            images.iter().filter(|i| i.detected).count(),
+            images.len(),
+            report
+                .reprojection_rms_px
+                .map_or("–".to_string(), |r| format!("{r:.3}")),
+            pictures_svg(images)
+        );
+        for f in figures.iter().filter(|f| is_png_data_uri(&f.data_uri)) {
+            put!(
+                out,
+                "<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
+                f.data_uri,
+                esc(&f.caption),
+                esc(&f.caption)
+            );
+        }
+    }
     out.push_str("<h2>Methods side by side</h2><table id=\"methods\"><tr><th>method</th><th>x [m]</th><th>y [m]</th><th>z [m]</th><th>residual [deg]</th><th>residual [mm]</th><th>Δ from this result [deg / mm]</th></tr>");
     for (outcome, distance) in comparison.outcomes.iter().zip(&comparison.from_first) {
         match outcome {

@@ -627,8 +627,14 @@ pub struct CheckReport {
 }
 
 impl CheckReport {
-    /// The report of a diagnosis for a setup.
+    /// The report of a diagnosis for a setup, stations numbered as data rows.
     pub fn new(d: &Diagnosis, setup: Setup) -> Self {
+        Self::numbered(d, setup, &by_row)
+    }
+
+    /// The report of a diagnosis of a subset of a file's stations: `number` gives station i's number
+    /// in the file.
+    pub fn numbered(d: &Diagnosis, setup: Setup, number: &Numbering<'_>) -> Self {
         let verdict = d.verdict();
         let frame = setup.motion_frame();
         Self {
@@ -638,8 +644,8 @@ impl CheckReport {
                 .iter()
                 .map(|f| FindingReport {
                     kind: f.kind(),
-                    stations: f.stations().iter().map(|&i| by_row(i)).collect(),
-                    message: phrases::finding(f, &by_row),
+                    stations: f.stations().iter().map(|&i| number(i)).collect(),
+                    message: phrases::finding(f, number),
                     severity: f.severity(),
                 })
                 .collect(),
