@@ -69,7 +69,7 @@ const VISION: &[(&str, u32)] = &[
     ("pnp", 1),
     ("detect", 1),
     ("camera_file", 1),
-    ("overlay", 1),
+    ("overlay", 2),
     ("intrinsics", 2),
     ("render", 2),
     ("simulation", 3),
