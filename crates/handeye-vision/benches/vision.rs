@@ -1,0 +1,87 @@
+//! Detection time per picture (the rig's 640×480 JPEG decoded once, and a rendered 2448×2048
+//! picture) on one core, and the pixel-level fit of the rig (13 pictures, 702 corners).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use handeye::{Setup, SolveOptions, Transform};
+use handeye_io::{Layout, read_image_stations};
+use handeye_vision::*;
+use nalgebra::Vector3;
+use std::hint::black_box;
+use std::path::PathBuf;
+
+fn data() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/opencv-stereo-chessboard")
+}
+
+fn detection(c: &mut Criterion) {
+    let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+    let small = Picture::open(&data().join("left01.jpg")).unwrap();
+    let big_camera = Camera {
+        distortion: [-0.1, 0.02, 0.0, 0.0, 0.0],
+        ..Camera::pinhole(2448, 2048, 2300.0, 2300.0, 1224.0, 1024.0)
+    };
+    let pose = Transform::new(
+        *nalgebra::Rotation3::from_scaled_axis(Vector3::new(0.3, -0.2, 0.1)).matrix(),
+        Vector3::new(-0.1, -0.06, 0.5),
+    );
+    let big = render(
+        &RayGrid::new(&big_camera),
+        &target,
+        &pose,
+        &Rendering::default(),
+        &mut <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1),
+    );
+    let mut group = c.benchmark_group("detect");
+    group.bench_function("640x480 (rig left01)", |b| {
+        b.iter(|| detect(black_box(&small), &target))
+    });
+    group.sample_size(10);
+    group.bench_function("2448x2048 (rendered)", |b| b.iter(|| detect(black_box(&big), &target)));
+    group.finish();
+}
+
+fn rig_solve(c: &mut Criterion) {
+    let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+    let file = read_image_stations(&data().join("stations.csv"), &Layout::CORE).unwrap();
+    let stations: Vec<PictureStation> = file
+        .robot
+        .iter()
+        .zip(&file.images)
+        .map(|(r, n)| PictureStation {
+            base_t_gripper: *r,
+            path: data().join(n),
+            name: n.clone(),
+        })
+        .collect();
+    let camera = CameraChoice::Given(read_camera(&data().join("right_intrinsics.yml")).unwrap());
+    let run = detect_run(&stations, &target, &camera).unwrap();
+    let mut group = c.benchmark_group("rig");
+    group.sample_size(20);
+    group.bench_function("pixel-level ml from detections", |b| {
+        b.iter(|| {
+            calibrate_detected(
+                Setup::EyeInHand,
+                &stations,
+                &target,
+                run.clone(),
+                &SolveOptions::default(),
+                &PixelFitOptions::default(),
+            )
+        })
+    });
+    group.bench_function("intrinsics of 13 pictures from detections", |b| {
+        let views: Vec<View> = run
+            .detected()
+            .iter()
+            .map(|(_, d, _)| View {
+                object: d.ids.iter().map(|&k| target.object_point(k)).collect(),
+                pixels: d.pixels.clone(),
+            })
+            .collect();
+        b.iter(|| calibrate_camera(black_box(&views), 640, 480, CalibrationFlags::default()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, detection, rig_solve);
+criterion_main!(benches);
