@@ -4,7 +4,7 @@
 //! - **The whole board or nothing.** The detector labels a grid of corners; one window of COLS × ROWS
 //!   (or ROWS × COLS) corners must be in it, else the picture is refused. Corners beyond the board (the
 //!   detector sometimes adds one or two under noise, or mislabels one at a border) fall outside that
-//!   window and are dropped. When the best window lacks at most [`MAX_REPAIRED`] corners, each is
+//!   window and are dropped. When the best window lacks at most [`MAX_REPAIRED_SHARE`] of its corners, each is
 //!   predicted from its neighbours and refined on the picture by the same saddle-point refiner; if the
 //!   refiner does not accept it, the picture is refused.
 //! - **The same label for the same corner in every picture.** The grid is turned into OpenCV's
@@ -15,15 +15,17 @@
 //! - **Consistency.** Each corner is predicted from its eight neighbours by a local homography (local,
 //!   so that lens distortion does not matter); a detection with a corner more than
 //!   [`MAX_LOCAL_RESIDUAL_PX`] from its prediction is refused.
-//! - **Retries.** When the default parameters do not give a whole board, the detector's own sweep of
-//!   three parameter sets, then a 2× upscaled image, are tried.
+//! - **Speed, then retries.** Corners are first seeded on a 2× (large pictures: 4×) smaller copy
+//!   and refined on the picture. When that does not give a whole board, full resolution, the
+//!   detector's own sweep of three parameter sets and looser axis tolerances for steep views, then
+//!   all of these on a 2× upscaled image, are tried.
 
 use crate::homography;
 use crate::target::Target;
 use calib_targets::chessboard::{ChessboardDetection, ChessboardParams};
 use calib_targets::detect as ct;
 use calib_targets::image::{self, GrayImage};
-use chess_corners::{ImageRefiner, UpscaleConfig};
+use chess_corners::{ImageRefiner, MultiscaleConfig, UpscaleConfig};
 use nalgebra::Vector2;
 use std::collections::HashMap;
 use std::path::Path;
@@ -32,8 +34,13 @@ use thiserror::Error;
 /// A corner this far (pixels) from where its neighbours put it makes a detection unusable.
 pub const MAX_LOCAL_RESIDUAL_PX: f64 = 3.0;
 
-/// At most this many corners of a board the detector missed are filled in.
-pub const MAX_REPAIRED: usize = 2;
+/// At most this share of a board's corners (and at least two), missed by the detector, are filled
+/// in: under strong perspective the far row is the one it loses.
+pub const MAX_REPAIRED_SHARE: f64 = 0.2;
+
+fn max_repaired(cols: u32, rows: u32) -> usize {
+    ((MAX_REPAIRED_SHARE * (cols * rows) as f64) as usize).max(2)
+}
 
 /// A grayscale picture.
 #[derive(Debug, Clone, PartialEq)]
@@ -142,10 +149,22 @@ pub fn detect(picture: &Picture, target: &Target) -> Result<Detection, DetectErr
     let validate =
         |d: &ChessboardDetection| label(picture, d, cols, rows).and_then(|det| check_consistency(det, cols as usize));
     let mut last = DetectError::NoBoard;
-    if let Ok(d) = ct::detect_chessboard(&picture.0, &base, &ChessboardParams::default()) {
-        match validate(&d) {
-            Ok(det) => return Ok(det),
-            Err(e) => last = e,
+    // Seeds from a coarser copy of the picture, refined on the picture itself: the same corners
+    // to 1e-4 px on the rig's pictures at half the time. Full resolution is the first retry, for
+    // squares too small to survive the coarse copy.
+    let levels = if picture.width().min(picture.height()) >= 960 {
+        3
+    } else {
+        2
+    };
+    let mut coarse = base;
+    coarse.multiscale = MultiscaleConfig::pyramid(levels, 128, 3);
+    for chess in [coarse, base] {
+        if let Ok(d) = ct::detect_chessboard(&picture.0, &chess, &ChessboardParams::default()) {
+            match validate(&d) {
+                Ok(det) => return Ok(det),
+                Err(e) => last = e,
+            }
         }
     }
     // The retries, the detections with the most corners first: a smaller board elsewhere in the
@@ -155,6 +174,7 @@ pub fn detect(picture: &Picture, target: &Target) -> Result<Detection, DetectErr
         .flat_map(|chess| {
             ChessboardParams::sweep_default()
                 .into_iter()
+                .chain([steep_params()])
                 .filter_map(|p| ct::detect_chessboard(&picture.0, chess, &p).ok())
                 .collect::<Vec<_>>()
         })
@@ -169,6 +189,20 @@ pub fn detect(picture: &Picture, target: &Target) -> Result<Detection, DetectErr
     Err(last)
 }
 
+/// Grid tolerances for steep views: the square's two axes are seen far from perpendicular and
+/// change direction quickly along the board, so the axis tolerances are loosened beyond the
+/// detector's own loosest sweep (16° / 18°). Measured on renders (`bench/keystone.py`): at 65° of
+/// tilt it doubles the boards found.
+fn steep_params() -> ChessboardParams {
+    let base = ChessboardParams::default();
+    let mut tuning = base.effective_tuning().into_owned();
+    tuning.cluster_tol_deg = 20.0;
+    tuning.weak_cluster_tol_deg = 25.0;
+    tuning.attach_axis_tol_deg = 25.0;
+    tuning.edge_axis_tol_deg = 25.0;
+    base.with_advanced(tuning)
+}
+
 /// A corner refined on the picture from a seed, by the detector's saddle-point refiner.
 fn refine_corner(picture: &Picture, seed: &Vector2<f64>) -> Option<Vector2<f64>> {
     use chess_corners_core::{
@@ -180,16 +214,19 @@ fn refine_corner(picture: &Picture, seed: &Vector2<f64>) -> Option<Vector2<f64>>
     (r.status == RefineStatus::Accepted).then(|| Vector2::new(r.x as f64, r.y as f64))
 }
 
-/// Fills the grid cell `(u, v)` from the local homography of its present neighbours inside the window,
-/// refined on the picture.
+/// Fills the grid cell `(u, v)` from the local homography of its present neighbours inside the window
+/// (two cells around, so that a corner of the window has enough), refined on the picture. The
+/// refiner moves at most 1.5 px from its seed and an extrapolated prediction can be further off
+/// than that, so seeds a pixel apart around the prediction are tried, and the refined corner nearest
+/// the prediction is taken if it is within [`MAX_LOCAL_RESIDUAL_PX`].
 fn repair(
     picture: &Picture,
     grid: &HashMap<(i32, i32), Vector2<f64>>,
     (u, v): (i32, i32),
     inside: impl Fn(i32, i32) -> bool,
 ) -> Option<Vector2<f64>> {
-    let (src, dst): (Vec<Vector2<f64>>, Vec<Vector2<f64>>) = (-1..=1)
-        .flat_map(|du| (-1..=1).map(move |dv| (du, dv)))
+    let (src, dst): (Vec<Vector2<f64>>, Vec<Vector2<f64>>) = (-2..=2)
+        .flat_map(|du| (-2..=2).map(move |dv| (du, dv)))
         .filter(|&d| d != (0, 0) && inside(u + d.0, v + d.1))
         .filter_map(|(du, dv)| {
             grid.get(&(u + du, v + dv))
@@ -197,7 +234,14 @@ fn repair(
         })
         .unzip();
     let h = homography::fit(&src, &dst)?;
-    refine_corner(picture, &homography::apply(&h, &Vector2::zeros()))
+    let predicted = homography::apply(&h, &Vector2::zeros());
+    (-2..=2)
+        .flat_map(|dx| (-2..=2).map(move |dy| Vector2::new(dx as f64, dy as f64)))
+        .filter_map(|d| refine_corner(picture, &(predicted + d)))
+        .map(|p| ((p - predicted).norm(), p))
+        .filter(|(off, _)| *off <= MAX_LOCAL_RESIDUAL_PX)
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, p)| p)
 }
 
 /// A rotation of the detector's grid (a right, b down) onto the board's (col, row).
@@ -266,19 +310,27 @@ fn label(picture: &Picture, d: &ChessboardDetection, cols: u32, rows: u32) -> Re
     let [(u0, v0, w, h)] = best[..] else {
         return Err(not_whole);
     };
-    if most + MAX_REPAIRED < (w * h) as usize {
+    if most + max_repaired(cols, rows) < (w * h) as usize {
         return Err(not_whole);
     }
+    // The missing corners with the most neighbours first, so that a gap along a border fills in
+    // from the inside and each repaired corner helps predict the next.
+    let inside = |x: i32, y: i32| (u0..u0 + w).contains(&x) && (v0..v0 + h).contains(&y);
     let mut grid = grid;
-    for a in 0..w {
-        for b in 0..h {
-            let cell = (u0 + a, v0 + b);
-            if !grid.contains_key(&cell) {
-                let inside = |x: i32, y: i32| (u0..u0 + w).contains(&x) && (v0..v0 + h).contains(&y);
-                let p = repair(picture, &grid, cell, inside).ok_or(not_whole.clone())?;
-                grid.insert(cell, p);
-            }
-        }
+    loop {
+        let neighbours = |(u, v): (i32, i32)| {
+            (-1..=1)
+                .flat_map(|du| (-1..=1).map(move |dv| (u + du, v + dv)))
+                .filter(|&n| n != (u, v) && inside(n.0, n.1) && grid.contains_key(&n))
+                .count()
+        };
+        let next = (0..w)
+            .flat_map(|a| (0..h).map(move |b| (u0 + a, v0 + b)))
+            .filter(|cell| !grid.contains_key(cell))
+            .max_by_key(|&cell| (neighbours(cell), std::cmp::Reverse(cell)));
+        let Some(cell) = next else { break };
+        let p = repair(picture, &grid, cell, inside).ok_or(not_whole.clone())?;
+        grid.insert(cell, p);
     }
     // The labellings that keep the board's handedness: (a, b) ↦ (col, row) by a rotation of 0° or
     // 180° when the window lies along the board, 90° or 270° when across.

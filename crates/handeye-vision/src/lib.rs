@@ -22,7 +22,9 @@ pub use camera::{Camera, PARAMETERS, Projection};
 pub use camera_file::{
     CameraFileError, CameraFormat, CameraNotes, ValueProblem, parse_camera, read_camera, write_camera,
 };
-pub use detect::{DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED, Picture, PictureFileError, detect};
+pub use detect::{
+    DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED_SHARE, Picture, PictureFileError, detect,
+};
 pub use handeye_fit::{HUBER_SIGMAS, OUTLIER_RMS_FACTOR, PixelFit, PixelFitOptions, StationCorners, fit_pixels};
 pub use intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
 pub use overlay::overlay_data_uri;

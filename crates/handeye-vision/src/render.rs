@@ -187,4 +187,39 @@ mod tests {
             .sqrt();
         assert!(rms < 0.05, "{rms} px RMS");
     }
+
+    /// A board tilted 65° away from the camera (its far edge 55 % shorter than its near one): the
+    /// detector loses corners along the far row, and the repair must put them back where they
+    /// project, not merely somewhere the refiner accepts.
+    #[test]
+    fn steep_views_are_found_with_their_far_corners_in_place() {
+        let camera = Camera {
+            distortion: [-0.1, 0.02, 0.0, 0.0, 0.0],
+            ..Camera::pinhole(640, 480, 600.0, 600.0, 320.0, 240.0)
+        };
+        let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+        let grid = RayGrid::new(&camera);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let (w, h) = target.extent();
+        let centre = Vector3::new(w / 2.0, h / 2.0, 0.0);
+        let mut found = 0;
+        for spin in [-0.3, -0.1, 0.1, 0.3] {
+            let r = exp_so3(&Vector3::new(65f64.to_radians(), 0.0, 0.0)) * exp_so3(&Vector3::new(0.0, 0.0, spin));
+            let pose = Transform::new(r, Vector3::new(0.0, 0.0, 0.33) - r * centre);
+            assert!(board_in_view(&camera, &target, &pose, 8.0));
+            let picture = render(&grid, &target, &pose, &Rendering::default(), &mut rng);
+            let Ok(d) = detect(&picture, &target) else { continue };
+            found += 1;
+            for (k, p) in d.pixels.iter().enumerate() {
+                let o = target.object_point(k);
+                let truth = camera.project(&(pose.rotation * o + pose.translation)).unwrap();
+                assert!(
+                    (p - truth).norm() < 0.3,
+                    "spin {spin}: corner {k} is {} px off",
+                    (p - truth).norm()
+                );
+            }
+        }
+        assert!(found >= 3, "{found} of 4 steep boards found");
+    }
 }
