@@ -3,7 +3,7 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use handeye::{DEFAULT_MIN_MOTION_ANGLE_DEG, Method, NoiseSpec, Setup, SimulationConfig, SolveOptions, UnknownMethod};
 use handeye_io::{Join, Layout, PoseSpec, RobotFormat, RotationSpec, StationSource};
-use handeye_vision::{CalibrationFlags, CameraFormat, PixelFitOptions, Target};
+use handeye_vision::{CalibrationFlags, CameraFormat, PixelFitOptions, PoseNoise, Target};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -153,12 +153,14 @@ pub struct NoiseArgs {
     /// Sensor translation noise σ per axis, millimetres (ml; estimated if not given).
     #[arg(long, value_parser = parse_positive)]
     trans_noise_mm: Option<f64>,
-    /// Robot rotation noise σ per axis, degrees (ml; 0 if not given).
-    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
-    robot_rot_noise_deg: f64,
-    /// Robot translation noise σ per axis, millimetres (ml; 0 if not given).
-    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
-    robot_trans_noise_mm: f64,
+    /// Robot rotation noise σ per axis, degrees (ml; 0 if not given; from pictures, estimated if
+    /// neither robot noise is given, and then it widens the uncertainty only).
+    #[arg(long, value_parser = parse_non_negative)]
+    robot_rot_noise_deg: Option<f64>,
+    /// Robot translation noise σ per axis, millimetres (ml; 0 if not given; from pictures, as
+    /// --robot-rot-noise-deg).
+    #[arg(long, value_parser = parse_non_negative)]
+    robot_trans_noise_mm: Option<f64>,
 }
 
 impl NoiseArgs {
@@ -167,9 +169,20 @@ impl NoiseArgs {
         NoiseSpec {
             sensor_rot: self.rot_noise_deg.map(f64::to_radians),
             sensor_trans: self.trans_noise_mm.map(|v| v * 1e-3),
-            robot_rot: self.robot_rot_noise_deg.to_radians(),
-            robot_trans: self.robot_trans_noise_mm * 1e-3,
+            robot_rot: self.robot_rot_noise_deg.unwrap_or(0.0).to_radians(),
+            robot_trans: self.robot_trans_noise_mm.unwrap_or(0.0) * 1e-3,
         }
+    }
+
+    /// The robot noise, when either level is given (the other then 0).
+    pub fn robot(&self) -> Option<PoseNoise> {
+        (self.robot_rot_noise_deg.is_some() || self.robot_trans_noise_mm.is_some()).then(|| {
+            let spec = self.spec();
+            PoseNoise {
+                rotation: spec.robot_rot,
+                translation: spec.robot_trans,
+            }
+        })
     }
 }
 
@@ -390,12 +403,13 @@ pub struct PictureArgs {
 }
 
 impl PictureArgs {
-    /// The pixel-level fit's options.
-    pub fn pixel_options(&self) -> PixelFitOptions {
+    /// The pixel-level fit's options, with the robot noise given (if any).
+    pub fn pixel_options(&self, robot_noise: Option<PoseNoise>) -> PixelFitOptions {
         PixelFitOptions {
             pixel_noise: self.pixel_noise,
             refine_camera: self.refine_camera,
             flags: self.flags.flags(),
+            robot_noise,
         }
     }
 }

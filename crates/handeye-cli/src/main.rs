@@ -41,6 +41,7 @@ fn main() -> ExitCode {
                     &options,
                     format,
                     &frames,
+                    &pictures.pixel_options(noise.robot()),
                     &pictures,
                     target,
                 ),

@@ -6,12 +6,13 @@ use crate::progress::with_spinner;
 use anyhow::Context;
 use handeye::{HandEyeError, Method, Setup, SimulationConfig, SolveOptions};
 use handeye_io::{
-    COLUMNS, Comparison, CornersReport, Frames, ImageStationFile, Report, StationSource, TruthReport,
-    read_image_stations,
+    COLUMNS, CameraReport, CameraSource, Comparison, CornersReport, Frames, ImageStationFile, RenderingReport, Report,
+    StationSource, TruthReport, read_image_stations,
 };
 use handeye_vision::{
-    CalibrationFlags, Camera, CameraChoice, CameraFormat, CameraNotes, PictureError, PictureStation, Rendering, Target,
-    calibrate_detected, camera_from_pictures, detect_run, picture_report, read_camera, simulate_pictures, write_camera,
+    CalibrationFlags, Camera, CameraChoice, CameraFormat, CameraNotes, PictureError, PictureStation, PixelFitOptions,
+    Rendering, Target, calibrate_detected, camera_from_pictures, camera_report, detect_run, picture_report,
+    read_camera, simulate_pictures, write_camera,
 };
 use std::path::{Path, PathBuf};
 
@@ -96,6 +97,7 @@ pub fn solve_pictures(
     options: &SolveOptions,
     format: Format,
     frames: &Frames,
+    pixel: &PixelFitOptions,
     pictures: &PictureArgs,
     target: &Target,
 ) -> Result<(), Failure> {
@@ -115,15 +117,8 @@ pub fn solve_pictures(
     report_skipped(&file, &run.skipped());
     let one = |method: Method| {
         let options = SolveOptions { method, ..*options };
-        calibrate_detected(
-            setup,
-            &stations,
-            target,
-            run.clone(),
-            &options,
-            &pictures.pixel_options(),
-        )
-        .map(|pc| picture_report(&pc, &stations))
+        calibrate_detected(setup, &stations, target, run.clone(), &options, pixel)
+            .map(|pc| picture_report(&pc, &stations))
     };
     let (text, warnings) = match method {
         MethodChoice::One(m) => {
@@ -331,7 +326,19 @@ pub fn simulate(
         None => write_stdout(&csv)?,
     }
     if let Some(p) = truth {
-        let doc = handeye_io::to_json(&TruthReport::new(config, &run.simulation)).map_err(anyhow::Error::from)?;
+        let truth = TruthReport {
+            camera: Some(CameraReport {
+                source: CameraSource::Simulated,
+                ..camera_report(&camera, None)
+            }),
+            rendering: Some(RenderingReport {
+                target: options.target.to_string(),
+                blur_px: options.blur_px,
+                image_noise: options.image_noise,
+            }),
+            ..TruthReport::new(config, &run.simulation)
+        };
+        let doc = handeye_io::to_json(&truth).map_err(anyhow::Error::from)?;
         std::fs::write(p, doc).with_context(|| format!("{}: cannot write", p.display()))?;
     }
     Ok(())
@@ -370,7 +377,7 @@ pub fn report(
                 target,
                 run.clone(),
                 &SolveOptions { method, ..budget },
-                &pictures.pixel_options(),
+                &pictures.pixel_options(None),
             )
         };
         let default = solve(Method::Ml)?;

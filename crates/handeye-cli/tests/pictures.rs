@@ -60,7 +60,42 @@ fn the_rig_solved_from_its_pictures() {
     let rms = got["reprojection_rms_px"].as_f64().unwrap();
     assert!(rms > 0.1 && rms < 0.6, "{rms}");
     assert_eq!(got["pixel_noise"]["estimated"], true);
-    assert!(got["uncertainty"]["translation_mm_1sigma"][0].as_f64().unwrap() > 0.0);
+    // The reported uncertainty covers the distance from stereoCalibrate: whole pictures move (the
+    // "robot" here is a PnP pose of the left camera), and the 1σ says so.
+    assert!(got["pixel_noise"]["picture_rot_deg"].as_f64().unwrap() > 0.01);
+    let sigma: Vec<f64> = (0..3)
+        .map(|i| got["uncertainty"]["translation_mm_1sigma"][i].as_f64().unwrap())
+        .collect();
+    for i in 0..3 {
+        assert!(
+            (t[(i, 3)] * 1e3 - LEFT_T_RIGHT_MM[i]).abs() < 3.0 * sigma[i],
+            "axis {i}: σ {sigma:?}"
+        );
+    }
+    // Told the robot noise, the stations are weighed by it and no picture noise is estimated.
+    let told = handeye()
+        .arg("solve")
+        .arg(rig().join("stations.csv"))
+        .args(["--target", BOARD, "--camera"])
+        .arg(rig().join("right_intrinsics.yml"))
+        .args([
+            "--robot-rot-noise-deg",
+            "0.05",
+            "--robot-trans-noise-mm",
+            "0.3",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(told.status.success(), "{}", String::from_utf8_lossy(&told.stderr));
+    let told: Value = serde_json::from_slice(&told.stdout).unwrap();
+    assert_eq!(told["pixel_noise"]["picture_rot_deg"], 0.0);
+    assert_eq!(told["noise"]["robot_rot_deg"].as_f64().unwrap(), 0.05);
+    let moved = (0..3)
+        .map(|i| (matrix(&told["transform"])[(i, 3)] - t[(i, 3)]).abs())
+        .fold(0.0, f64::max);
+    assert!(moved > 1e-6, "the given robot noise changed nothing");
     // Text shows each picture's RMS.
     handeye()
         .arg("solve")
@@ -214,6 +249,15 @@ fn simulated_pictures_solve_in_both_setups() {
         let err = (matrix(&got["transform"]) - matrix(&truth["transform"])).abs().max();
         // Eight pictures, the camera estimated from them too: about a millimetre.
         assert!(err < 2e-3, "{setup}: {err}");
+        // The truth names the camera and the rendering, so that another tool can check itself.
+        assert_eq!(truth["camera"]["source"], "simulated");
+        assert_eq!(truth["camera"]["fx"], 610.0);
+        assert_eq!(truth["rendering"]["target"], BOARD);
+        let fx = got["camera"]["fx"].as_f64().unwrap();
+        assert!(
+            (fx - 610.0).abs() < 3.0 * got["camera"]["sigma"]["fx"].as_f64().unwrap().max(0.5),
+            "{fx}"
+        );
     }
 }
 

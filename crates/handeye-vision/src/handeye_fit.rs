@@ -11,9 +11,17 @@
 //! actually says about it.
 //!
 //! Parametrization as in `handeye`'s refinement: W = X⁻¹ perturbed on the left, C on the right, twelve
-//! parameters; with `refine_camera`, the nine intrinsics too (OpenCV's flags apply). The covariance of X
-//! is σ² (JᵀWJ)⁻¹ mapped to X's perturbation (δ_X = −R_X ω, as in `handeye`), in the same units and
-//! axes as the pose-level report.
+//! parameters; with `refine_camera`, the nine intrinsics too (OpenCV's flags apply).
+//!
+//! Robot noise, when given, enters as in the pose-level `ml`: each station's corners are weighed by
+//! their covariance σ² I + Gᵢ Σ_robot Gᵢᵀ (Gᵢ their derivative with respect to the robot pose), and the
+//! covariance of X is σ² (JᵀWJ)⁻¹ of that fit. When it is not given, the robot poses are taken as exact
+//! in the fit, and how much whole pictures move beyond their pixel noise (the robot, a picture's
+//! timing, a lens model slightly off) is estimated from the residuals and put into a sandwich
+//! covariance. Without that, a picture's 54 corners would count as 54 independent looks at X: on the
+//! stereo rig σ came out at 0.03 mm where X is 0.2 mm from stereoCalibrate's. Either covariance is
+//! mapped to X's perturbation (δ_X = −R_X ω, as in `handeye`), in the same units and axes as the
+//! pose-level report.
 //!
 //! Outlier pictures: one whose RMS exceeds [`OUTLIER_RMS_FACTOR`] × the median picture's (and 1 px) is
 //! left out and the fit repeated; real pictures differ in RMS by a factor of a few (lens model, blur),
@@ -24,6 +32,8 @@ use crate::intrinsics::CalibrationFlags;
 use crate::lm::{self, Loss, Problem, Stop};
 use crate::pnp::exp_so3;
 use handeye::{Setup, Transform};
+#[cfg(test)]
+use nalgebra::Vector6;
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector2, Vector3};
 
 /// Residuals beyond this many σ count linearly (Huber).
@@ -56,6 +66,11 @@ pub struct PixelFit {
     pub pixel_noise: f64,
     /// Whether σ was estimated.
     pub noise_estimated: bool,
+    /// Robot pose noise the stations were weighed by (given; zero when not).
+    pub robot_noise: PoseNoise,
+    /// How whole pictures move beyond their pixel noise, estimated from the residuals when no robot
+    /// noise is given (zero when it is): it widens the covariance.
+    pub picture_noise: PictureNoise,
     /// 6×6 covariance of X: (rot x, rot y, rot z, t x, t y, t z), rad and m, parent-frame axes.
     pub covariance: Option<Matrix6<f64>>,
     /// RMS reprojection error of all inlier corners, pixels.
@@ -79,6 +94,27 @@ pub struct PixelFitOptions {
     pub refine_camera: bool,
     /// Which intrinsics may move when they are refined.
     pub flags: CalibrationFlags,
+    /// Robot pose noise, if known: the stations are then weighed by it. When not, the robot poses are
+    /// taken as exact in the fit, and what moves whole pictures is estimated from the residuals as
+    /// picture pose noise, for the covariance.
+    pub robot_noise: Option<PoseNoise>,
+}
+
+/// Pose noise σ per axis, rotation and translation. For the robot, `base_T_gripper` is perturbed as
+/// `handeye` perturbs it (rotation `exp([δ]×) R`, translation `t + ε`, base axes); for a picture, the
+/// board pose in the camera is perturbed about the board's centre, in the board's axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PoseNoise {
+    /// Rotation σ, radians.
+    pub rotation: f64,
+    /// Translation σ, metres.
+    pub translation: f64,
+}
+
+impl PoseNoise {
+    fn is_zero(&self) -> bool {
+        self.rotation == 0.0 && self.translation == 0.0
+    }
 }
 
 struct HandEyeProblem<'a> {
@@ -87,10 +123,29 @@ struct HandEyeProblem<'a> {
     active: &'a [bool],
     refine_camera: bool,
     flags: CalibrationFlags,
+    /// Robot noise and the pixel noise it is weighed against; `None`: robot poses taken as exact.
+    robot: Option<(PoseNoise, f64)>,
 }
 
 /// (W = X⁻¹, C, camera).
 type State = (Transform, Transform, Camera);
+
+/// One station's reprojection errors and, when asked, their Jacobian and their derivatives with
+/// respect to the robot pose and to the board pose in the camera (pixels per radian and per metre).
+struct StationRows {
+    residuals: DVector<f64>,
+    jacobian: DMatrix<f64>,
+    robot: DMatrix<f64>,
+    picture: DMatrix<f64>,
+}
+
+/// Which of a station's rows to compute beyond its residuals.
+#[derive(Clone, Copy, Default)]
+struct Want {
+    jacobian: bool,
+    robot: bool,
+    picture: bool,
+}
 
 impl HandEyeProblem<'_> {
     fn intrinsic_columns(&self) -> Vec<usize> {
@@ -107,56 +162,157 @@ impl HandEyeProblem<'_> {
         }
         f
     }
+
+    fn station_rows(&self, s: &StationCorners, (w, c, cam): &State, want: Want) -> Option<StationRows> {
+        let jacobian = want.jacobian;
+        let intrinsics = self.intrinsic_columns();
+        let rows = 2 * s.object.len();
+        let cols = if jacobian { 12 + intrinsics.len() } else { 0 };
+        let mut out = StationRows {
+            residuals: DVector::zeros(rows),
+            jacobian: DMatrix::zeros(if jacobian { rows } else { 0 }, cols),
+            robot: DMatrix::zeros(if want.robot || self.robot.is_some() { rows } else { 0 }, 6),
+            picture: DMatrix::zeros(if want.picture { rows } else { 0 }, 6),
+        };
+        let centre = s.object.iter().sum::<Vector3<f64>>() / s.object.len().max(1) as f64;
+        let t6 = &s.base_t_gripper;
+        let a = match self.setup {
+            Setup::EyeInHand => t6.inverse(),
+            Setup::EyeToHand => *t6,
+        };
+        let skew = |v: &Vector3<f64>| Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0);
+        // OBJ = W A C; a board point p is at q = R_W R_A (R_C p + t_C) + R_W t_A + t_W.
+        let wa = *w * a;
+        for (k, (o, px)) in s.object.iter().zip(&s.pixels).enumerate() {
+            let row = 2 * k;
+            let in_c = c.rotation * o + c.translation;
+            let q = wa.rotation * in_c + wa.translation;
+            let proj = cam.project_with_jacobians(&q)?;
+            out.residuals.fixed_rows_mut::<2>(row).copy_from(&(proj.pixel - px));
+            if jacobian {
+                // W ← (exp[ω], τ) W: q ← exp[ω] q + τ, so ∂q/∂ω = −[q]×, ∂q/∂τ = I.
+                // C ← C (exp[ζ], κ): in_c ← R_C (exp[ζ] p + κ) + t_C, so ∂q/∂ζ = −R_WA R_C [p]×,
+                // ∂q/∂κ = R_WA R_C.
+                let rwac = wa.rotation * c.rotation;
+                let j = &mut out.jacobian;
+                j.view_mut((row, 0), (2, 3)).copy_from(&(proj.d_point * -skew(&q)));
+                j.view_mut((row, 3), (2, 3)).copy_from(&proj.d_point);
+                j.view_mut((row, 6), (2, 3))
+                    .copy_from(&(proj.d_point * -(rwac * skew(o))));
+                j.view_mut((row, 9), (2, 3)).copy_from(&(proj.d_point * rwac));
+                for (k, &p) in intrinsics.iter().enumerate() {
+                    let mut col: Vector2<f64> = proj.d_intrinsics.column(p).into();
+                    if self.flags.fix_aspect && p == 1 {
+                        col += proj.d_intrinsics.column(0);
+                    }
+                    j.view_mut((row, 12 + k), (2, 1)).copy_from(&col);
+                }
+            }
+            if out.robot.nrows() > 0 {
+                // T6 ← (exp[ρ] R, t + ε). Eye-to-hand A = T6: q = R_W (exp[ρ] R_A in_c + t_A + ε) + t_W.
+                // Eye-in-hand A = T6⁻¹: A in_c = R6ᵀ exp[−ρ] (in_c − t6 − ε).
+                let (d_rho, d_eps) = match self.setup {
+                    Setup::EyeToHand => (-(w.rotation * skew(&(a.rotation * in_c))), w.rotation),
+                    Setup::EyeInHand => {
+                        let back = w.rotation * t6.rotation.transpose();
+                        (back * skew(&(in_c - t6.translation)), -back)
+                    }
+                };
+                out.robot.view_mut((row, 0), (2, 3)).copy_from(&(proj.d_point * d_rho));
+                out.robot.view_mut((row, 3), (2, 3)).copy_from(&(proj.d_point * d_eps));
+            }
+            if want.picture {
+                // OBJ ← OBJ (about the centre: p ↦ exp[ρ] (p − p̄) + p̄ + ε): ∂q/∂ρ = −R_OBJ [p − p̄]×,
+                // ∂q/∂ε = R_OBJ.
+                let r_obj = wa.rotation * c.rotation;
+                out.picture
+                    .view_mut((row, 0), (2, 3))
+                    .copy_from(&(proj.d_point * -(r_obj * skew(&(o - centre)))));
+                out.picture
+                    .view_mut((row, 3), (2, 3))
+                    .copy_from(&(proj.d_point * r_obj));
+            }
+        }
+        if let Some((noise, sigma)) = self.robot {
+            whiten(&mut out, &noise, sigma);
+        }
+        Some(out)
+    }
+}
+
+/// Weighs a station's rows by its residual covariance `Σ = σ² I + G Σ_robot Gᵀ` (G the rows'
+/// derivative with respect to the robot pose), as `σ Σ^(−1/2)`, so that they stay in pixels and a
+/// station's shared error (its robot pose) counts once, not once per corner. With `G Σ_robot^(1/2) =
+/// U S Vᵀ`, `σ Σ^(−1/2) = I + U (diag(1/√(1 + s²/σ²)) − I) Uᵀ`: a rank-6 change, cheap for any
+/// number of corners.
+fn whiten(rows: &mut StationRows, noise: &PoseNoise, sigma: f64) {
+    if noise.is_zero() {
+        return;
+    }
+    let mut g = rows.robot.clone();
+    for k in 0..6 {
+        let scale = if k < 3 { noise.rotation } else { noise.translation };
+        g.column_mut(k).scale_mut(scale);
+    }
+    let svd = g.svd(true, false);
+    let Some(u) = svd.u else { return };
+    let shrink = DVector::from_iterator(
+        svd.singular_values.len(),
+        svd.singular_values
+            .iter()
+            .map(|s| 1.0 / (1.0 + (s / sigma).powi(2)).sqrt() - 1.0),
+    );
+    let apply = |m: &DMatrix<f64>| -> DMatrix<f64> {
+        let mut inner = u.transpose() * m;
+        for (i, f) in shrink.iter().enumerate() {
+            inner.row_mut(i).scale_mut(*f);
+        }
+        m + &u * inner
+    };
+    rows.residuals = apply(&DMatrix::from_column_slice(
+        rows.residuals.len(),
+        1,
+        rows.residuals.as_slice(),
+    ))
+    .column(0)
+    .into_owned();
+    if rows.jacobian.nrows() > 0 {
+        rows.jacobian = apply(&rows.jacobian);
+    }
 }
 
 impl Problem for HandEyeProblem<'_> {
     type State = State;
 
-    fn evaluate(&self, (w, c, cam): &State, jacobian: bool) -> Option<(DVector<f64>, DMatrix<f64>)> {
-        let intrinsics = self.intrinsic_columns();
-        let rows: usize = self
+    fn evaluate(&self, state: &State, jacobian: bool) -> Option<(DVector<f64>, DMatrix<f64>)> {
+        let blocks: Vec<StationRows> = self
             .stations
             .iter()
             .zip(self.active)
             .filter(|(_, a)| **a)
-            .map(|(s, _)| 2 * s.object.len())
-            .sum();
+            .map(|(s, _)| {
+                self.station_rows(
+                    s,
+                    state,
+                    Want {
+                        jacobian,
+                        ..Want::default()
+                    },
+                )
+            })
+            .collect::<Option<_>>()?;
+        let rows: usize = blocks.iter().map(|b| b.residuals.len()).sum();
+        let cols = 12 + self.intrinsic_columns().len();
         let mut r = DVector::zeros(rows);
-        let mut j = DMatrix::zeros(if jacobian { rows } else { 0 }, 12 + intrinsics.len());
-        let mut row = 0;
-        for (s, _) in self.stations.iter().zip(self.active).filter(|(_, a)| **a) {
-            let a = match self.setup {
-                Setup::EyeInHand => s.base_t_gripper.inverse(),
-                Setup::EyeToHand => s.base_t_gripper,
-            };
-            // OBJ = W A C; a board point p is at q = R_W R_A (R_C p + t_C) + R_W t_A + t_W.
-            let wa = *w * a;
-            for (o, px) in s.object.iter().zip(&s.pixels) {
-                let in_c = c.rotation * o + c.translation;
-                let q = wa.rotation * in_c + wa.translation;
-                let proj = cam.project_with_jacobians(&q)?;
-                r.fixed_rows_mut::<2>(row).copy_from(&(proj.pixel - px));
-                if jacobian {
-                    // W ← (exp[ω], τ) W: q ← exp[ω] q + τ, so ∂q/∂ω = −[q]×, ∂q/∂τ = I.
-                    let skew = |v: &Vector3<f64>| Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0);
-                    // C ← C (exp[ζ], κ): in_c ← R_C (exp[ζ] p + κ) + t_C, so ∂q/∂ζ = −R_WA R_C [p]×,
-                    // ∂q/∂κ = R_WA R_C.
-                    let rwac = wa.rotation * c.rotation;
-                    j.view_mut((row, 0), (2, 3)).copy_from(&(proj.d_point * -skew(&q)));
-                    j.view_mut((row, 3), (2, 3)).copy_from(&proj.d_point);
-                    j.view_mut((row, 6), (2, 3))
-                        .copy_from(&(proj.d_point * -(rwac * skew(o))));
-                    j.view_mut((row, 9), (2, 3)).copy_from(&(proj.d_point * rwac));
-                    for (k, &p) in intrinsics.iter().enumerate() {
-                        let mut col: Vector2<f64> = proj.d_intrinsics.column(p).into();
-                        if self.flags.fix_aspect && p == 1 {
-                            col += proj.d_intrinsics.column(0);
-                        }
-                        j.view_mut((row, 12 + k), (2, 1)).copy_from(&col);
-                    }
-                }
-                row += 2;
+        let mut j = DMatrix::zeros(if jacobian { rows } else { 0 }, cols);
+        let mut at = 0;
+        for b in &blocks {
+            let n = b.residuals.len();
+            r.rows_mut(at, n).copy_from(&b.residuals);
+            if jacobian {
+                j.view_mut((at, 0), (n, cols)).copy_from(&b.jacobian);
             }
+            at += n;
         }
         Some((r, j))
     }
@@ -174,6 +330,121 @@ impl Problem for HandEyeProblem<'_> {
         }
         (w, c, cam.with_parameters(&p))
     }
+}
+
+/// The pixel noise and the pictures' pose noise the residuals at `state` show (corners beyond `bound`
+/// pixels left out), the pixel noise unless given. Each picture's residuals split into the part a
+/// small move of the whole board explains, δᵢ = (GᵢᵀGᵢ)⁻¹ Gᵢᵀ rᵢ (Gᵢ: the rows' derivative with respect
+/// to the board pose, about its centre), and the rest. The rest is pixel noise: σ² = Σ |rᵢ − Gᵢ δᵢ|² /
+/// Σ (2Nᵢ − 6). The δᵢ scatter by the pose noise and by the pixel noise, E[δᵢ δᵢᵀ] = Σ_pose + σ²
+/// (GᵢᵀGᵢ)⁻¹, so Σ_pose is the mean excess, scaled by n / (n − 2) for the twelve parameters the n
+/// stations share, as a full 6×6 matrix: a robot's rotation error moves the board along with it,
+/// and an isotropic estimate that ignored this covered the true X in 12 of 20 simulated runs. Whatever moves a whole picture at once (the robot, the picture's
+/// timing, a lens model that is slightly off) shows up here; without it, the 54 corners of one picture
+/// would count as 54 independent looks at X.
+fn noise_components(
+    problem: &HandEyeProblem,
+    state: &State,
+    bound: f64,
+    pixel_noise: Option<f64>,
+) -> Option<(f64, PictureNoise)> {
+    let mut rest = 0.0;
+    let mut dof = 0usize;
+    let mut moments = vec![];
+    let want = Want {
+        picture: true,
+        ..Want::default()
+    };
+    for (s, _) in problem.stations.iter().zip(problem.active).filter(|(_, a)| **a) {
+        let all = problem.station_rows(s, state, want)?;
+        // Corners beyond the Huber bound are left out of the split, as they are of the fit.
+        let keep: Vec<usize> = (0..all.residuals.len() / 2)
+            .filter(|&k| all.residuals.fixed_rows::<2>(2 * k).norm() <= bound)
+            .flat_map(|k| [2 * k, 2 * k + 1])
+            .collect();
+        if keep.len() < 8 {
+            continue;
+        }
+        let r = all.residuals.select_rows(keep.iter());
+        let g = all.picture.select_rows(keep.iter());
+        let inverse = (g.transpose() * &g).try_inverse()?;
+        let delta = &inverse * (g.transpose() * &r);
+        rest += (&r - &g * &delta).norm_squared();
+        dof += r.len().saturating_sub(6);
+        moments.push((delta, inverse));
+    }
+    let sigma = pixel_noise.unwrap_or((rest / dof.max(1) as f64).sqrt().max(1e-6));
+    if moments.len() < 3 {
+        return Some((sigma, PictureNoise::default()));
+    }
+    let n = moments.len() as f64;
+    let mut excess = Matrix6::zeros();
+    for (d, inverse) in &moments {
+        excess += Matrix6::from_fn(|i, j| d[i] * d[j] - sigma * sigma * inverse[(i, j)]);
+    }
+    excess *= 1.0 / (n - 2.0).max(1.0);
+    // The nearest covariance: negative directions (pixel noise alone explains them) set to zero.
+    let eigen = (0.5 * (excess + excess.transpose())).symmetric_eigen();
+    let clipped = eigen.eigenvalues.map(|v| v.max(0.0));
+    let covariance = eigen.eigenvectors * Matrix6::from_diagonal(&clipped) * eigen.eigenvectors.transpose();
+    Some((sigma, PictureNoise { covariance }))
+}
+
+/// How whole pictures move beyond their pixel noise: a 6×6 covariance of the board pose in the
+/// camera (rotation about the board's centre, then translation; board axes; rad and m).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PictureNoise {
+    /// The covariance.
+    pub covariance: Matrix6<f64>,
+}
+
+impl PictureNoise {
+    /// The rotation σ per axis, radians (root mean of the rotation variances).
+    pub fn rotation(&self) -> f64 {
+        ((0..3).map(|k| self.covariance[(k, k)]).sum::<f64>() / 3.0).sqrt()
+    }
+
+    /// The translation σ per axis, metres.
+    pub fn translation(&self) -> f64 {
+        ((3..6).map(|k| self.covariance[(k, k)]).sum::<f64>() / 3.0).sqrt()
+    }
+
+    fn square_root(&self) -> Matrix6<f64> {
+        let eigen = self.covariance.symmetric_eigen();
+        eigen.eigenvectors * Matrix6::from_diagonal(&eigen.eigenvalues.map(|v| v.max(0.0).sqrt()))
+    }
+}
+
+/// The middle of the sandwich covariance `N⁻¹ M N⁻¹` of a fit that counted every corner as
+/// independent when whole pictures also move: `M = Σᵢ Aᵢᵀ (σ² I + Gᵢ Σ_pose Gᵢᵀ) Aᵢ`, `Aᵢ` station i's
+/// Jacobian rows scaled by their Huber weights (bound `bound` pixels), `Gᵢ` their derivative with
+/// respect to the board pose.
+fn sandwich_middle(
+    problem: &HandEyeProblem,
+    state: &State,
+    bound: f64,
+    sigma: f64,
+    pose: &PictureNoise,
+) -> Option<DMatrix<f64>> {
+    let params = 12 + problem.intrinsic_columns().len();
+    let mut middle = DMatrix::zeros(params, params);
+    let root = pose.square_root();
+    let spread = DMatrix::from_fn(6, 6, |i, j| root[(i, j)]);
+    let want = Want {
+        jacobian: true,
+        picture: true,
+        ..Want::default()
+    };
+    for (s, _) in problem.stations.iter().zip(problem.active).filter(|(_, a)| **a) {
+        let mut rows = problem.station_rows(s, state, want)?;
+        for k in 0..rows.residuals.len() / 2 {
+            let weight = Loss::Huber(bound).weight(rows.residuals.fixed_rows::<2>(2 * k).norm_squared());
+            rows.jacobian.rows_mut(2 * k, 2).scale_mut(weight);
+        }
+        let shared = rows.jacobian.transpose() * &rows.picture * &spread;
+        middle += rows.jacobian.transpose() * &rows.jacobian * (sigma * sigma) + &shared * shared.transpose();
+    }
+    Some(middle)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -207,6 +478,7 @@ pub fn fit_pixels(
             active: &active,
             refine_camera: options.refine_camera,
             flags: options.flags,
+            robot: None,
         };
         // A first least-squares pass gives the noise scale the Huber bound is measured in.
         let first = lm::minimize(&problem, state, Loss::Squared, 100);
@@ -217,22 +489,40 @@ pub fn fit_pixels(
         let params = 12 + problem.intrinsic_columns().len();
         let dof = (2 * corners).saturating_sub(params).max(1) as f64;
         let sigma0 = options.pixel_noise.unwrap_or((first.cost / dof).sqrt().max(1e-6));
-        let fit = lm::minimize(&problem, first.state, Loss::Huber(HUBER_SIGMAS * sigma0), 100);
+        let mut fit = lm::minimize(&problem, first.state, Loss::Huber(HUBER_SIGMAS * sigma0), 100);
         if fit.stop == Stop::Failed {
             return None;
         }
-        let inside: Vec<f64> = fit
-            .residuals
-            .as_slice()
-            .chunks(2)
-            .map(|b| b[0] * b[0] + b[1] * b[1])
-            .filter(|s| s.sqrt() <= HUBER_SIGMAS * sigma0)
-            .collect();
-        let sigma = options.pixel_noise.unwrap_or(
-            (inside.iter().sum::<f64>() / (inside.len() as f64 * 2.0 - params as f64).max(1.0))
-                .sqrt()
-                .max(1e-6),
-        );
+        // Robot noise the user gave weighs the stations: the maximum-likelihood fit under it, as the
+        // pose-level `ml` does. Otherwise the robot poses are taken as exact, and what moves whole
+        // pictures is estimated afterwards, only to widen the covariance (a sandwich). Weighing by
+        // such an estimate instead moved the stereo rig's X five times further from
+        // stereoCalibrate's: an isotropic estimate says how much a picture moves, not in which
+        // directions.
+        let (sigma, picture_noise) =
+            noise_components(&problem, &fit.state, HUBER_SIGMAS * sigma0, options.pixel_noise)?;
+        let given = options.robot_noise;
+        let weighed = HandEyeProblem {
+            robot: given.filter(|r| !r.is_zero()).map(|r| (r, sigma)),
+            ..problem
+        };
+        let (information, picture_noise) = match given {
+            Some(r) => {
+                if !r.is_zero() {
+                    let refit = lm::minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma), 100);
+                    if refit.stop == Stop::Failed {
+                        return None;
+                    }
+                    fit = refit;
+                }
+                (None, PictureNoise::default())
+            }
+            None => {
+                let middle = sandwich_middle(&weighed, &fit.state, HUBER_SIGMAS * sigma0, sigma, &picture_noise)?;
+                (Some(middle), picture_noise)
+            }
+        };
+        let problem = HandEyeProblem { robot: None, ..weighed };
         // Per-station RMS over every station, left out or not, at this estimate.
         let everyone = HandEyeProblem {
             active: &vec![true; stations.len()],
@@ -253,13 +543,18 @@ pub fn fit_pixels(
             .collect();
         let (w, c, cam) = fit.state;
         let x = w.inverse();
-        // Covariance of (ω_W, τ_W) from the normal matrix, then onto X: δ_X = −R_X ω, δt_X = −R_X τ.
-        let covariance = fit.normal.clone().try_inverse().map(|cov| {
+        // Covariance of (ω_W, τ_W): σ² N⁻¹ from the (weighed) normal matrix N, or N⁻¹ M N⁻¹ with the
+        // estimated robot noise in M; then onto X: δ_X = −R_X ω, δt_X = −R_X τ.
+        let covariance = fit.normal.clone().try_inverse().map(|inverse| {
+            let cov = match &information {
+                None => &inverse * (sigma * sigma),
+                Some(middle) => &inverse * middle * &inverse,
+            };
             let omega = Matrix6::from_fn(|i, j| cov[(i, j)]);
             let mut conv = Matrix6::zeros();
             conv.fixed_view_mut::<3, 3>(0, 0).copy_from(&-x.rotation);
             conv.fixed_view_mut::<3, 3>(3, 3).copy_from(&-x.rotation);
-            conv * omega * conv.transpose() * (sigma * sigma)
+            conv * omega * conv.transpose()
         });
         let inlier_rms = {
             let (sum, n) = station_rms
@@ -278,6 +573,8 @@ pub fn fit_pixels(
             camera: cam,
             pixel_noise: sigma,
             noise_estimated: options.pixel_noise.is_none(),
+            robot_noise: given.unwrap_or_default(),
+            picture_noise,
             covariance,
             rms: inlier_rms,
             station_rms,
@@ -315,10 +612,23 @@ mod tests {
 
     /// Stations of a simulated run, the board's corners projected (the board centred on the target).
     fn corners(setup: Setup, seed: u64, noise_px: f64) -> (Vec<StationCorners>, handeye::Simulation) {
+        corners_with_robot_noise(setup, seed, noise_px, 0.0, 0.0)
+    }
+
+    /// The same with the recorded robot poses off by σ per axis (degrees, millimetres).
+    fn corners_with_robot_noise(
+        setup: Setup,
+        seed: u64,
+        noise_px: f64,
+        robot_deg: f64,
+        robot_mm: f64,
+    ) -> (Vec<StationCorners>, handeye::Simulation) {
         let sim = simulate(&SimulationConfig {
             stations: 15,
             setup,
             seed,
+            robot_rot_noise_deg: robot_deg,
+            robot_trans_noise_mm: robot_mm,
             ..Default::default()
         })
         .unwrap();
@@ -419,5 +729,142 @@ mod tests {
         .unwrap();
         assert_eq!(fit.outliers, vec![4]);
         assert!(fit.transform.translation_distance(&sim.transform) < 1e-3);
+    }
+
+    /// The rows' derivative with respect to the robot pose against central differences of the
+    /// reprojection with `base_T_gripper` perturbed as `handeye` perturbs it.
+    #[test]
+    fn robot_derivative_matches_finite_differences() {
+        for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+            let (stations, sim) = corners(setup, 4, 0.0);
+            let active = vec![true; stations.len()];
+            let problem = HandEyeProblem {
+                setup,
+                stations: &stations,
+                active: &active,
+                refine_camera: false,
+                flags: CalibrationFlags::default(),
+                robot: None,
+            };
+            let state = (nudged(&sim.transform).inverse(), nudged(&sim.target), camera());
+            let s = &stations[2];
+            let rows = problem
+                .station_rows(
+                    s,
+                    &state,
+                    Want {
+                        robot: true,
+                        ..Want::default()
+                    },
+                )
+                .unwrap();
+            let h = 1e-7;
+            for k in 0..6 {
+                let shifted = |sign: f64| {
+                    let mut d = [0.0; 6];
+                    d[k] = sign * h;
+                    let t = &s.base_t_gripper;
+                    let moved = StationCorners {
+                        base_t_gripper: Transform::new(
+                            exp_so3(&Vector3::new(d[0], d[1], d[2])) * t.rotation,
+                            t.translation + Vector3::new(d[3], d[4], d[5]),
+                        ),
+                        ..s.clone()
+                    };
+                    problem.station_rows(&moved, &state, Want::default()).unwrap().residuals
+                };
+                let numeric = (shifted(1.0) - shifted(-1.0)) / (2.0 * h);
+                let analytic = rows.robot.column(k);
+                let scale = numeric.amax().max(1.0);
+                assert!(
+                    (&numeric - analytic).amax() < 1e-4 * scale,
+                    "{setup} column {k}: {} vs {}",
+                    numeric.amax(),
+                    analytic.amax()
+                );
+            }
+        }
+    }
+
+    /// Robot poses off by 0.05° / 0.2 mm, which the fit is not told: the pictures' pose noise is
+    /// estimated, and X lands within the reported 3σ on every axis in at least 18 of 20 runs (and so it
+    /// does when the fit is told the robot noise). Counting
+    /// every corner as independent (the covariance σ² N⁻¹ alone) the same runs fall outside 3σ most of
+    /// the time, which is what this test is here to catch.
+    #[test]
+    fn unmodelled_robot_noise_widens_the_uncertainty_to_cover_the_error() {
+        let mut covered = 0;
+        let mut naive_covered = 0;
+        let mut told_covered = 0;
+        for seed in 0..20 {
+            let setup = if seed % 2 == 0 {
+                Setup::EyeInHand
+            } else {
+                Setup::EyeToHand
+            };
+            let (stations, sim) = corners_with_robot_noise(setup, 100 + seed, 0.1, 0.05, 0.2);
+            let fit = fit_pixels(
+                setup,
+                &stations,
+                &camera(),
+                &nudged(&sim.transform),
+                &nudged(&sim.target),
+                &PixelFitOptions::default(),
+            )
+            .unwrap();
+            assert!(fit.picture_noise.rotation() > 0.0 && fit.picture_noise.translation() > 0.0);
+            let cov = fit.covariance.unwrap();
+            let dr =
+                nalgebra::Rotation3::from_matrix_unchecked(sim.transform.rotation * fit.transform.rotation.transpose())
+                    .scaled_axis();
+            let dt = sim.transform.translation - fit.transform.translation;
+            let error = Vector6::new(dr.x, dr.y, dr.z, dt.x, dt.y, dt.z);
+            let within = |c: &Matrix6<f64>| (0..6).all(|k| error[k].abs() < 3.0 * c[(k, k)].sqrt());
+            covered += within(&cov) as usize;
+            // The covariance a fit with no picture noise reports on the same pixels.
+            let naive = fit_pixels(
+                setup,
+                &stations,
+                &camera(),
+                &nudged(&sim.transform),
+                &nudged(&sim.target),
+                &PixelFitOptions {
+                    robot_noise: Some(PoseNoise::default()),
+                    ..PixelFitOptions::default()
+                },
+            )
+            .unwrap();
+            naive_covered += within(&naive.covariance.unwrap()) as usize;
+            // Told the robot noise, the fit weighs the stations by it, and its own covariance covers.
+            let told = fit_pixels(
+                setup,
+                &stations,
+                &camera(),
+                &nudged(&sim.transform),
+                &nudged(&sim.target),
+                &PixelFitOptions {
+                    robot_noise: Some(PoseNoise {
+                        rotation: 0.05f64.to_radians(),
+                        translation: 0.2e-3,
+                    }),
+                    ..PixelFitOptions::default()
+                },
+            )
+            .unwrap();
+            let dr = nalgebra::Rotation3::from_matrix_unchecked(
+                sim.transform.rotation * told.transform.rotation.transpose(),
+            )
+            .scaled_axis();
+            let dt = sim.transform.translation - told.transform.translation;
+            let told_error = Vector6::new(dr.x, dr.y, dr.z, dt.x, dt.y, dt.z);
+            let c = told.covariance.unwrap();
+            told_covered += (0..6).all(|k| told_error[k].abs() < 3.0 * c[(k, k)].sqrt()) as usize;
+        }
+        assert!(covered >= 18, "{covered} of 20 within 3σ");
+        assert!(
+            told_covered >= 18,
+            "{told_covered} of 20 within 3σ when told the robot noise"
+        );
+        assert!(naive_covered <= 10, "{naive_covered} of 20 within the pixel-only 3σ");
     }
 }

@@ -25,7 +25,9 @@ pub use camera_file::{
 pub use detect::{
     DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED_SHARE, Picture, PictureFileError, detect,
 };
-pub use handeye_fit::{HUBER_SIGMAS, OUTLIER_RMS_FACTOR, PixelFit, PixelFitOptions, StationCorners, fit_pixels};
+pub use handeye_fit::{
+    HUBER_SIGMAS, OUTLIER_RMS_FACTOR, PictureNoise, PixelFit, PixelFitOptions, PoseNoise, StationCorners, fit_pixels,
+};
 pub use intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
 pub use overlay::overlay_data_uri;
 pub use pipeline::{

@@ -31,7 +31,7 @@ impl Loss {
     }
 
     /// The weight of a block in the normal equations, ρ′(s) · 2 / 2: 1 inside, k / r beyond.
-    fn weight(self, s: f64) -> f64 {
+    pub(crate) fn weight(self, s: f64) -> f64 {
         match self {
             Loss::Squared => 1.0,
             Loss::Huber(k) => {

@@ -412,6 +412,8 @@ pub fn picture_report(pc: &PictureCalibration, stations: &[PictureStation]) -> R
         report.pixel_noise = Some(PixelNoiseReport {
             px: f.pixel_noise,
             estimated: f.noise_estimated,
+            picture_rot_deg: f.picture_noise.rotation().to_degrees(),
+            picture_trans_mm: f.picture_noise.translation() * 1e3,
         });
     }
     report

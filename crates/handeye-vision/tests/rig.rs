@@ -51,10 +51,11 @@ fn the_rig_as_hand_eye() {
     let dr = x.rotation_distance(&truth).to_degrees();
     let f = pc.pixel.as_ref().unwrap();
     eprintln!(
-        "rig: X t = {:?} mm, {dt:.3} mm / {dr:.4}° from stereoCalibrate; rms {:.3} px, σ {:.3} px, outliers {:?}",
+        "rig: X t = {:?} mm, {dt:.3} mm / {dr:.4}° from stereoCalibrate; rms {:.3} px, σ {:.3} px, robot {:?}, outliers {:?}",
         x.translation * 1e3,
         f.rms,
         f.pixel_noise,
+        f.robot_noise,
         f.outliers
     );
     assert_eq!(pc.run.used().len(), 13);

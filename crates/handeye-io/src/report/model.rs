@@ -298,6 +298,8 @@ pub enum CameraSource {
     File,
     /// Estimated from the pictures.
     Estimated,
+    /// The camera a simulation rendered its pictures with (a truth file).
+    Simulated,
 }
 
 /// The camera of a run from pictures.
@@ -369,6 +371,12 @@ pub struct PixelNoiseReport {
     pub px: f64,
     /// Whether it was estimated from the residuals (else given).
     pub estimated: bool,
+    /// How much whole pictures move beyond their pixel noise, σ per axis, degrees (about the board's
+    /// centre): the robot, the picture's timing, a lens model slightly off. Estimated from the
+    /// residuals when no robot noise is given, 0 when it is; it widens the uncertainty.
+    pub picture_rot_deg: f64,
+    /// The same, millimetres.
+    pub picture_trans_mm: f64,
 }
 
 fn severity(c: &MotionCheck) -> f64 {
@@ -682,6 +690,23 @@ pub struct TruthReport {
     pub transform: TransformReport,
     /// The true second constant.
     pub target: TransformReport,
+    /// The camera the pictures were rendered with (`simulate --images` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub camera: Option<CameraReport>,
+    /// How the pictures were rendered (`simulate --images` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rendering: Option<RenderingReport>,
+}
+
+/// How a simulation's pictures were rendered.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RenderingReport {
+    /// The board, as `--target` spells it.
+    pub target: String,
+    /// Gaussian blur σ, pixels.
+    pub blur_px: f64,
+    /// Gaussian noise σ, grey levels of 255.
+    pub image_noise: f64,
 }
 
 impl TruthReport {
@@ -698,6 +723,8 @@ impl TruthReport {
             outliers: sim.outliers.iter().map(|&i| by_row(i)).collect(),
             transform: TransformReport::new(config.setup.transform_name(), &sim.transform),
             target: TransformReport::new(config.setup.target_name(), &sim.target),
+            camera: None,
+            rendering: None,
         }
     }
 }

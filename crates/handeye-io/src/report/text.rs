@@ -225,6 +225,12 @@ fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, imag
                 noise.px,
                 if noise.estimated { "estimated" } else { "as given" }
             );
+            line!(
+                out,
+                "Whole pictures move by {:.4}° / {:.3} mm (σ per axis) beyond their pixel noise; the uncertainty includes it",
+                noise.picture_rot_deg,
+                noise.picture_trans_mm,
+            );
         }
         _ => {
             line!(out, "Pictures: {detected} of {} with the whole board", images.len());
