@@ -327,10 +327,11 @@ def rig(binary):
 
 # ---------- 3. renders
 
-def renders(binary, seeds, image_noise):
+def renders(binary, seeds, image_noise, window):
     methods = ["handeye solve --target", "scipy reference, handeye's corners", "scipy reference, OpenCV's corners"]
     methods += [f"OpenCV {m}" for m in HAND_EYE]
-    print(f"### Renders: 20 stations, {seeds} seeds a setup, blur 0.7 px, image noise {image_noise} grey levels\n")
+    print(f"### Renders: 20 stations, {seeds} seeds a setup, blur 0.7 px, image noise {image_noise} grey levels, "
+          f"OpenCV's cornerSubPix {window}×{window}\n")
     print("| setup | pipeline | RMS rotation error ° | RMS translation error mm | ratio to the scipy reference "
           "(handeye's corners) |")
     print("|---|---|---|---|---|")
@@ -358,7 +359,7 @@ def renders(binary, seeds, image_noise):
                 x, _ = handeye_solve(binary, stations, setup, camera_file)
                 errors["handeye solve --target"].append(error(x, x_true))
                 ours = handeye_corners(binary, stations, setup, camera_file, tmp)
-                cv = {i: c for i, c in enumerate(opencv_corners(p) for p in paths) if c is not None}
+                cv = {i: c for i, c in enumerate(opencv_corners(p, window) for p in paths) if c is not None}
                 for i, c in ours.items():
                     corner_errors["handeye"].append(rms(c, true_corners[i]) ** 2)
                 for i, c in cv.items():
@@ -395,6 +396,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--image-noise", type=float, default=8.0)
+    parser.add_argument("--window", type=int, default=11, help="OpenCV's cornerSubPix window on the renders")
     parser.add_argument("--binary", default=os.path.join(ROOT, "target", "release", "handeye"))
     parser.add_argument("--only", choices=["intrinsics", "rig", "renders"])
     args = parser.parse_args()
@@ -403,7 +405,7 @@ def main():
     if args.only in (None, "rig"):
         rig(args.binary)
     if args.only in (None, "renders"):
-        renders(args.binary, args.seeds, args.image_noise)
+        renders(args.binary, args.seeds, args.image_noise, args.window)
 
 
 if __name__ == "__main__":

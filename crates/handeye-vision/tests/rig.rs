@@ -61,3 +61,51 @@ fn the_rig_as_hand_eye() {
     assert_eq!(pc.run.used().len(), 13);
     assert!(dt < 1.0 && dr < 0.2, "{dt:.3} mm / {dr:.4}°");
 }
+
+/// On OpenCV's own corners of the 13 left pictures (`left_corners_opencv.csv`, written by
+/// `make_stations.py`), the intrinsic calibration lands where `cv2.calibrateCamera` does on them
+/// (SOURCE.md: fx 536.073, fy 536.016, cx 342.370, cy 235.537, RMS 0.409 px): the solver is OpenCV's
+/// model and fit, whatever the corners.
+#[test]
+fn intrinsics_on_opencvs_corners_match_calibrate_camera() {
+    let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+    let text = std::fs::read_to_string(data().join("left_corners_opencv.csv")).unwrap();
+    let mut views: Vec<(String, View)> = vec![];
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let (image, corner) = (f[0].to_string(), f[1].parse::<usize>().unwrap());
+        let pixel = nalgebra::Vector2::new(f[2].parse().unwrap(), f[3].parse().unwrap());
+        if views.last().is_none_or(|(name, _)| *name != image) {
+            views.push((
+                image.clone(),
+                View {
+                    object: vec![],
+                    pixels: vec![],
+                },
+            ));
+        }
+        let view = &mut views.last_mut().unwrap().1;
+        view.object.push(target.object_point(corner));
+        view.pixels.push(pixel);
+    }
+    assert_eq!(views.len(), 13);
+    let views: Vec<View> = views.into_iter().map(|(_, v)| v).collect();
+    let c = calibrate_camera(&views, 640, 480, CalibrationFlags::default()).unwrap();
+    let cam = c.camera;
+    for (got, want, what) in [
+        (cam.fx, 536.073, "fx"),
+        (cam.fy, 536.016, "fy"),
+        (cam.cx, 342.370, "cx"),
+        (cam.cy, 235.537, "cy"),
+    ] {
+        assert!((got - want).abs() < 0.01, "{what}: {got} against OpenCV's {want}");
+    }
+    for (got, want) in cam
+        .distortion
+        .iter()
+        .zip([-0.26509, -0.04674, 0.00183, -0.00031, 0.25232])
+    {
+        assert!((got - want).abs() < 1e-4, "distortion {:?}", cam.distortion);
+    }
+    assert!((c.rms - 0.409).abs() < 0.001, "RMS {}", c.rms);
+}

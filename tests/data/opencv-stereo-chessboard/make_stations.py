@@ -5,6 +5,8 @@ cv2.solvePnP on OpenCV's own corners (findChessboardCorners + cornerSubPix 11x11
 calibrateCamera intrinsics of the left camera; the board is the base, the left camera the gripper.
 The sensor is the right camera: its picture is the station's `image`. X = left_T_right (eye-in-hand).
 right_intrinsics.yml is OpenCV's calibrateCamera of the 13 right pictures, in FileStorage YAML.
+left_corners_opencv.csv holds OpenCV's corners of the 13 left pictures (picture, corner, x, y), so
+that a test can check the intrinsic calibration against calibrateCamera on the very same corners.
 
 Needs opencv-python-headless and numpy. Run from this folder: python3 make_stations.py
 """
@@ -61,6 +63,12 @@ for k, c in zip(VIEWS, left):
 with open("stations.csv", "w") as f:
     f.write("# The OpenCV stereo sample as hand-eye (see SOURCE.md): robot = left camera, sensor = right camera.\n")
     f.write("\n".join(rows) + "\n")
+
+with open("left_corners_opencv.csv", "w") as f:
+    f.write("image,corner,x,y\n")
+    for k, c in zip(VIEWS, left):
+        for i, p in enumerate(c.reshape(-1, 2)):
+            f.write(f"left{k:02d}.jpg,{i},{float(p[0])!r},{float(p[1])!r}\n")
 
 fs = cv2.FileStorage("right_intrinsics.yml", cv2.FILE_STORAGE_WRITE)
 fs.write("image_width", 640)
