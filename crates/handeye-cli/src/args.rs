@@ -389,10 +389,12 @@ pub struct PictureArgs {
     /// The camera (with --target): OpenCV FileStorage YAML, ROS camera_info YAML or ViSP XML.
     #[arg(long, requires = "target")]
     pub camera: Option<PathBuf>,
-    /// Estimate the intrinsics from the same pictures instead of reading them (with --target).
+    /// Estimate the intrinsics from the same pictures instead of reading them (with --target); they
+    /// are then refined with X, as with --refine-camera.
     #[arg(long, requires = "target", conflicts_with = "camera")]
     pub calibrate_camera: bool,
-    /// Refine the intrinsics together with X in the pixel-level fit.
+    /// Refine the intrinsics together with X in the pixel-level fit (the camera file's values are the
+    /// start; the report gives the refined ones and their 1σ).
     #[arg(long, requires = "target")]
     pub refine_camera: bool,
     /// Corner noise σ per pixel coordinate, pixels (estimated from the residuals if not given).
@@ -407,7 +409,10 @@ impl PictureArgs {
     pub fn pixel_options(&self, robot_noise: Option<PoseNoise>) -> PixelFitOptions {
         PixelFitOptions {
             pixel_noise: self.pixel_noise,
-            refine_camera: self.refine_camera,
+            // Intrinsics estimated from the same pictures are refined with X: the maximum-likelihood
+            // answer, and X's uncertainty then includes theirs. Held fixed, they left X 7σ off on a
+            // simulated run.
+            refine_camera: self.refine_camera || self.calibrate_camera,
             flags: self.flags.flags(),
             robot_noise,
         }

@@ -261,6 +261,81 @@ fn simulated_pictures_solve_in_both_setups() {
     }
 }
 
+/// ChArUco: simulated pictures of a 7 × 5 board in both setups, solved with the camera estimated
+/// from them (and refined with X): X within 3σ of the truth on every axis and the camera within 1 px.
+/// The chessboard rig seen as ChArUco has no board anywhere, and the error names the pictures.
+#[test]
+fn charuco_pictures_solve_in_both_setups() {
+    let board = "charuco:7x5:0.04:0.03:DICT_4X4_50";
+    let dir = TempDir::new().unwrap();
+    for setup in ["eye-in-hand", "eye-to-hand"] {
+        let (csv, truth) = (
+            dir.path().join(format!("{setup}.csv")),
+            dir.path().join(format!("{setup}.json")),
+        );
+        handeye()
+            .args([
+                "simulate",
+                "--stations",
+                "12",
+                "--seed",
+                "5",
+                "--setup",
+                setup,
+                "--target",
+                board,
+            ])
+            .arg("--images")
+            .arg(dir.path().join(setup))
+            .arg("--out")
+            .arg(&csv)
+            .arg("--truth")
+            .arg(&truth)
+            .assert()
+            .success();
+        let out = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args([
+                "--setup",
+                setup,
+                "--target",
+                board,
+                "--calibrate-camera",
+                "--format",
+                "json",
+            ])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let truth: Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+        let (t, want) = (matrix(&got["transform"]), matrix(&truth["transform"]));
+        for i in 0..3 {
+            let sigma = got["uncertainty"]["translation_mm_1sigma"][i].as_f64().unwrap() * 1e-3;
+            let off = (t[(i, 3)] - want[(i, 3)]).abs();
+            assert!(off < 3.0 * sigma, "{setup} axis {i}: {off} m off, σ {sigma} m");
+        }
+        assert_eq!(got["images"][0]["corners"], 24);
+        assert_eq!(got["camera"]["source"], "estimated");
+        for key in ["fx", "fy", "cx", "cy"] {
+            let (g, w) = (
+                got["camera"][key].as_f64().unwrap(),
+                truth["camera"][key].as_f64().unwrap(),
+            );
+            assert!((g - w).abs() < 1.0, "{setup} {key}: {g} against {w}");
+        }
+    }
+    handeye()
+        .arg("solve")
+        .arg(rig().join("stations.csv"))
+        .args(["--target", board, "--calibrate-camera"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("right01.jpg (no chessboard found)").not())
+        .stderr(predicate::str::contains("right01.jpg (no ChArUco board found)"));
+}
+
 /// A blank picture: no board in it.
 fn blank(path: &Path, width: u32, height: u32) {
     handeye_vision::Picture::from_gray(width, height, vec![128; (width * height) as usize])
@@ -346,7 +421,7 @@ fn picture_errors_name_file_line_and_picture() {
     let mostly_blank = stations_with(dir.path(), &blanks);
     let err = solve_fails(&mostly_blank, &camera, 1);
     assert!(
-        err.contains("only 2 of 13 images show the whole board") && err.contains("blank.png (no chessboard found)"),
+        err.contains("only 2 of 13 images show a usable board") && err.contains("blank.png (no chessboard found)"),
         "{err}"
     );
     // A picture of another size than the camera's: both sizes named.
@@ -372,18 +447,33 @@ fn picture_errors_name_file_line_and_picture() {
 fn picture_options_are_checked() {
     let stations = rig().join("stations.csv");
     // A bad target spec is a bad command line.
-    for bad in [
-        "chessboard:9x6",
-        "chessboard:0x6:0.025",
-        "square:9x6:0.025",
-        "charuco:5x7:0.04:0.03:DICT_4X4_50",
-    ] {
+    for bad in ["chessboard:9x6", "chessboard:0x6:0.025", "square:9x6:0.025"] {
         handeye()
             .arg("solve")
             .arg(&stations)
             .args(["--target", bad, "--calibrate-camera"])
             .assert()
             .code(2);
+    }
+    for (bad, says) in [
+        ("charuco:7x5:0.04:0.05:DICT_4X4_50", "MARKER must be"),
+        (
+            "charuco:7x5:0.04:0.03:DICT_4X4_51",
+            "no dictionary 'DICT_4X4_51'; the known ones are DICT_4X4_100",
+        ),
+        ("charuco:7x5:0.04:0.03", "charuco:COLSxROWS:SQUARE:MARKER:DICT"),
+        (
+            "charuco:12x12:0.04:0.03:DICT_4X4_50",
+            "72 markers and DICT_4X4_50 only 50",
+        ),
+    ] {
+        handeye()
+            .arg("solve")
+            .arg(&stations)
+            .args(["--target", bad, "--calibrate-camera"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(says));
     }
     // --target needs a camera, from a file or estimated.
     handeye()

@@ -1,5 +1,5 @@
-//! Detection time per picture (the rig's 640×480 JPEG decoded once, and a rendered 2448×2048
-//! picture) on one core, and the pixel-level fit of the rig (13 pictures, 702 corners).
+//! Detection time per picture (the rig's 640×480 JPEG decoded once, OpenCV's drawing of a ChArUco
+//! board, and a rendered 2448×2048 picture) on one core, and the pixel-level fit of the rig (13 pictures, 702 corners).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use handeye::{Setup, SolveOptions, Transform};
@@ -34,6 +34,11 @@ fn detection(c: &mut Criterion) {
     let mut group = c.benchmark_group("detect");
     group.bench_function("640x480 (rig left01)", |b| {
         b.iter(|| detect(black_box(&small), &target))
+    });
+    let charuco: Target = "charuco:7x5:0.04:0.03:DICT_4X4_50".parse().unwrap();
+    let drawn = Picture::open(&data().join("../charuco-opencv/picture1.png")).unwrap();
+    group.bench_function("640x480 ChArUco (OpenCV's picture1)", |b| {
+        b.iter(|| detect(black_box(&drawn), &charuco))
     });
     group.sample_size(10);
     group.bench_function("2448x2048 (rendered)", |b| b.iter(|| detect(black_box(&big), &target)));

@@ -22,6 +22,7 @@
 
 use crate::homography;
 use crate::target::Target;
+use calib_targets::charuco::{CharucoBoardSpec, CharucoParams};
 use calib_targets::chessboard::{ChessboardDetection, ChessboardParams};
 use calib_targets::detect as ct;
 use calib_targets::image::{self, GrayImage};
@@ -122,6 +123,9 @@ pub enum DetectError {
     /// No grid of corners at all.
     #[error("no chessboard found")]
     NoBoard,
+    /// No ChArUco board.
+    #[error("no ChArUco board found")]
+    NoCharuco,
     /// A grid, but not one whole board.
     #[error("the board is not whole: {found} corners found, the grid holds no complete {cols}×{rows} window")]
     NotWhole {
@@ -131,6 +135,14 @@ pub enum DetectError {
         cols: u32,
         /// Expected corners along y.
         rows: u32,
+    },
+    /// Too few ChArUco corners (or all on one line) for a pose.
+    #[error("{found} ChArUco corners found (not all on one line), at least {needed} needed")]
+    TooFewCorners {
+        /// Corners found.
+        found: usize,
+        /// Corners needed.
+        needed: usize,
     },
     /// Corners that do not lie on a board.
     #[error("corner {id} is {residual:.1} px from where its neighbours put it (more than {MAX_LOCAL_RESIDUAL_PX} px)")]
@@ -144,10 +156,80 @@ pub enum DetectError {
 
 /// Finds `target` in `picture`.
 pub fn detect(picture: &Picture, target: &Target) -> Result<Detection, DetectError> {
+    match target {
+        Target::Chessboard { .. } => detect_chessboard(picture, target),
+        Target::Charuco { .. } => detect_charuco(picture, target),
+    }
+}
+
+/// Fewest ChArUco corners a picture must show: a pose needs four, and six keep a stray corner from
+/// deciding it.
+pub const MIN_CHARUCO_CORNERS: usize = 6;
+
+/// A ChArUco board by `calib-targets` (its markers name the corners, so any part of the board
+/// will do), the saddle-point refiner on, then the same consistency check as a chessboard's.
+fn detect_charuco(picture: &Picture, target: &Target) -> Result<Detection, DetectError> {
+    let Target::Charuco {
+        cols,
+        rows,
+        square,
+        marker,
+        dictionary,
+    } = *target
+    else {
+        return Err(DetectError::NoCharuco);
+    };
+    let dictionary = calib_targets::aruco::builtins::builtin_dictionary(dictionary).ok_or(DetectError::NoCharuco)?;
+    let spec = CharucoBoardSpec::new(rows, cols, square as f32, (marker / square) as f32, dictionary);
+    let (inner_cols, inner_rows) = target.grid();
+    let mut best: Option<Detection> = None;
+    for upscale in [false, true] {
+        let mut params = CharucoParams::for_board(spec);
+        params.chess = ct::default_chess_config().with_refiner(ImageRefiner::saddle_point());
+        if upscale {
+            params.chess = params.chess.with_upscale(UpscaleConfig::Fixed(2));
+        }
+        let Ok(found) = ct::detect_charuco(&picture.0, &params) else {
+            continue;
+        };
+        let mut corners: Vec<(usize, Vector2<f64>)> = found
+            .corners
+            .iter()
+            .filter(|c| (c.id as usize) < target.corner_count())
+            .map(|c| (c.id as usize, Vector2::new(c.position.x as f64, c.position.y as f64)))
+            .collect();
+        corners.sort_by_key(|c| c.0);
+        corners.dedup_by_key(|c| c.0);
+        if best.as_ref().is_some_and(|b| b.ids.len() >= corners.len()) {
+            continue;
+        }
+        best = Some(Detection {
+            ids: corners.iter().map(|c| c.0).collect(),
+            pixels: corners.iter().map(|c| c.1).collect(),
+            worst_local_residual: 0.0,
+        });
+        if best.as_ref().is_some_and(|b| b.ids.len() == target.corner_count()) {
+            break;
+        }
+    }
+    let det = best.ok_or(DetectError::NoCharuco)?;
+    let columns: std::collections::HashSet<usize> = det.ids.iter().map(|k| k % inner_cols as usize).collect();
+    let lines: std::collections::HashSet<usize> = det.ids.iter().map(|k| k / inner_cols as usize).collect();
+    if det.ids.len() < MIN_CHARUCO_CORNERS || columns.len() < 2 || lines.len() < 2 {
+        return Err(DetectError::TooFewCorners {
+            found: det.ids.len(),
+            needed: MIN_CHARUCO_CORNERS,
+        });
+    }
+    check_consistency(det, inner_cols as usize, inner_rows as usize)
+}
+
+fn detect_chessboard(picture: &Picture, target: &Target) -> Result<Detection, DetectError> {
     let (cols, rows) = target.grid();
     let base = ct::default_chess_config().with_refiner(ImageRefiner::saddle_point());
-    let validate =
-        |d: &ChessboardDetection| label(picture, d, cols, rows).and_then(|det| check_consistency(det, cols as usize));
+    let validate = |d: &ChessboardDetection| {
+        label(picture, d, cols, rows).and_then(|det| check_consistency(det, cols as usize, rows as usize))
+    };
     let mut last = DetectError::NoBoard;
     // Seeds from a coarser copy of the picture, refined on the picture itself: the same corners
     // to 1e-4 px on the rig's pictures at half the time. Full resolution is the first retry, for
@@ -385,36 +467,44 @@ fn label(picture: &Picture, d: &ChessboardDetection, cols: u32, rows: u32) -> Re
     })
 }
 
-/// Refuses a whole-board detection (`cols` corners a row) with a corner far from the local homography of
-/// its neighbours. Boards narrower than three corners have no neighbourhood to check.
-fn check_consistency(mut det: Detection, cols: usize) -> Result<Detection, DetectError> {
-    let rows = det.pixels.len() / cols;
+/// Refuses a detection (`cols` × `rows` corners a board, any of them present) with a corner far from
+/// the local homography of its present neighbours (its 3 × 3 window, moved inside the board at the
+/// borders; five neighbours at least). Boards narrower than three corners have no neighbourhood to
+/// check.
+fn check_consistency(mut det: Detection, cols: usize, rows: usize) -> Result<Detection, DetectError> {
     if cols < 3 || rows < 3 {
         return Ok(det);
     }
+    let at: HashMap<(usize, usize), Vector2<f64>> = det
+        .ids
+        .iter()
+        .zip(&det.pixels)
+        .map(|(&k, p)| ((k % cols, k / cols), *p))
+        .collect();
     let mut worst = (0usize, 0.0f64);
-    for row in 0..rows {
-        for col in 0..cols {
-            let c0 = col.saturating_sub(1).min(cols - 3);
-            let r0 = row.saturating_sub(1).min(rows - 3);
-            let mut src = vec![];
-            let mut dst = vec![];
-            for rr in r0..r0 + 3 {
-                for cc in c0..c0 + 3 {
-                    if (rr, cc) != (row, col) {
-                        src.push(Vector2::new(cc as f64, rr as f64));
-                        dst.push(det.pixels[rr * cols + cc]);
-                    }
+    for (&id, pixel) in det.ids.iter().zip(&det.pixels) {
+        let (col, row) = (id % cols, id / cols);
+        let c0 = col.saturating_sub(1).min(cols - 3);
+        let r0 = row.saturating_sub(1).min(rows - 3);
+        let mut src = vec![];
+        let mut dst = vec![];
+        for rr in r0..r0 + 3 {
+            for cc in c0..c0 + 3 {
+                if let Some(p) = at.get(&(cc, rr)).filter(|_| (cc, rr) != (col, row)) {
+                    src.push(Vector2::new(cc as f64, rr as f64));
+                    dst.push(*p);
                 }
             }
-            let Some(h) = homography::fit(&src, &dst) else {
-                continue;
-            };
-            let residual =
-                (homography::apply(&h, &Vector2::new(col as f64, row as f64)) - det.pixels[row * cols + col]).norm();
-            if residual > worst.1 {
-                worst = (row * cols + col, residual);
-            }
+        }
+        if src.len() < 5 {
+            continue;
+        }
+        let Some(h) = homography::fit(&src, &dst) else {
+            continue;
+        };
+        let residual = (homography::apply(&h, &Vector2::new(col as f64, row as f64)) - pixel).norm();
+        if residual > worst.1 {
+            worst = (id, residual);
         }
     }
     det.worst_local_residual = worst.1;

@@ -62,6 +62,9 @@ pub struct PixelFit {
     pub target: Transform,
     /// The camera (refined with `refine_camera`, else as given).
     pub camera: Camera,
+    /// 1σ of the refined intrinsics in [`crate::PARAMETERS`] order (0 for those held fixed), with
+    /// `refine_camera`.
+    pub camera_sigma: Option<[f64; 9]>,
     /// Pixel noise σ used, pixels.
     pub pixel_noise: f64,
     /// Whether σ was estimated.
@@ -545,16 +548,27 @@ pub fn fit_pixels(
         let x = w.inverse();
         // Covariance of (ω_W, τ_W): σ² N⁻¹ from the (weighed) normal matrix N, or N⁻¹ M N⁻¹ with the
         // estimated robot noise in M; then onto X: δ_X = −R_X ω, δt_X = −R_X τ.
-        let covariance = fit.normal.clone().try_inverse().map(|inverse| {
-            let cov = match &information {
-                None => &inverse * (sigma * sigma),
-                Some(middle) => &inverse * middle * &inverse,
-            };
+        let full = fit.normal.clone().try_inverse().map(|inverse| match &information {
+            None => &inverse * (sigma * sigma),
+            Some(middle) => &inverse * middle * &inverse,
+        });
+        let covariance = full.as_ref().map(|cov| {
             let omega = Matrix6::from_fn(|i, j| cov[(i, j)]);
             let mut conv = Matrix6::zeros();
             conv.fixed_view_mut::<3, 3>(0, 0).copy_from(&-x.rotation);
             conv.fixed_view_mut::<3, 3>(3, 3).copy_from(&-x.rotation);
             conv * omega * conv.transpose()
+        });
+        // 1σ of the intrinsics that moved, in `PARAMETERS` order (fx follows fy under fix_aspect).
+        let camera_sigma = full.as_ref().filter(|_| options.refine_camera).map(|cov| {
+            let mut sd = [0.0; 9];
+            for (k, &p) in problem.intrinsic_columns().iter().enumerate() {
+                sd[p] = cov[(12 + k, 12 + k)].max(0.0).sqrt();
+            }
+            if options.flags.fix_aspect {
+                sd[0] = sd[1];
+            }
+            sd
         });
         let inlier_rms = {
             let (sum, n) = station_rms
@@ -571,6 +585,7 @@ pub fn fit_pixels(
             transform: x,
             target: c,
             camera: cam,
+            camera_sigma,
             pixel_noise: sigma,
             noise_estimated: options.pixel_noise.is_none(),
             robot_noise: given.unwrap_or_default(),

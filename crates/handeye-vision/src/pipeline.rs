@@ -128,9 +128,9 @@ pub enum PictureError {
         /// The camera's height.
         camera_height: u32,
     },
-    /// Fewer than three stations with a whole board.
+    /// Fewer than three stations with a usable board.
     #[error(
-        "only {usable} of {stations} images show the whole board; at least {MIN_STATIONS} are needed. Skipped: {}",
+        "only {usable} of {stations} images show a usable board; at least {MIN_STATIONS} are needed. Skipped: {}",
         list(skipped)
     )]
     TooFewBoards {
@@ -376,7 +376,11 @@ pub fn picture_report(pc: &PictureCalibration, stations: &[PictureStation]) -> R
             .position(|&u| u == i)
             .is_some_and(|k| pixel.is_some_and(|f| f.outliers.contains(&k)))
     };
-    report.camera = Some(camera_report(&pc.run.camera, pc.run.camera_sigma.as_ref()));
+    report.camera = Some(match pixel.filter(|f| f.camera_sigma.is_some()) {
+        // Refined with X: the camera X was computed with, and its 1σ from the same fit.
+        Some(f) => camera_report(&f.camera, f.camera_sigma.as_ref()),
+        None => camera_report(&pc.run.camera, pc.run.camera_sigma.as_ref()),
+    });
     report.images = Some(
         pc.run
             .outcomes

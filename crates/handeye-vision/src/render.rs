@@ -63,22 +63,104 @@ impl RayGrid {
     }
 }
 
-/// The grey level of the board at board coordinates (metres).
-fn shade(target: &Target, q: &Vector2<f64>) -> f64 {
-    let Target::Chessboard { cols, rows, square } = target;
-    let (i, j) = ((q.x / square).floor() as i64 + 1, (q.y / square).floor() as i64 + 1);
-    let squares = (0..=*cols as i64, 0..=*rows as i64);
-    if squares.0.contains(&i) && squares.1.contains(&j) {
-        return if (i + j) % 2 == 0 { 20.0 } else { 235.0 };
+const BLACK: f64 = 20.0;
+const WHITE: f64 = 235.0;
+const BACKGROUND: f64 = 110.0;
+
+/// A board ready to be looked at: its target and, for ChArUco, its markers' codes.
+struct Printed<'a> {
+    target: &'a Target,
+    /// Bits per marker side, and one code per marker (bit `y · n + x` set: cell (x, y) black).
+    markers: Option<(usize, &'static [u64])>,
+}
+
+impl<'a> Printed<'a> {
+    fn new(target: &'a Target) -> Self {
+        let markers = match target {
+            Target::Chessboard { .. } => None,
+            Target::Charuco { dictionary, .. } => {
+                calib_targets::aruco::builtins::builtin_dictionary(dictionary).map(|d| (d.marker_size(), d.codes()))
+            }
+        };
+        Self { target, markers }
     }
-    let margin = 0.5 * square;
-    let (lo_x, hi_x) = (-square - margin, *cols as f64 * square + margin);
-    let (lo_y, hi_y) = (-square - margin, *rows as f64 * square + margin);
+
+    /// The grey level of the board at board coordinates (metres): the squares, the markers, a white
+    /// margin of half a square, then the background.
+    fn shade(&self, q: &Vector2<f64>) -> f64 {
+        match *self.target {
+            Target::Chessboard { cols, rows, square } => {
+                // Squares from one square before corner 0 to one square after the last.
+                let (i, j) = ((q.x / square).floor() as i64 + 1, (q.y / square).floor() as i64 + 1);
+                if (0..=cols as i64).contains(&i) && (0..=rows as i64).contains(&j) {
+                    return if (i + j) % 2 == 0 { BLACK } else { WHITE };
+                }
+                let lo = -1.5 * square;
+                let hi = (cols as f64 + 0.5) * square;
+                let hi_y = (rows as f64 + 0.5) * square;
+                margin_or_background(q, lo, hi, lo, hi_y)
+            }
+            Target::Charuco {
+                cols,
+                rows,
+                square,
+                marker,
+                ..
+            } => {
+                let (i, j) = ((q.x / square).floor() as i64, (q.y / square).floor() as i64);
+                if !((0..cols as i64).contains(&i) && (0..rows as i64).contains(&j)) {
+                    let (w, h) = (cols as f64 * square, rows as f64 * square);
+                    return margin_or_background(q, -0.5 * square, w + 0.5 * square, -0.5 * square, h + 0.5 * square);
+                }
+                if (i + j) % 2 == 0 {
+                    return BLACK;
+                }
+                let Some((bits, codes)) = self.markers else {
+                    return WHITE;
+                };
+                // The marker: centred in its square, a black border cell round `bits` × `bits` cells.
+                let inset = 0.5 * (square - marker);
+                let (u, v) = (q.x - i as f64 * square - inset, q.y - j as f64 * square - inset);
+                if !(0.0..marker).contains(&u) || !(0.0..marker).contains(&v) {
+                    return WHITE;
+                }
+                let cell = marker / (bits + 2) as f64;
+                let (cx, cy) = ((u / cell) as usize, (v / cell) as usize);
+                if cx == 0 || cy == 0 || cx > bits || cy > bits {
+                    return BLACK;
+                }
+                let id = charuco_marker_id(cols as usize, i as usize, j as usize);
+                let code = codes.get(id).copied().unwrap_or(0);
+                if code >> ((cy - 1) * bits + (cx - 1)) & 1 == 1 {
+                    BLACK
+                } else {
+                    WHITE
+                }
+            }
+        }
+    }
+}
+
+fn margin_or_background(q: &Vector2<f64>, lo_x: f64, hi_x: f64, lo_y: f64, hi_y: f64) -> f64 {
     if q.x >= lo_x && q.x <= hi_x && q.y >= lo_y && q.y <= hi_y {
-        235.0
+        WHITE
     } else {
-        110.0
+        BACKGROUND
     }
+}
+
+/// The marker in white square (i, j) of a ChArUco board `cols` squares wide: OpenCV numbers the white
+/// squares row by row, and square (0, 0) is black.
+fn charuco_marker_id(cols: usize, i: usize, j: usize) -> usize {
+    // White squares in the rows above: half of each row, the odd rows one more when the width is odd.
+    let above = if cols.is_multiple_of(2) {
+        j * cols / 2
+    } else {
+        j.div_ceil(2) * (cols / 2) + (j / 2) * (cols / 2 + 1)
+    };
+    // White squares before column i in row j: the odd columns in an even row, the even ones in an odd.
+    let before = if j.is_multiple_of(2) { i / 2 } else { i.div_ceil(2) };
+    above + before
 }
 
 /// The picture `camera` takes of `target` at `sensor_T_target`.
@@ -94,6 +176,7 @@ pub fn render(
     let normal = sensor_t_target.rotation.column(2).into_owned();
     let along = normal.dot(&sensor_t_target.translation);
     let to_board = sensor_t_target.inverse();
+    let printed = Printed::new(target);
     let mut sums = vec![0.0f64; w * h];
     let row_len = w * SUPERSAMPLE;
     for (k, ray) in grid.rays.iter().enumerate() {
@@ -103,9 +186,9 @@ pub fn render(
         let grey = if facing.abs() > 1e-12 && along / facing > 0.0 {
             let p = d * (along / facing);
             let q = to_board.rotation * p + to_board.translation;
-            shade(target, &Vector2::new(q.x, q.y))
+            printed.shade(&Vector2::new(q.x, q.y))
         } else {
-            110.0
+            BACKGROUND
         };
         sums[(sy / SUPERSAMPLE) * w + sx / SUPERSAMPLE] += grey;
     }
@@ -221,5 +304,25 @@ mod tests {
             }
         }
         assert!(found >= 3, "{found} of 4 steep boards found");
+    }
+
+    /// The markers sit where OpenCV's `CharucoBoard((cols, rows), …).getObjPoints()` puts them: (id,
+    /// column, row) as OpenCV 5.1 printed them for a 7 × 5 and an 8 × 6 board.
+    #[test]
+    fn charuco_markers_are_numbered_as_opencv_numbers_them() {
+        for (id, i, j) in [(0, 1, 0), (2, 5, 0), (3, 0, 1), (6, 6, 1), (7, 1, 2), (9, 5, 2)] {
+            assert_eq!(charuco_marker_id(7, i, j), id, "7×5 ({i}, {j})");
+        }
+        for (id, i, j) in [
+            (0, 1, 0),
+            (3, 7, 0),
+            (4, 0, 1),
+            (7, 6, 1),
+            (8, 1, 2),
+            (17, 3, 4),
+            (23, 6, 5),
+        ] {
+            assert_eq!(charuco_marker_id(8, i, j), id, "8×6 ({i}, {j})");
+        }
     }
 }

@@ -284,7 +284,7 @@ pub fn html_page(
     if let Some(images) = &report.images {
         put!(
             out,
-            "<h2>Pictures</h2><p>{} of {} pictures show the whole board; reprojection error {} px RMS.</p>{}",
+            "<h2>Pictures</h2><p>{} of {} pictures show the board; reprojection error {} px RMS.</p>{}",
             images.iter().filter(|i| i.detected).count(),
             images.len(),
             report

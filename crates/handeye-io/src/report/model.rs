@@ -335,7 +335,7 @@ pub struct ImageReport {
     pub station: usize,
     /// The picture as the station file names it.
     pub file: String,
-    /// Whether a whole board was found.
+    /// Whether a usable board was found (a whole chessboard; six ChArUco corners or more).
     pub detected: bool,
     /// Corners found.
     pub corners: usize,

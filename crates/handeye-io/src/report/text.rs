@@ -220,7 +220,7 @@ fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, imag
         (Some(rms), Some(noise)) => {
             line!(
                 out,
-                "Pictures: {detected} of {} with the whole board; reprojection {rms:.3} px RMS; pixel noise {:.3} px ({})",
+                "Pictures: {detected} of {} with the board found; reprojection {rms:.3} px RMS; pixel noise {:.3} px ({})",
                 images.len(),
                 noise.px,
                 if noise.estimated { "estimated" } else { "as given" }
@@ -233,7 +233,7 @@ fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, imag
             );
         }
         _ => {
-            line!(out, "Pictures: {detected} of {} with the whole board", images.len());
+            line!(out, "Pictures: {detected} of {} with the board found", images.len());
         }
     }
     line!(out, "  station  corners  RMS [px]  image");
