@@ -76,6 +76,17 @@ fn picture_failure(file: &ImageStationFile, e: PictureError) -> Failure {
     }
 }
 
+/// Says on stderr when the board cannot tell its corner 0 from its last.
+fn warn_if_symmetric(target: &Target) {
+    if target.half_turn_symmetric() {
+        eprintln!(
+            "handeye: warning: {target} looks the same turned half round (COLS + ROWS even): corner 0 is taken \
+             as the one nearer each picture's top-left, which changes if the camera rolls past 90° between \
+             pictures; a board with COLS + ROWS odd (9x6, 8x5) or a ChArUco board has no such doubt"
+        );
+    }
+}
+
 /// Names the pictures that were skipped, on stderr.
 fn report_skipped(file: &ImageStationFile, skipped: &[(usize, &handeye_vision::DetectError)]) {
     for (i, e) in skipped {
@@ -112,6 +123,7 @@ pub fn solve_pictures(
         pictures.calibrate_camera,
         pictures.flags.flags(),
     )?;
+    warn_if_symmetric(target);
     let run = with_spinner("finding the board", || detect_run(&stations, target, &camera))
         .map_err(|e| picture_failure(&file, e))?;
     report_skipped(&file, &run.skipped());
@@ -177,6 +189,7 @@ pub fn detect(
     }
     let (file, stations) = picture_stations(source)?;
     let choice = camera_choice(Some(camera), false, CalibrationFlags::default())?;
+    warn_if_symmetric(target);
     let run = with_spinner("finding the board", || detect_run(&stations, target, &choice))
         .map_err(|e| picture_failure(&file, e))?;
     report_skipped(&file, &run.skipped());
@@ -364,6 +377,7 @@ pub fn report(
         pictures.flags.flags(),
     )?;
     let page = with_spinner("building the report", || -> Result<String, PictureError> {
+        warn_if_symmetric(target);
         let run = detect_run(&stations, target, &camera)?;
         let used = run.used();
         let budget = SolveOptions {

@@ -475,6 +475,15 @@ fn picture_options_are_checked() {
             .code(2)
             .stderr(predicate::str::contains(says));
     }
+    // A board that looks the same turned half round is warned about (and still used).
+    handeye()
+        .arg("solve")
+        .arg(&stations)
+        .args(["--target", "chessboard:8x6:0.025", "--calibrate-camera"])
+        .assert()
+        .stderr(predicate::str::contains(
+            "chessboard:8x6:0.025 looks the same turned half round",
+        ));
     // --target needs a camera, from a file or estimated.
     handeye()
         .arg("solve")

@@ -227,6 +227,16 @@ impl Target {
         }
     }
 
+    /// Whether the board looks the same turned half round, so that no picture can tell corner 0 from
+    /// the last: a chessboard with COLS + ROWS even (its first and last squares both black). ChArUco
+    /// markers always tell.
+    pub fn half_turn_symmetric(&self) -> bool {
+        match self {
+            Target::Chessboard { cols, rows, .. } => (cols + rows) % 2 == 0,
+            Target::Charuco { .. } => false,
+        }
+    }
+
     /// The middle of the board's corners, board frame, metres.
     pub fn centre(&self) -> Vector3<f64> {
         let points = self.object_points();
@@ -267,7 +277,10 @@ mod tests {
         ] {
             assert!(bad.parse::<Target>().is_err(), "{bad}");
         }
+        assert!(!t.half_turn_symmetric());
+        assert!("chessboard:8x6:0.025".parse::<Target>().unwrap().half_turn_symmetric());
         let c: Target = "charuco:7x5:0.04:0.03:DICT_4X4_50".parse().unwrap();
+        assert!(!c.half_turn_symmetric());
         assert_eq!(c.to_string(), "charuco:7x5:0.04:0.03:DICT_4X4_50");
         assert_eq!(c.corner_count(), 24);
         // cv2.aruco.CharucoBoard((7, 5), 0.04, 0.03, …).getChessboardCorners(): the first inner corner
