@@ -5,7 +5,7 @@ use crate::progress::with_spinner;
 use anyhow::{Context, bail};
 use handeye::{HandEyeError, Setup, SimulationConfig, SolveOptions, calibrate, calibrate_all};
 use handeye_io::{
-    CheckReport, Comparison, Frames, InputError, Reason, Report, StationFile, StationSource, TruthReport,
+    CheckReport, Comparison, Frames, InputError, Reason, Report, StationFile, StationSource, TruthReport, WarningReport,
 };
 use std::io::Write;
 use std::path::Path;
@@ -65,6 +65,16 @@ pub fn default_parent_frame(setup: Setup) -> &'static str {
     }
 }
 
+/// ROS 2 and URDF publish one transform, so they do not go with `--method all`.
+pub fn refuse_all_with_one_transform(method: MethodChoice, format: Format) -> Result<(), Failure> {
+    if matches!(method, MethodChoice::All) && matches!(format, Format::Ros2 | Format::Urdf) {
+        return Err(usage(
+            "--format ros2 and urdf publish one transform: pick one --method, not all",
+        ));
+    }
+    Ok(())
+}
+
 pub fn solve(
     source: &StationSource,
     setup: Setup,
@@ -73,11 +83,7 @@ pub fn solve(
     format: Format,
     frames: &Frames,
 ) -> Result<(), Failure> {
-    if matches!(method, MethodChoice::All) && matches!(format, Format::Ros2 | Format::Urdf) {
-        return Err(usage(
-            "--format ros2 and urdf publish one transform: pick one --method, not all",
-        ));
-    }
+    refuse_all_with_one_transform(method, format)?;
     let data = source.read()?;
     let (text, warnings) = match method {
         MethodChoice::One(method) => {
@@ -97,17 +103,26 @@ pub fn solve(
                 .first()
                 .map(|r| r.diagnostics.warnings.clone())
                 .unwrap_or_default();
-            let text = match format {
-                Format::Json => handeye_io::to_json(&comparison).map_err(anyhow::Error::from)?,
-                Format::Yaml => handeye_io::to_yaml(&comparison).map_err(anyhow::Error::from)?,
-                Format::Text | Format::Ros2 | Format::Urdf => handeye_io::comparison_text(&comparison),
-            };
-            (text, warnings)
+            (render_comparison(&comparison, format)?, warnings)
         }
     };
-    write_stdout(&text)?;
+    publish(&text, &warnings, format)
+}
+
+/// `--method all` in the chosen format (ROS 2 and URDF, which publish one transform, get the table).
+pub fn render_comparison(comparison: &Comparison, format: Format) -> Result<String, Failure> {
+    Ok(match format {
+        Format::Json => handeye_io::to_json(comparison).map_err(anyhow::Error::from)?,
+        Format::Yaml => handeye_io::to_yaml(comparison).map_err(anyhow::Error::from)?,
+        Format::Text | Format::Ros2 | Format::Urdf => handeye_io::comparison_text(comparison),
+    })
+}
+
+/// A solve's output on stdout, and its warnings on stderr unless the text already shows them.
+pub fn publish(text: &str, warnings: &[WarningReport], format: Format) -> Result<(), Failure> {
+    write_stdout(text)?;
     if !matches!(format, Format::Text) {
-        for w in &warnings {
+        for w in warnings {
             eprintln!("handeye: warning: {}", w.message);
         }
     }

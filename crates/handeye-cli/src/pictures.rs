@@ -45,6 +45,15 @@ fn picture_stations(source: &StationSource) -> Result<(ImageStationFile, Vec<Pic
     Ok((file, stations))
 }
 
+/// The camera `solve --target` and `report --target` are given.
+fn pictures_camera(pictures: &PictureArgs) -> Result<CameraChoice, Failure> {
+    camera_choice(
+        pictures.camera.as_deref(),
+        pictures.calibrate_camera,
+        pictures.flags.flags(),
+    )
+}
+
 /// The camera the options name.
 fn camera_choice(camera: Option<&Path>, estimate: bool, flags: CalibrationFlags) -> Result<CameraChoice, Failure> {
     match (camera, estimate) {
@@ -112,17 +121,9 @@ pub fn solve_pictures(
     pictures: &PictureArgs,
     target: &Target,
 ) -> Result<(), Failure> {
-    if matches!(method, MethodChoice::All) && matches!(format, Format::Ros2 | Format::Urdf) {
-        return Err(usage(
-            "--format ros2 and urdf publish one transform: pick one --method, not all",
-        ));
-    }
+    crate::commands::refuse_all_with_one_transform(method, format)?;
     let (file, stations) = picture_stations(source)?;
-    let camera = camera_choice(
-        pictures.camera.as_deref(),
-        pictures.calibrate_camera,
-        pictures.flags.flags(),
-    )?;
+    let camera = pictures_camera(pictures)?;
     warn_if_symmetric(target);
     let run = with_spinner("finding the board", || detect_run(&stations, target, &camera))
         .map_err(|e| picture_failure(&file, e))?;
@@ -150,21 +151,10 @@ pub fn solve_pictures(
                 return Err(failed(format!("{}: no method could solve the stations", file.file)));
             };
             let warnings = first.diagnostics.warnings.clone();
-            let text = match format {
-                Format::Json => handeye_io::to_json(&comparison).map_err(anyhow::Error::from)?,
-                Format::Yaml => handeye_io::to_yaml(&comparison).map_err(anyhow::Error::from)?,
-                Format::Text | Format::Ros2 | Format::Urdf => handeye_io::comparison_text(&comparison),
-            };
-            (text, warnings)
+            (crate::commands::render_comparison(&comparison, format)?, warnings)
         }
     };
-    write_stdout(&text)?;
-    if !matches!(format, Format::Text) {
-        for w in &warnings {
-            eprintln!("handeye: warning: {}", w.message);
-        }
-    }
-    Ok(())
+    crate::commands::publish(&text, &warnings, format)
 }
 
 /// `detect`: the stations with their sensor poses filled in from the pictures.
@@ -371,11 +361,7 @@ pub fn report(
 ) -> Result<(), Failure> {
     refuse_overwrite(html, force)?;
     let (file, stations) = picture_stations(source)?;
-    let camera = camera_choice(
-        pictures.camera.as_deref(),
-        pictures.calibrate_camera,
-        pictures.flags.flags(),
-    )?;
+    let camera = pictures_camera(pictures)?;
     let page = with_spinner("building the report", || -> Result<String, PictureError> {
         warn_if_symmetric(target);
         let run = detect_run(&stations, target, &camera)?;

@@ -203,49 +203,55 @@ fn camera_estimates_intrinsics_in_both_formats() {
     }
 }
 
+/// `simulate --images` of `stations` stations with `board`, solved with the camera estimated from
+/// the pictures: the JSON report and the truth.
+fn simulate_and_solve(dir: &Path, setup: &str, board: &str, stations: &str, seed: &str) -> (Value, Value) {
+    let (csv, truth) = (dir.join(format!("{setup}.csv")), dir.join(format!("{setup}.json")));
+    handeye()
+        .args([
+            "simulate",
+            "--stations",
+            stations,
+            "--seed",
+            seed,
+            "--setup",
+            setup,
+            "--target",
+            board,
+        ])
+        .arg("--images")
+        .arg(dir.join(setup))
+        .arg("--out")
+        .arg(&csv)
+        .arg("--truth")
+        .arg(&truth)
+        .assert()
+        .success();
+    let out = handeye()
+        .arg("solve")
+        .arg(&csv)
+        .args([
+            "--setup",
+            setup,
+            "--target",
+            board,
+            "--calibrate-camera",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let truth: Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+    (got, truth)
+}
+
 #[test]
 fn simulated_pictures_solve_in_both_setups() {
     let dir = TempDir::new().unwrap();
     for setup in ["eye-in-hand", "eye-to-hand"] {
-        let (csv, truth) = (
-            dir.path().join(format!("{setup}.csv")),
-            dir.path().join(format!("{setup}.json")),
-        );
-        handeye()
-            .args([
-                "simulate",
-                "--stations",
-                "8",
-                "--seed",
-                "3",
-                "--setup",
-                setup,
-                "--images",
-            ])
-            .arg(dir.path().join(setup))
-            .arg("--out")
-            .arg(&csv)
-            .arg("--truth")
-            .arg(&truth)
-            .assert()
-            .success();
-        let out = handeye()
-            .arg("solve")
-            .arg(&csv)
-            .args([
-                "--setup",
-                setup,
-                "--target",
-                BOARD,
-                "--calibrate-camera",
-                "--format",
-                "json",
-            ])
-            .output()
-            .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let got: Value = serde_json::from_slice(&out.stdout).unwrap();
-        let truth: Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+        let (got, truth) = simulate_and_solve(dir.path(), setup, BOARD, "8", "3");
         let err = (matrix(&got["transform"]) - matrix(&truth["transform"])).abs().max();
         // Eight pictures, the camera estimated from them too: about a millimetre.
         assert!(err < 2e-3, "{setup}: {err}");
@@ -269,47 +275,7 @@ fn charuco_pictures_solve_in_both_setups() {
     let board = "charuco:7x5:0.04:0.03:DICT_4X4_50";
     let dir = TempDir::new().unwrap();
     for setup in ["eye-in-hand", "eye-to-hand"] {
-        let (csv, truth) = (
-            dir.path().join(format!("{setup}.csv")),
-            dir.path().join(format!("{setup}.json")),
-        );
-        handeye()
-            .args([
-                "simulate",
-                "--stations",
-                "12",
-                "--seed",
-                "5",
-                "--setup",
-                setup,
-                "--target",
-                board,
-            ])
-            .arg("--images")
-            .arg(dir.path().join(setup))
-            .arg("--out")
-            .arg(&csv)
-            .arg("--truth")
-            .arg(&truth)
-            .assert()
-            .success();
-        let out = handeye()
-            .arg("solve")
-            .arg(&csv)
-            .args([
-                "--setup",
-                setup,
-                "--target",
-                board,
-                "--calibrate-camera",
-                "--format",
-                "json",
-            ])
-            .output()
-            .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let got: Value = serde_json::from_slice(&out.stdout).unwrap();
-        let truth: Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+        let (got, truth) = simulate_and_solve(dir.path(), setup, board, "12", "5");
         let (t, want) = (matrix(&got["transform"]), matrix(&truth["transform"]));
         for i in 0..3 {
             let sigma = got["uncertainty"]["translation_mm_1sigma"][i].as_f64().unwrap() * 1e-3;

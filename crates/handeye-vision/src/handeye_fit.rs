@@ -155,15 +155,7 @@ impl HandEyeProblem<'_> {
         if !self.refine_camera {
             return vec![];
         }
-        let mut f = if self.flags.fix_aspect { vec![1] } else { vec![0, 1] };
-        f.extend([2, 3, 4, 5]);
-        if !self.flags.no_tangential {
-            f.extend([6, 7]);
-        }
-        if !self.flags.no_k3 {
-            f.push(8);
-        }
-        f
+        self.flags.free_parameters()
     }
 
     fn station_rows(&self, s: &StationCorners, (w, c, cam): &State, want: Want) -> Option<StationRows> {
@@ -679,6 +671,24 @@ mod tests {
         (stations, sim)
     }
 
+    /// The fit from a start a little off the truth.
+    fn fit_near_truth(
+        setup: Setup,
+        stations: &[StationCorners],
+        sim: &handeye::Simulation,
+        options: &PixelFitOptions,
+    ) -> PixelFit {
+        fit_pixels(
+            setup,
+            stations,
+            &camera(),
+            &nudged(&sim.transform),
+            &nudged(&sim.target),
+            options,
+        )
+        .unwrap()
+    }
+
     fn nudged(t: &Transform) -> Transform {
         Transform::new(
             exp_so3(&Vector3::new(0.01, -0.02, 0.015)) * t.rotation,
@@ -690,15 +700,7 @@ mod tests {
     fn exact_pixels_give_x_exactly_in_both_setups() {
         for setup in [Setup::EyeInHand, Setup::EyeToHand] {
             let (stations, sim) = corners(setup, 3, 0.0);
-            let fit = fit_pixels(
-                setup,
-                &stations,
-                &camera(),
-                &nudged(&sim.transform),
-                &nudged(&sim.target),
-                &PixelFitOptions::default(),
-            )
-            .unwrap();
+            let fit = fit_near_truth(setup, &stations, &sim, &PixelFitOptions::default());
             assert!(fit.transform.translation_distance(&sim.transform) < 1e-9, "{setup}");
             assert!(fit.transform.rotation_distance(&sim.transform) < 1e-9, "{setup}");
             assert!(fit.rms < 1e-6 && fit.outliers.is_empty());
@@ -710,15 +712,7 @@ mod tests {
     fn noisy_pixels_within_the_reported_uncertainty_and_a_bad_picture_left_out() {
         let setup = Setup::EyeInHand;
         let (mut stations, sim) = corners(setup, 5, 0.2);
-        let fit = fit_pixels(
-            setup,
-            &stations,
-            &camera(),
-            &nudged(&sim.transform),
-            &nudged(&sim.target),
-            &PixelFitOptions::default(),
-        )
-        .unwrap();
+        let fit = fit_near_truth(setup, &stations, &sim, &PixelFitOptions::default());
         let cov = fit.covariance.unwrap();
         let dt = sim.transform.translation - fit.transform.translation;
         for k in 0..3 {
@@ -733,15 +727,7 @@ mod tests {
         for p in stations[4].pixels.iter_mut() {
             *p += Vector2::new(6.0, -4.0);
         }
-        let fit = fit_pixels(
-            setup,
-            &stations,
-            &camera(),
-            &nudged(&sim.transform),
-            &nudged(&sim.target),
-            &PixelFitOptions::default(),
-        )
-        .unwrap();
+        let fit = fit_near_truth(setup, &stations, &sim, &PixelFitOptions::default());
         assert_eq!(fit.outliers, vec![4]);
         assert!(fit.transform.translation_distance(&sim.transform) < 1e-3);
     }
@@ -808,9 +794,7 @@ mod tests {
     /// the time, which is what this test is here to catch.
     #[test]
     fn unmodelled_robot_noise_widens_the_uncertainty_to_cover_the_error() {
-        let mut covered = 0;
-        let mut naive_covered = 0;
-        let mut told_covered = 0;
+        let (mut covered, mut naive_covered, mut told_covered) = (0, 0, 0);
         for seed in 0..20 {
             let setup = if seed % 2 == 0 {
                 Setup::EyeInHand
@@ -818,62 +802,33 @@ mod tests {
                 Setup::EyeToHand
             };
             let (stations, sim) = corners_with_robot_noise(setup, 100 + seed, 0.1, 0.05, 0.2);
-            let fit = fit_pixels(
-                setup,
-                &stations,
-                &camera(),
-                &nudged(&sim.transform),
-                &nudged(&sim.target),
-                &PixelFitOptions::default(),
-            )
-            .unwrap();
-            assert!(fit.picture_noise.rotation() > 0.0 && fit.picture_noise.translation() > 0.0);
-            let cov = fit.covariance.unwrap();
-            let dr =
-                nalgebra::Rotation3::from_matrix_unchecked(sim.transform.rotation * fit.transform.rotation.transpose())
-                    .scaled_axis();
-            let dt = sim.transform.translation - fit.transform.translation;
-            let error = Vector6::new(dr.x, dr.y, dr.z, dt.x, dt.y, dt.z);
-            let within = |c: &Matrix6<f64>| (0..6).all(|k| error[k].abs() < 3.0 * c[(k, k)].sqrt());
-            covered += within(&cov) as usize;
+            // Whether X lands within 3σ on every axis of what a fit with `robot_noise` reports.
+            let covers = |robot_noise: Option<PoseNoise>| {
+                let options = PixelFitOptions {
+                    robot_noise,
+                    ..PixelFitOptions::default()
+                };
+                let fit = fit_near_truth(setup, &stations, &sim, &options);
+                if robot_noise.is_none() {
+                    assert!(fit.picture_noise.rotation() > 0.0 && fit.picture_noise.translation() > 0.0);
+                }
+                let c = fit.covariance.unwrap();
+                let dr = nalgebra::Rotation3::from_matrix_unchecked(
+                    sim.transform.rotation * fit.transform.rotation.transpose(),
+                )
+                .scaled_axis();
+                let dt = sim.transform.translation - fit.transform.translation;
+                let error = Vector6::new(dr.x, dr.y, dr.z, dt.x, dt.y, dt.z);
+                (0..6).all(|k| error[k].abs() < 3.0 * c[(k, k)].sqrt()) as usize
+            };
+            covered += covers(None);
             // The covariance a fit with no picture noise reports on the same pixels.
-            let naive = fit_pixels(
-                setup,
-                &stations,
-                &camera(),
-                &nudged(&sim.transform),
-                &nudged(&sim.target),
-                &PixelFitOptions {
-                    robot_noise: Some(PoseNoise::default()),
-                    ..PixelFitOptions::default()
-                },
-            )
-            .unwrap();
-            naive_covered += within(&naive.covariance.unwrap()) as usize;
+            naive_covered += covers(Some(PoseNoise::default()));
             // Told the robot noise, the fit weighs the stations by it, and its own covariance covers.
-            let told = fit_pixels(
-                setup,
-                &stations,
-                &camera(),
-                &nudged(&sim.transform),
-                &nudged(&sim.target),
-                &PixelFitOptions {
-                    robot_noise: Some(PoseNoise {
-                        rotation: 0.05f64.to_radians(),
-                        translation: 0.2e-3,
-                    }),
-                    ..PixelFitOptions::default()
-                },
-            )
-            .unwrap();
-            let dr = nalgebra::Rotation3::from_matrix_unchecked(
-                sim.transform.rotation * told.transform.rotation.transpose(),
-            )
-            .scaled_axis();
-            let dt = sim.transform.translation - told.transform.translation;
-            let told_error = Vector6::new(dr.x, dr.y, dr.z, dt.x, dt.y, dt.z);
-            let c = told.covariance.unwrap();
-            told_covered += (0..6).all(|k| told_error[k].abs() < 3.0 * c[(k, k)].sqrt()) as usize;
+            told_covered += covers(Some(PoseNoise {
+                rotation: 0.05f64.to_radians(),
+                translation: 0.2e-3,
+            }));
         }
         assert!(covered >= 18, "{covered} of 20 within 3σ");
         assert!(

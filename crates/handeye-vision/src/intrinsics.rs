@@ -24,6 +24,22 @@ pub struct CalibrationFlags {
     pub no_k3: bool,
 }
 
+impl CalibrationFlags {
+    /// The intrinsics that move, as indices into [`crate::PARAMETERS`]: f (fy standing for both under
+    /// `fix_aspect`, else fx and fy), cx, cy, k1, k2, then p1, p2 and k3 unless held.
+    pub(crate) fn free_parameters(&self) -> Vec<usize> {
+        let mut f = if self.fix_aspect { vec![1] } else { vec![0, 1] };
+        f.extend([2, 3, 4, 5]);
+        if !self.no_tangential {
+            f.extend([6, 7]);
+        }
+        if !self.no_k3 {
+            f.push(8);
+        }
+        f
+    }
+}
+
 /// One picture's corners: board points and their pixels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct View {
@@ -112,17 +128,8 @@ struct Layout {
 }
 
 impl Layout {
-    /// Free intrinsic parameters, in order: f (or fx, fy), cx, cy, k1, k2, [p1, p2], [k3].
     fn free(&self) -> Vec<usize> {
-        let mut f = if self.flags.fix_aspect { vec![1] } else { vec![0, 1] };
-        f.extend([2, 3, 4, 5]);
-        if !self.flags.no_tangential {
-            f.extend([6, 7]);
-        }
-        if !self.flags.no_k3 {
-            f.push(8);
-        }
-        f
+        self.flags.free_parameters()
     }
 
     /// The Jacobian columns of the free parameters from the full 2×9.
