@@ -217,7 +217,17 @@ pub(crate) fn write_stdout(text: &str) -> anyhow::Result<()> {
 }
 
 pub(crate) fn refuse_overwrite(path: &Path, force: bool) -> anyhow::Result<()> {
-    if path.exists() && !force {
+    // Not `exists()`: it follows a link, and a dangling one would be written through.
+    let Ok(meta) = std::fs::symlink_metadata(path) else {
+        return Ok(());
+    };
+    if meta.file_type().is_symlink() {
+        bail!(
+            "{}: is a symbolic link; not writing through it, even with --force (name the file it points to)",
+            path.display()
+        );
+    }
+    if !force {
         bail!(
             "{}: already exists; not overwriting it (pass --force to replace it)",
             path.display()

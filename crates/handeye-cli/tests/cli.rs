@@ -348,6 +348,30 @@ fn unknown_method_and_setup_list_the_valid_ones() {
         .code(2);
 }
 
+/// A link is never written through, not even with --force: neither a link to the user's file nor a
+/// dangling one (which `exists()` would call free).
+#[cfg(unix)]
+#[test]
+fn outputs_are_never_written_through_a_symbolic_link() {
+    let dir = TempDir::new().unwrap();
+    let precious = dir.path().join("precious.csv");
+    std::fs::write(&precious, "precious").unwrap();
+    let link = dir.path().join("link.csv");
+    std::os::unix::fs::symlink(&precious, &link).unwrap();
+    let dangling = dir.path().join("dangling.csv");
+    std::os::unix::fs::symlink(dir.path().join("nowhere.csv"), &dangling).unwrap();
+    for out in [&link, &dangling] {
+        handeye()
+            .args(["simulate", "--stations", "5", "--force", "--out"])
+            .arg(out)
+            .assert()
+            .code(1)
+            .stderr(predicate::str::contains("is a symbolic link"));
+    }
+    assert_eq!(std::fs::read_to_string(&precious).unwrap(), "precious");
+    assert!(!dir.path().join("nowhere.csv").exists());
+}
+
 #[test]
 fn simulate_never_overwrites_without_force() {
     let dir = TempDir::new().unwrap();
