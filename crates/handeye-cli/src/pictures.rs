@@ -140,12 +140,10 @@ pub fn solve_pictures(
             (text, report.diagnostics.warnings)
         }
         MethodChoice::All => {
-            let rows: Vec<(Method, Result<Report, String>)> = with_spinner("calibrating with every method", || {
-                Method::ALL
-                    .iter()
-                    .map(|&m| (m, one(m).map_err(|e| e.to_string())))
-                    .collect()
-            });
+            let rows: Vec<(Method, Result<Report, PictureError>)> =
+                with_spinner("calibrating with every method", || {
+                    Method::ALL.iter().map(|&m| (m, one(m))).collect()
+                });
             let comparison = Comparison::of_reports(rows);
             let Some(first) = comparison.first() else {
                 return Err(failed(format!("{}: no method could solve the stations", file.file)));
@@ -382,16 +380,11 @@ pub fn report(
         };
         let default = solve(Method::Ml)?;
         let report = picture_report(&default, &stations);
-        let rows: Vec<(Method, Result<Report, String>)> = Method::ALL
+        let rows: Vec<(Method, Result<Report, PictureError>)> = Method::ALL
             .iter()
             .map(|&m| match m {
                 Method::Ml => (m, Ok(report.clone())),
-                _ => (
-                    m,
-                    solve(m)
-                        .map(|pc| picture_report(&pc, &stations))
-                        .map_err(|e| e.to_string()),
-                ),
+                _ => (m, solve(m).map(|pc| picture_report(&pc, &stations))),
             })
             .collect();
         let posed: Vec<handeye::Station> = run

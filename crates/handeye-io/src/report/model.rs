@@ -553,13 +553,13 @@ impl Comparison {
     pub fn new(rows: &[MethodResult]) -> Self {
         Self::of_reports(
             rows.iter()
-                .map(|(method, r)| (*method, r.as_ref().map(Report::new).map_err(|e| e.to_string())))
+                .map(|(method, r)| (*method, r.as_ref().map(Report::new)))
                 .collect(),
         )
     }
 
-    /// The comparison of one report (or failure) per method.
-    pub fn of_reports(rows: Vec<(Method, Result<Report, String>)>) -> Self {
+    /// The comparison of one report (or failure, phrased by its `Display`) per method.
+    pub fn of_reports<E: std::fmt::Display>(rows: Vec<(Method, Result<Report, E>)>) -> Self {
         let first = rows
             .iter()
             .find_map(|(_, r)| r.as_ref().ok())
@@ -579,7 +579,10 @@ impl Comparison {
                 .into_iter()
                 .map(|(method, r)| match r {
                     Ok(report) => Outcome::Solved(Box::new(report)),
-                    Err(error) => Outcome::Failed { method, error },
+                    Err(error) => Outcome::Failed {
+                        method,
+                        error: error.to_string(),
+                    },
                 })
                 .collect(),
             from_first,
