@@ -24,18 +24,27 @@ fn matrix(v: &Value) -> nalgebra::Matrix4<f64> {
 /// stereoCalibrate's left_T_right (SOURCE.md): translation (83.614, −0.698, −1.029) mm.
 const LEFT_T_RIGHT_MM: [f64; 3] = [83.614, -0.698, -1.029];
 
-#[test]
-fn the_rig_solved_from_its_pictures() {
+/// `solve` on the rig's stations with `args` and `--format json`: the report.
+fn solve_rig_json(args: &[&str]) -> Value {
     let out = handeye()
         .arg("solve")
         .arg(rig().join("stations.csv"))
-        .args(["--target", BOARD, "--camera"])
-        .arg(rig().join("right_intrinsics.yml"))
+        .args(["--target", BOARD])
+        .args(args)
         .args(["--format", "json"])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn rig_camera() -> String {
+    rig().join("right_intrinsics.yml").display().to_string()
+}
+
+#[test]
+fn the_rig_solved_from_its_pictures() {
+    let got = solve_rig_json(&["--camera", &rig_camera()]);
     assert_eq!(got["method"], "ml");
     let t = matrix(&got["transform"]);
     let off = ((0..3)
@@ -73,23 +82,14 @@ fn the_rig_solved_from_its_pictures() {
         );
     }
     // Told the robot noise, the stations are weighed by it and no picture noise is estimated.
-    let told = handeye()
-        .arg("solve")
-        .arg(rig().join("stations.csv"))
-        .args(["--target", BOARD, "--camera"])
-        .arg(rig().join("right_intrinsics.yml"))
-        .args([
-            "--robot-rot-noise-deg",
-            "0.05",
-            "--robot-trans-noise-mm",
-            "0.3",
-            "--format",
-            "json",
-        ])
-        .output()
-        .unwrap();
-    assert!(told.status.success(), "{}", String::from_utf8_lossy(&told.stderr));
-    let told: Value = serde_json::from_slice(&told.stdout).unwrap();
+    let told = solve_rig_json(&[
+        "--camera",
+        &rig_camera(),
+        "--robot-rot-noise-deg",
+        "0.05",
+        "--robot-trans-noise-mm",
+        "0.3",
+    ]);
     assert_eq!(told["pixel_noise"]["picture_rot_deg"], 0.0);
     assert_eq!(told["noise"]["robot_rot_deg"].as_f64().unwrap(), 0.05);
     let moved = (0..3)
@@ -106,22 +106,7 @@ fn the_rig_solved_from_its_pictures() {
         .success()
         .stdout(predicate::str::contains("right01.jpg").and(predicate::str::contains("RMS [px]")));
     // Every method on the same detections; the closed forms from the PnP poses.
-    let all = handeye()
-        .arg("solve")
-        .arg(rig().join("stations.csv"))
-        .args([
-            "--target",
-            BOARD,
-            "--calibrate-camera",
-            "--method",
-            "all",
-            "--format",
-            "json",
-        ])
-        .output()
-        .unwrap();
-    assert!(all.status.success(), "{}", String::from_utf8_lossy(&all.stderr));
-    let all: Value = serde_json::from_slice(&all.stdout).unwrap();
+    let all = solve_rig_json(&["--calibrate-camera", "--method", "all"]);
     assert_eq!(all.as_array().unwrap().len(), 9);
     assert_eq!(all[0]["camera"]["source"], "estimated");
     assert!(all[0]["camera"]["sigma"]["fx"].as_f64().unwrap() > 0.0);
