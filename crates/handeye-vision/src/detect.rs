@@ -4,17 +4,20 @@
 //! - **The whole board or nothing.** The detector labels a grid of corners; one window of COLS × ROWS
 //!   (or ROWS × COLS) corners must be in it, else the picture is refused. Corners beyond the board (the
 //!   detector sometimes adds one or two under noise, or mislabels one at a border) fall outside that
-//!   window and are dropped. When the best window lacks at most [`MAX_REPAIRED_SHARE`] of its corners, each is
-//!   predicted from its neighbours and refined on the picture by the same saddle-point refiner; if the
-//!   refiner does not accept it, the picture is refused.
+//!   window and are dropped. When the best window lacks at most [`MAX_REPAIRED_SHARE`] of its
+//!   corners, each is predicted from its neighbours and refined on the picture by the same
+//!   saddle-point refiner; if the refiner does not accept it, the picture is refused.
 //! - **The same label for the same corner in every picture.** The grid is turned into OpenCV's
 //!   labelling: corner k at column k % COLS, row k / COLS, with the square between corners 0, 1, COLS and
 //!   COLS + 1 black (what `cv2.findChessboardCorners` returns on every picture of the OpenCV sample).
 //!   A 180° turn changes that square's colour when COLS + ROWS is odd; when it is even the board is
 //!   symmetric, and the labelling whose corner 0 is nearer the picture's top-left is taken.
-//! - **Consistency.** Each corner is predicted from its eight neighbours by a local homography (local,
-//!   so that lens distortion does not matter); a detection with a corner more than
+//! - **Consistency.** Each corner is predicted from its neighbours in a 3 × 3 window by a local
+//!   homography (local, so that lens distortion does not matter); a detection with a corner more than
 //!   [`MAX_LOCAL_RESIDUAL_PX`] from its prediction is refused.
+//! - **ChArUco.** The markers name the corners, so no labelling is needed and any part of the board
+//!   with [`MIN_CHARUCO_CORNERS`] corners (not on one line) will do; the same refiner and the same
+//!   consistency check apply, over the neighbours that are present.
 //! - **Speed, then retries.** Corners are first seeded on a 2× (large pictures: 4×) smaller copy
 //!   and refined on the picture. When that does not give a whole board, full resolution, the
 //!   detector's own sweep of three parameter sets and looser axis tolerances for steep views, then
