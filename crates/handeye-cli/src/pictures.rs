@@ -7,12 +7,12 @@ use anyhow::Context;
 use handeye::{HandEyeError, Method, Setup, SimulationConfig, SolveOptions};
 use handeye_io::{
     COLUMNS, CameraReport, CameraSource, Comparison, CornersReport, Frames, ImageStationFile, RenderingReport, Report,
-    StationSource, TruthReport, read_image_stations,
+    StationSource, TruthReport,
 };
 use handeye_vision::{
     CalibrationFlags, Camera, CameraChoice, CameraFormat, CameraNotes, PictureError, PictureStation, PixelFitOptions,
     Rendering, Target, calibrate_detected, camera_from_pictures, camera_report, detect_run, picture_report,
-    read_camera, simulate_pictures, write_camera,
+    read_camera, read_picture_stations, simulate_pictures, write_camera,
 };
 use std::path::{Path, PathBuf};
 
@@ -30,19 +30,7 @@ fn picture_stations(source: &StationSource) -> Result<(ImageStationFile, Vec<Pic
             "--target reads the sensor poses from the pictures; --sensor-file does not apply",
         ));
     }
-    let file = read_image_stations(&source.file, &source.layout)?;
-    let dir = source.file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let stations = file
-        .robot
-        .iter()
-        .zip(&file.images)
-        .map(|(r, name)| PictureStation {
-            base_t_gripper: *r,
-            path: dir.join(name),
-            name: name.clone(),
-        })
-        .collect();
-    Ok((file, stations))
+    Ok(read_picture_stations(&source.file, &source.layout)?)
 }
 
 /// The camera `solve --target` and `report --target` are given.
@@ -69,19 +57,13 @@ fn camera_choice(camera: Option<&Path>, estimate: bool, flags: CalibrationFlags)
 
 /// A refusal of the pictures, at the file and line it concerns.
 fn picture_failure(file: &ImageStationFile, e: PictureError) -> Failure {
-    let at = |station: usize| match file.lines.get(station) {
-        Some(line) => format!("{}:{line}", file.file),
-        None => file.file.clone(),
+    let status = match e {
+        PictureError::Calibration(HandEyeError::Undetermined(_)) => EXIT_NOT_UNIQUE,
+        _ => 1,
     };
-    match e {
-        PictureError::Unreadable { station, .. } | PictureError::WrongSize { station, .. } => {
-            failed(format!("{}: {e}", at(station)))
-        }
-        PictureError::Calibration(HandEyeError::Undetermined(u)) => Failure {
-            status: EXIT_NOT_UNIQUE,
-            message: format!("{}: {u}", file.file),
-        },
-        other => failed(format!("{}: {other}", file.file)),
+    Failure {
+        status,
+        message: e.located(file),
     }
 }
 

@@ -45,6 +45,31 @@ pub enum RobotFormat {
 }
 
 impl RobotFormat {
+    /// Every format, in the order the CLI lists them.
+    pub const ALL: [RobotFormat; 5] = [
+        RobotFormat::Quaternion,
+        RobotFormat::Ur,
+        RobotFormat::Kuka,
+        RobotFormat::Abb,
+        RobotFormat::Fanuc,
+    ];
+
+    /// The name users give it (`--robot-format`, `robot_format=`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RobotFormat::Quaternion => "quaternion",
+            RobotFormat::Ur => "ur",
+            RobotFormat::Kuka => "kuka",
+            RobotFormat::Abb => "abb",
+            RobotFormat::Fanuc => "fanuc",
+        }
+    }
+
+    /// The format of that name, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        RobotFormat::ALL.into_iter().find(|f| f.name() == name)
+    }
+
     /// The robot pose columns this format reads.
     pub fn columns(self) -> &'static [&'static str] {
         match self {

@@ -15,11 +15,12 @@ use handeye::{
     Uncertainty, calibrate, residuals,
 };
 use handeye_io::{
-    CameraReport, CameraSigmaReport, CameraSource, ImageReport, PixelNoiseReport, Report, TransformReport,
+    CameraReport, CameraSigmaReport, CameraSource, ImageReport, ImageStationFile, InputError, Layout, PixelNoiseReport,
+    Report, TransformReport, read_image_stations,
 };
 use nalgebra::Vector3;
 use rayon::prelude::*;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// One station as a file gives it: the robot pose and the picture taken there.
@@ -159,6 +160,44 @@ fn list(skipped: &[(String, DetectError)]) -> String {
 
 /// A picture and what the search for the board in it found.
 type Searched = (Picture, Result<Detection, DetectError>);
+
+/// The stations of a station file with an `image` column (read as `layout` says), each picture found
+/// beside the file.
+pub fn read_picture_stations(
+    path: &Path,
+    layout: &Layout,
+) -> Result<(ImageStationFile, Vec<PictureStation>), InputError> {
+    let file = read_image_stations(path, layout)?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let stations = file
+        .robot
+        .iter()
+        .zip(&file.images)
+        .map(|(r, name)| PictureStation {
+            base_t_gripper: *r,
+            path: dir.join(name),
+            name: name.clone(),
+        })
+        .collect();
+    Ok((file, stations))
+}
+
+impl PictureError {
+    /// The refusal's message at the file and line of `file` it concerns: a picture's problem at its
+    /// station's line, the rest at the file.
+    pub fn located(&self, file: &ImageStationFile) -> String {
+        match self {
+            PictureError::Unreadable { station, .. } | PictureError::WrongSize { station, .. } => {
+                match file.lines.get(*station) {
+                    Some(line) => format!("{}:{line}: {self}", file.file),
+                    None => format!("{}: {self}", file.file),
+                }
+            }
+            PictureError::Calibration(HandEyeError::Undetermined(u)) => format!("{}: {u}", file.file),
+            other => format!("{}: {other}", file.file),
+        }
+    }
+}
 
 /// Reads every picture, finds the board, settles the camera and poses each board.
 pub fn detect_run(
