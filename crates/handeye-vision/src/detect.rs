@@ -16,8 +16,9 @@
 //!   homography (local, so that lens distortion does not matter); a detection with a corner more than
 //!   [`MAX_LOCAL_RESIDUAL_PX`] from its prediction is refused.
 //! - **ChArUco.** The markers name the corners, so no labelling is needed and any part of the board
-//!   with [`MIN_CHARUCO_CORNERS`] corners (not on one line) will do; the same refiner and the same
-//!   consistency check apply, over the neighbours that are present.
+//!   with [`MIN_CHARUCO_CORNERS`] corners (not on one line) and [`MIN_CHARUCO_MARKERS`] agreeing
+//!   markers will do; the same refiner and the same consistency check apply, over the neighbours that
+//!   are present.
 //! - **Speed, then retries.** Corners are first seeded on a 2× (large pictures: 4×) smaller copy
 //!   and refined on the picture. When that does not give a whole board, full resolution, the
 //!   detector's own sweep of three parameter sets and looser axis tolerances for steep views, then
@@ -169,6 +170,17 @@ pub fn detect(picture: &Picture, target: &Target) -> Result<Detection, DetectErr
 /// deciding it.
 pub const MIN_CHARUCO_CORNERS: usize = 6;
 
+/// Fewest markers that must decode cleanly and agree on where the board is. The detector, left to
+/// itself, found "ChArUco boards" in three plain chessboard pictures of the OpenCV sample: one to
+/// three markers each, read with 4 to 6 wrong bits and half their border white. A marker counts
+/// here only with at most the dictionary's correctable bits wrong (one at least) and
+/// [`MIN_MARKER_BORDER`] of its border black; real ones, even blurred and far, read with 0 to 3 and
+/// 0.8 or more.
+pub const MIN_CHARUCO_MARKERS: usize = 2;
+
+/// The share of a marker's border cells that must read black for it to count.
+pub const MIN_MARKER_BORDER: f32 = 0.75;
+
 /// A ChArUco board by `calib-targets` (its markers name the corners, so any part of the board
 /// will do), the saddle-point refiner on, then the same consistency check as a chessboard's.
 fn detect_charuco(picture: &Picture, target: &Target) -> Result<Detection, DetectError> {
@@ -189,12 +201,26 @@ fn detect_charuco(picture: &Picture, target: &Target) -> Result<Detection, Detec
     for upscale in [false, true] {
         let mut params = CharucoParams::for_board(spec);
         params.chess = ct::default_chess_config().with_refiner(ImageRefiner::saddle_point());
+        params.min_marker_inliers = MIN_CHARUCO_MARKERS;
         if upscale {
             params.chess = params.chess.with_upscale(UpscaleConfig::Fixed(2));
         }
         let Ok(found) = ct::detect_charuco(&picture.0, &params) else {
             continue;
         };
+        // The detector keeps markers read with more wrong bits than the dictionary corrects, and
+        // with half their border white; on a plain chessboard those are all it finds.
+        let trusted = found
+            .markers
+            .iter()
+            .filter(|m| {
+                u32::from(m.hamming) <= u32::from(dictionary.max_correction_bits()).max(1)
+                    && m.border_score >= MIN_MARKER_BORDER
+            })
+            .count();
+        if trusted < MIN_CHARUCO_MARKERS {
+            continue;
+        }
         let mut corners: Vec<(usize, Vector2<f64>)> = found
             .corners
             .iter()

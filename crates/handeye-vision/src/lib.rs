@@ -23,8 +23,8 @@ pub use camera_file::{
     CameraFileError, CameraFormat, CameraNotes, ValueProblem, parse_camera, read_camera, write_camera,
 };
 pub use detect::{
-    DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED_SHARE, MIN_CHARUCO_CORNERS, Picture, PictureFileError,
-    detect,
+    DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED_SHARE, MIN_CHARUCO_CORNERS, MIN_CHARUCO_MARKERS,
+    MIN_MARKER_BORDER, Picture, PictureFileError, detect,
 };
 pub use handeye_fit::{
     HUBER_SIGMAS, OUTLIER_RMS_FACTOR, PictureNoise, PixelFit, PixelFitOptions, PoseNoise, StationCorners, fit_pixels,

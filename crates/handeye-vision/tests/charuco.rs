@@ -109,3 +109,18 @@ fn rendered_charuco_boards_are_found_at_their_corners() {
         assert!(rms < 0.1, "{turn:?}: {rms} px RMS");
     }
 }
+
+/// A plain chessboard is no ChArUco board: not one of the 26 pictures of the OpenCV stereo sample is
+/// taken for one (left to the detector's own gates, `left01`, `left11` and `right06` were).
+#[test]
+fn chessboard_pictures_are_not_charuco_boards() {
+    let target: Target = BOARD.parse().unwrap();
+    let rig = data().join("../opencv-stereo-chessboard");
+    for side in ["left", "right"] {
+        for k in [1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14] {
+            let name = format!("{side}{k:02}.jpg");
+            let picture = Picture::open(&rig.join(&name)).unwrap();
+            assert!(detect(&picture, &target).is_err(), "{name} taken for a ChArUco board");
+        }
+    }
+}
