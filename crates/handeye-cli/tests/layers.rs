@@ -80,11 +80,24 @@ const VISION: &[(&str, u32)] = &[
 /// `handeye-cli`: the options and the spinner, then the commands over them.
 const CLI: &[(&str, u32)] = &[("args", 0), ("progress", 0), ("commands", 1), ("pictures", 2)];
 
-const CRATES: [(&str, &[(&str, u32)]); 4] = [
+/// `handeye-py`: the exceptions and the array conversions, then the drop-ins, the options and the
+/// results, the pictures, and the toolkit over them all.
+const PY: &[(&str, u32)] = &[
+    ("errors", 0),
+    ("arrays", 1),
+    ("opencv", 2),
+    ("options", 2),
+    ("results", 2),
+    ("pictures", 3),
+    ("toolkit", 4),
+];
+
+const CRATES: [(&str, &[(&str, u32)]); 5] = [
     ("handeye", CORE),
     ("handeye-io", IO),
     ("handeye-vision", VISION),
     ("handeye-cli", CLI),
+    ("handeye-py", PY),
 ];
 
 fn src(krate: &str) -> PathBuf {

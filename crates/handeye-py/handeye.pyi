@@ -1,0 +1,179 @@
+"""Hand-eye calibration: a drop-in for cv2.calibrateHandEye, and the whole handeye toolkit from numpy.
+
+`a_T_b` maps points in frame b into frame a. A robot pose is `base_T_gripper`, a sensor observation
+`sensor_T_target`. Eye-in-hand, X = `gripper_T_sensor`; eye-to-hand, X = `base_T_sensor`.
+"""
+
+from os import PathLike
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__version__: str
+METHODS: Tuple[str, ...]
+
+Path = Union[str, "PathLike[str]"]
+Method = Union[str, int, None]
+
+class HandEyeError(ValueError):
+    """Anything handeye refuses."""
+
+class DegenerateMotionError(HandEyeError):
+    """The motions do not determine X (parallel rotation axes, no rotation, too few stations)."""
+
+class InputError(HandEyeError):
+    """Bad input: an unreadable file (`file`, `line`) or an unusable array (both None)."""
+
+    file: Optional[str]
+    line: Optional[int]
+
+class PictureError(HandEyeError):
+    """Pictures that give no calibration: too few show the board, or a picture is unusable."""
+
+class Result:
+    """One calibration; `to_json()` is `handeye solve --format json` on the same data."""
+
+    @property
+    def X(self) -> NDArray[np.float64]:
+        """X, 4×4: `gripper_T_sensor` eye-in-hand, `base_T_sensor` eye-to-hand."""
+    @property
+    def target(self) -> NDArray[np.float64]:
+        """The other constant, 4×4: `base_T_target` eye-in-hand, `gripper_T_target` eye-to-hand."""
+    @property
+    def uncertainty(self) -> Optional[Dict[str, Any]]:
+        """`translation_mm_1sigma`, `rotation_deg_1sigma`, `covariance` (6×6); None for closed forms."""
+    @property
+    def outliers(self) -> List[Dict[str, Any]]: ...
+    @property
+    def residuals(self) -> Dict[str, Any]: ...
+    @property
+    def diagnostics(self) -> Dict[str, Any]: ...
+    @property
+    def noise(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def method(self) -> str: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def to_json(self) -> str: ...
+
+class Check:
+    """A diagnosis; `to_json()` is `handeye check --format json` on the same data."""
+
+    @property
+    def verdict(self) -> str: ...
+    @property
+    def findings(self) -> List[Dict[str, Any]]: ...
+    @property
+    def next_motion(self) -> Optional[Dict[str, Any]]: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def to_json(self) -> str: ...
+
+def calibrate_hand_eye(
+    R_gripper2base: ArrayLike,
+    t_gripper2base: ArrayLike,
+    R_target2cam: ArrayLike,
+    t_target2cam: ArrayLike,
+    method: Method = None,
+) -> Tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """cv2.calibrateHandEye: returns (R_cam2gripper 3×3, t_cam2gripper 3×1). Default method `ml`."""
+
+def calibrate_robot_world_hand_eye(
+    R_world2cam: ArrayLike,
+    t_world2cam: ArrayLike,
+    R_base2gripper: ArrayLike,
+    t_base2gripper: ArrayLike,
+    method: Method = None,
+) -> Tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """cv2.calibrateRobotWorldHandEye: returns (R_base2world, t_base2world, R_gripper2cam, t_gripper2cam)."""
+
+def solve(
+    robot_poses: Union[ArrayLike, Path],
+    sensor_poses: Optional[ArrayLike] = None,
+    *,
+    setup: str = "eye-in-hand",
+    method: str = "ml",
+    rot_noise_deg: Optional[float] = None,
+    trans_noise_mm: Optional[float] = None,
+    robot_rot_noise_deg: Optional[float] = None,
+    robot_trans_noise_mm: Optional[float] = None,
+    min_rotation_deg: float = 1.0,
+    robot_format: str = "quaternion",
+    robot_rotation: str = "quaternion",
+    sensor_rotation: str = "quaternion",
+    units: str = "m",
+    angles: str = "rad",
+    sensor_file: Optional[Path] = None,
+    join: str = "row",
+    target: Optional[str] = None,
+    camera: Optional[Path] = None,
+    calibrate_camera: bool = False,
+    refine_camera: bool = False,
+    pixel_noise: Optional[float] = None,
+    fix_aspect: bool = False,
+    no_tangential: bool = False,
+    no_k3: bool = False,
+) -> Result:
+    """Finds X from (N, 4, 4) `base_T_gripper` and `sensor_T_target`, a station file, or pictures."""
+
+def read_stations(
+    path: Path,
+    *,
+    robot_format: str = "quaternion",
+    robot_rotation: str = "quaternion",
+    sensor_rotation: str = "quaternion",
+    units: str = "m",
+    angles: str = "rad",
+    sensor_file: Optional[Path] = None,
+    join: str = "row",
+) -> Tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The (N, 4, 4) robot and sensor poses of a station file, through the command line's readers."""
+
+def check(
+    robot_poses: Union[ArrayLike, Path],
+    sensor_poses: Optional[ArrayLike] = None,
+    *,
+    setup: str = "eye-in-hand",
+    robot_format: str = "quaternion",
+    robot_rotation: str = "quaternion",
+    sensor_rotation: str = "quaternion",
+    units: str = "m",
+    angles: str = "rad",
+    sensor_file: Optional[Path] = None,
+    join: str = "row",
+) -> Check:
+    """Diagnoses a recording, as `handeye check` does."""
+
+def simulate(
+    stations: int,
+    *,
+    setup: str = "eye-in-hand",
+    seed: int = 1,
+    rot_noise_deg: float = 0.0,
+    trans_noise_mm: float = 0.0,
+    robot_rot_noise_deg: float = 0.0,
+    robot_trans_noise_mm: float = 0.0,
+    outliers: float = 0.0,
+) -> Tuple[NDArray[np.float64], NDArray[np.float64], Dict[str, Any]]:
+    """A simulated run: (robot_poses, sensor_poses, truth)."""
+
+def detect(
+    stations: Path,
+    *,
+    target: str,
+    camera: Path,
+    robot_format: str = "quaternion",
+    robot_rotation: str = "quaternion",
+    units: str = "m",
+    angles: str = "rad",
+) -> List[Dict[str, Any]]:
+    """The board in every station's picture: ids, pixels and `sensor_T_target` per station."""
+
+def calibrate_camera(
+    images: Sequence[Path],
+    *,
+    target: str,
+    fix_aspect: bool = False,
+    no_tangential: bool = False,
+    no_k3: bool = False,
+) -> Dict[str, Any]:
+    """A camera's intrinsics from pictures of the board: `camera_matrix`, `dist_coeffs`, `rms`, …"""

@@ -1,0 +1,176 @@
+//! numpy in and out. Arrays of float64 or float32 are read where they lie; anything else array-like
+//! (lists, tuples of 3×3 matrices or of rotation vectors) is turned into one float64 array by numpy
+//! first, so an input is copied at most once before it becomes poses. Reading each array of a list
+//! where it lies was tried: with numpy's checked borrows it was slower than the one stacking copy,
+//! and unchecked (unsafe) it saved 2 µs of 20.
+
+use crate::errors::bad_array;
+use handeye::Transform;
+use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3};
+use numpy::ndarray::{Array2, Array3, ArrayViewD, Ix1, Ix2, Ix3, IxDyn};
+use numpy::{IntoPyArray, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods};
+use pyo3::prelude::*;
+
+/// An element of an array by its index, as f64.
+type Reader<'a> = Box<dyn Fn(&[usize]) -> f64 + 'a>;
+
+/// A reader of a view's elements by index, as f64: through a view of fixed dimension where it has
+/// one to three axes (indexing a dynamic one costs more than the rest of a call).
+fn reader<'a, T: Copy + Into<f64> + 'a>(view: ArrayViewD<'a, T>) -> Reader<'a> {
+    match view.ndim() {
+        1 => match view.into_dimensionality::<Ix1>() {
+            Ok(v) => Box::new(move |i| v[i[0]].into()),
+            Err(_) => Box::new(|_| f64::NAN),
+        },
+        2 => match view.into_dimensionality::<Ix2>() {
+            Ok(v) => Box::new(move |i| v[[i[0], i[1]]].into()),
+            Err(_) => Box::new(|_| f64::NAN),
+        },
+        3 => match view.into_dimensionality::<Ix3>() {
+            Ok(v) => Box::new(move |i| v[[i[0], i[1], i[2]]].into()),
+            Err(_) => Box::new(|_| f64::NAN),
+        },
+        _ => Box::new(move |i| view[IxDyn(i)].into()),
+    }
+}
+
+/// Calls `f` with the shape of `obj` and a reader of its elements (as f64) by index.
+fn with_numbers<R>(
+    obj: &Bound<'_, PyAny>,
+    what: &str,
+    f: impl Fn(&[usize], &dyn Fn(&[usize]) -> f64) -> PyResult<R>,
+) -> PyResult<R> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        let a = a.readonly();
+        let view = a.as_array();
+        let shape = view.shape().to_vec();
+        return f(&shape, &reader(view));
+    }
+    if let Ok(a) = obj.cast::<PyArrayDyn<f32>>() {
+        let a = a.readonly();
+        let view = a.as_array();
+        let shape = view.shape().to_vec();
+        return f(&shape, &reader(view));
+    }
+    let py = obj.py();
+    let converted = py
+        .import("numpy")?
+        .call_method1("asarray", (obj, "float64"))
+        .map_err(|e| bad_array(format!("{what}: not an array of numbers ({e})")))?;
+    let a = converted
+        .cast::<PyArrayDyn<f64>>()
+        .map_err(|_| bad_array(format!("{what}: not an array of numbers")))?
+        .readonly();
+    let view = a.as_array();
+    let shape = view.shape().to_vec();
+    f(&shape, &reader(view))
+}
+
+/// N rotations: 3×3 matrices (N, 3, 3), or rotation vectors (N, 3, 1), (N, 1, 3) or (N, 3), as
+/// `cv2.Rodrigues` reads them.
+pub(crate) fn rotations(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Matrix3<f64>>> {
+    with_numbers(obj, what, |shape, at| match shape {
+        [n, 3, 3] => Ok((0..*n).map(|k| Matrix3::from_fn(|i, j| at(&[k, i, j]))).collect()),
+        [n, 3, 1] => Ok((0..*n)
+            .map(|k| rodrigues(Vector3::from_fn(|i, _| at(&[k, i, 0]))))
+            .collect()),
+        [n, 1, 3] => Ok((0..*n)
+            .map(|k| rodrigues(Vector3::from_fn(|i, _| at(&[k, 0, i]))))
+            .collect()),
+        [n, 3] => Ok((0..*n)
+            .map(|k| rodrigues(Vector3::from_fn(|i, _| at(&[k, i]))))
+            .collect()),
+        _ => Err(bad_array(format!(
+            "{what}: expected N rotation matrices (N, 3, 3) or N rotation vectors (N, 3, 1), (N, 1, 3) or (N, 3); \
+             got shape {shape:?}"
+        ))),
+    })
+}
+
+/// A rotation vector's matrix; a non-finite vector gives a non-finite matrix, which the calibration
+/// names.
+fn rodrigues(v: Vector3<f64>) -> Matrix3<f64> {
+    if !v.iter().all(|x| x.is_finite()) {
+        return Matrix3::from_element(f64::NAN);
+    }
+    *Rotation3::from_scaled_axis(v).matrix()
+}
+
+/// N translations: (N, 3, 1), (N, 1, 3) or (N, 3).
+pub(crate) fn translations(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Vector3<f64>>> {
+    with_numbers(obj, what, |shape, at| match shape {
+        [n, 3, 1] => Ok((0..*n).map(|k| Vector3::from_fn(|i, _| at(&[k, i, 0]))).collect()),
+        [n, 1, 3] => Ok((0..*n).map(|k| Vector3::from_fn(|i, _| at(&[k, 0, i]))).collect()),
+        [n, 3] => Ok((0..*n).map(|k| Vector3::from_fn(|i, _| at(&[k, i]))).collect()),
+        _ => Err(bad_array(format!(
+            "{what}: expected N translations (N, 3, 1), (N, 1, 3) or (N, 3); got shape {shape:?}"
+        ))),
+    })
+}
+
+/// Poses from OpenCV's separate rotations and translations, the two of the same length.
+pub(crate) fn poses_rt(
+    r: &Bound<'_, PyAny>,
+    t: &Bound<'_, PyAny>,
+    r_name: &str,
+    t_name: &str,
+) -> PyResult<Vec<Transform>> {
+    let (rs, ts) = (rotations(r, r_name)?, translations(t, t_name)?);
+    if rs.len() != ts.len() {
+        return Err(bad_array(format!(
+            "{r_name} has {} rotations and {t_name} {} translations",
+            rs.len(),
+            ts.len()
+        )));
+    }
+    Ok(rs.into_iter().zip(ts).map(|(r, t)| Transform::new(r, t)).collect())
+}
+
+/// N homogeneous 4×4 poses (N, 4, 4), bottom rows (0, 0, 0, 1).
+pub(crate) fn poses(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Transform>> {
+    with_numbers(obj, what, |shape, at| {
+        let [n, 4, 4] = shape else {
+            return Err(bad_array(format!(
+                "{what}: expected N 4×4 poses, shape (N, 4, 4); got shape {shape:?}"
+            )));
+        };
+        (0..*n)
+            .map(|k| {
+                let m = Matrix4::from_fn(|i, j| at(&[k, i, j]));
+                let bottom = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]];
+                // NaN anywhere is the calibration's to name; a wrong bottom row is a different matrix.
+                if bottom.iter().all(|v| v.is_finite()) && bottom != [0.0, 0.0, 0.0, 1.0] {
+                    return Err(bad_array(format!(
+                        "{what}[{k}]: the bottom row is {bottom:?}, not [0, 0, 0, 1]"
+                    )));
+                }
+                Ok(Transform::new(
+                    m.fixed_view::<3, 3>(0, 0).into_owned(),
+                    m.fixed_view::<3, 1>(0, 3).into_owned(),
+                ))
+            })
+            .collect()
+    })
+}
+
+/// A 3×3 array.
+pub(crate) fn matrix3<'py>(py: Python<'py>, m: &Matrix3<f64>) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_fn((3, 3), |(i, j)| m[(i, j)]).into_pyarray(py)
+}
+
+/// A 3×1 array, as OpenCV returns translations.
+pub(crate) fn column3<'py>(py: Python<'py>, v: &Vector3<f64>) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_fn((3, 1), |(i, _)| v[i]).into_pyarray(py)
+}
+
+/// A 4×4 array.
+pub(crate) fn matrix4<'py>(py: Python<'py>, t: &Transform) -> Bound<'py, PyArray2<f64>> {
+    let m = t.to_matrix();
+    Array2::from_shape_fn((4, 4), |(i, j)| m[(i, j)]).into_pyarray(py)
+}
+
+/// An (N, 4, 4) array.
+pub(crate) fn stack4<'py>(py: Python<'py>, ts: &[Transform]) -> Bound<'py, PyArray3<f64>> {
+    let ms: Vec<Matrix4<f64>> = ts.iter().map(Transform::to_matrix).collect();
+    Array3::from_shape_fn((ms.len(), 4, 4), |(k, i, j)| ms[k][(i, j)]).into_pyarray(py)
+}

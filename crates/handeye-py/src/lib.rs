@@ -1,0 +1,52 @@
+//! `import handeye`: hand-eye calibration from Python.
+//!
+//! - Drop-ins for OpenCV: `calibrate_hand_eye` (`cv2.calibrateHandEye`) and
+//!   `calibrate_robot_world_hand_eye` (`cv2.calibrateRobotWorldHandEye`), with their arguments and
+//!   return shapes, our methods behind them (`ml` by default), and an exception where OpenCV would
+//!   return a wrong answer silently.
+//! - The toolkit: `solve` (from (N, 4, 4) arrays `base_T_gripper` and `sensor_T_target`, a station
+//!   file, or pictures), `read_stations`, `check`, `simulate`, `detect` and `calibrate_camera`, through
+//!   the libraries the `handeye` command uses, so that `Result.to_json()` is its `--format json`.
+//!
+//! `a_T_b` maps points in frame b into frame a. Eye-in-hand, X = `gripper_T_sensor`; eye-to-hand,
+//! X = `base_T_sensor`.
+#![deny(missing_docs)]
+
+mod arrays;
+mod errors;
+mod opencv;
+mod options;
+mod pictures;
+mod results;
+mod toolkit;
+
+use pyo3::prelude::*;
+
+/// Hand-eye calibration: a drop-in for cv2.calibrateHandEye, and the whole handeye toolkit from numpy.
+///
+/// `a_T_b` maps points in frame b into frame a. A robot pose is `base_T_gripper`, a sensor
+/// observation `sensor_T_target`. Eye-in-hand, X = `gripper_T_sensor`; eye-to-hand, X =
+/// `base_T_sensor`. See `help(handeye.solve)` and `help(handeye.calibrate_hand_eye)`.
+#[pymodule(name = "handeye")]
+mod handeye_module {
+    #[pymodule_export]
+    use super::errors::{DegenerateMotionError, HandEyeError, InputError, PictureError};
+    #[pymodule_export]
+    use super::opencv::{calibrate_hand_eye, calibrate_robot_world_hand_eye};
+    #[pymodule_export]
+    use super::pictures::{calibrate_camera, detect};
+    #[pymodule_export]
+    use super::results::{Check, SolveResult};
+    #[pymodule_export]
+    use super::toolkit::{_time_calibrate, check, read_stations, simulate, solve};
+
+    use pyo3::prelude::*;
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        let methods: Vec<&str> = handeye::Method::ALL.iter().map(|m| m.name()).collect();
+        m.add("METHODS", pyo3::types::PyTuple::new(m.py(), methods)?)?;
+        m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,210 @@
+//! Pictures from Python: `solve(..., target=...)`, `detect` and `calibrate_camera`, over the same
+//! pipeline as `handeye solve --target`, `handeye detect` and `handeye camera`.
+
+use crate::arrays::{matrix3, matrix4};
+use crate::errors::{PictureError as PicturesRefused, from_file, input_error};
+use crate::options::{Columns, Noise};
+use crate::results::SolveResult;
+use handeye::{HandEyeError, Setup, SolveOptions};
+use handeye_io::{ImageStationFile, StationSource};
+use handeye_vision::{
+    CalibrationFlags, CameraChoice, PictureError, PictureOutcome, PixelFitOptions, PoseNoise, Target,
+    calibrate_detected, camera_from_pictures, detect_run, picture_report, read_camera, read_picture_stations,
+};
+use numpy::IntoPyArray;
+use numpy::ndarray::Array2;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::PathBuf;
+
+/// The picture options of `solve`.
+pub(crate) struct PictureOptions {
+    pub(crate) camera: Option<PathBuf>,
+    pub(crate) calibrate_camera: bool,
+    pub(crate) refine_camera: bool,
+    pub(crate) pixel_noise: Option<f64>,
+    pub(crate) flags: CalibrationFlags,
+}
+
+fn target_of(spec: &str) -> PyResult<Target> {
+    spec.parse()
+        .map_err(|e: handeye_vision::TargetError| PyValueError::new_err(e.to_string()))
+}
+
+fn camera_of(camera: Option<&PathBuf>, estimate: bool, flags: CalibrationFlags) -> PyResult<CameraChoice> {
+    match (camera, estimate) {
+        (Some(path), _) => read_camera(path).map(CameraChoice::Given).map_err(|e| {
+            input_error(
+                format!("{}: {e}", path.display()),
+                Some(path.display().to_string()),
+                None,
+            )
+        }),
+        (None, true) => Ok(CameraChoice::Estimate(flags)),
+        (None, false) => Err(PyValueError::new_err(
+            "pictures need the camera: camera='FILE', or calibrate_camera=True to estimate it",
+        )),
+    }
+}
+
+/// A refusal of the pictures: the motions' at `DegenerateMotionError`, the rest at `PictureError`,
+/// with the command line's `FILE:LINE:` message.
+fn refused(file: &ImageStationFile, e: PictureError) -> PyErr {
+    let message = e.located(file);
+    match e {
+        PictureError::Calibration(HandEyeError::Undetermined(_) | HandEyeError::TooFewStations { .. }) => {
+            crate::errors::DegenerateMotionError::new_err(message)
+        }
+        _ => PicturesRefused::new_err(message),
+    }
+}
+
+fn picture_stations(source: &StationSource) -> PyResult<(ImageStationFile, Vec<handeye_vision::PictureStation>)> {
+    if source.sensor_file.is_some() {
+        return Err(PyValueError::new_err(
+            "with target=, the sensor poses come from the pictures; sensor_file does not apply",
+        ));
+    }
+    read_picture_stations(&source.file, &source.layout).map_err(from_file)
+}
+
+pub(crate) fn solve_pictures(
+    py: Python<'_>,
+    source: &StationSource,
+    setup: Setup,
+    options: &SolveOptions,
+    noise: &Noise,
+    target: &str,
+    pictures: &PictureOptions,
+) -> PyResult<SolveResult> {
+    let target = target_of(target)?;
+    let (file, stations) = picture_stations(source)?;
+    let camera = camera_of(pictures.camera.as_ref(), pictures.calibrate_camera, pictures.flags)?;
+    let robot_noise =
+        (noise.robot_rot_noise_deg.is_some() || noise.robot_trans_noise_mm.is_some()).then_some(PoseNoise {
+            rotation: options.noise.robot_rot,
+            translation: options.noise.robot_trans,
+        });
+    let pixel = PixelFitOptions {
+        pixel_noise: pictures.pixel_noise,
+        // As on the command line: intrinsics estimated from the pictures are refined with X.
+        refine_camera: pictures.refine_camera || pictures.calibrate_camera,
+        flags: pictures.flags,
+        robot_noise,
+    };
+    let pc = py
+        .detach(|| {
+            let run = detect_run(&stations, &target, &camera)?;
+            calibrate_detected(setup, &stations, &target, run, options, &pixel)
+        })
+        .map_err(|e| refused(&file, e))?;
+    let report = picture_report(&pc, &stations);
+    Ok(SolveResult::from_report(
+        pc.calibration.transform,
+        pc.calibration.target,
+        report,
+    ))
+}
+
+/// Finds the board in every picture of a station file with an `image` column, as `handeye detect`
+/// does, and poses it with the camera (`camera`: an OpenCV, ROS or ViSP file).
+///
+/// Returns one dict per station: `station` (1-based), `image`, `detected`, and when detected `ids`
+/// (corner ids, OpenCV's numbering), `pixels` (a (K, 2) array) and `sensor_T_target` (4×4, by PnP);
+/// when not, `skipped` says why.
+#[pyfunction]
+#[pyo3(signature = (stations, *, target, camera, robot_format="quaternion", robot_rotation="quaternion", units="m", angles="rad"))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn detect<'py>(
+    py: Python<'py>,
+    stations: PathBuf,
+    target: &str,
+    camera: PathBuf,
+    robot_format: &str,
+    robot_rotation: &str,
+    units: &str,
+    angles: &str,
+) -> PyResult<Bound<'py, PyList>> {
+    let target = target_of(target)?;
+    let columns = Columns {
+        robot_format,
+        robot_rotation,
+        sensor_rotation: "quaternion",
+        units,
+        angles,
+        sensor_file: None,
+        join: "row",
+    };
+    let (file, stations) = picture_stations(&columns.source(stations)?)?;
+    let camera = camera_of(Some(&camera), false, CalibrationFlags::default())?;
+    let run = py
+        .detach(|| detect_run(&stations, &target, &camera))
+        .map_err(|e| refused(&file, e))?;
+    let list = PyList::empty(py);
+    for (i, (outcome, station)) in run.outcomes.iter().zip(&stations).enumerate() {
+        let d = PyDict::new(py);
+        d.set_item("station", i + 1)?;
+        d.set_item("image", &station.name)?;
+        match outcome {
+            PictureOutcome::Detected { detection, pose } => {
+                d.set_item("detected", true)?;
+                d.set_item("ids", detection.ids.clone())?;
+                let pixels = Array2::from_shape_fn((detection.pixels.len(), 2), |(k, c)| detection.pixels[k][c]);
+                d.set_item("pixels", pixels.into_pyarray(py))?;
+                d.set_item("sensor_T_target", matrix4(py, pose))?;
+            }
+            PictureOutcome::Skipped(e) => {
+                d.set_item("detected", false)?;
+                d.set_item("skipped", e.to_string())?;
+            }
+        }
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+/// Estimates a camera's intrinsics from pictures of the board, as `handeye camera` does: Zhang's
+/// closed form, then Levenberg–Marquardt over the intrinsics, OpenCV's five distortion terms and
+/// every picture's pose (`fix_aspect`, `no_tangential`, `no_k3` as OpenCV's flags).
+///
+/// Returns a dict: `camera_matrix` (3×3) and `dist_coeffs` (k1 k2 p1 p2 k3) as arrays, as
+/// `cv2.calibrateCamera` returns them, `width`, `height`, `rms` (px, `calibrateCamera`'s return
+/// value), `sigma` (1σ of fx fy cx cy k1 k2 p1 p2 k3), `per_image_rms` and `used` / `skipped` (the
+/// pictures, by index).
+#[pyfunction]
+#[pyo3(signature = (images, *, target, fix_aspect=false, no_tangential=false, no_k3=false))]
+pub(crate) fn calibrate_camera<'py>(
+    py: Python<'py>,
+    images: Vec<PathBuf>,
+    target: &str,
+    fix_aspect: bool,
+    no_tangential: bool,
+    no_k3: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let target = target_of(target)?;
+    let names: Vec<String> = images.iter().map(|p| p.display().to_string()).collect();
+    let flags = CalibrationFlags {
+        fix_aspect,
+        no_tangential,
+        no_k3,
+    };
+    let found = py
+        .detach(|| camera_from_pictures(&images, &names, &target, flags))
+        .map_err(|e| PicturesRefused::new_err(e.to_string()))?;
+    let c = &found.calibration;
+    let cam = &c.camera;
+    let d = PyDict::new(py);
+    let k = nalgebra::Matrix3::new(cam.fx, 0.0, cam.cx, 0.0, cam.fy, cam.cy, 0.0, 0.0, 1.0);
+    d.set_item("camera_matrix", matrix3(py, &k))?;
+    d.set_item("dist_coeffs", numpy::PyArray1::from_slice(py, &cam.distortion))?;
+    d.set_item("width", cam.width)?;
+    d.set_item("height", cam.height)?;
+    d.set_item("rms", c.rms)?;
+    d.set_item("sigma", c.sigma.to_vec())?;
+    d.set_item("per_image_rms", c.view_rms.clone())?;
+    d.set_item("used", found.used.clone())?;
+    let skipped: Vec<(usize, String)> = found.skipped.iter().map(|(i, e)| (*i, e.to_string())).collect();
+    d.set_item("skipped", skipped)?;
+    Ok(d)
+}

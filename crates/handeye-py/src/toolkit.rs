@@ -1,0 +1,304 @@
+//! The toolkit from numpy: `solve`, `read_stations`, `check` and `simulate`, through the same
+//! library calls and readers as the command line.
+
+use crate::arrays::{poses, stack4};
+use crate::errors::{from_core, from_file};
+use crate::opencv::pair;
+use crate::options::{Columns, Noise, method_named, non_negative, positive, setup_of};
+use crate::results::{Check, SolveResult};
+use handeye::{SimulationConfig, Station, Transform, calibrate};
+use handeye_io::{CheckReport, TruthReport};
+use numpy::PyArray3;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use std::path::PathBuf;
+
+/// The robot and sensor poses, (N, 4, 4) each.
+type PosePair<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>);
+
+/// A simulated run: the robot and sensor poses, and the truth as a dict.
+type SimulatedRun<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>, Bound<'py, PyAny>);
+
+/// Stations from two (N, 4, 4) arrays, or from a station file when `robot_poses` is a path.
+fn stations_of(
+    robot_poses: &Bound<'_, PyAny>,
+    sensor_poses: Option<&Bound<'_, PyAny>>,
+    columns: &Columns,
+) -> PyResult<Vec<Station>> {
+    if let Ok(path) = robot_poses.extract::<PathBuf>() {
+        if sensor_poses.is_some() {
+            return Err(PyValueError::new_err(
+                "robot_poses names a station file, which holds the sensor poses too: give sensor_file= for \
+                 a second file, not sensor_poses",
+            ));
+        }
+        return Ok(columns.source(path)?.read().map_err(from_file)?.stations);
+    }
+    let Some(sensor_poses) = sensor_poses else {
+        return Err(PyValueError::new_err(
+            "sensor_poses is needed with an array of robot poses",
+        ));
+    };
+    pair(
+        poses(robot_poses, "robot_poses")?,
+        poses(sensor_poses, "sensor_poses")?,
+        "robot_poses",
+        "sensor_poses",
+    )
+}
+
+/// Finds X.
+///
+/// `robot_poses` are the robot's `base_T_gripper` and `sensor_poses` the sensor's `sensor_T_target`,
+/// as (N, 4, 4) arrays (or lists of 4×4), one pair a station; or `robot_poses` is the path of a
+/// station file (CSV, JSON or YAML) as the command line reads it, its columns named by
+/// `robot_format`, `robot_rotation`, `sensor_rotation`, `units`, `angles`, `sensor_file` and `join`.
+///
+/// `setup` is `eye-in-hand` (X = `gripper_T_sensor`: `base_T_gripper_i · X · sensor_T_target_i` is
+/// the same at every station) or `eye-to-hand` (X = `base_T_sensor`: `base_T_gripper_i ·
+/// gripper_T_target = X · sensor_T_target_i`). `method` is one of `handeye.METHODS`; the default
+/// `ml` estimates the noise unless `rot_noise_deg` / `trans_noise_mm` give it, and leaves out
+/// stations that disagree. Motions rotating less than `min_rotation_deg` are left out.
+///
+/// With `target` (`chessboard:COLSxROWS:SQUARE` or `charuco:COLSxROWS:SQUARE:MARKER:DICT`) the
+/// sensor poses come from pictures: `robot_poses` is then a station file with an `image` column,
+/// and the camera is `camera` (an OpenCV, ROS or ViSP file) or, with `calibrate_camera=True`,
+/// estimated from the pictures (`fix_aspect`, `no_tangential`, `no_k3` as OpenCV's flags);
+/// `refine_camera` refines a camera file's intrinsics with X, `pixel_noise` gives the corners' σ.
+///
+/// Returns a `Result`. Raises `DegenerateMotionError` when the motions do not determine X,
+/// `InputError` for an unreadable file or bad arrays (with `.file` and `.line` for files), and
+/// `PictureError` when too few pictures show the board.
+#[pyfunction]
+#[pyo3(signature = (
+    robot_poses, sensor_poses=None, *, setup="eye-in-hand", method="ml", rot_noise_deg=None,
+    trans_noise_mm=None, robot_rot_noise_deg=None, robot_trans_noise_mm=None, min_rotation_deg=1.0,
+    robot_format="quaternion", robot_rotation="quaternion", sensor_rotation="quaternion", units="m",
+    angles="rad", sensor_file=None, join="row", target=None, camera=None, calibrate_camera=false,
+    refine_camera=false, pixel_noise=None, fix_aspect=false, no_tangential=false, no_k3=false
+))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve(
+    py: Python<'_>,
+    robot_poses: &Bound<'_, PyAny>,
+    sensor_poses: Option<&Bound<'_, PyAny>>,
+    setup: &str,
+    method: &str,
+    rot_noise_deg: Option<f64>,
+    trans_noise_mm: Option<f64>,
+    robot_rot_noise_deg: Option<f64>,
+    robot_trans_noise_mm: Option<f64>,
+    min_rotation_deg: f64,
+    robot_format: &str,
+    robot_rotation: &str,
+    sensor_rotation: &str,
+    units: &str,
+    angles: &str,
+    sensor_file: Option<PathBuf>,
+    join: &str,
+    target: Option<&str>,
+    camera: Option<PathBuf>,
+    calibrate_camera: bool,
+    refine_camera: bool,
+    pixel_noise: Option<f64>,
+    fix_aspect: bool,
+    no_tangential: bool,
+    no_k3: bool,
+) -> PyResult<SolveResult> {
+    let setup = setup_of(setup)?;
+    let noise = Noise {
+        rot_noise_deg,
+        trans_noise_mm,
+        robot_rot_noise_deg,
+        robot_trans_noise_mm,
+        min_rotation_deg,
+    };
+    let options = noise.options(method_named(method)?)?;
+    let columns = Columns {
+        robot_format,
+        robot_rotation,
+        sensor_rotation,
+        units,
+        angles,
+        sensor_file,
+        join,
+    };
+    if let Some(target) = target {
+        let path: PathBuf = robot_poses.extract().map_err(|_| {
+            PyValueError::new_err("with target=, robot_poses is the path of a station file with an image column")
+        })?;
+        let pictures = crate::pictures::PictureOptions {
+            camera,
+            calibrate_camera,
+            refine_camera,
+            pixel_noise: positive(pixel_noise, "pixel_noise")?,
+            flags: handeye_vision::CalibrationFlags {
+                fix_aspect,
+                no_tangential,
+                no_k3,
+            },
+        };
+        return crate::pictures::solve_pictures(py, &columns.source(path)?, setup, &options, &noise, target, &pictures);
+    }
+    let stations = stations_of(robot_poses, sensor_poses, &columns)?;
+    let cal = py
+        .detach(|| calibrate(&stations, setup, &options))
+        .map_err(|e| from_core(e, "robot_poses", "sensor_poses"))?;
+    Ok(SolveResult::from_calibration(cal))
+}
+
+/// The robot and sensor poses of a station file, as (N, 4, 4) arrays `base_T_gripper` and
+/// `sensor_T_target`, through the command line's readers (the same columns, conventions and
+/// `FILE:LINE:` errors, raised as `InputError`).
+#[pyfunction]
+#[pyo3(signature = (
+    path, *, robot_format="quaternion", robot_rotation="quaternion", sensor_rotation="quaternion",
+    units="m", angles="rad", sensor_file=None, join="row"
+))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn read_stations<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    robot_format: &str,
+    robot_rotation: &str,
+    sensor_rotation: &str,
+    units: &str,
+    angles: &str,
+    sensor_file: Option<PathBuf>,
+    join: &str,
+) -> PyResult<PosePair<'py>> {
+    let columns = Columns {
+        robot_format,
+        robot_rotation,
+        sensor_rotation,
+        units,
+        angles,
+        sensor_file,
+        join,
+    };
+    let file = columns.source(path)?.read().map_err(from_file)?;
+    let robot: Vec<Transform> = file.stations.iter().map(|s| s.base_T_gripper).collect();
+    let sensor: Vec<Transform> = file.stations.iter().map(|s| s.sensor_T_target).collect();
+    Ok((stack4(py, &robot), stack4(py, &sensor)))
+}
+
+/// Diagnoses a recording before anyone trusts an answer, as `handeye check` does: too few stations,
+/// small rotations, parallel axes, unit and convention mistakes, outlier stations. Takes the poses
+/// as `solve` does (arrays, or a station file's path). Returns a `Check`.
+#[pyfunction]
+#[pyo3(signature = (
+    robot_poses, sensor_poses=None, *, setup="eye-in-hand", robot_format="quaternion",
+    robot_rotation="quaternion", sensor_rotation="quaternion", units="m", angles="rad",
+    sensor_file=None, join="row"
+))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn check(
+    py: Python<'_>,
+    robot_poses: &Bound<'_, PyAny>,
+    sensor_poses: Option<&Bound<'_, PyAny>>,
+    setup: &str,
+    robot_format: &str,
+    robot_rotation: &str,
+    sensor_rotation: &str,
+    units: &str,
+    angles: &str,
+    sensor_file: Option<PathBuf>,
+    join: &str,
+) -> PyResult<Check> {
+    let setup = setup_of(setup)?;
+    let columns = Columns {
+        robot_format,
+        robot_rotation,
+        sensor_rotation,
+        units,
+        angles,
+        sensor_file,
+        join,
+    };
+    let stations = stations_of(robot_poses, sensor_poses, &columns)?;
+    let diagnosis = py.detach(|| handeye::diagnose(&stations, setup));
+    let json =
+        handeye_io::to_json(&CheckReport::new(&diagnosis, setup)).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(Check::new(json))
+}
+
+/// A simulated run, as `handeye simulate` writes it: a camera viewing a target from varied
+/// directions, with Gaussian noise per axis on the sensor (`rot_noise_deg`, `trans_noise_mm`) and the
+/// robot (`robot_rot_noise_deg`, `robot_trans_noise_mm`), and a fraction `outliers` of sensor poses
+/// corrupted (by up to 20° and 50 mm). The same seed gives the same run.
+///
+/// Returns `(robot_poses, sensor_poses, truth)`: two (N, 4, 4) arrays and the truth as a dict (`transform`,
+/// `target`, the 1-based `outliers`, and the settings).
+#[pyfunction]
+#[pyo3(signature = (
+    stations, *, setup="eye-in-hand", seed=1, rot_noise_deg=0.0, trans_noise_mm=0.0,
+    robot_rot_noise_deg=0.0, robot_trans_noise_mm=0.0, outliers=0.0
+))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn simulate<'py>(
+    py: Python<'py>,
+    stations: usize,
+    setup: &str,
+    seed: u64,
+    rot_noise_deg: f64,
+    trans_noise_mm: f64,
+    robot_rot_noise_deg: f64,
+    robot_trans_noise_mm: f64,
+    outliers: f64,
+) -> PyResult<SimulatedRun<'py>> {
+    let config = SimulationConfig {
+        stations,
+        setup: setup_of(setup)?,
+        seed,
+        sensor_rot_noise_deg: non_negative(rot_noise_deg, "rot_noise_deg")?,
+        sensor_trans_noise_mm: non_negative(trans_noise_mm, "trans_noise_mm")?,
+        robot_rot_noise_deg: non_negative(robot_rot_noise_deg, "robot_rot_noise_deg")?,
+        robot_trans_noise_mm: non_negative(robot_trans_noise_mm, "robot_trans_noise_mm")?,
+        outlier_fraction: non_negative(outliers, "outliers")?,
+    };
+    let sim = handeye::simulate(&config).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let robot: Vec<Transform> = sim.stations.iter().map(|s| s.base_T_gripper).collect();
+    let sensor: Vec<Transform> = sim.stations.iter().map(|s| s.sensor_T_target).collect();
+    let truth =
+        handeye_io::to_json(&TruthReport::new(&config, &sim)).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let truth = py.import("json")?.call_method1("loads", (truth,))?;
+    Ok((stack4(py, &robot), stack4(py, &sensor), truth))
+}
+
+/// The time, µs, of each of `repeat` calls of the Rust library's `calibrate` on these poses
+/// (eye-in-hand, `method`), timed inside Rust: `bench/python_speed.py` times the package against it
+/// in the same process. Not part of the API.
+#[pyfunction]
+pub(crate) fn _time_calibrate(
+    py: Python<'_>,
+    robot_poses: &Bound<'_, PyAny>,
+    sensor_poses: &Bound<'_, PyAny>,
+    method: &str,
+    repeat: usize,
+) -> PyResult<Vec<f64>> {
+    let stations = pair(
+        poses(robot_poses, "robot_poses")?,
+        poses(sensor_poses, "sensor_poses")?,
+        "robot_poses",
+        "sensor_poses",
+    )?;
+    let options = Noise {
+        rot_noise_deg: None,
+        trans_noise_mm: None,
+        robot_rot_noise_deg: None,
+        robot_trans_noise_mm: None,
+        min_rotation_deg: handeye::DEFAULT_MIN_MOTION_ANGLE_DEG,
+    }
+    .options(method_named(method)?)?;
+    Ok(py.detach(|| {
+        (0..repeat)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                let result = calibrate(&stations, handeye::Setup::EyeInHand, &options);
+                let elapsed = start.elapsed().as_secs_f64() * 1e6;
+                drop(result);
+                elapsed
+            })
+            .collect()
+    }))
+}

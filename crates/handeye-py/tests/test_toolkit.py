@@ -1,0 +1,167 @@
+"""The toolkit from Python: the same answers and the same JSON as the `handeye` command, the shared
+recordings read and round-tripped, and the exceptions."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import handeye
+from conftest import data, run
+
+RECORDINGS = [
+    ("moveit-eye-to-hand/stations.csv", "eye-to-hand"),
+    ("camodocal-eye-to-hand/stations.csv", "eye-to-hand"),
+    ("moveit-eye-to-hand/stations.csv", "eye-in-hand"),
+]
+
+
+@pytest.mark.parametrize("path,setup", RECORDINGS)
+@pytest.mark.parametrize("method", ["ml", "tsai", "shah"])
+def test_json_equals_the_commands(cli, path, setup, method):
+    code, out, err = run(cli, "solve", data(path), "--setup", setup, "--method", method, "--format", "json")
+    assert code == 0, err
+    from_file = handeye.solve(data(path), setup=setup, method=method)
+    assert from_file.to_json() == out
+    assert from_file.to_dict() == json.loads(out)
+    # From the arrays the file holds, the same report (stations numbered as its rows).
+    robot, sensor = handeye.read_stations(data(path))
+    from_arrays = handeye.solve(robot, sensor, setup=setup, method=method)
+    assert from_arrays.to_dict() == json.loads(out)
+    assert np.array_equal(from_arrays.X, np.array(json.loads(out)["transform"]["matrix"]))
+
+
+def test_result_attributes(cli):
+    result = handeye.solve(data("moveit-eye-to-hand/stations.csv"), setup="eye-to-hand")
+    report = result.to_dict()
+    assert result.X.shape == (4, 4) and result.target.shape == (4, 4)
+    assert result.method == "ml"
+    assert result.uncertainty == report["uncertainty"]
+    assert len(result.uncertainty["covariance"]) == 6
+    assert result.outliers == report["outliers"]
+    assert result.residuals["rms_translation_mm"] == report["residuals"]["rms_translation_mm"]
+    assert result.diagnostics["uniqueness"] == report["diagnostics"]["uniqueness"]
+    assert result.noise["estimated"] is True
+    # A closed form has no uncertainty.
+    assert handeye.solve(data("moveit-eye-to-hand/stations.csv"), setup="eye-to-hand", method="park").uncertainty is None
+
+
+def test_check_equals_the_commands(cli):
+    code, out, err = run(cli, "check", data("moveit-eye-to-hand/stations.csv"), "--format", "json")
+    assert code == 0, err
+    c = handeye.check(data("moveit-eye-to-hand/stations.csv"))
+    assert c.to_dict() == json.loads(out)
+    assert c.verdict == json.loads(out)["verdict"]
+    assert isinstance(c.findings, list)
+    robot, sensor = handeye.read_stations(data("moveit-eye-to-hand/stations.csv"))
+    assert handeye.check(robot, sensor).to_dict() == json.loads(out)
+
+
+@pytest.mark.parametrize("path", ["moveit-eye-to-hand/stations.csv", "camodocal-eye-to-hand/stations.csv"])
+def test_read_stations_round_trips(tmp_path, path):
+    robot, sensor = handeye.read_stations(data(path))
+    assert robot.shape == sensor.shape and robot.shape[1:] == (4, 4) and robot.dtype == np.float64
+    assert np.allclose(robot[:, 3], [0, 0, 0, 1]) and np.allclose(sensor[:, 3], [0, 0, 0, 1])
+    # Written as 4×4 matrices with another convention, read back the same.
+    names = [f"m{i}{j}" for i in range(1, 5) for j in range(1, 5)]
+    header = ",".join([f"robot_{n}" for n in names] + [f"sensor_{n}" for n in names])
+    rows = [",".join(repr(float(v)) for v in np.concatenate([r.ravel(), s.ravel()])) for r, s in zip(robot, sensor)]
+    out = tmp_path / "matrices.csv"
+    out.write_text(header + "\n" + "\n".join(rows) + "\n")
+    r2, s2 = handeye.read_stations(out, robot_rotation="matrix4", sensor_rotation="matrix4")
+    assert np.abs(r2 - robot).max() < 1e-12 and np.abs(s2 - sensor).max() < 1e-12
+    # And in millimetres.
+    mm = tmp_path / "mm.csv"
+    scaled = [np.concatenate([np.r_[r[:3, :3].ravel()], r[:3, 3] * 1e3, s[:3, :3].ravel(), s[:3, 3] * 1e3]) for r, s in zip(robot, sensor)]
+    cols = [f"_r{i}{j}" for i in range(1, 4) for j in range(1, 4)]
+    header = ",".join([f"robot{c}" for c in cols] + ["robot_tx", "robot_ty", "robot_tz"] + [f"sensor{c}" for c in cols] + ["sensor_tx", "sensor_ty", "sensor_tz"])
+    mm.write_text(header + "\n" + "\n".join(",".join(repr(float(v)) for v in row) for row in scaled) + "\n")
+    r3, s3 = handeye.read_stations(mm, robot_rotation="matrix3", sensor_rotation="matrix3", units="mm")
+    assert np.abs(r3 - robot).max() < 1e-12 and np.abs(s3 - sensor).max() < 1e-12
+
+
+def test_simulate_gives_the_truth():
+    robot, sensor, truth = handeye.simulate(15, seed=9, setup="eye-to-hand")
+    assert truth["setup"] == "eye-to-hand" and truth["stations"] == 15
+    x = handeye.solve(robot, sensor, setup="eye-to-hand").X
+    assert np.abs(x - np.array(truth["transform"]["matrix"])).max() < 1e-9
+    _, _, noisy = handeye.simulate(20, seed=9, outliers=0.2, rot_noise_deg=0.1, trans_noise_mm=1)
+    assert len(noisy["outliers"]) == 4
+
+
+def test_file_errors_carry_file_and_line(tmp_path, cli):
+    bad = tmp_path / "bad.csv"
+    text = open(data("moveit-eye-to-hand/stations.csv")).read().splitlines()
+    fields = text[3].split(",")
+    fields[0] = "x"
+    text[3] = ",".join(fields)
+    bad.write_text("\n".join(text) + "\n")
+    code, _, err = run(cli, "solve", str(bad), "--setup", "eye-to-hand")
+    assert code == 1
+    with pytest.raises(handeye.InputError) as e:
+        handeye.solve(bad, setup="eye-to-hand")
+    assert str(e.value) == err.strip().removeprefix("handeye: ")
+    assert e.value.file == str(bad) and e.value.line == 4
+    with pytest.raises(handeye.InputError) as e:
+        handeye.read_stations(tmp_path / "missing.csv")
+    assert e.value.file.endswith("missing.csv")
+
+
+def test_array_errors():
+    robot, sensor, _ = handeye.simulate(6, seed=2)
+    with pytest.raises(handeye.InputError, match=r"robot_poses: expected N 4×4 poses"):
+        handeye.solve(robot[:, :3, :3], sensor)
+    with pytest.raises(handeye.InputError, match="robot_poses has 6 poses and sensor_poses 5"):
+        handeye.solve(robot, sensor[:5])
+    skewed = robot.copy()
+    skewed[1, 3, 0] = 0.5
+    with pytest.raises(handeye.InputError, match=r"robot_poses\[1\]: the bottom row"):
+        handeye.solve(skewed, sensor)
+    nan = sensor.copy()
+    nan[3, 0, 3] = np.nan
+    with pytest.raises(handeye.InputError, match=r"sensor_poses\[3\] contains a non-finite number"):
+        handeye.solve(robot, nan)
+    scaled = robot.copy()
+    scaled[2, :3, :3] *= 2
+    with pytest.raises(handeye.InputError, match=r"robot_poses\[2\] is not a rotation matrix"):
+        handeye.solve(scaled, sensor)
+    with pytest.raises(ValueError, match="sensor_poses is needed"):
+        handeye.solve(robot)
+    with pytest.raises(ValueError, match="eye-on-hand"):
+        handeye.solve(robot, sensor, setup="eye-on-hand")
+    with pytest.raises(ValueError, match="rot_noise_deg must be a positive number"):
+        handeye.solve(robot, sensor, rot_noise_deg=-1)
+    with pytest.raises(ValueError, match="robot_format 'yaskawa'"):
+        handeye.read_stations(data("moveit-eye-to-hand/stations.csv"), robot_format="yaskawa")
+
+
+def test_degenerate_motions_raise_what_the_command_says(cli, tmp_path):
+    robot, sensor, _ = handeye.simulate(2, seed=1)
+    with pytest.raises(handeye.DegenerateMotionError, match="at least 3 are needed"):
+        handeye.solve(robot, sensor)
+    assert issubclass(handeye.DegenerateMotionError, handeye.HandEyeError)
+    assert issubclass(handeye.HandEyeError, ValueError)
+
+
+def test_pictures_through_solve_detect_and_calibrate_camera(cli):
+    stations = data("opencv-stereo-chessboard", "stations.csv")
+    camera = data("opencv-stereo-chessboard", "right_intrinsics.yml")
+    board = "chessboard:9x6:0.025"
+    code, out, err = run(cli, "solve", stations, "--target", board, "--camera", camera, "--format", "json")
+    assert code == 0, err
+    result = handeye.solve(stations, target=board, camera=camera)
+    assert result.to_dict() == json.loads(out)
+    found = handeye.detect(stations, target=board, camera=camera)
+    assert len(found) == 13 and all(f["detected"] for f in found)
+    assert found[0]["pixels"].shape == (54, 2) and found[0]["ids"] == list(range(54))
+    assert found[0]["sensor_T_target"].shape == (4, 4)
+    left = [data("opencv-stereo-chessboard", f"left{k:02d}.jpg") for k in (1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14)]
+    cam = handeye.calibrate_camera(left, target=board)
+    assert cam["camera_matrix"].shape == (3, 3) and cam["dist_coeffs"].shape == (5,)
+    assert 0.1 < cam["rms"] < 0.3 and abs(cam["camera_matrix"][0, 0] - 533.2) < 1.0
+    with pytest.raises(handeye.PictureError, match="only 0 of 13 images show a usable board"):
+        handeye.solve(stations, target="charuco:7x5:0.04:0.03:DICT_4X4_50", calibrate_camera=True)
+    with pytest.raises(ValueError, match="pictures need the camera"):
+        handeye.solve(stations, target=board)
+    with pytest.raises(ValueError, match="no dictionary"):
+        handeye.solve(stations, target="charuco:7x5:0.04:0.03:DICT_9X9_1", calibrate_camera=True)
