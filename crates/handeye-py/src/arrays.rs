@@ -1,15 +1,20 @@
-//! numpy in and out. Arrays of float64 or float32 are read where they lie; anything else array-like
-//! (lists, tuples of 3×3 matrices or of rotation vectors) is turned into one float64 array by numpy
-//! first, so an input is copied at most once before it becomes poses. Reading each array of a list
-//! where it lies was tried: with numpy's checked borrows it was slower than the one stacking copy,
-//! and unchecked (unsafe) it saved 2 µs of 20.
+//! numpy in and out. Arrays of float64 or float32 are read where they lie, and so are lists and
+//! tuples of float64 arrays of one shape (OpenCV's form: a list of 3×3 and one of 3×1); anything
+//! else array-like is turned into one float64 array by numpy first, so an input is copied at most
+//! once before it becomes poses. Reading a list through numpy's typed, borrow-checked arrays cost
+//! more than numpy stacking it (≈13 µs at 20 stations); reading each item's buffer by its strides
+//! costs about 2 µs.
 
 use crate::errors::bad_array;
 use handeye::Transform;
 use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3};
 use numpy::ndarray::{Array2, Array3, ArrayViewD, Ix1, Ix2, Ix3, IxDyn};
-use numpy::{IntoPyArray, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods};
+use numpy::{
+    Element, IntoPyArray, PyArray2, PyArray3, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
+use pyo3::types::{PyList, PyTuple};
 
 /// An element of an array by its index, as f64.
 type Reader<'a> = Box<dyn Fn(&[usize]) -> f64 + 'a>;
@@ -52,6 +57,9 @@ fn with_numbers<R>(
         let shape = view.shape().to_vec();
         return f(&shape, &reader(view));
     }
+    if let Some(items) = ListOfDoubles::of(obj) {
+        return f(&items.shape, &|i| items.at(i));
+    }
     let py = obj.py();
     let converted = py
         .import("numpy")?
@@ -64,6 +72,74 @@ fn with_numbers<R>(
     let view = a.as_array();
     let shape = view.shape().to_vec();
     f(&shape, &reader(view))
+}
+
+/// A list or tuple of native float64 numpy arrays, each of one to two axes and all of one shape,
+/// read in place.
+struct ListOfDoubles<'py> {
+    /// The list's length, then each item's shape.
+    shape: Vec<usize>,
+    /// Each item's first byte and its strides in bytes, kept alive by `_items`.
+    raw: Vec<(*const u8, [isize; 2])>,
+    _items: Vec<Bound<'py, PyUntypedArray>>,
+}
+
+impl<'py> ListOfDoubles<'py> {
+    fn of(obj: &Bound<'py, PyAny>) -> Option<Self> {
+        let items: Vec<Bound<'py, PyAny>> = if let Ok(list) = obj.cast::<PyList>() {
+            list.iter().collect()
+        } else if let Ok(tuple) = obj.cast::<PyTuple>() {
+            tuple.iter().collect()
+        } else {
+            return None;
+        };
+        let mut arrays = Vec::with_capacity(items.len());
+        let mut raw = Vec::with_capacity(items.len());
+        let mut item_shape: Option<Vec<usize>> = None;
+        let double = f64::get_dtype(obj.py()).num();
+        for item in items {
+            let array = item.cast_into::<PyUntypedArray>().ok()?;
+            let dtype = array.dtype();
+            if dtype.num() != double
+                || dtype.is_native_byteorder() == Some(false)
+                || !(1..=2).contains(&array.ndim())
+                || !array.is_aligned()
+            {
+                return None;
+            }
+            match &item_shape {
+                Some(shape) if shape.as_slice() != array.shape() => return None,
+                Some(_) => {}
+                None => item_shape = Some(array.shape().to_vec()),
+            }
+            let strides = array.strides();
+            // SAFETY: the pointer is the array's own data field, read while the GIL is held.
+            let data = unsafe { (*array.as_array_ptr()).fields.data as *const u8 };
+            raw.push((data, [strides[0], strides.get(1).copied().unwrap_or(0)]));
+            arrays.push(array);
+        }
+        let mut shape = vec![raw.len()];
+        shape.extend(item_shape.unwrap_or_default());
+        Some(Self {
+            shape,
+            raw,
+            _items: arrays,
+        })
+    }
+
+    /// The element at `index` (the item, then its indices), which the caller keeps within `shape`.
+    fn at(&self, index: &[usize]) -> f64 {
+        let (data, strides) = self.raw[index[0]];
+        let offset: isize = index[1..]
+            .iter()
+            .zip(strides)
+            .map(|(&i, stride)| i as isize * stride)
+            .sum();
+        // SAFETY: the items are aligned native float64 arrays held alive by `_items`; the index is
+        // within their shape, so the offset from their strides lands on one of their elements; no
+        // Python code runs while they are read, so nothing frees or resizes them.
+        unsafe { data.offset(offset).cast::<f64>().read() }
+    }
 }
 
 /// N rotations: 3×3 matrices (N, 3, 3), or rotation vectors (N, 3, 1), (N, 1, 3) or (N, 3), as

@@ -96,6 +96,32 @@ def test_every_input_form_opencv_takes():
         cv2.calibrateHandEye(*args, method=cv2.CALIB_HAND_EYE_PARK)
 
 
+def test_list_items_are_read_by_their_own_layout():
+    """Lists of float64 arrays are read in place, by each item's strides; anything unusual falls back to numpy."""
+    robot, sensor, truth = clean(8, 3)
+    rg, tg, rs, ts = robot[:, :3, :3], robot[:, :3, 3], sensor[:, :3, :3], sensor[:, :3, 3]
+
+    def reversed_rows(m):
+        flipped = np.ascontiguousarray(m[::-1])
+        view = flipped[::-1]
+        assert view.strides[0] < 0
+        return view
+
+    forms = {
+        "Fortran-ordered items": ([np.asfortranarray(r) for r in rg], [*tg], [np.asfortranarray(r) for r in rs], [*ts]),
+        "items with negative strides": ([reversed_rows(r) for r in rg], [*tg], [reversed_rows(r) for r in rs], [*ts]),
+        "big-endian items": ([r.astype(">f8") for r in rg], [*tg], [r.astype(">f8") for r in rs], [*ts]),
+        "float32 and float64 mixed": ([r.astype(np.float32) if i % 2 else r for i, r in enumerate(rg)], [*tg], [*rs], [*ts]),
+        "nested Python lists": ([r.tolist() for r in rg], [t.tolist() for t in tg], [r.tolist() for r in rs], [*ts]),
+    }
+    for label, args in forms.items():
+        r, t = handeye.calibrate_hand_eye(*args, method="park")
+        tol = 1e-6 if label == "float32 and float64 mixed" else 1e-9
+        assert np.abs(homogeneous(r, t) - truth).max() < tol, label
+    with pytest.raises(handeye.HandEyeError, match="not an array of numbers"):
+        handeye.calibrate_hand_eye([rg[0], tg[0][:, None]] + [*rg[2:]], [*tg], [*rs], [*ts])
+
+
 def test_eye_to_hand_as_opencv_documents_it():
     """cv2's eye-to-hand recipe (base2gripper in place of gripper2base) gives cam2base, as solve does."""
     robot, sensor, truth = clean(10, 3, setup="eye-to-hand")

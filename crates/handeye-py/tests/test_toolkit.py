@@ -165,3 +165,26 @@ def test_pictures_through_solve_detect_and_calibrate_camera(cli):
         handeye.solve(stations, target=board)
     with pytest.raises(ValueError, match="no dictionary"):
         handeye.solve(stations, target="charuco:7x5:0.04:0.03:DICT_9X9_1", calibrate_camera=True)
+
+
+def test_the_gil_is_released_while_solving():
+    """Another Python thread keeps running while a long solve runs: the gaps between its steps stay
+    far shorter than the solve (held, the GIL would stop it for the whole call)."""
+    import threading
+    import time
+
+    robot, sensor, _ = handeye.simulate(400, seed=5, rot_noise_deg=0.1, trans_noise_mm=1.0)
+    start = time.perf_counter()
+    handeye.solve(robot, sensor, method="tsai")  # every one of the 79,800 station pairs
+    alone = time.perf_counter() - start
+    assert alone > 0.02, f"the solve took {alone * 1e3:.1f} ms, too short to tell"
+
+    worker = threading.Thread(target=lambda: handeye.solve(robot, sensor, method="tsai"))
+    steps = []
+    worker.start()
+    while worker.is_alive():
+        steps.append(time.perf_counter())
+        time.sleep(0.0005)
+    worker.join()
+    gaps = np.diff(steps) if len(steps) > 1 else np.array([alone])
+    assert len(steps) > 5 and gaps.max() < alone / 3, (len(steps), gaps.max(), alone)
