@@ -1,6 +1,7 @@
 //! The commands: read through `handeye-io`, compute with `handeye`, write through `handeye-io`.
 
 use crate::args::{Format, MethodChoice};
+use crate::files::{refuse_overwrite, write_file};
 use crate::progress::with_spinner;
 use anyhow::{Context, bail};
 use handeye::{HandEyeError, Setup, SimulationConfig, SolveOptions, calibrate, calibrate_all};
@@ -164,7 +165,7 @@ pub fn report(source: &StationSource, setup: Setup, html: &Path, force: bool) ->
         ))
     })
     .map_err(refused(&data))?;
-    std::fs::write(html, page).with_context(|| format!("{}: cannot write", html.display()))?;
+    write_file(html, page.as_bytes(), force)?;
     Ok(())
 }
 
@@ -199,12 +200,12 @@ pub fn simulate(
     let sim = handeye::simulate(config)?;
     let csv = handeye_io::stations_csv(&sim.stations);
     match out {
-        Some(p) => std::fs::write(p, csv).with_context(|| format!("{}: cannot write", p.display()))?,
+        Some(p) => write_file(p, csv.as_bytes(), force)?,
         None => write_stdout(&csv)?,
     }
     if let Some(p) = truth {
         let doc = handeye_io::to_json(&TruthReport::new(config, &sim))?;
-        std::fs::write(p, doc).with_context(|| format!("{}: cannot write", p.display()))?;
+        write_file(p, doc.as_bytes(), force)?;
     }
     Ok(())
 }
@@ -214,24 +215,4 @@ pub(crate) fn write_stdout(text: &str) -> anyhow::Result<()> {
     out.write_all(text.as_bytes())
         .and_then(|_| out.flush())
         .context("writing to stdout")
-}
-
-pub(crate) fn refuse_overwrite(path: &Path, force: bool) -> anyhow::Result<()> {
-    // Not `exists()`: it follows a link, and a dangling one would be written through.
-    let Ok(meta) = std::fs::symlink_metadata(path) else {
-        return Ok(());
-    };
-    if meta.file_type().is_symlink() {
-        bail!(
-            "{}: is a symbolic link; not writing through it, even with --force (name the file it points to)",
-            path.display()
-        );
-    }
-    if !force {
-        bail!(
-            "{}: already exists; not overwriting it (pass --force to replace it)",
-            path.display()
-        );
-    }
-    Ok(())
 }

@@ -1,7 +1,8 @@
 //! The commands that read pictures: `solve --target`, `detect` and `camera`.
 
 use crate::args::{Format, MethodChoice, PictureArgs, SimulatedPictures};
-use crate::commands::{Failure, refuse_overwrite, usage, write_stdout};
+use crate::commands::{Failure, usage, write_stdout};
+use crate::files::refuse_overwrite;
 use crate::progress::with_spinner;
 use anyhow::Context;
 use handeye::{HandEyeError, Method, Setup, SimulationConfig, SolveOptions};
@@ -180,10 +181,10 @@ pub fn detect(
             pixels: detection.pixels.iter().map(|p| [p.x, p.y]).collect(),
         });
     }
-    std::fs::write(out, csv).with_context(|| format!("{}: cannot write", out.display()))?;
+    crate::files::write_file(out, csv.as_bytes(), force)?;
     if let Some(c) = corners {
         let text = handeye_io::to_json(&listed).map_err(anyhow::Error::from)?;
-        std::fs::write(c, text).with_context(|| format!("{}: cannot write", c.display()))?;
+        crate::files::write_file(c, text.as_bytes(), force)?;
     }
     Ok(())
 }
@@ -227,7 +228,7 @@ pub fn camera(
         views: &views,
     };
     let text = write_camera(&cam.calibration.camera, format, &notes);
-    std::fs::write(out, text).with_context(|| format!("{}: cannot write", out.display()))?;
+    crate::files::write_file(out, text.as_bytes(), force)?;
     let c = &cam.calibration.camera;
     eprintln!(
         "handeye: {} of {} images; RMS {:.3} px; fx {:.3} fy {:.3} cx {:.3} cy {:.3}; written to {}",
@@ -305,7 +306,7 @@ pub fn simulate(
         csv.push_str(&(fields.join(",") + "\n"));
     }
     match out {
-        Some(p) => std::fs::write(p, csv).with_context(|| format!("{}: cannot write", p.display()))?,
+        Some(p) => crate::files::write_file(p, csv.as_bytes(), force)?,
         None => write_stdout(&csv)?,
     }
     if let Some(p) = truth {
@@ -322,7 +323,7 @@ pub fn simulate(
             ..TruthReport::new(config, &run.simulation)
         };
         let doc = handeye_io::to_json(&truth).map_err(anyhow::Error::from)?;
-        std::fs::write(p, doc).with_context(|| format!("{}: cannot write", p.display()))?;
+        crate::files::write_file(p, doc.as_bytes(), force)?;
     }
     Ok(())
 }
@@ -411,6 +412,6 @@ pub fn report(
         ))
     })
     .map_err(|e| picture_failure(&file, e))?;
-    std::fs::write(html, page).with_context(|| format!("{}: cannot write", html.display()))?;
+    crate::files::write_file(html, page.as_bytes(), force)?;
     Ok(())
 }

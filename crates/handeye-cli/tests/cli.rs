@@ -348,28 +348,89 @@ fn unknown_method_and_setup_list_the_valid_ones() {
         .code(2);
 }
 
-/// A link is never written through, not even with --force: neither a link to the user's file nor a
-/// dangling one (which `exists()` would call free).
+/// A link is never written through: without --force it is refused like any existing file (a
+/// dangling one too, which `exists()` would call free); with --force the link itself is replaced by
+/// the new file, and what it points to is left alone. No temporary file is left behind.
 #[cfg(unix)]
 #[test]
 fn outputs_are_never_written_through_a_symbolic_link() {
     let dir = TempDir::new().unwrap();
     let precious = dir.path().join("precious.csv");
     std::fs::write(&precious, "precious").unwrap();
-    let link = dir.path().join("link.csv");
-    std::os::unix::fs::symlink(&precious, &link).unwrap();
-    let dangling = dir.path().join("dangling.csv");
-    std::os::unix::fs::symlink(dir.path().join("nowhere.csv"), &dangling).unwrap();
-    for out in [&link, &dangling] {
+    let data = simulate(dir.path(), "eye-in-hand", &[]).0;
+    let make_links = || {
+        let link = dir.path().join("link.csv");
+        let dangling = dir.path().join("dangling.csv");
+        for l in [&link, &dangling] {
+            let _ = std::fs::remove_file(l);
+        }
+        std::os::unix::fs::symlink(&precious, &link).unwrap();
+        std::os::unix::fs::symlink(dir.path().join("nowhere.csv"), &dangling).unwrap();
+        [link, dangling]
+    };
+    type Arguments<'a> = &'a dyn Fn(&Path) -> Vec<std::ffi::OsString>;
+    let writers: [Arguments; 3] = [
+        &|out| {
+            vec![
+                "simulate".into(),
+                "--stations".into(),
+                "5".into(),
+                "--out".into(),
+                out.into(),
+            ]
+        },
+        &|out| {
+            let fresh = dir.path().join("fresh.csv");
+            let _ = std::fs::remove_file(&fresh);
+            vec![
+                "simulate".into(),
+                "--stations".into(),
+                "5".into(),
+                "--out".into(),
+                fresh.into(),
+                "--truth".into(),
+                out.into(),
+            ]
+        },
+        &|out| vec!["report".into(), data.clone().into(), "--html".into(), out.into()],
+    ];
+    for args in writers {
+        for out in make_links() {
+            handeye()
+                .args(args(&out))
+                .assert()
+                .code(1)
+                .stderr(predicate::str::contains("is a symbolic link"));
+            assert!(std::fs::symlink_metadata(&out).unwrap().file_type().is_symlink());
+            handeye().args(args(&out)).arg("--force").assert().success();
+            let meta = std::fs::symlink_metadata(&out).unwrap();
+            assert!(meta.is_file(), "{} is still a link", out.display());
+            assert!(std::fs::read(&out).unwrap().len() > 100);
+        }
+        assert_eq!(std::fs::read_to_string(&precious).unwrap(), "precious");
+        assert!(!dir.path().join("nowhere.csv").exists());
+    }
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with(".handeye-"))
+        .collect();
+    assert!(left.is_empty(), "temporary files left: {left:?}");
+}
+
+/// A folder is not a file to write, with --force or without.
+#[test]
+fn a_folder_is_not_overwritten() {
+    let dir = TempDir::new().unwrap();
+    for force in [false, true] {
         handeye()
-            .args(["simulate", "--stations", "5", "--force", "--out"])
-            .arg(out)
+            .args(["simulate", "--stations", "5", "--out"])
+            .arg(dir.path())
+            .args(force.then_some("--force"))
             .assert()
             .code(1)
-            .stderr(predicate::str::contains("is a symbolic link"));
+            .stderr(predicate::str::contains("is a folder"));
     }
-    assert_eq!(std::fs::read_to_string(&precious).unwrap(), "precious");
-    assert!(!dir.path().join("nowhere.csv").exists());
 }
 
 #[test]
