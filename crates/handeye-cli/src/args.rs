@@ -89,7 +89,7 @@ pub struct ColumnArgs {
     #[arg(long)]
     sensor_file: Option<PathBuf>,
     /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
-    #[arg(long, default_value = "row", value_parser = parse_join)]
+    #[arg(long, default_value = "row", value_parser = parse_join, requires = "sensor_file")]
     join: Join,
 }
 
@@ -147,19 +147,20 @@ pub enum Format {
 /// The noise options of solve, in the units users give them.
 #[derive(Args)]
 pub struct NoiseArgs {
-    /// Sensor rotation noise σ per axis, degrees (ml; estimated from the residuals if not given).
-    #[arg(long, value_parser = parse_positive)]
+    /// Sensor rotation noise σ per axis, degrees (ml; estimated from the residuals if not given;
+    /// at most 45).
+    #[arg(long, value_parser = parse_rot_noise, allow_negative_numbers = true)]
     rot_noise_deg: Option<f64>,
-    /// Sensor translation noise σ per axis, millimetres (ml; estimated if not given).
-    #[arg(long, value_parser = parse_positive)]
+    /// Sensor translation noise σ per axis, millimetres (ml; estimated if not given; at most 1000).
+    #[arg(long, value_parser = parse_trans_noise, allow_negative_numbers = true)]
     trans_noise_mm: Option<f64>,
     /// Robot rotation noise σ per axis, degrees (ml; 0 if not given; from pictures, estimated if
-    /// neither robot noise is given, and then it widens the uncertainty only).
-    #[arg(long, value_parser = parse_non_negative)]
+    /// neither robot noise is given, and then it widens the uncertainty only; at most 45).
+    #[arg(long, value_parser = parse_rot_noise_or_zero, allow_negative_numbers = true)]
     robot_rot_noise_deg: Option<f64>,
     /// Robot translation noise σ per axis, millimetres (ml; 0 if not given; from pictures, as
-    /// --robot-rot-noise-deg).
-    #[arg(long, value_parser = parse_non_negative)]
+    /// --robot-rot-noise-deg; at most 1000).
+    #[arg(long, value_parser = parse_trans_noise_or_zero, allow_negative_numbers = true)]
     robot_trans_noise_mm: Option<f64>,
 }
 
@@ -207,13 +208,13 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
         /// Parent frame name for --format ros2|urdf (default: tool0 eye-in-hand, base_link eye-to-hand).
-        #[arg(long)]
+        #[arg(long, value_parser = parse_frame)]
         parent_frame: Option<String>,
         /// Child frame name for --format ros2|urdf (default: camera).
-        #[arg(long, default_value = "camera")]
+        #[arg(long, default_value = "camera", value_parser = parse_frame)]
         child_frame: String,
         /// Leave out motions that rotate less than this, degrees.
-        #[arg(long, default_value_t = DEFAULT_MIN_MOTION_ANGLE_DEG, value_parser = parse_non_negative)]
+        #[arg(long, default_value_t = DEFAULT_MIN_MOTION_ANGLE_DEG, value_parser = parse_min_rotation, allow_negative_numbers = true)]
         min_rotation_deg: f64,
         #[command(flatten)]
         noise: NoiseArgs,
@@ -327,11 +328,11 @@ pub struct SimulatedPictures {
     /// The camera to render with (with --images; default 640×480, f = 610 px, mild barrel distortion).
     #[arg(long, requires = "images")]
     pub camera: Option<PathBuf>,
-    /// Blur σ of the pictures, pixels.
-    #[arg(long, default_value_t = 0.7, value_parser = parse_non_negative, requires = "images")]
+    /// Blur σ of the pictures, pixels (at most 20).
+    #[arg(long, default_value_t = 0.7, value_parser = parse_blur, requires = "images", allow_negative_numbers = true)]
     pub blur_px: f64,
-    /// Gaussian noise σ of the pictures, grey levels (of 255).
-    #[arg(long, default_value_t = 2.0, value_parser = parse_non_negative, requires = "images")]
+    /// Gaussian noise σ of the pictures, grey levels (of 255; at most 255).
+    #[arg(long, default_value_t = 2.0, value_parser = parse_grey_noise, requires = "images", allow_negative_numbers = true)]
     pub image_noise: f64,
 }
 
@@ -397,8 +398,9 @@ pub struct PictureArgs {
     /// start; the report gives the refined ones and their 1σ).
     #[arg(long, requires = "target")]
     pub refine_camera: bool,
-    /// Corner noise σ per pixel coordinate, pixels (estimated from the residuals if not given).
-    #[arg(long, requires = "target", value_parser = parse_positive)]
+    /// Corner noise σ per pixel coordinate, pixels (estimated from the residuals if not given; at
+    /// most 100).
+    #[arg(long, requires = "target", value_parser = parse_pixel_noise, allow_negative_numbers = true)]
     pub pixel_noise: Option<f64>,
     #[command(flatten)]
     pub flags: IntrinsicFlags,
@@ -431,27 +433,27 @@ pub fn solve_options(min_rotation_deg: f64, noise: &NoiseArgs) -> SolveOptions {
 /// What `simulate` simulates.
 #[derive(Args)]
 pub struct SimulationArgs {
-    /// Number of stations.
-    #[arg(long)]
+    /// Number of stations (at most 1000000).
+    #[arg(long, value_parser = parse_station_count, allow_negative_numbers = true)]
     stations: usize,
     /// Where the sensor is.
     #[arg(long, value_enum, default_value = "eye-in-hand")]
     setup: SetupArg,
-    /// Sensor rotation noise σ per axis, degrees.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    /// Sensor rotation noise σ per axis, degrees (at most 45).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_rot_noise_or_zero, allow_negative_numbers = true)]
     rot_noise_deg: f64,
-    /// Sensor translation noise σ per axis, millimetres.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    /// Sensor translation noise σ per axis, millimetres (at most 1000).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_trans_noise_or_zero, allow_negative_numbers = true)]
     trans_noise_mm: f64,
-    /// Robot rotation noise σ per axis, degrees.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    /// Robot rotation noise σ per axis, degrees (at most 45).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_rot_noise_or_zero, allow_negative_numbers = true)]
     robot_rot_noise_deg: f64,
-    /// Robot translation noise σ per axis, millimetres.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    /// Robot translation noise σ per axis, millimetres (at most 1000).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_trans_noise_or_zero, allow_negative_numbers = true)]
     robot_trans_noise_mm: f64,
     /// Fraction of stations whose sensor pose is corrupted (up to 20° and 50 mm off), as a
     /// mis-detected target would be; the truth file lists them.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_fraction)]
+    #[arg(long, default_value_t = 0.0, value_parser = parse_fraction, allow_negative_numbers = true)]
     outliers: f64,
     /// Random seed: the same seed gives the same run.
     #[arg(long, default_value_t = 1)]
@@ -486,10 +488,14 @@ pub enum MethodChoice {
 pub enum ArgError {
     Method(UnknownMethod),
     Target(handeye_vision::TargetError),
-    NotPositive(String),
-    NotNonNegative(String),
     NotAFraction(String),
     EmptyJoin,
+    /// A number outside the range an option can take, which is named.
+    OutOfRange {
+        given: String,
+        range: &'static str,
+    },
+    FrameName(handeye_io::FrameNameError),
 }
 
 impl fmt::Display for ArgError {
@@ -497,10 +503,10 @@ impl fmt::Display for ArgError {
         match self {
             ArgError::Method(e) => write!(f, "{e}, all"),
             ArgError::Target(e) => write!(f, "{e}"),
-            ArgError::NotPositive(s) => write!(f, "'{s}' is not a finite number > 0"),
-            ArgError::NotNonNegative(s) => write!(f, "'{s}' is not a finite number ≥ 0"),
             ArgError::NotAFraction(s) => write!(f, "'{s}' is not a fraction between 0 and 1"),
             ArgError::EmptyJoin => f.write_str("--join needs 'row' or a column name"),
+            ArgError::OutOfRange { given, range } => write!(f, "'{given}' is out of range: {range}"),
+            ArgError::FrameName(e) => write!(f, "{e}"),
         }
     }
 }
@@ -518,11 +524,16 @@ fn parse_target(s: &str) -> Result<Target, ArgError> {
     s.parse().map_err(ArgError::Target)
 }
 
-fn parse_positive(s: &str) -> Result<f64, ArgError> {
-    match s.parse::<f64>() {
-        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
-        _ => Err(ArgError::NotPositive(s.to_string())),
-    }
+fn parse_pixel_noise(s: &str) -> Result<f64, ArgError> {
+    bounded(s, false, 100.0, "a corner noise σ is above 0 and at most 100 pixels")
+}
+
+fn parse_blur(s: &str) -> Result<f64, ArgError> {
+    bounded(s, true, 20.0, "a blur σ is from 0 to 20 pixels")
+}
+
+fn parse_grey_noise(s: &str) -> Result<f64, ArgError> {
+    bounded(s, true, 255.0, "an image noise σ is from 0 to 255 grey levels")
 }
 
 fn parse_fraction(s: &str) -> Result<f64, ArgError> {
@@ -532,11 +543,81 @@ fn parse_fraction(s: &str) -> Result<f64, ArgError> {
     }
 }
 
-fn parse_non_negative(s: &str) -> Result<f64, ArgError> {
-    match s.parse::<f64>() {
-        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
-        _ => Err(ArgError::NotNonNegative(s.to_string())),
+/// The largest rotation noise σ taken, degrees: beyond it a pose says nothing about rotation.
+pub const MAX_ROT_NOISE_DEG: f64 = 45.0;
+/// The largest translation noise σ taken, millimetres (one metre).
+pub const MAX_TRANS_NOISE_MM: f64 = 1000.0;
+
+/// A number in `low..=high` (above `low` unless `zero_ok`), or the range as `range` names it.
+fn bounded(s: &str, zero_ok: bool, high: f64, range: &'static str) -> Result<f64, ArgError> {
+    match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && (x > 0.0 || (zero_ok && x == 0.0)) && x <= high => Ok(x),
+        _ => Err(ArgError::OutOfRange {
+            given: s.to_string(),
+            range,
+        }),
     }
+}
+
+fn parse_rot_noise(s: &str) -> Result<f64, ArgError> {
+    bounded(
+        s,
+        false,
+        MAX_ROT_NOISE_DEG,
+        "a rotation noise σ is above 0 and at most 45 degrees",
+    )
+}
+
+fn parse_rot_noise_or_zero(s: &str) -> Result<f64, ArgError> {
+    bounded(s, true, MAX_ROT_NOISE_DEG, "a rotation noise σ is from 0 to 45 degrees")
+}
+
+fn parse_trans_noise(s: &str) -> Result<f64, ArgError> {
+    bounded(
+        s,
+        false,
+        MAX_TRANS_NOISE_MM,
+        "a translation noise σ is above 0 and at most 1000 mm",
+    )
+}
+
+fn parse_trans_noise_or_zero(s: &str) -> Result<f64, ArgError> {
+    bounded(
+        s,
+        true,
+        MAX_TRANS_NOISE_MM,
+        "a translation noise σ is from 0 to 1000 mm",
+    )
+}
+
+fn parse_min_rotation(s: &str) -> Result<f64, ArgError> {
+    const RANGE: &str = "a motion's rotation is from 0 to below 180 degrees";
+    bounded(s, true, 180.0, RANGE).and_then(|x| {
+        if x < 180.0 {
+            Ok(x)
+        } else {
+            Err(ArgError::OutOfRange {
+                given: s.to_string(),
+                range: RANGE,
+            })
+        }
+    })
+}
+
+fn parse_station_count(s: &str) -> Result<usize, ArgError> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (1..=handeye::MAX_SIMULATED_STATIONS).contains(&n) => Ok(n),
+        _ => Err(ArgError::OutOfRange {
+            given: s.to_string(),
+            range: "a whole number of stations from 1 to 1000000",
+        }),
+    }
+}
+
+fn parse_frame(s: &str) -> Result<String, ArgError> {
+    handeye_io::frame_name(s)
+        .map(str::to_string)
+        .map_err(ArgError::FrameName)
 }
 
 fn parse_join(s: &str) -> Result<Join, ArgError> {

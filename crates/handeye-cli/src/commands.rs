@@ -124,7 +124,7 @@ pub fn publish(text: &str, warnings: &[WarningReport], format: Format) -> Result
     write_stdout(text)?;
     if !matches!(format, Format::Text) {
         for w in warnings {
-            eprintln!("handeye: warning: {}", w.message);
+            crate::progress::say(format_args!("handeye: warning: {}", w.message));
         }
     }
     Ok(())
@@ -212,7 +212,7 @@ pub fn simulate(
 
 pub(crate) fn write_stdout(text: &str) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes())
+    out.write_all(handeye_io::printable(text).as_bytes())
         .and_then(|_| out.flush())
         .context("writing to stdout")
 }

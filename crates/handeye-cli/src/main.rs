@@ -97,7 +97,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("handeye: {}", f.message);
+            progress::say(format_args!("handeye: {}", f.message));
             ExitCode::from(f.status)
         }
     }

@@ -71,23 +71,23 @@ fn picture_failure(file: &ImageStationFile, e: PictureError) -> Failure {
 /// Says on stderr when the board cannot tell its corner 0 from its last.
 fn warn_if_symmetric(target: &Target) {
     if target.half_turn_symmetric() {
-        eprintln!(
+        crate::progress::say(format_args!(
             "handeye: warning: {target} looks the same turned half round (COLS + ROWS even): corner 0 is taken \
              as the one nearer each picture's top-left, which changes if the camera rolls past 90° between \
              pictures; a board with COLS + ROWS odd (9x6, 8x5) or a ChArUco board has no such doubt"
-        );
+        ));
     }
 }
 
 /// Names the pictures that were skipped, on stderr.
 fn report_skipped(file: &ImageStationFile, skipped: &[(usize, &handeye_vision::DetectError)]) {
     for (i, e) in skipped {
-        eprintln!(
+        crate::progress::say(format_args!(
             "handeye: {}:{}: image '{}' skipped: {e}",
             file.file,
             file.lines.get(*i).copied().unwrap_or(0),
             file.images[*i]
-        );
+        ));
     }
 }
 
@@ -214,7 +214,7 @@ pub fn camera(
     })
     .map_err(|e| failed(e.to_string()))?;
     for (i, e) in &cam.skipped {
-        eprintln!("handeye: image '{}' skipped: {e}", names[*i]);
+        crate::progress::say(format_args!("handeye: image '{}' skipped: {e}", names[*i]));
     }
     let views: Vec<(String, f64)> = cam
         .used
@@ -230,7 +230,7 @@ pub fn camera(
     let text = write_camera(&cam.calibration.camera, format, &notes);
     crate::files::write_file(out, text.as_bytes(), force)?;
     let c = &cam.calibration.camera;
-    eprintln!(
+    crate::progress::say(format_args!(
         "handeye: {} of {} images; RMS {:.3} px; fx {:.3} fy {:.3} cx {:.3} cy {:.3}; written to {}",
         cam.used.len(),
         images.len(),
@@ -240,7 +240,7 @@ pub fn camera(
         c.cx,
         c.cy,
         out.display()
-    );
+    ));
     Ok(())
 }
 

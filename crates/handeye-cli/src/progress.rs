@@ -1,5 +1,6 @@
-//! A spinner on stderr for work that takes over a second, and only when stderr is a terminal, so
-//! that pipes, files and other programs see nothing of it.
+//! What the command says on stderr: its lines, with control characters escaped, and a spinner for
+//! work that takes over a second, only when stderr is a terminal, so that pipes, files and other
+//! programs see nothing of it.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -31,4 +32,10 @@ pub fn with_spinner<T>(label: &str, work: impl FnOnce() -> T) -> T {
     let _ = done.send(());
     let _ = shown.join();
     out
+}
+
+/// Prints a line on stderr with the control characters of anything it quotes from the input
+/// escaped, so that a file name or a cell can't drive the terminal.
+pub(crate) fn say(message: std::fmt::Arguments<'_>) {
+    eprintln!("{}", handeye_io::printable(&message.to_string()));
 }

@@ -77,8 +77,15 @@ const VISION: &[(&str, u32)] = &[
     ("pipeline", 4),
 ];
 
-/// `handeye-cli`: the options and the spinner, then the commands over them.
-const CLI: &[(&str, u32)] = &[("args", 0), ("progress", 0), ("commands", 1), ("pictures", 2)];
+/// `handeye-cli`: the options, the spinner and stderr, and the output files, then the commands over
+/// them.
+const CLI: &[(&str, u32)] = &[
+    ("args", 0),
+    ("progress", 0),
+    ("files", 0),
+    ("commands", 1),
+    ("pictures", 2),
+];
 
 /// `handeye-py`: the exceptions and the array conversions, then the drop-ins, the options and the
 /// results, the pictures, and the toolkit over them all.

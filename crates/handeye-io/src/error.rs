@@ -250,7 +250,10 @@ impl InputError {
             Reason::DuplicateId { column, id } => format!("{column} '{id}' appears more than once"),
             Reason::UnmatchedId { column, id, other_file } => format!("{column} '{id}' has no row in {other_file}"),
             Reason::TooFewStations { got, need } => {
-                format!("only {got} stations; at least {need} are needed (two motions with non-parallel rotation axes)")
+                format!(
+                    "only {got} station{}; at least {need} are needed (two motions with non-parallel rotation axes)",
+                    if *got == 1 { "" } else { "s" }
+                )
             }
             Reason::Calibration(e) => e.to_string(),
         }

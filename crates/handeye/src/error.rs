@@ -30,7 +30,10 @@ pub enum HandEyeError {
         defect: RotationDefect,
     },
     /// Fewer stations than any method needs.
-    #[error("{got} stations given; at least {need} are needed (two motions with non-parallel rotation axes)")]
+    #[error(
+        "{got} station{} given; at least {need} are needed (two motions with non-parallel rotation axes)",
+        if *got == 1 { "" } else { "s" }
+    )]
     TooFewStations {
         /// Stations given.
         got: usize,

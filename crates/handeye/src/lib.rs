@@ -82,7 +82,9 @@ pub use methods::{Method, UnknownMethod};
 pub use one_equation::Solvability;
 pub use refine::{FitStatus, LmOptions, NoiseModel, NoiseSpec, Refinement, Uncertainty};
 pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
-pub use simulate::{OUTLIER_MAX_DEG, OUTLIER_MAX_MM, Simulation, SimulationConfig, SimulationError, simulate};
+pub use simulate::{
+    MAX_SIMULATED_STATIONS, OUTLIER_MAX_DEG, OUTLIER_MAX_MM, Simulation, SimulationConfig, SimulationError, simulate,
+};
 pub use solver::{LinearSystem, MethodNote, SolverError};
 pub use station::{Frame, PoseSide, Setup, Station, UnknownSetup};
 pub use transform::{QUATERNION_NORM_TOLERANCE, QuaternionNormError, Transform};

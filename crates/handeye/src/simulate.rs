@@ -36,7 +36,14 @@ pub enum SimulationError {
     /// No stations asked for.
     #[error("invalid simulation: at least one station is needed")]
     NoStations,
+    /// More stations than [`MAX_SIMULATED_STATIONS`].
+    #[error("invalid simulation: {0} stations asked for; at most {MAX_SIMULATED_STATIONS} are simulated")]
+    TooManyStations(usize),
 }
+
+/// The most stations `simulate` makes: a million stations is a 200 MB file, far beyond any
+/// recording, and a count beyond it is a slip (or an attempt to exhaust memory).
+pub const MAX_SIMULATED_STATIONS: usize = 1_000_000;
 
 /// What to simulate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -151,6 +158,9 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, SimulationError
     }
     if config.stations == 0 {
         return Err(SimulationError::NoStations);
+    }
+    if config.stations > MAX_SIMULATED_STATIONS {
+        return Err(SimulationError::TooManyStations(config.stations));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let mounting = random_mounting(&mut rng);

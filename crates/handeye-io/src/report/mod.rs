@@ -13,6 +13,6 @@ mod units;
 
 pub use html::{Figure, html_page};
 pub use model::*;
-pub use ros::{Frames, ros2, urdf, urdf_rpy};
-pub use text::{check_text, comparison_text, solve_text};
+pub use ros::{FrameNameError, Frames, frame_name, ros2, urdf, urdf_rpy};
+pub use text::{check_text, comparison_text, printable, solve_text};
 pub use units::{Numbering, by_row};

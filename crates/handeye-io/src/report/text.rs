@@ -4,7 +4,26 @@ use super::model::{
     CameraReport, CameraSource, CheckReport, Comparison, ImageReport, Outcome, Report, TransformReport,
 };
 use handeye::{Setup, Verdict};
+use std::borrow::Cow;
 use std::fmt::Write;
+
+/// `text` safe to print on a terminal: control characters other than newline and tab (an escape
+/// sequence in a file name or a cell, say) as `\u{..}` escapes, so that a message can't move the
+/// cursor, recolour or retitle the user's terminal.
+pub fn printable(text: &str) -> Cow<'_, str> {
+    if !text.chars().any(|c| c.is_control() && c != '\n' && c != '\t') {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if c.is_control() && c != '\n' && c != '\t' {
+            let _ = write!(out, "\\u{{{:x}}}", c as u32);
+        } else {
+            out.push(c);
+        }
+    }
+    Cow::Owned(out)
+}
 
 /// What X and the second constant map, in words.
 fn describe(setup: Setup) -> (&'static str, &'static str) {
