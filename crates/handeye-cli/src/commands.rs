@@ -35,8 +35,8 @@ impl From<anyhow::Error> for Failure {
 
 impl From<InputError> for Failure {
     fn from(e: InputError) -> Self {
-        let status = match e.reason {
-            Reason::Calibration(HandEyeError::Undetermined(_)) => EXIT_NOT_UNIQUE,
+        let status = match &e.reason {
+            Reason::Calibration(c) if matches!(**c, HandEyeError::Undetermined(_)) => EXIT_NOT_UNIQUE,
             _ => EXIT_FAILURE,
         };
         Failure {

@@ -264,7 +264,7 @@ fn bad_json_names_file_and_line() {
         (
             "word.json",
             format!("[\n{},\n{}\n]", station("0"), station("\"x\"")),
-            ":3: column robot_tx: 'x' is not a number",
+            ":3: station 2: column robot_tx: 'x' is not a number",
         ),
         (
             "nan.json",

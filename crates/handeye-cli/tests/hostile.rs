@@ -195,3 +195,140 @@ fn one_station_is_one_station() {
     assert!(err.contains("only 1 station;"), "{err}");
     assert!(!err.contains("1 stations"), "{err}");
 }
+
+const HEADER: &str = "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,\
+                      sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";
+const GOOD: &str = "0,0,0,1,0,0,0,0,0,0,1,0,0,0";
+const BAD: &str = "0,0,0,1,0,0,0,0,0,x,1,0,0,0";
+
+/// Writes `text` to `name` in `dir` and returns the error `solve` gives on it.
+fn solve_error(dir: &TempDir, name: &str, text: &[u8]) -> String {
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).unwrap();
+    let (code, err) = stderr_of(&["solve", path.to_str().unwrap()]);
+    assert_ne!(code, 0, "{name}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+/// CRLF files reported one line too early, and a comment or blank line before a bad row shifted
+/// its number.
+#[test]
+fn lines_are_counted_as_an_editor_counts_them() {
+    let dir = TempDir::new().unwrap();
+    let cases = [
+        ("crlf.csv", format!("{HEADER}\r\n{GOOD}\r\n{GOOD}\r\n{BAD}\r\n"), 4),
+        ("comment.csv", format!("{HEADER}\n{GOOD}\n# note\n\n{GOOD}\n{BAD}\n"), 6),
+        ("leading.csv", format!("# top\n\n{HEADER}\n{GOOD}\n\n\n# x\n{BAD}\n"), 8),
+        (
+            "crlf-comments.csv",
+            format!("# a\r\n{HEADER}\r\n# b\r\n\r\n{GOOD}\r\n{BAD}\r\n"),
+            6,
+        ),
+    ];
+    for (name, text, line) in cases {
+        let err = solve_error(&dir, name, text.as_bytes());
+        assert!(
+            err.contains(&format!("{name}:{line}: column sensor_tz")),
+            "{name}: {err}"
+        );
+    }
+}
+
+fn json_station(tz: &str) -> String {
+    format!(
+        "{{\"robot_tx\": 0, \"robot_ty\": 0, \"robot_tz\": 0, \"robot_qw\": 1, \"robot_qx\": 0, \"robot_qy\": 0, \
+         \"robot_qz\": 0, \"sensor_tx\": 0, \"sensor_ty\": 0, \"sensor_tz\": {tz}, \"sensor_qw\": 1, \
+         \"sensor_qx\": 0, \"sensor_qy\": 0, \"sensor_qz\": 0}}"
+    )
+}
+
+/// JSON errors in a compact file gave no station index; a BOM made JSON unreadable while CSV took
+/// it; duplicate keys in JSON or YAML were silently last-wins.
+#[test]
+fn json_and_yaml_errors_name_the_station_and_duplicates() {
+    let dir = TempDir::new().unwrap();
+    let compact = format!(
+        "[{},{},{}]",
+        json_station("0"),
+        json_station("0"),
+        json_station("\"x\"")
+    );
+    let err = solve_error(&dir, "compact.json", compact.as_bytes());
+    assert!(err.contains("compact.json:1: station 3: column sensor_tz"), "{err}");
+
+    let two = format!("\u{feff}[{},\n{}]", json_station("0"), json_station("0"));
+    let err = solve_error(&dir, "bom.json", two.as_bytes());
+    assert!(err.contains("only 2 stations"), "the BOM was not taken: {err}");
+    let err = solve_error(
+        &dir,
+        "bom.csv",
+        format!("\u{feff}{HEADER}\n{GOOD}\n{GOOD}\n").as_bytes(),
+    );
+    assert!(err.contains("only 2 stations"), "{err}");
+
+    let twice = format!(
+        "[{},\n{}]",
+        json_station("0"),
+        json_station("0").replace("\"robot_ty\": 0,", "\"robot_ty\": 0,\n\"robot_tx\": 5,")
+    );
+    let err = solve_error(&dir, "dup.json", twice.as_bytes());
+    assert!(
+        err.contains("dup.json:3: station 2: key 'robot_tx' appears twice"),
+        "{err}"
+    );
+
+    let yaml = "- robot_tx: 0\n  robot_ty: 0\n- robot_tx: 1\n  robot_ty: 2\n  robot_tx: 5\n";
+    let err = solve_error(&dir, "dup.yaml", yaml.as_bytes());
+    assert!(
+        err.contains("dup.yaml:5: station 2: key 'robot_tx' appears twice"),
+        "{err}"
+    );
+}
+
+/// Tab- or semicolon-separated files got "missing column" with no hint about the separator.
+#[test]
+fn a_wrong_separator_is_named() {
+    let dir = TempDir::new().unwrap();
+    for (name, sep, word) in [("semi.csv", ";", "semicolons"), ("tab.csv", "\t", "tabs")] {
+        let text = format!("{}\n{}\n", HEADER.replace(',', sep), GOOD.replace(',', sep));
+        let err = solve_error(&dir, name, text.as_bytes());
+        assert!(err.contains("missing column") && err.contains(word), "{err}");
+    }
+}
+
+/// `handeye solve /dev/zero` read without limit (7 GB in 20 s). Devices, FIFOs, folders and files
+/// over the size limit are refused before they are read.
+#[cfg(unix)]
+#[test]
+fn only_regular_files_of_bounded_size_are_read() {
+    let dir = TempDir::new().unwrap();
+    for path in ["/dev/zero", "/dev/null"] {
+        let (code, err) = stderr_of(&["solve", path]);
+        assert_eq!(code, 1, "{path}: {err}");
+        assert!(err.contains("not a regular file"), "{path}: {err}");
+    }
+    let fifo = dir.path().join("pipe.csv");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    let (code, err) = stderr_of(&["solve", fifo.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("not a regular file"), "{err}");
+    let (code, err) = stderr_of(&["solve", dir.path().to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("a folder"), "{err}");
+    // A sparse file takes no room on disk.
+    let big = dir.path().join("big.csv");
+    std::fs::File::create(&big).unwrap().set_len(513 << 20).unwrap();
+    let (code, err) = stderr_of(&["solve", big.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("larger than 512 MiB"), "{err}");
+    let (code, err) = stderr_of(&[
+        "solve",
+        "--sensor-file",
+        big.to_str().unwrap(),
+        moveit().to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("larger than 512 MiB"), "{err}");
+}

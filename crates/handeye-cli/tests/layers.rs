@@ -45,6 +45,7 @@ const IO: &[(&str, u32)] = &[
     ("error", 0),
     ("layout", 1),
     ("read::station_file", 2),
+    ("read::strict", 2),
     ("read::table", 3),
     ("read::document", 3),
     ("read::source", 4),

@@ -13,6 +13,9 @@ pub struct InputError {
     pub line: Option<usize>,
     /// The pose the problem is in, when it is in one.
     pub side: Option<PoseSide>,
+    /// The 0-based station of a JSON or YAML list the problem is in, when it is in one (a compact
+    /// file holds every station on one line).
+    pub station: Option<u32>,
     /// What is wrong.
     pub reason: Reason,
 }
@@ -100,6 +103,11 @@ pub enum Reason {
         /// The value as written.
         value: String,
     },
+    /// A key given twice in one object: JSON and YAML readers would keep the last silently.
+    DuplicateKey {
+        /// The key.
+        key: String,
+    },
     /// A key the layout needs is missing from a station.
     MissingKey {
         /// The key.
@@ -156,8 +164,8 @@ pub enum Reason {
         column: String,
         /// The id.
         id: String,
-        /// The other file.
-        other_file: String,
+        /// The other file (boxed, to keep every reader's error within clippy's size for errors).
+        other_file: Box<str>,
     },
     /// Fewer stations than any method needs.
     TooFewStations {
@@ -166,8 +174,9 @@ pub enum Reason {
         /// Stations needed.
         need: usize,
     },
-    /// The calibration refused the stations.
-    Calibration(HandEyeError),
+    /// The calibration refused the stations (boxed: it is the largest reason by far, and every
+    /// reader's error carries a reason).
+    Calibration(Box<HandEyeError>),
 }
 
 /// A problem in one pose of a station: which pose, and what is wrong.
@@ -186,6 +195,7 @@ impl InputError {
             file: file.into(),
             line,
             side: None,
+            station: None,
             reason,
         }
     }
@@ -196,12 +206,21 @@ impl InputError {
             file: file.into(),
             line,
             side: Some(pose.side),
+            station: None,
             reason: pose.reason,
         }
     }
 
-    /// What is wrong, in words (without the file and line).
+    /// What is wrong, in words (without the file and line), after the station it is in if it is in
+    /// one of a list.
     pub fn message(&self) -> String {
+        match self.station {
+            Some(k) => format!("station {}: {}", k + 1, self.reason_message()),
+            None => self.reason_message(),
+        }
+    }
+
+    fn reason_message(&self) -> String {
         let side = self.side.map_or("", PoseSide::name);
         match &self.reason {
             Reason::CannotRead { error } => format!("cannot read: {error}"),
@@ -209,7 +228,11 @@ impl InputError {
             Reason::Header { error } => format!("cannot read the header: {error}"),
             Reason::Row { error } => format!("cannot read the row: {error}"),
             Reason::MissingColumn { column, header } => {
-                format!("missing column '{column}' (the header has: {})", header.join(", "))
+                format!(
+                    "missing column '{column}' (the header has: {}){}",
+                    header.join(", "),
+                    separator_hint(header)
+                )
             }
             Reason::DuplicateColumn { column } => format!("column '{column}' appears more than once"),
             Reason::FieldCount { fields, header } => {
@@ -221,6 +244,7 @@ impl InputError {
             Reason::KeyNotFinite { key, value } => format!("key {key}: {value} is not a finite number"),
             Reason::KeyNotANumber { key, value } => format!("key {key}: {value} is not a number"),
             Reason::MissingKey { key } => format!("missing key '{key}'"),
+            Reason::DuplicateKey { key } => format!("key '{key}' appears twice in one object; give it once"),
             Reason::NotAStationList { document, error } => {
                 let error = error.as_ref().map_or(String::new(), |e| format!(": {e}"));
                 match document {
@@ -258,6 +282,19 @@ impl InputError {
             Reason::Calibration(e) => e.to_string(),
         }
     }
+}
+
+/// A hint when a header read as one column looks split by another separator than the comma.
+fn separator_hint(header: &[String]) -> String {
+    let [only] = header else {
+        return String::new();
+    };
+    [(';', "semicolons"), ('\t', "tabs"), ('|', "bars")]
+        .iter()
+        .find(|(c, _)| only.contains(*c))
+        .map_or(String::new(), |(_, name)| {
+            format!("; the header looks separated by {name}, and station files are comma-separated")
+        })
 }
 
 const YAML_SHAPE: &str = "expected a list of mappings with keys robot_tx … sensor_qz, or stations: holding one";

@@ -28,7 +28,7 @@ pub use error::{Document, InputError, PoseError, Reason};
 pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RotationSpec, UnknownRotationLayout};
 pub use read::{
     IMAGE_COLUMN, ImageStationFile, Join, StationFile, StationSource, parse_csv, parse_image_csv, parse_json,
-    parse_yaml, read_image_stations, read_joined, read_stations,
+    parse_yaml, read_image_stations, read_input_text, read_joined, read_stations,
 };
 pub use report::{
     CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornersReport, DiagnosticsReport, Distance,

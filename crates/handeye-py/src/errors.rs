@@ -51,7 +51,9 @@ pub(crate) fn bad_array(what: impl std::fmt::Display) -> PyErr {
 
 /// A file's error, with its file and line.
 pub(crate) fn from_file(e: FileError) -> PyErr {
-    if let Reason::Calibration(CoreError::Undetermined(_)) = &e.reason {
+    if let Reason::Calibration(c) = &e.reason
+        && matches!(**c, CoreError::Undetermined(_))
+    {
         return DegenerateMotionError::new_err(e.to_string());
     }
     let (file, line) = (e.file.clone(), e.line);

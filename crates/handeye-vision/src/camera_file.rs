@@ -79,7 +79,7 @@ fn bad(key: &'static str, problem: ValueProblem) -> CameraFileError {
 
 /// Reads a camera file in any of the three formats.
 pub fn read_camera(path: &Path) -> Result<Camera, CameraFileError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CameraFileError::Read(e.to_string()))?;
+    let text = handeye_io::read_input_text(path).map_err(|e| CameraFileError::Read(e.message()))?;
     parse_camera(&text)
 }
 

@@ -1,7 +1,8 @@
 //! JSON and YAML station files: a list of objects keyed like the CSV columns, or that list under
 //! `stations`. A station's line is where its object starts.
 
-use super::station_file::{StationFile, finite};
+use super::station_file::{LineIndex, StationFile, finite};
+use super::strict;
 use crate::error::{Document, InputError, Reason};
 use crate::layout::Layout;
 use handeye::{PoseSide, Station};
@@ -48,9 +49,18 @@ fn station_from_object(
     layout.station(&values).map_err(|pose| (pose.side, pose.reason))
 }
 
-fn located(file: &str, line: usize, (side, reason): (PoseSide, Reason)) -> InputError {
+fn located(file: &str, line: usize, station: usize, (side, reason): (PoseSide, Reason)) -> InputError {
     InputError {
         side: Some(side),
+        station: u32::try_from(station).ok(),
+        ..InputError::new(file, Some(line), reason)
+    }
+}
+
+/// A problem of one station of a list, at its line.
+fn in_station(file: &str, line: usize, station: usize, reason: Reason) -> InputError {
+    InputError {
+        station: u32::try_from(station).ok(),
         ..InputError::new(file, Some(line), reason)
     }
 }
@@ -69,16 +79,6 @@ pub fn parse_yaml(file: &str, text: &str, layout: &Layout) -> Result<StationFile
             },
         )
     };
-    let doc: serde_json::Value =
-        yaml_serde::from_str(text).map_err(|e| not_a_list(e.location().map(|l| l.line()), Some(e.to_string())))?;
-    let items = match doc {
-        serde_json::Value::Array(a) => a,
-        serde_json::Value::Object(mut o) => match o.remove("stations") {
-            Some(serde_json::Value::Array(a)) => a,
-            _ => return Err(not_a_list(Some(1), None)),
-        },
-        _ => return Err(not_a_list(Some(1), None)),
-    };
     // Items of the station list are the `- ` lines at the shallowest indentation any `- ` line has.
     let dashes: Vec<(usize, usize)> = text
         .lines()
@@ -88,19 +88,39 @@ pub fn parse_yaml(file: &str, text: &str, layout: &Layout) -> Result<StationFile
         .collect();
     let indent = dashes.iter().map(|d| d.1).min().unwrap_or(0);
     let item_lines: Vec<usize> = dashes.iter().filter(|d| d.1 == indent).map(|d| d.0).collect();
+    let doc = strict::yaml(text).map_err(|(e, duplicate)| match duplicate {
+        Some(key) => {
+            let (line, station) = second_mention(text, &key, &item_lines);
+            InputError {
+                station: station.and_then(|k| u32::try_from(k).ok()),
+                ..InputError::new(file, line, Reason::DuplicateKey { key })
+            }
+        }
+        None => not_a_list(e.location().map(|l| l.line()), Some(e.to_string())),
+    })?;
+
+    let items = match doc {
+        serde_json::Value::Array(a) => a,
+        serde_json::Value::Object(mut o) => match o.remove("stations") {
+            Some(serde_json::Value::Array(a)) => a,
+            _ => return Err(not_a_list(Some(1), None)),
+        },
+        _ => return Err(not_a_list(Some(1), None)),
+    };
     let mut out = StationFile::empty(file, 1);
     for (i, item) in items.iter().enumerate() {
         let line = item_lines.get(i).copied().unwrap_or(out.last_line);
         let object = item.as_object().ok_or_else(|| {
-            InputError::new(
+            in_station(
                 file,
-                Some(line),
+                line,
+                i,
                 Reason::StationNotAnObject {
                     document: Document::Yaml,
                 },
             )
         })?;
-        let station = station_from_object(object, layout, &columns).map_err(|e| located(file, line, e))?;
+        let station = station_from_object(object, layout, &columns).map_err(|e| located(file, line, i, e))?;
         out.stations.push(station);
         out.lines.push(line);
         out.last_line = line;
@@ -108,13 +128,39 @@ pub fn parse_yaml(file: &str, text: &str, layout: &Layout) -> Result<StationFile
     Ok(out)
 }
 
+/// The line where `key` is written a second time within one item of a YAML list, and that item's
+/// index (the parser places the error at the document, not at the key).
+fn second_mention(text: &str, key: &str, item_lines: &[usize]) -> (Option<usize>, Option<usize>) {
+    // The item of the latest mention (None: before the first item).
+    let mut seen: Option<Option<usize>> = None;
+    for (i, l) in text.lines().enumerate() {
+        let line = i + 1;
+        let item = item_lines.partition_point(|&s| s <= line).checked_sub(1);
+        let written = l.trim_start().trim_start_matches("- ").trim_start();
+        let named = [key.to_string(), format!("\"{key}\""), format!("'{key}'")]
+            .iter()
+            .any(|k| {
+                written
+                    .strip_prefix(k.as_str())
+                    .is_some_and(|rest| rest.trim_start().starts_with(':'))
+            });
+        if !named {
+            continue;
+        }
+        if seen == Some(item) {
+            return (Some(line), item);
+        }
+        seen = Some(item);
+    }
+    (None, None)
+}
+
 /// Parses JSON text: an array of objects with the layout's columns as keys, or `{"stations": [...]}`.
 pub fn parse_json(file: &str, text: &str, layout: &Layout) -> Result<StationFile, InputError> {
     let columns = layout.columns();
-    let line_of = |raw: &RawValue| {
-        let offset = (raw.get().as_ptr() as usize).saturating_sub(text.as_ptr() as usize);
-        text[..offset.min(text.len())].matches('\n').count() + 1
-    };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let lines = LineIndex::new(text);
+    let line_of = |raw: &RawValue| lines.line((raw.get().as_ptr() as usize).saturating_sub(text.as_ptr() as usize));
     #[derive(serde::Deserialize)]
     struct Wrapped<'a> {
         #[serde(borrow)]
@@ -137,18 +183,33 @@ pub fn parse_json(file: &str, text: &str, layout: &Layout) -> Result<StationFile
         serde_json::from_str(text).map_err(shape_error)?
     };
     let mut out = StationFile::empty(file, 1);
-    for raw in items {
+    for (i, raw) in items.into_iter().enumerate() {
         let line = line_of(raw);
-        let object: serde_json::Map<String, serde_json::Value> = serde_json::from_str(raw.get()).map_err(|_| {
-            InputError::new(
+        let not_an_object = || {
+            in_station(
                 file,
-                Some(line),
+                line,
+                i,
                 Reason::StationNotAnObject {
                     document: Document::Json,
                 },
             )
-        })?;
-        let station = station_from_object(&object, layout, &columns).map_err(|e| located(file, line, e))?;
+        };
+        let object = match strict::json(raw.get()) {
+            Ok(serde_json::Value::Object(o)) => o,
+            Ok(_) => return Err(not_an_object()),
+            // The error's line counts from the station's first line.
+            Err((e, Some(key))) => {
+                return Err(in_station(
+                    file,
+                    line + e.line().max(1) - 1,
+                    i,
+                    Reason::DuplicateKey { key },
+                ));
+            }
+            Err(_) => return Err(not_an_object()),
+        };
+        let station = station_from_object(&object, layout, &columns).map_err(|e| located(file, line, i, e))?;
         out.stations.push(station);
         out.lines.push(line);
         out.last_line = line;

@@ -37,13 +37,14 @@ impl StationFile {
                     file: self.file.clone(),
                     line: self.lines.get(station).copied(),
                     side: Some(side),
-                    reason: Reason::Calibration(error),
+                    station: None,
+                    reason: Reason::Calibration(Box::new(error)),
                 }
             }
             HandEyeError::TooFewStations { got, need } => {
                 InputError::new(&self.file, Some(self.last_line), Reason::TooFewStations { got, need })
             }
-            other => InputError::new(&self.file, None, Reason::Calibration(other)),
+            other => InputError::new(&self.file, None, Reason::Calibration(Box::new(other))),
         }
     }
 }
@@ -58,12 +59,90 @@ pub enum Join {
     Column(String),
 }
 
-/// The text of a file, or the error that says why not.
+/// The largest station file read, bytes: a million stations as CSV take about 200 MB, and beyond
+/// this a file is a mistake (or `/dev/zero`-like) rather than a recording.
+pub(crate) const MAX_INPUT_BYTES: u64 = 512 * 1024 * 1024;
+
+/// The text of a file, or the error that says why not: only regular files (not devices, FIFOs or
+/// folders, which may never end) of at most [`MAX_INPUT_BYTES`], in UTF-8, a byte order mark
+/// dropped.
 pub(super) fn read_text(path: &Path) -> Result<(String, String), InputError> {
     let file = path.display().to_string();
-    match std::fs::read_to_string(path) {
-        Ok(text) => Ok((file, text)),
-        Err(e) => Err(InputError::new(file, None, Reason::CannotRead { error: e.to_string() })),
+    let cannot = |error: String| InputError::new(&file, None, Reason::CannotRead { error });
+    let meta = std::fs::metadata(path).map_err(|e| cannot(e.to_string()))?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a folder"
+        } else {
+            "not a regular file (a device, FIFO or socket)"
+        };
+        return Err(cannot(format!("{what}; name a station file")));
+    }
+    let too_big = || {
+        cannot(format!(
+            "larger than {} MiB, the most a station file may be",
+            MAX_INPUT_BYTES >> 20
+        ))
+    };
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(too_big());
+    }
+    // Read through a limit as well: the file may grow after its size was read.
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)
+        .and_then(|f| std::io::Read::read_to_end(&mut std::io::Read::take(f, MAX_INPUT_BYTES + 1), &mut bytes))
+        .map_err(|e| cannot(e.to_string()))?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(too_big());
+    }
+    let mut text = String::from_utf8(bytes).map_err(|e| {
+        let line = e.as_bytes()[..e.utf8_error().valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1;
+        InputError::new(
+            &file,
+            Some(line),
+            Reason::CannotRead {
+                error: "not UTF-8 text".into(),
+            },
+        )
+    })?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok((file, text))
+}
+
+/// The text of an input file (a station file, a camera file): only a regular file of at most
+/// 512 MiB, in UTF-8, without its byte order mark.
+pub fn read_input_text(path: &Path) -> Result<String, InputError> {
+    read_text(path).map(|(_, text)| text)
+}
+
+/// The 1-based line of a byte offset of a text, in logarithmic time: line numbers of many stations
+/// in a long file cost no more than reading it.
+pub(super) struct LineIndex {
+    /// The offset of each line's first byte.
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    pub(super) fn new(text: &str) -> Self {
+        let mut starts = vec![0];
+        starts.extend(
+            text.bytes()
+                .enumerate()
+                .filter(|(_, b)| *b == b'\n')
+                .map(|(i, _)| i + 1),
+        );
+        Self { starts }
+    }
+
+    /// The line holding byte `offset` (a `\r\n` ends a line as `\n` does).
+    pub(super) fn line(&self, offset: usize) -> usize {
+        self.starts.partition_point(|&s| s <= offset)
     }
 }
 

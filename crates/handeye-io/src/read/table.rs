@@ -22,20 +22,33 @@ impl Table {
     }
 
     /// Reads CSV text: a header naming the columns, then rows of as many fields. Lines starting
-    /// with `#` are comments.
+    /// with `#` are comments; they and blank lines are skipped.
     fn read(file: &str, text: &str) -> Result<Table, InputError> {
         let err = |line: Option<usize>, reason| InputError::new(file, line, reason);
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        // The rows are picked out here, each with its line, and only they reach the CSV reader: its
+        // own line and byte counts skip comment lines and count `\r\n` apart, and were wrong after
+        // either. So each data line is one record, and a record's index gives its line.
+        let mut data = String::with_capacity(text.len());
+        let mut line_of_record = Vec::new();
+        for (i, line) in text.lines().enumerate() {
+            let trimmed = line.trim_start();
+            if trimmed.is_empty() || trimmed.starts_with('#') {
+                continue;
+            }
+            data.push_str(line);
+            data.push('\n');
+            line_of_record.push(i + 1);
+        }
+        let Some(&header_line) = line_of_record.first() else {
+            return Err(err(Some(1), Reason::EmptyFile));
+        };
+        let line_at = |record: u64| line_of_record.get(record as usize).copied();
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(true)
             .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .from_reader(text.as_bytes());
-        // The header is the first line that is neither blank nor a comment; the reader skips those too.
-        let header_line = text
-            .lines()
-            .position(|l| !l.trim().is_empty() && !l.starts_with('#'))
-            .map_or(1, |i| i + 1);
+            .from_reader(data.as_bytes());
         let headers = reader
             .headers()
             .map_err(|e| err(Some(header_line), Reason::Header { error: e.to_string() }))?
@@ -44,17 +57,19 @@ impl Table {
             return Err(err(Some(header_line), Reason::EmptyFile));
         }
         let mut rows = Vec::new();
-        let mut last = header_line;
-        for record in reader.records() {
-            let record = record.map_err(|e| {
-                err(
-                    e.position().map(|p| p.line() as usize),
-                    Reason::Row { error: e.to_string() },
-                )
-            })?;
-            let line = record.position().map_or(last + 1, |p| p.line() as usize);
-            rows.push((line, record.iter().map(str::to_string).collect()));
-            last = line;
+        for (k, record) in reader.records().enumerate() {
+            // Record 0 is the header.
+            let line = line_at(k as u64 + 1);
+            let record = record.map_err(|e| err(line, Reason::Row { error: e.to_string() }))?;
+            if record.iter().any(|f| f.contains('\n')) {
+                return Err(err(
+                    line,
+                    Reason::Row {
+                        error: "a quoted field runs over more than one line".into(),
+                    },
+                ));
+            }
+            rows.push((line.unwrap_or(header_line), record.iter().map(str::to_string).collect()));
         }
         Ok(Table {
             file: file.to_string(),
@@ -204,7 +219,7 @@ pub fn read_joined(robot: &Path, sensor: &Path, layout: &Layout, join: &Join) ->
                     Reason::UnmatchedId {
                         column: name.clone(),
                         id: id.to_string(),
-                        other_file: other.file.clone(),
+                        other_file: other.file.as_str().into(),
                     },
                 )
             };

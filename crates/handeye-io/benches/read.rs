@@ -1,0 +1,61 @@
+//! Reading station files: the same 10,000 simulated stations as CSV, as indented JSON (one key a
+//! line, the layout that made line numbering quadratic: 12.7 s before, against 0.10 s for CSV) and
+//! as YAML.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use handeye::{SimulationConfig, simulate};
+use handeye_io::{Layout, parse_csv, parse_json, parse_yaml, stations_csv};
+use std::hint::black_box;
+
+/// The CSV's rows as a list of objects keyed by its header, in JSON and in YAML.
+fn documents(csv: &str) -> (String, String) {
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let mut json = String::from("[\n");
+    let mut yaml = String::new();
+    for (k, row) in rows.iter().enumerate() {
+        json.push_str("  {\n");
+        for (i, (key, value)) in header.iter().zip(row).enumerate() {
+            let comma = if i + 1 < header.len() { "," } else { "" };
+            json.push_str(&format!("    \"{key}\": {value}{comma}\n"));
+            yaml.push_str(&format!("{} {key}: {value}\n", if i == 0 { "-" } else { " " }));
+        }
+        json.push_str(if k + 1 < rows.len() { "  },\n" } else { "  }\n" });
+    }
+    json.push_str("]\n");
+    (json, yaml)
+}
+
+fn read(c: &mut Criterion) {
+    let sim = simulate(&SimulationConfig {
+        stations: 10_000,
+        sensor_rot_noise_deg: 0.1,
+        sensor_trans_noise_mm: 1.0,
+        seed: 42,
+        ..Default::default()
+    })
+    .expect("valid simulation");
+    let csv = stations_csv(&sim.stations);
+    let (json, yaml) = documents(&csv);
+    let layout = Layout::CORE;
+    for (name, text) in [("csv", &csv), ("json", &json), ("yaml", &yaml)] {
+        let parsed = match name {
+            "csv" => parse_csv("bench", text, &layout),
+            "json" => parse_json("bench", text, &layout),
+            _ => parse_yaml("bench", text, &layout),
+        };
+        assert_eq!(parsed.map(|f| f.stations.len()).ok(), Some(10_000), "{name}");
+    }
+    let mut group = c.benchmark_group("read_10000_stations");
+    group.sample_size(10);
+    group.bench_function("csv", |b| b.iter(|| parse_csv("bench", black_box(&csv), &layout)));
+    group.bench_function("json_indented", |b| {
+        b.iter(|| parse_json("bench", black_box(&json), &layout))
+    });
+    group.bench_function("yaml", |b| b.iter(|| parse_yaml("bench", black_box(&yaml), &layout)));
+    group.finish();
+}
+
+criterion_group!(benches, read);
+criterion_main!(benches);
