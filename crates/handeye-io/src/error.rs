@@ -137,6 +137,12 @@ pub enum Reason {
         /// What is wrong with it.
         defect: RotationDefect,
     },
+    /// A rotation-vector or Euler angle beyond [`MAX_ANGLE_RAD`](crate::MAX_ANGLE_RAD): no pose
+    /// is written so, and its sine and cosine are noise (or, for a vector, NaN).
+    AngleOutOfRange {
+        /// The angle, radians.
+        radians: f64,
+    },
     /// A 4×4 matrix whose bottom row is not 0 0 0 1.
     BottomRow {
         /// The row as given.
@@ -263,6 +269,10 @@ impl InputError {
             Reason::NotARotation { defect } => {
                 format!("{side} rotation columns are not a rotation matrix: {defect}")
             }
+            Reason::AngleOutOfRange { radians } => format!(
+                "{side} rotation angle {radians:.3e} rad is beyond ±{} rad (wrong columns, or an exponent slip?)",
+                crate::MAX_ANGLE_RAD
+            ),
             Reason::BottomRow { row } => format!("{side} matrix bottom row is {row:?}, not [0, 0, 0, 1]"),
             Reason::RowCounts {
                 sensor_rows,

@@ -99,7 +99,19 @@ impl RobotFormat {
                 error,
             })
         };
+        let radians = |k: usize| {
+            if self == RobotFormat::Ur {
+                v[k]
+            } else {
+                v[k].to_radians()
+            }
+        };
         match self {
+            RobotFormat::Ur | RobotFormat::Kuka | RobotFormat::Fanuc
+                if let Some(radians) = (3..6).map(radians).find(|a| a.abs() > MAX_ANGLE_RAD) =>
+            {
+                Err(Reason::AngleOutOfRange { radians })
+            }
             RobotFormat::Quaternion => quaternion(m, [v[3], v[4], v[5], v[6]]),
             RobotFormat::Ur => Ok(Transform::new(
                 *Rotation3::new(Vector3::new(v[3], v[4], v[5])).matrix(),
@@ -194,6 +206,9 @@ impl fmt::Display for UnknownRotationLayout {
 
 impl std::error::Error for UnknownRotationLayout {}
 
+/// The largest rotation-vector or Euler angle read, radians (about 1,600 turns).
+pub const MAX_ANGLE_RAD: f64 = 1e4;
+
 /// A pose in generic columns: translation `_tx _ty _tz` (except for 4×4 matrices) and a rotation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct PoseSpec {
@@ -255,6 +270,11 @@ impl PoseSpec {
                     columns: self.columns(side).split_off(3),
                     error,
                 })
+            }
+            RotationSpec::RotationVector | RotationSpec::Euler { .. }
+                if let Some(radians) = (3..6).map(|k| angle(v[k])).find(|a| a.abs() > MAX_ANGLE_RAD) =>
+            {
+                Err(Reason::AngleOutOfRange { radians })
             }
             RotationSpec::RotationVector => {
                 let r = Vector3::new(angle(v[3]), angle(v[4]), angle(v[5]));
@@ -537,5 +557,43 @@ mod tests {
             panic!("{err:?}")
         };
         assert_eq!(columns, ["sensor_qw", "sensor_qx", "sensor_qy", "sensor_qz"]);
+    }
+
+    /// Found by fuzzing: a rotation vector of 1.8e280 rad (UR's, or generic in degrees) gave a NaN
+    /// rotation matrix. Angles beyond ±10,000 rad are refused, for every convention with angles.
+    #[test]
+    fn absurd_angles_are_refused() {
+        let mut v = [0.1, 0.2, 0.3, 0.0, 0.0, 0.0];
+        v[5] = 1.8e280;
+        for format in [RobotFormat::Ur, RobotFormat::Kuka, RobotFormat::Fanuc] {
+            assert!(
+                matches!(format.pose(&v), Err(Reason::AngleOutOfRange { .. })),
+                "{format:?}"
+            );
+        }
+        for rotation in [
+            RotationSpec::RotationVector,
+            RotationSpec::Euler {
+                axes: [2, 1, 0],
+                intrinsic: true,
+            },
+        ] {
+            for degrees in [false, true] {
+                let spec = PoseSpec {
+                    rotation,
+                    millimetres: false,
+                    degrees,
+                };
+                assert!(matches!(
+                    spec.pose(PoseSide::Sensor, &v),
+                    Err(Reason::AngleOutOfRange { .. })
+                ));
+                let fine = spec.pose(PoseSide::Sensor, &[0.0, 0.0, 0.0, 9999.0, 0.0, 0.0]);
+                assert!(
+                    fine.is_ok(),
+                    "{rotation:?} {degrees}: 9999 is within the bound either way"
+                );
+            }
+        }
     }
 }

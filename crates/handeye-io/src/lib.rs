@@ -25,7 +25,7 @@ mod report;
 mod write;
 
 pub use error::{Document, InputError, PoseError, Reason};
-pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RotationSpec, UnknownRotationLayout};
+pub use layout::{COLUMNS, Layout, MAX_ANGLE_RAD, PoseSpec, RobotFormat, RotationSpec, UnknownRotationLayout};
 pub use read::{
     IMAGE_COLUMN, ImageStationFile, Join, StationFile, StationSource, parse_csv, parse_image_csv, parse_json,
     parse_yaml, read_image_stations, read_input_text, read_joined, read_stations,

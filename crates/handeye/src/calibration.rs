@@ -429,6 +429,11 @@ fn validate(stations: &[Station]) -> Result<(), HandEyeError> {
             if t.rotation.iter().chain(t.translation.iter()).any(|x| !x.is_finite()) {
                 return Err(HandEyeError::NonFinite { station, side });
             }
+            let metres = t.translation.norm();
+            // Finite, as just checked.
+            if metres > MAX_TRANSLATION_M {
+                return Err(HandEyeError::AbsurdTranslation { station, side, metres });
+            }
             if let Some(defect) = rotation_defect(&t.rotation) {
                 return Err(HandEyeError::InvalidRotation { station, side, defect });
             }
@@ -436,6 +441,11 @@ fn validate(stations: &[Station]) -> Result<(), HandEyeError> {
     }
     Ok(())
 }
+
+/// The farthest a pose may place its frame, metres: a thousand kilometres. Far beyond any robot
+/// cell, even with millimetres read as metres (which `check` names), and far below where squares
+/// of lengths overflow: a pose beyond it is an exponent slip or garbage.
+pub const MAX_TRANSLATION_M: f64 = 1e6;
 
 /// Validates the stations, forms and selects at most about `budget` motions, and refuses data that
 /// determine no X.

@@ -171,6 +171,41 @@ fn too_few_stations() {
     );
 }
 
+/// Found by fuzzing `calibrate`: translations near 1e296 m overflowed to inf mm in the residuals and
+/// the report printed them. A translation beyond a kilometre is refused, at its station, by every
+/// method.
+#[test]
+fn absurd_translations_are_refused_at_their_station() {
+    let (mut stations, _, _) = exact_run(4, 6, Setup::EyeToHand);
+    stations[3].sensor_T_target.translation *= 2e295;
+    for method in handeye::Method::ALL {
+        let options = SolveOptions {
+            method,
+            ..SolveOptions::default()
+        };
+        let err = calibrate(&stations, Setup::EyeToHand, &options).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                HandEyeError::AbsurdTranslation {
+                    station: 3,
+                    side: handeye::PoseSide::Sensor,
+                    ..
+                }
+            ),
+            "{method}: {err}"
+        );
+    }
+    // A kilometre exactly is taken (the bound is on the length).
+    let (mut stations, _, _) = exact_run(4, 6, Setup::EyeToHand);
+    let t = stations[0].base_T_gripper.translation;
+    stations[0].base_T_gripper.translation = t / t.norm() * handeye::MAX_TRANSLATION_M;
+    assert!(!matches!(
+        calibrate(&stations, Setup::EyeToHand, &SolveOptions::default()),
+        Err(HandEyeError::AbsurdTranslation { .. })
+    ));
+}
+
 /// Noise of 0.1° / 1 mm on the sensor gives an answer of that order: the solver is not just exact.
 #[test]
 fn noisy_runs_are_close() {

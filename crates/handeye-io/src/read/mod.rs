@@ -41,7 +41,7 @@ mod tests {
         let bad = format!("{}{}", station("0.1"), station("abc"));
         assert_eq!(
             parse_yaml("f.yaml", &bad, &Layout::CORE).unwrap_err().to_string(),
-            "f.yaml:15: column robot_tx: 'abc' is not a number"
+            "f.yaml:15: station 2: column robot_tx: 'abc' is not a number"
         );
         let syntax = parse_yaml("f.yaml", "- robot_tx: [1, 2\n", &Layout::CORE).unwrap_err();
         assert!(
@@ -77,7 +77,7 @@ mod tests {
     fn json_lines_point_at_the_station() {
         let text = "[\n {\"robot_tx\":0,\"robot_ty\":0,\"robot_tz\":0,\"robot_qw\":1,\"robot_qx\":0,\"robot_qy\":0,\"robot_qz\":0,\n  \"sensor_tx\":0,\"sensor_ty\":0,\"sensor_tz\":0,\"sensor_qw\":1,\"sensor_qx\":0,\"sensor_qy\":0,\"sensor_qz\":0},\n {\"robot_tx\":0}\n]";
         let e = parse_json("f.json", text, &Layout::CORE).unwrap_err();
-        assert_eq!(e.to_string(), "f.json:4: missing key 'robot_ty'");
+        assert_eq!(e.to_string(), "f.json:4: station 2: missing key 'robot_ty'");
         let wrapped = format!(
             "{{\"stations\": {}}}",
             text[..text.rfind(',').unwrap()].to_string() + "]"

@@ -32,15 +32,15 @@ impl StationFile {
     /// last line, anything else at the file.
     pub fn locate(&self, error: HandEyeError) -> InputError {
         match error {
-            HandEyeError::NonFinite { station, side } | HandEyeError::InvalidRotation { station, side, .. } => {
-                InputError {
-                    file: self.file.clone(),
-                    line: self.lines.get(station).copied(),
-                    side: Some(side),
-                    station: None,
-                    reason: Reason::Calibration(Box::new(error)),
-                }
-            }
+            HandEyeError::NonFinite { station, side }
+            | HandEyeError::AbsurdTranslation { station, side, .. }
+            | HandEyeError::InvalidRotation { station, side, .. } => InputError {
+                file: self.file.clone(),
+                line: self.lines.get(station).copied(),
+                side: Some(side),
+                station: None,
+                reason: Reason::Calibration(Box::new(error)),
+            },
             HandEyeError::TooFewStations { got, need } => {
                 InputError::new(&self.file, Some(self.last_line), Reason::TooFewStations { got, need })
             }

@@ -1,0 +1,78 @@
+//! What every fuzz target shares: a layout picked by a byte, and the checks that whatever is read
+//! or computed is finite and printable without NaN or inf.
+#![allow(dead_code)]
+
+use handeye::{Calibration, Transform};
+use handeye_io::{Layout, PoseSpec, Report, RobotFormat, RotationSpec, StationFile};
+
+/// One of the robot formats and generic layouts, by `byte`.
+pub fn layout(byte: u8) -> Layout {
+    let rotations = [
+        RotationSpec::Quaternion,
+        RotationSpec::Ordered { xyzw: true },
+        RotationSpec::RotationVector,
+        RotationSpec::Euler { axes: [2, 1, 0], intrinsic: true },
+        RotationSpec::Euler { axes: [0, 1, 0], intrinsic: false },
+        RotationSpec::Matrix3,
+        RotationSpec::Matrix4,
+    ];
+    let spec = |b: u8| PoseSpec {
+        rotation: rotations[(b as usize) % rotations.len()],
+        millimetres: b & 0x10 != 0,
+        degrees: b & 0x20 != 0,
+    };
+    let formats = RobotFormat::ALL;
+    Layout {
+        robot_format: formats[(byte as usize >> 6) % formats.len()],
+        robot: spec(byte),
+        sensor: spec(byte.rotate_left(3)),
+    }
+}
+
+pub fn finite_transform(t: &Transform) -> bool {
+    t.rotation.iter().chain(t.translation.iter()).all(|v| v.is_finite())
+}
+
+/// A file read: one line per station, every pose finite and a rotation.
+pub fn check_stations(file: &StationFile) {
+    assert_eq!(file.lines.len(), file.stations.len());
+    for s in &file.stations {
+        for t in [&s.base_T_gripper, &s.sensor_T_target] {
+            assert!(finite_transform(t), "a station read with a non-finite pose: {t:?}");
+            let r = t.rotation;
+            let off = (r.transpose() * r - nalgebra::Matrix3::identity()).abs().max();
+            assert!(off < 1e-6 && r.determinant() > 0.0, "a station read with a rotation that is not one: {r}");
+        }
+    }
+}
+
+/// Text we print: no NaN or inf anywhere.
+pub fn check_printed(text: &str) {
+    let lower = text.to_ascii_lowercase();
+    assert!(!lower.contains("nan") && !lower.contains("inf"), "printed a non-finite number: {text}");
+}
+
+/// A calibration: X and the target finite, and its report printable as JSON and text.
+pub fn check_calibration(cal: &Calibration) {
+    assert!(finite_transform(&cal.transform), "X is not finite: {:?}", cal.transform);
+    assert!(finite_transform(&cal.target), "the target is not finite: {:?}", cal.target);
+    let report = Report::new(cal);
+    let json = handeye_io::to_json(&report).expect("a report is always JSON");
+    // Words such as "information" hold "inf"; only numbers are looked at in the JSON.
+    let value: serde_json::Value = serde_json::from_str(&json).expect("our JSON reads back");
+    check_numbers(&value);
+    let text = handeye_io::solve_text(&report);
+    for word in text.split(|c: char| c.is_whitespace() || c == '(' || c == ')' || c == ',') {
+        let w = word.trim_matches(|c: char| !c.is_ascii_alphanumeric());
+        assert!(!w.eq_ignore_ascii_case("nan") && !w.eq_ignore_ascii_case("inf"), "printed {w}: {text}");
+    }
+}
+
+fn check_numbers(v: &serde_json::Value) {
+    match v {
+        serde_json::Value::Number(n) => assert!(n.as_f64().is_some_and(f64::is_finite)),
+        serde_json::Value::Array(a) => a.iter().for_each(check_numbers),
+        serde_json::Value::Object(o) => o.values().for_each(check_numbers),
+        _ => {}
+    }
+}
