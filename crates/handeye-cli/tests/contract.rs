@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 /// Keys a build may print that the recorded release did not (dotted paths below the report's root):
 /// additions to the contract, never renames.
-const ADDED_KEYS: &[&str] = &["diagnostics.fit"];
+const ADDED_KEYS: &[&str] = &["diagnostics.fit", "noise.shown_rot_deg", "noise.shown_trans_mm"];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -61,8 +61,58 @@ fn run_as_recorded(name: &str, args: &[&std::ffi::OsStr]) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0)
+/// Outputs whose numbers a later issue moved on purpose, with why: they are held to the recorded
+/// ones within [`MOVED_TOLERANCE`] (in the report's units, mm and degrees), and their text outputs
+/// to the recorded ones with every number masked, so that every key, word, station and exit
+/// status is still the recorded one.
+const MOVED: &[(&str, &str)] = &[
+    // Issue 11: the consensus search scores hypotheses by MSAC at a least-quartile scale instead
+    // of by the median. The same two stations are left out; the final fit starts from another
+    // hypothesis, and X lands 0.03 mm and 0.0005° from the recorded one (1σ: 0.5 mm, 0.04°).
+    ("sim.ml.", "issue 11: MSAC consensus"),
+    ("sim.all.", "issue 11: MSAC consensus (the ml row)"),
+    ("sim.report", "issue 11: MSAC consensus (the page shows ml)"),
+];
+const MOVED_TOLERANCE: f64 = 0.05;
+
+fn moved(label: &str) -> bool {
+    MOVED.iter().any(|(prefix, _)| label.starts_with(prefix))
+}
+
+fn close(a: f64, b: f64, label: &str) -> bool {
+    let tolerance = if moved(label) {
+        MOVED_TOLERANCE
+    } else {
+        1e-12 * a.abs().max(b.abs()).max(1.0)
+    };
+    (a - b).abs() <= tolerance
+}
+
+/// `text` with every number replaced by `#`.
+fn masked(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut in_number = false;
+    for c in text.chars() {
+        let part = c.is_ascii_digit() || (in_number && (c == '.' || c == 'e'));
+        if part {
+            if !in_number {
+                out.push('#');
+            }
+        } else {
+            out.push(c);
+        }
+        in_number = part;
+    }
+    out.replace("-#", "#")
+}
+
+/// `got` is the recorded text: byte for byte, or with numbers masked for a [`MOVED`] output.
+fn assert_text(got: &str, want: &str, label: &str) {
+    if moved(label) {
+        assert_eq!(masked(got), masked(want), "{label} (numbers masked)");
+    } else {
+        assert_eq!(got, want, "{label}");
+    }
 }
 
 /// `got` equals `want` by value; `label` names the output in messages.
@@ -105,7 +155,7 @@ fn same(got: &Value, want: &Value, label: &str, path: &str) {
             (Some(a), Some(b)) => assert_eq!(a, b, "{label}: {path}"),
             _ => {
                 let (a, b) = (g.as_f64().unwrap(), w.as_f64().unwrap());
-                assert!(close(a, b), "{label}: {path}: {a} vs {b}");
+                assert!(close(a, b, label), "{label}: {path}: {a} vs {b}");
             }
         },
         _ => assert_eq!(got, want, "{label}: {path}"),
@@ -155,7 +205,7 @@ fn check_solve(input_name: &str) {
                     &want_json(input_name, method),
                     &name,
                 ),
-                _ => assert_eq!(stdout, fixture(&name), "{name}"),
+                _ => assert_text(&stdout, &fixture(&name), &name),
             }
         }
     }
@@ -193,10 +243,10 @@ fn check_solve(input_name: &str) {
         .arg(&page)
         .assert()
         .success();
-    assert_eq!(
-        std::fs::read_to_string(&page).unwrap(),
-        fixture(&format!("{input_name}.report.html")),
-        "{input_name}: report"
+    assert_text(
+        &std::fs::read_to_string(&page).unwrap(),
+        &fixture(&format!("{input_name}.report.html")),
+        &format!("{input_name}.report"),
     );
 }
 

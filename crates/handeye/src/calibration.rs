@@ -150,6 +150,10 @@ pub enum WarningKind {
     AxialMismatch,
     /// The data fit the other setup (eye-in-hand vs eye-to-hand) far better.
     SetupMismatch,
+    /// Fewer than half of the stations are consistent with the answer.
+    FewInliers,
+    /// The noise given is far below what the residuals show.
+    NoiseBelowData,
 }
 
 impl WarningKind {
@@ -161,6 +165,8 @@ impl WarningKind {
             WarningKind::AngleMismatch => "angle-mismatch",
             WarningKind::AxialMismatch => "axial-mismatch",
             WarningKind::SetupMismatch => "setup-mismatch",
+            WarningKind::FewInliers => "few-inliers",
+            WarningKind::NoiseBelowData => "noise-below-data",
         }
     }
 }
@@ -216,7 +222,28 @@ pub enum Warning {
         /// Its residuals.
         fits_residuals: RmsResiduals,
     },
+    /// The answer rests on fewer than half of the stations (`ml`): the largest consistent set, but
+    /// one a second consistent set of bad stations could outvote.
+    FewInliers {
+        /// Stations consistent with the answer.
+        inliers: usize,
+        /// Stations given.
+        stations: usize,
+    },
+    /// The sensor noise given is far below what the inliers' residuals show (`ml`): the reported
+    /// uncertainty, which uses the noise given, is too small. Outliers were judged under the noise
+    /// shown.
+    NoiseBelowData {
+        /// The noise given, radians and metres (`None`: not given, estimated).
+        given: (Option<f64>, Option<f64>),
+        /// The noise the residuals show, radians and metres.
+        shown: (f64, f64),
+    },
 }
+
+/// Given noise below this fraction of the noise the residuals show is warned of: χ² per degree of
+/// freedom beyond 4, which 6 stations reach by chance less than once in a million.
+pub const NOISE_BELOW_DATA_FRACTION: f64 = 0.5;
 
 impl Warning {
     /// What the warning is about.
@@ -227,6 +254,8 @@ impl Warning {
             Warning::AngleMismatch { .. } => WarningKind::AngleMismatch,
             Warning::AxialMismatch { .. } => WarningKind::AxialMismatch,
             Warning::SetupMismatch { .. } => WarningKind::SetupMismatch,
+            Warning::FewInliers { .. } => WarningKind::FewInliers,
+            Warning::NoiseBelowData { .. } => WarningKind::NoiseBelowData,
         }
     }
 }
@@ -549,10 +578,35 @@ pub(crate) fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Cali
         uniqueness: prepared.uniqueness,
         motion_checks: prepared.motion_checks.clone(),
         residuals,
-        warnings: prepared.warnings.clone(),
+        warnings: [
+            prepared.warnings.clone(),
+            refinement_warnings(solution.refinement.as_ref(), stations.len(), &problem.noise),
+        ]
+        .concat(),
         method_notes: solution.notes,
         refinement: solution.refinement,
     })
+}
+
+/// What the `ml` refinement shows that the user should know: an answer on a minority of the
+/// stations, or noise given far below the data's.
+fn refinement_warnings(r: Option<&Refinement>, stations: usize, given: &NoiseSpec) -> Vec<Warning> {
+    let Some(r) = r else {
+        return vec![];
+    };
+    let mut out = vec![];
+    let inliers = stations - r.outliers.len().min(stations);
+    if 2 * inliers < stations {
+        out.push(Warning::FewInliers { inliers, stations });
+    }
+    let below = |g: Option<f64>, shown: f64| g.is_some_and(|g| g < NOISE_BELOW_DATA_FRACTION * shown);
+    if below(given.sensor_rot, r.noise_shown.sensor_rot) || below(given.sensor_trans, r.noise_shown.sensor_trans) {
+        out.push(Warning::NoiseBelowData {
+            given: (given.sensor_rot, given.sensor_trans),
+            shown: (r.noise_shown.sensor_rot, r.noise_shown.sensor_trans),
+        });
+    }
+    out
 }
 
 fn parallel_error(u: &Uniqueness, setup: Setup) -> HandEyeError {

@@ -73,8 +73,8 @@ mod uniqueness;
 
 pub use calibration::{
     ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, Calibration, DEFAULT_MIN_MOTION_ANGLE_DEG, MAX_ALL_PAIRS,
-    MAX_TRANSLATION_M, MIN_STATIONS, ML_MAX_MOTIONS, MethodResult, MotionCheck, Residuals, RmsResiduals, SolveOptions,
-    StationResidual, Warning, WarningKind, calibrate, calibrate_all, residuals,
+    MAX_TRANSLATION_M, MIN_STATIONS, ML_MAX_MOTIONS, MethodResult, MotionCheck, NOISE_BELOW_DATA_FRACTION, Residuals,
+    RmsResiduals, SolveOptions, StationResidual, Warning, WarningKind, calibrate, calibrate_all, residuals,
 };
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose};
 pub use error::{HandEyeError, Undetermined};

@@ -112,6 +112,9 @@ impl FitStatus {
 pub struct Refinement {
     /// The noise used for the weights and the covariance.
     pub noise: NoiseModel,
+    /// The sensor noise the inliers' residuals show at the optimum (the dof-corrected estimate),
+    /// whether or not noise was given: given noise far below it is a mistake worth naming.
+    pub noise_shown: NoiseModel,
     /// Whether the sensor noise was estimated from the residuals (else given).
     pub noise_estimated: bool,
     /// Covariance of X, if the final normal matrix is invertible.

@@ -228,3 +228,101 @@ fn the_fit_reports_how_it_stopped() {
     let r = cal.refinement.unwrap();
     assert_eq!((r.status, r.iterations), (FitStatus::IterationLimit, 1));
 }
+
+/// Issue 11: with 11 of 20 stations bad (each off by up to 20° and 50 mm, mutually inconsistent),
+/// the least-median consensus broke down (23 of 30 seeds more than 0.5° or 5 mm off). The largest
+/// consistent set now wins below half: the bad stations found (but for one or two whose corruption,
+/// drawn from 0 upwards, is within the noise), X near the truth, and a warning that the answer
+/// rests on fewer than half of the stations.
+#[test]
+fn a_minority_of_good_stations_wins_when_it_is_the_largest_consistent_set() {
+    for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+        for seed in 0..15 {
+            let sim = simulate(&SimulationConfig {
+                outlier_fraction: 0.55,
+                ..config(setup, seed, 20)
+            })
+            .unwrap();
+            assert_eq!(sim.outliers.len(), 11);
+            let cal = calibrate(&sim.stations, setup, &SolveOptions::default()).unwrap();
+            let (rot, trans) = (
+                cal.transform.rotation_distance(&sim.transform).to_degrees(),
+                cal.transform.translation_distance(&sim.transform) * 1e3,
+            );
+            assert!(
+                rot < 0.5 && trans < 5.0,
+                "{setup:?} seed {seed}: {rot:.3}° {trans:.2} mm"
+            );
+            let found = &cal.refinement.as_ref().unwrap().outliers;
+            let hits = sim.outliers.iter().filter(|k| found.contains(k)).count();
+            let false_alarms = found.len() - hits;
+            assert!(
+                hits >= 9 && false_alarms <= 1,
+                "{setup:?} seed {seed}: {found:?} of {:?}",
+                sim.outliers
+            );
+            let warned = cal
+                .warnings
+                .iter()
+                .any(|w| w.kind() == handeye::WarningKind::FewInliers);
+            assert_eq!(warned, 2 * (20 - found.len()) < 20, "{setup:?} seed {seed}: {found:?}");
+        }
+    }
+}
+
+/// Issue 11: one station a thousand times off (its translations in mm read as m) was left out, but
+/// the noise estimate kept it. The noise now comes from the inliers only.
+#[test]
+fn one_gross_station_leaves_the_noise_estimate_alone() {
+    for seed in 0..10 {
+        let mut sim = simulate(&config(Setup::EyeInHand, seed, 20)).unwrap();
+        sim.stations[7].sensor_T_target.translation *= 1e3;
+        let cal = calibrate(&sim.stations, Setup::EyeInHand, &SolveOptions::default()).unwrap();
+        let r = cal.refinement.as_ref().unwrap();
+        assert_eq!(r.outliers, vec![7], "seed {seed}");
+        let sigma_mm = r.noise.sensor_trans * 1e3;
+        assert!(
+            (0.6..1.5).contains(&sigma_mm),
+            "seed {seed}: σ {sigma_mm:.2} mm, truth 1 mm"
+        );
+        assert!(cal.transform.translation_distance(&sim.transform) < 3e-3, "seed {seed}");
+    }
+}
+
+/// Issue 11: noise given far below what the data show (0.1° / 1 mm against 0.5° / 3 mm) left good
+/// stations out. Now none is, and the calibration warns with the noise the data show; the
+/// uncertainty stays the one under the noise given.
+#[test]
+fn noise_given_too_low_leaves_no_good_station_out_and_is_warned_of() {
+    for seed in 0..10 {
+        let sim = simulate(&SimulationConfig {
+            sensor_rot_noise_deg: 0.5,
+            sensor_trans_noise_mm: 3.0,
+            ..config(Setup::EyeToHand, seed, 8)
+        })
+        .unwrap();
+        let options = SolveOptions {
+            noise: NoiseSpec {
+                sensor_rot: Some(0.1f64.to_radians()),
+                sensor_trans: Some(1e-3),
+                ..NoiseSpec::default()
+            },
+            ..SolveOptions::default()
+        };
+        let cal = calibrate(&sim.stations, Setup::EyeToHand, &options).unwrap();
+        let r = cal.refinement.as_ref().unwrap();
+        assert!(r.outliers.is_empty(), "seed {seed}: {:?}", r.outliers);
+        assert!(!r.noise_estimated);
+        assert!((r.noise.sensor_rot.to_degrees() - 0.1).abs() < 1e-12);
+        let shown = r.noise_shown.sensor_trans * 1e3;
+        assert!(
+            (1.5..6.0).contains(&shown),
+            "seed {seed}: shown {shown:.2} mm, truth 3 mm"
+        );
+        let warned = cal
+            .warnings
+            .iter()
+            .find(|w| w.kind() == handeye::WarningKind::NoiseBelowData);
+        assert!(warned.is_some(), "seed {seed}");
+    }
+}

@@ -114,6 +114,11 @@ pub struct NoiseReport {
     pub robot_trans_mm: f64,
     /// Whether the sensor noise was estimated from the residuals.
     pub estimated: bool,
+    /// The sensor rotation noise the inliers' residuals show, degrees (equal to `sensor_rot_deg`
+    /// when estimated).
+    pub shown_rot_deg: f64,
+    /// The sensor translation noise the inliers' residuals show, millimetres.
+    pub shown_trans_mm: f64,
 }
 
 /// One station's residual.
@@ -198,6 +203,8 @@ pub struct FitReport {
     pub status: FitStatus,
     /// Levenberg–Marquardt iterations.
     pub iterations: usize,
+    /// The share of the stations the answer rests on (not left out as outliers).
+    pub inlier_fraction: f64,
 }
 
 /// What was checked and noticed.
@@ -441,6 +448,8 @@ impl Report {
             robot_rot_deg: deg(r.noise.robot_rot),
             robot_trans_mm: mm(r.noise.robot_trans),
             estimated: r.noise_estimated,
+            shown_rot_deg: deg(r.noise_shown.sensor_rot),
+            shown_trans_mm: mm(r.noise_shown.sensor_trans),
         });
         let outliers = r.map_or(vec![], |r| {
             r.outliers
@@ -486,6 +495,7 @@ impl Report {
                 fit: r.map(|r| FitReport {
                     status: r.status,
                     iterations: r.iterations,
+                    inlier_fraction: 1.0 - r.outliers.len() as f64 / cal.stations.max(1) as f64,
                 }),
             },
             residuals: ResidualsReport {

@@ -68,6 +68,25 @@ pub(super) fn warning(w: &Warning, number: &Numbering<'_>) -> String {
                 Setup::EyeInHand => "on the gripper, with the target fixed",
             },
         ),
+        Warning::FewInliers { inliers, stations } => format!(
+            "only {inliers} of {stations} stations agree with the answer, fewer than half: it is the largest \
+             consistent set, but check the stations left out (a mis-detected target, a swapped pose file, poses \
+             recorded while moving) before trusting it"
+        ),
+        Warning::NoiseBelowData { given, shown } => {
+            let given_text = |g: Option<f64>, f: fn(f64) -> f64, unit: &str| {
+                g.map_or("estimated".to_string(), |v| format!("{:.3}{unit}", f(v)))
+            };
+            format!(
+                "the sensor noise given ({} / {}) is far below what the residuals show ({:.3}° / {:.3} mm): the \
+                 uncertainty reported, which uses the noise given, is too small by about that factor; stations were \
+                 judged under the noise shown. Give the noise the data show, or leave it out to have it estimated",
+                given_text(given.0, deg, "°"),
+                given_text(given.1, mm, " mm"),
+                deg(shown.0),
+                mm(shown.1)
+            )
+        }
         _ => format!("{w:?}"),
     }
 }

@@ -10,14 +10,20 @@
 //!    rotation and translation), re-estimated once after refitting with the new weights. While outliers
 //!    are sought a robust estimate is used instead, `σ² = median |·|² / 2.366` (2.366 is the median of
 //!    χ² with 3 degrees of freedom).
-//! 4. Outliers: a station whose Mahalanobis residual `rᵀ Σ⁻¹ r` exceeds χ²₆(0.999) = 22.46 under the
-//!    robust noise estimate triggers RANSAC over stations: minimal samples of 3 stations (giving
-//!    motions whose axes are not parallel, as Theorem 4 requires), each solved in closed form (Park &
-//!    Martin), scored by the median residual over the stations (least median of squares, so no
-//!    threshold is guessed); the best one's inliers are refined. Stations still above the threshold
-//!    at the final estimate are reported as outliers and left out of it. With no bad stations nothing
-//!    is left out (except, by the test's nature, about one station in a thousand), so the robust path
-//!    costs no accuracy.
+//! 4. Outliers: more stations whose Mahalanobis residual `rᵀ Σ⁻¹ r` exceeds χ²₆(0.999) = 22.46
+//!    under the robust noise estimate than chance allows, or one far beyond it, trigger a consensus
+//!    search over stations: minimal samples of 3 stations (giving motions whose axes are not
+//!    parallel, as Theorem 4 requires), each solved in closed form. The noise scale comes from the
+//!    hypothesis with the least lower-quartile residual (least quantile of squares, which survives
+//!    up to three quarters bad stations where the median breaks at half); every hypothesis is then
+//!    scored at that scale by MSAC, `Σ min(rᵢᵀ Σ⁻¹ rᵢ, 22.46)`, so that the largest consistent set
+//!    wins, below half of the stations too. The winner's inliers are refined. Stations still above
+//!    the threshold at the final estimate, under the noise the inliers show, are reported as
+//!    outliers and left out of it. With no bad stations nothing is left out (except, by the test's
+//!    nature, about one station in a thousand), so the robust path costs no accuracy.
+//! 6. Given noise is checked against the data: outliers are judged under the larger of the noise
+//!    given and the noise the inliers show, so noise given far too low leaves no good station out
+//!    (the calibration warns of it, with the noise the data show).
 //! 5. Uncertainty: the covariance at the optimum ([`crate::refine::uncertainty`]), with the noise as
 //!    given or estimated.
 
@@ -35,8 +41,6 @@ use rand_chacha::ChaCha8Rng;
 
 /// χ²₆ at 0.999: residuals beyond it mark a station as an outlier.
 pub(super) const OUTLIER_CHI2: f64 = 22.458;
-/// Median of χ²₆, to turn a median residual into a scale.
-const MEDIAN_CHI2_6: f64 = 5.348;
 /// Median of χ²₃.
 const MEDIAN_CHI2_3: f64 = 2.366;
 /// Noise estimates never go below these (rad, m): residuals at rounding level are never outliers.
@@ -44,6 +48,12 @@ const NOISE_FLOOR: f64 = 1e-10;
 /// RANSAC samples drawn, and at most this many stations score each.
 const RANSAC_SAMPLES: usize = 200;
 const RANSAC_SCORED: usize = 1000;
+/// The quantile of the residuals whose least value picks the noise scale, and χ²₆ at it.
+const SCALE_QUANTILE: f64 = 0.25;
+const CHI2_6_AT_QUARTER: f64 = 3.455;
+/// A single station this many times beyond the outlier threshold is gross enough to search for a
+/// consensus (chance alone puts one in a thousand just past it, never this far).
+const GROSS_FACTOR: f64 = 100.0;
 
 fn observations(problem: &Problem) -> Vec<Observation> {
     problem
@@ -127,34 +137,66 @@ fn hypothesis(problem: &Problem, idx: [usize; 3]) -> Option<(Transform, Transfor
     Some((x.inverse(), z))
 }
 
-/// RANSAC by least median of squares; returns the best (W, Z).
-fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<(Transform, Transform)> {
+/// The `q`-quantile of `v` (nearest rank).
+fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let k = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1;
+    *v.select_nth_unstable_by(k, f64::total_cmp).1
+}
+
+/// The consensus search (see the module notes): the best (W, Z) and the noise scale, a factor on
+/// `noise`'s variances, at which its inliers are judged.
+fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<(Transform, Transform, f64)> {
     let n = obs.len();
     let order = canonical_order(problem.stations);
     let step = n.div_ceil(RANSAC_SCORED).max(1);
     let scored: Vec<usize> = order.iter().step_by(step).copied().collect();
     let mut rng = ChaCha8Rng::seed_from_u64(0x0a5a_c0de);
-    let mut best: Option<(f64, Transform, Transform)> = None;
+    let mut hypotheses: Vec<(Transform, Transform, Vec<f64>)> = Vec::new();
     for _ in 0..RANSAC_SAMPLES {
         let pick = rand::seq::index::sample(&mut rng, n, 3);
         let idx = [order[pick.index(0)], order[pick.index(1)], order[pick.index(2)]];
         let Some((w, z)) = hypothesis(problem, idx) else {
             continue;
         };
+        // The sample's own stations fit by construction; they would pull the low quantiles to 0
+        // on short recordings, so each hypothesis is judged by the others only.
         let costs: Vec<f64> = scored
             .iter()
+            .filter(|i| !idx.contains(i))
             .map(|&i| {
                 let r = refine::residuals(&obs[i..=i], &w, &z)[0];
                 let (a, b) = parts(&r);
                 a / noise.sensor_rot.powi(2) + b / noise.sensor_trans.powi(2)
             })
             .collect();
-        let m = median(costs);
-        if best.as_ref().is_none_or(|b| m < b.0) {
-            best = Some((m, w, z));
-        }
+        hypotheses.push((w, z, costs));
     }
-    best.map(|(_, w, z)| (w, z))
+    // The scale: from the hypothesis whose lower quartile is least, refined once over its inliers
+    // (the mean of χ²₆ is 6; truncation at the threshold is ignored, a few per cent).
+    let lqs = hypotheses
+        .iter()
+        .map(|h| quantile(h.2.clone(), SCALE_QUANTILE))
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
+    let mut scale = (lqs.1 / CHI2_6_AT_QUARTER).max(1e-300);
+    let inlier_costs: Vec<f64> = hypotheses[lqs.0]
+        .2
+        .iter()
+        .filter(|&&c| c / scale <= OUTLIER_CHI2)
+        .copied()
+        .collect();
+    if !inlier_costs.is_empty() {
+        scale = (inlier_costs.iter().sum::<f64>() / (6.0 * inlier_costs.len() as f64)).max(1e-300);
+    }
+    let msac = |costs: &[f64]| costs.iter().map(|&c| (c / scale).min(OUTLIER_CHI2)).sum::<f64>();
+    hypotheses
+        .iter()
+        .map(|h| (msac(&h.2), h))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, h)| (h.0, h.1, scale))
 }
 
 /// Maximum likelihood as a [`Solver`].
@@ -174,7 +216,7 @@ impl Solver for MaximumLikelihood {
             robot_poses: order.iter().map(|&i| problem.robot_poses[i]).collect(),
             ..problem.clone()
         };
-        let mut solution = self.solve_in_order(&canonical)?;
+        let mut solution = self.solve_checking_given_noise(&canonical)?;
         if let Some(r) = solution.refinement.as_mut() {
             r.outliers = r.outliers.iter().map(|&k| order[k]).collect();
             r.outliers.sort_unstable();
@@ -184,11 +226,70 @@ impl Solver for MaximumLikelihood {
 }
 
 impl MaximumLikelihood {
+    /// With noise given, the data are first solved with it estimated. If the noise given is far
+    /// below what they show, X, the second constant and the outliers are that solution's (noise
+    /// given too low would leave good stations out), with the covariance under the noise given and
+    /// the noise shown beside it, which the calibration warns of. Otherwise the noise given is used
+    /// throughout.
+    fn solve_checking_given_noise(&self, problem: &Problem) -> Result<Solution, SolverError> {
+        let spec = problem.noise;
+        if spec.sensor_rot.is_none() && spec.sensor_trans.is_none() {
+            return self.solve_in_order(problem);
+        }
+        let estimating = Problem {
+            noise: NoiseSpec {
+                sensor_rot: None,
+                sensor_trans: None,
+                ..spec
+            },
+            ..problem.clone()
+        };
+        let mut estimated = self.solve_in_order(&estimating)?;
+        let Some(r) = estimated.refinement.as_mut() else {
+            return self.solve_in_order(problem);
+        };
+        let below = |g: Option<f64>, shown: f64| g.is_some_and(|g| g < crate::NOISE_BELOW_DATA_FRACTION * shown);
+        if !below(spec.sensor_rot, r.noise_shown.sensor_rot) && !below(spec.sensor_trans, r.noise_shown.sensor_trans) {
+            return self.solve_in_order(problem);
+        }
+        let noise = NoiseModel {
+            sensor_rot: spec.sensor_rot.unwrap_or(r.noise.sensor_rot),
+            sensor_trans: spec.sensor_trans.unwrap_or(r.noise.sensor_trans),
+            ..r.noise
+        };
+        let (w, z) = (
+            estimated.transform.inverse(),
+            estimated.target.unwrap_or_else(Transform::identity),
+        );
+        let obs = observations(problem);
+        let weights: Vec<f64> = (0..obs.len())
+            .map(|k| if r.outliers.contains(&k) { 0.0 } else { 1.0 })
+            .collect();
+        let info = refine::information(&obs, &w, &z, &noise);
+        let normal = refine::normal_matrix(&obs, &info, &weights, &w, &z);
+        r.uncertainty = refine::uncertainty(&refine::Fit {
+            w,
+            z,
+            cost: 0.0,
+            iterations: r.iterations,
+            status: r.status,
+            normal,
+        });
+        r.noise = noise;
+        r.noise_estimated = spec.sensor_rot.is_none() || spec.sensor_trans.is_none();
+        Ok(estimated)
+    }
+
     fn solve_in_order(&self, problem: &Problem) -> Result<Solution, SolverError> {
         let obs = observations(problem);
         let spec = problem.noise;
         let n = obs.len();
         let all = vec![true; n];
+        let unknown_sensor = NoiseSpec {
+            sensor_rot: None,
+            sensor_trans: None,
+            ..spec
+        };
         // 1. The better of two closed forms.
         let starts: Vec<(Transform, Transform)> = self
             .starts
@@ -232,24 +333,23 @@ impl MaximumLikelihood {
         // Good data exceed the threshold by chance in one station of a thousand; only more than
         // chance allows (three standard deviations of the binomial count, and at least two) is
         // suspicious enough to search for a consensus.
-        let exceeding = info_r.mahalanobis(&res1).iter().filter(|&&s| s > OUTLIER_CHI2).count() as f64;
+        let costs1 = info_r.mahalanobis(&res1);
+        let exceeding = costs1.iter().filter(|&&s| s > OUTLIER_CHI2).count() as f64;
         let chance = 1e-3 * n as f64;
-        let suspect = exceeding >= 2.0 && exceeding > chance + 3.0 * chance.sqrt();
+        let gross = costs1.iter().any(|&s| s > GROSS_FACTOR * OUTLIER_CHI2);
+        let suspect = gross || (exceeding >= 2.0 && exceeding > chance + 3.0 * chance.sqrt());
         let (mut w, mut z, mut inliers) = (first.w, first.z, all.clone());
         let mut used_ransac = false;
         if suspect
             && n > 3
-            && let Some((wh, zh)) = ransac(problem, &obs, &robust)
+            && let Some((wh, zh, scale)) = ransac(problem, &obs, &robust)
         {
             used_ransac = true;
             let res = refine::residuals(&obs, &wh, &zh);
-            let s_noise = estimate(&res, &all, true, &spec);
-            let costs = refine::information(&obs, &wh, &zh, &s_noise).mahalanobis(&res);
-            let scale = if spec.sensor_rot.is_some() && spec.sensor_trans.is_some() {
-                1.0
-            } else {
-                (median(costs.clone()) / MEDIAN_CHI2_6).max(1e-300)
-            };
+            let costs = refine::information(&obs, &wh, &zh, &robust).mahalanobis(&res);
+            // Noise given is never judged tighter than given; looser when the data show more.
+            let given = spec.sensor_rot.is_some() && spec.sensor_trans.is_some();
+            let scale = if given { scale.max(1.0) } else { scale };
             inliers = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
             (w, z) = (wh, zh);
         }
@@ -271,19 +371,31 @@ impl MaximumLikelihood {
             );
             let res = refine::residuals(&obs, &f.w, &f.z);
             let noise = estimate(&res, inliers, false, &spec);
+            let shown = estimate(&res, inliers, false, &unknown_sensor);
+            let judged = NoiseModel {
+                sensor_rot: noise.sensor_rot.max(shown.sensor_rot),
+                sensor_trans: noise.sensor_trans.max(shown.sensor_trans),
+                ..noise
+            };
+            let next: Vec<bool> = refine::information(&obs, &f.w, &f.z, &judged)
+                .mahalanobis(&res)
+                .iter()
+                .map(|&v| v <= OUTLIER_CHI2)
+                .collect();
+            // The covariance is taken with the noise given, or else the noise the inliers show at
+            // the optimum.
             let info = refine::information(&obs, &f.w, &f.z, &noise);
-            let next: Vec<bool> = info.mahalanobis(&res).iter().map(|&v| v <= OUTLIER_CHI2).collect();
-            // The covariance is taken with the noise the inliers show at the optimum.
             let normal = refine::normal_matrix(&obs, &info, &weights, &f.w, &f.z);
-            Ok((refine::Fit { normal, ..f }, noise, next))
+            Ok((refine::Fit { normal, ..f }, (noise, shown), next))
         };
-        let (mut f, mut noise, next) = fit_inliers(&inliers, w, z)?;
+        let (mut f, (mut noise, mut shown), next) = fit_inliers(&inliers, w, z)?;
         if next != inliers && next.iter().filter(|&&i| i).count() >= 3 {
             inliers = next;
-            (f, noise, _) = fit_inliers(&inliers, f.w, f.z)?;
+            (f, (noise, shown), _) = fit_inliers(&inliers, f.w, f.z)?;
         }
         let refinement = Refinement {
             noise,
+            noise_shown: shown,
             noise_estimated: spec.sensor_rot.is_none() || spec.sensor_trans.is_none(),
             uncertainty: refine::uncertainty(&f),
             outliers: inliers
