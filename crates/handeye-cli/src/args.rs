@@ -144,6 +144,32 @@ pub enum Format {
     Urdf,
 }
 
+/// When an answer is too uncertain to print.
+#[derive(Args)]
+pub struct DeterminationArgs {
+    /// Refuse (exit 3) an answer whose rotation 1σ about its least-determined axis exceeds this,
+    /// degrees (ml).
+    #[arg(long, default_value_t = 2.0, value_parser = parse_rot_noise, allow_negative_numbers = true)]
+    max_rot_sigma_deg: f64,
+    /// Refuse (exit 3) an answer whose translation 1σ along its least-determined direction exceeds
+    /// this, millimetres (ml).
+    #[arg(long, default_value_t = 25.0, value_parser = parse_trans_noise, allow_negative_numbers = true)]
+    max_trans_sigma_mm: f64,
+    /// Print the answer even when it exceeds those limits, with its σ.
+    #[arg(long)]
+    allow_undetermined: bool,
+}
+
+impl DeterminationArgs {
+    /// The limits, or `None` when the answer is to be printed whatever its σ.
+    pub fn limits(&self) -> Option<handeye::SigmaLimits> {
+        (!self.allow_undetermined).then(|| handeye::SigmaLimits {
+            rotation: self.max_rot_sigma_deg.to_radians(),
+            translation: self.max_trans_sigma_mm * 1e-3,
+        })
+    }
+}
+
 /// The noise options of solve, in the units users give them.
 #[derive(Args)]
 pub struct NoiseArgs {
@@ -218,6 +244,8 @@ pub enum Command {
         min_rotation_deg: f64,
         #[command(flatten)]
         noise: NoiseArgs,
+        #[command(flatten)]
+        determination: DeterminationArgs,
         #[command(flatten)]
         pictures: PictureArgs,
     },

@@ -4,7 +4,9 @@ use crate::args::{Format, MethodChoice};
 use crate::files::{refuse_overwrite, write_file};
 use crate::progress::with_spinner;
 use anyhow::{Context, bail};
-use handeye::{HandEyeError, Setup, SimulationConfig, SolveOptions, calibrate, calibrate_all};
+use handeye::{
+    Calibration, HandEyeError, Setup, SigmaLimits, SimulationConfig, SolveOptions, calibrate, calibrate_all,
+};
 use handeye_io::{
     CheckReport, Comparison, Frames, InputError, Reason, Report, StationFile, StationSource, TruthReport, WarningReport,
 };
@@ -76,6 +78,29 @@ pub fn refuse_all_with_one_transform(method: MethodChoice, format: Format) -> Re
     Ok(())
 }
 
+/// Refuses an answer the data do not determine within `limits` (exit 3, no transform printed).
+fn refuse_undetermined(data: &StationFile, cal: &Calibration, limits: Option<SigmaLimits>) -> Result<(), Failure> {
+    let Some(u) = limits.and_then(|l| cal.undetermined(&l)) else {
+        return Ok(());
+    };
+    let e = data.locate(HandEyeError::Undetermined(u));
+    // What else the answer showed often names the cause (the other setup fitting far better, say).
+    let report = Report::new(cal);
+    let also: String = report
+        .diagnostics
+        .warnings
+        .iter()
+        .map(|w| format!("\nhandeye: warning: {}", w.message))
+        .collect();
+    Err(Failure {
+        status: EXIT_NOT_UNIQUE,
+        message: format!(
+            "{e}. No transform is printed (--allow-undetermined prints it, with its σ; --max-rot-sigma-deg and \
+             --max-trans-sigma-mm set the limits){also}"
+        ),
+    })
+}
+
 pub fn solve(
     source: &StationSource,
     setup: Setup,
@@ -83,6 +108,7 @@ pub fn solve(
     options: &SolveOptions,
     format: Format,
     frames: &Frames,
+    limits: Option<SigmaLimits>,
 ) -> Result<(), Failure> {
     refuse_all_with_one_transform(method, format)?;
     let data = source.read()?;
@@ -91,6 +117,7 @@ pub fn solve(
             let options = SolveOptions { method, ..*options };
             let cal =
                 with_spinner("calibrating", || calibrate(&data.stations, setup, &options)).map_err(refused(&data))?;
+            refuse_undetermined(&data, &cal, limits)?;
             let report = Report::new(&cal);
             (render(&report, format, frames)?, report.diagnostics.warnings)
         }
@@ -99,6 +126,9 @@ pub fn solve(
                 calibrate_all(&data.stations, setup, options)
             })
             .map_err(refused(&data))?;
+            if let Some((_, Ok(cal))) = rows.first() {
+                refuse_undetermined(&data, cal, limits)?;
+            }
             let comparison = Comparison::new(&rows);
             let warnings = comparison
                 .first()

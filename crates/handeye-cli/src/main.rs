@@ -25,6 +25,7 @@ fn main() -> ExitCode {
             child_frame,
             min_rotation_deg,
             noise,
+            determination,
             pictures,
         } => {
             let setup = setup.into();
@@ -46,7 +47,15 @@ fn main() -> ExitCode {
                     &pictures,
                     target,
                 ),
-                None => commands::solve(&columns.source(file), setup, method, &options, format, &frames),
+                None => commands::solve(
+                    &columns.source(file),
+                    setup,
+                    method,
+                    &options,
+                    format,
+                    &frames,
+                    determination.limits(),
+                ),
             }
         }
         Command::Report {

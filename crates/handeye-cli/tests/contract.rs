@@ -47,18 +47,27 @@ fn fixture_json(name: &str) -> Value {
 
 /// Runs `handeye ARGS` from the repository root and checks its status and stderr against
 /// `NAME.status` (the status on the first line, stderr after it); returns stdout.
-fn run_as_recorded(name: &str, args: &[&std::ffi::OsStr]) -> String {
+fn run_as_recorded(name: &str, args: &[&std::ffi::OsStr]) -> Option<String> {
     let out = Command::cargo_bin("handeye")
         .unwrap()
         .current_dir(root())
         .args(args)
         .output()
         .unwrap();
+    if let Some(words) = refused(name) {
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(3), "{name}: refused on purpose: {err}");
+        assert!(out.stdout.is_empty(), "{name}: a refusal prints nothing");
+        for w in words {
+            assert!(err.contains(w), "{name}: '{w}' not in: {err}");
+        }
+        return None;
+    }
     let recorded = fixture(&format!("{name}.status"));
     let (status, stderr) = recorded.split_once('\n').unwrap_or((recorded.as_str(), ""));
     assert_eq!(out.status.code(), Some(status.parse().unwrap()), "{name}: exit status");
     assert_eq!(String::from_utf8_lossy(&out.stderr), stderr, "{name}: stderr");
-    String::from_utf8(out.stdout).unwrap()
+    Some(String::from_utf8(out.stdout).unwrap())
 }
 
 /// Outputs whose numbers a later issue moved on purpose, with why: they are held to the recorded
@@ -74,6 +83,39 @@ const MOVED: &[(&str, &str)] = &[
     ("sim.report", "issue 11: MSAC consensus (the page shows ml)"),
 ];
 const MOVED_TOLERANCE: f64 = 0.05;
+
+/// Outputs a later issue turned into refusals on purpose, with why: they must now exit 3 with no
+/// output and a message holding each of the words given.
+const REFUSED: &[(&str, &str, &[&str])] = &[
+    // Issue 11: an answer whose 1σ exceeds 2° or 25 mm is refused. MoveIt's eye-to-hand recording
+    // solved as eye-in-hand gives 4.7° and 60 mm (its residuals are 32° and 276 mm), and says why.
+    (
+        "moveit-as-eye-in-hand.ml.",
+        "issue 11: undetermined answers refused",
+        &[
+            "not determined well enough",
+            "eye-to-hand setup far better",
+            "solve with setup eye-to-hand",
+        ],
+    ),
+    (
+        "moveit-as-eye-in-hand.all.",
+        "issue 11: undetermined answers refused (the ml row)",
+        &["not determined well enough", "eye-to-hand setup far better"],
+    ),
+];
+
+/// The words a [`REFUSED`] output's message must hold, or `None` for the rest (and for the outputs
+/// that were refusals already, which stay as recorded).
+fn refused(label: &str) -> Option<&'static [&'static str]> {
+    let recorded_success =
+        fixture(&format!("{label}.status")).starts_with("0\n") || fixture(&format!("{label}.status")) == "0";
+    REFUSED
+        .iter()
+        .find(|(prefix, _, _)| label.starts_with(prefix))
+        .filter(|_| recorded_success)
+        .map(|r| r.2)
+}
 
 fn moved(label: &str) -> bool {
     MOVED.iter().any(|(prefix, _)| label.starts_with(prefix))
@@ -181,7 +223,7 @@ fn check_solve(input_name: &str) {
     for method in METHODS.iter().copied().chain(["all"]) {
         for format in ["text", "json", "yaml", "ros2", "urdf"] {
             let name = format!("{input_name}.{method}.{format}");
-            let stdout = run_as_recorded(
+            let Some(stdout) = run_as_recorded(
                 &name,
                 &[
                     "solve".as_ref(),
@@ -193,7 +235,9 @@ fn check_solve(input_name: &str) {
                     "--format".as_ref(),
                     format.as_ref(),
                 ],
-            );
+            ) else {
+                continue;
+            };
             match format {
                 "json" => assert_same(
                     &serde_json::from_str(&stdout).unwrap(),
@@ -211,7 +255,7 @@ fn check_solve(input_name: &str) {
     }
     for format in ["text", "json", "yaml"] {
         let name = format!("{input_name}.check.{format}");
-        let stdout = run_as_recorded(
+        let Some(stdout) = run_as_recorded(
             &name,
             &[
                 "check".as_ref(),
@@ -221,7 +265,9 @@ fn check_solve(input_name: &str) {
                 "--format".as_ref(),
                 format.as_ref(),
             ],
-        );
+        ) else {
+            continue;
+        };
         match format {
             "json" => assert_same(&serde_json::from_str(&stdout).unwrap(), &fixture_json(&name), &name),
             "yaml" => assert_same(

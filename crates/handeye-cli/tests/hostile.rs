@@ -54,8 +54,17 @@ fn absurd_option_values_are_refused_with_their_range() {
         ("--robot-rot-noise-deg", "0"),
         ("--min-rotation-deg", "0"),
     ] {
+        // A σ of a metre makes X undetermined, which is refused unless allowed.
         handeye()
-            .args(["solve", file, "--setup", "eye-to-hand", option, value])
+            .args([
+                "solve",
+                file,
+                "--setup",
+                "eye-to-hand",
+                "--allow-undetermined",
+                option,
+                value,
+            ])
             .assert()
             .success();
     }
@@ -331,4 +340,141 @@ fn only_regular_files_of_bounded_size_are_read() {
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("larger than 512 MiB"), "{err}");
+}
+
+/// A recording that rotates the wrist about one axis only, with noise on both sides (so that its
+/// motion axes are not exactly parallel), as a CSV: (quaternion w x y z, translation) per pose.
+fn one_axis_csv(dir: &TempDir) -> PathBuf {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    let mut state = 12345u64;
+    let mut uniform = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let x = Isometry3::from_parts(
+        Translation3::new(0.05, -0.02, 0.11),
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -1.2, 0.4)),
+    );
+    let base_t_target = Isometry3::from_parts(Translation3::new(0.6, 0.1, 0.0), UnitQuaternion::identity());
+    let start = Isometry3::from_parts(
+        Translation3::new(0.5, 0.0, 0.5),
+        UnitQuaternion::from_scaled_axis(Vector3::new(3.0, 0.0, 0.0)),
+    );
+    let axis = Vector3::new(0.2, -0.1, 1.0).normalize();
+    let mut noise = |rot_deg: f64, trans_m: f64| {
+        let r = Vector3::new(uniform(), uniform(), uniform()) * rot_deg.to_radians() * 1.7;
+        let t = Vector3::new(uniform(), uniform(), uniform()) * trans_m * 1.7;
+        Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_scaled_axis(r))
+    };
+    let mut rows = vec![HEADER.replace(char::is_whitespace, "")];
+    for k in 0..20 {
+        let angle = -1.0 + 2.0 * k as f64 / 19.0;
+        let shift = Vector3::new(0.01 * k as f64, -0.005 * k as f64, 0.004 * (k % 5) as f64);
+        let step = Isometry3::from_parts(
+            Translation3::from(shift),
+            UnitQuaternion::from_scaled_axis(axis * angle),
+        );
+        let robot = start * step * noise(0.05, 1e-4);
+        let sensor = noise(0.1, 1e-3) * ((robot * x).inverse() * base_t_target);
+        let pose = |p: &Isometry3<f64>| {
+            let (t, q) = (p.translation.vector, p.rotation);
+            format!("{},{},{},{},{},{},{}", t.x, t.y, t.z, q.w, q.i, q.j, q.k)
+        };
+        rows.push(format!("{},{}", pose(&robot), pose(&sensor)));
+    }
+    let path = dir.path().join("one-axis.csv");
+    std::fs::write(&path, rows.join("\n") + "\n").unwrap();
+    path
+}
+
+/// Noisy one-axis recordings were solved with a warning and exit 0, X up to 1.9 m off. They are
+/// refused: exit 3, no transform, the undetermined direction and why ("parallel"), and the motion
+/// to add; --allow-undetermined prints the answer with its σ.
+#[test]
+fn what_the_data_cannot_determine_is_refused() {
+    let dir = TempDir::new().unwrap();
+    let file = one_axis_csv(&dir);
+    for format in ["text", "json", "ros2"] {
+        let out = handeye()
+            .arg("solve")
+            .arg(&file)
+            .args(["--format", format])
+            .output()
+            .unwrap();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(out.status.code(), Some(3), "{format}: {err}");
+        assert!(
+            out.stdout.is_empty(),
+            "{format}: printed {}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert!(err.contains("not determined well enough"), "{err}");
+        assert!(err.contains("parallel"), "{err}");
+        assert!(err.contains("next station worth recording"), "{err}");
+        assert!(err.contains("--allow-undetermined"), "{err}");
+    }
+    let out = handeye()
+        .arg("solve")
+        .arg(&file)
+        .args(["--format", "json", "--allow-undetermined"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let sigma = v["uncertainty"]["translation_mm_1sigma"].as_array().unwrap();
+    let worst = sigma.iter().map(|s| s.as_f64().unwrap()).fold(0.0, f64::max);
+    assert!(worst > 25.0, "{sigma:?}");
+    // Limits above its σ take it.
+    let rot = v["uncertainty"]["rotation_deg_1sigma"].as_array().unwrap();
+    let worst_rot = rot.iter().map(|s| s.as_f64().unwrap()).fold(0.0, f64::max);
+    handeye()
+        .arg("solve")
+        .arg(&file)
+        .args([
+            "--max-rot-sigma-deg",
+            &format!("{}", (worst_rot * 2.0).clamp(2.0, 45.0)),
+        ])
+        .args(["--max-trans-sigma-mm", &format!("{}", (worst * 2.0).min(1000.0))])
+        .assert()
+        .code(if worst * 2.0 <= 1000.0 && worst_rot * 2.0 <= 45.0 {
+            0
+        } else {
+            3
+        });
+}
+
+/// The recordings we ship, and simulate's runs, are not refused.
+#[test]
+fn ordinary_recordings_are_not_refused() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    for name in ["moveit-eye-to-hand", "camodocal-eye-to-hand"] {
+        handeye()
+            .arg("solve")
+            .arg(root.join(name).join("stations.csv"))
+            .args(["--setup", "eye-to-hand"])
+            .assert()
+            .success();
+    }
+    let dir = TempDir::new().unwrap();
+    let sim = dir.path().join("sim.csv");
+    for (seed, noise) in [("1", "0"), ("2", "0.2")] {
+        handeye()
+            .args([
+                "simulate",
+                "--stations",
+                "10",
+                "--seed",
+                seed,
+                "--rot-noise-deg",
+                noise,
+                "--force",
+                "--out",
+            ])
+            .arg(&sim)
+            .assert()
+            .success();
+        handeye().arg("solve").arg(&sim).assert().success();
+    }
 }

@@ -221,7 +221,17 @@ fn camodocal_eye_to_hand() {
 #[test]
 fn the_default_setup_on_eye_to_hand_data_is_questioned() {
     for path in ["moveit-eye-to-hand/stations.csv", "camodocal-eye-to-hand/stations.csv"] {
-        let got = solve_as(path, "eye-in-hand");
+        // Solved with the wrong setup the answer is undetermined, and refused, naming the setup.
+        let out = Command::cargo_bin("handeye")
+            .unwrap()
+            .arg("solve")
+            .arg(data(path))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(3), "{path}: {err}");
+        assert!(err.contains("solve with setup eye-to-hand"), "{path}: {err}");
+        let got = run(path, &["--setup", "eye-in-hand", "--allow-undetermined"]);
         let warnings = got["diagnostics"]["warnings"].as_array().unwrap();
         let w = warnings.iter().find(|w| w["kind"] == "setup-mismatch");
         assert!(

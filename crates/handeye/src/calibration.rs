@@ -6,7 +6,7 @@
 //! `calibrate_all` is computed exactly as `calibrate` computes that method alone. Preparations (the
 //! motions, their checks, the uniqueness test) are shared between methods that get the same budget.
 
-use crate::error::{HandEyeError, Undetermined};
+use crate::error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
 use crate::methods::Method;
 use crate::motion;
 pub use crate::motion::MAX_ALL_PAIRS;
@@ -17,7 +17,7 @@ use crate::solver::{MethodNote, Problem, SolverError};
 use crate::station::{PoseSide, Setup, Station};
 use crate::transform::Transform;
 use crate::uniqueness::{self, PARALLEL_AXES_DEG, Uniqueness};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use std::sync::Arc;
 
 /// Fewest stations that can give two motions.
@@ -239,6 +239,80 @@ pub enum Warning {
         /// The noise the residuals show, radians and metres.
         shown: (f64, f64),
     },
+}
+
+/// The largest 1σ of X's rotation (about its least-determined axis) and translation (along its
+/// least-determined direction) an answer may have to be used: beyond them the data do not
+/// determine X, whatever a method prints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SigmaLimits {
+    /// Rotation 1σ, radians.
+    pub rotation: f64,
+    /// Translation 1σ, metres.
+    pub translation: f64,
+}
+
+impl Default for SigmaLimits {
+    /// 2° and 25 mm: far above what any usable recording shows (tenths of a degree, a millimetre
+    /// or two), far below what one that cannot determine X shows (tens of degrees, metres).
+    fn default() -> Self {
+        Self {
+            rotation: 2f64.to_radians(),
+            translation: 0.025,
+        }
+    }
+}
+
+impl Calibration {
+    /// Why this answer is not to be used, when its uncertainty exceeds `limits` along some
+    /// direction (`ml`, whose covariance it reads; other methods have none and are not judged).
+    pub fn undetermined(&self, limits: &SigmaLimits) -> Option<Undetermined> {
+        let u = self.refinement.as_ref()?.uncertainty?;
+        let worst = |block: usize| {
+            let m: Matrix3<f64> = u.covariance.fixed_view::<3, 3>(block, block).into();
+            let eig = SymmetricEigen::new(m);
+            let k = eig.eigenvalues.imax();
+            let axis = eig.eigenvectors.column(k).into_owned();
+            // A direction has no sign; the larger component is made positive, for a stable print.
+            let sign = if axis[axis.iamax()] < 0.0 { -1.0 } else { 1.0 };
+            ((axis * sign).into(), eig.eigenvalues[k].max(0.0).sqrt())
+        };
+        let (rot_axis, rot_sigma): ([f64; 3], f64) = worst(0);
+        let (trans_axis, trans_sigma): ([f64; 3], f64) = worst(3);
+        let rotation = (rot_sigma > limits.rotation).then_some(Weakest {
+            axis: rot_axis,
+            sigma: rot_sigma.to_degrees(),
+            limit: limits.rotation.to_degrees(),
+        });
+        let translation = (trans_sigma > limits.translation).then_some(Weakest {
+            axis: trans_axis,
+            sigma: trans_sigma * 1e3,
+            limit: limits.translation * 1e3,
+        });
+        if rotation.is_none() && translation.is_none() {
+            return None;
+        }
+        let scatter = self
+            .motion_checks
+            .iter()
+            .fold(Matrix3::zeros(), |s, m| s + m.axis_a * m.axis_a.transpose());
+        let eig = SymmetricEigen::new(scatter);
+        let next: Vector3<f64> = eig.eigenvectors.column(eig.eigenvalues.imin()).into_owned();
+        Some(Undetermined::LargeUncertainty(Box::new(LargeUncertainty {
+            rotation,
+            translation,
+            near_parallel_deg: self
+                .uniqueness
+                .is_near_parallel()
+                .then(|| self.uniqueness.largest_axis_angle.to_degrees()),
+            fits_other_setup: self.warnings.iter().find_map(|w| match w {
+                Warning::SetupMismatch { fits, .. } => Some(*fits),
+                _ => None,
+            }),
+            next_axis: next.into(),
+            frame: self.setup.motion_frame(),
+        })))
+    }
 }
 
 /// Given noise below this fraction of the noise the residuals show is warned of: χ² per degree of

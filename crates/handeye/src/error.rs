@@ -103,4 +103,76 @@ pub enum Undetermined {
         /// The frame the axis is expressed in.
         frame: Frame,
     },
+    /// An answer was found, but its uncertainty along some direction exceeds the limits asked
+    /// for: the data do not pin X down (the covariance at the optimum says so, whatever the reason).
+    #[error(transparent)]
+    LargeUncertainty(Box<LargeUncertainty>),
+}
+
+/// What [`Undetermined::LargeUncertainty`] found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "X is not determined well enough to use: {}. {}. The next station worth recording rotates the wrist \
+     by 30° or more about [{:.2}, {:.2}, {:.2}] in the {frame} frame",
+    large_parts(rotation, translation),
+    large_reason(*near_parallel_deg, *fits_other_setup),
+    next_axis[0], next_axis[1], next_axis[2]
+)]
+pub struct LargeUncertainty {
+    /// The least-determined rotation: axis (X's parent frame), 1σ and the limit, degrees; `None`
+    /// when within the limit.
+    pub rotation: Option<Weakest>,
+    /// The least-determined translation: direction, 1σ and the limit, millimetres; `None` when
+    /// within the limit.
+    pub translation: Option<Weakest>,
+    /// The largest angle between motion axes, degrees, when they are nearly parallel (the usual
+    /// cause).
+    pub near_parallel_deg: Option<f64>,
+    /// The other setup, when the stations fit it far better (then the likely cause).
+    pub fits_other_setup: Option<crate::Setup>,
+    /// The rotation axis the motions cover least.
+    pub next_axis: [f64; 3],
+    /// The frame of the axes.
+    pub frame: Frame,
+}
+
+/// One least-determined direction of X and its 1σ against a limit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Weakest {
+    /// The unit direction, in X's parent frame.
+    pub axis: [f64; 3],
+    /// Its 1σ (degrees for rotation, millimetres for translation).
+    pub sigma: f64,
+    /// The limit it exceeds, same unit.
+    pub limit: f64,
+}
+
+fn large_parts(rotation: &Option<Weakest>, translation: &Option<Weakest>) -> String {
+    let mut parts = vec![];
+    if let Some(r) = rotation {
+        parts.push(format!(
+            "its rotation about [{:.2}, {:.2}, {:.2}] has 1σ {:.2}° (the limit is {}°)",
+            r.axis[0], r.axis[1], r.axis[2], r.sigma, r.limit
+        ));
+    }
+    if let Some(t) = translation {
+        parts.push(format!(
+            "its translation along [{:.2}, {:.2}, {:.2}] has 1σ {:.1} mm (the limit is {} mm)",
+            t.axis[0], t.axis[1], t.axis[2], t.sigma, t.limit
+        ));
+    }
+    parts.join(", and ")
+}
+
+fn large_reason(near_parallel_deg: Option<f64>, fits_other_setup: Option<crate::Setup>) -> String {
+    if let Some(setup) = fits_other_setup {
+        return format!("The stations fit the {setup} setup far better: they were likely solved with the wrong one");
+    }
+    match near_parallel_deg {
+        Some(a) => format!(
+            "The rotation axes of all motions are nearly parallel (at most {a:.2}° apart): the rotation about \
+             that axis and the translation along it are poorly determined"
+        ),
+        None => "The motions are too few or too small for the noise of the poses".to_string(),
+    }
 }

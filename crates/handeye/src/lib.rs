@@ -74,10 +74,11 @@ mod uniqueness;
 pub use calibration::{
     ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, Calibration, DEFAULT_MIN_MOTION_ANGLE_DEG, MAX_ALL_PAIRS,
     MAX_TRANSLATION_M, MIN_STATIONS, ML_MAX_MOTIONS, MethodResult, MotionCheck, NOISE_BELOW_DATA_FRACTION, Residuals,
-    RmsResiduals, SolveOptions, StationResidual, Warning, WarningKind, calibrate, calibrate_all, residuals,
+    RmsResiduals, SigmaLimits, SolveOptions, StationResidual, Warning, WarningKind, calibrate, calibrate_all,
+    residuals,
 };
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose};
-pub use error::{HandEyeError, Undetermined};
+pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
 pub use methods::{Method, UnknownMethod};
 pub use one_equation::Solvability;
 pub use refine::{FitStatus, LmOptions, NoiseModel, NoiseSpec, Refinement, Uncertainty};

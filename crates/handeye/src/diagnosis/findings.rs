@@ -196,6 +196,13 @@ impl Finding {
             Finding::Undetermined(Undetermined::ParallelAxes { .. }) | Finding::NearParallelAxes { .. } => {
                 FindingKind::ParallelAxes
             }
+            Finding::Undetermined(Undetermined::LargeUncertainty(u)) => {
+                if u.near_parallel_deg.is_some() {
+                    FindingKind::ParallelAxes
+                } else {
+                    FindingKind::SmallRotations
+                }
+            }
             Finding::Convention { mistake, .. } => mistake.kind(),
             Finding::OutlierStations { .. } => FindingKind::OutlierStations,
         }
