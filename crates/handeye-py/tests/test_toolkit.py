@@ -19,7 +19,10 @@ RECORDINGS = [
 @pytest.mark.parametrize("path,setup", RECORDINGS)
 @pytest.mark.parametrize("method", ["ml", "tsai", "shah"])
 def test_json_equals_the_commands(cli, path, setup, method):
-    code, out, err = run(cli, "solve", data(path), "--setup", setup, "--method", method, "--format", "json")
+    # The wrong-setup run is refused by the command as undetermined unless allowed; the package
+    # returns the answer and its σ, and leaves the judging to the caller.
+    code, out, err = run(cli, "solve", data(path), "--setup", setup, "--method", method, "--format", "json",
+                         "--allow-undetermined")
     assert code == 0, err
     from_file = handeye.solve(data(path), setup=setup, method=method)
     assert from_file.to_json() == out
