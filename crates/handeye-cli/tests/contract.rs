@@ -66,8 +66,57 @@ fn run_as_recorded(name: &str, args: &[&std::ffi::OsStr]) -> Option<String> {
     let recorded = fixture(&format!("{name}.status"));
     let (status, stderr) = recorded.split_once('\n').unwrap_or((recorded.as_str(), ""));
     assert_eq!(out.status.code(), Some(status.parse().unwrap()), "{name}: exit status");
-    assert_eq!(String::from_utf8_lossy(&out.stderr), stderr, "{name}: stderr");
-    Some(String::from_utf8(out.stdout).unwrap())
+    assert_eq!(
+        without_new_warnings(&String::from_utf8_lossy(&out.stderr)),
+        stderr,
+        "{name}: stderr"
+    );
+    Some(without_new_warnings(&String::from_utf8(out.stdout).unwrap()))
+}
+
+/// Warning kinds added after the fixtures were recorded (issue 11), and the start of their
+/// sentences: they are taken out of what is compared, each where it appears (the JSON's
+/// `diagnostics.warnings`, the text's and stderr's warning lines).
+const NEW_WARNINGS: &[(&str, &str)] = &[
+    ("implausible-translation", "X places the sensor "),
+    ("few-inliers", "only "),
+    ("noise-below-data", "the sensor noise given "),
+];
+
+/// `text` without the lines of [`NEW_WARNINGS`].
+fn without_new_warnings(text: &str) -> String {
+    text.split_inclusive('\n')
+        .filter(|line| {
+            let l = line.trim_start_matches("handeye: ").trim_start();
+            !NEW_WARNINGS
+                .iter()
+                .any(|(_, start)| l.strip_prefix("warning: ").is_some_and(|rest| rest.starts_with(start)))
+        })
+        .collect()
+}
+
+/// `report` without the warnings of [`NEW_WARNINGS`] kinds, at any depth.
+fn without_new_warning_kinds(report: &Value) -> Value {
+    match report {
+        Value::Object(o) => Value::Object(
+            o.iter()
+                .map(|(k, v)| {
+                    let v = match (k.as_str(), v) {
+                        ("warnings", Value::Array(ws)) => Value::Array(
+                            ws.iter()
+                                .filter(|w| !NEW_WARNINGS.iter().any(|(kind, _)| w["kind"] == *kind))
+                                .cloned()
+                                .collect(),
+                        ),
+                        _ => without_new_warning_kinds(v),
+                    };
+                    (k.clone(), v)
+                })
+                .collect(),
+        ),
+        Value::Array(a) => Value::Array(a.iter().map(without_new_warning_kinds).collect()),
+        other => other.clone(),
+    }
 }
 
 /// Outputs whose numbers a later issue moved on purpose, with why: they are held to the recorded
@@ -157,9 +206,10 @@ fn assert_text(got: &str, want: &str, label: &str) {
     }
 }
 
-/// `got` equals `want` by value; `label` names the output in messages.
+/// `got` equals `want` by value (warnings of kinds added since left out); `label` names the output
+/// in messages.
 fn assert_same(got: &Value, want: &Value, label: &str) {
-    same(got, want, label, "");
+    same(&without_new_warning_kinds(got), want, label, "");
 }
 
 /// [`assert_same`] below `path`, the dotted place in the report ([`ADDED_KEYS`] are named so).

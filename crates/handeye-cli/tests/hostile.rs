@@ -478,3 +478,174 @@ fn ordinary_recordings_are_not_refused() {
         handeye().arg("solve").arg(&sim).assert().success();
     }
 }
+
+/// A simulated recording's rows: (robot translation, robot quaternion w x y z, sensor translation,
+/// sensor quaternion), as `simulate` writes them.
+fn simulated_rows(dir: &TempDir, stations: &str, noise: &str) -> Vec<[f64; 14]> {
+    let path = dir.path().join(format!("sim-{stations}-{noise}.csv"));
+    handeye()
+        .args([
+            "simulate",
+            "--stations",
+            stations,
+            "--seed",
+            "4",
+            "--rot-noise-deg",
+            noise,
+            "--out",
+        ])
+        .arg(&path)
+        .arg("--trans-noise-mm")
+        .arg(if noise == "0" { "0" } else { "1" })
+        .assert()
+        .success();
+    std::fs::read_to_string(&path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            std::array::from_fn(|i| v[i])
+        })
+        .collect()
+}
+
+fn write_rows(dir: &TempDir, name: &str, header: &str, rows: &[Vec<f64>]) -> PathBuf {
+    let path = dir.path().join(name);
+    let body: Vec<String> = rows
+        .iter()
+        .map(|r| r.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","))
+        .collect();
+    std::fs::write(&path, format!("{header}\n{}\n", body.join("\n"))).unwrap();
+    path
+}
+
+fn check_json(file: &Path, extra: &[&str]) -> serde_json::Value {
+    let out = handeye()
+        .arg("check")
+        .arg(file)
+        .args(extra)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn kinds(v: &serde_json::Value) -> Vec<String> {
+    v["findings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["kind"].as_str().unwrap().to_string())
+        .collect()
+}
+
+/// `check` said "fail [inverted-robot-poses]" on perfect 3-station data, two readings tying.
+#[test]
+fn exact_data_has_no_convention_mistake() {
+    let dir = TempDir::new().unwrap();
+    let rows: Vec<Vec<f64>> = simulated_rows(&dir, "3", "0").iter().map(|r| r.to_vec()).collect();
+    let file = write_rows(&dir, "three.csv", HEADER, &rows);
+    let v = check_json(&file, &[]);
+    assert_ne!(v["verdict"], "fail", "{v}");
+}
+
+/// x y z w quaternions on both sides, and transposed rotation matrices, passed as "ok".
+#[test]
+fn both_sides_misread_are_named() {
+    let dir = TempDir::new().unwrap();
+    let rows = simulated_rows(&dir, "15", "0.1");
+    // Written x y z w, in the columns read as w x y z.
+    let xyzw: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| {
+            let mut v = r.to_vec();
+            for q in [3, 10] {
+                let (w, x, y, z) = (r[q], r[q + 1], r[q + 2], r[q + 3]);
+                v[q..q + 4].copy_from_slice(&[x, y, z, w]);
+            }
+            v
+        })
+        .collect();
+    let file = write_rows(&dir, "xyzw.csv", HEADER, &xyzw);
+    let v = check_json(&file, &[]);
+    assert_eq!(v["verdict"], "fail", "{v}");
+    assert!(kinds(&v).contains(&"quaternion-order".to_string()), "{v}");
+
+    use nalgebra::{Quaternion, UnitQuaternion};
+    let matrix_header = ["robot", "sensor"]
+        .iter()
+        .map(|side| {
+            let mut cols = vec![format!("{side}_tx"), format!("{side}_ty"), format!("{side}_tz")];
+            cols.extend((1..=3).flat_map(|i| (1..=3).map(move |j| format!("{side}_r{i}{j}"))));
+            cols.join(",")
+        })
+        .collect::<Vec<_>>()
+        .join(",");
+    for (name, transpose) in [
+        ("rows.csv", [false, false]),
+        ("transposed.csv", [true, true]),
+        ("robot-t.csv", [true, false]),
+    ] {
+        let written: Vec<Vec<f64>> = rows
+            .iter()
+            .map(|r| {
+                let mut v = vec![];
+                for (k, (t, q)) in [(0, 3), (7, 10)].into_iter().enumerate() {
+                    let m = UnitQuaternion::from_quaternion(Quaternion::new(r[q], r[q + 1], r[q + 2], r[q + 3]))
+                        .to_rotation_matrix()
+                        .into_inner();
+                    let m = if transpose[k] { m.transpose() } else { m };
+                    v.extend_from_slice(&r[t..t + 3]);
+                    v.extend((0..3).flat_map(|i| (0..3).map(move |j| m[(i, j)])));
+                }
+                v
+            })
+            .collect();
+        let file = write_rows(&dir, name, &matrix_header, &written);
+        let v = check_json(&file, &["--robot-rotation", "matrix3", "--sensor-rotation", "matrix3"]);
+        if transpose == [false, false] {
+            assert_eq!(v["verdict"], "ok", "{name}: {v}");
+        } else {
+            assert_eq!(v["verdict"], "fail", "{name}: {v}");
+            assert!(kinds(&v).contains(&"transposed-rotations".to_string()), "{name}: {v}");
+        }
+    }
+}
+
+/// Both sides in millimetres gave a camera 44 m from the flange with no warning, and `check` said
+/// "ok". Both now say "units?".
+#[test]
+fn an_implausible_mounting_is_questioned() {
+    let dir = TempDir::new().unwrap();
+    let rows: Vec<Vec<f64>> = simulated_rows(&dir, "15", "0.1")
+        .iter()
+        .map(|r| {
+            let mut v = r.to_vec();
+            for t in [0, 1, 2, 7, 8, 9] {
+                v[t] *= 1000.0;
+            }
+            v
+        })
+        .collect();
+    let file = write_rows(&dir, "mm.csv", HEADER, &rows);
+    let v = check_json(&file, &[]);
+    assert!(kinds(&v).contains(&"implausible-translation".to_string()), "{v}");
+    assert_ne!(v["verdict"], "ok");
+    let out = handeye()
+        .arg("solve")
+        .arg(&file)
+        .args(["--format", "json", "--allow-undetermined"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let w = v["diagnostics"]["warnings"].as_array().unwrap();
+    let found = w.iter().find(|w| w["kind"] == "implausible-translation");
+    assert!(
+        found.is_some_and(|w| w["message"].as_str().unwrap().contains("units?")),
+        "{w:?}"
+    );
+}

@@ -152,6 +152,8 @@ pub enum WarningKind {
     SetupMismatch,
     /// Fewer than half of the stations are consistent with the answer.
     FewInliers,
+    /// X's translation is implausibly long for the setup.
+    ImplausibleTranslation,
     /// The noise given is far below what the residuals show.
     NoiseBelowData,
 }
@@ -166,6 +168,7 @@ impl WarningKind {
             WarningKind::AxialMismatch => "axial-mismatch",
             WarningKind::SetupMismatch => "setup-mismatch",
             WarningKind::FewInliers => "few-inliers",
+            WarningKind::ImplausibleTranslation => "implausible-translation",
             WarningKind::NoiseBelowData => "noise-below-data",
         }
     }
@@ -222,6 +225,8 @@ pub enum Warning {
         /// Its residuals.
         fits_residuals: RmsResiduals,
     },
+    /// X places the sensor implausibly far for the setup: units, usually.
+    ImplausibleTranslation(Implausible),
     /// The answer rests on fewer than half of the stations (`ml`): the largest consistent set, but
     /// one a second consistent set of bad stations could outvote.
     FewInliers {
@@ -315,6 +320,46 @@ impl Calibration {
     }
 }
 
+/// X's translation beyond what a hand-eye set-up has, with what the recording shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Implausible {
+    /// X's translation length, metres.
+    pub metres: f64,
+    /// The plausible limit for the setup, metres.
+    pub limit: f64,
+    /// How far apart the robot's flange positions are at most, metres.
+    pub robot_span: f64,
+}
+
+/// The farthest a sensor mounted on the gripper is from the flange (eye-in-hand), metres.
+pub const MAX_PLAUSIBLE_MOUNTING_M: f64 = 1.0;
+/// The farthest a fixed sensor is from the robot base (eye-to-hand), metres.
+pub const MAX_PLAUSIBLE_SENSOR_DISTANCE_M: f64 = 10.0;
+
+/// X's translation when it is implausible for the setup (mixed or wrong units, usually both sides
+/// in millimetres): a mounting beyond a metre from the flange, a fixed sensor beyond ten metres
+/// from the base.
+pub fn implausible(setup: Setup, x: &Transform, stations: &[Station]) -> Option<Implausible> {
+    let limit = match setup {
+        Setup::EyeInHand => MAX_PLAUSIBLE_MOUNTING_M,
+        Setup::EyeToHand => MAX_PLAUSIBLE_SENSOR_DISTANCE_M,
+    };
+    let metres = x.translation.norm();
+    (metres > limit).then(|| {
+        let positions: Vec<Vector3<f64>> = stations.iter().map(|s| s.base_T_gripper.translation).collect();
+        let robot_span = positions
+            .iter()
+            .flat_map(|a| positions.iter().map(move |b| (a - b).norm()))
+            .take(1_000_000)
+            .fold(0.0, f64::max);
+        Implausible {
+            metres,
+            limit,
+            robot_span,
+        }
+    })
+}
+
 /// Given noise below this fraction of the noise the residuals show is warned of: χ² per degree of
 /// freedom beyond 4, which 6 stations reach by chance less than once in a million.
 pub const NOISE_BELOW_DATA_FRACTION: f64 = 0.5;
@@ -329,6 +374,7 @@ impl Warning {
             Warning::AxialMismatch { .. } => WarningKind::AxialMismatch,
             Warning::SetupMismatch { .. } => WarningKind::SetupMismatch,
             Warning::FewInliers { .. } => WarningKind::FewInliers,
+            Warning::ImplausibleTranslation(_) => WarningKind::ImplausibleTranslation,
             Warning::NoiseBelowData { .. } => WarningKind::NoiseBelowData,
         }
     }
@@ -654,6 +700,10 @@ pub(crate) fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Cali
         residuals,
         warnings: [
             prepared.warnings.clone(),
+            implausible(problem.setup, &x, stations)
+                .map(Warning::ImplausibleTranslation)
+                .into_iter()
+                .collect(),
             refinement_warnings(solution.refinement.as_ref(), stations.len(), &problem.noise),
         ]
         .concat(),

@@ -72,10 +72,10 @@ mod transform;
 mod uniqueness;
 
 pub use calibration::{
-    ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, Calibration, DEFAULT_MIN_MOTION_ANGLE_DEG, MAX_ALL_PAIRS,
-    MAX_TRANSLATION_M, MIN_STATIONS, ML_MAX_MOTIONS, MethodResult, MotionCheck, NOISE_BELOW_DATA_FRACTION, Residuals,
-    RmsResiduals, SigmaLimits, SolveOptions, StationResidual, Warning, WarningKind, calibrate, calibrate_all,
-    residuals,
+    ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, Calibration, DEFAULT_MIN_MOTION_ANGLE_DEG, Implausible,
+    MAX_ALL_PAIRS, MAX_PLAUSIBLE_MOUNTING_M, MAX_PLAUSIBLE_SENSOR_DISTANCE_M, MAX_TRANSLATION_M, MIN_STATIONS,
+    ML_MAX_MOTIONS, MethodResult, MotionCheck, NOISE_BELOW_DATA_FRACTION, Residuals, RmsResiduals, SigmaLimits,
+    SolveOptions, StationResidual, Warning, WarningKind, calibrate, calibrate_all, implausible, residuals,
 };
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose};
 pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};

@@ -68,6 +68,7 @@ pub(super) fn warning(w: &Warning, number: &Numbering<'_>) -> String {
                 Setup::EyeInHand => "on the gripper, with the target fixed",
             },
         ),
+        Warning::ImplausibleTranslation(i) => implausible(&i),
         Warning::FewInliers { inliers, stations } => format!(
             "only {inliers} of {stations} stations agree with the answer, fewer than half: it is the largest \
              consistent set, but check the stations left out (a mis-detected target, a swapped pose file, poses \
@@ -126,6 +127,19 @@ fn mistake(m: Mistake) -> &'static str {
         Mistake::QuaternionOrder { side: PoseSide::Sensor } => {
             "the sensor quaternions are in x y z w order, not w x y z"
         }
+        Mistake::QuaternionOrderBoth => {
+            "the robot and the sensor quaternions are in x y z w order, not w x y z (--robot-rotation and \
+             --sensor-rotation quaternion-xyzw read them so)"
+        }
+        Mistake::TransposedRotations { side: PoseSide::Robot } => {
+            "the robot rotation matrices are transposed (written by columns, read by rows)"
+        }
+        Mistake::TransposedRotations { side: PoseSide::Sensor } => {
+            "the sensor rotation matrices are transposed (written by columns, read by rows)"
+        }
+        Mistake::TransposedRotationsBoth => {
+            "the robot and the sensor rotation matrices are transposed (written by columns, read by rows)"
+        }
         _ => "the data read another way fit far better",
     }
 }
@@ -183,8 +197,19 @@ pub(super) fn finding(f: &Finding, number: &Numbering<'_>) -> String {
                 rows.join(", ")
             )
         }
+        Finding::ImplausibleTranslation(i) => implausible(i),
         _ => format!("{f:?}"),
     }
+}
+
+/// X implausibly far, in words.
+fn implausible(i: &handeye::Implausible) -> String {
+    format!(
+        "X places the sensor {:.1} m away, beyond the {} m any set-up of this kind spans (the robot moves over {:.1} m): \
+         units? Translations in millimetres read as metres on both sides fit as well as metres, and make everything \
+         1000× larger",
+        i.metres, i.limit, i.robot_span
+    )
 }
 
 /// The next station worth recording.

@@ -78,6 +78,10 @@ pub enum FindingKind {
     QuaternionOrder,
     /// Stations that disagree with the rest beyond the noise.
     OutlierStations,
+    /// Rotation matrices transposed on one side or both.
+    TransposedRotations,
+    /// X's translation is implausibly long for a hand-eye set-up.
+    ImplausibleTranslation,
 }
 
 impl FindingKind {
@@ -92,6 +96,8 @@ impl FindingKind {
             FindingKind::InvertedSensorPoses => "inverted-sensor-poses",
             FindingKind::QuaternionOrder => "quaternion-order",
             FindingKind::OutlierStations => "outlier-stations",
+            FindingKind::TransposedRotations => "transposed-rotations",
+            FindingKind::ImplausibleTranslation => "implausible-translation",
         }
     }
 }
@@ -120,6 +126,15 @@ pub enum Mistake {
         /// Which pose.
         side: PoseSide,
     },
+    /// Both sides' quaternions are in x y z w order, read as w x y z.
+    QuaternionOrderBoth,
+    /// That side's rotation matrices are transposed (written column by column, read row by row).
+    TransposedRotations {
+        /// Which pose.
+        side: PoseSide,
+    },
+    /// Both sides' rotation matrices are transposed.
+    TransposedRotationsBoth,
 }
 
 impl Mistake {
@@ -131,7 +146,8 @@ impl Mistake {
             }
             Mistake::InvertedPoses { side: PoseSide::Robot } => FindingKind::InvertedRobotPoses,
             Mistake::InvertedPoses { side: PoseSide::Sensor } => FindingKind::InvertedSensorPoses,
-            Mistake::QuaternionOrder { .. } => FindingKind::QuaternionOrder,
+            Mistake::QuaternionOrder { .. } | Mistake::QuaternionOrderBoth => FindingKind::QuaternionOrder,
+            Mistake::TransposedRotations { .. } | Mistake::TransposedRotationsBoth => FindingKind::TransposedRotations,
         }
     }
 }
@@ -183,6 +199,8 @@ pub enum Finding {
         /// 0-based stations, ascending.
         stations: Vec<usize>,
     },
+    /// X places the sensor implausibly far (units?).
+    ImplausibleTranslation(crate::calibration::Implausible),
 }
 
 impl Finding {
@@ -205,6 +223,7 @@ impl Finding {
             }
             Finding::Convention { mistake, .. } => mistake.kind(),
             Finding::OutlierStations { .. } => FindingKind::OutlierStations,
+            Finding::ImplausibleTranslation(_) => FindingKind::ImplausibleTranslation,
         }
     }
 
@@ -212,9 +231,10 @@ impl Finding {
     pub fn severity(&self) -> Severity {
         match self {
             Finding::TooFewStations { .. } | Finding::Undetermined(_) | Finding::Convention { .. } => Severity::Fail,
-            Finding::NearParallelAxes { .. } | Finding::SmallRotations { .. } | Finding::OutlierStations { .. } => {
-                Severity::Warning
-            }
+            Finding::NearParallelAxes { .. }
+            | Finding::SmallRotations { .. }
+            | Finding::OutlierStations { .. }
+            | Finding::ImplausibleTranslation(_) => Severity::Warning,
         }
     }
 

@@ -39,14 +39,17 @@ pub fn diagnose(stations: &[Station], setup: Setup) -> Diagnosis {
     if findings.iter().any(|f| f.severity() == Severity::Fail) {
         return done(findings);
     }
-    let as_given = preparations
+    let judged = preparations
         .get(setup, options.motion_budget(readings::JUDGE))
         .ok()
-        .and_then(|p| solve_prepared(p, readings::JUDGE).ok())
-        .map(|c| c.residuals.rms());
-    let Some(as_given) = as_given else {
+        .and_then(|p| solve_prepared(p, readings::JUDGE).ok());
+    let Some(judged) = judged else {
         return done(findings);
     };
+    let as_given = judged.residuals.rms();
+    if let Some(i) = crate::calibration::implausible(setup, &judged.transform, stations) {
+        findings.push(Finding::ImplausibleTranslation(i));
+    }
     let mistake = units::unit_mismatch(stations, setup, as_given)
         .or_else(|| conventions::convention_mistake(stations, setup, as_given));
     if let Some(f) = mistake {

@@ -51,6 +51,12 @@ pub(super) fn reorder_quaternion(t: &Transform) -> Transform {
     Transform::new(*q.to_rotation_matrix().matrix(), t.translation)
 }
 
+/// The transform with its rotation matrix transposed, as a matrix written by columns and read by
+/// rows would be (its translation as written).
+pub(super) fn transposed(t: &Transform) -> Transform {
+    Transform::new(t.rotation.transpose(), t.translation)
+}
+
 /// The transform with its translation scaled by `s`.
 pub(super) fn scaled(t: &Transform, s: f64) -> Transform {
     Transform::new(t.rotation, t.translation * s)
