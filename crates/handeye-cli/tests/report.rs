@@ -143,3 +143,33 @@ fn the_page_from_pictures_shows_the_worst_pictures() {
         assert!(!page.contains(banned), "found {banned}");
     }
 }
+
+/// `report` on a million stations wrote a 227 MB page, a bar a station. Beyond 10,000 stations the
+/// page shows histograms over all of them and bars for a sample, the outliers among it.
+#[test]
+fn a_long_recording_gets_histograms_and_a_sample() {
+    let dir = TempDir::new().unwrap();
+    let csv = dir.path().join("long.csv");
+    Command::cargo_bin("handeye")
+        .unwrap()
+        .args(["simulate", "--stations", "20000", "--seed", "3", "--rot-noise-deg", "0.1"])
+        .args(["--trans-noise-mm", "1", "--outliers", "0.01", "--out"])
+        .arg(&csv)
+        .assert()
+        .success();
+    let page_path = dir.path().join("long.html");
+    Command::cargo_bin("handeye")
+        .unwrap()
+        .arg("report")
+        .arg(&csv)
+        .arg("--html")
+        .arg(&page_path)
+        .assert()
+        .success();
+    let page = std::fs::read_to_string(&page_path).unwrap();
+    let bars = page.matches("<rect").count();
+    assert!(page.contains("residual histogram") && page.contains("20000 stations"), "no histogram");
+    assert!(bars < 2 * (2_000 + 40) + 100, "{bars} bars");
+    assert!(page.len() < 3_000_000, "{} bytes", page.len());
+    assert!(page.contains("(outlier)"), "the sample shows no outlier");
+}

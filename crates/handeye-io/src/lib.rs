@@ -32,10 +32,10 @@ pub use read::{
 };
 pub use report::{
     CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornersReport, DiagnosticsReport, Distance,
-    Figure, FindingReport, FitReport, FormatError, FrameNameError, Frames, ImageReport, MOTIONS_LISTED, MotionReport,
-    NextMotion, NoiseReport, Numbering, Outcome, PixelNoiseReport, QuaternionReport, RenderingReport, Report,
-    ResidualsReport, SolvabilityReport, StationReport, TransformReport, TruthReport, UncertaintyReport,
-    UniquenessReport, WarningReport, by_row, check_text, comparison_text, frame_name, html_page, printable, ros2,
-    solve_text, to_json, to_yaml, urdf, urdf_rpy,
+    Figure, FindingReport, FitReport, FormatError, FrameNameError, Frames, ImageReport, MAX_STATION_BARS,
+    MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport, Numbering, Outcome, PixelNoiseReport, QuaternionReport,
+    RenderingReport, Report, ResidualsReport, SolvabilityReport, StationReport, TransformReport, TruthReport,
+    UncertaintyReport, UniquenessReport, WarningReport, by_row, check_text, comparison_text, frame_name, html_page,
+    printable, ros2, solve_text, to_json, to_yaml, urdf, urdf_rpy,
 };
 pub use write::stations_csv;

@@ -1,8 +1,11 @@
 //! `handeye report`: one self-contained HTML page (inline SVG and CSS, no script, no network) with the
-//! result and its uncertainty, per-station residual bars with outliers marked, the motion rotation
+//! result and its uncertainty, per-station residual bars with outliers marked (histograms and a sample
+//! beyond 10,000 stations), the motion rotation
 //! axes (their spread is Theorem 4's uniqueness condition), the methods side by side, and the diagnosis.
 
-use super::model::{CheckReport, Comparison, ImageReport, Outcome, Report, TransformReport, UncertaintyReport};
+use super::model::{
+    CheckReport, Comparison, ImageReport, Outcome, Report, StationReport, TransformReport, UncertaintyReport,
+};
 use std::fmt::Write;
 
 fn esc(s: &str) -> String {
@@ -55,9 +58,101 @@ fn transform_rows(out: &mut String, name: &str, t: &TransformReport, sigma: Opti
     }
 }
 
-/// Bars of each station's rotation and translation residual; outliers in red.
-fn residual_svg(report: &Report) -> String {
+/// Beyond this many stations the page shows histograms and a sample, not one bar each: a bar is
+/// 200 bytes, and a million stations made a 227 MB page.
+pub const MAX_STATION_BARS: usize = 10_000;
+/// Stations in the sample shown beyond [`MAX_STATION_BARS`] (every outlier among them, up to half).
+const SAMPLED_BARS: usize = 2_000;
+/// Bins of the residual histograms.
+const HISTOGRAM_BINS: usize = 40;
+
+/// The residual section's figures: a bar per station, or beyond [`MAX_STATION_BARS`] a histogram
+/// of each residual over all stations and bars for a sample of them, outliers first.
+fn residual_figures(report: &Report) -> String {
     let stations = &report.residuals.stations;
+    if stations.len() <= MAX_STATION_BARS {
+        return residual_svg(report, stations);
+    }
+    let outliers: Vec<StationReport> = stations
+        .iter()
+        .filter(|s| report.is_outlier(s.station))
+        .take(SAMPLED_BARS / 2)
+        .copied()
+        .collect();
+    let step = stations.len().div_ceil(SAMPLED_BARS - outliers.len()).max(1);
+    let mut sample: Vec<StationReport> = stations
+        .iter()
+        .step_by(step)
+        .filter(|s| !report.is_outlier(s.station))
+        .copied()
+        .chain(outliers)
+        .collect();
+    sample.sort_by_key(|s| s.station);
+    let mut out = String::new();
+    for (label, values, unit) in [
+        (
+            "rotation",
+            stations.iter().map(|s| s.rotation_deg).collect::<Vec<_>>(),
+            "°",
+        ),
+        (
+            "translation",
+            stations.iter().map(|s| s.translation_mm).collect::<Vec<_>>(),
+            "mm",
+        ),
+    ] {
+        out.push_str(&histogram_svg(label, &values, unit));
+    }
+    put!(
+        out,
+        "<p>{} stations: the histograms above count them all; the bars below show {} of them, every {step}th \
+         and the outliers.</p>",
+        stations.len(),
+        sample.len()
+    );
+    out + &residual_svg(report, &sample)
+}
+
+/// How many of `values` fall in each of [`HISTOGRAM_BINS`] equal bins from 0 to their largest.
+fn histogram_svg(label: &str, values: &[f64], unit: &str) -> String {
+    let max = values.iter().copied().fold(0.0, f64::max).max(1e-12);
+    let mut counts = [0usize; HISTOGRAM_BINS];
+    for v in values {
+        let k = ((v / max) * HISTOGRAM_BINS as f64) as usize;
+        counts[k.min(HISTOGRAM_BINS - 1)] += 1;
+    }
+    let top = counts.iter().copied().max().unwrap_or(1).max(1) as f64;
+    let (w, h, pad) = (760.0, 140.0, 30.0);
+    let bin = (w - 2.0 * pad) / HISTOGRAM_BINS as f64;
+    let mut svg = String::new();
+    put!(
+        svg,
+        "<svg class=\"bars\" viewBox=\"0 0 {w} {}\" width=\"{w}\" height=\"{}\" role=\"img\" aria-label=\"{label} residual histogram\">\
+         <text x=\"{pad}\" y=\"14\">{label} residual: stations per bin of {:.3} {unit} (max {max:.3} {unit})</text>",
+        h + 30.0,
+        h + 30.0,
+        max / HISTOGRAM_BINS as f64
+    );
+    for (k, &c) in counts.iter().enumerate() {
+        let bh = c as f64 / top * (h - 30.0);
+        let (lo, hi) = (
+            max * k as f64 / HISTOGRAM_BINS as f64,
+            max * (k + 1) as f64 / HISTOGRAM_BINS as f64,
+        );
+        put!(
+            svg,
+            "<rect class=\"ok\" x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{bh:.2}\"><title>{c} stations from {lo:.4} to {hi:.4} {unit}</title></rect>",
+            pad + k as f64 * bin,
+            h - bh,
+            bin * 0.9
+        );
+    }
+    svg.push_str("</svg>");
+    svg
+}
+
+/// Bars of each station's rotation and translation residual; outliers in red.
+fn residual_svg(report: &Report, stations: &[StationReport]) -> String {
     let n = stations.len().max(1) as f64;
     let (w, h, pad) = (760.0, 140.0, 30.0);
     let bar = (w - 2.0 * pad) / n;
@@ -271,7 +366,7 @@ pub fn html_page(
         report.target.name,
         report.residuals.rms_rotation_deg,
         report.residuals.rms_translation_mm,
-        residual_svg(report)
+        residual_figures(report)
     );
     let u = &report.diagnostics.uniqueness;
     put!(
