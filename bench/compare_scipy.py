@@ -7,9 +7,9 @@ the residual is (log(R_meas R_pred^T) / sigma_r, (t_meas - t_pred) / sigma_t), w
 is written here from that definition (scipy's numeric Jacobian, rotation vectors as parameters,
 started from OpenCV's Park), sharing no code with handeye.
 
-Rows: 10, 20, 50 stations, both setups, sensor noise 0.1 deg / 1 mm. Then 20 % corrupted stations
-(handeye --outliers 0.2: off by up to 20 deg and 50 mm), where handeye sees all stations and the
-reference only the good ones. Then the share of true errors within +-2 sigma of handeye's reported
+Rows: 10, 20, 50 stations, both setups, sensor noise 0.1 deg / 1 mm. Then 20 % and 55 % corrupted
+stations (handeye --outliers 0.2 and 0.55: off by up to 20 deg and 50 mm), where handeye sees all
+stations and the reference only the good ones. Then the share of true errors within +-2 sigma of handeye's reported
 uncertainty. Needs numpy, scipy, opencv-python-headless. Exits non-zero if a target is missed:
 ratio <= 1.03 (clean), <= 1.2 (corrupted), coverage within 0.93..0.97.
 Usage: python3 bench/compare_scipy.py [--seeds 100]
@@ -84,7 +84,7 @@ def main():
     print("| setup | stations | outliers | handeye ml rot [deg] | reference rot [deg] | ratio | handeye ml trans [mm] | reference trans [mm] | ratio | within 2σ |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for setup in ("eye-in-hand", "eye-to-hand"):
-        for n, frac in ((10, 0.0), (20, 0.0), (50, 0.0), (20, 0.2)):
+        for n, frac in ((10, 0.0), (20, 0.0), (50, 0.0), (20, 0.2), (20, 0.55)):
             acc = np.zeros(4)
             inside = total = 0
             for seed in range(args.seeds):

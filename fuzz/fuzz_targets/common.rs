@@ -76,3 +76,18 @@ fn check_numbers(v: &serde_json::Value) {
         _ => {}
     }
 }
+
+/// A reader on arbitrary bytes: the first picks the layout, the rest is the text. An error or
+/// finite stations, never a panic.
+pub fn read_any(data: &[u8], parse: fn(&str, &str, &Layout) -> Result<StationFile, handeye_io::InputError>) {
+    let Some((&byte, rest)) = data.split_first() else {
+        return;
+    };
+    let text = String::from_utf8_lossy(rest);
+    match parse("fuzz", &text, &layout(byte)) {
+        Ok(file) => check_stations(&file),
+        Err(e) => {
+            let _ = e.to_string();
+        }
+    }
+}

@@ -152,7 +152,15 @@ fn a_long_recording_gets_histograms_and_a_sample() {
     let csv = dir.path().join("long.csv");
     Command::cargo_bin("handeye")
         .unwrap()
-        .args(["simulate", "--stations", "20000", "--seed", "3", "--rot-noise-deg", "0.1"])
+        .args([
+            "simulate",
+            "--stations",
+            "20000",
+            "--seed",
+            "3",
+            "--rot-noise-deg",
+            "0.1",
+        ])
         .args(["--trans-noise-mm", "1", "--outliers", "0.01", "--out"])
         .arg(&csv)
         .assert()
@@ -168,7 +176,10 @@ fn a_long_recording_gets_histograms_and_a_sample() {
         .success();
     let page = std::fs::read_to_string(&page_path).unwrap();
     let bars = page.matches("<rect").count();
-    assert!(page.contains("residual histogram") && page.contains("20000 stations"), "no histogram");
+    assert!(
+        page.contains("residual histogram") && page.contains("20000 stations"),
+        "no histogram"
+    );
     assert!(bars < 2 * (2_000 + 40) + 100, "{bars} bars");
     assert!(page.len() < 3_000_000, "{} bytes", page.len());
     assert!(page.contains("(outlier)"), "the sample shows no outlier");

@@ -89,18 +89,7 @@ fn residual_figures(report: &Report) -> String {
         .collect();
     sample.sort_by_key(|s| s.station);
     let mut out = String::new();
-    for (label, values, unit) in [
-        (
-            "rotation",
-            stations.iter().map(|s| s.rotation_deg).collect::<Vec<_>>(),
-            "°",
-        ),
-        (
-            "translation",
-            stations.iter().map(|s| s.translation_mm).collect::<Vec<_>>(),
-            "mm",
-        ),
-    ] {
+    for (label, values, unit) in residual_series(stations) {
         out.push_str(&histogram_svg(label, &values, unit));
     }
     put!(
@@ -111,6 +100,14 @@ fn residual_figures(report: &Report) -> String {
         sample.len()
     );
     out + &residual_svg(report, &sample)
+}
+
+/// The two residuals of each station: name, values, unit.
+fn residual_series(stations: &[StationReport]) -> [(&'static str, Vec<f64>, &'static str); 2] {
+    [
+        ("rotation", stations.iter().map(|s| s.rotation_deg).collect(), "°"),
+        ("translation", stations.iter().map(|s| s.translation_mm).collect(), "mm"),
+    ]
 }
 
 /// How many of `values` fall in each of [`HISTOGRAM_BINS`] equal bins from 0 to their largest.
@@ -157,18 +154,7 @@ fn residual_svg(report: &Report, stations: &[StationReport]) -> String {
     let (w, h, pad) = (760.0, 140.0, 30.0);
     let bar = (w - 2.0 * pad) / n;
     let mut svg = String::new();
-    for (label, values, unit) in [
-        (
-            "rotation",
-            stations.iter().map(|s| s.rotation_deg).collect::<Vec<_>>(),
-            "°",
-        ),
-        (
-            "translation",
-            stations.iter().map(|s| s.translation_mm).collect::<Vec<_>>(),
-            "mm",
-        ),
-    ] {
+    for (label, values, unit) in residual_series(stations) {
         let max = values.iter().copied().fold(0.0, f64::max).max(1e-12);
         put!(
             svg,
