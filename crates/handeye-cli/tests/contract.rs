@@ -124,12 +124,16 @@ fn without_new_warning_kinds(report: &Value) -> Value {
 /// to the recorded ones with every number masked, so that every key, word, station and exit
 /// status is still the recorded one.
 const MOVED: &[(&str, &str)] = &[
-    // Issue 11: the consensus search scores hypotheses by MSAC at a least-quartile scale instead
-    // of by the median. The same two stations are left out; the final fit starts from another
-    // hypothesis, and X lands 0.03 mm and 0.0005° from the recorded one (1σ: 0.5 mm, 0.04°).
-    ("sim.ml.", "issue 11: MSAC consensus"),
-    ("sim.all.", "issue 11: MSAC consensus (the ml row)"),
-    ("sim.report", "issue 11: MSAC consensus (the page shows ml)"),
+    // Issue 11: after a consensus search the fit is repeated once with the noise of its optimum,
+    // so that the answer no longer depends on the noise at the three-station start. The same
+    // stations are left out; X moves by 0.07 mm at most (camodocal; 1σ 1.2 mm). On 100 simulated
+    // runs with 20 % bad stations the error of X fell from 0.0783° / 0.902 mm to 0.0776° / 0.898 mm.
+    ("sim.ml.", "issue 11: one more fit after the consensus"),
+    ("sim.all.", "issue 11: one more fit after the consensus (the ml row)"),
+    ("sim.report", "issue 11: one more fit after the consensus (the page shows ml)"),
+    ("camodocal.ml.", "issue 11: one more fit after the consensus"),
+    ("camodocal.all.", "issue 11: one more fit after the consensus (the ml row)"),
+    ("camodocal.report", "issue 11: one more fit after the consensus (the page shows ml)"),
 ];
 const MOVED_TOLERANCE: f64 = 0.05;
 

@@ -41,6 +41,8 @@ use rand_chacha::ChaCha8Rng;
 
 /// χ²₆ at 0.999: residuals beyond it mark a station as an outlier.
 pub(super) const OUTLIER_CHI2: f64 = 22.458;
+/// Median of χ²₆, to turn a median residual into a scale.
+const MEDIAN_CHI2_6: f64 = 5.348;
 /// Median of χ²₃.
 const MEDIAN_CHI2_3: f64 = 2.366;
 /// Noise estimates never go below these (rad, m): residuals at rounding level are never outliers.
@@ -146,32 +148,45 @@ fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
     *v.select_nth_unstable_by(k, f64::total_cmp).1
 }
 
-/// The consensus search (see the module notes): the best (W, Z) and the noise scale, a factor on
-/// `noise`'s variances, at which its inliers are judged.
-fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<(Transform, Transform, f64)> {
+/// What the consensus search found: the least-median hypothesis, and the MSAC one with the noise
+/// scale (a factor on `noise`'s variances) at which its inliers are judged, and whether the first
+/// scores as well as the second by MSAC (within one station's share).
+struct Consensus {
+    median: (Transform, Transform),
+    msac: (Transform, Transform, f64),
+    median_holds: bool,
+}
+
+/// The consensus search (see the module notes).
+fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<Consensus> {
     let n = obs.len();
     let order = canonical_order(problem.stations);
     let step = n.div_ceil(RANSAC_SCORED).max(1);
     let scored: Vec<usize> = order.iter().step_by(step).copied().collect();
     let mut rng = ChaCha8Rng::seed_from_u64(0x0a5a_c0de);
     let mut hypotheses: Vec<(Transform, Transform, Vec<f64>)> = Vec::new();
+    let mut least_median: Option<(f64, usize)> = None;
     for _ in 0..RANSAC_SAMPLES {
         let pick = rand::seq::index::sample(&mut rng, n, 3);
         let idx = [order[pick.index(0)], order[pick.index(1)], order[pick.index(2)]];
         let Some((w, z)) = hypothesis(problem, idx) else {
             continue;
         };
-        // The sample's own stations fit by construction; they would pull the low quantiles to 0
-        // on short recordings, so each hypothesis is judged by the others only.
-        let costs: Vec<f64> = scored
+        let all: Vec<(usize, f64)> = scored
             .iter()
-            .filter(|i| !idx.contains(i))
             .map(|&i| {
                 let r = refine::residuals(&obs[i..=i], &w, &z)[0];
                 let (a, b) = parts(&r);
-                a / noise.sensor_rot.powi(2) + b / noise.sensor_trans.powi(2)
+                (i, a / noise.sensor_rot.powi(2) + b / noise.sensor_trans.powi(2))
             })
             .collect();
+        let m = median(all.iter().map(|c| c.1).collect());
+        if least_median.as_ref().is_none_or(|b| m < b.0) {
+            least_median = Some((m, hypotheses.len()));
+        }
+        // The sample's own stations fit by construction; they would pull the low quantiles to 0
+        // on short recordings, so for MSAC each hypothesis is judged by the others only.
+        let costs: Vec<f64> = all.iter().filter(|c| !idx.contains(&c.0)).map(|c| c.1).collect();
         hypotheses.push((w, z, costs));
     }
     // The scale: from the hypothesis whose lower quartile is least, refined once over its inliers
@@ -192,11 +207,17 @@ fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<
         scale = (inlier_costs.iter().sum::<f64>() / (6.0 * inlier_costs.len() as f64)).max(1e-300);
     }
     let msac = |costs: &[f64]| costs.iter().map(|&c| (c / scale).min(OUTLIER_CHI2)).sum::<f64>();
-    hypotheses
+    let (best_score, best) = hypotheses
         .iter()
         .map(|h| (msac(&h.2), h))
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, h)| (h.0, h.1, scale))
+        .min_by(|a, b| a.0.total_cmp(&b.0))?;
+    let (_, k) = least_median?;
+    let lm = &hypotheses[k];
+    Some(Consensus {
+        median: (lm.0, lm.1),
+        msac: (best.0, best.1, scale),
+        median_holds: msac(&lm.2) <= best_score + OUTLIER_CHI2,
+    })
 }
 
 /// Maximum likelihood as a [`Solver`].
@@ -342,16 +363,45 @@ impl MaximumLikelihood {
         let mut used_ransac = false;
         if suspect
             && n > 3
-            && let Some((wh, zh, scale)) = ransac(problem, &obs, &robust)
+            && let Some(found) = ransac(problem, &obs, &robust)
         {
             used_ransac = true;
-            let res = refine::residuals(&obs, &wh, &zh);
-            let costs = refine::information(&obs, &wh, &zh, &robust).mahalanobis(&res);
-            // Noise given is never judged tighter than given; looser when the data show more.
             let given = spec.sensor_rot.is_some() && spec.sensor_trans.is_some();
-            let scale = if given { scale.max(1.0) } else { scale };
-            inliers = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
-            (w, z) = (wh, zh);
+            // The least-median hypothesis, its inliers judged at the median's scale, while MSAC
+            // scores it as well as its own best (with a majority of good stations it is the better
+            // start: its scale sees them all); otherwise the median has broken down, and the MSAC
+            // hypothesis is taken at its own scale.
+            let (wh, zh) = found.median;
+            let res = refine::residuals(&obs, &wh, &zh);
+            let s_noise = estimate(&res, &all, true, &spec);
+            let costs = refine::information(&obs, &wh, &zh, &s_noise).mahalanobis(&res);
+            let scale = if given {
+                1.0
+            } else {
+                (median(costs.clone()) / MEDIAN_CHI2_6).max(1e-300)
+            };
+            let by_median: Vec<bool> = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
+            // Bad stations inflate the median's scale: it must keep no more stations than the MSAC
+            // scale keeps of the same hypothesis (but one in twenty).
+            let msac_scale = if given { found.msac.2.max(1.0) } else { found.msac.2 };
+            let by_msac = refine::information(&obs, &wh, &zh, &robust)
+                .mahalanobis(&res)
+                .iter()
+                .filter(|&&s| s / msac_scale <= OUTLIER_CHI2)
+                .count();
+            let kept = by_median.iter().filter(|&&i| i).count();
+            if found.median_holds && kept <= by_msac + (n / 20).max(1) {
+                inliers = by_median;
+                (w, z) = (wh, zh);
+            } else {
+                let (wh, zh, scale) = found.msac;
+                let res = refine::residuals(&obs, &wh, &zh);
+                let costs = refine::information(&obs, &wh, &zh, &robust).mahalanobis(&res);
+                // Noise given is never judged tighter than given; looser when the data show more.
+                let scale = if given { scale.max(1.0) } else { scale };
+                inliers = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
+                (w, z) = (wh, zh);
+            }
         }
         // 4. Fit the inliers with the noise they show; the stations within the threshold at that
         // optimum are the inliers of one more round, if they differ.
@@ -388,9 +438,18 @@ impl MaximumLikelihood {
             let normal = refine::normal_matrix(&obs, &info, &weights, &f.w, &f.z);
             Ok((refine::Fit { normal, ..f }, (noise, shown), next))
         };
+        // The stations within the threshold at that optimum are the inliers of one more round, if
+        // they differ (more rounds peel good stations off one by one, each tightening the noise).
         let (mut f, (mut noise, mut shown), next) = fit_inliers(&inliers, w, z)?;
         if next != inliers && next.iter().filter(|&&i| i).count() >= 3 {
             inliers = next;
+            (f, (noise, shown), _) = fit_inliers(&inliers, f.w, f.z)?;
+        }
+
+        // From a consensus start the weights were set by the noise at a three-station hypothesis,
+        // whose rotation-to-translation balance can be far off; one more fit with the noise of the
+        // optimum makes the answer the likelihood's, not the start's.
+        if used_ransac {
             (f, (noise, shown), _) = fit_inliers(&inliers, f.w, f.z)?;
         }
         let refinement = Refinement {
