@@ -78,12 +78,13 @@ pub fn refuse_all_with_one_transform(method: MethodChoice, format: Format) -> Re
     Ok(())
 }
 
-/// Refuses an answer the data do not determine within `limits` (exit 3, no transform printed).
-fn refuse_undetermined(data: &StationFile, cal: &Calibration, limits: Option<SigmaLimits>) -> Result<(), Failure> {
+/// Refuses an answer the data of `file` do not determine within `limits` (exit 3, no transform
+/// printed).
+pub(crate) fn refuse_undetermined(file: &str, cal: &Calibration, limits: Option<SigmaLimits>) -> Result<(), Failure> {
     let Some(u) = limits.and_then(|l| cal.undetermined(&l)) else {
         return Ok(());
     };
-    let e = data.locate(HandEyeError::Undetermined(u));
+    let e = format!("{file}: {}", HandEyeError::Undetermined(u));
     // What else the answer showed often names the cause (the other setup fitting far better, say).
     let report = Report::new(cal);
     let also: String = report
@@ -117,7 +118,7 @@ pub fn solve(
             let options = SolveOptions { method, ..*options };
             let cal =
                 with_spinner("calibrating", || calibrate(&data.stations, setup, &options)).map_err(refused(&data))?;
-            refuse_undetermined(&data, &cal, limits)?;
+            refuse_undetermined(&data.file, &cal, limits)?;
             let report = Report::new(&cal);
             (render(&report, format, frames)?, report.diagnostics.warnings)
         }
@@ -127,7 +128,7 @@ pub fn solve(
             })
             .map_err(refused(&data))?;
             if let Some((_, Ok(cal))) = rows.first() {
-                refuse_undetermined(&data, cal, limits)?;
+                refuse_undetermined(&data.file, cal, limits)?;
             }
             let comparison = Comparison::new(&rows);
             let warnings = comparison

@@ -46,6 +46,7 @@ fn main() -> ExitCode {
                     &pictures.pixel_options(noise.robot()),
                     &pictures,
                     target,
+                    determination.limits(),
                 ),
                 None => commands::solve(
                     &columns.source(file),

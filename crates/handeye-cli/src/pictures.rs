@@ -103,6 +103,7 @@ pub fn solve_pictures(
     pixel: &PixelFitOptions,
     pictures: &PictureArgs,
     target: &Target,
+    limits: Option<handeye::SigmaLimits>,
 ) -> Result<(), Failure> {
     crate::commands::refuse_all_with_one_transform(method, format)?;
     let (file, stations) = picture_stations(source)?;
@@ -111,14 +112,16 @@ pub fn solve_pictures(
     let run = with_spinner("finding the board", || detect_run(&stations, target, &camera))
         .map_err(|e| picture_failure(&file, e))?;
     report_skipped(&file, &run.skipped());
-    let one = |method: Method| {
+    let solved = |method: Method| {
         let options = SolveOptions { method, ..*options };
         calibrate_detected(setup, &stations, target, run.clone(), &options, pixel)
-            .map(|pc| picture_report(&pc, &stations))
     };
+    let one = |method: Method| solved(method).map(|pc| picture_report(&pc, &stations));
     let (text, warnings) = match method {
         MethodChoice::One(m) => {
-            let report = with_spinner("calibrating", || one(m)).map_err(|e| picture_failure(&file, e))?;
+            let pc = with_spinner("calibrating", || solved(m)).map_err(|e| picture_failure(&file, e))?;
+            crate::commands::refuse_undetermined(&file.file, &pc.calibration, limits)?;
+            let report = picture_report(&pc, &stations);
             let text = crate::commands::render(&report, format, frames)?;
             (text, report.diagnostics.warnings)
         }

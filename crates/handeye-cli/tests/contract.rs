@@ -130,10 +130,19 @@ const MOVED: &[(&str, &str)] = &[
     // runs with 20 % bad stations the error of X fell from 0.0783° / 0.902 mm to 0.0776° / 0.898 mm.
     ("sim.ml.", "issue 11: one more fit after the consensus"),
     ("sim.all.", "issue 11: one more fit after the consensus (the ml row)"),
-    ("sim.report", "issue 11: one more fit after the consensus (the page shows ml)"),
+    (
+        "sim.report",
+        "issue 11: one more fit after the consensus (the page shows ml)",
+    ),
     ("camodocal.ml.", "issue 11: one more fit after the consensus"),
-    ("camodocal.all.", "issue 11: one more fit after the consensus (the ml row)"),
-    ("camodocal.report", "issue 11: one more fit after the consensus (the page shows ml)"),
+    (
+        "camodocal.all.",
+        "issue 11: one more fit after the consensus (the ml row)",
+    ),
+    (
+        "camodocal.report",
+        "issue 11: one more fit after the consensus (the page shows ml)",
+    ),
 ];
 const MOVED_TOLERANCE: f64 = 0.05;
 
