@@ -2,6 +2,8 @@
 //! option value that gave an absurd answer, text that would run in a shell or break XML, a message
 //! that drove the terminal, a count that panicked.
 
+mod common;
+
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
@@ -533,15 +535,6 @@ fn check_json(file: &Path, extra: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
-fn kinds(v: &serde_json::Value) -> Vec<String> {
-    v["findings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f["kind"].as_str().unwrap().to_string())
-        .collect()
-}
-
 /// `check` said "fail [inverted-robot-poses]" on perfect 3-station data, two readings tying.
 #[test]
 fn exact_data_has_no_convention_mistake() {
@@ -572,7 +565,10 @@ fn both_sides_misread_are_named() {
     let file = write_rows(&dir, "xyzw.csv", HEADER, &xyzw);
     let v = check_json(&file, &[]);
     assert_eq!(v["verdict"], "fail", "{v}");
-    assert!(kinds(&v).contains(&"quaternion-order".to_string()), "{v}");
+    assert!(
+        common::finding_kinds(&v).contains(&"quaternion-order".to_string()),
+        "{v}"
+    );
 
     use nalgebra::{Quaternion, UnitQuaternion};
     let matrix_header = ["robot", "sensor"]
@@ -610,7 +606,10 @@ fn both_sides_misread_are_named() {
             assert_eq!(v["verdict"], "ok", "{name}: {v}");
         } else {
             assert_eq!(v["verdict"], "fail", "{name}: {v}");
-            assert!(kinds(&v).contains(&"transposed-rotations".to_string()), "{name}: {v}");
+            assert!(
+                common::finding_kinds(&v).contains(&"transposed-rotations".to_string()),
+                "{name}: {v}"
+            );
         }
     }
 }
@@ -632,7 +631,10 @@ fn an_implausible_mounting_is_questioned() {
         .collect();
     let file = write_rows(&dir, "mm.csv", HEADER, &rows);
     let v = check_json(&file, &[]);
-    assert!(kinds(&v).contains(&"implausible-translation".to_string()), "{v}");
+    assert!(
+        common::finding_kinds(&v).contains(&"implausible-translation".to_string()),
+        "{v}"
+    );
     assert_ne!(v["verdict"], "ok");
     let out = handeye()
         .arg("solve")
