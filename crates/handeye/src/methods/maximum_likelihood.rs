@@ -13,19 +13,27 @@
 //! 4. Outliers: more stations whose Mahalanobis residual `rᵀ Σ⁻¹ r` exceeds χ²₆(0.999) = 22.46
 //!    under the robust noise estimate than chance allows, or one far beyond it, trigger a consensus
 //!    search over stations: minimal samples of 3 stations (giving motions whose axes are not
-//!    parallel, as Theorem 4 requires), each solved in closed form. The noise scale comes from the
-//!    hypothesis with the least lower-quartile residual (least quantile of squares, which survives
-//!    up to three quarters bad stations where the median breaks at half); every hypothesis is then
-//!    scored at that scale by MSAC, `Σ min(rᵢᵀ Σ⁻¹ rᵢ, 22.46)`, so that the largest consistent set
-//!    wins, below half of the stations too. The winner's inliers are refined. Stations still above
-//!    the threshold at the final estimate, under the noise the inliers show, are reported as
-//!    outliers and left out of it. With no bad stations nothing is left out (except, by the test's
-//!    nature, about one station in a thousand), so the robust path costs no accuracy.
-//! 6. Given noise is checked against the data: outliers are judged under the larger of the noise
-//!    given and the noise the inliers show, so noise given far too low leaves no good station out
-//!    (the calibration warns of it, with the noise the data show).
+//!    parallel, as Theorem 4 requires), each solved in closed form. Two scores are kept. The least
+//!    median residual (least median of squares) picks one hypothesis, whose inliers are judged at
+//!    the median's scale: the better start while most stations are good. It breaks down at half,
+//!    so a noise scale also comes from the hypothesis with the least lower-quartile residual (least
+//!    quantile of squares, good to three quarters bad stations), and every hypothesis is scored at
+//!    that scale by MSAC, `Σ min(rᵢᵀ Σ⁻¹ rᵢ, 22.46)`, each by the stations outside its own sample.
+//!    The least-median hypothesis is taken while MSAC scores it within one station of its best and
+//!    its median scale keeps no more stations than the MSAC scale does; otherwise the MSAC one, so
+//!    that the largest consistent set wins, below half of the stations too. The inliers are refined,
+//!    the stations within the threshold at that optimum refined once more, and after a consensus the
+//!    fit is repeated with the noise of its optimum, so that the answer does not depend on the
+//!    noise at the three-station start. Stations above the threshold at the final estimate, under
+//!    the noise the inliers show, are reported as outliers and left out of it. With no bad stations
+//!    nothing is left out (except, by the test's nature, about one station in a thousand), so the
+//!    robust path costs no accuracy.
 //! 5. Uncertainty: the covariance at the optimum ([`crate::refine::uncertainty`]), with the noise as
 //!    given or estimated.
+//! 6. Given noise is checked against the data: solved first with the noise estimated, and if the
+//!    noise given is below half the noise the inliers show, that solution's X and outliers are kept
+//!    (noise given too low would leave good stations out), with the covariance under the noise
+//!    given; the calibration warns of it with the noise shown.
 
 use crate::linear::translation_least_squares;
 use crate::motion::{Motion, canonical_order};
