@@ -6,7 +6,6 @@
 //! x″ = x′ (1 + k1 r² + k2 r⁴ + k3 r⁶) + 2 p1 x′y′ + p2 (r² + 2x′²),
 //! y″ = y′ (1 + k1 r² + k2 r⁴ + k3 r⁶) + p1 (r² + 2y′²) + 2 p2 x′y′,
 //! and u = fx x″ + cx, v = fy y″ + cy (pixels; the centre of the top-left pixel is (0, 0)).
-
 use nalgebra::{Matrix2, SMatrix, Vector2, Vector3};
 
 /// The intrinsic parameters in the order reports and Jacobians use: fx, fy, cx, cy, k1, k2, p1, p2, k3.

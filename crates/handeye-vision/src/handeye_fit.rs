@@ -249,7 +249,9 @@ fn whiten(rows: &mut StationRows, noise: &PoseNoise, sigma: f64) {
         let scale = if k < 3 { noise.rotation } else { noise.translation };
         g.column_mut(k).scale_mut(scale);
     }
-    let svd = g.svd(true, false);
+    let Some(svd) = nalgebra::SVD::try_new(g, true, false, 5.0 * f64::EPSILON, crate::homography::MAX_SWEEPS) else {
+        return;
+    };
     let Some(u) = svd.u else { return };
     let shrink = DVector::from_iterator(
         svd.singular_values.len(),
@@ -379,7 +381,11 @@ fn noise_components(
     }
     excess *= 1.0 / (n - 2.0).max(1.0);
     // The nearest covariance: negative directions (pixel noise alone explains them) set to zero.
-    let eigen = (0.5 * (excess + excess.transpose())).symmetric_eigen();
+    let eigen = nalgebra::SymmetricEigen::try_new(
+        0.5 * (excess + excess.transpose()),
+        f64::EPSILON,
+        crate::homography::MAX_SWEEPS,
+    )?;
     let clipped = eigen.eigenvalues.map(|v| v.max(0.0));
     let covariance = eigen.eigenvectors * Matrix6::from_diagonal(&clipped) * eigen.eigenvectors.transpose();
     Some((sigma, PictureNoise { covariance }))
@@ -405,8 +411,11 @@ impl PictureNoise {
     }
 
     fn square_root(&self) -> Matrix6<f64> {
-        let eigen = self.covariance.symmetric_eigen();
-        eigen.eigenvectors * Matrix6::from_diagonal(&eigen.eigenvalues.map(|v| v.max(0.0).sqrt()))
+        match nalgebra::SymmetricEigen::try_new(self.covariance, 5.0 * f64::EPSILON, crate::homography::MAX_SWEEPS) {
+            Some(eigen) => eigen.eigenvectors * Matrix6::from_diagonal(&eigen.eigenvalues.map(|v| v.max(0.0).sqrt())),
+            // A covariance that does not decompose (non-finite) adds nothing.
+            None => Matrix6::zeros(),
+        }
     }
 }
 

@@ -2,6 +2,10 @@
 //! both point sets moved to their centroid and scaled to a mean distance of √2 before the SVD, which is
 //! what makes the DLT well conditioned in pixel units).
 
+/// The most sweeps an eigen or singular value decomposition may take: nalgebra's `new` iterates
+/// until convergence, which a NaN never reaches, and a picture must not hang the command.
+pub(crate) const MAX_SWEEPS: usize = 1000;
+
 use nalgebra::{Matrix3, SMatrix, Vector2, Vector3};
 
 /// The similarity that moves points to their centroid with mean distance √2.
@@ -40,7 +44,7 @@ pub(crate) fn fit(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Option<Matrix3<
             ata += v * v.transpose();
         }
     }
-    let eig = ata.symmetric_eigen();
+    let eig = nalgebra::SymmetricEigen::try_new(ata, f64::EPSILON, MAX_SWEEPS)?;
     let mut order: Vec<usize> = (0..9).collect();
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
     // A second (near-)zero eigenvalue: the points do not pin H down.

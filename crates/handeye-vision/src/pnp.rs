@@ -20,7 +20,7 @@ pub(crate) fn exp_so3(v: &Vector3<f64>) -> Matrix3<f64> {
 
 /// The nearest rotation to `m` (SVD), det +1.
 pub(crate) fn nearest_rotation(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
-    let svd = m.svd(true, true);
+    let svd = nalgebra::SVD::try_new(*m, true, true, 5.0 * f64::EPSILON, crate::homography::MAX_SWEEPS)?;
     let (u, v_t) = (svd.u?, svd.v_t?);
     let d = (u * v_t).determinant().signum();
     Some(u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t)

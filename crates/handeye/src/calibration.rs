@@ -275,15 +275,15 @@ impl Calibration {
         let u = self.refinement.as_ref()?.uncertainty?;
         let worst = |block: usize| {
             let m: Matrix3<f64> = u.covariance.fixed_view::<3, 3>(block, block).into();
-            let eig = SymmetricEigen::new(m);
+            let eig = SymmetricEigen::try_new(m, f64::EPSILON, crate::rotation::MAX_SWEEPS)?;
             let k = eig.eigenvalues.imax();
             let axis = eig.eigenvectors.column(k).into_owned();
             // A direction has no sign; the larger component is made positive, for a stable print.
             let sign = if axis[axis.iamax()] < 0.0 { -1.0 } else { 1.0 };
-            ((axis * sign).into(), eig.eigenvalues[k].max(0.0).sqrt())
+            Some(((axis * sign).into(), eig.eigenvalues[k].max(0.0).sqrt()))
         };
-        let (rot_axis, rot_sigma): ([f64; 3], f64) = worst(0);
-        let (trans_axis, trans_sigma): ([f64; 3], f64) = worst(3);
+        let (rot_axis, rot_sigma): ([f64; 3], f64) = worst(0)?;
+        let (trans_axis, trans_sigma): ([f64; 3], f64) = worst(3)?;
         let rotation = (rot_sigma > limits.rotation).then_some(Weakest {
             axis: rot_axis,
             sigma: rot_sigma.to_degrees(),
@@ -301,8 +301,10 @@ impl Calibration {
             .motion_checks
             .iter()
             .fold(Matrix3::zeros(), |s, m| s + m.axis_a * m.axis_a.transpose());
-        let eig = SymmetricEigen::new(scatter);
-        let next: Vector3<f64> = eig.eigenvectors.column(eig.eigenvalues.imin()).into_owned();
+        let next: Vector3<f64> = SymmetricEigen::try_new(scatter, f64::EPSILON, crate::rotation::MAX_SWEEPS)
+            .map_or(Vector3::z(), |eig| {
+                eig.eigenvectors.column(eig.eigenvalues.imin()).into_owned()
+            });
         Some(Undetermined::LargeUncertainty(Box::new(LargeUncertainty {
             rotation,
             translation,

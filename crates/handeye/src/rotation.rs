@@ -168,9 +168,18 @@ pub(crate) fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
     aa.axis * aa.angle
 }
 
-/// The rotation nearest to `m` in the Frobenius norm (SVD projection onto SO(3)).
+/// The most sweeps an eigen or singular value decomposition may take. nalgebra's `new` iterates
+/// until convergence, which a NaN or an overflow never reaches: a solve would hang. Well-posed
+/// matrices of our sizes converge in tens.
+pub(crate) const MAX_SWEEPS: usize = 1000;
+// (The tolerances passed with it are nalgebra's own defaults: ε for eigen, 5ε for SVD.)
+
+/// The rotation nearest to `m` in the Frobenius norm (SVD projection onto SO(3)); the identity if
+/// the decomposition does not converge.
 pub(crate) fn project_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
-    let svd = m.svd(true, true);
+    let Some(svd) = nalgebra::SVD::try_new(*m, true, true, 5.0 * f64::EPSILON, MAX_SWEEPS) else {
+        return Matrix3::identity();
+    };
     // Both factors were requested above, so they are present.
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
         return Matrix3::identity();
@@ -195,7 +204,7 @@ pub(crate) fn project_scaled_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
 /// when the vectors do not span a plane, which leaves R undetermined.
 pub(crate) fn procrustes(pairs: impl Iterator<Item = (Vector3<f64>, Vector3<f64>, f64)>) -> Option<Matrix3<f64>> {
     let m = pairs.fold(Matrix3::zeros(), |m, (a, b, w)| m + w * a * b.transpose());
-    let svd = m.svd(true, true);
+    let svd = nalgebra::SVD::try_new(m, true, true, 5.0 * f64::EPSILON, MAX_SWEEPS)?;
     let mut s = svd.singular_values;
     s.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
     if !is_clearly_nonzero(s[1], s[0]) {
@@ -410,5 +419,19 @@ mod tests {
             }
             prop_assert!((rot(&aa.axis, aa.angle) - rot(&k, theta)).abs().max() < 1e-15);
         }
+    }
+
+    /// Decompositions of non-finite matrices end (nalgebra's own `new` has no bound on its
+    /// sweeps), and give no rotation for them.
+    #[test]
+    fn decompositions_of_non_finite_matrices_end() {
+        let pairs = [
+            (Vector3::new(f64::NAN, 0.0, 1.0), Vector3::x(), 1.0),
+            (Vector3::y(), Vector3::z(), 1.0),
+        ];
+        assert!(procrustes(pairs.into_iter()).is_none_or(|r| r.iter().any(|v| !v.is_finite())));
+        let huge = Matrix3::from_element(1e300) * 1e300;
+        let r = project_to_rotation(&huge);
+        assert!(r == Matrix3::identity() || r.iter().any(|v| !v.is_finite()));
     }
 }

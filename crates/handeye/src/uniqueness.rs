@@ -76,7 +76,9 @@ pub(crate) fn line_angle(k1: &Vector3<f64>, k2: &Vector3<f64>) -> f64 {
 
 fn principal_direction(axes: &[Vector3<f64>]) -> Vector3<f64> {
     let scatter = axes.iter().fold(Matrix3::zeros(), |s, k| s + k * k.transpose());
-    let eig = SymmetricEigen::new(scatter);
+    let Some(eig) = SymmetricEigen::try_new(scatter, f64::EPSILON, crate::rotation::MAX_SWEEPS) else {
+        return Vector3::z();
+    };
     let i = eig.eigenvalues.imax();
     let v: Vector3<f64> = eig.eigenvectors.column(i).into();
     let big = v.iamax();

@@ -56,8 +56,8 @@ pub(super) fn coverage(preparations: &mut Preparations, setup: Setup, budget: us
     let scatter = families
         .iter()
         .fold(Matrix3::zeros(), |s, f| s + f.a.axis * f.a.axis.transpose());
-    let eig = SymmetricEigen::new(scatter);
-    let next_axis = Some(eig.eigenvectors.column(eig.eigenvalues.imin()).into_owned());
+    let next_axis = SymmetricEigen::try_new(scatter, f64::EPSILON, crate::rotation::MAX_SWEEPS)
+        .map(|eig| eig.eigenvectors.column(eig.eigenvalues.imin()).into_owned());
     let mut findings = vec![];
     if p.uniqueness.is_near_parallel() {
         findings.push(Finding::NearParallelAxes {

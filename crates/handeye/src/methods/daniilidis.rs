@@ -53,7 +53,8 @@ impl Solver for Daniilidis {
             m.fixed_view_mut::<4, 4>(4, 4).copy_from(&(l_a - r_b));
             normal += m.transpose() * m;
         }
-        let eig = SymmetricEigen::new(normal);
+        let eig = SymmetricEigen::try_new(normal, f64::EPSILON, crate::rotation::MAX_SWEEPS)
+            .ok_or(SolverError::DualQuaternionNullSpace)?;
         let mut order: Vec<usize> = (0..8).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         if !is_clearly_nonzero(eig.eigenvalues[order[2]], eig.eigenvalues[order[7]]) {
@@ -67,7 +68,8 @@ impl Solver for Daniilidis {
         let cross = u1.dot(&w2) + u2.dot(&w1);
         let c = Matrix2::new(u1.dot(&w1), cross / 2.0, cross / 2.0, u2.dot(&w2));
         let n = Matrix2::new(u1.dot(&u1), u1.dot(&u2), u1.dot(&u2), u2.dot(&u2));
-        let ce = SymmetricEigen::new(c);
+        let ce = SymmetricEigen::try_new(c, f64::EPSILON, crate::rotation::MAX_SWEEPS)
+            .ok_or(SolverError::DualQuaternionNullSpace)?;
         let (i_lo, i_hi) = if ce.eigenvalues[0] <= ce.eigenvalues[1] {
             (0, 1)
         } else {

@@ -27,7 +27,8 @@ impl Solver for HoraudDornaika {
             let d = left_a - right_b;
             normal += d.transpose() * d;
         }
-        let eig = SymmetricEigen::new(normal);
+        let eig = SymmetricEigen::try_new(normal, f64::EPSILON, crate::rotation::MAX_SWEEPS)
+            .ok_or(SolverError::QuaternionNotUnique)?;
         let mut order: Vec<usize> = (0..4).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         let (smallest, next) = (eig.eigenvalues[order[0]], eig.eigenvalues[order[1]]);

@@ -26,7 +26,8 @@ impl Solver for Shah {
         let k = pairs.iter().fold(SMatrix::<f64, 9, 9>::zeros(), |k, (a, b)| {
             k + b.rotation.kronecker(&a.rotation)
         });
-        let svd = k.svd(true, true);
+        let svd = nalgebra::SVD::try_new(k, true, true, 5.0 * f64::EPSILON, crate::rotation::MAX_SWEEPS)
+            .ok_or(SolverError::Svd)?;
         let (u, v_t) = (svd.u.ok_or(SolverError::Svd)?, svd.v_t.ok_or(SolverError::Svd)?);
         let top = svd.singular_values.imax();
         let v = Matrix3::from_column_slice(v_t.row(top).transpose().as_slice());
