@@ -86,15 +86,21 @@ def main():
     for setup in ("eye-in-hand", "eye-to-hand"):
         for n, frac in ((10, 0.0), (20, 0.0), (50, 0.0), (20, 0.2), (20, 0.55)):
             acc = np.zeros(4)
-            inside = total = 0
+            inside = total = refused = 0
             for seed in range(args.seeds):
                 subprocess.run([args.binary, "simulate", "--stations", str(n), "--setup", setup, "--seed", str(seed),
                                 "--rot-noise-deg", "0.1", "--trans-noise-mm", "1", "--outliers", str(frac),
                                 "--out", csv, "--truth", truth, "--force"], check=True)
                 t = json.load(open(truth))
                 x_true = np.array(t["transform"]["matrix"])
-                ours = json.loads(subprocess.run([args.binary, "solve", csv, "--setup", setup, "--format", "json"],
-                                                 check=True, capture_output=True).stdout)
+                solved = subprocess.run([args.binary, "solve", csv, "--setup", setup, "--format", "json"],
+                                        capture_output=True)
+                if solved.returncode == 3:
+                    # Refused as undetermined (1σ beyond 2° or 25 mm): no answer to score.
+                    refused += 1
+                    continue
+                solved.check_returncode()
+                ours = json.loads(solved.stdout)
                 x = np.array(ours["transform"]["matrix"])
                 stations = read_stations(csv)
                 bad = {i - 1 for i in t["outliers"]}
@@ -110,11 +116,12 @@ def main():
                     inside += abs(math.degrees(d[k])) <= 2 * u["rotation_deg_1sigma"][k]
                     inside += abs(dt[k]) <= 2 * u["translation_mm_1sigma"][k]
                     total += 2
-            r1, t1, r2, t2 = np.sqrt(acc / args.seeds)
+            r1, t1, r2, t2 = np.sqrt(acc / max(args.seeds - refused, 1))
             cover = inside / total
             limit = 1.2 if frac > 0 else 1.03
             ok &= r1 / r2 <= limit and t1 / t2 <= limit and (frac > 0 or 0.93 <= cover <= 0.97)
-            print(f"| {setup} | {n} | {int(frac * 100)} % | {r1:.4f} | {r2:.4f} | {r1 / r2:.3f} | {t1:.3f} | {t2:.3f} | "
+            label = f"{int(frac * 100)} %" + (f" ({refused} refused)" if refused else "")
+            print(f"| {setup} | {n} | {label} | {r1:.4f} | {r2:.4f} | {r1 / r2:.3f} | {t1:.3f} | {t2:.3f} | "
                   f"{t1 / t2:.3f} | {cover:.3f} |")
     print("\nTargets " + ("met." if ok else "MISSED."))
     return 0 if ok else 1
