@@ -52,8 +52,7 @@ fn station_from_object(
 fn located(file: &str, line: usize, station: usize, (side, reason): (PoseSide, Reason)) -> InputError {
     InputError {
         side: Some(side),
-        station: u32::try_from(station).ok(),
-        ..InputError::new(file, Some(line), reason)
+        ..in_station(file, line, station, reason)
     }
 }
 
