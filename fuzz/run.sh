@@ -2,10 +2,30 @@
 # Runs every fuzz target for SECONDS each (default 20), on the kept corpus, and fails on the first
 # crash. Needs the nightly toolchain and cargo-fuzz: .ci/run calls it when both are there.
 # Without a sanitizer: the code fuzzed is safe Rust, and it runs about twice as fast.
+#
+# The kept corpora are one archive per target in corpora/ (a tree of 20,000 small files would drown
+# the repository); each run unpacks the missing ones into corpus/, which git ignores.
+# `run.sh pack` writes corpus/ back into corpora/ after a `cargo fuzz cmin`.
 set -euo pipefail
 cd "$(dirname "$0")"
-seconds="${1:-20}"
 targets=(read_csv read_json read_yaml layouts camera_file target_spec calibrate kinematics pictures)
+if [[ "${1:-}" == "pack" ]]; then
+  mkdir -p corpora
+  for t in "${targets[@]}"; do
+    # Sorted, with fixed times and owners, so that the same corpus gives the same bytes.
+    tar --sort=name --mtime='2026-01-01' --owner=0 --group=0 --numeric-owner -C corpus -cf - "$t" \
+      | gzip -9n >"corpora/$t.tar.gz"
+    echo "fuzz: corpora/$t.tar.gz: $(find "corpus/$t" -type f | wc -l) inputs"
+  done
+  exit 0
+fi
+seconds="${1:-20}"
+for t in "${targets[@]}"; do
+  if [[ ! -d "corpus/$t" && -f "corpora/$t.tar.gz" ]]; then
+    mkdir -p corpus
+    tar -xzf "corpora/$t.tar.gz" -C corpus
+  fi
+done
 cargo +nightly fuzz build -O -s none >/dev/null
 for t in "${targets[@]}"; do
   mkdir -p "corpus/$t"
