@@ -152,9 +152,72 @@ fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// Module paths a piece of code refers to: `crate::a::b…` (the longest known prefix) and, in a
-/// submodule, `super::x`.
-fn references(layers: &[(&str, u32)], code: &str, module: &str) -> Vec<String> {
+/// The paths a use tree names, `a::{b, c::{d, e as f}}` giving `a::b`, `a::c::d` and `a::c::e`,
+/// each with the name it is known by (`f` for the last).
+fn expand(tree: &str) -> Vec<(String, String)> {
+    let tree = tree.trim();
+    let Some(open) = tree.find('{') else {
+        let (path, alias) = match tree.split_once(" as ") {
+            Some((p, a)) => (p.trim(), a.trim()),
+            None => (tree, tree.rsplit("::").next().unwrap_or(tree)),
+        };
+        return vec![(path.to_string(), alias.to_string())];
+    };
+    let prefix = &tree[..open];
+    let inner = &tree[open + 1..tree.rfind('}').unwrap_or(tree.len())];
+    let (mut depth, mut from, mut parts) = (0, 0, vec![]);
+    for (i, c) in inner.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                parts.push(&inner[from..i]);
+                from = i + 1;
+            }
+            _ => {}
+        }
+    }
+    parts.push(&inner[from..]);
+    parts
+        .into_iter()
+        .filter(|p| !p.trim().is_empty())
+        .flat_map(|p| expand(p))
+        .map(|(path, alias)| (format!("{prefix}{path}"), alias))
+        .collect()
+}
+
+/// What the crate root re-exports from its own modules: the name used after `crate::`, and the module
+/// it is defined in. Without this, `crate::NAME` would hide an upward import behind the root.
+fn reexports(layers: &[(&str, u32)], root: &str) -> Vec<(String, String)> {
+    let mut found = vec![];
+    for statement in root.split(';') {
+        let statement = statement.trim();
+        let Some(i) = statement.find("pub use ").or_else(|| statement.find("pub(crate) use ")) else {
+            continue;
+        };
+        let tree = statement[i..].split_once("use ").map_or("", |(_, t)| t);
+        for (path, alias) in expand(tree) {
+            let path = path.trim_start_matches("crate::").trim_start_matches("self::");
+            if let Some(module) = known_prefix(layers, path) {
+                found.push((alias, module));
+            }
+        }
+    }
+    found
+}
+
+/// The longest prefix of `path` that is a module of `layers`.
+fn known_prefix(layers: &[(&str, u32)], path: &str) -> Option<String> {
+    let segments: Vec<&str> = path.split("::").map(str::trim).filter(|s| !s.is_empty()).collect();
+    (1..=segments.len())
+        .rev()
+        .map(|n| segments[..n].join("::"))
+        .find(|m| rank(layers, m).is_some())
+}
+
+/// Module paths a piece of code refers to: `crate::a::b…` (the longest known prefix, or the module a
+/// re-exported `crate::NAME` comes from) and, in a submodule, `super::x`.
+fn references(layers: &[(&str, u32)], reexported: &[(String, String)], code: &str, module: &str) -> Vec<String> {
     let parent = module.rsplit_once("::").map(|(p, _)| p);
     let mut found = vec![];
     for (prefix, base) in [("crate::", None), ("super::", parent)] {
@@ -163,26 +226,68 @@ fn references(layers: &[(&str, u32)], code: &str, module: &str) -> Vec<String> {
             rest = &rest[i + prefix.len()..];
             let path: String = rest
                 .chars()
-                .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == ':' || *c == '{' || *c == ',' || *c == ' ')
+                .take_while(|c| c.is_alphanumeric() || "_:{}, ".contains(*c))
                 .collect();
-            // `crate::{a, b}` names several modules at once.
-            let heads: Vec<String> = match path.split_once('{') {
-                Some((before, group)) => group.split(',').map(|g| format!("{before}{}", g.trim())).collect(),
-                None => vec![path],
+            let path = match path.find('{') {
+                // Up to the group's close, so that what follows it is not read as part of it.
+                Some(_) => {
+                    let mut depth = 0;
+                    let end = path
+                        .char_indices()
+                        .find(|&(_, c)| {
+                            depth += (c == '{') as i32 - (c == '}') as i32;
+                            c == '}' && depth == 0
+                        })
+                        .map_or(path.len(), |(i, _)| i + 1);
+                    path[..end].to_string()
+                }
+                None => path.split([' ', ',', '}']).next().unwrap_or("").to_string(),
             };
-            for head in heads {
+            for (head, _) in expand(&path) {
                 let full = match base {
                     Some(b) => format!("{b}::{}", head.trim()),
                     None => head.trim().to_string(),
                 };
-                let segments: Vec<&str> = full.split("::").filter(|s| !s.is_empty()).collect();
-                if let Some(known) = (1..=segments.len())
-                    .rev()
-                    .map(|n| segments[..n].join("::"))
-                    .find(|m| rank(layers, m).is_some())
-                {
+                if let Some(known) = known_prefix(layers, &full) {
                     found.push(known);
+                } else if base.is_none() {
+                    let first = full.split("::").next().unwrap_or("");
+                    if let Some((_, module)) = reexported.iter().find(|(name, _)| name == first) {
+                        found.push(module.clone());
+                    }
                 }
+            }
+        }
+    }
+    found
+}
+
+/// Every upward import of the crate whose sources are below `src`, as lines to print.
+fn violations(krate: &str, src: &Path, layers: &[(&str, u32)]) -> Vec<String> {
+    let root = ["lib.rs", "main.rs"]
+        .iter()
+        .find_map(|f| std::fs::read_to_string(src.join(f)).ok())
+        .unwrap_or_default();
+    let reexported = reexports(layers, &root);
+    let mut files = vec![];
+    sources(src, &mut files);
+    assert!(files.len() >= layers.len(), "{krate}: {} files", files.len());
+    let mut found = vec![];
+    for file in &files {
+        let module = module_of(src, file);
+        let own = rank(layers, &module).unwrap_or_else(|| panic!("{krate}: {module} is not in its layers: place it"));
+        let text = std::fs::read_to_string(file).unwrap();
+        // Tests may reach anywhere; they sit at the end of each file.
+        let code = text.split("#[cfg(test)]\nmod tests").next().unwrap();
+        let code: String = code
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("//"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        for used in references(layers, &reexported, &code, &module) {
+            let theirs = rank(layers, &used).unwrap();
+            if used != module && !used.starts_with(&format!("{module}::")) && theirs >= own {
+                found.push(format!("{krate}: {module} (layer {own}) uses {used} (layer {theirs})"));
             }
         }
     }
@@ -191,39 +296,17 @@ fn references(layers: &[(&str, u32)], code: &str, module: &str) -> Vec<String> {
 
 #[test]
 fn no_module_depends_on_one_above_it() {
-    let mut violations = vec![];
-    for (krate, layers) in CRATES {
-        let src = src(krate);
-        let mut files = vec![];
-        sources(&src, &mut files);
-        assert!(files.len() >= layers.len(), "{krate}: {} files", files.len());
-        for file in &files {
-            let module = module_of(&src, file);
-            let own =
-                rank(layers, &module).unwrap_or_else(|| panic!("{krate}: {module} is not in its layers: place it"));
-            let text = std::fs::read_to_string(file).unwrap();
-            // Tests may reach anywhere; they sit at the end of each file.
-            let code = text.split("#[cfg(test)]\nmod tests").next().unwrap();
-            let code: String = code
-                .lines()
-                .filter(|l| !l.trim_start().starts_with("//"))
-                .collect::<Vec<_>>()
-                .join("\n");
-            for used in references(layers, &code, &module) {
-                let theirs = rank(layers, &used).unwrap();
-                if used != module && !used.starts_with(&format!("{module}::")) && theirs >= own {
-                    violations.push(format!("{krate}: {module} (layer {own}) uses {used} (layer {theirs})"));
-                }
-            }
-        }
-    }
-    assert!(violations.is_empty(), "upward dependencies:\n{}", violations.join("\n"));
+    let found: Vec<String> = CRATES
+        .iter()
+        .flat_map(|(krate, layers)| violations(krate, &src(krate), layers))
+        .collect();
+    assert!(found.is_empty(), "upward dependencies:\n{}", found.join("\n"));
 }
 
 /// The checker itself can fail: an upward path and a grouped import are both seen.
 #[test]
 fn the_check_sees_upward_paths() {
-    let refs = |code, module| references(CORE, code, module);
+    let refs = |code, module| references(CORE, &[], code, module);
     assert_eq!(
         refs("use crate::calibration::Calibration;", "rotation"),
         ["calibration"]
@@ -241,7 +324,48 @@ fn the_check_sees_upward_paths() {
         ["methods::park_martin"]
     );
     assert_eq!(
-        references(IO, "use super::model::Report;", "report::text"),
+        references(IO, &[], "use super::model::Report;", "report::text"),
         ["report::model"]
     );
+}
+
+/// A name the root re-exports is traced to the module that defines it, however it is imported.
+#[test]
+fn the_check_sees_through_the_crate_root() {
+    let root = "mod calibration;\npub use calibration::{Calibration, LIMIT as MAX};\npub use rotation::exp;";
+    let reexported = reexports(CORE, root);
+    assert_eq!(
+        reexported,
+        [
+            ("Calibration".to_string(), "calibration".to_string()),
+            ("MAX".to_string(), "calibration".to_string()),
+            ("exp".to_string(), "rotation".to_string()),
+        ]
+    );
+    let refs = |code| references(CORE, &reexported, code, "refine");
+    assert_eq!(refs("let m = crate::MAX * 2.0;"), ["calibration"]);
+    assert_eq!(refs("use crate::{exp, Calibration};"), ["rotation", "calibration"]);
+    assert_eq!(
+        refs("use crate::{rotation::{exp, log}, MAX};"),
+        ["rotation", "rotation", "calibration"]
+    );
+}
+
+/// The whole check, planted on a crate of two files with an upward import through the root, fails;
+/// the same crate without it passes.
+#[test]
+fn a_planted_violation_fails_the_check() {
+    let dir = std::env::temp_dir().join(format!("handeye-layers-{}", std::process::id()));
+    let src = dir.join("src");
+    std::fs::create_dir_all(&src).unwrap();
+    let layers: &[(&str, u32)] = &[("low", 0), ("high", 1)];
+    std::fs::write(src.join("lib.rs"), "mod high;\nmod low;\npub use high::LIMIT;\n").unwrap();
+    std::fs::write(src.join("high.rs"), "pub const LIMIT: f64 = 1.0;\n").unwrap();
+    std::fs::write(src.join("low.rs"), "pub fn f() -> f64 { crate::LIMIT }\n").unwrap();
+    let planted = violations("planted", &src, layers);
+    std::fs::write(src.join("low.rs"), "pub fn f() -> f64 { 1.0 }\n").unwrap();
+    let clean = violations("planted", &src, layers);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(planted, ["planted: low (layer 0) uses high (layer 1)"]);
+    assert!(clean.is_empty(), "{clean:?}");
 }

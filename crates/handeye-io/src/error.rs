@@ -4,6 +4,9 @@
 use handeye::{HandEyeError, PoseSide, QuaternionNormError, RotationDefect};
 use std::fmt;
 
+/// The largest rotation-vector or Euler angle read, radians (about 1,600 turns).
+pub const MAX_ANGLE_RAD: f64 = 1e4;
+
 /// An input problem, located.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputError {
@@ -137,7 +140,7 @@ pub enum Reason {
         /// What is wrong with it.
         defect: RotationDefect,
     },
-    /// A rotation-vector or Euler angle beyond [`MAX_ANGLE_RAD`](crate::MAX_ANGLE_RAD): no pose
+    /// A rotation-vector or Euler angle beyond [`MAX_ANGLE_RAD`]: no pose
     /// is written so, and its sine and cosine are noise (or, for a vector, NaN).
     AngleOutOfRange {
         /// The angle, radians.
@@ -396,7 +399,7 @@ impl fmt::Display for ChainProblem {
                 "joint '{joint}' has a length beyond {} m or an angle beyond {} rad: no robot is built so (units, or \
                  an exponent slip?)",
                 handeye::MAX_TRANSLATION_M,
-                crate::MAX_ANGLE_RAD
+                MAX_ANGLE_RAD
             ),
             ChainProblem::Limits { joint, lower, upper } => {
                 write!(f, "joint '{joint}': lower limit {lower} is above upper limit {upper}")
@@ -494,7 +497,7 @@ impl InputError {
             }
             Reason::AngleOutOfRange { radians } => format!(
                 "{side} rotation angle {radians:.3e} rad is beyond ±{} rad (wrong columns, or an exponent slip?)",
-                crate::MAX_ANGLE_RAD
+                MAX_ANGLE_RAD
             ),
             Reason::BottomRow { row } => format!("{side} matrix bottom row is {row:?}, not [0, 0, 0, 1]"),
             Reason::RowCounts {
@@ -534,7 +537,7 @@ impl InputError {
             Reason::JointOutOfRange { joint, value } => format!(
                 "joint {joint}: {value:.3e} is beyond any joint's range (±{} rad, ±{} m): wrong column, or an \
                  exponent slip?",
-                crate::MAX_ANGLE_RAD,
+                MAX_ANGLE_RAD,
                 handeye::MAX_TRANSLATION_M
             ),
             Reason::LooksLikeDegrees {

@@ -2,7 +2,7 @@
 //! generic layouts of rotations, units and angles, for the robot (`robot_`) and sensor (`sensor_`)
 //! columns.
 
-use crate::error::{PoseError, Reason};
+use crate::error::{MAX_ANGLE_RAD, PoseError, Reason};
 use handeye::{PoseSide, Station, Transform};
 use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3};
 use std::fmt;
@@ -205,9 +205,6 @@ impl fmt::Display for UnknownRotationLayout {
 }
 
 impl std::error::Error for UnknownRotationLayout {}
-
-/// The largest rotation-vector or Euler angle read, radians (about 1,600 turns).
-pub const MAX_ANGLE_RAD: f64 = 1e4;
 
 /// A pose in generic columns: translation `_tx _ty _tz` (except for 4×4 matrices) and a rotation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -11,10 +11,10 @@ use crate::methods::Method;
 use crate::motion;
 pub use crate::motion::MAX_ALL_PAIRS;
 use crate::one_equation::{GeneralSolution, Solvability, align_half_turns};
-use crate::refine::{LmOptions, NoiseSpec, Refinement};
+use crate::refine::{LmOptions, NOISE_BELOW_DATA_FRACTION, NoiseSpec, Refinement};
 use crate::rotation::rotation_defect;
 use crate::solver::{MethodNote, Problem, SolverError};
-use crate::station::{PoseSide, Setup, Station};
+use crate::station::{MAX_TRANSLATION_M, PoseSide, Setup, Station};
 use crate::transform::Transform;
 use crate::uniqueness::{self, PARALLEL_AXES_DEG, Uniqueness};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -362,10 +362,6 @@ pub fn implausible(setup: Setup, x: &Transform, stations: &[Station]) -> Option<
     })
 }
 
-/// Given noise below this fraction of the noise the residuals show is warned of: χ² per degree of
-/// freedom beyond 4, which 6 stations reach by chance less than once in a million.
-pub const NOISE_BELOW_DATA_FRACTION: f64 = 0.5;
-
 impl Warning {
     /// What the warning is about.
     pub fn kind(&self) -> WarningKind {
@@ -592,11 +588,6 @@ fn validate(stations: &[Station]) -> Result<(), HandEyeError> {
     }
     Ok(())
 }
-
-/// The farthest a pose may place its frame, metres: a thousand kilometres. Far beyond any robot
-/// cell, even with millimetres read as metres (which `check` names), and far below where squares
-/// of lengths overflow: a pose beyond it is an exponent slip or garbage.
-pub const MAX_TRANSLATION_M: f64 = 1e6;
 
 /// Validates the stations, forms and selects at most about `budget` motions, and refuses data that
 /// determine no X.

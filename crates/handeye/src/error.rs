@@ -19,11 +19,11 @@ pub enum HandEyeError {
         /// Which pose.
         side: PoseSide,
     },
-    /// A translation farther than [`MAX_TRANSLATION_M`](crate::MAX_TRANSLATION_M) from its frame's
+    /// A translation farther than [`MAX_TRANSLATION_M`](crate::station::MAX_TRANSLATION_M) from its frame's
     /// origin: no robot cell is that large, so its units (or its exponent) are wrong.
     #[error(
         "station {station}: {side} pose translation is {metres:.3e} m, beyond the {} km any recording spans; check its units",
-        crate::MAX_TRANSLATION_M / 1e3
+        crate::station::MAX_TRANSLATION_M / 1e3
     )]
     AbsurdTranslation {
         /// 0-based station index.

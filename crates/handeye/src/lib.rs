@@ -75,20 +75,20 @@ mod uniqueness;
 
 pub use calibration::{
     ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, Calibration, DEFAULT_MIN_MOTION_ANGLE_DEG, Implausible,
-    MAX_ALL_PAIRS, MAX_PLAUSIBLE_MOUNTING_M, MAX_PLAUSIBLE_SENSOR_DISTANCE_M, MAX_TRANSLATION_M, MIN_STATIONS,
-    ML_MAX_MOTIONS, MethodResult, MotionCheck, NOISE_BELOW_DATA_FRACTION, Residuals, RmsResiduals, SigmaLimits,
-    SolveOptions, StationResidual, Warning, WarningKind, calibrate, calibrate_all, implausible, residuals,
+    MAX_ALL_PAIRS, MAX_PLAUSIBLE_MOUNTING_M, MAX_PLAUSIBLE_SENSOR_DISTANCE_M, MIN_STATIONS, ML_MAX_MOTIONS,
+    MethodResult, MotionCheck, Residuals, RmsResiduals, SigmaLimits, SolveOptions, StationResidual, Warning,
+    WarningKind, calibrate, calibrate_all, implausible, residuals,
 };
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose, joint_reading_mistake};
 pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
 pub use methods::{Method, UnknownMethod};
 pub use one_equation::Solvability;
-pub use refine::{FitStatus, LmOptions, NoiseModel, NoiseSpec, Refinement, Uncertainty};
+pub use refine::{FitStatus, LmOptions, NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, Uncertainty};
 pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
 pub use simulate::{
     MAX_SIMULATED_STATIONS, OUTLIER_MAX_DEG, OUTLIER_MAX_MM, Simulation, SimulationConfig, SimulationError, simulate,
 };
 pub use solver::{LinearSystem, MethodNote, SolverError};
-pub use station::{Frame, PoseSide, Setup, Station, UnknownSetup};
+pub use station::{Frame, MAX_TRANSLATION_M, PoseSide, Setup, Station, UnknownSetup};
 pub use transform::{QUATERNION_NORM_TOLERANCE, QuaternionNormError, Transform};
 pub use uniqueness::{NEAR_PARALLEL_AXES_DEG, PARALLEL_AXES_DEG, Uniqueness};

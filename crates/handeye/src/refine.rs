@@ -29,6 +29,10 @@ use crate::rotation::{exp_rotation, log_rotation, skew};
 use crate::transform::Transform;
 use nalgebra::{Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
+/// Given noise below this fraction of the noise the residuals show is warned of: χ² per degree of
+/// freedom beyond 4, which 6 stations reach by chance less than once in a million.
+pub const NOISE_BELOW_DATA_FRACTION: f64 = 0.5;
+
 /// 12 × 12 normal matrix of the refinement.
 pub(crate) type Normal = SMatrix<f64, 12, 12>;
 /// 12-vector of parameters or gradient.

@@ -6,6 +6,11 @@ use std::fmt;
 use std::str::FromStr;
 use thiserror::Error;
 
+/// The farthest a pose may place its frame, metres: a thousand kilometres. Far beyond any robot
+/// cell, even with millimetres read as metres (which `check` names), and far below where squares
+/// of lengths overflow: a pose beyond it is an exponent slip or garbage.
+pub const MAX_TRANSLATION_M: f64 = 1e6;
+
 /// One station: where the robot's wrist was and where the sensor saw the target.
 // The field names keep the frame notation `a_T_b` users read in papers and ROS, capital T included.
 #[allow(non_snake_case)]

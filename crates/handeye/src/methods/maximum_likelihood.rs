@@ -277,7 +277,7 @@ impl MaximumLikelihood {
         let Some(r) = estimated.refinement.as_mut() else {
             return self.solve_in_order(problem);
         };
-        let below = |g: Option<f64>, shown: f64| g.is_some_and(|g| g < crate::NOISE_BELOW_DATA_FRACTION * shown);
+        let below = |g: Option<f64>, shown: f64| g.is_some_and(|g| g < refine::NOISE_BELOW_DATA_FRACTION * shown);
         if !below(spec.sensor_rot, r.noise_shown.sensor_rot) && !below(spec.sensor_trans, r.noise_shown.sensor_trans) {
             return self.solve_in_order(problem);
         }
