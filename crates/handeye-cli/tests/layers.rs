@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 /// independent).
 const CORE: &[(&str, u32)] = &[
     ("rotation", 0),
+    ("lm", 0),
     ("transform", 1),
     ("station", 2),
     ("testing", 2),
@@ -75,7 +76,6 @@ const VISION: &[(&str, u32)] = &[
     ("camera", 0),
     ("target", 0),
     ("homography", 0),
-    ("lm", 0),
     ("picture", 0),
     ("pnp", 1),
     ("subpix", 1),

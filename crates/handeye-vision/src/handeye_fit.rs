@@ -29,12 +29,12 @@
 
 use crate::camera::Camera;
 use crate::intrinsics::CalibrationFlags;
-use crate::lm::{self, Loss, Problem, Stop};
-use crate::pnp::exp_so3;
+use handeye::geometry::{MAX_SWEEPS, exp_rotation, skew};
+use handeye::lm::{self, Dense, FitStatus, LmOptions, Loss, Robust, median};
 use handeye::{Setup, Transform};
 #[cfg(test)]
 use nalgebra::Vector6;
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector2, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector2, Vector3};
 
 /// Residuals beyond this many σ count linearly (Huber).
 pub const HUBER_SIGMAS: f64 = 3.0;
@@ -84,8 +84,8 @@ pub struct PixelFit {
     pub outliers: Vec<usize>,
     /// Levenberg–Marquardt iterations of the final fit.
     pub iterations: usize,
-    /// Whether the final fit converged.
-    pub converged: bool,
+    /// How the final fit stopped.
+    pub status: FitStatus,
 }
 
 /// Options of the fit.
@@ -175,7 +175,6 @@ impl HandEyeProblem<'_> {
             Setup::EyeInHand => t6.inverse(),
             Setup::EyeToHand => *t6,
         };
-        let skew = |v: &Vector3<f64>| Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0);
         // OBJ = W A C; a board point p is at q = R_W R_A (R_C p + t_C) + R_W t_A + t_W.
         let wa = *w * a;
         for (k, (o, px)) in s.object.iter().zip(&s.pixels).enumerate() {
@@ -249,7 +248,7 @@ fn whiten(rows: &mut StationRows, noise: &PoseNoise, sigma: f64) {
         let scale = if k < 3 { noise.rotation } else { noise.translation };
         g.column_mut(k).scale_mut(scale);
     }
-    let Some(svd) = nalgebra::SVD::try_new(g, true, false, 5.0 * f64::EPSILON, crate::homography::MAX_SWEEPS) else {
+    let Some(svd) = nalgebra::SVD::try_new(g, true, false, 5.0 * f64::EPSILON, MAX_SWEEPS) else {
         return;
     };
     let Some(u) = svd.u else { return };
@@ -278,8 +277,9 @@ fn whiten(rows: &mut StationRows, noise: &PoseNoise, sigma: f64) {
     }
 }
 
-impl Problem for HandEyeProblem<'_> {
+impl Dense for HandEyeProblem<'_> {
     type State = State;
+    const BLOCK: usize = 2;
 
     fn evaluate(&self, state: &State, jacobian: bool) -> Option<(DVector<f64>, DMatrix<f64>)> {
         let blocks: Vec<StationRows> = self
@@ -316,8 +316,11 @@ impl Problem for HandEyeProblem<'_> {
 
     fn retract(&self, (w, c, cam): &State, d: &DVector<f64>) -> State {
         let v = |k: usize| Vector3::new(d[k], d[k + 1], d[k + 2]);
-        let w = Transform::new(exp_so3(&v(0)) * w.rotation, exp_so3(&v(0)) * w.translation + v(3));
-        let c = *c * Transform::new(exp_so3(&v(6)), v(9));
+        let w = Transform::new(
+            exp_rotation(&v(0)) * w.rotation,
+            exp_rotation(&v(0)) * w.translation + v(3),
+        );
+        let c = *c * Transform::new(exp_rotation(&v(6)), v(9));
         let mut p = cam.parameters();
         for (k, &i) in self.intrinsic_columns().iter().enumerate() {
             p[i] += d[12 + k];
@@ -381,11 +384,7 @@ fn noise_components(
     }
     excess *= 1.0 / (n - 2.0).max(1.0);
     // The nearest covariance: negative directions (pixel noise alone explains them) set to zero.
-    let eigen = nalgebra::SymmetricEigen::try_new(
-        0.5 * (excess + excess.transpose()),
-        f64::EPSILON,
-        crate::homography::MAX_SWEEPS,
-    )?;
+    let eigen = nalgebra::SymmetricEigen::try_new(0.5 * (excess + excess.transpose()), f64::EPSILON, MAX_SWEEPS)?;
     let clipped = eigen.eigenvalues.map(|v| v.max(0.0));
     let covariance = eigen.eigenvectors * Matrix6::from_diagonal(&clipped) * eigen.eigenvectors.transpose();
     Some((sigma, PictureNoise { covariance }))
@@ -411,7 +410,7 @@ impl PictureNoise {
     }
 
     fn square_root(&self) -> Matrix6<f64> {
-        match nalgebra::SymmetricEigen::try_new(self.covariance, 5.0 * f64::EPSILON, crate::homography::MAX_SWEEPS) {
+        match nalgebra::SymmetricEigen::try_new(self.covariance, 5.0 * f64::EPSILON, MAX_SWEEPS) {
             Some(eigen) => eigen.eigenvectors * Matrix6::from_diagonal(&eigen.eigenvalues.map(|v| v.max(0.0).sqrt())),
             // A covariance that does not decompose (non-finite) adds nothing.
             None => Matrix6::zeros(),
@@ -451,12 +450,15 @@ fn sandwich_middle(
     Some(middle)
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+/// One fit of the pixel-level problem under `loss`, or `None` when its cost is not defined at the
+/// start.
+fn minimize(
+    problem: &HandEyeProblem<'_>,
+    state: State,
+    loss: Loss,
+) -> Option<lm::Fit<State, nalgebra::Dyn, DVector<f64>>> {
+    let fit = lm::minimize(&Robust { problem, loss }, state, &LmOptions::PIXELS);
+    (fit.status != FitStatus::Failed).then_some(fit)
 }
 
 /// Fits X and the second constant to the corners of every station, starting from `x0` and `target0`
@@ -485,18 +487,13 @@ pub fn fit_pixels(
             robot: None,
         };
         // A first least-squares pass gives the noise scale the Huber bound is measured in.
-        let first = lm::minimize(&problem, state, Loss::Squared, 100);
-        if first.stop == Stop::Failed {
-            return None;
-        }
-        let corners = first.residuals.len() / 2;
+        let first = minimize(&problem, state, Loss::Squared)?;
+        let first_end = first.end.as_ref()?;
+        let corners = first_end.extra.len() / 2;
         let params = 12 + problem.intrinsic_columns().len();
         let dof = (2 * corners).saturating_sub(params).max(1) as f64;
-        let sigma0 = options.pixel_noise.unwrap_or((first.cost / dof).sqrt().max(1e-6));
-        let mut fit = lm::minimize(&problem, first.state, Loss::Huber(HUBER_SIGMAS * sigma0), 100);
-        if fit.stop == Stop::Failed {
-            return None;
-        }
+        let sigma0 = options.pixel_noise.unwrap_or((first_end.cost / dof).sqrt().max(1e-6));
+        let mut fit = minimize(&problem, first.state, Loss::Huber(HUBER_SIGMAS * sigma0))?;
         // Robot noise the user gave weighs the stations: the maximum-likelihood fit under it, as the
         // pose-level `ml` does. Otherwise the robot poses are taken as exact, and what moves whole
         // pictures is estimated afterwards, only to widen the covariance (a sandwich). Weighing by
@@ -513,11 +510,7 @@ pub fn fit_pixels(
         let (information, picture_noise) = match given {
             Some(r) => {
                 if !r.is_zero() {
-                    let refit = lm::minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma), 100);
-                    if refit.stop == Stop::Failed {
-                        return None;
-                    }
-                    fit = refit;
+                    fit = minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma))?;
                 }
                 (None, PictureNoise::default())
             }
@@ -549,10 +542,14 @@ pub fn fit_pixels(
         let x = w.inverse();
         // Covariance of (ω_W, τ_W): σ² N⁻¹ from the (weighed) normal matrix N, or N⁻¹ M N⁻¹ with the
         // estimated robot noise in M; then onto X: δ_X = −R_X ω, δt_X = −R_X τ.
-        let full = fit.normal.clone().try_inverse().map(|inverse| match &information {
-            None => &inverse * (sigma * sigma),
-            Some(middle) => &inverse * middle * &inverse,
-        });
+        let full =
+            fit.end
+                .as_ref()
+                .and_then(|end| end.normal.clone().try_inverse())
+                .map(|inverse| match &information {
+                    None => &inverse * (sigma * sigma),
+                    Some(middle) => &inverse * middle * &inverse,
+                });
         let covariance = full.as_ref().map(|cov| {
             let omega = Matrix6::from_fn(|i, j| cov[(i, j)]);
             let mut conv = Matrix6::zeros();
@@ -601,7 +598,7 @@ pub fn fit_pixels(
                 .map(|(i, _)| i)
                 .collect(),
             iterations: fit.iterations,
-            converged: fit.stop == Stop::Converged,
+            status: fit.status,
         });
         if next == active {
             break;
@@ -700,7 +697,7 @@ mod tests {
 
     fn nudged(t: &Transform) -> Transform {
         Transform::new(
-            exp_so3(&Vector3::new(0.01, -0.02, 0.015)) * t.rotation,
+            exp_rotation(&Vector3::new(0.01, -0.02, 0.015)) * t.rotation,
             t.translation + Vector3::new(0.003, -0.002, 0.004),
         )
     }
@@ -776,7 +773,7 @@ mod tests {
                     let t = &s.base_t_gripper;
                     let moved = StationCorners {
                         base_t_gripper: Transform::new(
-                            exp_so3(&Vector3::new(d[0], d[1], d[2])) * t.rotation,
+                            exp_rotation(&Vector3::new(d[0], d[1], d[2])) * t.rotation,
                             t.translation + Vector3::new(d[3], d[4], d[5]),
                         ),
                         ..s.clone()

@@ -2,10 +2,7 @@
 //! both point sets moved to their centroid and scaled to a mean distance of √2 before the SVD, which is
 //! what makes the DLT well conditioned in pixel units).
 
-/// The most sweeps an eigen or singular value decomposition may take: nalgebra's `new` iterates
-/// until convergence, which a NaN never reaches, and a picture must not hang the command.
-pub(crate) const MAX_SWEEPS: usize = 1000;
-
+use handeye::geometry::MAX_SWEEPS;
 use nalgebra::{Matrix3, SMatrix, Vector2, Vector3};
 
 /// The similarity that moves points to their centroid with mean distance √2.

@@ -7,9 +7,10 @@
 
 use crate::camera::Camera;
 use crate::homography;
-use crate::lm::{self, Loss, Problem, Stop};
-use crate::pnp::{PoseProblem, exp_so3, pose_from_homography};
+use crate::pnp::{PoseProblem, pose_from_homography};
 use handeye::Transform;
+use handeye::geometry::{MAX_SWEEPS, exp_rotation};
+use handeye::lm::{self, Dense, LmOptions, Loss, Robust};
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector2, Vector3};
 
 /// Which intrinsics are estimated (OpenCV's `CALIB_FIX_ASPECT_RATIO`, `CALIB_ZERO_TANGENT_DIST`,
@@ -105,7 +106,7 @@ fn zhang(homographies: &[Matrix3<f64>]) -> Option<Matrix3<f64>> {
             vtv += row * row.transpose();
         }
     }
-    let eig = vtv.symmetric_eigen();
+    let eig = nalgebra::SymmetricEigen::try_new(vtv, f64::EPSILON, MAX_SWEEPS)?;
     let b = eig.eigenvectors.column(eig.eigenvalues.imin());
     let (b11, b12, b22, b13, b23, b33) = (b[0], b[1], b[2], b[3], b[4], b[5]);
     let den = b11 * b22 - b12 * b12;
@@ -164,8 +165,9 @@ struct Bundle<'a> {
     layout: Layout,
 }
 
-impl Problem for Bundle<'_> {
+impl Dense for Bundle<'_> {
     type State = (Camera, Vec<Transform>);
+    const BLOCK: usize = 2;
 
     fn evaluate(&self, (camera, poses): &Self::State, jacobian: bool) -> Option<(DVector<f64>, DMatrix<f64>)> {
         let free = self.layout.free().len();
@@ -205,7 +207,7 @@ impl Problem for Bundle<'_> {
             .map(|(k, t)| {
                 let s = &d.as_slice()[free + 6 * k..free + 6 * k + 6];
                 Transform::new(
-                    exp_so3(&Vector3::new(s[0], s[1], s[2])) * t.rotation,
+                    exp_rotation(&Vector3::new(s[0], s[1], s[2])) * t.rotation,
                     t.translation + Vector3::new(s[3], s[4], s[5]),
                 )
             })
@@ -250,17 +252,24 @@ pub fn calibrate_camera(
         views,
         layout: Layout { flags },
     };
-    let fit = lm::minimize(&bundle, (start_camera, poses), Loss::Squared, 200);
-    if fit.stop == Stop::Failed || !fit.cost.is_finite() {
+    let fit = lm::minimize(
+        &Robust {
+            problem: &bundle,
+            loss: Loss::Squared,
+        },
+        (start_camera, poses),
+        &LmOptions::PIXELS.with_max_iterations(200),
+    );
+    let Some(end) = fit.end.filter(|end| end.cost.is_finite()) else {
         return Err(CalibrationError::NotConverged);
-    }
+    };
     let (camera, poses) = fit.state;
     let points: usize = views.iter().map(|v| v.object.len()).sum();
     let free = bundle.layout.free();
     let dof = (2 * points).saturating_sub(free.len() + 6 * poses.len()).max(1);
-    let variance = fit.cost / dof as f64;
+    let variance = end.cost / dof as f64;
     let mut sigma = [0.0; 9];
-    if let Some(cov) = fit.normal.clone().try_inverse() {
+    if let Some(cov) = end.normal.try_inverse() {
         for (c, &k) in free.iter().enumerate() {
             sigma[k] = (cov[(c, c)] * variance).max(0.0).sqrt();
         }
@@ -272,7 +281,7 @@ pub fn calibrate_camera(
     let mut at = 0;
     for v in views {
         let n = v.object.len();
-        let s: f64 = fit.residuals.rows(at, 2 * n).norm_squared();
+        let s: f64 = end.extra.rows(at, 2 * n).norm_squared();
         view_rms.push((s / n as f64).sqrt());
         at += 2 * n;
     }
@@ -280,7 +289,7 @@ pub fn calibrate_camera(
         camera,
         sigma,
         poses,
-        rms: (fit.cost / points as f64).sqrt(),
+        rms: (end.cost / points as f64).sqrt(),
         view_rms,
     })
 }
@@ -313,7 +322,7 @@ mod tests {
         ]
         .iter()
         .map(|(w, t)| {
-            let pose = Transform::new(exp_so3(w), *t);
+            let pose = Transform::new(exp_rotation(w), *t);
             View {
                 object: object.clone(),
                 pixels: object

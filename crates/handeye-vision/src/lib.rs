@@ -10,7 +10,6 @@ mod detect;
 mod handeye_fit;
 mod homography;
 mod intrinsics;
-mod lm;
 mod overlay;
 mod picture;
 mod pipeline;

@@ -12,8 +12,8 @@ use crate::picture::Picture;
 use crate::pnp::solve_pnp;
 use crate::target::Target;
 use handeye::{
-    Calibration, FitStatus, HandEyeError, MIN_STATIONS, Method, Refinement, Setup, SolveOptions, Station, Transform,
-    Uncertainty, calibrate, residuals,
+    Calibration, HandEyeError, MIN_STATIONS, Method, Refinement, Setup, SolveOptions, Station, Transform, Uncertainty,
+    calibrate, residuals,
 };
 use handeye_io::{
     CameraReport, CameraSigmaReport, CameraSource, CornerRefinerReport, ImageReport, ImageStationFile, InputError,
@@ -377,11 +377,7 @@ pub fn calibrate_detected(
             outliers: fit.outliers.clone(),
             ransac: false,
             iterations: fit.iterations,
-            status: if fit.converged {
-                FitStatus::Converged
-            } else {
-                FitStatus::IterationLimit
-            },
+            status: fit.status,
             ..r
         });
     }

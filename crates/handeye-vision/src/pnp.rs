@@ -4,27 +4,9 @@
 
 use crate::camera::Camera;
 use crate::homography;
-use crate::lm::{self, Loss, Problem, Stop};
-use handeye::Transform;
+use handeye::geometry::{Transform, exp_rotation, nearest_rotation, skew};
+use handeye::lm::{self, Dense, LmOptions, Loss, Robust};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector2, Vector3};
-
-/// `exp([v]×)` by Rodrigues' formula.
-pub(crate) fn exp_so3(v: &Vector3<f64>) -> Matrix3<f64> {
-    let theta = v.norm();
-    let k = nalgebra::Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0);
-    if theta < 1e-12 {
-        return Matrix3::identity() + k;
-    }
-    Matrix3::identity() + k * (theta.sin() / theta) + k * k * ((1.0 - theta.cos()) / (theta * theta))
-}
-
-/// The nearest rotation to `m` (SVD), det +1.
-pub(crate) fn nearest_rotation(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
-    let svd = nalgebra::SVD::try_new(*m, true, true, 5.0 * f64::EPSILON, crate::homography::MAX_SWEEPS)?;
-    let (u, v_t) = (svd.u?, svd.v_t?);
-    let d = (u * v_t).determinant().signum();
-    Some(u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t)
-}
 
 /// The board pose from the homography of (x, y) on the board to undistorted normalized coordinates.
 pub(crate) fn pose_from_homography(h: &Matrix3<f64>) -> Option<Transform> {
@@ -45,8 +27,9 @@ pub(crate) struct PoseProblem<'a> {
     pub(crate) pixels: &'a [Vector2<f64>],
 }
 
-impl Problem for PoseProblem<'_> {
+impl Dense for PoseProblem<'_> {
     type State = Transform;
+    const BLOCK: usize = 2;
 
     fn evaluate(&self, t: &Transform, jacobian: bool) -> Option<(DVector<f64>, DMatrix<f64>)> {
         let n = self.object.len();
@@ -58,9 +41,8 @@ impl Problem for PoseProblem<'_> {
             r.fixed_rows_mut::<2>(2 * i).copy_from(&(proj.pixel - px));
             if jacobian {
                 // p = exp([ω]×) R o + t + τ: ∂p/∂ω = −[p − t]×, ∂p/∂τ = I.
-                let q = p - t.translation;
-                let skew = Matrix3::new(0.0, -q.z, q.y, q.z, 0.0, -q.x, -q.y, q.x, 0.0);
-                j.view_mut((2 * i, 0), (2, 3)).copy_from(&(proj.d_point * -skew));
+                j.view_mut((2 * i, 0), (2, 3))
+                    .copy_from(&(proj.d_point * -skew(&(p - t.translation))));
                 j.view_mut((2 * i, 3), (2, 3)).copy_from(&proj.d_point);
             }
         }
@@ -70,7 +52,7 @@ impl Problem for PoseProblem<'_> {
     fn retract(&self, t: &Transform, d: &DVector<f64>) -> Transform {
         let w = Vector3::new(d[0], d[1], d[2]);
         let dt = Vector3::new(d[3], d[4], d[5]);
-        let e = exp_so3(&w);
+        let e = exp_rotation(&w);
         Transform::new(e * t.rotation, t.translation + dt)
     }
 }
@@ -85,11 +67,17 @@ pub fn solve_pnp(camera: &Camera, object: &[Vector3<f64>], pixels: &[Vector2<f64
     let undistorted: Vec<Vector2<f64>> = pixels.iter().map(|p| camera.undistort(p)).collect();
     let start = pose_from_homography(&homography::fit(&plane, &undistorted)?)?;
     let problem = PoseProblem { camera, object, pixels };
-    let fit = lm::minimize(&problem, start, Loss::Squared, 100);
-    if fit.stop == Stop::Failed || !fit.cost.is_finite() {
-        return None;
-    }
-    Some((fit.state, (fit.cost / object.len() as f64).sqrt()))
+    let fit = lm::minimize(
+        &Robust {
+            problem: &problem,
+            loss: Loss::Squared,
+        },
+        start,
+        &LmOptions::PIXELS,
+    );
+    let cost = fit.cost();
+    cost.is_finite()
+        .then(|| (fit.state, (cost / object.len() as f64).sqrt()))
 }
 
 #[cfg(test)]
@@ -116,7 +104,7 @@ mod tests {
             (Vector3::new(-0.5, 0.4, 2.8), Vector3::new(0.05, -0.1, 0.6)),
             (Vector3::new(2.9, 0.1, -0.2), Vector3::new(-0.1, 0.02, 0.5)),
         ] {
-            let truth = Transform::new(exp_so3(&w), t);
+            let truth = Transform::new(exp_rotation(&w), t);
             let pixels: Vec<Vector2<f64>> = object
                 .iter()
                 .map(|o| cam.project(&(truth.rotation * o + truth.translation)).unwrap())

@@ -229,7 +229,7 @@ pub fn board_in_view(camera: &Camera, target: &Target, sensor_t_target: &Transfo
 mod tests {
     use super::*;
     use crate::detect::detect;
-    use crate::pnp::exp_so3;
+    use handeye::geometry::exp_rotation;
     use rand::SeedableRng;
 
     /// A clean render is found with corners within 0.05 px RMS of where they project.
@@ -242,7 +242,10 @@ mod tests {
         let target: Target = "chessboard:9x6:0.025".parse().unwrap();
         let grid = RayGrid::new(&camera);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        let pose = Transform::new(exp_so3(&Vector3::new(0.3, -0.25, 0.2)), Vector3::new(-0.1, -0.06, 0.45));
+        let pose = Transform::new(
+            exp_rotation(&Vector3::new(0.3, -0.25, 0.2)),
+            Vector3::new(-0.1, -0.06, 0.45),
+        );
         assert!(board_in_view(&camera, &target, &pose, 10.0));
         let picture = render(
             &grid,
@@ -287,7 +290,8 @@ mod tests {
         let centre = Vector3::new(w / 2.0, h / 2.0, 0.0);
         let mut found = 0;
         for spin in [-0.3, -0.1, 0.1, 0.3] {
-            let r = exp_so3(&Vector3::new(65f64.to_radians(), 0.0, 0.0)) * exp_so3(&Vector3::new(0.0, 0.0, spin));
+            let r =
+                exp_rotation(&Vector3::new(65f64.to_radians(), 0.0, 0.0)) * exp_rotation(&Vector3::new(0.0, 0.0, spin));
             let pose = Transform::new(r, Vector3::new(0.0, 0.0, 0.33) - r * centre);
             assert!(board_in_view(&camera, &target, &pose, 8.0));
             let picture = render(&grid, &target, &pose, &Rendering::default(), &mut rng);

@@ -7,9 +7,9 @@
 
 use crate::camera::Camera;
 use crate::picture::Picture;
-use crate::pnp::exp_so3;
 use crate::render::{RayGrid, Rendering, board_in_view, render};
 use crate::target::Target;
+use handeye::geometry::exp_rotation;
 use handeye::{Setup, Simulation, SimulationConfig, SimulationError, Station, Transform, simulate};
 use nalgebra::{Matrix3, Vector2, Vector3};
 use rand::{Rng, SeedableRng};
@@ -37,7 +37,7 @@ fn turn_z_to(d: &Vector3<f64>) -> Matrix3<f64> {
     if s < 1e-15 {
         return Matrix3::identity();
     }
-    exp_so3(&(axis / s * s.atan2(z.dot(d))))
+    exp_rotation(&(axis / s * s.atan2(z.dot(d))))
 }
 
 fn board_centre(target: &Target) -> Vector3<f64> {
@@ -84,7 +84,7 @@ fn perturb(t: &Transform, rot_sigma: f64, trans_sigma: f64, rng: &mut impl Rng) 
     let mut g = || rng.sample::<f64, _>(StandardNormal);
     let delta = Vector3::new(g(), g(), g()) * rot_sigma;
     let eps = Vector3::new(g(), g(), g()) * trans_sigma;
-    Transform::new(exp_so3(&delta) * t.rotation, t.translation + eps)
+    Transform::new(exp_rotation(&delta) * t.rotation, t.translation + eps)
 }
 
 /// Simulates `config` with pictures taken by `camera` of `target`.
@@ -104,7 +104,10 @@ pub fn simulate_pictures(
     })?;
     // `simulate`'s target frame has z out of the target, towards the camera; a board's frame (OpenCV's)
     // has z into it. A half-turn about x makes one the other, and keeps every station's equation.
-    let flip = Transform::new(exp_so3(&Vector3::new(std::f64::consts::PI, 0.0, 0.0)), Vector3::zeros());
+    let flip = Transform::new(
+        exp_rotation(&Vector3::new(std::f64::consts::PI, 0.0, 0.0)),
+        Vector3::zeros(),
+    );
     exact.target = exact.target * flip;
     for s in &mut exact.stations {
         s.sensor_T_target = s.sensor_T_target * flip;

@@ -7,11 +7,12 @@
 //! motions, their checks, the uniqueness test) are shared between methods that get the same budget.
 
 use crate::error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
+use crate::lm::LmOptions;
 use crate::methods::Method;
 use crate::motion;
 pub use crate::motion::MAX_ALL_PAIRS;
 use crate::one_equation::{GeneralSolution, Solvability, align_half_turns};
-use crate::refine::{LmOptions, NOISE_BELOW_DATA_FRACTION, NoiseSpec, Refinement};
+use crate::refine::{NOISE_BELOW_DATA_FRACTION, NoiseSpec, Refinement};
 use crate::rotation::rotation_defect;
 use crate::solver::{MethodNote, Problem, SolverError};
 use crate::station::{MAX_TRANSLATION_M, PoseSide, Setup, Station};

@@ -60,6 +60,7 @@ mod diagnosis;
 mod error;
 pub mod kinematics;
 mod linear;
+pub mod lm;
 mod methods;
 mod motion;
 mod one_equation;
@@ -81,9 +82,10 @@ pub use calibration::{
 };
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose, joint_reading_mistake};
 pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
+pub use lm::{FitStatus, LmOptions};
 pub use methods::{Method, UnknownMethod};
 pub use one_equation::Solvability;
-pub use refine::{FitStatus, LmOptions, NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, Uncertainty};
+pub use refine::{NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, Uncertainty};
 pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
 pub use simulate::{
     MAX_SIMULATED_STATIONS, OUTLIER_MAX_DEG, OUTLIER_MAX_MM, Simulation, SimulationConfig, SimulationError, simulate,
@@ -92,3 +94,10 @@ pub use solver::{LinearSystem, MethodNote, SolverError};
 pub use station::{Frame, MAX_TRANSLATION_M, PoseSide, Setup, Station, UnknownSetup};
 pub use transform::{QUATERNION_NORM_TOLERANCE, QuaternionNormError, Transform};
 pub use uniqueness::{NEAR_PARALLEL_AXES_DEG, PARALLEL_AXES_DEG, Uniqueness};
+
+/// SO(3) and SE(3) for the crates built on this one: the rotation functions every solver uses, with
+/// the guards fuzzing forced on them (non-finite and subnormal input, bounded decompositions).
+pub mod geometry {
+    pub use crate::rotation::{MAX_SWEEPS, conditioned, exp_rotation, log_rotation, nearest_rotation, skew};
+    pub use crate::transform::Transform;
+}

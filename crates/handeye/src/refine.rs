@@ -25,9 +25,10 @@
 //! parent frame (the gripper frame eye-in-hand, the base frame eye-to-hand), order
 //! (δx, δy, δz, tx, ty, tz), units rad and m.
 
+use crate::lm::{self, FitStatus, LeastSquares, Linearization, LmOptions};
 use crate::rotation::{exp_rotation, log_rotation, skew};
 use crate::transform::Transform;
-use nalgebra::{Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
+use nalgebra::{Const, Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 /// Given noise below this fraction of the noise the residuals show is warned of: χ² per degree of
 /// freedom beyond 4, which 6 stations reach by chance less than once in a million.
@@ -51,64 +52,6 @@ pub struct NoiseSpec {
     pub robot_rot: f64,
     /// Robot translation σ, metres.
     pub robot_trans: f64,
-}
-
-/// When Levenberg–Marquardt stops. The defaults stop at rounding level: the fit converges in a few
-/// iterations on any data the closed forms start well.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LmOptions {
-    /// Iterations (steps tried) at most.
-    pub max_iterations: usize,
-    /// The first damping λ, relative to the normal matrix's diagonal.
-    pub initial_damping: f64,
-    /// λ is never lowered below this after a good step.
-    pub min_damping: f64,
-    /// Past this λ no step that lowers the cost is looked for any more.
-    pub max_damping: f64,
-    /// Converged when the decrease the linearised model predicts is below this fraction of the cost:
-    /// nothing is left to gain, and costs that differ by rounding only cannot be compared.
-    pub predicted_decrease: f64,
-    /// Converged when an accepted step lowers the cost by less than this fraction of it.
-    pub cost_decrease: f64,
-    /// Converged when an accepted step is shorter than this times (1 + |t_W| + |t_Z|).
-    pub step: f64,
-}
-
-impl Default for LmOptions {
-    fn default() -> Self {
-        Self {
-            max_iterations: 100,
-            initial_damping: 1e-6,
-            min_damping: 1e-12,
-            max_damping: 1e12,
-            predicted_decrease: 1e-12,
-            cost_decrease: 1e-15,
-            step: 1e-14,
-        }
-    }
-}
-
-/// How a fit ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum FitStatus {
-    /// A stopping test of [`LmOptions`] was met.
-    Converged,
-    /// [`LmOptions::max_iterations`] ran out first.
-    IterationLimit,
-    /// No step lowered the cost even at [`LmOptions::max_damping`].
-    StepLimit,
-}
-
-impl FitStatus {
-    /// `converged`, `iteration-limit` or `step-limit`, as reports spell it.
-    pub fn name(self) -> &'static str {
-        match self {
-            FitStatus::Converged => "converged",
-            FitStatus::IterationLimit => "iteration-limit",
-            FitStatus::StepLimit => "step-limit",
-        }
-    }
 }
 
 /// What the refinement of the `ml` method found beyond X and the second constant.
@@ -310,6 +253,64 @@ pub(crate) struct Fit {
     pub normal: Normal,
 }
 
+/// The pose-level problem as the driver sees it: (W, Z) over the stations with `weight > 0`.
+struct Poses<'a> {
+    obs: &'a [Observation],
+    info: &'a Information,
+    weights: &'a [f64],
+}
+
+impl Poses<'_> {
+    fn accumulate(&self, w: &Transform, z: &Transform, want_normal: bool) -> (Normal, Params, f64) {
+        let mut h = Normal::zeros();
+        let mut g = Params::zeros();
+        let mut cost = 0.0;
+        for (i, (o, &wt)) in self.obs.iter().zip(self.weights).enumerate() {
+            if wt <= 0.0 {
+                continue;
+            }
+            let (r, p) = residual(o, &o.a, w, z);
+            cost += wt * self.info.quadratic(i, &r);
+            if want_normal {
+                let j = jacobian(&r, &p);
+                let jt_lam = self.info.weighted_transpose(i, &j) * wt;
+                h += jt_lam * j;
+                g += jt_lam * r;
+            }
+        }
+        (h, g, cost)
+    }
+}
+
+impl LeastSquares for Poses<'_> {
+    type State = (Transform, Transform);
+    type Dim = Const<12>;
+    type Extra = ();
+
+    fn linearize(&self, (w, z): &(Transform, Transform)) -> Option<Linearization<Const<12>, ()>> {
+        let (normal, gradient, cost) = self.accumulate(w, z, true);
+        Some(Linearization {
+            normal,
+            gradient,
+            cost,
+            extra: (),
+        })
+    }
+
+    fn cost(&self, (w, z): &(Transform, Transform)) -> Option<f64> {
+        Some(self.accumulate(w, z, false).2)
+    }
+
+    fn retract(&self, (w, z): &(Transform, Transform), step: &Params) -> (Transform, Transform) {
+        apply(w, z, step)
+    }
+
+    /// A step of rounding size grows with the translations.
+    fn step_scale(&self, (w, z): &(Transform, Transform)) -> f64 {
+        1.0 + w.translation.norm() + z.translation.norm()
+    }
+}
+
 /// Levenberg–Marquardt from (W, Z) over the stations with `weight > 0`, stopping as `options` say.
 pub(crate) fn fit(
     obs: &[Observation],
@@ -319,80 +320,17 @@ pub(crate) fn fit(
     z0: Transform,
     options: &LmOptions,
 ) -> Fit {
-    let accumulate = |w: &Transform, z: &Transform, want_normal: bool| {
-        let mut h = Normal::zeros();
-        let mut g = Params::zeros();
-        let mut cost = 0.0;
-        for (i, (o, &wt)) in obs.iter().zip(weights).enumerate() {
-            if wt <= 0.0 {
-                continue;
-            }
-            let (r, p) = residual(o, &o.a, w, z);
-            cost += wt * info.quadratic(i, &r);
-            if want_normal {
-                let j = jacobian(&r, &p);
-                let jt_lam = info.weighted_transpose(i, &j) * wt;
-                h += jt_lam * j;
-                g += jt_lam * r;
-            }
-        }
-        (h, g, cost)
-    };
-    let (mut w, mut z) = (w0, z0);
-    let (mut h, mut g, mut cost) = accumulate(&w, &z, true);
-    let mut lambda = options.initial_damping;
-    let mut iterations = 0;
-    let mut status = FitStatus::IterationLimit;
-    while iterations < options.max_iterations {
-        iterations += 1;
-        let mut damped = h;
-        for i in 0..12 {
-            damped[(i, i)] += lambda * h[(i, i)].max(1e-300);
-        }
-        let Some(ch) = damped.cholesky() else {
-            lambda *= 10.0;
-            if lambda > options.max_damping {
-                status = FitStatus::StepLimit;
-                break;
-            }
-            continue;
-        };
-        let step = -ch.solve(&g);
-        // The decrease of the cost the linearised model predicts for this step; once it is below
-        // rounding level of the cost there is nothing left to gain, and comparing costs that differ
-        // only by rounding would reject good steps forever.
-        let predicted = -(2.0 * g.dot(&step) + (step.transpose() * h * step)[0]);
-        if predicted <= options.predicted_decrease * cost {
-            status = FitStatus::Converged;
-            break;
-        }
-        let (w1, z1) = apply(&w, &z, &step);
-        let (_, _, c1) = accumulate(&w1, &z1, false);
-        if c1 <= cost {
-            let small = step.norm() < options.step * (1.0 + w.translation.norm() + z.translation.norm());
-            let converged = small || cost - c1 <= options.cost_decrease * cost;
-            (w, z) = (w1, z1);
-            (h, g, cost) = accumulate(&w, &z, true);
-            lambda = (lambda / 10.0).max(options.min_damping);
-            if converged {
-                status = FitStatus::Converged;
-                break;
-            }
-        } else {
-            lambda *= 10.0;
-            if lambda > options.max_damping {
-                status = FitStatus::StepLimit;
-                break;
-            }
-        }
-    }
+    let problem = Poses { obs, info, weights };
+    let fit = lm::minimize(&problem, (w0, z0), options);
+    let (w, z) = fit.state;
+    let (normal, cost) = fit.end.map_or((Normal::zeros(), f64::INFINITY), |l| (l.normal, l.cost));
     Fit {
         w,
         z,
         cost,
-        iterations,
-        status,
-        normal: h,
+        iterations: fit.iterations,
+        status: fit.status,
+        normal,
     }
 }
 

@@ -39,7 +39,7 @@ pub(crate) fn sgn(e: f64) -> f64 {
 }
 
 /// The skew-symmetric matrix K of eq. 2.9, so that `K v = k × v`.
-pub(crate) fn skew(k: &Vector3<f64>) -> Matrix3<f64> {
+pub fn skew(k: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -k.z, k.y, k.z, 0.0, -k.x, -k.y, k.x, 0.0)
 }
 
@@ -153,7 +153,7 @@ pub(crate) fn rotation_defect(r: &Matrix3<f64>) -> Option<RotationDefect> {
 }
 
 /// The rotation `exp([v]×)`: `angle = |v|` about `v / |v|`.
-pub(crate) fn exp_rotation(v: &Vector3<f64>) -> Matrix3<f64> {
+pub fn exp_rotation(v: &Vector3<f64>) -> Matrix3<f64> {
     let angle = v.norm();
     if angle == 0.0 {
         Matrix3::identity()
@@ -163,7 +163,7 @@ pub(crate) fn exp_rotation(v: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// The rotation vector log(R), in [0, π] about its axis (eq. 2.5–2.8).
-pub(crate) fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
+pub fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
     let aa = axis_angle(r);
     aa.axis * aa.angle
 }
@@ -171,13 +171,13 @@ pub(crate) fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
 /// The most sweeps an eigen or singular value decomposition may take. nalgebra's `new` iterates
 /// until convergence, which a NaN or an overflow never reaches: a solve would hang. Well-posed
 /// matrices of our sizes converge in tens.
-pub(crate) const MAX_SWEEPS: usize = 1000;
+pub const MAX_SWEEPS: usize = 1000;
 // (The tolerances passed with it are nalgebra's own defaults: ε for eigen, 5ε for SVD.)
 
 /// `m` made safe to decompose: `None` when it has a non-finite entry, and entries below 1e-150 of
 /// its largest set to zero. nalgebra's SVD squares entries in its Givens rotations; subnormal
 /// squares made a singular value NaN, which its sort then panicked on (found by fuzzing `calibrate`).
-pub(crate) fn conditioned<const R: usize, const C: usize>(
+pub fn conditioned<const R: usize, const C: usize>(
     m: nalgebra::SMatrix<f64, R, C>,
 ) -> Option<nalgebra::SMatrix<f64, R, C>> {
     let scale = m.amax();
@@ -188,19 +188,18 @@ pub(crate) fn conditioned<const R: usize, const C: usize>(
     Some(m.map(|x| if x.abs() < floor { 0.0 } else { x }))
 }
 
-/// The rotation nearest to `m` in the Frobenius norm (SVD projection onto SO(3)); the identity if
-/// the decomposition does not converge.
-pub(crate) fn project_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
-    let Some(svd) = conditioned(*m).and_then(|m| nalgebra::SVD::try_new(m, true, true, 5.0 * f64::EPSILON, MAX_SWEEPS))
-    else {
-        return Matrix3::identity();
-    };
-    // Both factors were requested above, so they are present.
-    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-        return Matrix3::identity();
-    };
+/// The rotation nearest to `m` in the Frobenius norm (SVD projection onto SO(3), det +1), or `None`
+/// when `m` is not finite or its decomposition does not converge.
+pub fn nearest_rotation(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let svd = nalgebra::SVD::try_new(conditioned(*m)?, true, true, 5.0 * f64::EPSILON, MAX_SWEEPS)?;
+    let (u, v_t) = (svd.u?, svd.v_t?);
     let d = (u * v_t).determinant().signum();
-    u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t
+    Some(u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t)
+}
+
+/// [`nearest_rotation`], or the identity where there is none.
+pub(crate) fn project_to_rotation(m: &Matrix3<f64>) -> Matrix3<f64> {
+    nearest_rotation(m).unwrap_or_else(Matrix3::identity)
 }
 
 /// Whether `value` stands clearly above rounding noise relative to `scale` (false for NaN), as used to

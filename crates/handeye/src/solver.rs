@@ -9,8 +9,9 @@
 //! Methods of the form A X = X B read `Problem::families` (the motions); methods of the form A X = Z B
 //! read `Problem::robot_poses` and the stations' sensor poses, and return the second constant too.
 
+use crate::lm::LmOptions;
 use crate::one_equation::GeneralSolution;
-use crate::refine::{LmOptions, NoiseSpec, Refinement};
+use crate::refine::{NoiseSpec, Refinement};
 use crate::station::{Setup, Station};
 use crate::transform::Transform;
 use nalgebra::Matrix3;

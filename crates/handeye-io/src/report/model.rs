@@ -198,7 +198,8 @@ pub struct SolvabilityReport {
 /// How the `ml` method's final fit ended.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FitReport {
-    /// `converged`, `iteration-limit` or `step-limit`.
+    /// `converged`, `iteration-limit`, `step-limit` or (a pixel-level fit whose start was not
+    /// defined) `failed`.
     #[serde(serialize_with = "by_name")]
     pub status: FitStatus,
     /// Levenberg–Marquardt iterations.

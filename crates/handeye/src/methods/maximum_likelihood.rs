@@ -36,6 +36,7 @@
 //!    given; the calibration warns of it with the noise shown.
 
 use crate::linear::translation_least_squares;
+use crate::lm::median;
 use crate::motion::{Motion, canonical_order};
 use crate::one_equation::GeneralSolution;
 use crate::refine::{self, NoiseModel, NoiseSpec, Observation, Refinement};
@@ -77,14 +78,6 @@ fn observations(problem: &Problem) -> Vec<Observation> {
             a_is_inverse: problem.setup == Setup::EyeInHand,
         })
         .collect()
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let mid = v.len() / 2;
-    *v.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
 fn parts(r: &Vector6<f64>) -> (f64, f64) {
