@@ -1,14 +1,21 @@
 //! The command line: clap's view of the options, and their translation into the libraries' types.
 
+use clap::builder::TypedValueParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use handeye::{DEFAULT_MIN_MOTION_ANGLE_DEG, Method, NoiseSpec, Setup, SimulationConfig, SolveOptions, UnknownMethod};
+use handeye::{DEFAULT_MIN_MOTION_ANGLE_DEG, Method, Setup, SimulationConfig, SolveOptions, UnknownMethod};
 use handeye_io::{Join, JointLayout, KinematicsSpec, Layout, PoseSpec, RobotFormat, RotationSpec, StationSource};
+use handeye_request::{
+    AngleUnit, CameraRequest, ColumnsRequest, DEFAULT_BLUR_PX, DEFAULT_IMAGE_NOISE, DEFAULT_MAX_ROT_SIGMA_DEG,
+    DEFAULT_MAX_TRANS_SIGMA_MM, LengthUnit, NoiseRequest, Opt, OutOfRange, PictureRequest, Quantity, RequestError,
+    SigmaRequest, SolveRequest, Spelling, StationCountError,
+};
 use handeye_vision::{CalibrationFlags, CameraFormat, CornerRefinement, PixelFitOptions, PoseNoise, Target};
 use std::fmt;
 use std::path::PathBuf;
 
 const EXIT_HELP: &str = "Exit status: 0 success; 1 bad input (FILE:LINE: what is wrong) or other failure; \
-2 bad command line; 3 the motions do not determine the answer (all rotation axes parallel, or no rotation).";
+2 bad command line; 3 the motions do not determine the answer (all rotation axes parallel, no rotation, \
+fewer than 3 stations, or a 1σ beyond --max-rot-sigma-deg / --max-trans-sigma-mm).";
 
 #[derive(Parser)]
 #[command(name = "handeye", version, about = "Hand-eye calibration (AX = XB, Shiu & Ahmad)", after_help = EXIT_HELP)]
@@ -185,44 +192,33 @@ pub struct ColumnArgs {
     join: Join,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum Units {
-    /// Metres.
-    M,
-    /// Millimetres.
-    Mm,
+/// `--units`: the request layer's words, listed in help.
+fn length_unit() -> impl TypedValueParser<Value = LengthUnit> {
+    clap::builder::PossibleValuesParser::new(LengthUnit::ALL.map(LengthUnit::name)).try_map(|s| s.parse::<LengthUnit>())
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum Angles {
-    /// Radians.
-    Rad,
-    /// Degrees.
-    Deg,
+/// `--angles`: the request layer's words, listed in help.
+fn angle_unit() -> impl TypedValueParser<Value = AngleUnit> {
+    clap::builder::PossibleValuesParser::new(AngleUnit::ALL.map(AngleUnit::name)).try_map(|s| s.parse::<AngleUnit>())
 }
 
 impl ColumnArgs {
     /// Where the stations of `file` come from.
     pub fn source(&self, file: PathBuf) -> StationSource {
-        let spec = |rotation| PoseSpec {
-            rotation,
-            millimetres: self.units.units == Units::Mm,
-            degrees: self.units.angles == Angles::Deg,
-        };
-        StationSource {
-            file,
-            layout: Layout {
-                robot_format: self.robot_format.into(),
-                robot: spec(self.robot_rotation),
-                sensor: spec(self.units.sensor_rotation),
-            },
+        ColumnsRequest {
+            robot_format: self.robot_format.into(),
+            robot_rotation: self.robot_rotation,
+            sensor_rotation: self.units.sensor_rotation,
+            units: self.units.units,
+            angles: self.units.angles,
             sensor_file: self.sensor_file.clone(),
             join: self.join.clone(),
             joints: self
                 .kinematics_args
-                .layout(self.units.units == Units::Mm, self.units.angles == Angles::Deg)
+                .layout(self.units.units.is_millimetres(), self.units.angles.is_degrees())
                 .filter(|_| self.robot_joints),
         }
+        .source(file)
     }
 }
 
@@ -245,17 +241,17 @@ pub struct UnitArgs {
     sensor_rotation: RotationSpec,
     /// Unit of translations in generic columns (the robot's unless a controller is named, and the
     /// sensor's), of prismatic joints and of --tool.
-    #[arg(long, value_enum, default_value = "m")]
-    units: Units,
+    #[arg(long, default_value = "m", value_parser = length_unit())]
+    units: LengthUnit,
     /// Unit of rotation vectors and Euler angles in generic columns, and of revolute joints.
-    #[arg(long, value_enum, default_value = "rad")]
-    angles: Angles,
+    #[arg(long, default_value = "rad", value_parser = angle_unit())]
+    angles: AngleUnit,
 }
 
 impl FkArgs {
     /// The joint file `file`, read as these options say.
     pub fn source(&self, file: PathBuf) -> StationSource {
-        let (millimetres, degrees) = (self.units.units == Units::Mm, self.units.angles == Angles::Deg);
+        let (millimetres, degrees) = (self.units.units.is_millimetres(), self.units.angles.is_degrees());
         StationSource {
             layout: Layout {
                 sensor: PoseSpec {
@@ -290,11 +286,11 @@ pub enum Format {
 pub struct DeterminationArgs {
     /// Refuse (exit 3) an answer whose rotation 1σ about its least-determined axis exceeds this,
     /// degrees (ml).
-    #[arg(long, default_value_t = 2.0, value_parser = parse_rot_noise, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_MAX_ROT_SIGMA_DEG, value_parser = quantity(Quantity::MaxRotationSigma), allow_negative_numbers = true)]
     max_rot_sigma_deg: f64,
     /// Refuse (exit 3) an answer whose translation 1σ along its least-determined direction exceeds
     /// this, millimetres (ml).
-    #[arg(long, default_value_t = 25.0, value_parser = parse_trans_noise, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_MAX_TRANS_SIGMA_MM, value_parser = quantity(Quantity::MaxTranslationSigma), allow_negative_numbers = true)]
     max_trans_sigma_mm: f64,
     /// Print the answer even when it exceeds those limits, with its σ.
     #[arg(long)]
@@ -303,11 +299,13 @@ pub struct DeterminationArgs {
 
 impl DeterminationArgs {
     /// The limits, or `None` when the answer is to be printed whatever its σ.
-    pub fn limits(&self) -> Option<handeye::SigmaLimits> {
-        (!self.allow_undetermined).then(|| handeye::SigmaLimits {
-            rotation: self.max_rot_sigma_deg.to_radians(),
-            translation: self.max_trans_sigma_mm * 1e-3,
-        })
+    pub fn limits(&self) -> Result<Option<handeye::SigmaLimits>, RequestError> {
+        SigmaRequest {
+            max_rot_sigma_deg: self.max_rot_sigma_deg,
+            max_trans_sigma_mm: self.max_trans_sigma_mm,
+            allow_undetermined: self.allow_undetermined,
+        }
+        .limits()
     }
 }
 
@@ -316,41 +314,30 @@ impl DeterminationArgs {
 pub struct NoiseArgs {
     /// Sensor rotation noise σ per axis, degrees (ml; estimated from the residuals if not given;
     /// at most 45).
-    #[arg(long, value_parser = parse_rot_noise, allow_negative_numbers = true)]
+    #[arg(long, value_parser = quantity(Quantity::SensorRotationNoise), allow_negative_numbers = true)]
     rot_noise_deg: Option<f64>,
     /// Sensor translation noise σ per axis, millimetres (ml; estimated if not given; at most 1000).
-    #[arg(long, value_parser = parse_trans_noise, allow_negative_numbers = true)]
+    #[arg(long, value_parser = quantity(Quantity::SensorTranslationNoise), allow_negative_numbers = true)]
     trans_noise_mm: Option<f64>,
     /// Robot rotation noise σ per axis, degrees (ml; 0 if not given; from pictures, estimated if
     /// neither robot noise is given, and then it widens the uncertainty only; at most 45).
-    #[arg(long, value_parser = parse_rot_noise_or_zero, allow_negative_numbers = true)]
+    #[arg(long, value_parser = quantity(Quantity::RobotRotationNoise), allow_negative_numbers = true)]
     robot_rot_noise_deg: Option<f64>,
     /// Robot translation noise σ per axis, millimetres (ml; 0 if not given; from pictures, as
     /// --robot-rot-noise-deg; at most 1000).
-    #[arg(long, value_parser = parse_trans_noise_or_zero, allow_negative_numbers = true)]
+    #[arg(long, value_parser = quantity(Quantity::RobotTranslationNoise), allow_negative_numbers = true)]
     robot_trans_noise_mm: Option<f64>,
 }
 
 impl NoiseArgs {
-    /// In the library's units, radians and metres.
-    pub fn spec(&self) -> NoiseSpec {
-        NoiseSpec {
-            sensor_rot: self.rot_noise_deg.map(f64::to_radians),
-            sensor_trans: self.trans_noise_mm.map(|v| v * 1e-3),
-            robot_rot: self.robot_rot_noise_deg.unwrap_or(0.0).to_radians(),
-            robot_trans: self.robot_trans_noise_mm.unwrap_or(0.0) * 1e-3,
+    /// The request the options make.
+    pub fn request(&self) -> NoiseRequest {
+        NoiseRequest {
+            sensor_rot_deg: self.rot_noise_deg,
+            sensor_trans_mm: self.trans_noise_mm,
+            robot_rot_deg: self.robot_rot_noise_deg,
+            robot_trans_mm: self.robot_trans_noise_mm,
         }
-    }
-
-    /// The robot noise, when either level is given (the other then 0).
-    pub fn robot(&self) -> Option<PoseNoise> {
-        (self.robot_rot_noise_deg.is_some() || self.robot_trans_noise_mm.is_some()).then(|| {
-            let spec = self.spec();
-            PoseNoise {
-                rotation: spec.robot_rot,
-                translation: spec.robot_trans,
-            }
-        })
     }
 }
 
@@ -381,7 +368,7 @@ pub enum Command {
         #[arg(long, default_value = "camera", value_parser = parse_frame)]
         child_frame: String,
         /// Leave out motions that rotate less than this, degrees.
-        #[arg(long, default_value_t = DEFAULT_MIN_MOTION_ANGLE_DEG, value_parser = parse_min_rotation, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = DEFAULT_MIN_MOTION_ANGLE_DEG, value_parser = quantity(Quantity::MinMotionRotation), allow_negative_numbers = true)]
         min_rotation_deg: f64,
         #[command(flatten)]
         noise: NoiseArgs,
@@ -519,10 +506,10 @@ pub struct SimulatedPictures {
     #[arg(long, requires = "images")]
     pub camera: Option<PathBuf>,
     /// Blur σ of the pictures, pixels (at most 20).
-    #[arg(long, default_value_t = 0.7, value_parser = parse_blur, requires = "images", allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_BLUR_PX, value_parser = quantity(Quantity::Blur), requires = "images", allow_negative_numbers = true)]
     pub blur_px: f64,
     /// Gaussian noise σ of the pictures, grey levels (of 255; at most 255).
-    #[arg(long, default_value_t = 2.0, value_parser = parse_grey_noise, requires = "images", allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_IMAGE_NOISE, value_parser = quantity(Quantity::ImageNoise), requires = "images", allow_negative_numbers = true)]
     pub image_noise: f64,
 }
 
@@ -590,7 +577,7 @@ pub struct PictureArgs {
     pub refine_camera: bool,
     /// Corner noise σ per pixel coordinate, pixels (estimated from the residuals if not given; at
     /// most 100).
-    #[arg(long, requires = "target", value_parser = parse_pixel_noise, allow_negative_numbers = true)]
+    #[arg(long, requires = "target", value_parser = quantity(Quantity::PixelNoise), allow_negative_numbers = true)]
     pub pixel_noise: Option<f64>,
     #[command(flatten)]
     pub flags: IntrinsicFlags,
@@ -604,42 +591,46 @@ pub struct CornerArgs {
     /// Place the corners as OpenCV's cornerSubPix does with winSize (N, N): a (2N+1)-pixel window,
     /// 30 rounds, 1e-3 px. For reproducing a figure computed on OpenCV's corners; the default
     /// saddle-point refiner is the more accurate (BENCHMARKS.md, "Intrinsics").
-    #[arg(long, value_name = "N", requires = "target", value_parser = clap::value_parser!(u32).range(1..=handeye_vision::MAX_SUBPIX_HALF as i64))]
+    #[arg(long, value_name = "N", requires = "target", value_parser = whole(Quantity::SubpixHalfWindow), allow_negative_numbers = true)]
     pub subpix_window: Option<u32>,
 }
 
 impl CornerArgs {
     /// The refinement the options name.
-    pub fn refinement(&self) -> CornerRefinement {
-        match self.subpix_window {
-            Some(half) => CornerRefinement::Subpix { half },
-            None => CornerRefinement::SaddlePoint,
-        }
+    pub fn refinement(&self) -> Result<CornerRefinement, RequestError> {
+        handeye_request::corner_refinement(self.subpix_window.map(i64::from))
     }
 }
 
 impl PictureArgs {
-    /// The pixel-level fit's options, with the robot noise given (if any).
-    pub fn pixel_options(&self, robot_noise: Option<PoseNoise>) -> PixelFitOptions {
-        PixelFitOptions {
-            pixel_noise: self.pixel_noise,
-            // Intrinsics estimated from the same pictures are refined with X: the maximum-likelihood
-            // answer, and X's uncertainty then includes theirs. Held fixed, they left X 7σ off on a
-            // simulated run.
-            refine_camera: self.refine_camera || self.calibrate_camera,
+    /// Where the camera comes from.
+    pub fn camera_request(&self) -> CameraRequest {
+        CameraRequest {
+            camera: self.camera.clone(),
+            calibrate_camera: self.calibrate_camera,
             flags: self.flags.flags(),
-            robot_noise,
         }
+    }
+
+    /// The pixel-level fit's options, with the robot noise given (if any).
+    pub fn pixel_options(&self, robot_noise: Option<PoseNoise>) -> Result<PixelFitOptions, RequestError> {
+        PictureRequest {
+            refine_camera: self.refine_camera,
+            pixel_noise: self.pixel_noise,
+            subpix_window: self.refinement.subpix_window.map(i64::from),
+        }
+        .pixel_options(&self.camera_request(), robot_noise)
     }
 }
 
 /// `solve`'s options in the library's terms.
-pub fn solve_options(min_rotation_deg: f64, noise: &NoiseArgs) -> SolveOptions {
-    SolveOptions {
-        min_motion_angle: min_rotation_deg.to_radians(),
-        noise: noise.spec(),
-        ..SolveOptions::default()
+pub fn solve_options(min_rotation_deg: f64, noise: &NoiseArgs) -> Result<SolveOptions, RequestError> {
+    SolveRequest {
+        min_rotation_deg,
+        noise: noise.request(),
+        ..SolveRequest::default()
     }
+    .options()
 }
 
 /// What `simulate` simulates.
@@ -652,20 +643,20 @@ pub struct SimulationArgs {
     #[arg(long, value_enum, default_value = "eye-in-hand")]
     setup: SetupArg,
     /// Sensor rotation noise σ per axis, degrees (at most 45).
-    #[arg(long, default_value_t = 0.0, value_parser = parse_rot_noise_or_zero, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = quantity(Quantity::SimulatedRotationNoise), allow_negative_numbers = true)]
     rot_noise_deg: f64,
     /// Sensor translation noise σ per axis, millimetres (at most 1000).
-    #[arg(long, default_value_t = 0.0, value_parser = parse_trans_noise_or_zero, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = quantity(Quantity::SimulatedTranslationNoise), allow_negative_numbers = true)]
     trans_noise_mm: f64,
     /// Robot rotation noise σ per axis, degrees (at most 45).
-    #[arg(long, default_value_t = 0.0, value_parser = parse_rot_noise_or_zero, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = quantity(Quantity::SimulatedRotationNoise), allow_negative_numbers = true)]
     robot_rot_noise_deg: f64,
     /// Robot translation noise σ per axis, millimetres (at most 1000).
-    #[arg(long, default_value_t = 0.0, value_parser = parse_trans_noise_or_zero, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = quantity(Quantity::SimulatedTranslationNoise), allow_negative_numbers = true)]
     robot_trans_noise_mm: f64,
     /// Fraction of stations whose sensor pose is corrupted (up to 20° and 50 mm off), as a
     /// mis-detected target would be; the truth file lists them.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_fraction, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = quantity(Quantity::OutlierFraction), allow_negative_numbers = true)]
     outliers: f64,
     /// Random seed: the same seed gives the same run.
     #[arg(long, default_value_t = 1)]
@@ -700,8 +691,6 @@ pub enum MethodChoice {
 pub enum ArgError {
     Method(UnknownMethod),
     Target(handeye_vision::TargetError),
-    NotAFraction(String),
-    EmptyJoin,
     /// A number outside the range an option can take, which is named.
     OutOfRange {
         given: String,
@@ -716,8 +705,6 @@ impl fmt::Display for ArgError {
         match self {
             ArgError::Method(e) => write!(f, "{e}, all"),
             ArgError::Target(e) => write!(f, "{e}"),
-            ArgError::NotAFraction(s) => write!(f, "'{s}' is not a fraction between 0 and 1"),
-            ArgError::EmptyJoin => f.write_str("--join needs 'row' or a column name"),
             ArgError::OutOfRange { given, range } => write!(f, "'{given}' is out of range: {range}"),
             ArgError::FrameName(e) => write!(f, "{e}"),
             ArgError::RobotModel(s) => write!(
@@ -742,94 +729,18 @@ fn parse_target(s: &str) -> Result<Target, ArgError> {
     s.parse().map_err(ArgError::Target)
 }
 
-fn parse_pixel_noise(s: &str) -> Result<f64, ArgError> {
-    bounded(s, false, 100.0, "a corner noise σ is above 0 and at most 100 pixels")
+/// A clap parser for a quantity: its range and refusal are the request layer's.
+fn quantity(q: Quantity) -> impl Fn(&str) -> Result<f64, OutOfRange> + Clone {
+    move |s| q.parse(s)
 }
 
-fn parse_blur(s: &str) -> Result<f64, ArgError> {
-    bounded(s, true, 20.0, "a blur σ is from 0 to 20 pixels")
+/// A clap parser for a whole-number quantity.
+fn whole(q: Quantity) -> impl Fn(&str) -> Result<u32, OutOfRange> + Clone {
+    move |s| q.parse_whole(s)
 }
 
-fn parse_grey_noise(s: &str) -> Result<f64, ArgError> {
-    bounded(s, true, 255.0, "an image noise σ is from 0 to 255 grey levels")
-}
-
-fn parse_fraction(s: &str) -> Result<f64, ArgError> {
-    match s.parse::<f64>() {
-        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
-        _ => Err(ArgError::NotAFraction(s.to_string())),
-    }
-}
-
-/// The largest rotation noise σ taken, degrees: beyond it a pose says nothing about rotation.
-pub const MAX_ROT_NOISE_DEG: f64 = 45.0;
-/// The largest translation noise σ taken, millimetres (one metre).
-pub const MAX_TRANS_NOISE_MM: f64 = 1000.0;
-
-/// A number in `low..=high` (above `low` unless `zero_ok`), or the range as `range` names it.
-fn bounded(s: &str, zero_ok: bool, high: f64, range: &'static str) -> Result<f64, ArgError> {
-    match s.trim().parse::<f64>() {
-        Ok(x) if x.is_finite() && (x > 0.0 || (zero_ok && x == 0.0)) && x <= high => Ok(x),
-        _ => Err(ArgError::OutOfRange {
-            given: s.to_string(),
-            range,
-        }),
-    }
-}
-
-fn parse_rot_noise(s: &str) -> Result<f64, ArgError> {
-    bounded(
-        s,
-        false,
-        MAX_ROT_NOISE_DEG,
-        "a rotation noise σ is above 0 and at most 45 degrees",
-    )
-}
-
-fn parse_rot_noise_or_zero(s: &str) -> Result<f64, ArgError> {
-    bounded(s, true, MAX_ROT_NOISE_DEG, "a rotation noise σ is from 0 to 45 degrees")
-}
-
-fn parse_trans_noise(s: &str) -> Result<f64, ArgError> {
-    bounded(
-        s,
-        false,
-        MAX_TRANS_NOISE_MM,
-        "a translation noise σ is above 0 and at most 1000 mm",
-    )
-}
-
-fn parse_trans_noise_or_zero(s: &str) -> Result<f64, ArgError> {
-    bounded(
-        s,
-        true,
-        MAX_TRANS_NOISE_MM,
-        "a translation noise σ is from 0 to 1000 mm",
-    )
-}
-
-fn parse_min_rotation(s: &str) -> Result<f64, ArgError> {
-    const RANGE: &str = "a motion's rotation is from 0 to below 180 degrees";
-    bounded(s, true, 180.0, RANGE).and_then(|x| {
-        if x < 180.0 {
-            Ok(x)
-        } else {
-            Err(ArgError::OutOfRange {
-                given: s.to_string(),
-                range: RANGE,
-            })
-        }
-    })
-}
-
-fn parse_station_count(s: &str) -> Result<usize, ArgError> {
-    match s.trim().parse::<usize>() {
-        Ok(n) if (1..=handeye::MAX_SIMULATED_STATIONS).contains(&n) => Ok(n),
-        _ => Err(ArgError::OutOfRange {
-            given: s.to_string(),
-            range: "a whole number of stations from 1 to 1000000",
-        }),
-    }
+fn parse_station_count(s: &str) -> Result<usize, StationCountError> {
+    handeye_request::station_count(s)
 }
 
 fn parse_frame(s: &str) -> Result<String, ArgError> {
@@ -838,10 +749,47 @@ fn parse_frame(s: &str) -> Result<String, ArgError> {
         .map_err(ArgError::FrameName)
 }
 
-fn parse_join(s: &str) -> Result<Join, ArgError> {
-    match s {
-        "row" => Ok(Join::Row),
-        "" => Err(ArgError::EmptyJoin),
-        name => Ok(Join::Column(name.to_string())),
+fn parse_join(s: &str) -> Result<Join, String> {
+    handeye_request::join(s).map_err(|e| e.message(&Flags))
+}
+
+/// How the command line writes the options a refusal names.
+pub(crate) struct Flags;
+
+impl Spelling for Flags {
+    fn name(&self, option: Opt) -> String {
+        let flag = match option {
+            Opt::SensorRotationNoise => "rot-noise-deg",
+            Opt::SensorTranslationNoise => "trans-noise-mm",
+            Opt::RobotRotationNoise => "robot-rot-noise-deg",
+            Opt::RobotTranslationNoise => "robot-trans-noise-mm",
+            Opt::MaxRotationSigma => "max-rot-sigma-deg",
+            Opt::MaxTranslationSigma => "max-trans-sigma-mm",
+            Opt::MinRotation => "min-rotation-deg",
+            Opt::PixelNoise => "pixel-noise",
+            Opt::SubpixWindow => "subpix-window",
+            Opt::Target => "target",
+            Opt::Camera => "camera",
+            Opt::CalibrateCamera => "calibrate-camera",
+            Opt::SensorFile => "sensor-file",
+            Opt::Join => "join",
+            Opt::RobotFormat => "robot-format",
+            Opt::RobotRotation => "robot-rotation",
+            Opt::SensorRotation => "sensor-rotation",
+            Opt::Units => "units",
+            Opt::Angles => "angles",
+            Opt::OutlierFraction => "outliers",
+            Opt::Stations => "stations",
+            _ => "?",
+        };
+        format!("--{flag}")
+    }
+
+    fn with_value(&self, option: Opt, value: &str) -> String {
+        format!("{} {value}", self.name(option))
+    }
+
+    fn switched_on(&self, option: Opt) -> String {
+        self.name(option)
     }
 }

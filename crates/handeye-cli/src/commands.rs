@@ -1,6 +1,6 @@
 //! The commands: read through `handeye-io`, compute with `handeye`, write through `handeye-io`.
 
-use crate::args::{Format, MethodChoice};
+use crate::args::{Flags, Format, MethodChoice};
 use crate::files::{refuse_overwrite, write_file};
 use crate::progress::with_spinner;
 use anyhow::{Context, bail};
@@ -10,15 +10,26 @@ use handeye::{
 use handeye_io::{
     CheckReport, Comparison, Frames, InputError, Reason, Report, StationFile, StationSource, TruthReport, WarningReport,
 };
+use handeye_request::{ErrorClass, RequestError, class_of_input};
 use std::io::Write;
 use std::path::Path;
 
-/// Exit status when the data do not determine X (parallel motion axes, no rotation).
+/// Exit status when the data do not determine X (parallel motion axes, no rotation, too few
+/// stations, a σ beyond the limits).
 const EXIT_NOT_UNIQUE: u8 = 3;
 /// Exit status for bad input or any other failure.
 const EXIT_FAILURE: u8 = 1;
 /// Exit status for a command line that cannot be carried out (as clap uses for its own errors).
 pub const EXIT_USAGE: u8 = 2;
+
+/// The exit status of each class of error (the request layer classifies them).
+pub(crate) fn exit_status(class: ErrorClass) -> u8 {
+    match class {
+        ErrorClass::Usage => EXIT_USAGE,
+        ErrorClass::Undetermined => EXIT_NOT_UNIQUE,
+        _ => EXIT_FAILURE,
+    }
+}
 
 /// A failure with the exit status it deserves.
 pub struct Failure {
@@ -37,13 +48,18 @@ impl From<anyhow::Error> for Failure {
 
 impl From<InputError> for Failure {
     fn from(e: InputError) -> Self {
-        let status = match &e.reason {
-            Reason::Calibration(c) if matches!(**c, HandEyeError::Undetermined(_)) => EXIT_NOT_UNIQUE,
-            _ => EXIT_FAILURE,
-        };
         Failure {
-            status,
+            status: exit_status(class_of_input(&e)),
             message: e.to_string(),
+        }
+    }
+}
+
+impl From<RequestError> for Failure {
+    fn from(e: RequestError) -> Self {
+        Failure {
+            status: exit_status(e.class()),
+            message: e.message(&Flags),
         }
     }
 }

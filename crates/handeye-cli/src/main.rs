@@ -14,7 +14,18 @@ use handeye_io::Frames;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let result = match Cli::parse().command {
+    match run(Cli::parse().command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            progress::say(format_args!("handeye: {}", f.message));
+            ExitCode::from(f.status)
+        }
+    }
+}
+
+/// The command, as its options say: each builds its request, calls the libraries, and writes.
+fn run(command: Command) -> Result<(), Failure> {
+    match command {
         Command::Solve {
             file,
             setup,
@@ -34,7 +45,8 @@ fn main() -> ExitCode {
                 parent: &parent,
                 child: &child_frame,
             };
-            let options = args::solve_options(min_rotation_deg, &noise);
+            let options = args::solve_options(min_rotation_deg, &noise)?;
+            let limits = determination.limits()?;
             match &pictures.target {
                 Some(target) => pictures::solve_pictures(
                     &columns.source(file),
@@ -43,20 +55,12 @@ fn main() -> ExitCode {
                     &options,
                     format,
                     &frames,
-                    &pictures.pixel_options(noise.robot()),
+                    &pictures.pixel_options(noise.request().robot())?,
                     &pictures,
                     target,
-                    determination.limits(),
+                    limits,
                 ),
-                None => commands::solve(
-                    &columns.source(file),
-                    setup,
-                    method,
-                    &options,
-                    format,
-                    &frames,
-                    determination.limits(),
-                ),
+                None => commands::solve(&columns.source(file), setup, method, &options, format, &frames, limits),
             }
         }
         Command::Report {
@@ -67,24 +71,21 @@ fn main() -> ExitCode {
             force,
             pictures,
             determination,
-        } => match &pictures.target {
-            Some(target) => pictures::report(
-                &columns.source(file),
-                setup.into(),
-                &html,
-                force,
-                &pictures,
-                target,
-                determination.limits(),
-            ),
-            None => commands::report(
-                &columns.source(file),
-                setup.into(),
-                &html,
-                force,
-                determination.limits(),
-            ),
-        },
+        } => {
+            let limits = determination.limits()?;
+            match &pictures.target {
+                Some(target) => pictures::report(
+                    &columns.source(file),
+                    setup.into(),
+                    &html,
+                    force,
+                    &pictures,
+                    target,
+                    limits,
+                ),
+                None => commands::report(&columns.source(file), setup.into(), &html, force, limits),
+            }
+        }
         Command::Check {
             file,
             setup,
@@ -104,7 +105,7 @@ fn main() -> ExitCode {
         } => pictures::detect(
             &columns.source(file),
             &target,
-            refinement.refinement(),
+            refinement.refinement()?,
             &camera,
             &out,
             corners.as_deref(),
@@ -121,7 +122,7 @@ fn main() -> ExitCode {
         } => pictures::camera(
             &images,
             &target,
-            refinement.refinement(),
+            refinement.refinement()?,
             &out,
             format.into(),
             flags.flags(),
@@ -137,12 +138,5 @@ fn main() -> ExitCode {
             Some(dir) => pictures::simulate(&run.config(), dir, &pictures, out.as_deref(), truth.as_deref(), force),
             None => commands::simulate(&run.config(), out.as_deref(), truth.as_deref(), force).map_err(Failure::from),
         },
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
-            progress::say(format_args!("handeye: {}", f.message));
-            ExitCode::from(f.status)
-        }
     }
 }

@@ -1,15 +1,16 @@
 //! The commands that read pictures: `solve --target`, `detect` and `camera`.
 
 use crate::args::{Format, MethodChoice, PictureArgs, SimulatedPictures};
-use crate::commands::{Failure, usage, write_stdout};
+use crate::commands::{Failure, write_stdout};
 use crate::files::refuse_overwrite;
 use crate::progress::with_spinner;
 use anyhow::Context;
-use handeye::{HandEyeError, Method, Setup, SimulationConfig, SolveOptions};
+use handeye::{Method, Setup, SimulationConfig, SolveOptions};
 use handeye_io::{
     COLUMNS, CameraReport, CameraSource, Comparison, CornersReport, Frames, ImageStationFile, RenderingReport, Report,
     StationSource, TruthReport,
 };
+use handeye_request::CameraRequest;
 use handeye_vision::{
     CalibrationFlags, Camera, CameraChoice, CameraFormat, CameraNotes, CornerRefinement, PictureError, PictureStation,
     PixelFitOptions, Rendering, Target, calibrate_detected, camera_from_pictures, camera_report, detect_run,
@@ -17,20 +18,13 @@ use handeye_vision::{
 };
 use std::path::{Path, PathBuf};
 
-/// Exit status when the data do not determine X.
-const EXIT_NOT_UNIQUE: u8 = 3;
-
 fn failed(message: String) -> Failure {
     Failure { status: 1, message }
 }
 
 /// The stations of a station file with an `image` column, pictures found beside it.
 fn picture_stations(source: &StationSource) -> Result<(ImageStationFile, Vec<PictureStation>), Failure> {
-    if source.sensor_file.is_some() {
-        return Err(usage(
-            "--target reads the sensor poses from the pictures; --sensor-file does not apply",
-        ));
-    }
+    handeye_request::picture_source(source)?;
     let read = handeye_vision::read_picture_source(source)?;
     for w in &read.0.joint_warnings {
         crate::progress::say(format_args!("handeye: warning: {w}"));
@@ -40,34 +34,13 @@ fn picture_stations(source: &StationSource) -> Result<(ImageStationFile, Vec<Pic
 
 /// The camera `solve --target` and `report --target` are given.
 fn pictures_camera(pictures: &PictureArgs) -> Result<CameraChoice, Failure> {
-    camera_choice(
-        pictures.camera.as_deref(),
-        pictures.calibrate_camera,
-        pictures.flags.flags(),
-    )
-}
-
-/// The camera the options name.
-fn camera_choice(camera: Option<&Path>, estimate: bool, flags: CalibrationFlags) -> Result<CameraChoice, Failure> {
-    match (camera, estimate) {
-        (Some(path), _) => read_camera(path)
-            .map(CameraChoice::Given)
-            .map_err(|e| failed(format!("{}: {e}", path.display()))),
-        (None, true) => Ok(CameraChoice::Estimate(flags)),
-        (None, false) => Err(usage(
-            "--target needs the camera: --camera FILE, or --calibrate-camera to estimate it",
-        )),
-    }
+    Ok(pictures.camera_request().choice()?)
 }
 
 /// A refusal of the pictures, at the file and line it concerns.
 fn picture_failure(file: &ImageStationFile, e: PictureError) -> Failure {
-    let status = match e {
-        PictureError::Calibration(HandEyeError::Undetermined(_)) => EXIT_NOT_UNIQUE,
-        _ => 1,
-    };
     Failure {
-        status,
+        status: crate::commands::exit_status(handeye_request::class_of_pictures(&e)),
         message: e.located(file),
     }
 }
@@ -112,9 +85,10 @@ pub fn solve_pictures(
     crate::commands::refuse_all_with_one_transform(method, format)?;
     let (file, stations) = picture_stations(source)?;
     let camera = pictures_camera(pictures)?;
+    let refinement = pictures.refinement.refinement()?;
     warn_if_symmetric(target);
     let run = with_spinner("finding the board", || {
-        detect_run(&stations, target, pictures.refinement.refinement(), &camera)
+        detect_run(&stations, target, refinement, &camera)
     })
     .map_err(|e| picture_failure(&file, e))?;
     report_skipped(&file, &run.skipped());
@@ -169,7 +143,11 @@ pub fn detect(
         refuse_overwrite(p, force)?;
     }
     let (file, stations) = picture_stations(source)?;
-    let choice = camera_choice(Some(camera), false, CalibrationFlags::default())?;
+    let choice = CameraRequest {
+        camera: Some(camera.to_path_buf()),
+        ..CameraRequest::default()
+    }
+    .choice()?;
     warn_if_symmetric(target);
     let run = with_spinner("finding the board", || {
         detect_run(&stations, target, refinement, &choice)
@@ -357,9 +335,11 @@ pub fn report(
     refuse_overwrite(html, force)?;
     let (file, stations) = picture_stations(source)?;
     let camera = pictures_camera(pictures)?;
+    let refinement = pictures.refinement.refinement()?;
+    let pixel = pictures.pixel_options(None)?;
     let (page, refusal) = with_spinner("building the report", || -> Result<_, PictureError> {
         warn_if_symmetric(target);
-        let run = detect_run(&stations, target, pictures.refinement.refinement(), &camera)?;
+        let run = detect_run(&stations, target, refinement, &camera)?;
         let used = run.used();
         let budget = SolveOptions {
             max_motions: handeye::ML_MAX_MOTIONS,
@@ -372,7 +352,7 @@ pub fn report(
                 target,
                 run.clone(),
                 &SolveOptions { method, ..budget },
-                &pictures.pixel_options(None),
+                &pixel,
             )
         };
         let default = solve(Method::Ml)?;

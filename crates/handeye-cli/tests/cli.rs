@@ -170,7 +170,14 @@ fn fails(dir: &TempDir, name: &str, content: &str, code: i32) -> String {
 /// Each (file name, content, expected `:LINE: message` after the path) fails with status 1.
 fn expect_located_errors(dir: &TempDir, cases: &[(&str, String, &str)]) {
     for (name, content, expect) in cases {
-        let err = fails(dir, name, content, 1);
+        // Too few stations leave X undetermined, whatever the file: the status of undetermined
+        // answers (3), still at the file's line.
+        let code = if expect.contains("at least 3 are needed") || expect.contains(" only 2 stations") {
+            3
+        } else {
+            1
+        };
+        let err = fails(dir, name, content, code);
         let want = format!("{}{expect}", dir.path().join(name).display());
         assert!(err.contains(&want), "{name}: wanted '{want}' in: {err}");
     }

@@ -89,6 +89,10 @@ const VISION: &[(&str, u32)] = &[
     ("pipeline", 4),
 ];
 
+/// `handeye-request`: the unit words and the quantities, then the refusals and error classes, then
+/// the requests.
+const REQUEST: &[(&str, u32)] = &[("units", 0), ("quantity", 0), ("error", 1), ("request", 2)];
+
 /// `handeye-cli`: the options, the spinner and stderr, and the output files, then the commands over
 /// them.
 const CLI: &[(&str, u32)] = &[
@@ -112,10 +116,11 @@ const PY: &[(&str, u32)] = &[
     ("toolkit", 5),
 ];
 
-const CRATES: [(&str, &[(&str, u32)]); 5] = [
+const CRATES: [(&str, &[(&str, u32)]); 6] = [
     ("handeye", CORE),
     ("handeye-io", IO),
     ("handeye-vision", VISION),
+    ("handeye-request", REQUEST),
     ("handeye-cli", CLI),
     ("handeye-py", PY),
 ];
@@ -181,7 +186,7 @@ fn expand(tree: &str) -> Vec<(String, String)> {
     parts
         .into_iter()
         .filter(|p| !p.trim().is_empty())
-        .flat_map(|p| expand(p))
+        .flat_map(expand)
         .map(|(path, alias)| (format!("{prefix}{path}"), alias))
         .collect()
 }

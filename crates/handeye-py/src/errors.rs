@@ -1,7 +1,8 @@
 //! The exceptions, and how the libraries' errors become them. Messages are the command line's.
 
 use handeye::{HandEyeError as CoreError, PoseSide};
-use handeye_io::{InputError as FileError, Reason};
+use handeye_io::InputError as FileError;
+use handeye_request::{AngleUnit, ErrorClass, LengthUnit, Opt, Quantity, RequestError, Spelling};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -49,15 +50,23 @@ pub(crate) fn bad_array(what: impl std::fmt::Display) -> PyErr {
     input_error(what.to_string(), None, None)
 }
 
+/// The exception of each class of error (the request layer classifies them), with `message`.
+pub(crate) fn exception(class: ErrorClass, message: String) -> PyErr {
+    match class {
+        ErrorClass::Undetermined => DegenerateMotionError::new_err(message),
+        ErrorClass::Input => input_error(message, None, None),
+        ErrorClass::Pictures => PictureError::new_err(message),
+        ErrorClass::Usage => PyValueError::new_err(message),
+        _ => HandEyeError::new_err(message),
+    }
+}
+
 /// A file's error, with its file and line.
 pub(crate) fn from_file(e: FileError) -> PyErr {
-    if let Reason::Calibration(c) = &e.reason
-        && matches!(**c, CoreError::Undetermined(_))
-    {
-        return DegenerateMotionError::new_err(e.to_string());
+    match handeye_request::class_of_input(&e) {
+        ErrorClass::Input => input_error(e.to_string(), Some(e.file.clone()), e.line),
+        class => exception(class, e.to_string()),
     }
-    let (file, line) = (e.file.clone(), e.line);
-    input_error(e.to_string(), Some(file), line)
 }
 
 /// A calibration's refusal of arrays: a bad pose is named by its argument and index.
@@ -73,8 +82,7 @@ pub(crate) fn from_core(e: CoreError, robot: &str, sensor: &str) -> PyErr {
         CoreError::InvalidRotation { station, side, defect } => {
             bad_array(format!("{}[{station}] is not a rotation matrix: {defect}", name(side)))
         }
-        CoreError::Undetermined(_) | CoreError::TooFewStations { .. } => DegenerateMotionError::new_err(e.to_string()),
-        _ => HandEyeError::new_err(e.to_string()),
+        _ => exception(handeye_request::class_of(&e), e.to_string()),
     }
 }
 
@@ -89,4 +97,82 @@ pub(crate) fn refuse_undetermined(cal: &handeye::Calibration, limits: Option<han
             CoreError::Undetermined(u)
         ))),
     }
+}
+
+/// How Python writes the options a refusal names: its keyword arguments.
+pub(crate) struct Keywords;
+
+impl Spelling for Keywords {
+    fn name(&self, option: Opt) -> String {
+        match option {
+            Opt::SensorRotationNoise => "rot_noise_deg",
+            Opt::SensorTranslationNoise => "trans_noise_mm",
+            Opt::RobotRotationNoise => "robot_rot_noise_deg",
+            Opt::RobotTranslationNoise => "robot_trans_noise_mm",
+            Opt::MaxRotationSigma => "max_rot_sigma_deg",
+            Opt::MaxTranslationSigma => "max_trans_sigma_mm",
+            Opt::MinRotation => "min_rotation_deg",
+            Opt::PixelNoise => "pixel_noise",
+            Opt::SubpixWindow => "subpix_window",
+            Opt::Target => "target",
+            Opt::Camera => "camera",
+            Opt::CalibrateCamera => "calibrate_camera",
+            Opt::SensorFile => "sensor_file",
+            Opt::Join => "join",
+            Opt::RobotFormat => "robot_format",
+            Opt::RobotRotation => "robot_rotation",
+            Opt::SensorRotation => "sensor_rotation",
+            Opt::Units => "units",
+            Opt::Angles => "angles",
+            Opt::OutlierFraction => "outliers",
+            Opt::Stations => "stations",
+            _ => "?",
+        }
+        .to_string()
+    }
+
+    fn with_value(&self, option: Opt, value: &str) -> String {
+        format!("{}='{value}'", self.name(option))
+    }
+
+    fn switched_on(&self, option: Opt) -> String {
+        format!("{}=True", self.name(option))
+    }
+}
+
+/// A refused request as Python raises it: `InputError` for a file that cannot be read, else
+/// `ValueError`.
+pub(crate) fn refused(e: RequestError) -> PyErr {
+    let message = e.message(&Keywords);
+    match (&e, e.class()) {
+        (RequestError::Camera { path, .. }, _) => input_error(message, Some(path.display().to_string()), None),
+        (_, ErrorClass::Input) => input_error(message, None, None),
+        _ => PyValueError::new_err(message),
+    }
+}
+
+/// A number the keyword `option` gives, checked against its quantity's range.
+pub(crate) fn checked(q: Quantity, option: Opt, value: f64) -> PyResult<f64> {
+    q.check(value)
+        .map_err(|error| refused(RequestError::Value { option, error }))
+}
+
+/// A unit of length as Python names it.
+pub(crate) fn length_unit(units: &str) -> PyResult<LengthUnit> {
+    units.parse().map_err(|error| {
+        refused(RequestError::Unit {
+            option: Opt::Units,
+            error,
+        })
+    })
+}
+
+/// A unit of angle as Python names it.
+pub(crate) fn angle_unit(angles: &str) -> PyResult<AngleUnit> {
+    angles.parse().map_err(|error| {
+        refused(RequestError::Unit {
+            option: Opt::Angles,
+            error,
+        })
+    })
 }

@@ -38,20 +38,6 @@ impl PyKinematics {
     }
 }
 
-fn unit_flags(angles: &str, units: &str) -> PyResult<(bool, bool)> {
-    let degrees = match angles {
-        "rad" => false,
-        "deg" => true,
-        other => return Err(PyValueError::new_err(format!("angles '{other}': rad or deg"))),
-    };
-    let millimetres = match units {
-        "m" => false,
-        "mm" => true,
-        other => return Err(PyValueError::new_err(format!("units '{other}': m or mm"))),
-    };
-    Ok((degrees, millimetres))
-}
-
 #[pymethods]
 impl PyKinematics {
     #[new]
@@ -137,7 +123,10 @@ impl PyKinematics {
         angles: &str,
         units: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (degrees, millimetres) = unit_flags(angles, units)?;
+        let (degrees, millimetres) = (
+            crate::errors::angle_unit(angles)?.is_degrees(),
+            crate::errors::length_unit(units)?.is_millimetres(),
+        );
         let (rows, one) = joint_rows(joints, "joints")?;
         let n = self.chain.joints.len();
         if let Some(k) = rows.iter().position(|r| r.len() != n) {

@@ -1,8 +1,12 @@
-//! The options Python passes in the command line's terms: setup, method, noise, and how a station
-//! file's columns are written.
+//! The keyword arguments Python passes, as the request layer's requests: every range, default and
+//! rule is `handeye-request`'s, the same the command line applies. This module only spells the
+//! options as Python writes them.
 
-use handeye::{Method, NoiseSpec, Setup, SolveOptions};
-use handeye_io::{Join, Layout, PoseSpec, RobotFormat, RotationSpec, StationSource};
+use crate::errors::{angle_unit, length_unit, refused};
+use handeye::{Method, Setup, SolveOptions};
+use handeye_io::StationSource;
+use handeye_request::{ColumnsRequest, NoiseRequest, Opt, SigmaRequest, SolveRequest};
+use handeye_vision::PoseNoise;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -19,38 +23,22 @@ pub(crate) fn method_named(method: &str) -> PyResult<Method> {
         .map_err(|e: handeye::UnknownMethod| PyValueError::new_err(e.to_string()))
 }
 
-pub(crate) fn positive(value: Option<f64>, name: &str) -> PyResult<Option<f64>> {
-    match value {
-        Some(v) if !(v.is_finite() && v > 0.0) => Err(PyValueError::new_err(format!(
-            "{name} must be a positive number, not {v}"
-        ))),
-        v => Ok(v),
-    }
-}
-
-pub(crate) fn non_negative(value: f64, name: &str) -> PyResult<f64> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(PyValueError::new_err(format!("{name} must be 0 or more, not {value}")))
-    }
-}
-
 /// The σ beyond which an answer is refused, or `None` when `allow_undetermined`.
 pub(crate) fn sigma_limits(
     max_rot_sigma_deg: f64,
     max_trans_sigma_mm: f64,
     allow_undetermined: bool,
 ) -> PyResult<Option<handeye::SigmaLimits>> {
-    let rotation = positive(Some(max_rot_sigma_deg), "max_rot_sigma_deg")?.unwrap_or_default();
-    let translation = positive(Some(max_trans_sigma_mm), "max_trans_sigma_mm")?.unwrap_or_default();
-    Ok((!allow_undetermined).then(|| handeye::SigmaLimits {
-        rotation: rotation.to_radians(),
-        translation: translation * 1e-3,
-    }))
+    SigmaRequest {
+        max_rot_sigma_deg,
+        max_trans_sigma_mm,
+        allow_undetermined,
+    }
+    .limits()
+    .map_err(refused)
 }
 
-/// The noise and the small-rotation bound in the library's units.
+/// The noise and the small-rotation bound, as given.
 pub(crate) struct Noise {
     pub(crate) rot_noise_deg: Option<f64>,
     pub(crate) trans_noise_mm: Option<f64>,
@@ -60,21 +48,28 @@ pub(crate) struct Noise {
 }
 
 impl Noise {
+    fn request(&self) -> NoiseRequest {
+        NoiseRequest {
+            sensor_rot_deg: self.rot_noise_deg,
+            sensor_trans_mm: self.trans_noise_mm,
+            robot_rot_deg: self.robot_rot_noise_deg,
+            robot_trans_mm: self.robot_trans_noise_mm,
+        }
+    }
+
     pub(crate) fn options(&self, method: Method) -> PyResult<SolveOptions> {
-        let robot = |v: Option<f64>, name| v.map(|v| non_negative(v, name)).transpose();
-        Ok(SolveOptions {
+        SolveRequest {
             method,
-            min_motion_angle: non_negative(self.min_rotation_deg, "min_rotation_deg")?.to_radians(),
-            noise: NoiseSpec {
-                sensor_rot: positive(self.rot_noise_deg, "rot_noise_deg")?.map(f64::to_radians),
-                sensor_trans: positive(self.trans_noise_mm, "trans_noise_mm")?.map(|v| v * 1e-3),
-                robot_rot: robot(self.robot_rot_noise_deg, "robot_rot_noise_deg")?
-                    .unwrap_or(0.0)
-                    .to_radians(),
-                robot_trans: robot(self.robot_trans_noise_mm, "robot_trans_noise_mm")?.unwrap_or(0.0) * 1e-3,
-            },
-            ..SolveOptions::default()
-        })
+            min_rotation_deg: self.min_rotation_deg,
+            noise: self.request(),
+        }
+        .options()
+        .map_err(refused)
+    }
+
+    /// The robot noise for the pixel-level fit, when either level is given.
+    pub(crate) fn robot(&self) -> Option<PoseNoise> {
+        self.request().robot()
     }
 }
 
@@ -94,45 +89,21 @@ pub(crate) struct Columns<'a> {
 
 impl Columns<'_> {
     pub(crate) fn source(&self, file: PathBuf) -> PyResult<StationSource> {
-        let robot_format = RobotFormat::from_name(self.robot_format).ok_or_else(|| {
-            let names: Vec<&str> = RobotFormat::ALL.iter().map(|f| f.name()).collect();
-            PyValueError::new_err(format!(
-                "robot_format '{}': one of {}",
-                self.robot_format,
-                names.join(", ")
-            ))
-        })?;
-        let rotation = |s: &str| RotationSpec::parse(s).map_err(|e| PyValueError::new_err(e.to_string()));
-        let millimetres = match self.units {
-            "m" => false,
-            "mm" => true,
-            other => return Err(PyValueError::new_err(format!("units '{other}': m or mm"))),
-        };
-        let degrees = match self.angles {
-            "rad" => false,
-            "deg" => true,
-            other => return Err(PyValueError::new_err(format!("angles '{other}': rad or deg"))),
-        };
-        let spec = |rotation| PoseSpec {
-            rotation,
-            millimetres,
-            degrees,
-        };
-        let join = match self.join {
-            "row" => Join::Row,
-            "" => return Err(PyValueError::new_err("join: 'row' or a column name")),
-            column => Join::Column(column.to_string()),
-        };
-        Ok(StationSource {
-            file,
-            layout: Layout {
-                robot_format,
-                robot: spec(rotation(self.robot_rotation)?),
-                sensor: spec(rotation(self.sensor_rotation)?),
-            },
+        let (units, angles) = (length_unit(self.units)?, angle_unit(self.angles)?);
+        let request = ColumnsRequest {
+            robot_format: handeye_request::robot_format(self.robot_format).map_err(refused)?,
+            robot_rotation: handeye_request::rotation_layout(Opt::RobotRotation, self.robot_rotation)
+                .map_err(refused)?,
+            sensor_rotation: handeye_request::rotation_layout(Opt::SensorRotation, self.sensor_rotation)
+                .map_err(refused)?,
+            units,
+            angles,
             sensor_file: self.sensor_file.clone(),
-            join,
-            joints: self.robot_joints.map(|k| k.layout(degrees, millimetres)),
-        })
+            join: handeye_request::join(self.join).map_err(refused)?,
+            joints: self
+                .robot_joints
+                .map(|k| k.layout(angles.is_degrees(), units.is_millimetres())),
+        };
+        Ok(request.source(file))
     }
 }

@@ -2,14 +2,15 @@
 //! pipeline as `handeye solve --target`, `handeye detect` and `handeye camera`.
 
 use crate::arrays::{matrix3, matrix4};
-use crate::errors::{PictureError as PicturesRefused, from_file, input_error};
+use crate::errors::{PictureError as PicturesRefused, exception, from_file, refused};
 use crate::options::{Columns, Noise};
 use crate::results::SolveResult;
-use handeye::{HandEyeError, Setup, SolveOptions};
+use handeye::{Setup, SolveOptions};
 use handeye_io::{ImageStationFile, StationSource};
+use handeye_request::{CameraRequest, PictureRequest};
 use handeye_vision::{
-    CalibrationFlags, CameraChoice, CornerRefinement, PictureError, PictureOutcome, PixelFitOptions, PoseNoise, Target,
-    calibrate_detected, camera_from_pictures, detect_run, picture_report, read_camera,
+    CalibrationFlags, CornerRefinement, PictureError, PictureOutcome, Target, calibrate_detected, camera_from_pictures,
+    detect_run, picture_report,
 };
 use numpy::IntoPyArray;
 use numpy::ndarray::Array2;
@@ -20,26 +21,16 @@ use std::path::PathBuf;
 
 /// The picture options of `solve`.
 pub(crate) struct PictureOptions {
-    pub(crate) camera: Option<PathBuf>,
-    pub(crate) calibrate_camera: bool,
-    pub(crate) refine_camera: bool,
-    pub(crate) pixel_noise: Option<f64>,
-    pub(crate) flags: CalibrationFlags,
+    pub(crate) camera: CameraRequest,
+    pub(crate) picture: PictureRequest,
     pub(crate) refinement: CornerRefinement,
     /// The σ beyond which the answer is refused, `None` when allowed.
     pub(crate) limits: Option<handeye::SigmaLimits>,
 }
 
 /// `subpix_window=N`: OpenCV's `cornerSubPix` with `winSize` (N, N); `None`, the saddle-point refiner.
-pub(crate) fn refinement_of(subpix_window: Option<u32>) -> PyResult<CornerRefinement> {
-    match subpix_window {
-        None => Ok(CornerRefinement::SaddlePoint),
-        Some(half) if (1..=handeye_vision::MAX_SUBPIX_HALF).contains(&half) => Ok(CornerRefinement::Subpix { half }),
-        Some(half) => Err(PyValueError::new_err(format!(
-            "subpix_window={half}: the half-size must be 1 to {}",
-            handeye_vision::MAX_SUBPIX_HALF
-        ))),
-    }
+pub(crate) fn refinement_of(subpix_window: Option<i64>) -> PyResult<CornerRefinement> {
+    handeye_request::corner_refinement(subpix_window).map_err(refused)
 }
 
 fn target_of(spec: &str) -> PyResult<Target> {
@@ -47,40 +38,13 @@ fn target_of(spec: &str) -> PyResult<Target> {
         .map_err(|e: handeye_vision::TargetError| PyValueError::new_err(e.to_string()))
 }
 
-fn camera_of(camera: Option<&PathBuf>, estimate: bool, flags: CalibrationFlags) -> PyResult<CameraChoice> {
-    match (camera, estimate) {
-        (Some(path), _) => read_camera(path).map(CameraChoice::Given).map_err(|e| {
-            input_error(
-                format!("{}: {e}", path.display()),
-                Some(path.display().to_string()),
-                None,
-            )
-        }),
-        (None, true) => Ok(CameraChoice::Estimate(flags)),
-        (None, false) => Err(PyValueError::new_err(
-            "pictures need the camera: camera='FILE', or calibrate_camera=True to estimate it",
-        )),
-    }
-}
-
-/// A refusal of the pictures: the motions' at `DegenerateMotionError`, the rest at `PictureError`,
-/// with the command line's `FILE:LINE:` message.
-fn refused(file: &ImageStationFile, e: PictureError) -> PyErr {
-    let message = e.located(file);
-    match e {
-        PictureError::Calibration(HandEyeError::Undetermined(_) | HandEyeError::TooFewStations { .. }) => {
-            crate::errors::DegenerateMotionError::new_err(message)
-        }
-        _ => PicturesRefused::new_err(message),
-    }
+/// A refusal of the pictures, as its class says, with the command line's `FILE:LINE:` message.
+fn refused_pictures(file: &ImageStationFile, e: PictureError) -> PyErr {
+    exception(handeye_request::class_of_pictures(&e), e.located(file))
 }
 
 fn picture_stations(source: &StationSource) -> PyResult<(ImageStationFile, Vec<handeye_vision::PictureStation>)> {
-    if source.sensor_file.is_some() {
-        return Err(PyValueError::new_err(
-            "with target=, the sensor poses come from the pictures; sensor_file does not apply",
-        ));
-    }
+    handeye_request::picture_source(source).map_err(refused)?;
     handeye_vision::read_picture_source(source).map_err(from_file)
 }
 
@@ -95,25 +59,17 @@ pub(crate) fn solve_pictures(
 ) -> PyResult<SolveResult> {
     let target = target_of(target)?;
     let (file, stations) = picture_stations(source)?;
-    let camera = camera_of(pictures.camera.as_ref(), pictures.calibrate_camera, pictures.flags)?;
-    let robot_noise =
-        (noise.robot_rot_noise_deg.is_some() || noise.robot_trans_noise_mm.is_some()).then_some(PoseNoise {
-            rotation: options.noise.robot_rot,
-            translation: options.noise.robot_trans,
-        });
-    let pixel = PixelFitOptions {
-        pixel_noise: pictures.pixel_noise,
-        // As on the command line: intrinsics estimated from the pictures are refined with X.
-        refine_camera: pictures.refine_camera || pictures.calibrate_camera,
-        flags: pictures.flags,
-        robot_noise,
-    };
+    let camera = pictures.camera.choice().map_err(refused)?;
+    let pixel = pictures
+        .picture
+        .pixel_options(&pictures.camera, noise.robot())
+        .map_err(refused)?;
     let pc = py
         .detach(|| {
             let run = detect_run(&stations, &target, pictures.refinement, &camera)?;
             calibrate_detected(setup, &stations, &target, run, options, &pixel)
         })
-        .map_err(|e| refused(&file, e))?;
+        .map_err(|e| refused_pictures(&file, e))?;
     crate::errors::refuse_undetermined(&pc.calibration, pictures.limits)?;
     let report = picture_report(&pc, &stations);
     Ok(SolveResult::from_report(
@@ -143,7 +99,7 @@ pub(crate) fn detect<'py>(
     units: &str,
     angles: &str,
     robot_joints: Option<PyRef<'py, crate::kinematics::PyKinematics>>,
-    subpix_window: Option<u32>,
+    subpix_window: Option<i64>,
 ) -> PyResult<Bound<'py, PyList>> {
     let target = target_of(target)?;
     let refinement = refinement_of(subpix_window)?;
@@ -158,10 +114,15 @@ pub(crate) fn detect<'py>(
         robot_joints: robot_joints.as_deref(),
     };
     let (file, stations) = picture_stations(&columns.source(stations)?)?;
-    let camera = camera_of(Some(&camera), false, CalibrationFlags::default())?;
+    let camera = CameraRequest {
+        camera: Some(camera),
+        ..CameraRequest::default()
+    }
+    .choice()
+    .map_err(refused)?;
     let run = py
         .detach(|| detect_run(&stations, &target, refinement, &camera))
-        .map_err(|e| refused(&file, e))?;
+        .map_err(|e| refused_pictures(&file, e))?;
     let list = PyList::empty(py);
     for (i, (outcome, station)) in run.outcomes.iter().zip(&stations).enumerate() {
         let d = PyDict::new(py);
@@ -203,7 +164,7 @@ pub(crate) fn calibrate_camera<'py>(
     fix_aspect: bool,
     no_tangential: bool,
     no_k3: bool,
-    subpix_window: Option<u32>,
+    subpix_window: Option<i64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let target = target_of(target)?;
     let refinement = refinement_of(subpix_window)?;

@@ -2,12 +2,14 @@
 //! library calls and readers as the command line.
 
 use crate::arrays::{poses, stack4};
+use crate::errors::checked;
 use crate::errors::{from_core, from_file, refuse_undetermined};
 use crate::opencv::pair;
-use crate::options::{Columns, Noise, method_named, non_negative, positive, setup_of, sigma_limits};
+use crate::options::{Columns, Noise, method_named, setup_of, sigma_limits};
 use crate::results::{Check, SolveResult};
 use handeye::{SimulationConfig, Station, Transform, calibrate};
 use handeye_io::{CheckReport, TruthReport};
+use handeye_request::{Opt, Quantity};
 use numpy::PyArray3;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -118,7 +120,7 @@ pub(crate) fn solve(
     max_trans_sigma_mm: f64,
     allow_undetermined: bool,
     robot_joints: Option<PyRef<'_, crate::kinematics::PyKinematics>>,
-    subpix_window: Option<u32>,
+    subpix_window: Option<i64>,
 ) -> PyResult<SolveResult> {
     let setup = setup_of(setup)?;
     let limits = sigma_limits(max_rot_sigma_deg, max_trans_sigma_mm, allow_undetermined)?;
@@ -145,14 +147,19 @@ pub(crate) fn solve(
             PyValueError::new_err("with target=, robot_poses is the path of a station file with an image column")
         })?;
         let pictures = crate::pictures::PictureOptions {
-            camera,
-            calibrate_camera,
-            refine_camera,
-            pixel_noise: positive(pixel_noise, "pixel_noise")?,
-            flags: handeye_vision::CalibrationFlags {
-                fix_aspect,
-                no_tangential,
-                no_k3,
+            camera: handeye_request::CameraRequest {
+                camera,
+                calibrate_camera,
+                flags: handeye_vision::CalibrationFlags {
+                    fix_aspect,
+                    no_tangential,
+                    no_k3,
+                },
+            },
+            picture: handeye_request::PictureRequest {
+                refine_camera,
+                pixel_noise,
+                subpix_window,
             },
             refinement: crate::pictures::refinement_of(subpix_window)?,
             limits,
@@ -285,14 +292,31 @@ pub(crate) fn simulate<'py>(
     outliers: f64,
 ) -> PyResult<SimulatedRun<'py>> {
     let config = SimulationConfig {
-        stations,
+        stations: handeye_request::check_station_count(stations)
+            .map_err(|e| PyValueError::new_err(format!("stations: {e}")))?,
         setup: setup_of(setup)?,
         seed,
-        sensor_rot_noise_deg: non_negative(rot_noise_deg, "rot_noise_deg")?,
-        sensor_trans_noise_mm: non_negative(trans_noise_mm, "trans_noise_mm")?,
-        robot_rot_noise_deg: non_negative(robot_rot_noise_deg, "robot_rot_noise_deg")?,
-        robot_trans_noise_mm: non_negative(robot_trans_noise_mm, "robot_trans_noise_mm")?,
-        outlier_fraction: non_negative(outliers, "outliers")?,
+        sensor_rot_noise_deg: checked(
+            Quantity::SimulatedRotationNoise,
+            Opt::SensorRotationNoise,
+            rot_noise_deg,
+        )?,
+        sensor_trans_noise_mm: checked(
+            Quantity::SimulatedTranslationNoise,
+            Opt::SensorTranslationNoise,
+            trans_noise_mm,
+        )?,
+        robot_rot_noise_deg: checked(
+            Quantity::SimulatedRotationNoise,
+            Opt::RobotRotationNoise,
+            robot_rot_noise_deg,
+        )?,
+        robot_trans_noise_mm: checked(
+            Quantity::SimulatedTranslationNoise,
+            Opt::RobotTranslationNoise,
+            robot_trans_noise_mm,
+        )?,
+        outlier_fraction: checked(Quantity::OutlierFraction, Opt::OutlierFraction, outliers)?,
     };
     let sim = handeye::simulate(&config).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let robot: Vec<Transform> = sim.stations.iter().map(|s| s.base_T_gripper).collect();

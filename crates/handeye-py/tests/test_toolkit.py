@@ -157,7 +157,7 @@ def test_array_errors():
         handeye.solve(robot)
     with pytest.raises(ValueError, match="eye-on-hand"):
         handeye.solve(robot, sensor, setup="eye-on-hand")
-    with pytest.raises(ValueError, match="rot_noise_deg must be a positive number"):
+    with pytest.raises(ValueError, match="rot_noise_deg: '-1' is out of range: a rotation noise σ is above 0"):
         handeye.solve(robot, sensor, rot_noise_deg=-1)
     with pytest.raises(ValueError, match="robot_format 'yaskawa'"):
         handeye.read_stations(data("moveit-eye-to-hand/stations.csv"), robot_format="yaskawa")
@@ -189,7 +189,7 @@ def test_pictures_through_solve_detect_and_calibrate_camera(cli):
     assert 0.1 < cam["rms"] < 0.3 and abs(cam["camera_matrix"][0, 0] - 533.2) < 1.0
     with pytest.raises(handeye.PictureError, match="only 0 of 13 images show a usable board"):
         handeye.solve(stations, target="charuco:7x5:0.04:0.03:DICT_4X4_50", calibrate_camera=True)
-    with pytest.raises(ValueError, match="pictures need the camera"):
+    with pytest.raises(ValueError, match="target needs the camera"):
         handeye.solve(stations, target=board)
     with pytest.raises(ValueError, match="no dictionary"):
         handeye.solve(stations, target="charuco:7x5:0.04:0.03:DICT_9X9_1", calibrate_camera=True)
@@ -255,5 +255,5 @@ def test_subpix_window_reproduces_opencvs_corners_and_calibration():
     ours = handeye.calibrate_camera(left, target=board, subpix_window=11)
     assert np.abs(ours["camera_matrix"] - k).max() < 0.05, (ours["camera_matrix"], k)
     assert abs(ours["rms"] - rms) < 1e-3
-    with pytest.raises(ValueError, match="subpix_window=0"):
+    with pytest.raises(ValueError, match="subpix_window: '0' is out of range"):
         handeye.calibrate_camera(left, target=board, subpix_window=0)

@@ -1,0 +1,30 @@
+//! The one layer between the handeye libraries and their two front ends, the `handeye` command
+//! (clap) and the `handeye` Python package (pyo3). Each rule a front end applies before calling a
+//! library is written here once: an option's range, default and refusal ([`Quantity`]), the unit
+//! words ([`LengthUnit`], [`AngleUnit`]), the validated requests that become the libraries' options
+//! in SI units ([`SolveRequest`], [`NoiseRequest`], [`SigmaRequest`], [`ColumnsRequest`],
+//! [`CameraRequest`], [`PictureRequest`]), and the one classification of every error
+//! ([`ErrorClass`]), which the command line maps to exit statuses and Python to exception classes.
+//!
+//! A front end parses its arguments, builds a request, calls the library, and writes. Refusals
+//! name options by role ([`Opt`]) and each front end spells them ([`Spelling`]): no library here
+//! or below knows a flag.
+#![deny(missing_docs)]
+#![warn(unreachable_pub)]
+
+mod error;
+mod quantity;
+mod request;
+mod units;
+
+pub use error::{ErrorClass, Opt, RequestError, Spelling, class_of, class_of_input, class_of_pictures};
+pub use quantity::{
+    DEFAULT_BLUR_PX, DEFAULT_IMAGE_NOISE, DEFAULT_MAX_ROT_SIGMA_DEG, DEFAULT_MAX_TRANS_SIGMA_MM, MAX_ROT_NOISE_DEG,
+    MAX_SIMULATED_STATIONS, MAX_TRANS_NOISE_MM, OutOfRange, Quantity, Range, StationCountError, check_station_count,
+    station_count,
+};
+pub use request::{
+    CameraRequest, ColumnsRequest, NoiseRequest, PictureRequest, SigmaRequest, SolveRequest, corner_refinement, join,
+    picture_source, robot_format, rotation_layout,
+};
+pub use units::{AngleUnit, LengthUnit, UnknownUnit};

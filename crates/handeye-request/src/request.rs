@@ -1,0 +1,424 @@
+//! Validated requests: what a front end asks for, in the user's units, turned into the libraries'
+//! options in SI units. Each rule that both front ends apply (a range, a default, which camera,
+//! which options go together) is here once.
+
+use crate::error::{Opt, RequestError};
+use crate::quantity::{DEFAULT_MAX_ROT_SIGMA_DEG, DEFAULT_MAX_TRANS_SIGMA_MM, Quantity};
+use crate::units::{AngleUnit, LengthUnit};
+use handeye::{Method, NoiseSpec, SigmaLimits, SolveOptions};
+use handeye_io::{Join, JointLayout, Layout, PoseSpec, RobotFormat, RotationSpec, StationSource};
+use handeye_vision::{CalibrationFlags, CameraChoice, CornerRefinement, PixelFitOptions, PoseNoise, read_camera};
+use std::path::PathBuf;
+
+/// The noise a user gives, degrees and millimetres; `None` where not given.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NoiseRequest {
+    /// The sensor's rotation σ (estimated when not given).
+    pub sensor_rot_deg: Option<f64>,
+    /// The sensor's translation σ (estimated when not given).
+    pub sensor_trans_mm: Option<f64>,
+    /// The robot's rotation σ (0 when not given).
+    pub robot_rot_deg: Option<f64>,
+    /// The robot's translation σ (0 when not given).
+    pub robot_trans_mm: Option<f64>,
+}
+
+impl NoiseRequest {
+    /// Each level checked against its range.
+    pub fn validated(self) -> Result<NoiseRequest, RequestError> {
+        let check = |opt, q: Quantity, v| {
+            q.check_optional(v)
+                .map_err(|error| RequestError::Value { option: opt, error })
+        };
+        Ok(NoiseRequest {
+            sensor_rot_deg: check(
+                Opt::SensorRotationNoise,
+                Quantity::SensorRotationNoise,
+                self.sensor_rot_deg,
+            )?,
+            sensor_trans_mm: check(
+                Opt::SensorTranslationNoise,
+                Quantity::SensorTranslationNoise,
+                self.sensor_trans_mm,
+            )?,
+            robot_rot_deg: check(
+                Opt::RobotRotationNoise,
+                Quantity::RobotRotationNoise,
+                self.robot_rot_deg,
+            )?,
+            robot_trans_mm: check(
+                Opt::RobotTranslationNoise,
+                Quantity::RobotTranslationNoise,
+                self.robot_trans_mm,
+            )?,
+        })
+    }
+
+    /// In the library's units, radians and metres.
+    pub fn spec(&self) -> NoiseSpec {
+        NoiseSpec {
+            sensor_rot: self.sensor_rot_deg.map(f64::to_radians),
+            sensor_trans: self.sensor_trans_mm.map(|v| v * 1e-3),
+            robot_rot: self.robot_rot_deg.unwrap_or(0.0).to_radians(),
+            robot_trans: self.robot_trans_mm.unwrap_or(0.0) * 1e-3,
+        }
+    }
+
+    /// The robot noise for the pixel-level fit, when either level is given (the other then 0); when
+    /// neither is, the pixel fit estimates it.
+    pub fn robot(&self) -> Option<PoseNoise> {
+        (self.robot_rot_deg.is_some() || self.robot_trans_mm.is_some()).then(|| {
+            let spec = self.spec();
+            PoseNoise {
+                rotation: spec.robot_rot,
+                translation: spec.robot_trans,
+            }
+        })
+    }
+}
+
+/// When an answer is too uncertain to hand over.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SigmaRequest {
+    /// The largest rotation 1σ about the least-determined axis, degrees.
+    pub max_rot_sigma_deg: f64,
+    /// The largest translation 1σ along the least-determined direction, millimetres.
+    pub max_trans_sigma_mm: f64,
+    /// Hand the answer over whatever its σ.
+    pub allow_undetermined: bool,
+}
+
+impl Default for SigmaRequest {
+    fn default() -> Self {
+        SigmaRequest {
+            max_rot_sigma_deg: DEFAULT_MAX_ROT_SIGMA_DEG,
+            max_trans_sigma_mm: DEFAULT_MAX_TRANS_SIGMA_MM,
+            allow_undetermined: false,
+        }
+    }
+}
+
+impl SigmaRequest {
+    /// The limits in radians and metres, or `None` when the answer is handed over whatever its σ.
+    pub fn limits(&self) -> Result<Option<SigmaLimits>, RequestError> {
+        let rotation = Quantity::MaxRotationSigma
+            .check(self.max_rot_sigma_deg)
+            .map_err(|error| RequestError::Value {
+                option: Opt::MaxRotationSigma,
+                error,
+            })?;
+        let translation = Quantity::MaxTranslationSigma
+            .check(self.max_trans_sigma_mm)
+            .map_err(|error| RequestError::Value {
+                option: Opt::MaxTranslationSigma,
+                error,
+            })?;
+        Ok((!self.allow_undetermined).then(|| SigmaLimits {
+            rotation: rotation.to_radians(),
+            translation: translation * 1e-3,
+        }))
+    }
+}
+
+/// What `solve` is asked to do, beyond where the stations come from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveRequest {
+    /// The method.
+    pub method: Method,
+    /// Motions rotating less than this are left out, degrees.
+    pub min_rotation_deg: f64,
+    /// The noise given.
+    pub noise: NoiseRequest,
+}
+
+impl Default for SolveRequest {
+    fn default() -> Self {
+        SolveRequest {
+            method: Method::Ml,
+            min_rotation_deg: handeye::DEFAULT_MIN_MOTION_ANGLE_DEG,
+            noise: NoiseRequest::default(),
+        }
+    }
+}
+
+impl SolveRequest {
+    /// The library's options, every number checked.
+    pub fn options(&self) -> Result<SolveOptions, RequestError> {
+        let min = Quantity::MinMotionRotation
+            .check(self.min_rotation_deg)
+            .map_err(|error| RequestError::Value {
+                option: Opt::MinRotation,
+                error,
+            })?;
+        Ok(SolveOptions {
+            method: self.method,
+            min_motion_angle: min.to_radians(),
+            noise: self.noise.validated()?.spec(),
+            ..SolveOptions::default()
+        })
+    }
+}
+
+/// How a station file's columns are written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColumnsRequest {
+    /// A controller's convention, or the core and generic columns.
+    pub robot_format: RobotFormat,
+    /// The robot's rotation columns when no controller is named.
+    pub robot_rotation: RotationSpec,
+    /// The sensor's rotation columns.
+    pub sensor_rotation: RotationSpec,
+    /// The unit of translations (and prismatic joints, and a tool).
+    pub units: LengthUnit,
+    /// The unit of rotation vectors, Euler angles and revolute joints.
+    pub angles: AngleUnit,
+    /// A second file holding the sensor poses.
+    pub sensor_file: Option<PathBuf>,
+    /// How the two files' rows are paired.
+    pub join: Join,
+    /// The robot columns are joint values, read with these kinematics (its units are set from
+    /// `units` and `angles`).
+    pub joints: Option<JointLayout>,
+}
+
+impl Default for ColumnsRequest {
+    fn default() -> Self {
+        ColumnsRequest {
+            robot_format: RobotFormat::Quaternion,
+            robot_rotation: RotationSpec::Quaternion,
+            sensor_rotation: RotationSpec::Quaternion,
+            units: LengthUnit::Metres,
+            angles: AngleUnit::Radians,
+            sensor_file: None,
+            join: Join::Row,
+            joints: None,
+        }
+    }
+}
+
+/// A robot format's name, as users write it.
+pub fn robot_format(name: &str) -> Result<RobotFormat, RequestError> {
+    RobotFormat::from_name(name).ok_or_else(|| RequestError::RobotFormat {
+        given: name.to_string(),
+    })
+}
+
+/// A rotation layout's name, as users write it, for the robot's or the sensor's columns.
+pub fn rotation_layout(option: Opt, name: &str) -> Result<RotationSpec, RequestError> {
+    RotationSpec::parse(name).map_err(|error| RequestError::RotationLayout { option, error })
+}
+
+/// How two files' rows are paired: `row`, or the name of a column both have.
+pub fn join(text: &str) -> Result<Join, RequestError> {
+    match text {
+        "row" => Ok(Join::Row),
+        "" => Err(RequestError::EmptyJoin),
+        column => Ok(Join::Column(column.to_string())),
+    }
+}
+
+impl ColumnsRequest {
+    /// Where the stations of `file` come from.
+    pub fn source(&self, file: PathBuf) -> StationSource {
+        let (millimetres, degrees) = (self.units.is_millimetres(), self.angles.is_degrees());
+        let spec = |rotation| PoseSpec {
+            rotation,
+            millimetres,
+            degrees,
+        };
+        StationSource {
+            file,
+            layout: Layout {
+                robot_format: self.robot_format,
+                robot: spec(self.robot_rotation),
+                sensor: spec(self.sensor_rotation),
+            },
+            sensor_file: self.sensor_file.clone(),
+            join: self.join.clone(),
+            joints: self.joints.clone().map(|j| JointLayout {
+                degrees,
+                millimetres,
+                ..j
+            }),
+        }
+    }
+}
+
+/// Where the camera of a picture run comes from.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CameraRequest {
+    /// A camera file (OpenCV, ROS or ViSP).
+    pub camera: Option<PathBuf>,
+    /// Estimate the intrinsics from the same pictures.
+    pub calibrate_camera: bool,
+    /// Which intrinsics are held fixed when they are estimated or refined.
+    pub flags: CalibrationFlags,
+}
+
+impl CameraRequest {
+    /// The camera: read from its file, or to be estimated. A run from pictures needs one of them.
+    pub fn choice(&self) -> Result<CameraChoice, RequestError> {
+        match (&self.camera, self.calibrate_camera) {
+            (Some(_), true) => Err(RequestError::Conflict(Opt::Camera, Opt::CalibrateCamera)),
+            (Some(path), false) => read_camera(path)
+                .map(CameraChoice::Given)
+                .map_err(|error| RequestError::Camera {
+                    path: path.clone(),
+                    error,
+                }),
+            (None, true) => Ok(CameraChoice::Estimate(self.flags)),
+            (None, false) => Err(RequestError::NoCamera),
+        }
+    }
+}
+
+/// What a run from pictures is asked to do, beyond the camera.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PictureRequest {
+    /// Refine the camera file's intrinsics with X.
+    pub refine_camera: bool,
+    /// The corners' σ, pixels (estimated when not given).
+    pub pixel_noise: Option<f64>,
+    /// The half-size of OpenCV's corner window; `None`, the saddle-point refiner.
+    pub subpix_window: Option<i64>,
+}
+
+/// How the corners are placed: OpenCV's window of `half` pixels either side, or the saddle-point
+/// refiner.
+pub fn corner_refinement(subpix_window: Option<i64>) -> Result<CornerRefinement, RequestError> {
+    match subpix_window {
+        None => Ok(CornerRefinement::SaddlePoint),
+        Some(half) => Quantity::SubpixHalfWindow
+            .check_whole(half)
+            .map(|half| CornerRefinement::Subpix { half })
+            .map_err(|error| RequestError::Value {
+                option: Opt::SubpixWindow,
+                error,
+            }),
+    }
+}
+
+impl PictureRequest {
+    /// The pixel-level fit's options, with the robot noise the user gave (if any).
+    pub fn pixel_options(
+        &self,
+        camera: &CameraRequest,
+        robot_noise: Option<PoseNoise>,
+    ) -> Result<PixelFitOptions, RequestError> {
+        let pixel_noise =
+            Quantity::PixelNoise
+                .check_optional(self.pixel_noise)
+                .map_err(|error| RequestError::Value {
+                    option: Opt::PixelNoise,
+                    error,
+                })?;
+        Ok(PixelFitOptions {
+            pixel_noise,
+            // Intrinsics estimated from the same pictures are refined with X: the maximum-likelihood
+            // answer, and X's uncertainty then includes theirs. Held fixed, they left X 7σ off on a
+            // simulated run.
+            refine_camera: self.refine_camera || camera.calibrate_camera,
+            flags: camera.flags,
+            robot_noise,
+        })
+    }
+
+    /// How the corners are placed.
+    pub fn refinement(&self) -> Result<CornerRefinement, RequestError> {
+        corner_refinement(self.subpix_window)
+    }
+}
+
+/// The stations of a picture run come from the pictures: a second file of sensor poses does not
+/// apply.
+pub fn picture_source(source: &StationSource) -> Result<(), RequestError> {
+    match source.sensor_file {
+        Some(_) => Err(RequestError::SensorFileWithPictures),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_is_checked_and_turned_into_si() {
+        let asked = NoiseRequest {
+            sensor_rot_deg: Some(0.1),
+            sensor_trans_mm: Some(1.0),
+            robot_rot_deg: None,
+            robot_trans_mm: Some(0.5),
+        };
+        let spec = asked.validated().unwrap().spec();
+        assert_eq!(spec.sensor_rot, Some(0.1f64.to_radians()));
+        assert_eq!(spec.sensor_trans, Some(1e-3));
+        assert_eq!((spec.robot_rot, spec.robot_trans), (0.0, 0.5e-3));
+        assert_eq!(
+            asked.robot(),
+            Some(PoseNoise {
+                rotation: 0.0,
+                translation: 0.5e-3
+            })
+        );
+        assert_eq!(NoiseRequest::default().robot(), None);
+        let absurd = NoiseRequest {
+            sensor_rot_deg: Some(46.0),
+            ..asked
+        };
+        assert!(matches!(
+            absurd.validated(),
+            Err(RequestError::Value {
+                option: Opt::SensorRotationNoise,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn sigma_limits_default_and_refuse_alike() {
+        let limits = SigmaRequest::default().limits().unwrap().unwrap();
+        assert_eq!((limits.rotation, limits.translation), (2f64.to_radians(), 0.025));
+        let allowed = SigmaRequest {
+            allow_undetermined: true,
+            ..SigmaRequest::default()
+        };
+        assert_eq!(allowed.limits().unwrap(), None);
+        let zero = SigmaRequest {
+            max_trans_sigma_mm: 0.0,
+            ..allowed
+        };
+        assert!(zero.limits().is_err(), "refused even when allowed");
+    }
+
+    #[test]
+    fn a_camera_is_needed_once() {
+        assert!(matches!(CameraRequest::default().choice(), Err(RequestError::NoCamera)));
+        let estimate = CameraRequest {
+            calibrate_camera: true,
+            ..CameraRequest::default()
+        };
+        assert!(matches!(estimate.choice(), Ok(CameraChoice::Estimate(_))));
+        let both = CameraRequest {
+            camera: Some("c.yaml".into()),
+            ..estimate.clone()
+        };
+        assert!(matches!(both.choice(), Err(RequestError::Conflict(..))));
+        let pixel = PictureRequest::default().pixel_options(&estimate, None).unwrap();
+        assert!(pixel.refine_camera, "estimated intrinsics are refined with X");
+    }
+
+    #[test]
+    fn columns_carry_their_units_to_the_joints() {
+        let asked = ColumnsRequest {
+            units: LengthUnit::Millimetres,
+            angles: AngleUnit::Degrees,
+            ..ColumnsRequest::default()
+        };
+        let source = asked.source("s.csv".into());
+        assert!(source.layout.robot.millimetres && source.layout.sensor.degrees);
+        assert_eq!(join("row").unwrap(), Join::Row);
+        assert!(matches!(join(""), Err(RequestError::EmptyJoin)));
+        assert!(matches!(robot_format("yaskawa"), Err(RequestError::RobotFormat { .. })));
+    }
+}
