@@ -120,7 +120,7 @@ fn without_new_warning_kinds(report: &Value) -> Value {
 }
 
 /// Outputs whose numbers a later issue moved on purpose, with why: they are held to the recorded
-/// ones within [`MOVED_TOLERANCE`] (in the report's units, mm and degrees), and their text outputs
+/// ones within [`moved_tolerance`] (by quantity, in the report's units), and their text outputs
 /// to the recorded ones with every number masked, so that every key, word, station and exit
 /// status is still the recorded one.
 const MOVED: &[(&str, &str)] = &[
@@ -144,7 +144,31 @@ const MOVED: &[(&str, &str)] = &[
         "issue 11: one more fit after the consensus (the page shows ml)",
     ),
 ];
-const MOVED_TOLERANCE: f64 = 0.05;
+
+/// How far a number of a [`MOVED`] output may be from the recorded one, by the quantity its place
+/// in the report names, in that quantity's unit. Each is about twice the largest move measured when
+/// the fixtures' moves were last reviewed (issue 16, on both moved recordings): 0.011 mm, 0.0053°,
+/// 6.5e-5 m, 7.5e-5 on a quaternion or matrix component. Anything else (counts, stations, the
+/// diagnostics computed before the fit) did not move, and is held to 1e-12.
+fn moved_tolerance(path: &str) -> f64 {
+    let last = path.rsplit('.').next().unwrap_or(path);
+    let key = last.split('[').next().unwrap_or(last);
+    if key.ends_with("_mm") || key.ends_with("_mm_1sigma") {
+        0.02
+    } else if key.ends_with("_deg") || key.ends_with("_deg_1sigma") {
+        0.01
+    } else if key == "translation" {
+        1e-4
+    } else if matches!(key, "w" | "x" | "y" | "z" | "matrix") {
+        1e-4
+    } else {
+        0.0
+    }
+}
+
+/// How far a moved covariance entry may be, as a fraction of `sqrt(cᵢᵢ cⱼⱼ)` (its correlation's
+/// scale): twice the 0.0028 measured.
+const MOVED_COVARIANCE: f64 = 0.006;
 
 /// Outputs a later issue turned into refusals on purpose, with why: they must now exit 3 with no
 /// output and a message holding each of the words given.
@@ -190,13 +214,37 @@ fn moved(label: &str) -> bool {
     MOVED.iter().any(|(prefix, _)| label.starts_with(prefix))
 }
 
-fn close(a: f64, b: f64, label: &str) -> bool {
+fn close(a: f64, b: f64, label: &str, path: &str) -> bool {
+    let exact = 1e-12 * a.abs().max(b.abs()).max(1.0);
     let tolerance = if moved(label) {
-        MOVED_TOLERANCE
+        moved_tolerance(path).max(exact)
     } else {
-        1e-12 * a.abs().max(b.abs()).max(1.0)
+        exact
     };
     (a - b).abs() <= tolerance
+}
+
+/// A moved covariance (6 × 6, rows of numbers) against the recorded one, entry by entry on its
+/// correlation scale.
+fn same_covariance(got: &[Value], want: &[Value], label: &str, path: &str) {
+    let matrix = |m: &[Value]| -> Vec<Vec<f64>> {
+        m.iter()
+            .map(|row| row.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect())
+            .collect()
+    };
+    let (g, w) = (matrix(got), matrix(want));
+    assert_eq!((g.len(), w.len()), (6, 6), "{label}: {path}");
+    for i in 0..6 {
+        for j in 0..6 {
+            let scale = (w[i][i] * w[j][j]).sqrt();
+            assert!(
+                (g[i][j] - w[i][j]).abs() <= MOVED_COVARIANCE * scale,
+                "{label}: {path}[{i}][{j}]: {} vs {}",
+                g[i][j],
+                w[i][j]
+            );
+        }
+    }
 }
 
 /// `text` with every number replaced by `#`.
@@ -257,6 +305,9 @@ fn same(got: &Value, want: &Value, label: &str, path: &str) {
                 );
             }
         }
+        (Value::Array(g), Value::Array(w)) if moved(label) && path.ends_with("covariance") => {
+            same_covariance(g, w, label, path)
+        }
         (Value::Array(g), Value::Array(w)) => {
             assert_eq!(g.len(), w.len(), "{label}: {path}: length");
             for (i, (gv, wv)) in g.iter().zip(w).enumerate() {
@@ -267,7 +318,7 @@ fn same(got: &Value, want: &Value, label: &str, path: &str) {
             (Some(a), Some(b)) => assert_eq!(a, b, "{label}: {path}"),
             _ => {
                 let (a, b) = (g.as_f64().unwrap(), w.as_f64().unwrap());
-                assert!(close(a, b, label), "{label}: {path}: {a} vs {b}");
+                assert!(close(a, b, label, path), "{label}: {path}: {a} vs {b}");
             }
         },
         _ => assert_eq!(got, want, "{label}: {path}"),
