@@ -1,4 +1,5 @@
 //! The `handeye` command as other programs use it: its contract, and every error path.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 mod common;
 

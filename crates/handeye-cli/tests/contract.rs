@@ -2,6 +2,7 @@
 //! `tests/contract/outputs` (see its README) must come out again. JSON and YAML equal by value (numbers
 //! to 1e-12, relative to their size when above 1), everything else byte for byte, with the same exit
 //! status and stderr.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 mod common;
 
@@ -157,9 +158,8 @@ fn moved_tolerance(path: &str) -> f64 {
         0.02
     } else if key.ends_with("_deg") || key.ends_with("_deg_1sigma") {
         0.01
-    } else if key == "translation" {
-        1e-4
-    } else if matches!(key, "w" | "x" | "y" | "z" | "matrix") {
+    } else if matches!(key, "translation" | "w" | "x" | "y" | "z" | "matrix") {
+        // Metres, and the unitless components of a rotation (1e-4 is about 0.006°).
         1e-4
     } else {
         0.0

@@ -1,6 +1,7 @@
 //! Issue 11: hostile and careless input. Each test names a failure seen before it was fixed: an
 //! option value that gave an absurd answer, text that would run in a shell or break XML, a message
 //! that drove the terminal, a count that panicked.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 mod common;
 

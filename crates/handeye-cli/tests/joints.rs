@@ -2,6 +2,7 @@
 //! `make_joints.py` with Universal Robots' DH table multiplied out in numpy, so the X solved from
 //! its joint columns checks our forward kinematics end to end; the rest are the mistakes users make
 //! with joints, each refused or named.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use assert_cmd::Command;
 use nalgebra::{Matrix4, Rotation3, Vector3};

@@ -2,6 +2,7 @@
 //! crates themselves only on those before them, which Cargo enforces). Read off the sources' `crate::`
 //! and `super::` paths (outside comments and test modules), so that a new upward import fails here
 //! rather than in a reader's head. The library's order is the one its lib.rs lists.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use std::path::{Path, PathBuf};
 

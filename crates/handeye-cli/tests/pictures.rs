@@ -1,4 +1,5 @@
 //! `handeye` from pictures: solve --target, detect, camera, simulate --images, and every error path.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use assert_cmd::Command;
 use predicates::prelude::*;

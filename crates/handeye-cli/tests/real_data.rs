@@ -1,6 +1,7 @@
 //! Real recorded runs shipped in `tests/data` (see each SOURCE.md for provenance and conventions).
 //! The CSVs there were written by `tests/data/convert.py`; these tests check them against the original
 //! files first, with nalgebra's own quaternion conversion, so the script is not trusted.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use assert_cmd::Command;
 use nalgebra::{Matrix3, Matrix4, Quaternion, Rotation3, UnitQuaternion, Vector3};

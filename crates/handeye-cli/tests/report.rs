@@ -1,5 +1,6 @@
 //! `handeye report`: one self-contained HTML page, checked as text and, where Debian's chromium is
 //! installed (`.ci/run` installs it), rendered headless without console errors.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 mod common;
 

@@ -2,6 +2,7 @@
 //! line, the layout that made line numbering quadratic: 12.7 s before, against 0.10 s for CSV) and
 //! as YAML; and the same stations' robot poses as UR5e joint angles, read through forward
 //! kinematics.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a benchmark: a failed unwrap stops it, as it should
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use handeye::{SimulationConfig, simulate};

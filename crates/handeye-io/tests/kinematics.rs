@@ -1,6 +1,7 @@
 //! Kinematics files against the built-in models: URDFs in the makers' ROS layouts and DH tables in
 //! YAML give the same T6 as the built-in DH tables, to 1e-12, on random joint vectors; and their
 //! mistakes are refused with the place they are at.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::Transform;
 use handeye::kinematics::{Chain, ROBOT_MODELS, robot_model};

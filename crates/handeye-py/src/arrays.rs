@@ -114,6 +114,7 @@ impl<'py> ListOfDoubles<'py> {
             }
             let strides = array.strides();
             // SAFETY: the pointer is the array's own data field, read while the GIL is held.
+            #[allow(unsafe_code)]
             let data = unsafe { (*array.as_array_ptr()).fields.data as *const u8 };
             raw.push((data, [strides[0], strides.get(1).copied().unwrap_or(0)]));
             arrays.push(array);
@@ -127,16 +128,23 @@ impl<'py> ListOfDoubles<'py> {
         })
     }
 
-    /// The element at `index` (the item, then its indices), which the caller keeps within `shape`.
+    /// The element at `index` (the item, then its indices); NaN for an index outside `shape`, which
+    /// the callers' non-finite check then refuses.
+    #[allow(unsafe_code)]
     fn at(&self, index: &[usize]) -> f64 {
+        // The bound that makes the read below sound is checked here, not left to the callers.
+        if index.len() != self.shape.len() || index.iter().zip(&self.shape).any(|(i, n)| i >= n) {
+            return f64::NAN;
+        }
         let (data, strides) = self.raw[index[0]];
         let offset: isize = index[1..]
             .iter()
             .zip(strides)
             .map(|(&i, stride)| i as isize * stride)
             .sum();
-        // SAFETY: the items are aligned native float64 arrays held alive by `_items`; the index is
-        // within their shape, so the offset from their strides lands on one of their elements; no
+        // SAFETY: the items are aligned native float64 arrays held alive by `_items`; the index was
+        // checked within their shape above, so the offset from their strides lands on one of their
+        // elements; no
         // Python code runs while they are read, so nothing frees or resizes them.
         unsafe { data.offset(offset).cast::<f64>().read() }
     }

@@ -8,7 +8,7 @@ use crate::opencv::pair;
 use crate::options::{Columns, Noise, method_named, setup_of, sigma_limits};
 use crate::results::{Check, SolveResult};
 use handeye::{SimulationConfig, Station, Transform, calibrate};
-use handeye_io::{CheckReport, TruthReport};
+use handeye_io::{CheckReport, StationFile, TruthReport};
 use handeye_request::{Opt, Quantity};
 use numpy::PyArray3;
 use pyo3::exceptions::PyValueError;
@@ -21,12 +21,28 @@ type PosePair<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>);
 /// A simulated run: the robot and sensor poses, and the truth as a dict.
 type SimulatedRun<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>, Bound<'py, PyAny>);
 
+/// Where the stations came from: a calibration's refusal is then placed at the file's line, as the
+/// command line places it, or at the arrays' index.
+enum Origin {
+    File(StationFile),
+    Arrays,
+}
+
+impl Origin {
+    fn refused(&self, e: handeye::HandEyeError) -> PyErr {
+        match self {
+            Origin::File(file) => from_file(file.locate(e)),
+            Origin::Arrays => from_core(e, "robot_poses", "sensor_poses"),
+        }
+    }
+}
+
 /// Stations from two (N, 4, 4) arrays, or from a station file when `robot_poses` is a path.
 fn stations_of(
     robot_poses: &Bound<'_, PyAny>,
     sensor_poses: Option<&Bound<'_, PyAny>>,
     columns: &Columns,
-) -> PyResult<Vec<Station>> {
+) -> PyResult<(Vec<Station>, Origin)> {
     if let Ok(path) = robot_poses.extract::<PathBuf>() {
         if sensor_poses.is_some() {
             return Err(PyValueError::new_err(
@@ -34,19 +50,21 @@ fn stations_of(
                  a second file, not sensor_poses",
             ));
         }
-        return Ok(columns.source(path)?.read().map_err(from_file)?.stations);
+        let file = columns.source(path)?.read().map_err(from_file)?;
+        return Ok((file.stations.clone(), Origin::File(file)));
     }
     let Some(sensor_poses) = sensor_poses else {
         return Err(PyValueError::new_err(
             "sensor_poses is needed with an array of robot poses",
         ));
     };
-    pair(
+    let stations = pair(
         poses(robot_poses, "robot_poses")?,
         poses(sensor_poses, "sensor_poses")?,
         "robot_poses",
         "sensor_poses",
-    )
+    )?;
+    Ok((stations, Origin::Arrays))
 }
 
 /// Finds X.
@@ -166,10 +184,10 @@ pub(crate) fn solve(
         };
         return crate::pictures::solve_pictures(py, &columns.source(path)?, setup, &options, &noise, target, &pictures);
     }
-    let stations = stations_of(robot_poses, sensor_poses, &columns)?;
+    let (stations, origin) = stations_of(robot_poses, sensor_poses, &columns)?;
     let cal = py
         .detach(|| calibrate(&stations, setup, &options))
-        .map_err(|e| from_core(e, "robot_poses", "sensor_poses"))?;
+        .map_err(|e| origin.refused(e))?;
     refuse_undetermined(&cal, limits)?;
     Ok(SolveResult::from_calibration(cal))
 }
@@ -246,7 +264,7 @@ pub(crate) fn check(
         join,
         robot_joints: robot_joints.as_deref(),
     };
-    let stations = stations_of(robot_poses, sensor_poses, &columns)?;
+    let (stations, _) = stations_of(robot_poses, sensor_poses, &columns)?;
     // Joint angles from a file: the other unit and the other DH convention are tried too, as the
     // command line's check does.
     let readings = match (robot_poses.extract::<PathBuf>(), columns.robot_joints) {

@@ -88,7 +88,7 @@ def test_too_few_stations_are_undetermined_in_both(cli, tmp_path):
     """Python raised DegenerateMotionError for two stations given as arrays and InputError for a file
     of two; the command exited 1. All three now say the motions do not determine X."""
     few = tmp_path / "few.csv"
-    lines = open(MOVEIT).read().splitlines()
+    lines = [line for line in open(MOVEIT).read().splitlines() if not line.startswith("#")]
     few.write_text("\n".join(lines[:3]) + "\n")
     code, out, err = run(cli, "solve", str(few), "--setup", "eye-to-hand")
     assert code == 3 and out == "" and ":3: only 2 stations; at least 3 are needed" in err, err

@@ -51,7 +51,7 @@ def test_undetermined_answers_are_refused_as_the_command_refuses_them(cli):
     R, t = handeye.calibrate_hand_eye(R_g, t_g, R_c, t_c, allow_undetermined=True)
     assert np.all(np.isfinite(R)) and R.shape == (3, 3)
     # The limits are the caller's: loose enough, the answer is returned; a bad limit is refused.
-    loose = handeye.solve(path, setup="eye-in-hand", max_rot_sigma_deg=170, max_trans_sigma_mm=1e9)
+    loose = handeye.solve(path, setup="eye-in-hand", max_rot_sigma_deg=45, max_trans_sigma_mm=1000)
     assert loose.uncertainty is not None
     with pytest.raises(ValueError, match="max_trans_sigma_mm"):
         handeye.solve(path, setup="eye-to-hand", max_trans_sigma_mm=-1)
@@ -159,7 +159,7 @@ def test_array_errors():
         handeye.solve(robot, sensor, setup="eye-on-hand")
     with pytest.raises(ValueError, match="rot_noise_deg: '-1' is out of range: a rotation noise σ is above 0"):
         handeye.solve(robot, sensor, rot_noise_deg=-1)
-    with pytest.raises(ValueError, match="robot_format 'yaskawa'"):
+    with pytest.raises(ValueError, match="robot_format: 'yaskawa' is not a robot format"):
         handeye.read_stations(data("moveit-eye-to-hand/stations.csv"), robot_format="yaskawa")
 
 

@@ -1,5 +1,6 @@
 //! Detection time per picture (the rig's 640×480 JPEG decoded once, OpenCV's drawing of a ChArUco
 //! board, and a rendered 2448×2048 picture) on one core, and the pixel-level fit of the rig (13 pictures, 702 corners).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a benchmark: a failed unwrap stops it, as it should
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use handeye::{Setup, SolveOptions, Transform};

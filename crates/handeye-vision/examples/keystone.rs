@@ -5,6 +5,7 @@
 //!
 //! Usage: cargo run --release -p handeye-vision --example keystone -- OUT_DIR
 //! Prints CSV: file,tilt_deg,keystone,found,rms_px (keystone = 1 − shortest / longest board edge).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a example: a failed unwrap stops it, as it should
 
 use handeye::Transform;
 use handeye_vision::{Camera, RayGrid, Rendering, Target, board_in_view, detect, render};

@@ -1,5 +1,6 @@
 //! ChArUco boards against OpenCV: pictures OpenCV drew of its own board (tests/data/charuco-opencv,
 //! SOURCE.md), whose corners and poses are known, and this crate's renders of the same board.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::Transform;
 use handeye_vision::*;

@@ -1,4 +1,5 @@
 //! Render → detect → solve: simulated runs drawn as pictures, found again, and X from the pixels.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::{Setup, SimulationConfig, SolveOptions};
 use handeye_vision::*;

@@ -1,6 +1,7 @@
 //! The OpenCV stereo sample as a hand-eye problem (tests/data/opencv-stereo-chessboard, SOURCE.md):
 //! the left camera is the robot, the right camera the sensor, X = left_T_right, which
 //! `cv2.stereoCalibrate` measured.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::{Setup, SolveOptions, Transform};
 use handeye_io::{Layout, read_image_stations};

@@ -1,5 +1,6 @@
 //! Forward kinematics: one `base_T_tip` of each built-in arm's chain (UR5e, 6 joints, standard DH;
 //! Panda, 7 joints and the flange, modified DH), and building a chain from its DH table.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a benchmark: a failed unwrap stops it, as it should
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use handeye::kinematics::robot_model;

@@ -1,6 +1,7 @@
 //! Solve time of `calibrate` on simulated runs: shiu-ahmad at 20, 1,000 and 10,000 stations,
 //! every method at 20 stations, the default pipeline (ml) at 20, 1,000 and 100,000 stations, and
 //! `calibrate_all` (every method, each as it runs alone) at 20 and 1,000 stations.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a benchmark: a failed unwrap stops it, as it should
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use handeye::{Method, Setup, SimulationConfig, SolveOptions, Station, calibrate, calibrate_all, simulate};

@@ -1,6 +1,7 @@
 //! Accuracy of the default pipeline on simulated runs: the figures in BENCHMARKS.md.
 //!
 //! `cargo run --release -p handeye --example accuracy`
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a example: a failed unwrap stops it, as it should
 
 use handeye::{Setup, SimulationConfig, SolveOptions, calibrate, simulate};
 

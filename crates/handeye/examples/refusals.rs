@@ -3,6 +3,7 @@
 //! them, we want), and ordinary simulated recordings, which can (refused: none, we want).
 //!
 //! `cargo run --release -p handeye --example refusals`
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a example: a failed unwrap stops it, as it should
 
 use handeye::{
     HandEyeError, Setup, SigmaLimits, SimulationConfig, SolveOptions, Station, Transform, Undetermined, calibrate,

@@ -1,6 +1,7 @@
 //! Forward kinematics against what is known without it: the built-in arms' zero poses worked out by
 //! hand, and every chain against the DH matrices written out in closed form (Paul's and Craig's
 //! textbook forms), for the built-in tables and for random ones.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::kinematics::{DhConvention, DhJoint, DhKind, DhTable, ROBOT_MODELS, robot_model};
 use nalgebra::{Matrix3, Matrix4, Vector3};

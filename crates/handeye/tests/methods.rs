@@ -1,5 +1,6 @@
 //! Every method, on the same data: exact on clean data in both setups (3 stations included), close on
 //! noisy data, and refused alike on degenerate data.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::{
     HandEyeError, Method, MethodNote, Setup, SimulationConfig, SolveOptions, Station, Transform, Undetermined,

@@ -1,5 +1,6 @@
 //! End-to-end properties of `calibrate` on exact and noisy data, both setups. The stations here are
 //! built directly from the setup equations, not by `handeye::simulate`, so the two check each other.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::{
     HandEyeError, MIN_STATIONS, Setup, SimulationConfig, SolveOptions, Station, Transform, Undetermined, Warning,

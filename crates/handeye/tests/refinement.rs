@@ -1,6 +1,7 @@
 //! The default method, maximum likelihood: more accurate than the closed forms, honest about its
 //! uncertainty, and robust to bad stations. These are deterministic, looser versions of the benchmarks
 //! in bench/compare_scipy.py.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::{FitStatus, Method, NoiseSpec, Setup, Simulation, SimulationConfig, SolveOptions, calibrate, simulate};
 use nalgebra::Rotation3;
