@@ -8,7 +8,8 @@ use handeye::{
     Calibration, HandEyeError, Setup, SigmaLimits, SimulationConfig, SolveOptions, calibrate, calibrate_all,
 };
 use handeye_io::{
-    CheckReport, Comparison, Frames, InputError, Reason, Report, StationFile, StationSource, TruthReport, WarningReport,
+    CheckReport, Comparison, Fix, Frames, InputError, LinkRole, Report, StationFile, StationSource, TruthReport,
+    WarningReport,
 };
 use handeye_request::{ErrorClass, RequestError, class_of_input};
 use std::io::Write;
@@ -48,9 +49,16 @@ impl From<anyhow::Error> for Failure {
 
 impl From<InputError> for Failure {
     fn from(e: InputError) -> Self {
+        // The library names what to set; the command names its option.
+        let option = match e.fix() {
+            Some(Fix::NameLink(LinkRole::Base)) => " (--base-link)",
+            Some(Fix::NameLink(LinkRole::Tip)) => " (--tip-link)",
+            Some(Fix::AnglesInDegrees) => " (--angles deg)",
+            _ => "",
+        };
         Failure {
             status: exit_status(class_of_input(&e)),
-            message: e.to_string(),
+            message: format!("{e}{option}"),
         }
     }
 }
@@ -211,16 +219,17 @@ pub fn report(
     refuse_overwrite(html, force)?;
     let data = read(source)?;
     let (page, refusal) = with_spinner("building the report", || -> Result<_, HandEyeError> {
-        // The page shows every method; they are held to the default method's motion budget.
-        let budget = SolveOptions {
-            max_motions: handeye::ML_MAX_MOTIONS,
-            ..SolveOptions::default()
+        // The page shows every method, and its result is the default method's.
+        let rows = calibrate_all(&data.stations, setup, &SolveOptions::side_by_side())?;
+        // calibrate_all has a row for every method; were the default's missing, it gave no start.
+        let missing = || HandEyeError::MethodFailed {
+            method: SolveOptions::default().method,
+            source: handeye::SolverError::NoStart,
         };
-        let rows = calibrate_all(&data.stations, setup, &budget)?;
-        // The page's result is the default method's: Method::ALL starts with it, and every method's
-        // row is there.
-        let (_, default) = &rows[0];
-        let cal = default.as_ref().map_err(Clone::clone)?;
+        let cal = handeye::default_row(&rows)
+            .ok_or_else(missing)?
+            .as_ref()
+            .map_err(Clone::clone)?;
         let refusal = undetermined(&data.file, cal, limits, UNDETERMINED_PAGE);
         let default = Report::new(cal);
         let check = CheckReport::new(&diagnose(source, &data, setup), setup);
@@ -310,14 +319,7 @@ pub fn fk(source: &StationSource, out: Option<&Path>, force: bool) -> Result<(),
     let Some(joints) = &source.joints else {
         return Err(usage("fk needs --kinematics or --robot-model"));
     };
-    let sensor_missing = |e: &InputError| match &e.reason {
-        Reason::MissingColumn { column, .. } | Reason::MissingKey { key: column } => column.starts_with("sensor_"),
-        _ => false,
-    };
-    let read = match handeye_io::read_joint_file(source, joints, true) {
-        Err(e) if sensor_missing(&e) => handeye_io::read_joint_file(source, joints, false)?,
-        other => other?,
-    };
+    let read = handeye_io::read_joint_file_with_any_sensor(source, joints)?;
     for w in read.limit_warnings() {
         crate::progress::say(format_args!("handeye: warning: {w}"));
     }

@@ -12,7 +12,7 @@ use handeye_io::{
 };
 use handeye_request::CameraRequest;
 use handeye_vision::{
-    CalibrationFlags, Camera, CameraChoice, CameraFormat, CameraNotes, CornerRefinement, PictureError, PictureStation,
+    CalibrationFlags, CameraChoice, CameraFormat, CameraNotes, CornerRefinement, PictureError, PictureStation,
     PixelFitOptions, Rendering, Target, calibrate_detected, camera_from_pictures, camera_report, detect_run,
     picture_report, read_camera, simulate_pictures, write_camera,
 };
@@ -235,14 +235,6 @@ pub fn camera(
     Ok(())
 }
 
-/// The camera simulated pictures are taken with when none is named.
-fn default_camera() -> Camera {
-    Camera {
-        distortion: [-0.12, 0.03, 0.0, 0.0, 0.0],
-        ..Camera::pinhole(640, 480, 610.0, 610.0, 320.0, 240.0)
-    }
-}
-
 /// `simulate --images`: a run, its pictures, its stations (robot columns and `image`) and its truth.
 pub fn simulate(
     config: &SimulationConfig,
@@ -262,7 +254,7 @@ pub fn simulate(
     }
     let camera = match &options.camera {
         Some(path) => read_camera(path).map_err(|e| failed(format!("{}: {e}", path.display())))?,
-        None => default_camera(),
+        None => handeye_vision::simulation_camera(),
     };
     let rendering = Rendering {
         blur_px: options.blur_px,
@@ -319,9 +311,6 @@ pub fn simulate(
     Ok(())
 }
 
-/// How many of the worst pictures the page shows with their corners.
-const WORST_SHOWN: usize = 3;
-
 /// `report --target`: the page, with every picture's RMS and the worst pictures drawn.
 pub fn report(
     source: &StationSource,
@@ -340,75 +329,17 @@ pub fn report(
     let (page, refusal) = with_spinner("building the report", || -> Result<_, PictureError> {
         warn_if_symmetric(target);
         let run = detect_run(&stations, target, refinement, &camera)?;
-        let used = run.used();
-        let budget = SolveOptions {
-            max_motions: handeye::ML_MAX_MOTIONS,
-            ..SolveOptions::default()
-        };
-        let solve = |method: Method| {
-            calibrate_detected(
-                setup,
-                &stations,
-                target,
-                run.clone(),
-                &SolveOptions { method, ..budget },
-                &pixel,
-            )
-        };
-        let default = solve(Method::Ml)?;
+        let parts = handeye_vision::picture_page(setup, &stations, target, run, &pixel)?;
         let refusal = crate::commands::undetermined(
             &file.file,
-            &default.calibration,
+            &parts.calibration.calibration,
             limits,
             crate::commands::UNDETERMINED_PAGE,
         );
-        let report = picture_report(&default, &stations);
-        let rows: Vec<(Method, Result<Report, PictureError>)> = Method::ALL
-            .iter()
-            .map(|&m| match m {
-                Method::Ml => (m, Ok(report.clone())),
-                _ => (m, solve(m).map(|pc| picture_report(&pc, &stations))),
-            })
-            .collect();
-        let posed: Vec<handeye::Station> = run
-            .detected()
-            .iter()
-            .map(|&(i, _, pose)| handeye::Station {
-                base_T_gripper: stations[i].base_t_gripper,
-                sensor_T_target: pose,
-            })
-            .collect();
-        let check = handeye_io::CheckReport::numbered(&handeye::diagnose(&posed, setup), setup, &|i| used[i] + 1);
-        let mut worst: Vec<(usize, f64)> = report
-            .images
-            .iter()
-            .flatten()
-            .filter_map(|im| im.reprojection_rms_px.map(|r| (im.station - 1, r)))
-            .collect();
-        worst.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let figures: Vec<handeye_io::Figure> = worst
-            .iter()
-            .take(WORST_SHOWN)
-            .filter_map(|&(i, rms)| {
-                let picture = handeye_vision::Picture::open(&stations[i].path).ok()?;
-                let (_, detection, _) = default.run.detected().into_iter().find(|d| d.0 == i)?;
-                let reprojected = default.reprojected(setup, &stations, target, i)?;
-                Some(handeye_io::Figure {
-                    caption: format!(
-                        "station {}, {}: {rms:.3} px RMS (green: detected corners, red: where the answer puts them)",
-                        i + 1,
-                        stations[i].name
-                    ),
-                    data_uri: handeye_vision::overlay_data_uri(&picture, &detection.pixels, &reprojected)?,
-                })
-            })
-            .collect();
-        let comparison = Comparison::of_reports(rows);
+        let (report, comparison, check, figures) = (&parts.report, &parts.comparison, &parts.check, &parts.figures);
         let page = match &refusal {
-            Some((why, _)) => {
-                handeye_io::html_page_undetermined(&file.file, &report, &comparison, &check, &figures, why)
-            }
-            None => handeye_io::html_page(&file.file, &report, &comparison, &check, &figures),
+            Some((why, _)) => handeye_io::html_page_undetermined(&file.file, report, comparison, check, figures, why),
+            None => handeye_io::html_page(&file.file, report, comparison, check, figures),
         };
         Ok((page, refusal.map(|(_, failure)| failure)))
     })

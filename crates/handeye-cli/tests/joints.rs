@@ -274,7 +274,7 @@ fn joint_column_mistakes_are_named() {
     let (code, err) = fails(&["--robot-joints", "--robot-model", "ur5e"], &joints());
     assert_eq!(code, 1);
     assert!(
-        err.contains("ur5e-joints.csv:3:") && err.contains("give --angles deg"),
+        err.contains("ur5e-joints.csv:3:") && err.contains("declare the angles in degrees (--angles deg)"),
         "{err}"
     );
 }
@@ -447,7 +447,7 @@ fn check_names_the_wrong_convention_and_the_wrong_unit() {
     let out = handeye().arg("check").arg(&radians).args(MODEL).assert().success();
     let text = String::from_utf8_lossy(&out.get_output().stdout).to_string();
     assert!(
-        text.contains("fail [joint-angle-units]") && text.contains("--angles rad"),
+        text.contains("fail [joint-angle-units]") && text.contains("declared in radians"),
         "{text}"
     );
 }

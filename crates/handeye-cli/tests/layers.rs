@@ -88,6 +88,7 @@ const VISION: &[(&str, u32)] = &[
     ("simulation", 3),
     ("handeye_fit", 3),
     ("pipeline", 4),
+    ("page", 5),
 ];
 
 /// `handeye-request`: the unit words and the quantities, then the refusals and error classes, then

@@ -4,6 +4,36 @@
 use handeye::{HandEyeError, PoseSide, QuaternionNormError, RotationDefect};
 use std::fmt;
 
+/// Which end of a kinematic chain a link is named for. The front ends spell the option that names
+/// it (`--tip-link`, `tip_link=`); this crate names the role.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum LinkRole {
+    /// The link the poses are in.
+    Base,
+    /// The link the poses are of.
+    Tip,
+}
+
+/// What a user sets to fix an input error, named by what it is; each front end spells its option.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Fix {
+    /// Name the link at this end of the chain.
+    NameLink(LinkRole),
+    /// Declare the angles in degrees.
+    AnglesInDegrees,
+}
+
+impl LinkRole {
+    /// `base link` or `tip link`.
+    pub fn words(self) -> &'static str {
+        match self {
+            LinkRole::Base => "base link",
+            LinkRole::Tip => "tip link",
+        }
+    }
+}
+
 /// The largest rotation-vector or Euler angle read, radians (about 1,600 turns).
 pub const MAX_ANGLE_RAD: f64 = 1e4;
 
@@ -256,12 +286,12 @@ pub enum ChainProblem {
         /// The link.
         link: String,
     },
-    /// A link named in an option that the description does not have.
+    /// A link named for one end of the chain that the description does not have.
     UnknownLink {
         /// The link.
         link: String,
-        /// The option that named it.
-        option: &'static str,
+        /// The end it was named for.
+        role: LinkRole,
         /// The links it has.
         links: Vec<String>,
     },
@@ -365,16 +395,17 @@ impl fmt::Display for ChainProblem {
                 list(roots)
             ),
             ChainProblem::TwoParents { link } => write!(f, "link '{link}' is the child of two joints"),
-            ChainProblem::UnknownLink { link, option, links } => {
+            ChainProblem::UnknownLink { link, role, links } => {
                 write!(
                     f,
-                    "{option} '{link}' is not a link of the description (its links: {})",
+                    "the {} '{link}' is not a link of the description (its links: {})",
+                    role.words(),
                     list(links)
                 )
             }
             ChainProblem::NoUniqueLeaf { leaves } => write!(
                 f,
-                "the tree has several leaf links ({}): name the one the poses are of with --tip-link",
+                "the tree has several leaf links ({}): name the tip link, the one the poses are of",
                 list(leaves)
             ),
             ChainProblem::NotBelow { tip, base } => write!(f, "link '{tip}' is not below link '{base}'"),
@@ -440,6 +471,19 @@ impl InputError {
             side: Some(pose.side),
             station: None,
             reason: pose.reason,
+        }
+    }
+
+    /// What the user should set to fix it, for a front end to say with which of its options.
+    pub fn fix(&self) -> Option<Fix> {
+        match &self.reason {
+            Reason::Chain(p) => match &**p {
+                ChainProblem::UnknownLink { role, .. } => Some(Fix::NameLink(*role)),
+                ChainProblem::NoUniqueLeaf { .. } => Some(Fix::NameLink(LinkRole::Tip)),
+                _ => None,
+            },
+            Reason::LooksLikeDegrees { .. } => Some(Fix::AnglesInDegrees),
+            _ => None,
         }
     }
 
@@ -521,7 +565,7 @@ impl InputError {
             Reason::Chain(problem) => problem.to_string(),
             Reason::DhTable { error } => format!("not a DH table: {error}"),
             Reason::UnknownRobotModel { name } => format!(
-                "'{name}' is not a built-in robot model: use {} (or --kinematics with a URDF or a DH table)",
+                "'{name}' is not a built-in robot model: use {} (or kinematics from a URDF or a DH table)",
                 handeye::kinematics::ROBOT_MODELS.join(", ")
             ),
             Reason::UnknownJoint { column, joints } => format!(
@@ -546,7 +590,7 @@ impl InputError {
                 largest,
             } => format!(
                 "{beyond_a_turn} of {revolute_values} joint angles are beyond a full turn (up to {largest:.1}): they look \
-                 like degrees, read as radians; give --angles deg (angles=\"deg\" in Python)"
+                 like degrees, read as radians: declare the angles in degrees"
             ),
         }
     }

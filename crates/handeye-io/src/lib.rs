@@ -30,13 +30,15 @@ mod read;
 mod report;
 mod write;
 
-pub use error::{ChainProblem, Document, InputError, MAX_ANGLE_RAD, PoseError, Reason, UnsupportedJoint};
+pub use error::{
+    ChainProblem, Document, Fix, InputError, LinkRole, MAX_ANGLE_RAD, PoseError, Reason, UnsupportedJoint,
+};
 pub use kinematics::{JointLayout, Kinematics, KinematicsSpec, generic_joint_columns, parse_dh_table, parse_urdf};
 pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RotationSpec, UnknownRotationLayout};
 pub use read::{
     IMAGE_COLUMN, ImageStationFile, Join, JointFile, JointLimitWarning, StationFile, StationSource, degrees_refusal,
     joint_readings, joint_values, parse_csv, parse_image_csv, parse_json, parse_yaml, read_image_stations,
-    read_input_text, read_joined, read_joint_file, read_stations,
+    read_input_text, read_joined, read_joint_file, read_joint_file_with_any_sensor, read_stations,
 };
 pub use report::{
     CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornerRefinerReport, CornersReport,

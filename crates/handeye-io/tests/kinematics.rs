@@ -135,7 +135,8 @@ fn urdf_mistakes_are_refused_where_they_are() {
         matches!(&e.reason, Reason::Chain(p) if matches!(&**p, ChainProblem::NoUniqueLeaf { leaves } if leaves == &["b", "c"])),
         "{e}"
     );
-    assert!(e.to_string().contains("--tip-link"), "{e}");
+    assert!(e.to_string().contains("name the tip link"), "{e}");
+    assert_eq!(e.fix(), Some(handeye_io::Fix::NameLink(handeye_io::LinkRole::Tip)));
     // Naming the tip resolves it; a tip not below the base, or a link that is not there, does not.
     assert_eq!(
         parse_urdf("r.urdf", &two, None, Some("c")).unwrap().chain.joint_names(),
@@ -147,7 +148,8 @@ fn urdf_mistakes_are_refused_where_they_are() {
         "{e}"
     );
     let e = urdf_error(&two, None, Some("hand"));
-    assert!(e.to_string().contains("--tip-link 'hand' is not a link"), "{e}");
+    assert!(e.to_string().contains("the tip link 'hand' is not a link"), "{e}");
+    assert!(!e.to_string().contains("--"), "a library spells no flag: {e}");
     // A joint's own problem is placed at its element.
     let zero = TWO_LINKS.replace("TYPE", "revolute").replace("AXIS", "0 0 0");
     let e = urdf_error(&zero, None, Some("c"));

@@ -1,7 +1,7 @@
 //! The exceptions, and how the libraries' errors become them. Messages are the command line's.
 
 use handeye::{HandEyeError as CoreError, PoseSide};
-use handeye_io::InputError as FileError;
+use handeye_io::{Fix, InputError as FileError, LinkRole};
 use handeye_request::{AngleUnit, ErrorClass, LengthUnit, Opt, Quantity, RequestError, Spelling};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -63,9 +63,17 @@ pub(crate) fn exception(class: ErrorClass, message: String) -> PyErr {
 
 /// A file's error, with its file and line.
 pub(crate) fn from_file(e: FileError) -> PyErr {
+    // The library names what to set; Python names its keyword.
+    let keyword = match e.fix() {
+        Some(Fix::NameLink(LinkRole::Base)) => " (base_link=)",
+        Some(Fix::NameLink(LinkRole::Tip)) => " (tip_link=)",
+        Some(Fix::AnglesInDegrees) => " (angles='deg')",
+        _ => "",
+    };
+    let message = format!("{e}{keyword}");
     match handeye_request::class_of_input(&e) {
-        ErrorClass::Input => input_error(e.to_string(), Some(e.file.clone()), e.line),
-        class => exception(class, e.to_string()),
+        ErrorClass::Input => input_error(message, Some(e.file.clone()), e.line),
+        class => exception(class, message),
     }
 }
 

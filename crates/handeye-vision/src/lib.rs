@@ -11,6 +11,7 @@ mod handeye_fit;
 mod homography;
 mod intrinsics;
 mod overlay;
+mod page;
 mod picture;
 mod pipeline;
 mod pnp;
@@ -32,6 +33,7 @@ pub use handeye_fit::{
 };
 pub use intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
 pub use overlay::overlay_data_uri;
+pub use page::{PicturePage, WORST_SHOWN, picture_page};
 pub use picture::{Picture, PictureFileError};
 pub use pipeline::{
     CameraChoice, DetectedRun, PictureCalibration, PictureCamera, PictureError, PictureOutcome, PictureStation,
@@ -40,6 +42,6 @@ pub use pipeline::{
 };
 pub use pnp::solve_pnp;
 pub use render::{RayGrid, Rendering, board_in_view, render};
-pub use simulation::{PictureSimulation, VIEW_MARGIN_PX, simulate_pictures};
+pub use simulation::{PictureSimulation, VIEW_MARGIN_PX, simulate_pictures, simulation_camera};
 pub use subpix::{MAX_SUBPIX_HALF, SUBPIX_EPS_PX, SUBPIX_ITERATIONS, refine_subpix};
 pub use target::{Field, Target, TargetError};

@@ -87,6 +87,15 @@ fn perturb(t: &Transform, rot_sigma: f64, trans_sigma: f64, rng: &mut impl Rng) 
     Transform::new(exp_rotation(&delta) * t.rotation, t.translation + eps)
 }
 
+/// The camera simulated pictures are taken with when none is named: 640 × 480 pixels, f = 610 px,
+/// mild barrel distortion.
+pub fn simulation_camera() -> Camera {
+    Camera {
+        distortion: [-0.12, 0.03, 0.0, 0.0, 0.0],
+        ..Camera::pinhole(640, 480, 610.0, 610.0, 320.0, 240.0)
+    }
+}
+
 /// Simulates `config` with pictures taken by `camera` of `target`.
 pub fn simulate_pictures(
     config: &SimulationConfig,

@@ -65,6 +65,22 @@ impl SolveOptions {
             _ => self.max_motions,
         }
     }
+
+    /// The options of a side-by-side comparison of every method next to the default one (the
+    /// report's page): every method held to the default method's motion budget, so that the page
+    /// costs what the default answer costs.
+    pub fn side_by_side() -> SolveOptions {
+        SolveOptions {
+            max_motions: ML_MAX_MOTIONS,
+            ..SolveOptions::default()
+        }
+    }
+}
+
+/// The default method's row of a [`calibrate_all`] result, wherever it stands in it.
+pub fn default_row(rows: &[MethodResult]) -> Option<&Result<Calibration, HandEyeError>> {
+    let default = SolveOptions::default().method;
+    rows.iter().find(|(m, _)| *m == default).map(|(_, r)| r)
 }
 
 impl Default for SolveOptions {

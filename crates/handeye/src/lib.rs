@@ -78,7 +78,7 @@ pub use calibration::{
     ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, Calibration, DEFAULT_MIN_MOTION_ANGLE_DEG, Implausible,
     MAX_ALL_PAIRS, MAX_PLAUSIBLE_MOUNTING_M, MAX_PLAUSIBLE_SENSOR_DISTANCE_M, MIN_STATIONS, ML_MAX_MOTIONS,
     MethodResult, MotionCheck, Residuals, RmsResiduals, SigmaLimits, SolveOptions, StationResidual, Warning,
-    WarningKind, calibrate, calibrate_all, implausible, residuals,
+    WarningKind, calibrate, calibrate_all, default_row, implausible, residuals,
 };
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose, joint_reading_mistake};
 pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};

@@ -44,7 +44,7 @@ impl KinematicsSpec {
         match self {
             KinematicsSpec::Model(name) => {
                 let model = robot_model(name).ok_or_else(|| {
-                    InputError::new("--robot-model", None, Reason::UnknownRobotModel { name: name.clone() })
+                    InputError::new("robot model", None, Reason::UnknownRobotModel { name: name.clone() })
                 })?;
                 let table = in_convention(model.table);
                 Ok(Kinematics {

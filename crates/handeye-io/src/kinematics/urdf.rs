@@ -4,7 +4,7 @@
 //! `<joint>` element.
 
 use super::model::Kinematics;
-use crate::error::{ChainProblem, InputError, Reason, UnsupportedJoint};
+use crate::error::{ChainProblem, InputError, LinkRole, Reason, UnsupportedJoint};
 use handeye::Transform;
 use handeye::kinematics::{Chain, Joint, JointKind, JointLimits};
 use nalgebra::{Rotation3, Vector3};
@@ -76,16 +76,16 @@ pub fn parse_urdf(
                 .flat_map(|j| [j.parent.link.as_str(), j.child.link.as_str()]),
         )
         .collect();
-    let unknown = |link: &str, option| {
+    let unknown = |link: &str, role| {
         at_file(ChainProblem::UnknownLink {
             link: link.to_string(),
-            option,
+            role,
             links: known.iter().map(|s| s.to_string()).collect(),
         })
     };
     let base = match base_link {
         Some(b) if known.contains(b) => b.to_string(),
-        Some(b) => return Err(unknown(b, "--base-link")),
+        Some(b) => return Err(unknown(b, LinkRole::Base)),
         None => {
             let roots: Vec<String> = known
                 .iter()
@@ -101,7 +101,7 @@ pub fn parse_urdf(
     };
     let tip = match tip_link {
         Some(t) if known.contains(t) => t.to_string(),
-        Some(t) => return Err(unknown(t, "--tip-link")),
+        Some(t) => return Err(unknown(t, LinkRole::Tip)),
         None => {
             let leaves = leaves_below(&base, &children);
             match leaves.as_slice() {

@@ -4,7 +4,7 @@ use super::document::{parse_json, parse_yaml};
 use super::joints::{JointFile, JointSource};
 use super::station_file::{Join, StationFile, read_text};
 use super::table::{ImageStationFile, parse_csv, parse_image_csv, read_joined};
-use crate::error::InputError;
+use crate::error::{InputError, Reason};
 use crate::kinematics::{JointLayout, KinematicsSpec};
 use crate::layout::Layout;
 use std::path::{Path, PathBuf};
@@ -103,6 +103,19 @@ pub fn read_joint_file(
         },
         joints,
     )
+}
+
+/// [`read_joint_file`] with the sensor poses when the file has their columns, and without them when
+/// it has none (what `fk` prints: robot columns, and the sensor's when there are any).
+pub fn read_joint_file_with_any_sensor(source: &StationSource, joints: &JointLayout) -> Result<JointFile, InputError> {
+    let sensor_missing = |e: &InputError| match &e.reason {
+        Reason::MissingColumn { column, .. } | Reason::MissingKey { key: column } => column.starts_with("sensor_"),
+        _ => false,
+    };
+    match read_joint_file(source, joints, true) {
+        Err(e) if sensor_missing(&e) => read_joint_file(source, joints, false),
+        other => other,
+    }
 }
 
 /// The stations of a joint source read the other ways a joint recording is commonly mistaken: the

@@ -128,8 +128,8 @@ fn mistake(m: Mistake) -> &'static str {
             "the sensor quaternions are in x y z w order, not w x y z"
         }
         Mistake::QuaternionOrderBoth => {
-            "the robot and the sensor quaternions are in x y z w order, not w x y z (--robot-rotation and \
-             --sensor-rotation quaternion-xyzw read them so)"
+            "the robot and the sensor quaternions are in x y z w order, not w x y z (both rotations declared \
+             quaternion-xyzw read them so)"
         }
         Mistake::TransposedRotations { side: PoseSide::Robot } => {
             "the robot rotation matrices are transposed (written by columns, read by rows)"
@@ -141,10 +141,10 @@ fn mistake(m: Mistake) -> &'static str {
             "the robot and the sensor rotation matrices are transposed (written by columns, read by rows)"
         }
         Mistake::JointAngleUnit { degrees: true } => {
-            "the joint angles look like degrees, not radians (--angles deg reads them so)"
+            "the joint angles look like degrees, not radians (declared in degrees, they read so)"
         }
         Mistake::JointAngleUnit { degrees: false } => {
-            "the joint angles look like radians, not degrees (--angles rad reads them so)"
+            "the joint angles look like radians, not degrees (declared in radians, they read so)"
         }
         Mistake::DhConvention { modified: true } => {
             "the DH table fits as modified DH (Craig's: Rot x α · Trans x a · Rot z θ · Trans z d), not standard \
