@@ -10,6 +10,18 @@ use handeye_io::{Join, JointLayout, Layout, PoseSpec, RobotFormat, RotationSpec,
 use handeye_vision::{CalibrationFlags, CameraChoice, CornerRefinement, PixelFitOptions, PoseNoise, read_camera};
 use std::path::PathBuf;
 
+/// `value` checked against `quantity`'s range, refused as `option`'s.
+fn checked(quantity: Quantity, option: Opt, value: f64) -> Result<f64, RequestError> {
+    quantity
+        .check(value)
+        .map_err(|error| RequestError::Value { option, error })
+}
+
+/// [`checked`] on a value that may be missing.
+fn checked_optional(quantity: Quantity, option: Opt, value: Option<f64>) -> Result<Option<f64>, RequestError> {
+    value.map(|v| checked(quantity, option, v)).transpose()
+}
+
 /// The noise a user gives, degrees and millimetres; `None` where not given.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct NoiseRequest {
@@ -26,10 +38,7 @@ pub struct NoiseRequest {
 impl NoiseRequest {
     /// Each level checked against its range.
     pub fn validated(self) -> Result<NoiseRequest, RequestError> {
-        let check = |opt, q: Quantity, v| {
-            q.check_optional(v)
-                .map_err(|error| RequestError::Value { option: opt, error })
-        };
+        let check = |opt, q, v| checked_optional(q, opt, v);
         Ok(NoiseRequest {
             sensor_rot_deg: check(
                 Opt::SensorRotationNoise,
@@ -101,18 +110,16 @@ impl Default for SigmaRequest {
 impl SigmaRequest {
     /// The limits in radians and metres, or `None` when the answer is handed over whatever its σ.
     pub fn limits(&self) -> Result<Option<SigmaLimits>, RequestError> {
-        let rotation = Quantity::MaxRotationSigma
-            .check(self.max_rot_sigma_deg)
-            .map_err(|error| RequestError::Value {
-                option: Opt::MaxRotationSigma,
-                error,
-            })?;
-        let translation = Quantity::MaxTranslationSigma
-            .check(self.max_trans_sigma_mm)
-            .map_err(|error| RequestError::Value {
-                option: Opt::MaxTranslationSigma,
-                error,
-            })?;
+        let rotation = checked(
+            Quantity::MaxRotationSigma,
+            Opt::MaxRotationSigma,
+            self.max_rot_sigma_deg,
+        )?;
+        let translation = checked(
+            Quantity::MaxTranslationSigma,
+            Opt::MaxTranslationSigma,
+            self.max_trans_sigma_mm,
+        )?;
         Ok((!self.allow_undetermined).then(|| SigmaLimits {
             rotation: rotation.to_radians(),
             translation: translation * 1e-3,
@@ -144,12 +151,7 @@ impl Default for SolveRequest {
 impl SolveRequest {
     /// The library's options, every number checked.
     pub fn options(&self) -> Result<SolveOptions, RequestError> {
-        let min = Quantity::MinMotionRotation
-            .check(self.min_rotation_deg)
-            .map_err(|error| RequestError::Value {
-                option: Opt::MinRotation,
-                error,
-            })?;
+        let min = checked(Quantity::MinMotionRotation, Opt::MinRotation, self.min_rotation_deg)?;
         Ok(SolveOptions {
             method: self.method,
             min_motion_angle: min.to_radians(),
@@ -305,13 +307,7 @@ impl PictureRequest {
         camera: &CameraRequest,
         robot_noise: Option<PoseNoise>,
     ) -> Result<PixelFitOptions, RequestError> {
-        let pixel_noise =
-            Quantity::PixelNoise
-                .check_optional(self.pixel_noise)
-                .map_err(|error| RequestError::Value {
-                    option: Opt::PixelNoise,
-                    error,
-                })?;
+        let pixel_noise = checked_optional(Quantity::PixelNoise, Opt::PixelNoise, self.pixel_noise)?;
         Ok(PixelFitOptions {
             pixel_noise,
             // Intrinsics estimated from the same pictures are refined with X: the maximum-likelihood
