@@ -37,7 +37,8 @@
 //! Inside, data flows one way, stations → motions → solver → estimate → refinement, and each module
 //! depends only on those listed before it:
 //!
-//! 1. `rotation` — §2: `Rot(k, θ)` (eq. 2.2), axis–angle (eq. 2.5–2.8), exp/log, projections.
+//! 1. `rotation` — §2: `Rot(k, θ)` (eq. 2.2), axis–angle (eq. 2.5–2.8), exp/log, projections (public
+//!    as [`geometry`]); [`lm`] — the one Levenberg–Marquardt driver of the workspace.
 //! 2. `transform` — homogeneous transforms (eq. 2.1).
 //! 3. `station` — a station (the paper's T6 and OBJ), the two setups; [`kinematics`] — T6 from joint
 //!    angles (chains, DH tables, built-in arms).
