@@ -63,17 +63,21 @@ pub(crate) fn exception(class: ErrorClass, message: String) -> PyErr {
 
 /// A file's error, with its file and line.
 pub(crate) fn from_file(e: FileError) -> PyErr {
-    // The library names what to set; Python names its keyword.
-    let keyword = match e.fix() {
-        Some(Fix::NameLink(LinkRole::Base)) => " (base_link=)",
-        Some(Fix::NameLink(LinkRole::Tip)) => " (tip_link=)",
-        Some(Fix::AnglesInDegrees) => " (angles='deg')",
-        _ => "",
-    };
-    let message = format!("{e}{keyword}");
+    let message = format!("{e}{}", keyword_for(&e));
     match handeye_request::class_of_input(&e) {
         ErrorClass::Input => input_error(message, Some(e.file.clone()), e.line),
         class => exception(class, message),
+    }
+}
+
+/// The keyword that fixes `e`, as a hint after its message: the library names what to set, Python
+/// names its keyword.
+pub(crate) fn keyword_for(e: &FileError) -> &'static str {
+    match e.fix() {
+        Some(Fix::NameLink(LinkRole::Base)) => " (base_link=)",
+        Some(Fix::NameLink(LinkRole::Tip)) => " (tip_link=)",
+        Some(Fix::AnglesInDegrees) => " (angles=\"deg\")",
+        _ => "",
     }
 }
 

@@ -139,10 +139,11 @@ impl PyKinematics {
         // The readers' own conversion and checks, so that an array and a station file agree.
         let refused = |k: Option<usize>, reason| {
             let e = handeye_io::InputError::new("joints", None, reason);
+            let hint = crate::errors::keyword_for(&e);
             input_error(
                 match k {
-                    Some(k) => format!("joints[{k}]: {}", e.message()),
-                    None => e.message(),
+                    Some(k) => format!("joints[{k}]: {}{hint}", e.message()),
+                    None => format!("{}{hint}", e.message()),
                 },
                 None,
                 None,

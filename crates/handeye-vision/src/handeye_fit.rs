@@ -171,10 +171,7 @@ impl HandEyeProblem<'_> {
         };
         let centre = s.object.iter().sum::<Vector3<f64>>() / s.object.len().max(1) as f64;
         let t6 = &s.base_t_gripper;
-        let a = match self.setup {
-            Setup::EyeInHand => t6.inverse(),
-            Setup::EyeToHand => *t6,
-        };
+        let a = self.setup.robot_pose_inverse(t6);
         // OBJ = W A C; a board point p is at q = R_W R_A (R_C p + t_C) + R_W t_A + t_W.
         let wa = *w * a;
         for (k, (o, px)) in s.object.iter().zip(&s.pixels).enumerate() {

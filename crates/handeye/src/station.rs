@@ -143,6 +143,16 @@ impl Setup {
             Setup::EyeToHand => station.base_T_gripper.inverse(),
         }
     }
+
+    /// The inverse of [`robot_pose`](Setup::robot_pose) from a robot pose alone, T6⁻¹, formed
+    /// without inverting twice: `gripper_T_base` eye-in-hand, `base_T_gripper` eye-to-hand.
+    #[allow(non_snake_case)]
+    pub fn robot_pose_inverse(self, base_T_gripper: &Transform) -> Transform {
+        match self {
+            Setup::EyeInHand => base_T_gripper.inverse(),
+            Setup::EyeToHand => *base_T_gripper,
+        }
+    }
 }
 
 impl fmt::Display for Setup {
@@ -165,6 +175,23 @@ impl FromStr for Setup {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// T6⁻¹ from the robot pose alone is the inverse of T6, in both setups.
+    #[test]
+    fn robot_pose_inverse_inverts_robot_pose() {
+        let station = Station {
+            base_T_gripper: Transform::new(
+                crate::rotation::rot(&nalgebra::Vector3::new(0.6, 0.0, 0.8), 0.7),
+                nalgebra::Vector3::new(0.3, -0.2, 0.5),
+            ),
+            sensor_T_target: Transform::identity(),
+        };
+        for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+            let product = setup.robot_pose_inverse(&station.base_T_gripper) * setup.robot_pose(&station);
+            assert!(product.rotation_distance(&Transform::identity()) < 1e-12, "{setup}");
+            assert!(product.translation_distance(&Transform::identity()) < 1e-12, "{setup}");
+        }
+    }
 
     #[test]
     fn names_round_trip() {
