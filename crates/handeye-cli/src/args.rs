@@ -749,8 +749,9 @@ fn parse_frame(s: &str) -> Result<String, ArgError> {
         .map_err(ArgError::FrameName)
 }
 
-fn parse_join(s: &str) -> Result<Join, String> {
-    handeye_request::join(s).map_err(|e| e.message(&Flags))
+/// clap names the option before the refusal ("invalid value '' for '--join <JOIN>'").
+fn parse_join(s: &str) -> Result<Join, RequestError> {
+    handeye_request::join(s)
 }
 
 /// How the command line writes the options a refusal names.
