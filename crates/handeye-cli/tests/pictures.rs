@@ -94,6 +94,25 @@ fn the_rig_solved_from_its_pictures() {
     ]);
     assert_eq!(told["pixel_noise"]["picture_rot_deg"], 0.0);
     assert_eq!(told["noise"]["robot_rot_deg"].as_f64().unwrap(), 0.05);
+    // The noise block is the pixel fit's, not the pose-level start's: the picture noise it found,
+    // whatever sensor noise was given for the start, and no warning about that start's noise.
+    let given = solve_rig_json(&[
+        "--camera",
+        &rig_camera(),
+        "--rot-noise-deg",
+        "0.0001",
+        "--trans-noise-mm",
+        "0.001",
+    ]);
+    for (noise, picture) in [
+        ("sensor_rot_deg", "picture_rot_deg"),
+        ("sensor_trans_mm", "picture_trans_mm"),
+    ] {
+        assert_eq!(got["noise"][noise], got["pixel_noise"][picture]);
+        assert_eq!(given["noise"][noise], given["pixel_noise"][picture]);
+    }
+    assert_eq!(told["noise"]["sensor_rot_deg"], 0.0);
+    assert_eq!(given["diagnostics"]["warnings"], serde_json::json!([]));
     let moved = (0..3)
         .map(|i| (matrix(&told["transform"])[(i, 3)] - t[(i, 3)]).abs())
         .fold(0.0, f64::max);

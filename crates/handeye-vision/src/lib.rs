@@ -36,9 +36,9 @@ pub use overlay::overlay_data_uri;
 pub use page::{PicturePage, WORST_SHOWN, picture_page};
 pub use picture::{Picture, PictureFileError};
 pub use pipeline::{
-    CameraChoice, DetectedRun, PictureCalibration, PictureCamera, PictureError, PictureOutcome, PictureStation,
-    calibrate_detected, calibrate_pictures, camera_from_pictures, camera_report, detect_run, picture_report,
-    read_picture_source, read_picture_stations,
+    CameraChoice, CameraEstimate, DetectedRun, PictureCalibration, PictureCamera, PictureError, PictureOutcome,
+    PictureStation, calibrate_detected, calibrate_pictures, camera_from_pictures, camera_report, detect_run,
+    picture_report, read_picture_source,
 };
 pub use pnp::solve_pnp;
 pub use render::{RayGrid, Rendering, board_in_view, render};

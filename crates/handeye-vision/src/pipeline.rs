@@ -7,19 +7,18 @@
 use crate::camera::Camera;
 use crate::detect::{CornerRefinement, DetectError, Detection, detect_with};
 use crate::handeye_fit::{PixelFit, PixelFitOptions, StationCorners, fit_pixels};
-use crate::intrinsics::{CalibrationError, CalibrationFlags, View, calibrate_camera};
+use crate::intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
 use crate::picture::Picture;
 use crate::pnp::solve_pnp;
 use crate::target::Target;
 use handeye::{
-    Calibration, HandEyeError, MIN_STATIONS, Method, Refinement, Setup, SolveOptions, Station, Transform, Uncertainty,
-    calibrate, residuals,
+    Calibration, HandEyeError, MIN_STATIONS, Method, NoiseModel, NoiseSpec, Refinement, Setup, SolveOptions, Station,
+    Transform, Uncertainty, calibrate,
 };
 use handeye_io::{
     CameraReport, CameraSigmaReport, CameraSource, CornerRefinerReport, ImageReport, ImageStationFile, InputError,
-    Layout, PixelNoiseReport, Report, TransformReport, read_image_stations,
+    PixelNoiseReport, Report, TransformReport,
 };
-use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -65,13 +64,27 @@ pub struct DetectedRun {
     pub outcomes: Vec<PictureOutcome>,
     /// The camera used.
     pub camera: Camera,
-    /// Its 1σ when estimated from the pictures (fx, fy, cx, cy, k1, k2, p1, p2, k3).
-    pub camera_sigma: Option<[f64; 9]>,
+    /// How it was estimated, when it came from the pictures.
+    pub camera_estimate: Option<CameraEstimate>,
     /// How the corners were placed.
     pub refinement: CornerRefinement,
 }
 
+/// A camera estimated from the boards of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CameraEstimate {
+    /// The estimate, its 1σ and its fit (per-view figures in the order of `views`).
+    pub calibration: CameraCalibration,
+    /// The 0-based stations whose boards it was estimated from.
+    pub views: Vec<usize>,
+}
+
 impl DetectedRun {
+    /// The camera's 1σ when it was estimated from the pictures (fx, fy, cx, cy, k1, k2, p1, p2, k3).
+    pub fn camera_sigma(&self) -> Option<&[f64; 9]> {
+        self.camera_estimate.as_ref().map(|e| &e.calibration.sigma)
+    }
+
     /// The stations with a detected board: 0-based station, corners, pose.
     pub fn detected(&self) -> Vec<(usize, &Detection, Transform)> {
         self.outcomes
@@ -164,16 +177,8 @@ fn list(skipped: &[(String, DetectError)]) -> String {
 /// A picture and what the search for the board in it found.
 type Searched = (Picture, Result<Detection, DetectError>);
 
-/// The stations of a station file with an `image` column (read as `layout` says), each picture found
-/// beside the file.
-pub fn read_picture_stations(
-    path: &Path,
-    layout: &Layout,
-) -> Result<(ImageStationFile, Vec<PictureStation>), InputError> {
-    Ok(with_pictures(path, read_image_stations(path, layout)?))
-}
-
-/// [`read_picture_stations`] of a source, whose robot columns may be joints.
+/// The stations of a station file with an `image` column (its robot columns poses or joints), each
+/// picture found beside the file.
 pub fn read_picture_source(
     source: &handeye_io::StationSource,
 ) -> Result<(ImageStationFile, Vec<PictureStation>), InputError> {
@@ -269,12 +274,13 @@ pub fn detect_run(
         object: d.ids.iter().map(|&k| target.object_point(k)).collect(),
         pixels: d.pixels.clone(),
     };
-    let (camera, camera_sigma) = match camera {
+    let (camera, camera_estimate) = match camera {
         CameraChoice::Given(c) => (*c, None),
         CameraChoice::Estimate(flags) => {
             let all: Vec<View> = detections.iter().flatten().map(views).collect();
-            let cal = calibrate_camera(&all, width, height, *flags)?;
-            (cal.camera, Some(cal.sigma))
+            let calibration = calibrate_camera(&all, width, height, *flags)?;
+            let views = (0..detections.len()).filter(|&i| detections[i].is_ok()).collect();
+            (calibration.camera, Some(CameraEstimate { calibration, views }))
         }
     };
     let outcomes = detections
@@ -293,7 +299,7 @@ pub fn detect_run(
     Ok(DetectedRun {
         outcomes,
         camera,
-        camera_sigma,
+        camera_estimate,
         refinement: corners,
     })
 }
@@ -360,26 +366,30 @@ pub fn calibrate_detected(
         .collect();
     let fit = fit_pixels(setup, &corners, &run.camera, &cal.transform, &cal.target, pixel);
     if let Some(fit) = &fit {
-        cal.transform = fit.transform;
-        cal.target = fit.target;
-        cal.residuals = residuals(&posed, setup, &fit.transform, &fit.target);
-        let uncertainty = fit.covariance.map(|covariance| {
-            let sd = |i: usize| covariance[(i, i)].max(0.0).sqrt();
-            Uncertainty {
-                covariance,
-                rotation_1sigma: Vector3::new(sd(0), sd(1), sd(2)),
-                translation_1sigma: Vector3::new(sd(3), sd(4), sd(5)),
-            }
-        });
-        let pose_level = cal.refinement.take();
-        cal.refinement = pose_level.map(|r| Refinement {
-            uncertainty,
+        // The pose-level noise given does not apply to corners; the picture noise is what the
+        // pixel fit found beyond its pixel noise.
+        let given = NoiseSpec {
+            sensor_rot: None,
+            sensor_trans: None,
+            ..options.noise
+        };
+        let picture = NoiseModel {
+            sensor_rot: fit.picture_noise.rotation(),
+            sensor_trans: fit.picture_noise.translation(),
+            robot_rot: fit.robot_noise.rotation,
+            robot_trans: fit.robot_noise.translation,
+        };
+        let refinement = Refinement {
+            noise: picture,
+            noise_shown: picture,
+            noise_estimated: fit.noise_estimated,
+            uncertainty: fit.covariance.map(Uncertainty::from_covariance),
             outliers: fit.outliers.clone(),
             ransac: false,
             iterations: fit.iterations,
             status: fit.status,
-            ..r
-        });
+        };
+        cal = cal.refined(&posed, fit.transform, fit.target, refinement, &given);
     }
     Ok(PictureCalibration {
         run,
@@ -432,7 +442,7 @@ pub fn picture_report(pc: &PictureCalibration, stations: &[PictureStation]) -> R
     report.camera = Some(match pixel.filter(|f| f.camera_sigma.is_some()) {
         // Refined with X: the camera X was computed with, and its 1σ from the same fit.
         Some(f) => camera_report(&f.camera, f.camera_sigma.as_ref()),
-        None => camera_report(&pc.run.camera, pc.run.camera_sigma.as_ref()),
+        None => camera_report(&pc.run.camera, pc.run.camera_sigma()),
     });
     report.images = Some(
         pc.run
@@ -510,19 +520,20 @@ pub fn camera_from_pictures(
         })
         .collect();
     let run = detect_run(&stations, target, corners, &CameraChoice::Estimate(flags))?;
-    let detected = run.detected();
-    let views: Vec<View> = detected
-        .iter()
-        .map(|(_, d, _)| View {
-            object: d.ids.iter().map(|&k| target.object_point(k)).collect(),
-            pixels: d.pixels.clone(),
-        })
+    // The camera comes out of the run: estimated once, from every picture with a whole board.
+    let Some(estimate) = run.camera_estimate.clone() else {
+        return Err(PictureError::Camera(CalibrationError::TooFewViews { views: 0 }));
+    };
+    let skipped = run
+        .skipped()
+        .into_iter()
+        .filter(|(i, _)| !estimate.views.contains(i))
+        .map(|(i, e)| (i, e.clone()))
         .collect();
-    let calibration = calibrate_camera(&views, run.camera.width, run.camera.height, flags)?;
     Ok(PictureCamera {
-        calibration,
-        used: run.used(),
-        skipped: run.skipped().into_iter().map(|(i, e)| (i, e.clone())).collect(),
+        calibration: estimate.calibration,
+        used: estimate.views,
+        skipped,
     })
 }
 
@@ -537,11 +548,8 @@ impl PictureCalibration {
     ) -> Option<Vec<nalgebra::Vector2<f64>>> {
         let (_, detection, _) = self.run.detected().into_iter().find(|d| d.0 == i)?;
         let camera = self.pixel.as_ref().map_or(self.run.camera, |f| f.camera);
-        let t6 = match setup {
-            Setup::EyeInHand => stations[i].base_t_gripper,
-            Setup::EyeToHand => stations[i].base_t_gripper.inverse(),
-        };
-        let obj = self.calibration.transform.inverse() * t6.inverse() * self.calibration.target;
+        let t6_inverse = setup.robot_pose_inverse(&stations[i].base_t_gripper);
+        let obj = self.calibration.transform.inverse() * t6_inverse * self.calibration.target;
         detection
             .ids
             .iter()

@@ -716,16 +716,84 @@ pub(crate) fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Cali
         residuals,
         warnings: [
             prepared.warnings.clone(),
-            implausible(problem.setup, &x, stations)
-                .map(Warning::ImplausibleTranslation)
-                .into_iter()
-                .collect(),
-            refinement_warnings(solution.refinement.as_ref(), stations.len(), &problem.noise),
+            answer_warnings(
+                problem.setup,
+                stations,
+                &x,
+                solution.refinement.as_ref(),
+                &problem.noise,
+            ),
         ]
         .concat(),
         method_notes: solution.notes,
         refinement: solution.refinement,
     })
+}
+
+/// The warnings about an answer rather than about the motions: X implausibly far, and what its
+/// refinement shows.
+fn answer_warnings(
+    setup: Setup,
+    stations: &[Station],
+    x: &Transform,
+    refinement: Option<&Refinement>,
+    given: &NoiseSpec,
+) -> Vec<Warning> {
+    let mut out: Vec<Warning> = implausible(setup, x, stations)
+        .map(Warning::ImplausibleTranslation)
+        .into_iter()
+        .collect();
+    out.extend(refinement_warnings(refinement, stations.len(), given));
+    out
+}
+
+impl WarningKind {
+    /// Whether the warning judges one answer (and is computed again for another), rather than the
+    /// stations and their motions.
+    fn is_about_the_answer(self) -> bool {
+        matches!(
+            self,
+            WarningKind::ImplausibleTranslation | WarningKind::FewInliers | WarningKind::NoiseBelowData
+        )
+    }
+}
+
+impl Calibration {
+    /// This calibration with another answer for the same `stations`: one refined past the pose level
+    /// (the pixel-level fit), with its own `refinement`. The motions, their checks and the warnings
+    /// about them stay; the residuals and the warnings about the answer (plausibility, inliers, noise
+    /// below the data's, judged against the noise `given` to that refinement) are computed for the
+    /// new answer, never kept from the one it replaces.
+    pub fn refined(
+        self,
+        stations: &[Station],
+        transform: Transform,
+        target: Transform,
+        refinement: Refinement,
+        given: &NoiseSpec,
+    ) -> Calibration {
+        // In the order `calibrate` gives: the motions', the answer's, then the other setup's.
+        let at = self
+            .warnings
+            .iter()
+            .position(|w| w.kind().is_about_the_answer() || w.kind() == WarningKind::SetupMismatch)
+            .unwrap_or(self.warnings.len());
+        let mut warnings: Vec<Warning> = self
+            .warnings
+            .into_iter()
+            .filter(|w| !w.kind().is_about_the_answer())
+            .collect();
+        let answer = answer_warnings(self.setup, stations, &transform, Some(&refinement), given);
+        warnings.splice(at..at, answer);
+        Calibration {
+            residuals: residuals(stations, self.setup, &transform, &target),
+            transform,
+            target,
+            warnings,
+            refinement: Some(refinement),
+            ..self
+        }
+    }
 }
 
 /// What the `ml` refinement shows that the user should know: an answer on a minority of the
@@ -808,4 +876,136 @@ fn warnings(
         });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lm::FitStatus;
+    use crate::refine::{NoiseModel, Uncertainty};
+    use crate::simulate::{SimulationConfig, simulate};
+    use nalgebra::Matrix6;
+
+    fn noisy_run() -> crate::simulate::Simulation {
+        simulate(&SimulationConfig {
+            stations: 12,
+            sensor_rot_noise_deg: 0.05,
+            sensor_trans_noise_mm: 0.2,
+            seed: 11,
+            ..Default::default()
+        })
+        .unwrap()
+    }
+
+    fn refinement(outliers: Vec<usize>, shown: f64) -> Refinement {
+        let noise = NoiseModel {
+            sensor_rot: shown,
+            sensor_trans: shown,
+            robot_rot: 0.0,
+            robot_trans: 0.0,
+        };
+        Refinement {
+            noise,
+            noise_shown: noise,
+            noise_estimated: false,
+            uncertainty: Some(Uncertainty::from_covariance(Matrix6::identity() * 1e-8)),
+            outliers,
+            ransac: false,
+            iterations: 7,
+            status: FitStatus::StepLimit,
+        }
+    }
+
+    #[test]
+    fn a_refined_answer_gets_its_own_residuals_and_answer_warnings() {
+        let sim = noisy_run();
+        let cal = calibrate(&sim.stations, Setup::EyeInHand, &SolveOptions::default()).unwrap();
+        assert!(cal.warnings.iter().all(|w| !w.kind().is_about_the_answer()));
+        // An answer 10 m off, resting on 4 of 12 stations, whose data show 100× the noise given.
+        let far = Transform::new(
+            sim.transform.rotation,
+            sim.transform.translation + Vector3::new(10.0, 0.0, 0.0),
+        );
+        let given = NoiseSpec {
+            sensor_rot: Some(1e-4),
+            sensor_trans: Some(1e-4),
+            ..NoiseSpec::default()
+        };
+        let refined = cal.clone().refined(
+            &sim.stations,
+            far,
+            sim.target,
+            refinement((0..8).collect(), 1e-2),
+            &given,
+        );
+        assert_eq!(refined.transform, far);
+        assert_eq!(
+            refined.residuals,
+            residuals(&sim.stations, Setup::EyeInHand, &far, &sim.target)
+        );
+        assert!(refined.residuals.rms_translation > 1.0);
+        let kinds: Vec<WarningKind> = refined.warnings.iter().map(|w| w.kind()).collect();
+        assert_eq!(
+            kinds,
+            [
+                WarningKind::ImplausibleTranslation,
+                WarningKind::FewInliers,
+                WarningKind::NoiseBelowData
+            ]
+        );
+        let r = refined.refinement.as_ref().unwrap();
+        assert_eq!((r.status, r.iterations), (FitStatus::StepLimit, 7));
+        assert_eq!(r.outliers.len(), 8);
+        // The motions and what was said of them are kept.
+        assert_eq!(refined.motion_checks, cal.motion_checks);
+        assert_eq!(refined.motions_used, cal.motions_used);
+
+        // Refined back to a sound answer, the answer's warnings go.
+        let sound = refined.refined(
+            &sim.stations,
+            cal.transform,
+            cal.target,
+            refinement(vec![], 1e-3),
+            &NoiseSpec::default(),
+        );
+        assert!(sound.warnings.is_empty(), "{:?}", sound.warnings);
+        assert_eq!(sound.residuals, cal.residuals);
+    }
+
+    #[test]
+    fn the_motions_warnings_stay_in_front_of_the_answers() {
+        let sim = noisy_run();
+        // A 30° minimum leaves many motions out, which is a warning about the motions.
+        let options = SolveOptions {
+            min_motion_angle: 30f64.to_radians(),
+            ..SolveOptions::default()
+        };
+        let cal = calibrate(&sim.stations, Setup::EyeInHand, &options).unwrap();
+        assert!(
+            cal.warnings
+                .iter()
+                .any(|w| w.kind() == WarningKind::SmallRotationsLeftOut)
+        );
+        let far = Transform::new(sim.transform.rotation, Vector3::new(0.0, 30.0, 0.0));
+        let refined = cal.refined(
+            &sim.stations,
+            far,
+            sim.target,
+            refinement(vec![], 1e-3),
+            &NoiseSpec::default(),
+        );
+        let kinds: Vec<WarningKind> = refined.warnings.iter().map(|w| w.kind()).collect();
+        assert_eq!(
+            kinds,
+            [WarningKind::SmallRotationsLeftOut, WarningKind::ImplausibleTranslation]
+        );
+    }
+
+    #[test]
+    fn an_uncertainty_reads_its_sigmas_off_the_diagonal() {
+        let c = Matrix6::from_diagonal(&nalgebra::Vector6::new(1.0, 4.0, 9.0, 16.0, 25.0, -1.0));
+        let u = Uncertainty::from_covariance(c);
+        assert_eq!(u.rotation_1sigma, Vector3::new(1.0, 2.0, 3.0));
+        assert_eq!(u.translation_1sigma, Vector3::new(4.0, 5.0, 0.0));
+    }
 }

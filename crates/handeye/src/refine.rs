@@ -100,6 +100,19 @@ pub struct Uncertainty {
     pub translation_1sigma: Vector3<f64>,
 }
 
+impl Uncertainty {
+    /// The uncertainty a covariance of X (in [`Uncertainty::covariance`]'s order and units) states,
+    /// with each axis's 1σ read off its diagonal.
+    pub fn from_covariance(covariance: Matrix6<f64>) -> Uncertainty {
+        let sd = |i: usize| covariance[(i, i)].max(0.0).sqrt();
+        Uncertainty {
+            covariance,
+            rotation_1sigma: Vector3::new(sd(0), sd(1), sd(2)),
+            translation_1sigma: Vector3::new(sd(3), sd(4), sd(5)),
+        }
+    }
+}
+
 /// One station as the refinement sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Observation {
@@ -366,13 +379,7 @@ pub(crate) fn uncertainty(fit: &Fit) -> Option<Uncertainty> {
     let mut conv = Matrix6::zeros();
     conv.fixed_view_mut::<3, 3>(0, 0).copy_from(&-r_x);
     conv.fixed_view_mut::<3, 3>(3, 3).copy_from(&-r_x);
-    let covariance = conv * omega * conv.transpose();
-    let sd = |i: usize| covariance[(i, i)].max(0.0).sqrt();
-    Some(Uncertainty {
-        covariance,
-        rotation_1sigma: Vector3::new(sd(0), sd(1), sd(2)),
-        translation_1sigma: Vector3::new(sd(3), sd(4), sd(5)),
-    })
+    Some(Uncertainty::from_covariance(conv * omega * conv.transpose()))
 }
 
 #[cfg(test)]
