@@ -2,6 +2,7 @@
 
 use clap::builder::TypedValueParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use handeye::kinematics::RobotModel;
 use handeye::{DEFAULT_MIN_MOTION_ANGLE_DEG, Method, Setup, SimulationConfig, SolveOptions, UnknownMethod};
 use handeye_io::{Join, JointLayout, KinematicsSpec, Layout, PoseSpec, RobotFormat, RotationSpec, StationSource};
 use handeye_request::{
@@ -80,7 +81,7 @@ pub struct KinematicsArgs {
     /// A built-in robot model: ur3e, ur5e, ur10e, ur16e (base to tool0) or panda (panda_link0 to
     /// panda_link8, the flange).
     #[arg(long, value_parser = parse_robot_model)]
-    robot_model: Option<String>,
+    robot_model: Option<RobotModel>,
     /// URDF: the link the poses are in (default: the root link).
     #[arg(long, requires = "kinematics", conflicts_with = "robot_model")]
     base_link: Option<String>,
@@ -127,12 +128,8 @@ fn parse_tool(s: &str) -> Result<ToolArg, ArgError> {
         .map_err(|_| bad())
 }
 
-fn parse_robot_model(s: &str) -> Result<String, ArgError> {
-    if handeye::kinematics::ROBOT_MODELS.contains(&s) {
-        Ok(s.to_string())
-    } else {
-        Err(ArgError::RobotModel(s.to_string()))
-    }
+fn parse_robot_model(s: &str) -> Result<RobotModel, RequestError> {
+    handeye_request::robot_model(s)
 }
 
 impl KinematicsArgs {
@@ -145,7 +142,7 @@ impl KinematicsArgs {
                 base_link: self.base_link.clone(),
                 tip_link: self.tip_link.clone(),
             },
-            (None, Some(model)) => KinematicsSpec::Model(model.clone()),
+            (None, Some(model)) => KinematicsSpec::Model(*model),
             (None, None) => return None,
         };
         let unit = if millimetres { 1e-3 } else { 1.0 };
@@ -187,7 +184,8 @@ pub struct ColumnArgs {
     /// Read the sensor poses from this CSV file instead; FILE then holds the robot poses.
     #[arg(long)]
     sensor_file: Option<PathBuf>,
-    /// With --sensor-file: pair rows by position (row) or by the value of this column in both files.
+    /// With --sensor-file: pair rows by position (row) or by the value of this column in both files
+    /// (column:NAME for a column of any name, `row` included).
     #[arg(long, default_value = "row", value_parser = parse_join, requires = "sensor_file")]
     join: Join,
 }
@@ -697,7 +695,6 @@ pub enum ArgError {
         range: &'static str,
     },
     FrameName(handeye_io::FrameNameError),
-    RobotModel(String),
 }
 
 impl fmt::Display for ArgError {
@@ -707,11 +704,6 @@ impl fmt::Display for ArgError {
             ArgError::Target(e) => write!(f, "{e}"),
             ArgError::OutOfRange { given, range } => write!(f, "'{given}' is out of range: {range}"),
             ArgError::FrameName(e) => write!(f, "{e}"),
-            ArgError::RobotModel(s) => write!(
-                f,
-                "'{s}' is not a built-in robot model: use {} (or --kinematics with a URDF or a DH table)",
-                handeye::kinematics::ROBOT_MODELS.join(", ")
-            ),
         }
     }
 }
@@ -781,6 +773,7 @@ impl Spelling for Flags {
             Opt::Angles => "angles",
             Opt::OutlierFraction => "outliers",
             Opt::Stations => "stations",
+            Opt::RobotModel => "robot-model",
             _ => "?",
         };
         format!("--{flag}")

@@ -1104,6 +1104,36 @@ fn separate_robot_and_sensor_files() {
     let by_row = run(&["--sensor-file".as_ref(), sr.as_os_str()]);
     let got: Value = serde_json::from_slice(&by_row.stdout).unwrap();
     assert!((matrix(&got["transform"]) - matrix(&want)).abs().max() < 1e-12);
+    // A station id column called `row` is joined on as `column:row`; plain `row` pairs by position,
+    // which in the shuffled file pairs the wrong poses.
+    let (rp_named, sp_named) = (
+        write("robot_row.csv", &robot.replacen("id,", "row,", 1)),
+        write("sensor_row.csv", &sensor.replacen(",id\n", ",row\n", 1)),
+    );
+    let named = |join: &str| {
+        handeye()
+            .arg("solve")
+            .arg(&rp_named)
+            .arg("--sensor-file")
+            .arg(&sp_named)
+            .args(["--join", join, "--format", "json"])
+            .output()
+            .unwrap()
+    };
+    let by_column = named("column:row");
+    assert!(
+        by_column.status.success(),
+        "{}",
+        String::from_utf8_lossy(&by_column.stderr)
+    );
+    let got: Value = serde_json::from_slice(&by_column.stdout).unwrap();
+    assert!((matrix(&got["transform"]) - matrix(&want)).abs().max() < 1e-12);
+    let by_position = named("row");
+    assert_ne!(
+        by_position.status.code(),
+        Some(0),
+        "the shuffled rows paired by position solved"
+    );
     // Errors name the right file and line.
     let short = write(
         "short.csv",

@@ -80,7 +80,7 @@ fn joints(c: &mut Criterion, csv: &str) {
     std::fs::write(&joints, text).expect("written");
     let by_joints = handeye_io::StationSource {
         joints: Some(handeye_io::JointLayout {
-            kinematics: handeye_io::KinematicsSpec::Model("ur5e".into()),
+            kinematics: handeye_io::KinematicsSpec::Model(handeye::kinematics::RobotModel::Ur5e),
             degrees: true,
             millimetres: false,
             tool: None,

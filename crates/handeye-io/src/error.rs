@@ -233,11 +233,6 @@ pub enum Reason {
         /// What is wrong.
         error: String,
     },
-    /// No built-in robot model of that name.
-    UnknownRobotModel {
-        /// The name given.
-        name: String,
-    },
     /// A joint column named after no joint of the chain.
     UnknownJoint {
         /// The column.
@@ -564,10 +559,6 @@ impl InputError {
             Reason::Urdf { error } => format!("not a URDF robot description: {error}"),
             Reason::Chain(problem) => problem.to_string(),
             Reason::DhTable { error } => format!("not a DH table: {error}"),
-            Reason::UnknownRobotModel { name } => format!(
-                "'{name}' is not a built-in robot model: use {} (or kinematics from a URDF or a DH table)",
-                handeye::kinematics::ROBOT_MODELS.join(", ")
-            ),
             Reason::UnknownJoint { column, joints } => format!(
                 "column '{column}' names no joint of the chain: its joints are {}",
                 joints.join(", ")

@@ -14,7 +14,7 @@
 //! - Joint angles: a [`JointLayout`] on a [`StationSource`] reads the robot columns as joints
 //!   (`joint_1` … or the joints' names) through forward kinematics from a [`KinematicsSpec`]: a URDF
 //!   ([`parse_urdf`]), a DH table in YAML ([`parse_dh_table`]) or a built-in model
-//!   ([`handeye::kinematics::robot_model`]); [`read_joint_file`] gives the joint values themselves and
+//!   ([`handeye::kinematics::RobotModel`]); [`read_joint_file`] gives the joint values themselves and
 //!   [`joint_readings`] the stations read the other ways joints are commonly mistaken.
 //! - Writing stations: [`stations_csv`], [`robot_poses_csv`].
 //!

@@ -4,7 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::Transform;
-use handeye::kinematics::{Chain, ROBOT_MODELS, robot_model};
+use handeye::kinematics::{Chain, RobotModel};
 use handeye_io::{ChainProblem, KinematicsSpec, Reason, parse_dh_table, parse_urdf};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -38,8 +38,8 @@ fn agree(a: &Chain, b: &Chain, seed: u64) -> f64 {
 
 #[test]
 fn every_built_in_model_equals_its_urdf() {
-    for name in ROBOT_MODELS {
-        let model = robot_model(name).unwrap().table;
+    for name in RobotModel::ALL.map(RobotModel::name) {
+        let model = name.parse::<RobotModel>().unwrap().table();
         let (base, tip) = (model.base_frame.as_str(), model.tip_frame.as_str());
         let from_urdf = urdf(&format!("{name}.urdf"), Some(base), Some(tip));
         let worst = agree(&model.chain(), &from_urdf, 7);
@@ -71,7 +71,12 @@ fn the_panda_urdf_ends_at_the_hand() {
     let half = (-std::f64::consts::PI / 8.0).sin_cos();
     let hand =
         Transform::from_quaternion(nalgebra::Vector3::new(0.0, 0.0, 0.1034), [half.1, 0.0, 0.0, half.0]).unwrap();
-    let with_tool = robot_model("panda").unwrap().table.chain().with_tool(hand, "tcp");
+    let with_tool = "panda"
+        .parse::<RobotModel>()
+        .unwrap()
+        .table()
+        .chain()
+        .with_tool(hand, "tcp");
     assert!(agree(&tcp, &with_tool, 3) < 1e-12);
 }
 
@@ -80,7 +85,7 @@ fn dh_tables_in_yaml_equal_the_models() {
     for (file, model) in [("ur5e-dh.yaml", "ur5e"), ("panda-dh.yaml", "panda")] {
         let text = std::fs::read_to_string(data(file)).unwrap();
         let table = parse_dh_table(file, &text).unwrap();
-        let model = robot_model(model).unwrap().table;
+        let model = model.parse::<RobotModel>().unwrap().table();
         assert_eq!(table.convention, model.convention, "{file}");
         let worst = agree(&table.chain(), &model.chain(), 5);
         // The Panda's table is in millimetres and degrees: converting them costs a few ulps.
@@ -97,7 +102,7 @@ fn the_loader_reads_both_kinds_and_the_models() {
         base_link: None,
         tip_link: None,
     });
-    let by_model = load(KinematicsSpec::Model("ur5e".into()));
+    let by_model = load(KinematicsSpec::Model(RobotModel::Ur5e));
     assert!(agree(&by_file.chain, &by_model.chain, 1) < 1e-12);
     assert!(by_file.table.is_some());
     let urdf = load(KinematicsSpec::File {
@@ -107,7 +112,7 @@ fn the_loader_reads_both_kinds_and_the_models() {
     });
     assert!(urdf.table.is_none());
     assert!(agree(&urdf.chain, &by_model.chain, 2) < 1e-12);
-    let other = KinematicsSpec::Model("ur5e".into())
+    let other = KinematicsSpec::Model(RobotModel::Ur5e)
         .load(Some(handeye::kinematics::DhConvention::Modified))
         .unwrap();
     assert!(agree(&other.chain, &by_model.chain, 2) > 0.01);
@@ -204,7 +209,7 @@ fn picture_stations_read_their_robot_poses_from_joints() {
     .unwrap();
     let source = handeye_io::StationSource {
         joints: Some(handeye_io::JointLayout {
-            kinematics: KinematicsSpec::Model("ur5e".into()),
+            kinematics: KinematicsSpec::Model(RobotModel::Ur5e),
             degrees: true,
             millimetres: false,
             tool: None,
@@ -215,7 +220,7 @@ fn picture_stations_read_their_robot_poses_from_joints() {
     let read = source.read_images().unwrap();
     assert_eq!(read.images, ["a.png", "b.png"]);
     assert_eq!(read.lines, [2, 3]);
-    let chain = robot_model("ur5e").unwrap().table.chain();
+    let chain = "ur5e".parse::<RobotModel>().unwrap().table().chain();
     let q = [10f64, -90.0, 20.0, 0.0, 30.0, 0.0].map(f64::to_radians);
     assert!(gap(&read.robot[1], &chain.base_t_tip(&q).unwrap()) < 1e-15);
     assert!(gap(&read.robot[0], &chain.base_t_tip(&[0.0; 6]).unwrap()) < 1e-15);

@@ -138,6 +138,7 @@ impl Spelling for Keywords {
             Opt::Angles => "angles",
             Opt::OutlierFraction => "outliers",
             Opt::Stations => "stations",
+            Opt::RobotModel => "robot_model",
             _ => "?",
         }
         .to_string()

@@ -55,7 +55,9 @@ impl PyKinematics {
                 base_link,
                 tip_link,
             },
-            (None, Some(name)) if base_link.is_none() && tip_link.is_none() => KinematicsSpec::Model(name),
+            (None, Some(name)) if base_link.is_none() && tip_link.is_none() => {
+                KinematicsSpec::Model(handeye_request::robot_model(&name).map_err(crate::errors::refused)?)
+            }
             (None, Some(_)) => {
                 return Err(PyValueError::new_err(
                     "base_link and tip_link choose a URDF's chain; a built-in model has its own",

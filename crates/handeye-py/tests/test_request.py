@@ -97,3 +97,16 @@ def test_too_few_stations_are_undetermined_in_both(cli, tmp_path):
     robot, sensor, _ = handeye.simulate(2, seed=1)
     with pytest.raises(handeye.DegenerateMotionError, match="at least 3 are needed"):
         handeye.solve(robot, sensor)
+
+
+def test_an_unknown_robot_model_is_refused_alike(cli):
+    """One list of built-in models, one refusal (it was written in io and again in the command)."""
+    words = "'ur6' is not a built-in robot model: use ur3e, ur5e, ur10e, ur16e, panda"
+    code, out, err = run(cli, "fk", data("kinematics", "ur5e-joints.csv"), "--robot-model", "ur6")
+    assert code == 2 and out == "" and words in err, err
+    with pytest.raises(handeye.InputError) as python:
+        handeye.Kinematics(robot_model="ur6")
+    assert str(python.value).startswith("robot_model: ")
+    assert words in str(python.value)
+    for model in ["ur3e", "ur5e", "ur10e", "ur16e", "panda"]:
+        assert handeye.Kinematics(robot_model=model).joint_names

@@ -57,6 +57,8 @@ pub enum Opt {
     OutlierFraction,
     /// The number of simulated stations.
     Stations,
+    /// A built-in robot model.
+    RobotModel,
 }
 
 /// How a front end writes its options.
@@ -103,6 +105,9 @@ pub enum RequestError {
         /// What was given.
         given: String,
     },
+    /// A robot model that is not built in.
+    #[error("{0}")]
+    RobotModel(#[from] handeye::kinematics::UnknownRobotModel),
     /// A join on nothing.
     #[error("the join needs 'row' or a column name")]
     EmptyJoin,
@@ -133,6 +138,7 @@ impl RequestError {
             | RequestError::Unit { option, .. }
             | RequestError::RotationLayout { option, .. } => format!("{}: {self}", spell.name(*option)),
             RequestError::RobotFormat { .. } => format!("{}: {self}", spell.name(Opt::RobotFormat)),
+            RequestError::RobotModel(_) => format!("{}: {self}", spell.name(Opt::RobotModel)),
             RequestError::EmptyJoin => format!("{} needs 'row' or a column name", spell.name(Opt::Join)),
             RequestError::Conflict(a, b) => format!("{} and {} exclude each other", spell.name(*a), spell.name(*b)),
             RequestError::SensorFileWithPictures => format!(
@@ -150,11 +156,11 @@ impl RequestError {
         }
     }
 
-    /// Its class: a camera file that cannot be read is bad input, the rest are requests that
-    /// cannot be carried out.
+    /// Its class: a camera file that cannot be read, or kinematics that name no known robot, are
+    /// bad input; the rest are requests that cannot be carried out.
     pub fn class(&self) -> ErrorClass {
         match self {
-            RequestError::Camera { .. } => ErrorClass::Input,
+            RequestError::Camera { .. } | RequestError::RobotModel(_) => ErrorClass::Input,
             _ => ErrorClass::Usage,
         }
     }

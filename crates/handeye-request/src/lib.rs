@@ -25,6 +25,6 @@ pub use quantity::{
 };
 pub use request::{
     CameraRequest, ColumnsRequest, NoiseRequest, PictureRequest, SigmaRequest, SolveRequest, corner_refinement, join,
-    picture_source, robot_format, rotation_layout,
+    picture_source, robot_format, robot_model, rotation_layout,
 };
 pub use units::{AngleUnit, LengthUnit, UnknownUnit};

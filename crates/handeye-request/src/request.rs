@@ -5,6 +5,7 @@
 use crate::error::{Opt, RequestError};
 use crate::quantity::{DEFAULT_MAX_ROT_SIGMA_DEG, DEFAULT_MAX_TRANS_SIGMA_MM, Quantity};
 use crate::units::{AngleUnit, LengthUnit};
+use handeye::kinematics::RobotModel;
 use handeye::{Method, NoiseSpec, SigmaLimits, SolveOptions};
 use handeye_io::{Join, JointLayout, Layout, PoseSpec, RobotFormat, RotationSpec, StationSource};
 use handeye_vision::{CalibrationFlags, CameraChoice, CornerRefinement, PixelFitOptions, PoseNoise, read_camera};
@@ -205,16 +206,22 @@ pub fn robot_format(name: &str) -> Result<RobotFormat, RequestError> {
     })
 }
 
+/// A built-in robot model's name, as users write it.
+pub fn robot_model(name: &str) -> Result<RobotModel, RequestError> {
+    Ok(name.parse::<RobotModel>()?)
+}
+
 /// A rotation layout's name, as users write it, for the robot's or the sensor's columns.
 pub fn rotation_layout(option: Opt, name: &str) -> Result<RotationSpec, RequestError> {
     RotationSpec::parse(name).map_err(|error| RequestError::RotationLayout { option, error })
 }
 
-/// How two files' rows are paired: `row`, or the name of a column both have.
+/// How two files' rows are paired: `row`, or the name of a column both have. `column:NAME` names
+/// a column whatever it is called, so that a column called `row` can be joined on too.
 pub fn join(text: &str) -> Result<Join, RequestError> {
-    match text {
-        "row" => Ok(Join::Row),
+    match text.strip_prefix("column:").unwrap_or(text) {
         "" => Err(RequestError::EmptyJoin),
+        _ if text == "row" => Ok(Join::Row),
         column => Ok(Join::Column(column.to_string())),
     }
 }
@@ -415,6 +422,10 @@ mod tests {
         assert!(source.layout.robot.millimetres && source.layout.sensor.degrees);
         assert_eq!(join("row").unwrap(), Join::Row);
         assert!(matches!(join(""), Err(RequestError::EmptyJoin)));
+        assert!(matches!(join("column:"), Err(RequestError::EmptyJoin)));
+        assert_eq!(join("column:row").unwrap(), Join::Column("row".into()));
+        assert_eq!(join("station").unwrap(), Join::Column("station".into()));
+        assert_eq!(join("column:column:x").unwrap(), Join::Column("column:x".into()));
         assert!(matches!(robot_format("yaskawa"), Err(RequestError::RobotFormat { .. })));
     }
 }

@@ -3,13 +3,13 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a benchmark: a failed unwrap stops it, as it should
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use handeye::kinematics::robot_model;
+use handeye::kinematics::RobotModel;
 use std::hint::black_box;
 
 fn forward(c: &mut Criterion) {
     let mut group = c.benchmark_group("forward_kinematics");
     for name in ["ur5e", "panda"] {
-        let table = robot_model(name).expect("a built-in model").table;
+        let table = name.parse::<RobotModel>().expect("a built-in model").table();
         let chain = table.chain();
         let q: Vec<f64> = (0..chain.joints.len()).map(|k| 0.3 - 0.1 * k as f64).collect();
         group.bench_function(format!("{name}_pose"), |b| b.iter(|| chain.base_t_tip(black_box(&q))));

@@ -3,7 +3,7 @@
 //! textbook forms), for the built-in tables and for random ones.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
-use handeye::kinematics::{DhConvention, DhJoint, DhKind, DhTable, ROBOT_MODELS, robot_model};
+use handeye::kinematics::{DhConvention, DhJoint, DhKind, DhTable, RobotModel};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -84,13 +84,13 @@ fn assert_same(table: &DhTable, q: &[f64], tolerance: f64) {
 #[test]
 fn every_built_in_model_matches_the_closed_form_on_random_joints() {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
-    for name in ROBOT_MODELS {
-        let model = robot_model(name).unwrap();
-        let n = model.table.chain().joints.len();
+    for name in RobotModel::ALL.map(RobotModel::name) {
+        let model = name.parse::<RobotModel>().unwrap();
+        let n = model.table().chain().joints.len();
         for _ in 0..200 {
             let q: Vec<f64> = (0..n).map(|_| rng.random_range(-6.3..6.3)).collect();
-            assert_same(&model.table, &q, 1e-12);
-            assert_same(&model.table.in_other_convention(), &q, 1e-12);
+            assert_same(&model.table(), &q, 1e-12);
+            assert_same(&model.table().in_other_convention(), &q, 1e-12);
         }
     }
 }
@@ -107,21 +107,21 @@ fn the_universal_robots_at_zero() {
         ("ur10e", [0.1807, -0.6127, -0.57155, 0.17415, 0.11985, 0.11655]),
         ("ur16e", [0.1807, -0.4784, -0.36, 0.17415, 0.11985, 0.11655]),
     ] {
-        let model = robot_model(name).unwrap();
-        let t = model.table.chain().base_t_tip(&[0.0; 6]).unwrap();
+        let model = name.parse::<RobotModel>().unwrap();
+        let t = model.table().chain().base_t_tip(&[0.0; 6]).unwrap();
         let p = Vector3::new(a2 + a3, -(d4 + d6), d1 - d5);
         assert!((t.translation - p).norm() < 1e-15, "{name}: {}", t.translation);
         let r = Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0);
         assert!((t.rotation - r).abs().max() < 1e-15, "{name}: {}", t.rotation);
         assert_eq!(
-            (model.table.base_frame.as_str(), model.table.tip_frame.as_str()),
+            (model.table().base_frame.as_str(), model.table().tip_frame.as_str()),
             ("base", "tool0")
         );
     }
     // UR5e with the shoulder at −90° (a turn about z₁ = −y₀ that takes x₂ to −z₀): a2 and a3, both
     // negative, run up along x₂, to z = d1 − (a2 + a3); d4 and d6 still run along −y, and d5, along
     // the wrist's z₄ = −x₀, to x = −d5.
-    let ur5e = robot_model("ur5e").unwrap().table.chain();
+    let ur5e = "ur5e".parse::<RobotModel>().unwrap().table().chain();
     let up = ur5e
         .base_t_tip(&[0.0, -std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0])
         .unwrap();
@@ -134,8 +134,8 @@ fn the_universal_robots_at_zero() {
 /// (d = 0.107) points down: (0.088, 0, 0.926), axes diag(1, −1, −1).
 #[test]
 fn the_panda_at_zero() {
-    let model = robot_model("panda").unwrap();
-    let chain = model.table.chain();
+    let model = "panda".parse::<RobotModel>().unwrap();
+    let chain = model.table().chain();
     assert_eq!(chain.joints.len(), 7);
     let t = chain.base_t_tip(&[0.0; 7]).unwrap();
     assert!(
@@ -158,8 +158,8 @@ fn the_panda_at_zero() {
 /// The two conventions are not the same: reading a table in the wrong one moves the flange.
 #[test]
 fn the_wrong_convention_moves_the_flange() {
-    for name in ROBOT_MODELS {
-        let table = robot_model(name).unwrap().table;
+    for name in RobotModel::ALL.map(RobotModel::name) {
+        let table = name.parse::<RobotModel>().unwrap().table();
         let q = [0.3, -1.1, 0.8, -0.4, 0.9, 0.2, 0.5];
         let n = table.chain().joints.len();
         let right = table.chain().base_t_tip(&q[..n]).unwrap();

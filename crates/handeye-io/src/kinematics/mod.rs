@@ -1,5 +1,5 @@
 //! Where forward kinematics come from: a URDF robot description, a DH table in YAML, or a built-in
-//! model ([`handeye::kinematics::robot_model`]); and the joint-angle layout of a station file's
+//! model ([`handeye::kinematics::RobotModel`]); and the joint-angle layout of a station file's
 //! robot columns.
 
 mod dh_file;
@@ -10,10 +10,10 @@ pub use dh_file::parse_dh_table;
 pub use model::Kinematics;
 pub use urdf::parse_urdf;
 
-use crate::error::{InputError, Reason};
+use crate::error::InputError;
 use crate::read::station_file::read_input_text;
 use handeye::Transform;
-use handeye::kinematics::{DhConvention, DhTable, robot_model};
+use handeye::kinematics::{DhConvention, DhTable, RobotModel};
 use std::path::{Path, PathBuf};
 
 /// Where the kinematics are to be read from.
@@ -29,8 +29,8 @@ pub enum KinematicsSpec {
         /// URDF: the link the poses are of (default: the only leaf below the base).
         tip_link: Option<String>,
     },
-    /// A built-in model ([`handeye::kinematics::ROBOT_MODELS`]).
-    Model(String),
+    /// A built-in model.
+    Model(RobotModel),
 }
 
 impl KinematicsSpec {
@@ -42,15 +42,12 @@ impl KinematicsSpec {
             None => table,
         };
         match self {
-            KinematicsSpec::Model(name) => {
-                let model = robot_model(name).ok_or_else(|| {
-                    InputError::new("robot model", None, Reason::UnknownRobotModel { name: name.clone() })
-                })?;
-                let table = in_convention(model.table);
+            KinematicsSpec::Model(model) => {
+                let table = in_convention(model.table());
                 Ok(Kinematics {
                     chain: table.chain(),
                     table: Some(table),
-                    origin: name.clone(),
+                    origin: model.name().to_string(),
                 })
             }
             KinematicsSpec::File {

@@ -5,7 +5,7 @@
 //! previous joint's frame followed by a motion about (revolute) or along (prismatic) a unit axis:
 //! `base_T_tip(q) = Π (originᵢ · Motionᵢ(qᵢ + offsetᵢ)) · tip`. URDF chains map onto it directly;
 //! Denavit–Hartenberg tables ([`DhTable`], standard or modified) are converted to it; the built-in
-//! arms ([`robot_model`]) are DH tables with their published parameters.
+//! arms ([`RobotModel`]) are DH tables with their published parameters.
 //!
 //! Angles are radians and lengths metres here; the readers convert what users write.
 
@@ -13,7 +13,7 @@ mod dh;
 mod models;
 
 pub use dh::{DhConvention, DhJoint, DhKind, DhTable, UnknownDhConvention};
-pub use models::{ROBOT_MODELS, RobotModel, robot_model};
+pub use models::{RobotModel, UnknownRobotModel};
 
 use crate::rotation::rot;
 use crate::transform::Transform;
