@@ -41,11 +41,12 @@ pub use read::{
     read_input_text, read_joined, read_joint_file, read_joint_file_with_any_sensor, read_stations,
 };
 pub use report::{
-    CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornerRefinerReport, CornersReport,
-    DiagnosticsReport, Distance, Figure, FindingReport, FitReport, FormatError, FrameNameError, Frames, ImageReport,
-    MAX_STATION_BARS, MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport, Numbering, Outcome, PixelNoiseReport,
-    QuaternionReport, RenderingReport, Report, ResidualsReport, SolvabilityReport, StationReport, TransformReport,
-    TruthReport, UncertaintyReport, UniquenessReport, WarningReport, by_row, check_text, comparison_text, frame_name,
-    html_page, html_page_undetermined, printable, ros2, solve_text, to_json, to_yaml, urdf, urdf_rpy,
+    CameraModel, CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornerRefinerReport,
+    CornersReport, DiagnosticsReport, Distance, Figure, FindingReport, FitReport, FormatError, FrameNameError, Frames,
+    ImageReport, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport, Numbering, Outcome,
+    PixelNoiseReport, QuaternionReport, RenderingReport, Report, ResidualsReport, SolvabilityReport, StationReport,
+    TransformReport, TruthReport, UncertaintyReport, UniquenessReport, WarningReport, by_row, check_text,
+    comparison_text, frame_name, html_page, html_page_undetermined, printable, ros2, solve_text, to_json, to_yaml,
+    urdf, urdf_rpy,
 };
 pub use write::{robot_poses_csv, stations_csv};

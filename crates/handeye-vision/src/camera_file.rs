@@ -19,6 +19,7 @@
 //! the extra terms are zero.
 
 use crate::camera::{Camera, PARAMETERS};
+use handeye_io::CameraModel;
 use std::fmt::Write as _;
 use std::path::Path;
 use thiserror::Error;
@@ -169,7 +170,7 @@ fn parse_yaml(text: &str) -> Result<Camera, CameraFileError> {
         return Err(CameraFileError::Syntax("not a mapping".into()));
     }
     if let Some(model) = doc.get("distortion_model")
-        && model.as_str() != Some("plumb_bob")
+        && model.as_str().and_then(CameraModel::from_name) != Some(CameraModel::PlumbBob)
     {
         return Err(bad("distortion_model", ValueProblem::Model));
     }
@@ -302,12 +303,13 @@ pub fn write_camera(camera: &Camera, format: CameraFormat, notes: &CameraNotes) 
             let _ = write!(
                 out,
                 "image_width: {}\nimage_height: {}\ncamera_name: camera\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [{}]\n\
-                 distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [{}]\n\
+                 distortion_model: {}\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [{}]\n\
                  rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n\
                  projection_matrix:\n  rows: 3\n  cols: 4\n  data: [{}, 0, 0, {}, 0, 0, 0, 1, 0]\n",
                 camera.width,
                 camera.height,
                 yaml_list(&k),
+                CameraModel::PlumbBob.name(),
                 yaml_list(&camera.distortion),
                 yaml_list(&[camera.fx, 0.0, camera.cx]),
                 yaml_list(&[camera.fy, camera.cy])

@@ -16,8 +16,8 @@ use handeye::{
     Transform, Uncertainty, calibrate,
 };
 use handeye_io::{
-    CameraReport, CameraSigmaReport, CameraSource, CornerRefinerReport, ImageReport, ImageStationFile, InputError,
-    PixelNoiseReport, Report, TransformReport,
+    CameraModel, CameraReport, CameraSigmaReport, CameraSource, CornerRefinerReport, ImageReport, ImageStationFile,
+    InputError, PixelNoiseReport, Report, TransformReport,
 };
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -401,7 +401,7 @@ pub fn calibrate_detected(
 /// The camera as a report.
 pub fn camera_report(camera: &Camera, sigma: Option<&[f64; 9]>) -> CameraReport {
     CameraReport {
-        model: "plumb_bob",
+        model: CameraModel::PlumbBob,
         width: camera.width,
         height: camera.height,
         fx: camera.fx,

@@ -313,11 +313,37 @@ pub enum CameraSource {
     Simulated,
 }
 
+/// A camera's distortion model, by the name OpenCV's and ROS's camera files give it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[non_exhaustive]
+pub enum CameraModel {
+    /// Pinhole with k1 k2 p1 p2 k3: `plumb_bob`.
+    #[serde(rename = "plumb_bob")]
+    PlumbBob,
+}
+
+impl CameraModel {
+    /// Every model the toolkit reads and writes.
+    pub const ALL: [CameraModel; 1] = [CameraModel::PlumbBob];
+
+    /// Its name in camera files (`distortion_model`).
+    pub fn name(self) -> &'static str {
+        match self {
+            CameraModel::PlumbBob => "plumb_bob",
+        }
+    }
+
+    /// The model a camera file names.
+    pub fn from_name(name: &str) -> Option<CameraModel> {
+        CameraModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
 /// The camera of a run from pictures.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CameraReport {
-    /// `plumb_bob`: pinhole with k1 k2 p1 p2 k3, OpenCV's and ROS's model.
-    pub model: &'static str,
+    /// Its distortion model.
+    pub model: CameraModel,
     /// Pixels.
     pub width: u32,
     /// Pixels.

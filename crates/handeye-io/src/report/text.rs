@@ -259,7 +259,7 @@ fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, imag
     if let Some(CornerRefinerReport::Subpix { half_window: n }) = report.corner_refiner {
         line!(
             out,
-            "Corners placed as OpenCV's cornerSubPix places them, winSize ({n}, {n}) (--subpix-window {n})"
+            "Corners placed as OpenCV's cornerSubPix places them, winSize ({n}, {n})"
         );
     }
     line!(out, "  station  corners  RMS [px]  image");
