@@ -232,7 +232,7 @@ pub fn report(
             .map_err(Clone::clone)?;
         let refusal = undetermined(&data.file, cal, limits, UNDETERMINED_PAGE);
         let default = Report::new(cal);
-        let check = CheckReport::new(&diagnose(source, &data, setup), setup);
+        let check = CheckReport::new(&handeye_io::diagnose_source(source, &data.stations, setup), setup);
         let comparison = Comparison::new(&rows);
         let page = match &refusal {
             Some((why, _)) => handeye_io::html_page_undetermined(&data.file, &default, &comparison, &check, &[], why),
@@ -250,7 +250,9 @@ pub(crate) const UNDETERMINED_PAGE: &str = "The page is written with the diagnos
 
 pub fn check(source: &StationSource, setup: Setup, format: Format) -> Result<(), Failure> {
     let data = read(source)?;
-    let diagnosis = with_spinner("checking", || diagnose(source, &data, setup));
+    let diagnosis = with_spinner("checking", || {
+        handeye_io::diagnose_source(source, &data.stations, setup)
+    });
     let report = CheckReport::new(&diagnosis, setup);
     let text = match format {
         Format::Json => handeye_io::to_json(&report).map_err(anyhow::Error::from)?,
@@ -287,18 +289,6 @@ pub fn simulate(
         write_file(p, doc.as_bytes(), force)?;
     }
     Ok(())
-}
-
-/// The diagnosis of the stations `data` read from `source`; for joint angles, with the other unit
-/// and the other DH convention tried too.
-fn diagnose(source: &StationSource, data: &StationFile, setup: Setup) -> handeye::Diagnosis {
-    let mut d = handeye::diagnose(&data.stations, setup);
-    if source.joints.is_some()
-        && let Some(f) = handeye::joint_reading_mistake(&data.stations, handeye_io::joint_readings(source), setup)
-    {
-        d.findings.push(f);
-    }
-    d
 }
 
 /// The stations of `source`, its joints' limit warnings said on stderr.

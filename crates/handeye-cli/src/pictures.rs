@@ -7,8 +7,8 @@ use crate::progress::with_spinner;
 use anyhow::Context;
 use handeye::{Method, Setup, SimulationConfig, SolveOptions};
 use handeye_io::{
-    COLUMNS, CameraReport, CameraSource, Comparison, CornersReport, Frames, ImageStationFile, RenderingReport, Report,
-    StationSource, TruthReport,
+    CameraReport, CameraSource, Comparison, CornersReport, Frames, ImageStationFile, PictureRow, RenderingReport,
+    Report, StationSource, TruthReport, picture_stations_csv,
 };
 use handeye_request::CameraRequest;
 use handeye_vision::{
@@ -154,16 +154,14 @@ pub fn detect(
     })
     .map_err(|e| picture_failure(&file, e))?;
     report_skipped(&file, &run.skipped());
-    let mut csv = COLUMNS.join(",") + ",image\n";
+    let detected = run.detected();
+    let csv = picture_stations_csv(detected.iter().map(|(i, _, pose)| PictureRow {
+        base_t_gripper: &stations[*i].base_t_gripper,
+        sensor_t_target: Some(pose),
+        image: &stations[*i].name,
+    }));
     let mut listed = vec![];
-    for (i, detection, pose) in run.detected() {
-        let mut fields: Vec<String> = vec![];
-        for t in [&stations[i].base_t_gripper, &pose] {
-            fields.extend(t.translation.iter().map(f64::to_string));
-            fields.extend(t.quaternion_wxyz().iter().map(f64::to_string));
-        }
-        fields.push(csv_field(&stations[i].name));
-        csv.push_str(&(fields.join(",") + "\n"));
+    for &(i, detection, _) in &detected {
         listed.push(CornersReport {
             station: i + 1,
             image: stations[i].name.clone(),
@@ -177,15 +175,6 @@ pub fn detect(
         crate::files::write_file(c, text.as_bytes(), force)?;
     }
     Ok(())
-}
-
-/// A CSV field, quoted when it holds a comma, a quote or a line break.
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
 }
 
 /// `camera`: intrinsics from pictures.
@@ -268,8 +257,8 @@ pub fn simulate(
     // Pictures are named from the station files' point of view: relative to the stations file's folder
     // when the folder of pictures is inside it, else as given.
     let base = out.and_then(Path::parent).filter(|p| !p.as_os_str().is_empty());
-    let mut csv = COLUMNS[..7].join(",") + ",image\n";
-    for (k, (picture, s)) in run.pictures.iter().zip(&run.simulation.stations).enumerate() {
+    let mut names = vec![];
+    for (k, picture) in run.pictures.iter().enumerate() {
         let path = dir.join(format!("station{:03}.png", k + 1));
         refuse_overwrite(&path, force)?;
         picture
@@ -282,12 +271,13 @@ pub fn simulate(
                 .unwrap_or_else(|_| path.clone()),
             None => path.clone(),
         };
-        let t = &s.base_T_gripper;
-        let mut fields: Vec<String> = t.translation.iter().map(f64::to_string).collect();
-        fields.extend(t.quaternion_wxyz().iter().map(f64::to_string));
-        fields.push(csv_field(&named.display().to_string()));
-        csv.push_str(&(fields.join(",") + "\n"));
+        names.push(named.display().to_string());
     }
+    let csv = picture_stations_csv(run.simulation.stations.iter().zip(&names).map(|(s, image)| PictureRow {
+        base_t_gripper: &s.base_T_gripper,
+        sensor_t_target: None,
+        image,
+    }));
     match out {
         Some(p) => crate::files::write_file(p, csv.as_bytes(), force)?,
         None => write_stdout(&csv)?,

@@ -37,8 +37,8 @@ pub use kinematics::{JointLayout, Kinematics, KinematicsSpec, generic_joint_colu
 pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RotationSpec, UnknownRotationLayout};
 pub use read::{
     IMAGE_COLUMN, ImageStationFile, Join, JointFile, JointLimitWarning, StationFile, StationSource, degrees_refusal,
-    joint_readings, joint_values, parse_csv, parse_image_csv, parse_json, parse_yaml, read_image_stations,
-    read_input_text, read_joined, read_joint_file, read_joint_file_with_any_sensor, read_stations,
+    diagnose_source, joint_readings, joint_values, parse_csv, parse_image_csv, parse_json, parse_yaml,
+    read_image_stations, read_input_text, read_joined, read_joint_file, read_joint_file_with_any_sensor, read_stations,
 };
 pub use report::{
     CameraModel, CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornerRefinerReport,
@@ -49,4 +49,4 @@ pub use report::{
     comparison_text, frame_name, html_page, html_page_undetermined, printable, ros2, solve_text, to_json, to_yaml,
     urdf, urdf_rpy,
 };
-pub use write::{robot_poses_csv, stations_csv};
+pub use write::{PictureRow, picture_stations_csv, robot_poses_csv, stations_csv};

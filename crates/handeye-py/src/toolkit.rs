@@ -265,20 +265,15 @@ pub(crate) fn check(
         robot_joints: robot_joints.as_deref(),
     };
     let (stations, _) = stations_of(robot_poses, sensor_poses, &columns)?;
-    // Joint angles from a file: the other unit and the other DH convention are tried too, as the
-    // command line's check does.
-    let readings = match (robot_poses.extract::<PathBuf>(), columns.robot_joints) {
-        (Ok(path), Some(_)) => handeye_io::joint_readings(&columns.source(path)?),
-        _ => vec![],
+    // A file is diagnosed as the command line's check diagnoses it (joint angles read the other
+    // ways too); arrays as they are.
+    let source = match robot_poses.extract::<PathBuf>() {
+        Ok(path) => Some(columns.source(path)?),
+        Err(_) => None,
     };
-    let diagnosis = py.detach(|| {
-        let mut d = handeye::diagnose(&stations, setup);
-        if !readings.is_empty()
-            && let Some(f) = handeye::joint_reading_mistake(&stations, readings, setup)
-        {
-            d.findings.push(f);
-        }
-        d
+    let diagnosis = py.detach(|| match &source {
+        Some(source) => handeye_io::diagnose_source(source, &stations, setup),
+        None => handeye::diagnose(&stations, setup),
     });
     let json =
         handeye_io::to_json(&CheckReport::new(&diagnosis, setup)).map_err(|e| PyValueError::new_err(e.to_string()))?;

@@ -12,7 +12,8 @@ mod table;
 pub use document::{parse_json, parse_yaml};
 pub use joints::{JointFile, degrees_refusal, joint_values};
 pub use source::{
-    StationSource, joint_readings, read_image_stations, read_joint_file, read_joint_file_with_any_sensor, read_stations,
+    StationSource, diagnose_source, joint_readings, read_image_stations, read_joint_file,
+    read_joint_file_with_any_sensor, read_stations,
 };
 pub use station_file::{Join, JointLimitWarning, StationFile, read_input_text};
 pub use table::{IMAGE_COLUMN, ImageStationFile, parse_csv, parse_image_csv, read_joined};

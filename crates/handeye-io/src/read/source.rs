@@ -118,6 +118,24 @@ pub fn read_joint_file_with_any_sensor(source: &StationSource, joints: &JointLay
     }
 }
 
+/// The diagnosis of `stations` read from `source`: for joint angles, with the other unit and the
+/// other DH convention tried too ([`joint_readings`]), so that a finding names the reading that
+/// fits.
+pub fn diagnose_source(
+    source: &StationSource,
+    stations: &[handeye::Station],
+    setup: handeye::Setup,
+) -> handeye::Diagnosis {
+    let mut d = handeye::diagnose(stations, setup);
+    let readings = joint_readings(source);
+    if !readings.is_empty()
+        && let Some(f) = handeye::joint_reading_mistake(stations, readings, setup)
+    {
+        d.findings.push(f);
+    }
+    d
+}
+
 /// The stations of a joint source read the other ways a joint recording is commonly mistaken: the
 /// other angle unit, and for a DH table file the other convention; each with the mistake it would
 /// undo. Readings that fail (values that cannot be the other unit) are left out. Empty for a source
