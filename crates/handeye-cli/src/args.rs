@@ -8,7 +8,7 @@ use handeye_io::{Join, JointLayout, KinematicsSpec, Layout, PoseSpec, RobotForma
 use handeye_request::{
     AngleUnit, CameraRequest, ColumnsRequest, DEFAULT_BLUR_PX, DEFAULT_IMAGE_NOISE, DEFAULT_MAX_ROT_SIGMA_DEG,
     DEFAULT_MAX_TRANS_SIGMA_MM, LengthUnit, NoiseRequest, Opt, OutOfRange, PictureRequest, Quantity, RequestError,
-    SigmaRequest, SolveRequest, Spelling, StationCountError,
+    SigmaRequest, SimulationRequest, SolveRequest, Spelling, StationCountError,
 };
 use handeye_vision::{CalibrationFlags, CameraFormat, CornerRefinement, PixelFitOptions, PoseNoise, Target};
 use std::fmt;
@@ -663,17 +663,18 @@ pub struct SimulationArgs {
 
 impl SimulationArgs {
     /// In the library's terms.
-    pub fn config(&self) -> SimulationConfig {
-        SimulationConfig {
+    pub fn config(&self) -> Result<SimulationConfig, RequestError> {
+        SimulationRequest {
             stations: self.stations,
             setup: self.setup.into(),
-            sensor_rot_noise_deg: self.rot_noise_deg,
-            sensor_trans_noise_mm: self.trans_noise_mm,
-            robot_rot_noise_deg: self.robot_rot_noise_deg,
-            robot_trans_noise_mm: self.robot_trans_noise_mm,
             seed: self.seed,
-            outlier_fraction: self.outliers,
+            sensor_rot_deg: self.rot_noise_deg,
+            sensor_trans_mm: self.trans_noise_mm,
+            robot_rot_deg: self.robot_rot_noise_deg,
+            robot_trans_mm: self.robot_trans_noise_mm,
+            outliers: self.outliers,
         }
+        .config()
     }
 }
 

@@ -134,9 +134,12 @@ fn run(command: Command) -> Result<(), Failure> {
             truth,
             force,
             pictures,
-        } => match &pictures.images {
-            Some(dir) => pictures::simulate(&run.config(), dir, &pictures, out.as_deref(), truth.as_deref(), force),
-            None => commands::simulate(&run.config(), out.as_deref(), truth.as_deref(), force).map_err(Failure::from),
-        },
+        } => {
+            let config = run.config()?;
+            match &pictures.images {
+                Some(dir) => pictures::simulate(&config, dir, &pictures, out.as_deref(), truth.as_deref(), force),
+                None => commands::simulate(&config, out.as_deref(), truth.as_deref(), force).map_err(Failure::from),
+            }
+        }
     }
 }

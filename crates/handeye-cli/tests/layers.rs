@@ -22,7 +22,7 @@ const CORE: &[(&str, u32)] = &[
     ("linear", 5),
     ("uniqueness", 6),
     ("refine", 7),
-    ("simulate", 7),
+    ("simulate", 8),
     ("solver", 8),
     ("methods::andreff", 9),
     ("methods::daniilidis", 9),

@@ -32,8 +32,11 @@ fn documents(csv: &str) -> (String, String) {
 fn read(c: &mut Criterion) {
     let sim = simulate(&SimulationConfig {
         stations: 10_000,
-        sensor_rot_noise_deg: 0.1,
-        sensor_trans_noise_mm: 1.0,
+        noise: handeye::NoiseModel {
+            sensor_rot: 0.1f64.to_radians(),
+            sensor_trans: 1e-3,
+            ..Default::default()
+        },
         seed: 42,
         ..Default::default()
     })

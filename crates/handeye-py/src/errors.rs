@@ -2,7 +2,7 @@
 
 use handeye::{HandEyeError as CoreError, PoseSide};
 use handeye_io::{Fix, InputError as FileError, LinkRole};
-use handeye_request::{AngleUnit, ErrorClass, LengthUnit, Opt, Quantity, RequestError, Spelling};
+use handeye_request::{AngleUnit, ErrorClass, LengthUnit, Opt, RequestError, Spelling};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -162,12 +162,6 @@ pub(crate) fn refused(e: RequestError) -> PyErr {
         (_, ErrorClass::Input) => input_error(message, None, None),
         _ => PyValueError::new_err(message),
     }
-}
-
-/// A number the keyword `option` gives, checked against its quantity's range.
-pub(crate) fn checked(q: Quantity, option: Opt, value: f64) -> PyResult<f64> {
-    q.check(value)
-        .map_err(|error| refused(RequestError::Value { option, error }))
 }
 
 /// A unit of length as Python names it.

@@ -2,14 +2,14 @@
 //! library calls and readers as the command line.
 
 use crate::arrays::{poses, stack4};
-use crate::errors::checked;
+use crate::errors::refused;
 use crate::errors::{from_core, from_file, refuse_undetermined};
 use crate::opencv::pair;
 use crate::options::{Columns, Noise, method_named, setup_of, sigma_limits};
 use crate::results::{Check, SolveResult};
-use handeye::{SimulationConfig, Station, Transform, calibrate};
+use handeye::{Station, Transform, calibrate};
 use handeye_io::{CheckReport, StationFile, TruthReport};
-use handeye_request::{Opt, Quantity};
+use handeye_request::SimulationRequest;
 use numpy::PyArray3;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -304,33 +304,18 @@ pub(crate) fn simulate<'py>(
     robot_trans_noise_mm: f64,
     outliers: f64,
 ) -> PyResult<SimulatedRun<'py>> {
-    let config = SimulationConfig {
-        stations: handeye_request::check_station_count(stations)
-            .map_err(|e| PyValueError::new_err(format!("stations: {e}")))?,
+    let config = SimulationRequest {
+        stations,
         setup: setup_of(setup)?,
         seed,
-        sensor_rot_noise_deg: checked(
-            Quantity::SimulatedRotationNoise,
-            Opt::SensorRotationNoise,
-            rot_noise_deg,
-        )?,
-        sensor_trans_noise_mm: checked(
-            Quantity::SimulatedTranslationNoise,
-            Opt::SensorTranslationNoise,
-            trans_noise_mm,
-        )?,
-        robot_rot_noise_deg: checked(
-            Quantity::SimulatedRotationNoise,
-            Opt::RobotRotationNoise,
-            robot_rot_noise_deg,
-        )?,
-        robot_trans_noise_mm: checked(
-            Quantity::SimulatedTranslationNoise,
-            Opt::RobotTranslationNoise,
-            robot_trans_noise_mm,
-        )?,
-        outlier_fraction: checked(Quantity::OutlierFraction, Opt::OutlierFraction, outliers)?,
-    };
+        sensor_rot_deg: rot_noise_deg,
+        sensor_trans_mm: trans_noise_mm,
+        robot_rot_deg: robot_rot_noise_deg,
+        robot_trans_mm: robot_trans_noise_mm,
+        outliers,
+    }
+    .config()
+    .map_err(refused)?;
     let sim = handeye::simulate(&config).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let robot: Vec<Transform> = sim.stations.iter().map(|s| s.base_T_gripper).collect();
     let sensor: Vec<Transform> = sim.stations.iter().map(|s| s.sensor_T_target).collect();

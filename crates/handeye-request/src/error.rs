@@ -105,6 +105,9 @@ pub enum RequestError {
         /// What was given.
         given: String,
     },
+    /// A number of stations to simulate that is out of range.
+    #[error("{0}")]
+    Stations(#[from] crate::quantity::StationCountError),
     /// A robot model that is not built in.
     #[error("{0}")]
     RobotModel(#[from] handeye::kinematics::UnknownRobotModel),
@@ -139,6 +142,7 @@ impl RequestError {
             | RequestError::RotationLayout { option, .. } => format!("{}: {self}", spell.name(*option)),
             RequestError::RobotFormat { .. } => format!("{}: {self}", spell.name(Opt::RobotFormat)),
             RequestError::RobotModel(_) => format!("{}: {self}", spell.name(Opt::RobotModel)),
+            RequestError::Stations(_) => format!("{}: {self}", spell.name(Opt::Stations)),
             RequestError::EmptyJoin => format!("{} needs 'row' or a column name", spell.name(Opt::Join)),
             RequestError::Conflict(a, b) => format!("{} and {} exclude each other", spell.name(*a), spell.name(*b)),
             RequestError::SensorFileWithPictures => format!(

@@ -24,7 +24,7 @@ pub use quantity::{
     station_count,
 };
 pub use request::{
-    CameraRequest, ColumnsRequest, NoiseRequest, PictureRequest, SigmaRequest, SolveRequest, corner_refinement, join,
-    picture_source, robot_format, robot_model, rotation_layout,
+    CameraRequest, ColumnsRequest, NoiseRequest, PictureRequest, SigmaRequest, SimulationRequest, SolveRequest,
+    corner_refinement, join, picture_source, robot_format, robot_model, rotation_layout,
 };
 pub use units::{AngleUnit, LengthUnit, UnknownUnit};

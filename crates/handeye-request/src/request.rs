@@ -3,10 +3,10 @@
 //! which options go together) is here once.
 
 use crate::error::{Opt, RequestError};
-use crate::quantity::{DEFAULT_MAX_ROT_SIGMA_DEG, DEFAULT_MAX_TRANS_SIGMA_MM, Quantity};
+use crate::quantity::{DEFAULT_MAX_ROT_SIGMA_DEG, DEFAULT_MAX_TRANS_SIGMA_MM, Quantity, check_station_count};
 use crate::units::{AngleUnit, LengthUnit};
 use handeye::kinematics::RobotModel;
-use handeye::{Method, NoiseSpec, SigmaLimits, SolveOptions};
+use handeye::{Method, NoiseModel, NoiseSpec, Setup, SigmaLimits, SimulationConfig, SolveOptions};
 use handeye_io::{Join, JointLayout, Layout, PoseSpec, RobotFormat, RotationSpec, StationSource};
 use handeye_vision::{CalibrationFlags, CameraChoice, CornerRefinement, PixelFitOptions, PoseNoise, read_camera};
 use std::path::PathBuf;
@@ -21,6 +21,47 @@ fn checked(quantity: Quantity, option: Opt, value: f64) -> Result<f64, RequestEr
 /// [`checked`] on a value that may be missing.
 fn checked_optional(quantity: Quantity, option: Opt, value: Option<f64>) -> Result<Option<f64>, RequestError> {
     value.map(|v| checked(quantity, option, v)).transpose()
+}
+
+/// A simulated run as a user asks for it: noise in degrees and millimetres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationRequest {
+    /// Stations.
+    pub stations: usize,
+    /// The setup.
+    pub setup: Setup,
+    /// The random seed.
+    pub seed: u64,
+    /// The sensor's rotation σ.
+    pub sensor_rot_deg: f64,
+    /// The sensor's translation σ.
+    pub sensor_trans_mm: f64,
+    /// The robot's rotation σ.
+    pub robot_rot_deg: f64,
+    /// The robot's translation σ.
+    pub robot_trans_mm: f64,
+    /// The share of sensor poses corrupted.
+    pub outliers: f64,
+}
+
+impl SimulationRequest {
+    /// Each setting checked against its range, in the library's units.
+    pub fn config(&self) -> Result<SimulationConfig, RequestError> {
+        let rot = |option, v| checked(Quantity::SimulatedRotationNoise, option, v).map(f64::to_radians);
+        let trans = |option, v| checked(Quantity::SimulatedTranslationNoise, option, v).map(|v| v * 1e-3);
+        Ok(SimulationConfig {
+            stations: check_station_count(self.stations)?,
+            setup: self.setup,
+            noise: NoiseModel {
+                sensor_rot: rot(Opt::SensorRotationNoise, self.sensor_rot_deg)?,
+                sensor_trans: trans(Opt::SensorTranslationNoise, self.sensor_trans_mm)?,
+                robot_rot: rot(Opt::RobotRotationNoise, self.robot_rot_deg)?,
+                robot_trans: trans(Opt::RobotTranslationNoise, self.robot_trans_mm)?,
+            },
+            seed: self.seed,
+            outlier_fraction: checked(Quantity::OutlierFraction, Opt::OutlierFraction, self.outliers)?,
+        })
+    }
 }
 
 /// The noise a user gives, degrees and millimetres; `None` where not given.

@@ -637,8 +637,11 @@ mod tests {
             stations: 15,
             setup,
             seed,
-            robot_rot_noise_deg: robot_deg,
-            robot_trans_noise_mm: robot_mm,
+            noise: handeye::NoiseModel {
+                robot_rot: robot_deg.to_radians(),
+                robot_trans: robot_mm * 1e-3,
+                ..Default::default()
+            },
             ..Default::default()
         })
         .unwrap();

@@ -10,7 +10,7 @@ use crate::picture::Picture;
 use crate::render::{RayGrid, Rendering, board_in_view, render};
 use crate::target::Target;
 use handeye::geometry::exp_rotation;
-use handeye::{Setup, Simulation, SimulationConfig, SimulationError, Station, Transform, simulate};
+use handeye::{NoiseModel, Setup, Simulation, SimulationConfig, SimulationError, Station, Transform, simulate};
 use nalgebra::{Matrix3, Vector2, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_distr::StandardNormal;
@@ -104,10 +104,7 @@ pub fn simulate_pictures(
     rendering: &Rendering,
 ) -> Result<PictureSimulation, SimulationError> {
     let mut exact = simulate(&SimulationConfig {
-        sensor_rot_noise_deg: 0.0,
-        sensor_trans_noise_mm: 0.0,
-        robot_rot_noise_deg: 0.0,
-        robot_trans_noise_mm: 0.0,
+        noise: NoiseModel::default(),
         outlier_fraction: 0.0,
         ..*config
     })?;
@@ -142,8 +139,8 @@ pub fn simulate_pictures(
         stations.push(Station {
             base_T_gripper: perturb(
                 &s.base_T_gripper,
-                config.robot_rot_noise_deg.to_radians(),
-                config.robot_trans_noise_mm * 1e-3,
+                config.noise.robot_rot,
+                config.noise.robot_trans,
                 &mut rng,
             ),
             sensor_T_target: obj,

@@ -11,8 +11,11 @@ fn run(n: usize) -> Vec<Station> {
     simulate(&SimulationConfig {
         stations: n,
         setup: Setup::EyeInHand,
-        sensor_rot_noise_deg: 0.1,
-        sensor_trans_noise_mm: 1.0,
+        noise: handeye::NoiseModel {
+            sensor_rot: 0.1f64.to_radians(),
+            sensor_trans: 1e-3,
+            ..Default::default()
+        },
         seed: 42,
         ..Default::default()
     })

@@ -24,10 +24,12 @@ fn main() {
                 let sim = simulate(&SimulationConfig {
                     stations: n,
                     setup,
-                    sensor_rot_noise_deg: s_rot,
-                    sensor_trans_noise_mm: s_trans,
-                    robot_rot_noise_deg: r_rot,
-                    robot_trans_noise_mm: r_trans,
+                    noise: handeye::NoiseModel {
+                        sensor_rot: f64::to_radians(s_rot),
+                        sensor_trans: s_trans * 1e-3,
+                        robot_rot: f64::to_radians(r_rot),
+                        robot_trans: r_trans * 1e-3,
+                    },
                     seed,
                     ..Default::default()
                 })

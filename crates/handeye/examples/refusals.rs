@@ -101,8 +101,11 @@ fn main() {
         let sim = simulate(&SimulationConfig {
             stations: 8 + (seed as usize % 23),
             setup,
-            sensor_rot_noise_deg: 0.2,
-            sensor_trans_noise_mm: 2.0,
+            noise: handeye::NoiseModel {
+                sensor_rot: 0.2f64.to_radians(),
+                sensor_trans: 2e-3,
+                ..Default::default()
+            },
             seed,
             ..SimulationConfig::default()
         })

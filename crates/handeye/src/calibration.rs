@@ -889,8 +889,11 @@ mod tests {
     fn noisy_run() -> crate::simulate::Simulation {
         simulate(&SimulationConfig {
             stations: 12,
-            sensor_rot_noise_deg: 0.05,
-            sensor_trans_noise_mm: 0.2,
+            noise: NoiseModel {
+                sensor_rot: 0.05f64.to_radians(),
+                sensor_trans: 0.2e-3,
+                ..NoiseModel::default()
+            },
             seed: 11,
             ..Default::default()
         })

@@ -2,14 +2,17 @@
 //! sensor stands relative to the robot base (eye-to-hand), from recorded robot and sensor poses.
 //!
 //! ```
-//! use handeye::{Setup, SimulationConfig, SolveOptions, calibrate, simulate};
+//! use handeye::{NoiseModel, Setup, SimulationConfig, SolveOptions, calibrate, simulate};
 //!
-//! // A camera on the wrist, 20 stations, 0.1° / 1 mm of sensor noise.
+//! // A camera on the wrist, 20 stations, 0.1° / 1 mm of sensor noise (radians and metres).
 //! let run = simulate(&SimulationConfig {
 //!     stations: 20,
 //!     setup: Setup::EyeInHand,
-//!     sensor_rot_noise_deg: 0.1,
-//!     sensor_trans_noise_mm: 1.0,
+//!     noise: NoiseModel {
+//!         sensor_rot: 0.1f64.to_radians(),
+//!         sensor_trans: 0.001,
+//!         ..NoiseModel::default()
+//!     },
 //!     seed: 7,
 //!     ..SimulationConfig::default()
 //! })?;
@@ -89,7 +92,8 @@ pub use one_equation::Solvability;
 pub use refine::{NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, Uncertainty};
 pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
 pub use simulate::{
-    MAX_SIMULATED_STATIONS, OUTLIER_MAX_DEG, OUTLIER_MAX_MM, Simulation, SimulationConfig, SimulationError, simulate,
+    MAX_SIMULATED_STATIONS, OUTLIER_MAX_ROTATION, OUTLIER_MAX_TRANSLATION, Simulation, SimulationConfig,
+    SimulationError, simulate,
 };
 pub use solver::{LinearSystem, MethodNote, SolverError};
 pub use station::{Frame, MAX_TRANSLATION_M, PoseSide, Setup, Station, UnknownSetup};

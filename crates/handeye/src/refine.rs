@@ -77,7 +77,7 @@ pub struct Refinement {
 }
 
 /// Noise levels, σ per axis: radians and metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct NoiseModel {
     /// Sensor rotation σ, radians.
     pub sensor_rot: f64,

@@ -13,6 +13,7 @@
 //! `exp([δ]×) R` with δ ~ N(0, σ_rot²) per component, and `t + ε` with ε ~ N(0, σ_trans²) per
 //! component, applied to the sensor observations and, separately, to the robot poses.
 
+use crate::refine::NoiseModel;
 use crate::rotation::{exp_rotation, rot};
 use crate::station::{Setup, Station};
 use crate::transform::Transform;
@@ -52,35 +53,27 @@ pub struct SimulationConfig {
     pub stations: usize,
     /// The setup.
     pub setup: Setup,
-    /// Sensor rotation noise σ per axis, degrees.
-    pub sensor_rot_noise_deg: f64,
-    /// Sensor translation noise σ per axis, millimetres.
-    pub sensor_trans_noise_mm: f64,
-    /// Robot rotation noise σ per axis, degrees.
-    pub robot_rot_noise_deg: f64,
-    /// Robot translation noise σ per axis, millimetres.
-    pub robot_trans_noise_mm: f64,
+    /// Noise σ per axis, radians and metres: the sensor's on each observation, the robot's on each
+    /// pose.
+    pub noise: NoiseModel,
     /// Seed of the random generator: the same seed gives the same run.
     pub seed: u64,
     /// Fraction of stations whose sensor pose is corrupted (a mis-detected target): rotated by up to
-    /// [`OUTLIER_MAX_DEG`] about a random axis and shifted by up to [`OUTLIER_MAX_MM`].
+    /// [`OUTLIER_MAX_ROTATION`] about a random axis and shifted by up to [`OUTLIER_MAX_TRANSLATION`].
     pub outlier_fraction: f64,
 }
 
-/// Largest rotation of a corrupted sensor pose, degrees (uniform in 0 up to it).
-pub const OUTLIER_MAX_DEG: f64 = 20.0;
-/// Largest shift of a corrupted sensor pose, millimetres (uniform in 0 up to it).
-pub const OUTLIER_MAX_MM: f64 = 50.0;
+/// Largest rotation of a corrupted sensor pose, radians (20°; uniform in 0 up to it).
+pub const OUTLIER_MAX_ROTATION: f64 = 20f64.to_radians();
+/// Largest shift of a corrupted sensor pose, metres (50 mm; uniform in 0 up to it).
+pub const OUTLIER_MAX_TRANSLATION: f64 = 50.0 * 1e-3;
 
 impl Default for SimulationConfig {
     fn default() -> Self {
         Self {
             stations: 20,
             setup: Setup::EyeInHand,
-            sensor_rot_noise_deg: 0.0,
-            sensor_trans_noise_mm: 0.0,
-            robot_rot_noise_deg: 0.0,
-            robot_trans_noise_mm: 0.0,
+            noise: NoiseModel::default(),
             seed: 1,
             outlier_fraction: 0.0,
         }
@@ -144,12 +137,8 @@ fn random_mounting(rng: &mut impl Rng) -> Transform {
 
 /// Simulates a calibration run.
 pub fn simulate(config: &SimulationConfig) -> Result<Simulation, SimulationError> {
-    let noise = [
-        config.sensor_rot_noise_deg,
-        config.sensor_trans_noise_mm,
-        config.robot_rot_noise_deg,
-        config.robot_trans_noise_mm,
-    ];
+    let n = &config.noise;
+    let noise = [n.sensor_rot, n.sensor_trans, n.robot_rot, n.robot_trans];
     if noise.iter().any(|s| !s.is_finite() || *s < 0.0) {
         return Err(SimulationError::Noise);
     }
@@ -216,8 +205,8 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, SimulationError
     let mut stations: Vec<Station> = exact
         .iter()
         .map(|s| Station {
-            base_T_gripper: perturb(&s.base_T_gripper, r_rot.to_radians(), r_trans * 1e-3, &mut rng),
-            sensor_T_target: perturb(&s.sensor_T_target, s_rot.to_radians(), s_trans * 1e-3, &mut rng),
+            base_T_gripper: perturb(&s.base_T_gripper, r_rot, r_trans, &mut rng),
+            sensor_T_target: perturb(&s.sensor_T_target, s_rot, s_trans, &mut rng),
         })
         .collect();
     let count = (config.outlier_fraction * config.stations as f64).round() as usize;
@@ -225,8 +214,8 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, SimulationError
     outliers.sort_unstable();
     for &i in &outliers {
         let axis = direction_near(&mut rng, &Vector3::z(), PI);
-        let angle = uniform(&mut rng, 0.0, OUTLIER_MAX_DEG.to_radians());
-        let shift = direction_near(&mut rng, &Vector3::z(), PI) * uniform(&mut rng, 0.0, OUTLIER_MAX_MM * 1e-3);
+        let angle = uniform(&mut rng, 0.0, OUTLIER_MAX_ROTATION);
+        let shift = direction_near(&mut rng, &Vector3::z(), PI) * uniform(&mut rng, 0.0, OUTLIER_MAX_TRANSLATION);
         let s = &mut stations[i].sensor_T_target;
         *s = Transform::new(rot(&axis, angle) * s.rotation, s.translation + shift);
     }
@@ -289,8 +278,11 @@ mod tests {
         };
         let clean = simulate(&base).unwrap();
         let noisy = simulate(&SimulationConfig {
-            sensor_rot_noise_deg: 0.1,
-            sensor_trans_noise_mm: 1.0,
+            noise: NoiseModel {
+                sensor_rot: 0.1f64.to_radians(),
+                sensor_trans: 1e-3,
+                ..NoiseModel::default()
+            },
             ..base
         })
         .unwrap();
@@ -319,14 +311,20 @@ mod tests {
         );
         assert_eq!(
             refused(SimulationConfig {
-                sensor_rot_noise_deg: -1.0,
+                noise: NoiseModel {
+                    sensor_rot: -1.0,
+                    ..NoiseModel::default()
+                },
                 ..Default::default()
             }),
             SimulationError::Noise
         );
         assert_eq!(
             refused(SimulationConfig {
-                robot_trans_noise_mm: f64::NAN,
+                noise: NoiseModel {
+                    robot_trans: f64::NAN,
+                    ..NoiseModel::default()
+                },
                 ..Default::default()
             }),
             SimulationError::Noise

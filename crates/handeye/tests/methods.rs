@@ -95,10 +95,12 @@ fn noisy_runs_agree_across_methods() {
             stations: 20,
             setup,
             seed: 3,
-            sensor_rot_noise_deg: 0.1,
-            sensor_trans_noise_mm: 1.0,
-            robot_rot_noise_deg: 0.01,
-            robot_trans_noise_mm: 0.1,
+            noise: handeye::NoiseModel {
+                sensor_rot: f64::to_radians(0.1),
+                sensor_trans: 1.0 * 1e-3,
+                robot_rot: f64::to_radians(0.01),
+                robot_trans: 0.1 * 1e-3,
+            },
             ..Default::default()
         })
         .unwrap();
@@ -155,8 +157,11 @@ fn every_row_of_calibrate_all_is_the_method_alone() {
         stations: 100,
         setup: Setup::EyeToHand,
         seed: 2,
-        sensor_rot_noise_deg: 0.1,
-        sensor_trans_noise_mm: 1.0,
+        noise: handeye::NoiseModel {
+            sensor_rot: f64::to_radians(0.1),
+            sensor_trans: 1.0 * 1e-3,
+            ..Default::default()
+        },
         ..Default::default()
     })
     .unwrap();

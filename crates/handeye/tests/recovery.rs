@@ -43,7 +43,7 @@ proptest! {
     #[test]
     fn row_order_does_not_matter(seed in any::<u64>(), n in 4usize..30) {
         let sim = simulate(&SimulationConfig {
-            stations: n, seed, sensor_rot_noise_deg: 0.2, sensor_trans_noise_mm: 2.0, ..Default::default()
+            stations: n, seed, noise: handeye::NoiseModel { sensor_rot: 0.2f64.to_radians(), sensor_trans: 2e-3, ..Default::default() }, ..Default::default()
         }).unwrap();
         let a = calibrate(&sim.stations, Setup::EyeInHand, &SolveOptions::default()).unwrap();
         let mut shuffled = sim.stations.clone();
@@ -217,8 +217,11 @@ fn noisy_runs_are_close() {
                 stations: 20,
                 setup,
                 seed,
-                sensor_rot_noise_deg: 0.1,
-                sensor_trans_noise_mm: 1.0,
+                noise: handeye::NoiseModel {
+                    sensor_rot: f64::to_radians(0.1),
+                    sensor_trans: 1.0 * 1e-3,
+                    ..Default::default()
+                },
                 ..Default::default()
             })
             .unwrap();
@@ -266,8 +269,11 @@ fn the_wrong_setup_is_named() {
             stations: 15,
             setup: truth,
             seed: 11,
-            sensor_rot_noise_deg: 0.1,
-            sensor_trans_noise_mm: 1.0,
+            noise: handeye::NoiseModel {
+                sensor_rot: f64::to_radians(0.1),
+                sensor_trans: 1.0 * 1e-3,
+                ..Default::default()
+            },
             ..Default::default()
         })
         .unwrap();

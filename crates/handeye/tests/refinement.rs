@@ -11,8 +11,11 @@ fn config(setup: Setup, seed: u64, stations: usize) -> SimulationConfig {
         stations,
         setup,
         seed,
-        sensor_rot_noise_deg: 0.1,
-        sensor_trans_noise_mm: 1.0,
+        noise: handeye::NoiseModel {
+            sensor_rot: f64::to_radians(0.1),
+            sensor_trans: 1.0 * 1e-3,
+            ..Default::default()
+        },
         ..Default::default()
     }
 }
@@ -168,8 +171,11 @@ fn clean_runs_have_no_outliers() {
 #[test]
 fn robot_noise_enters_the_weights() {
     let sim = simulate(&SimulationConfig {
-        robot_rot_noise_deg: 0.05,
-        robot_trans_noise_mm: 0.5,
+        noise: handeye::NoiseModel {
+            robot_rot: f64::to_radians(0.05),
+            robot_trans: 0.5 * 1e-3,
+            ..Default::default()
+        },
         ..config(Setup::EyeToHand, 4, 25)
     })
     .unwrap();
@@ -297,8 +303,11 @@ fn one_gross_station_leaves_the_noise_estimate_alone() {
 fn noise_given_too_low_leaves_no_good_station_out_and_is_warned_of() {
     for seed in 0..10 {
         let sim = simulate(&SimulationConfig {
-            sensor_rot_noise_deg: 0.5,
-            sensor_trans_noise_mm: 3.0,
+            noise: handeye::NoiseModel {
+                sensor_rot: f64::to_radians(0.5),
+                sensor_trans: 3.0 * 1e-3,
+                ..Default::default()
+            },
             ..config(Setup::EyeToHand, seed, 8)
         })
         .unwrap();

@@ -2,7 +2,7 @@
 //! says, in display units, with every warning and finding phrased.
 
 use super::phrases;
-use super::units::{Numbering, by_row, deg, mm};
+use super::units::{Numbering, as_given, by_row, deg, mm};
 use handeye::{
     Calibration, Diagnosis, FitStatus, Frame, Method, MethodResult, MotionCheck, Setup, Simulation, SimulationConfig,
     StationResidual, Transform, Verdict, WarningKind,
@@ -775,10 +775,10 @@ impl TruthReport {
             setup: config.setup,
             stations: config.stations,
             seed: config.seed,
-            sensor_rot_noise_deg: config.sensor_rot_noise_deg,
-            sensor_trans_noise_mm: config.sensor_trans_noise_mm,
-            robot_rot_noise_deg: config.robot_rot_noise_deg,
-            robot_trans_noise_mm: config.robot_trans_noise_mm,
+            sensor_rot_noise_deg: as_given(deg(config.noise.sensor_rot)),
+            sensor_trans_noise_mm: as_given(mm(config.noise.sensor_trans)),
+            robot_rot_noise_deg: as_given(deg(config.noise.robot_rot)),
+            robot_trans_noise_mm: as_given(mm(config.noise.robot_trans)),
             outliers: sim.outliers.iter().map(|&i| by_row(i)).collect(),
             transform: TransformReport::new(config.setup.transform_name(), &sim.transform),
             target: TransformReport::new(config.setup.target_name(), &sim.target),
