@@ -303,13 +303,13 @@ impl Calibration {
         let (trans_axis, trans_sigma): ([f64; 3], f64) = worst(3)?;
         let rotation = (rot_sigma > limits.rotation).then_some(Weakest {
             axis: rot_axis,
-            sigma: rot_sigma.to_degrees(),
-            limit: limits.rotation.to_degrees(),
+            sigma: rot_sigma,
+            limit: limits.rotation,
         });
         let translation = (trans_sigma > limits.translation).then_some(Weakest {
             axis: trans_axis,
-            sigma: trans_sigma * 1e3,
-            limit: limits.translation * 1e3,
+            sigma: trans_sigma,
+            limit: limits.translation,
         });
         if rotation.is_none() && translation.is_none() {
             return None;
@@ -325,10 +325,10 @@ impl Calibration {
         Some(Undetermined::LargeUncertainty(Box::new(LargeUncertainty {
             rotation,
             translation,
-            near_parallel_deg: self
+            near_parallel: self
                 .uniqueness
                 .is_near_parallel()
-                .then(|| self.uniqueness.largest_axis_angle.to_degrees()),
+                .then_some(self.uniqueness.largest_axis_angle),
             fits_other_setup: self.warnings.iter().find_map(|w| match w {
                 Warning::SetupMismatch { fits, .. } => Some(*fits),
                 _ => None,
@@ -636,7 +636,7 @@ fn prepare<'a>(
     if families.is_empty() {
         return Err(Undetermined::NoRotation {
             excluded: left_out,
-            min_angle_deg: options.min_motion_angle.to_degrees(),
+            min_angle: options.min_motion_angle,
         }
         .into());
     }
@@ -820,8 +820,8 @@ fn refinement_warnings(r: Option<&Refinement>, stations: usize, given: &NoiseSpe
 fn parallel_error(u: &Uniqueness, setup: Setup) -> HandEyeError {
     let a = u.principal_axis;
     Undetermined::ParallelAxes {
-        largest_angle_deg: u.largest_axis_angle.to_degrees(),
-        threshold_deg: PARALLEL_AXES_DEG,
+        largest_angle: u.largest_axis_angle,
+        threshold: PARALLEL_AXES_DEG.to_radians(),
         axis: [a.x, a.y, a.z],
         frame: setup.motion_frame(),
     }

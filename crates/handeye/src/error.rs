@@ -74,30 +74,31 @@ pub enum HandEyeError {
 pub enum Undetermined {
     /// No motion rotates enough to carry a rotation axis (Theorem 1 needs R_A ≠ I).
     #[error(
-        "no motion rotates the robot by more than {min_angle_deg}° ({excluded} motions left out): \
+        "no motion rotates the robot by more than {}° ({excluded} motions left out): \
          the rotation axes are undefined, so the mounting cannot be found; record stations that \
-         differ by rotations of 20° or more"
+         differ by rotations of 20° or more",
+        as_typed_degrees(*min_angle)
     )]
     NoRotation {
         /// Motions left out for rotating too little.
         excluded: usize,
-        /// The threshold, degrees.
-        min_angle_deg: f64,
+        /// The threshold, radians.
+        min_angle: f64,
     },
     /// All motion axes are parallel or antiparallel: Theorem 4's condition fails.
     #[error(
         "the rotation axes of all motions are parallel (the largest angle between two of them is \
-         {largest_angle_deg:.3}°, below {threshold_deg}°; common axis [{:.4}, {:.4}, {:.4}] in the {frame} frame): \
+         {:.3}°, below {}°; common axis [{:.4}, {:.4}, {:.4}] in the {frame} frame): \
          the rotation of X about that axis and its translation along it are undetermined. Add stations \
          where the robot also rotates about an axis perpendicular to it (tilt the wrist by 20° or more \
          about another axis)",
-        axis[0], axis[1], axis[2]
+        largest_angle.to_degrees(), as_typed_degrees(*threshold), axis[0], axis[1], axis[2]
     )]
     ParallelAxes {
-        /// The largest angle between two motion axes, degrees.
-        largest_angle_deg: f64,
-        /// The threshold below which axes count as parallel, degrees.
-        threshold_deg: f64,
+        /// The largest angle between two motion axes, radians.
+        largest_angle: f64,
+        /// The threshold below which axes count as parallel, radians.
+        threshold: f64,
         /// The common axis.
         axis: [f64; 3],
         /// The frame the axis is expressed in.
@@ -115,19 +116,19 @@ pub enum Undetermined {
     "X is not determined well enough to use: {}. {}. The next station worth recording rotates the wrist \
      by 30° or more about [{:.2}, {:.2}, {:.2}] in the {frame} frame",
     large_parts(rotation, translation),
-    large_reason(*near_parallel_deg, *fits_other_setup),
+    large_reason(*near_parallel, *fits_other_setup),
     next_axis[0], next_axis[1], next_axis[2]
 )]
 pub struct LargeUncertainty {
-    /// The least-determined rotation: axis (X's parent frame), 1σ and the limit, degrees; `None`
+    /// The least-determined rotation: axis (X's parent frame), 1σ and the limit, radians; `None`
     /// when within the limit.
     pub rotation: Option<Weakest>,
-    /// The least-determined translation: direction, 1σ and the limit, millimetres; `None` when
-    /// within the limit.
+    /// The least-determined translation: direction, 1σ and the limit, metres; `None` when within
+    /// the limit.
     pub translation: Option<Weakest>,
-    /// The largest angle between motion axes, degrees, when they are nearly parallel (the usual
+    /// The largest angle between motion axes, radians, when they are nearly parallel (the usual
     /// cause).
-    pub near_parallel_deg: Option<f64>,
+    pub near_parallel: Option<f64>,
     /// The other setup, when the stations fit it far better (then the likely cause).
     pub fits_other_setup: Option<crate::Setup>,
     /// The rotation axis the motions cover least.
@@ -141,7 +142,7 @@ pub struct LargeUncertainty {
 pub struct Weakest {
     /// The unit direction, in X's parent frame.
     pub axis: [f64; 3],
-    /// Its 1σ (degrees for rotation, millimetres for translation).
+    /// Its 1σ (radians for rotation, metres for translation).
     pub sigma: f64,
     /// The limit it exceeds, same unit.
     pub limit: f64,
@@ -152,23 +153,42 @@ fn large_parts(rotation: &Option<Weakest>, translation: &Option<Weakest>) -> Str
     if let Some(r) = rotation {
         parts.push(format!(
             "its rotation about [{:.2}, {:.2}, {:.2}] has 1σ {:.2}° (the limit is {}°)",
-            r.axis[0], r.axis[1], r.axis[2], r.sigma, r.limit
+            r.axis[0],
+            r.axis[1],
+            r.axis[2],
+            r.sigma.to_degrees(),
+            as_typed_degrees(r.limit)
         ));
     }
     if let Some(t) = translation {
         parts.push(format!(
             "its translation along [{:.2}, {:.2}, {:.2}] has 1σ {:.1} mm (the limit is {} mm)",
-            t.axis[0], t.axis[1], t.axis[2], t.sigma, t.limit
+            t.axis[0],
+            t.axis[1],
+            t.axis[2],
+            t.sigma * 1e3,
+            as_typed_millimetres(t.limit)
         ));
     }
     parts.join(", and ")
 }
 
-fn large_reason(near_parallel_deg: Option<f64>, fits_other_setup: Option<crate::Setup>) -> String {
+/// A limit or threshold set in degrees, printed as it was set (the round trip through radians
+/// leaves the last bit: 2° would print as 2.0000000000000004).
+fn as_typed_degrees(rad: f64) -> f64 {
+    format!("{:.11e}", rad.to_degrees()).parse().unwrap_or(rad.to_degrees())
+}
+
+/// [`as_typed_degrees`] for millimetres.
+fn as_typed_millimetres(m: f64) -> f64 {
+    format!("{:.11e}", m * 1e3).parse().unwrap_or(m * 1e3)
+}
+
+fn large_reason(near_parallel: Option<f64>, fits_other_setup: Option<crate::Setup>) -> String {
     if let Some(setup) = fits_other_setup {
         return format!("The stations fit the {setup} setup far better: they were likely solved with the wrong one");
     }
-    match near_parallel_deg {
+    match near_parallel.map(f64::to_degrees) {
         Some(a) => format!(
             "The rotation axes of all motions are nearly parallel (at most {a:.2}° apart): the rotation about \
              that axis and the translation along it are poorly determined"

@@ -234,7 +234,7 @@ impl Finding {
                 FindingKind::ParallelAxes
             }
             Finding::Undetermined(Undetermined::LargeUncertainty(u)) => {
-                if u.near_parallel_deg.is_some() {
+                if u.near_parallel.is_some() {
                     FindingKind::ParallelAxes
                 } else {
                     FindingKind::SmallRotations
