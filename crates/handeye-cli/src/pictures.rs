@@ -163,7 +163,7 @@ pub fn detect(
     let mut listed = vec![];
     for &(i, detection, _) in &detected {
         listed.push(CornersReport {
-            station: i + 1,
+            station: handeye_io::by_row(i),
             image: stations[i].name.clone(),
             ids: detection.ids.clone(),
             pixels: detection.pixels.iter().map(|p| [p.x, p.y]).collect(),

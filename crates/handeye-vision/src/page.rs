@@ -11,7 +11,7 @@ use crate::pipeline::{
 };
 use crate::target::Target;
 use handeye::{Method, Setup, SolveOptions, Station, diagnose};
-use handeye_io::{CheckReport, Comparison, Figure, Report};
+use handeye_io::{CheckReport, Comparison, Figure, Report, by_row};
 
 /// How many of the worst pictures the page draws.
 pub const WORST_SHOWN: usize = 3;
@@ -68,7 +68,7 @@ pub fn picture_page(
             sensor_T_target: pose,
         })
         .collect();
-    let check = CheckReport::numbered(&diagnose(&posed, setup), setup, &|i| used[i] + 1);
+    let check = CheckReport::numbered(&diagnose(&posed, setup), setup, &|i| by_row(used[i]));
     let mut worst: Vec<(usize, f64)> = report
         .images
         .iter()
@@ -86,7 +86,7 @@ pub fn picture_page(
             Some(Figure {
                 caption: format!(
                     "station {}, {}: {rms:.3} px RMS (green: detected corners, red: where the answer puts them)",
-                    i + 1,
+                    by_row(i),
                     stations[i].name
                 ),
                 data_uri: overlay_data_uri(&picture, &detection.pixels, &reprojected)?,

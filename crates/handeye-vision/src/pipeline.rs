@@ -17,7 +17,7 @@ use handeye::{
 };
 use handeye_io::{
     CameraModel, CameraReport, CameraSigmaReport, CameraSource, CornerRefinerReport, ImageReport, ImageStationFile,
-    InputError, PixelNoiseReport, Report, TransformReport,
+    InputError, PixelNoiseReport, Report, TransformReport, by_row,
 };
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -428,7 +428,7 @@ pub fn camera_report(camera: &Camera, sigma: Option<&[f64; 9]>) -> CameraReport 
 /// the file's rows, and the camera, the pictures, the reprojection error and the pixel noise.
 pub fn picture_report(pc: &PictureCalibration, stations: &[PictureStation]) -> Report {
     let used = pc.run.used();
-    let mut report = Report::numbered(&pc.calibration, &|i| used[i] + 1);
+    let mut report = Report::numbered(&pc.calibration, &|i| by_row(used[i]));
     let pixel = pc.pixel.as_ref();
     let rms_of = |i: usize| {
         let k = used.iter().position(|&u| u == i)?;
@@ -452,7 +452,7 @@ pub fn picture_report(pc: &PictureCalibration, stations: &[PictureStation]) -> R
             .enumerate()
             .map(|(i, (o, s))| match o {
                 PictureOutcome::Detected { detection, pose } => ImageReport {
-                    station: i + 1,
+                    station: by_row(i),
                     file: s.name.clone(),
                     detected: true,
                     corners: detection.ids.len(),
@@ -462,7 +462,7 @@ pub fn picture_report(pc: &PictureCalibration, stations: &[PictureStation]) -> R
                     outlier: outlier(i),
                 },
                 PictureOutcome::Skipped(e) => ImageReport {
-                    station: i + 1,
+                    station: by_row(i),
                     file: s.name.clone(),
                     detected: false,
                     corners: 0,
@@ -480,12 +480,12 @@ pub fn picture_report(pc: &PictureCalibration, stations: &[PictureStation]) -> R
     });
     if let Some(f) = pixel {
         report.reprojection_rms_px = Some(f.rms);
-        report.pixel_noise = Some(PixelNoiseReport {
-            px: f.pixel_noise,
-            estimated: f.noise_estimated,
-            picture_rot_deg: f.picture_noise.rotation().to_degrees(),
-            picture_trans_mm: f.picture_noise.translation() * 1e3,
-        });
+        report.pixel_noise = Some(PixelNoiseReport::new(
+            f.pixel_noise,
+            f.noise_estimated,
+            f.picture_noise.rotation(),
+            f.picture_noise.translation(),
+        ));
     }
     report
 }

@@ -431,6 +431,19 @@ pub struct PixelNoiseReport {
     pub picture_trans_mm: f64,
 }
 
+impl PixelNoiseReport {
+    /// The pixel noise `px`, and how whole pictures move: `picture_rotation` radians and
+    /// `picture_translation` metres, σ per axis.
+    pub fn new(px: f64, estimated: bool, picture_rotation: f64, picture_translation: f64) -> Self {
+        Self {
+            px,
+            estimated,
+            picture_rot_deg: deg(picture_rotation),
+            picture_trans_mm: mm(picture_translation),
+        }
+    }
+}
+
 fn severity(c: &MotionCheck) -> f64 {
     // A degree of angle mismatch weighs like 10 mm along the axis: both are gross on real data.
     c.solvability.angle_mismatch.abs().to_degrees() + c.solvability.axial_mismatch.abs() * 100.0
