@@ -65,6 +65,16 @@ const CHI2_6_AT_QUARTER: f64 = 3.455;
 /// A single station this many times beyond the outlier threshold is gross enough to search for a
 /// consensus (chance alone puts one in a thousand just past it, never this far).
 const GROSS_FACTOR: f64 = 100.0;
+/// The share of good stations beyond [`OUTLIER_CHI2`] (χ²₆ at 0.999).
+const CHANCE_BEYOND_THRESHOLD: f64 = 1e-3;
+/// How far (standard deviations of the binomial count) the stations beyond the threshold must
+/// exceed chance, and how many there must be at least, to search for a consensus.
+const BINOMIAL_SIGMAS: f64 = 3.0;
+const MIN_SUSPECT_STATIONS: f64 = 2.0;
+/// The median's inliers may exceed the MSAC scale's by one station in this many (at least one).
+const MEDIAN_SLACK_PER: usize = 20;
+/// Noise scales never go below this: a perfect fit divides by it, never by zero.
+const SCALE_FLOOR: f64 = 1e-300;
 
 fn observations(problem: &Problem) -> Vec<Observation> {
     problem
@@ -197,7 +207,7 @@ fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<
         .map(|h| quantile(h.2.clone(), SCALE_QUANTILE))
         .enumerate()
         .min_by(|a, b| a.1.total_cmp(&b.1))?;
-    let mut scale = (lqs.1 / CHI2_6_AT_QUARTER).max(1e-300);
+    let mut scale = (lqs.1 / CHI2_6_AT_QUARTER).max(SCALE_FLOOR);
     let inlier_costs: Vec<f64> = hypotheses[lqs.0]
         .2
         .iter()
@@ -205,7 +215,7 @@ fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<
         .copied()
         .collect();
     if !inlier_costs.is_empty() {
-        scale = (inlier_costs.iter().sum::<f64>() / (6.0 * inlier_costs.len() as f64)).max(1e-300);
+        scale = (inlier_costs.iter().sum::<f64>() / (6.0 * inlier_costs.len() as f64)).max(SCALE_FLOOR);
     }
     let msac = |costs: &[f64]| costs.iter().map(|&c| (c / scale).min(OUTLIER_CHI2)).sum::<f64>();
     let (best_score, best) = hypotheses
@@ -302,156 +312,41 @@ impl MaximumLikelihood {
         Ok(estimated)
     }
 
+    /// The refinement of the module notes, step by step: the better closed form, a first fit of
+    /// every station, a consensus search when some look bad, then fits of the inliers.
     fn solve_in_order(&self, problem: &Problem) -> Result<Solution, SolverError> {
         let obs = observations(problem);
         let spec = problem.noise;
-        let n = obs.len();
-        let all = vec![true; n];
-        let unknown_sensor = NoiseSpec {
-            sensor_rot: None,
-            sensor_trans: None,
-            ..spec
-        };
-        // 1. The better of two closed forms.
-        let starts: Vec<(Transform, Transform)> = self
-            .starts
-            .iter()
-            .flat_map(|start| start.solve(problem))
-            .map(|s| {
-                let z = s.target.or_else(|| {
-                    Transform::mean(
-                        &problem
-                            .robot_poses
-                            .iter()
-                            .zip(problem.stations)
-                            .map(|(t6, st)| *t6 * s.transform * st.sensor_T_target)
-                            .collect::<Vec<_>>(),
-                    )
-                });
-                (s.transform.inverse(), z.unwrap_or_else(Transform::identity))
-            })
-            .collect();
-        let score = |w: &Transform, z: &Transform| {
-            let res = refine::residuals(&obs, w, z);
-            let noise = estimate(&res, &all, true, &spec);
-            let info = refine::information(&obs, w, z, &noise);
-            median(info.mahalanobis(&res))
-        };
-        let (w0, z0) = starts
-            .into_iter()
-            .map(|(w, z)| (score(&w, &z), w, z))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, w, z)| (w, z))
-            .ok_or(SolverError::NoStart)?;
-        // 2. A first fit of all stations under a robust noise estimate.
+        let all = vec![true; obs.len()];
+        let (w0, z0) = self.best_start(problem, &obs)?;
+        // A first fit of all stations under a robust noise estimate.
         let noise0 = estimate(&refine::residuals(&obs, &w0, &z0), &all, true, &spec);
         let info0 = refine::information(&obs, &w0, &z0, &noise0);
-        let ones = vec![1.0; n];
-        let first = refine::fit(&obs, &info0, &ones, w0, z0, &problem.lm);
-        // 3. Does any station look bad?
+        let first = refine::fit(&obs, &info0, &vec![1.0; obs.len()], w0, z0, &problem.lm);
         let res1 = refine::residuals(&obs, &first.w, &first.z);
         let robust = estimate(&res1, &all, true, &spec);
-        let info_r = refine::information(&obs, &first.w, &first.z, &robust);
-        // Good data exceed the threshold by chance in one station of a thousand; only more than
-        // chance allows (three standard deviations of the binomial count, and at least two) is
-        // suspicious enough to search for a consensus.
-        let costs1 = info_r.mahalanobis(&res1);
-        let exceeding = costs1.iter().filter(|&&s| s > OUTLIER_CHI2).count() as f64;
-        let chance = 1e-3 * n as f64;
-        let gross = costs1.iter().any(|&s| s > GROSS_FACTOR * OUTLIER_CHI2);
-        let suspect = gross || (exceeding >= 2.0 && exceeding > chance + 3.0 * chance.sqrt());
-        let (mut w, mut z, mut inliers) = (first.w, first.z, all.clone());
-        let mut used_ransac = false;
-        if suspect
-            && n > 3
-            && let Some(found) = ransac(problem, &obs, &robust)
-        {
-            used_ransac = true;
-            let given = spec.sensor_rot.is_some() && spec.sensor_trans.is_some();
-            // The least-median hypothesis, its inliers judged at the median's scale, while MSAC
-            // scores it as well as its own best (with a majority of good stations it is the better
-            // start: its scale sees them all); otherwise the median has broken down, and the MSAC
-            // hypothesis is taken at its own scale.
-            let (wh, zh) = found.median;
-            let res = refine::residuals(&obs, &wh, &zh);
-            let s_noise = estimate(&res, &all, true, &spec);
-            let costs = refine::information(&obs, &wh, &zh, &s_noise).mahalanobis(&res);
-            let scale = if given {
-                1.0
-            } else {
-                (median(costs.clone()) / MEDIAN_CHI2_6).max(1e-300)
-            };
-            let by_median: Vec<bool> = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
-            // Bad stations inflate the median's scale: it must keep no more stations than the MSAC
-            // scale keeps of the same hypothesis (but one in twenty).
-            let msac_scale = if given { found.msac.2.max(1.0) } else { found.msac.2 };
-            let by_msac = refine::information(&obs, &wh, &zh, &robust)
-                .mahalanobis(&res)
-                .iter()
-                .filter(|&&s| s / msac_scale <= OUTLIER_CHI2)
-                .count();
-            let kept = by_median.iter().filter(|&&i| i).count();
-            if found.median_holds && kept <= by_msac + (n / 20).max(1) {
-                inliers = by_median;
-                (w, z) = (wh, zh);
-            } else {
-                let (wh, zh, scale) = found.msac;
-                let res = refine::residuals(&obs, &wh, &zh);
-                let costs = refine::information(&obs, &wh, &zh, &robust).mahalanobis(&res);
-                // Noise given is never judged tighter than given; looser when the data show more.
-                let scale = if given { scale.max(1.0) } else { scale };
-                inliers = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
-                (w, z) = (wh, zh);
-            }
-        }
-        // 4. Fit the inliers with the noise they show; the stations within the threshold at that
-        // optimum are the inliers of one more round, if they differ.
-        let fit_inliers = |inliers: &[bool], w: Transform, z: Transform| {
-            if inliers.iter().filter(|&&i| i).count() < 3 {
-                return Err(SolverError::NoConsensus);
-            }
-            let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
-            let noise = estimate(&refine::residuals(&obs, &w, &z), inliers, false, &spec);
-            let f = refine::fit(
-                &obs,
-                &refine::information(&obs, &w, &z, &noise),
-                &weights,
-                w,
-                z,
-                &problem.lm,
-            );
-            let res = refine::residuals(&obs, &f.w, &f.z);
-            let noise = estimate(&res, inliers, false, &spec);
-            let shown = estimate(&res, inliers, false, &unknown_sensor);
-            let judged = NoiseModel {
-                sensor_rot: noise.sensor_rot.max(shown.sensor_rot),
-                sensor_trans: noise.sensor_trans.max(shown.sensor_trans),
-                ..noise
-            };
-            let next: Vec<bool> = refine::information(&obs, &f.w, &f.z, &judged)
-                .mahalanobis(&res)
-                .iter()
-                .map(|&v| v <= OUTLIER_CHI2)
-                .collect();
-            // The covariance is taken with the noise given, or else the noise the inliers show at
-            // the optimum.
-            let info = refine::information(&obs, &f.w, &f.z, &noise);
-            let normal = refine::normal_matrix(&obs, &info, &weights, &f.w, &f.z);
-            Ok((refine::Fit { normal, ..f }, (noise, shown), next))
+        let costs1 = refine::information(&obs, &first.w, &first.z, &robust).mahalanobis(&res1);
+        let consensus = if looks_bad(&costs1) && obs.len() > 3 {
+            ransac(problem, &obs, &robust).map(|found| consensus_inliers(&obs, &found, &robust, &spec))
+        } else {
+            None
         };
-        // The stations within the threshold at that optimum are the inliers of one more round, if
-        // they differ (more rounds peel good stations off one by one, each tightening the noise).
-        let (mut f, (mut noise, mut shown), next) = fit_inliers(&inliers, w, z)?;
+        let used_ransac = consensus.is_some();
+        let (w, z, mut inliers) = consensus.unwrap_or((first.w, first.z, all));
+        // The stations within the threshold at the inliers' optimum are the inliers of one more
+        // round, if they differ (more rounds peel good stations off one by one, each tightening
+        // the noise).
+        let fit = |inliers: &[bool], w, z| fit_inliers(problem, &obs, inliers, w, z);
+        let (mut f, (mut noise, mut shown), next) = fit(&inliers, w, z)?;
         if next != inliers && next.iter().filter(|&&i| i).count() >= 3 {
             inliers = next;
-            (f, (noise, shown), _) = fit_inliers(&inliers, f.w, f.z)?;
+            (f, (noise, shown), _) = fit(&inliers, f.w, f.z)?;
         }
-
         // From a consensus start the weights were set by the noise at a three-station hypothesis,
         // whose rotation-to-translation balance can be far off; one more fit with the noise of the
         // optimum makes the answer the likelihood's, not the start's.
         if used_ransac {
-            (f, (noise, shown), _) = fit_inliers(&inliers, f.w, f.z)?;
+            (f, (noise, shown), _) = fit(&inliers, f.w, f.z)?;
         }
         let refinement = Refinement {
             noise,
@@ -475,4 +370,138 @@ impl MaximumLikelihood {
             refinement: Some(refinement),
         })
     }
+
+    /// The closed form whose answer the robust noise estimate scores best (the median of the
+    /// stations' Mahalanobis costs), as (W, Z) = (X⁻¹, the second constant).
+    fn best_start(&self, problem: &Problem, obs: &[Observation]) -> Result<(Transform, Transform), SolverError> {
+        let all = vec![true; obs.len()];
+        let score = |w: &Transform, z: &Transform| {
+            let res = refine::residuals(obs, w, z);
+            let noise = estimate(&res, &all, true, &problem.noise);
+            let info = refine::information(obs, w, z, &noise);
+            median(info.mahalanobis(&res))
+        };
+        self.starts
+            .iter()
+            .flat_map(|start| start.solve(problem))
+            .map(|s| {
+                let z = s.target.or_else(|| {
+                    Transform::mean(
+                        &problem
+                            .robot_poses
+                            .iter()
+                            .zip(problem.stations)
+                            .map(|(t6, st)| *t6 * s.transform * st.sensor_T_target)
+                            .collect::<Vec<_>>(),
+                    )
+                });
+                (s.transform.inverse(), z.unwrap_or_else(Transform::identity))
+            })
+            .map(|(w, z)| (score(&w, &z), w, z))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, w, z)| (w, z))
+            .ok_or(SolverError::NoStart)
+    }
+}
+
+/// Whether the first fit's costs show bad stations: one gross one, or more beyond the threshold
+/// than chance allows. Good data exceed it by chance in one station of a thousand; only more than
+/// that (three standard deviations of the binomial count, and at least two) is suspicious enough
+/// to search for a consensus.
+fn looks_bad(costs: &[f64]) -> bool {
+    let exceeding = costs.iter().filter(|&&s| s > OUTLIER_CHI2).count() as f64;
+    let chance = CHANCE_BEYOND_THRESHOLD * costs.len() as f64;
+    let gross = costs.iter().any(|&s| s > GROSS_FACTOR * OUTLIER_CHI2);
+    gross || (exceeding >= MIN_SUSPECT_STATIONS && exceeding > chance + BINOMIAL_SIGMAS * chance.sqrt())
+}
+
+/// The start and inliers a consensus gives. The least-median hypothesis, its inliers judged at
+/// the median's scale, while MSAC scores it as well as its own best (with a majority of good
+/// stations it is the better start: its scale sees them all); otherwise the median has broken down,
+/// and the MSAC hypothesis is taken at its own scale.
+fn consensus_inliers(
+    obs: &[Observation],
+    found: &Consensus,
+    robust: &NoiseModel,
+    spec: &NoiseSpec,
+) -> (Transform, Transform, Vec<bool>) {
+    let n = obs.len();
+    let all = vec![true; n];
+    let given = spec.sensor_rot.is_some() && spec.sensor_trans.is_some();
+    let (wh, zh) = found.median;
+    let res = refine::residuals(obs, &wh, &zh);
+    let s_noise = estimate(&res, &all, true, spec);
+    let costs = refine::information(obs, &wh, &zh, &s_noise).mahalanobis(&res);
+    let scale = if given {
+        1.0
+    } else {
+        (median(costs.clone()) / MEDIAN_CHI2_6).max(SCALE_FLOOR)
+    };
+    let by_median: Vec<bool> = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
+    // Bad stations inflate the median's scale: it must keep no more stations than the MSAC scale
+    // keeps of the same hypothesis (but one in twenty).
+    let msac_scale = if given { found.msac.2.max(1.0) } else { found.msac.2 };
+    let by_msac = refine::information(obs, &wh, &zh, robust)
+        .mahalanobis(&res)
+        .iter()
+        .filter(|&&s| s / msac_scale <= OUTLIER_CHI2)
+        .count();
+    let kept = by_median.iter().filter(|&&i| i).count();
+    if found.median_holds && kept <= by_msac + (n / MEDIAN_SLACK_PER).max(1) {
+        return (wh, zh, by_median);
+    }
+    let (wh, zh, scale) = found.msac;
+    let res = refine::residuals(obs, &wh, &zh);
+    let costs = refine::information(obs, &wh, &zh, robust).mahalanobis(&res);
+    // Noise given is never judged tighter than given; looser when the data show more.
+    let scale = if given { scale.max(1.0) } else { scale };
+    (wh, zh, costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect())
+}
+
+/// A fit of the inliers with the noise they show, and the stations within the threshold at its
+/// optimum. The covariance is taken with the noise given, or else the noise the inliers show at the
+/// optimum; the noise returned is (used, shown).
+#[allow(clippy::type_complexity)]
+fn fit_inliers(
+    problem: &Problem,
+    obs: &[Observation],
+    inliers: &[bool],
+    w: Transform,
+    z: Transform,
+) -> Result<(refine::Fit, (NoiseModel, NoiseModel), Vec<bool>), SolverError> {
+    let spec = problem.noise;
+    let unknown_sensor = NoiseSpec {
+        sensor_rot: None,
+        sensor_trans: None,
+        ..spec
+    };
+    if inliers.iter().filter(|&&i| i).count() < 3 {
+        return Err(SolverError::NoConsensus);
+    }
+    let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
+    let noise = estimate(&refine::residuals(obs, &w, &z), inliers, false, &spec);
+    let f = refine::fit(
+        obs,
+        &refine::information(obs, &w, &z, &noise),
+        &weights,
+        w,
+        z,
+        &problem.lm,
+    );
+    let res = refine::residuals(obs, &f.w, &f.z);
+    let noise = estimate(&res, inliers, false, &spec);
+    let shown = estimate(&res, inliers, false, &unknown_sensor);
+    let judged = NoiseModel {
+        sensor_rot: noise.sensor_rot.max(shown.sensor_rot),
+        sensor_trans: noise.sensor_trans.max(shown.sensor_trans),
+        ..noise
+    };
+    let next: Vec<bool> = refine::information(obs, &f.w, &f.z, &judged)
+        .mahalanobis(&res)
+        .iter()
+        .map(|&v| v <= OUTLIER_CHI2)
+        .collect();
+    let info = refine::information(obs, &f.w, &f.z, &noise);
+    let normal = refine::normal_matrix(obs, &info, &weights, &f.w, &f.z);
+    Ok((refine::Fit { normal, ..f }, (noise, shown), next))
 }
