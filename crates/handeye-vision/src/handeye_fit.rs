@@ -483,110 +483,32 @@ pub fn fit_pixels(
             flags: options.flags,
             robot: None,
         };
-        // A first least-squares pass gives the noise scale the Huber bound is measured in.
-        let first = minimize(&problem, state, Loss::Squared)?;
-        let first_end = first.end.as_ref()?;
-        let corners = first_end.extra.len() / 2;
-        let params = 12 + problem.intrinsic_columns().len();
-        let dof = (2 * corners).saturating_sub(params).max(1) as f64;
-        let sigma0 = options.pixel_noise.unwrap_or((first_end.cost / dof).sqrt().max(1e-6));
-        let mut fit = minimize(&problem, first.state, Loss::Huber(HUBER_SIGMAS * sigma0))?;
-        // Robot noise the user gave weighs the stations: the maximum-likelihood fit under it, as the
-        // pose-level `ml` does. Otherwise the robot poses are taken as exact, and what moves whole
-        // pictures is estimated afterwards, only to widen the covariance (a sandwich). Weighing by
-        // such an estimate instead moved the stereo rig's X five times further from
-        // stereoCalibrate's: an isotropic estimate says how much a picture moves, not in which
-        // directions.
-        let (sigma, picture_noise) =
-            noise_components(&problem, &fit.state, HUBER_SIGMAS * sigma0, options.pixel_noise)?;
-        let given = options.robot_noise;
-        let weighed = HandEyeProblem {
-            robot: given.filter(|r| !r.is_zero()).map(|r| (r, sigma)),
-            ..problem
-        };
-        let (information, picture_noise) = match given {
-            Some(r) => {
-                if !r.is_zero() {
-                    fit = minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma))?;
-                }
-                (None, PictureNoise::default())
-            }
-            None => {
-                let middle = sandwich_middle(&weighed, &fit.state, HUBER_SIGMAS * sigma0, sigma, &picture_noise)?;
-                (Some(middle), picture_noise)
-            }
-        };
-        let problem = HandEyeProblem { robot: None, ..weighed };
+        let round = fit_round(&problem, state, options)?;
         // Per-station RMS over every station, left out or not, at this estimate.
         let everyone = HandEyeProblem {
             active: &vec![true; stations.len()],
             ..problem
         };
-        let (all, _) = everyone.evaluate(&fit.state, false)?;
-        let mut station_rms = Vec::with_capacity(stations.len());
-        let mut at = 0;
-        for s in stations {
-            let n = s.object.len();
-            station_rms.push((all.rows(at, 2 * n).norm_squared() / n as f64).sqrt());
-            at += 2 * n;
-        }
+        let station_rms = station_rms(&everyone, &round.fit.state)?;
         let typical = median(station_rms.clone());
         let next: Vec<bool> = station_rms
             .iter()
             .map(|&r| r <= (OUTLIER_RMS_FACTOR * typical).max(1.0))
             .collect();
-        let (w, c, cam) = fit.state;
+        let (w, c, cam) = round.fit.state;
         let x = w.inverse();
-        // Covariance of (ω_W, τ_W): σ² N⁻¹ from the (weighed) normal matrix N, or N⁻¹ M N⁻¹ with the
-        // estimated robot noise in M; then onto X: δ_X = −R_X ω, δt_X = −R_X τ.
-        let full =
-            fit.end
-                .as_ref()
-                .and_then(|end| end.normal.clone().try_inverse())
-                .map(|inverse| match &information {
-                    None => &inverse * (sigma * sigma),
-                    Some(middle) => &inverse * middle * &inverse,
-                });
-        let covariance = full.as_ref().map(|cov| {
-            let omega = Matrix6::from_fn(|i, j| cov[(i, j)]);
-            let mut conv = Matrix6::zeros();
-            conv.fixed_view_mut::<3, 3>(0, 0).copy_from(&-x.rotation);
-            conv.fixed_view_mut::<3, 3>(3, 3).copy_from(&-x.rotation);
-            conv * omega * conv.transpose()
-        });
-        // 1σ of the intrinsics that moved, in `PARAMETERS` order (fx follows fy under fix_aspect).
-        let camera_sigma = full.as_ref().filter(|_| options.refine_camera).map(|cov| {
-            let mut sd = [0.0; 9];
-            for (k, &p) in problem.intrinsic_columns().iter().enumerate() {
-                sd[p] = cov[(12 + k, 12 + k)].max(0.0).sqrt();
-            }
-            if options.flags.fix_aspect {
-                sd[0] = sd[1];
-            }
-            sd
-        });
-        let inlier_rms = {
-            let (sum, n) = station_rms
-                .iter()
-                .zip(stations)
-                .zip(&active)
-                .filter(|(_, a)| **a)
-                .fold((0.0, 0usize), |(s, n), ((r, st), _)| {
-                    (s + r * r * st.object.len() as f64, n + st.object.len())
-                });
-            (sum / n.max(1) as f64).sqrt()
-        };
+        let (covariance, camera_sigma) = covariances(&problem, &round, &x, options);
         result = Some(PixelFit {
             transform: x,
             target: c,
             camera: cam,
             camera_sigma,
-            pixel_noise: sigma,
+            pixel_noise: round.sigma,
             noise_estimated: options.pixel_noise.is_none(),
-            robot_noise: given.unwrap_or_default(),
-            picture_noise,
+            robot_noise: options.robot_noise.unwrap_or_default(),
+            picture_noise: round.picture_noise,
             covariance,
-            rms: inlier_rms,
+            rms: inlier_rms(&station_rms, stations, &active),
             station_rms,
             outliers: active
                 .iter()
@@ -594,8 +516,8 @@ pub fn fit_pixels(
                 .filter(|(_, a)| !**a)
                 .map(|(i, _)| i)
                 .collect(),
-            iterations: fit.iterations,
-            status: fit.status,
+            iterations: round.fit.iterations,
+            status: round.fit.status,
         });
         if next == active {
             break;
@@ -604,6 +526,122 @@ pub fn fit_pixels(
         state = (w, c, cam);
     }
     result
+}
+
+/// One round of the fit over the active stations, and the noise it found.
+struct Round {
+    fit: lm::Fit<State, nalgebra::Dyn, DVector<f64>>,
+    /// The pixel noise σ.
+    sigma: f64,
+    /// The sandwich's middle, when the robot noise was not given (else the fit is weighed by it).
+    information: Option<DMatrix<f64>>,
+    picture_noise: PictureNoise,
+}
+
+/// A least-squares pass for the noise scale the Huber bound is measured in, the Huber fit, and
+/// the robot noise given (or estimated for the covariance).
+fn fit_round(problem: &HandEyeProblem, state: State, options: &PixelFitOptions) -> Option<Round> {
+    let first = minimize(problem, state, Loss::Squared)?;
+    let first_end = first.end.as_ref()?;
+    let corners = first_end.extra.len() / 2;
+    let params = 12 + problem.intrinsic_columns().len();
+    let dof = (2 * corners).saturating_sub(params).max(1) as f64;
+    let sigma0 = options.pixel_noise.unwrap_or((first_end.cost / dof).sqrt().max(1e-6));
+    let mut fit = minimize(problem, first.state, Loss::Huber(HUBER_SIGMAS * sigma0))?;
+    // Robot noise the user gave weighs the stations: the maximum-likelihood fit under it, as the
+    // pose-level `ml` does. Otherwise the robot poses are taken as exact, and what moves whole
+    // pictures is estimated afterwards, only to widen the covariance (a sandwich). Weighing by
+    // such an estimate instead moved the stereo rig's X five times further from stereoCalibrate's:
+    // an isotropic estimate says how much a picture moves, not in which directions.
+    let (sigma, picture_noise) = noise_components(problem, &fit.state, HUBER_SIGMAS * sigma0, options.pixel_noise)?;
+    let given = options.robot_noise;
+    let weighed = HandEyeProblem {
+        robot: given.filter(|r| !r.is_zero()).map(|r| (r, sigma)),
+        ..*problem
+    };
+    let (information, picture_noise) = match given {
+        Some(r) => {
+            if !r.is_zero() {
+                fit = minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma))?;
+            }
+            (None, PictureNoise::default())
+        }
+        None => {
+            let middle = sandwich_middle(&weighed, &fit.state, HUBER_SIGMAS * sigma0, sigma, &picture_noise)?;
+            (Some(middle), picture_noise)
+        }
+    };
+    Some(Round {
+        fit,
+        sigma,
+        information,
+        picture_noise,
+    })
+}
+
+/// Each station's RMS reprojection error at `state`, pixels.
+fn station_rms(problem: &HandEyeProblem, state: &State) -> Option<Vec<f64>> {
+    let (all, _) = problem.evaluate(state, false)?;
+    let mut rms = Vec::with_capacity(problem.stations.len());
+    let mut at = 0;
+    for s in problem.stations {
+        let n = s.object.len();
+        rms.push((all.rows(at, 2 * n).norm_squared() / n as f64).sqrt());
+        at += 2 * n;
+    }
+    Some(rms)
+}
+
+/// The covariance of X and the 1σ of the intrinsics that moved (in `PARAMETERS` order; fx follows
+/// fy under fix_aspect). Of (ω_W, τ_W): σ² N⁻¹ from the (weighed) normal matrix N, or N⁻¹ M N⁻¹
+/// with the estimated robot noise in M; then onto X: δ_X = −R_X ω, δt_X = −R_X τ.
+fn covariances(
+    problem: &HandEyeProblem,
+    round: &Round,
+    x: &Transform,
+    options: &PixelFitOptions,
+) -> (Option<Matrix6<f64>>, Option<[f64; 9]>) {
+    let sigma = round.sigma;
+    let full = round
+        .fit
+        .end
+        .as_ref()
+        .and_then(|end| end.normal.clone().try_inverse())
+        .map(|inverse| match &round.information {
+            None => &inverse * (sigma * sigma),
+            Some(middle) => &inverse * middle * &inverse,
+        });
+    let covariance = full.as_ref().map(|cov| {
+        let omega = Matrix6::from_fn(|i, j| cov[(i, j)]);
+        let mut conv = Matrix6::zeros();
+        conv.fixed_view_mut::<3, 3>(0, 0).copy_from(&-x.rotation);
+        conv.fixed_view_mut::<3, 3>(3, 3).copy_from(&-x.rotation);
+        conv * omega * conv.transpose()
+    });
+    let camera_sigma = full.as_ref().filter(|_| options.refine_camera).map(|cov| {
+        let mut sd = [0.0; 9];
+        for (k, &p) in problem.intrinsic_columns().iter().enumerate() {
+            sd[p] = cov[(12 + k, 12 + k)].max(0.0).sqrt();
+        }
+        if options.flags.fix_aspect {
+            sd[0] = sd[1];
+        }
+        sd
+    });
+    (covariance, camera_sigma)
+}
+
+/// The RMS over the active stations' corners, pixels.
+fn inlier_rms(station_rms: &[f64], stations: &[StationCorners], active: &[bool]) -> f64 {
+    let (sum, n) = station_rms
+        .iter()
+        .zip(stations)
+        .zip(active)
+        .filter(|(_, a)| **a)
+        .fold((0.0, 0usize), |(s, n), ((r, st), _)| {
+            (s + r * r * st.object.len() as f64, n + st.object.len())
+        });
+    (sum / n.max(1) as f64).sqrt()
 }
 
 #[cfg(test)]
