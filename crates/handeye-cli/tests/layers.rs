@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 const CORE: &[(&str, u32)] = &[
     ("rotation", 0),
     ("lm", 0),
+    ("consensus", 1),
     ("transform", 1),
     ("station", 2),
     ("testing", 2),

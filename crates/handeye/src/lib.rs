@@ -41,7 +41,8 @@
 //! depends only on those listed before it:
 //!
 //! 1. `rotation` — §2: `Rot(k, θ)` (eq. 2.2), axis–angle (eq. 2.5–2.8), exp/log, projections (public
-//!    as [`geometry`]); [`lm`] — the one Levenberg–Marquardt driver of the workspace.
+//!    as [`geometry`]); [`lm`] — the one Levenberg–Marquardt driver of the workspace; [`consensus`] —
+//!    the one consensus search over stations (RANSAC, least median, MSAC), for any [`consensus::Estimator`].
 //! 2. `transform` — homogeneous transforms (eq. 2.1).
 //! 3. `station` — a station (the paper's T6 and OBJ), the two setups; [`kinematics`] — T6 from joint
 //!    angles (chains, DH tables, built-in arms).
@@ -60,6 +61,7 @@
 #![warn(unreachable_pub)]
 
 mod calibration;
+pub mod consensus;
 mod diagnosis;
 mod error;
 pub mod kinematics;

@@ -28,7 +28,7 @@ pub struct Calibration {
     pub stations: usize,
     /// Motions that went into the solution.
     pub motions_used: usize,
-    /// Motions left out because they rotate less than [`SolveOptions::min_motion_angle`].
+    /// Motions left out because they rotate less than [`SolveOptions::min_motion_angle`](super::SolveOptions::min_motion_angle).
     pub motions_left_out: usize,
     /// Whether every pair of stations was formed into a motion.
     pub all_pairs: bool,

@@ -77,7 +77,7 @@ impl WarningKind {
 #[non_exhaustive]
 pub enum Warning {
     /// The largest angle between two motion axes is below
-    /// [`uniqueness::NEAR_PARALLEL_AXES_DEG`]: the rotation about them and the translation along
+    /// [`NEAR_PARALLEL_AXES_DEG`](crate::uniqueness::NEAR_PARALLEL_AXES_DEG): the rotation about them and the translation along
     /// them are poorly determined.
     NearParallelAxes {
         /// That angle, radians.

@@ -35,6 +35,7 @@
 //!    (noise given too low would leave good stations out), with the covariance under the noise
 //!    given; the calibration warns of it with the noise shown.
 
+use crate::consensus::{self, Consensus, Estimator, SCALE_FLOOR, SearchOptions};
 use crate::linear::translation_least_squares;
 use crate::lm::median;
 use crate::motion::{Motion, canonical_order};
@@ -45,8 +46,6 @@ use crate::station::Setup;
 use crate::transform::Transform;
 use crate::uniqueness::line_angle;
 use nalgebra::Vector6;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 /// χ²₆ at 0.999: residuals beyond it mark a station as an outlier.
 pub(super) const OUTLIER_CHI2: f64 = 22.458;
@@ -56,9 +55,10 @@ const MEDIAN_CHI2_6: f64 = 5.348;
 const MEDIAN_CHI2_3: f64 = 2.366;
 /// Noise estimates never go below these (rad, m): residuals at rounding level are never outliers.
 const NOISE_FLOOR: f64 = 1e-10;
-/// RANSAC samples drawn, and at most this many stations score each.
+/// RANSAC samples drawn, at most this many stations score each, and the seed of their draw.
 const RANSAC_SAMPLES: usize = 200;
 const RANSAC_SCORED: usize = 1000;
+const RANSAC_SEED: u64 = 0x0a5a_c0de;
 /// The quantile of the residuals whose least value picks the noise scale, and χ²₆ at it.
 const SCALE_QUANTILE: f64 = 0.25;
 const CHI2_6_AT_QUARTER: f64 = 3.455;
@@ -73,8 +73,6 @@ const BINOMIAL_SIGMAS: f64 = 3.0;
 const MIN_SUSPECT_STATIONS: f64 = 2.0;
 /// The median's inliers may exceed the MSAC scale's by one station in this many (at least one).
 const MEDIAN_SLACK_PER: usize = 20;
-/// Noise scales never go below this: a perfect fit divides by it, never by zero.
-const SCALE_FLOOR: f64 = 1e-300;
 
 fn observations(problem: &Problem) -> Vec<Observation> {
     problem
@@ -150,85 +148,41 @@ fn hypothesis(problem: &Problem, idx: [usize; 3]) -> Option<(Transform, Transfor
     Some((x.inverse(), z))
 }
 
-/// The `q`-quantile of `v` (nearest rank).
-fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let k = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1;
-    *v.select_nth_unstable_by(k, f64::total_cmp).1
+/// The stations as a consensus search sees them: three propose a closed-form (W, Z)
+/// ([`hypothesis`]); each scores it by its Mahalanobis cost under `noise` (χ²₆ for a good one).
+struct Stations<'a> {
+    problem: &'a Problem<'a>,
+    obs: &'a [Observation],
+    noise: &'a NoiseModel,
 }
 
-/// What the consensus search found: the least-median hypothesis, and the MSAC one with the noise
-/// scale (a factor on `noise`'s variances) at which its inliers are judged, and whether the first
-/// scores as well as the second by MSAC (within one station's share).
-struct Consensus {
-    median: (Transform, Transform),
-    msac: (Transform, Transform, f64),
-    median_holds: bool,
+impl Estimator for Stations<'_> {
+    type Model = (Transform, Transform);
+    const SAMPLE: usize = 3;
+
+    fn propose(&self, sample: &[usize]) -> Option<Self::Model> {
+        hypothesis(self.problem, [sample[0], sample[1], sample[2]])
+    }
+
+    fn cost(&self, (w, z): &Self::Model, i: usize) -> f64 {
+        let r = refine::residuals(&self.obs[i..=i], w, z)[0];
+        let (a, b) = parts(&r);
+        a / self.noise.sensor_rot.powi(2) + b / self.noise.sensor_trans.powi(2)
+    }
 }
 
-/// The consensus search (see the module notes).
-fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<Consensus> {
-    let n = obs.len();
-    let order = canonical_order(problem.stations);
-    let step = n.div_ceil(RANSAC_SCORED).max(1);
-    let scored: Vec<usize> = order.iter().step_by(step).copied().collect();
-    let mut rng = ChaCha8Rng::seed_from_u64(0x0a5a_c0de);
-    let mut hypotheses: Vec<(Transform, Transform, Vec<f64>)> = Vec::new();
-    let mut least_median: Option<(f64, usize)> = None;
-    for _ in 0..RANSAC_SAMPLES {
-        let pick = rand::seq::index::sample(&mut rng, n, 3);
-        let idx = [order[pick.index(0)], order[pick.index(1)], order[pick.index(2)]];
-        let Some((w, z)) = hypothesis(problem, idx) else {
-            continue;
-        };
-        let all: Vec<(usize, f64)> = scored
-            .iter()
-            .map(|&i| {
-                let r = refine::residuals(&obs[i..=i], &w, &z)[0];
-                let (a, b) = parts(&r);
-                (i, a / noise.sensor_rot.powi(2) + b / noise.sensor_trans.powi(2))
-            })
-            .collect();
-        let m = median(all.iter().map(|c| c.1).collect());
-        if least_median.as_ref().is_none_or(|b| m < b.0) {
-            least_median = Some((m, hypotheses.len()));
-        }
-        // The sample's own stations fit by construction; they would pull the low quantiles to 0
-        // on short recordings, so for MSAC each hypothesis is judged by the others only.
-        let costs: Vec<f64> = all.iter().filter(|c| !idx.contains(&c.0)).map(|c| c.1).collect();
-        hypotheses.push((w, z, costs));
-    }
-    // The scale: from the hypothesis whose lower quartile is least, refined once over its inliers
-    // (the mean of χ²₆ is 6; truncation at the threshold is ignored, a few per cent).
-    let lqs = hypotheses
-        .iter()
-        .map(|h| quantile(h.2.clone(), SCALE_QUANTILE))
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(&b.1))?;
-    let mut scale = (lqs.1 / CHI2_6_AT_QUARTER).max(SCALE_FLOOR);
-    let inlier_costs: Vec<f64> = hypotheses[lqs.0]
-        .2
-        .iter()
-        .filter(|&&c| c / scale <= OUTLIER_CHI2)
-        .copied()
-        .collect();
-    if !inlier_costs.is_empty() {
-        scale = (inlier_costs.iter().sum::<f64>() / (6.0 * inlier_costs.len() as f64)).max(SCALE_FLOOR);
-    }
-    let msac = |costs: &[f64]| costs.iter().map(|&c| (c / scale).min(OUTLIER_CHI2)).sum::<f64>();
-    let (best_score, best) = hypotheses
-        .iter()
-        .map(|h| (msac(&h.2), h))
-        .min_by(|a, b| a.0.total_cmp(&b.0))?;
-    let (_, k) = least_median?;
-    let lm = &hypotheses[k];
-    Some(Consensus {
-        median: (lm.0, lm.1),
-        msac: (best.0, best.1, scale),
-        median_holds: msac(&lm.2) <= best_score + OUTLIER_CHI2,
-    })
+/// The consensus search over the stations (see the module notes).
+fn ransac(problem: &Problem, obs: &[Observation], noise: &NoiseModel) -> Option<Consensus<(Transform, Transform)>> {
+    let stations = Stations { problem, obs, noise };
+    let options = SearchOptions {
+        samples: RANSAC_SAMPLES,
+        scored: RANSAC_SCORED,
+        seed: RANSAC_SEED,
+        threshold: OUTLIER_CHI2,
+        scale_quantile: (SCALE_QUANTILE, CHI2_6_AT_QUARTER),
+        mean_cost: 6.0,
+    };
+    consensus::search(&stations, &canonical_order(problem.stations), &options)
 }
 
 /// Maximum likelihood as a [`Solver`].
@@ -421,7 +375,7 @@ fn looks_bad(costs: &[f64]) -> bool {
 /// and the MSAC hypothesis is taken at its own scale.
 fn consensus_inliers(
     obs: &[Observation],
-    found: &Consensus,
+    found: &Consensus<(Transform, Transform)>,
     robust: &NoiseModel,
     spec: &NoiseSpec,
 ) -> (Transform, Transform, Vec<bool>) {
@@ -440,7 +394,7 @@ fn consensus_inliers(
     let by_median: Vec<bool> = costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect();
     // Bad stations inflate the median's scale: it must keep no more stations than the MSAC scale
     // keeps of the same hypothesis (but one in twenty).
-    let msac_scale = if given { found.msac.2.max(1.0) } else { found.msac.2 };
+    let msac_scale = if given { found.msac.1.max(1.0) } else { found.msac.1 };
     let by_msac = refine::information(obs, &wh, &zh, robust)
         .mahalanobis(&res)
         .iter()
@@ -450,7 +404,7 @@ fn consensus_inliers(
     if found.median_holds && kept <= by_msac + (n / MEDIAN_SLACK_PER).max(1) {
         return (wh, zh, by_median);
     }
-    let (wh, zh, scale) = found.msac;
+    let ((wh, zh), scale) = found.msac;
     let res = refine::residuals(obs, &wh, &zh);
     let costs = refine::information(obs, &wh, &zh, robust).mahalanobis(&res);
     // Noise given is never judged tighter than given; looser when the data show more.
