@@ -20,7 +20,9 @@ fn checked(quantity: Quantity, option: Opt, value: f64) -> Result<f64, RequestEr
 
 /// [`checked`] on a value that may be missing.
 fn checked_optional(quantity: Quantity, option: Opt, value: Option<f64>) -> Result<Option<f64>, RequestError> {
-    value.map(|v| checked(quantity, option, v)).transpose()
+    quantity
+        .check_optional(value)
+        .map_err(|error| RequestError::Value { option, error })
 }
 
 /// A simulated run as a user asks for it: noise in degrees and millimetres.

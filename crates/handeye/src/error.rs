@@ -77,7 +77,7 @@ pub enum Undetermined {
         "no motion rotates the robot by more than {}° ({excluded} motions left out): \
          the rotation axes are undefined, so the mounting cannot be found; record stations that \
          differ by rotations of 20° or more",
-        as_typed_degrees(*min_angle)
+        as_typed(min_angle.to_degrees())
     )]
     NoRotation {
         /// Motions left out for rotating too little.
@@ -92,7 +92,7 @@ pub enum Undetermined {
          the rotation of X about that axis and its translation along it are undetermined. Add stations \
          where the robot also rotates about an axis perpendicular to it (tilt the wrist by 20° or more \
          about another axis)",
-        largest_angle.to_degrees(), as_typed_degrees(*threshold), axis[0], axis[1], axis[2]
+        largest_angle.to_degrees(), as_typed(threshold.to_degrees()), axis[0], axis[1], axis[2]
     )]
     ParallelAxes {
         /// The largest angle between two motion axes, radians.
@@ -157,7 +157,7 @@ fn large_parts(rotation: &Option<Weakest>, translation: &Option<Weakest>) -> Str
             r.axis[1],
             r.axis[2],
             r.sigma.to_degrees(),
-            as_typed_degrees(r.limit)
+            as_typed(r.limit.to_degrees())
         ));
     }
     if let Some(t) = translation {
@@ -167,21 +167,17 @@ fn large_parts(rotation: &Option<Weakest>, translation: &Option<Weakest>) -> Str
             t.axis[1],
             t.axis[2],
             t.sigma * 1e3,
-            as_typed_millimetres(t.limit)
+            as_typed(t.limit * 1e3)
         ));
     }
     parts.join(", and ")
 }
 
-/// A limit or threshold set in degrees, printed as it was set (the round trip through radians
-/// leaves the last bit: 2° would print as 2.0000000000000004).
-fn as_typed_degrees(rad: f64) -> f64 {
-    format!("{:.11e}", rad.to_degrees()).parse().unwrap_or(rad.to_degrees())
-}
-
-/// [`as_typed_degrees`] for millimetres.
-fn as_typed_millimetres(m: f64) -> f64 {
-    format!("{:.11e}", m * 1e3).parse().unwrap_or(m * 1e3)
+/// A limit or threshold set in degrees or millimetres, back in them and printed as it was set (to
+/// 12 significant figures: the round trip through radians leaves the last bit, and 2° would print
+/// as 2.0000000000000004).
+fn as_typed(value: f64) -> f64 {
+    format!("{value:.11e}").parse().unwrap_or(value)
 }
 
 fn large_reason(near_parallel: Option<f64>, fits_other_setup: Option<crate::Setup>) -> String {
