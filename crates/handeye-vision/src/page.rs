@@ -10,7 +10,7 @@ use crate::pipeline::{
     DetectedRun, PictureCalibration, PictureError, PictureStation, calibrate_detected, picture_report,
 };
 use crate::target::Target;
-use handeye::{Method, Setup, SolveOptions, Station, diagnose};
+use handeye::{Method, Setup, SolveOptions, diagnose};
 use handeye_io::{CheckReport, Comparison, Figure, Report, by_row};
 
 /// How many of the worst pictures the page draws.
@@ -60,15 +60,7 @@ pub fn picture_page(
             _ => (m, solve(m).map(|pc| picture_report(&pc, stations))),
         })
         .collect();
-    let posed: Vec<Station> = run
-        .detected()
-        .iter()
-        .map(|&(i, _, pose)| Station {
-            base_T_gripper: stations[i].base_t_gripper,
-            sensor_T_target: pose,
-        })
-        .collect();
-    let check = CheckReport::numbered(&diagnose(&posed, setup), setup, &|i| by_row(used[i]));
+    let check = CheckReport::numbered(&diagnose(&run.posed(stations), setup), setup, &|i| by_row(used[i]));
     let mut worst: Vec<(usize, f64)> = report
         .images
         .iter()

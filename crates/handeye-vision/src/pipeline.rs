@@ -97,6 +97,18 @@ impl DetectedRun {
             .collect()
     }
 
+    /// The stations with a detected board as the core takes them: each robot pose of `stations`
+    /// (the run's, in file order) with the board's pose by PnP, in the order of [`used`](Self::used).
+    pub fn posed(&self, stations: &[PictureStation]) -> Vec<Station> {
+        self.detected()
+            .iter()
+            .map(|&(i, _, pose)| Station {
+                base_T_gripper: stations[i].base_t_gripper,
+                sensor_T_target: pose,
+            })
+            .collect()
+    }
+
     /// The 0-based stations with a detected board.
     pub fn used(&self) -> Vec<usize> {
         self.detected().iter().map(|d| d.0).collect()
@@ -341,13 +353,7 @@ pub fn calibrate_detected(
     pixel: &PixelFitOptions,
 ) -> Result<PictureCalibration, PictureError> {
     let detected = run.detected();
-    let posed: Vec<Station> = detected
-        .iter()
-        .map(|&(i, _, pose)| Station {
-            base_T_gripper: stations[i].base_t_gripper,
-            sensor_T_target: pose,
-        })
-        .collect();
+    let posed = run.posed(stations);
     let mut cal = calibrate(&posed, setup, options).map_err(PictureError::Calibration)?;
     if options.method != Method::Ml {
         return Ok(PictureCalibration {
