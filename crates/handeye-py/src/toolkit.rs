@@ -8,7 +8,7 @@ use crate::opencv::pair;
 use crate::options::{Columns, Noise, method_named, setup_of, sigma_limits};
 use crate::results::{Check, SolveResult};
 use handeye::{Station, Transform, calibrate};
-use handeye_io::{CheckReport, StationFile, TruthReport};
+use handeye_io::{CheckReport, StationFile, StationSource, TruthReport};
 use handeye_request::SimulationRequest;
 use numpy::PyArray3;
 use pyo3::exceptions::PyValueError;
@@ -24,14 +24,20 @@ type SimulatedRun<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray3<f64>>, 
 /// Where the stations came from: a calibration's refusal is then placed at the file's line, as the
 /// command line places it, or at the arrays' index.
 enum Origin {
-    File(StationFile),
+    File(Box<ReadFile>),
     Arrays,
+}
+
+/// A station file as read, and where it was read from (for the diagnosis's other readings).
+struct ReadFile {
+    source: StationSource,
+    file: StationFile,
 }
 
 impl Origin {
     fn refused(&self, e: handeye::HandEyeError) -> PyErr {
         match self {
-            Origin::File(file) => from_file(file.locate(e)),
+            Origin::File(read) => from_file(read.file.locate(e)),
             Origin::Arrays => from_core(e, "robot_poses", "sensor_poses"),
         }
     }
@@ -50,8 +56,9 @@ fn stations_of(
                  a second file, not sensor_poses",
             ));
         }
-        let file = columns.source(path)?.read().map_err(from_file)?;
-        return Ok((file.stations.clone(), Origin::File(file)));
+        let source = columns.source(path)?;
+        let file = source.read().map_err(from_file)?;
+        return Ok((file.stations.clone(), Origin::File(Box::new(ReadFile { source, file }))));
     }
     let Some(sensor_poses) = sensor_poses else {
         return Err(PyValueError::new_err(
@@ -264,16 +271,12 @@ pub(crate) fn check(
         join,
         robot_joints: robot_joints.as_deref(),
     };
-    let (stations, _) = stations_of(robot_poses, sensor_poses, &columns)?;
+    let (stations, origin) = stations_of(robot_poses, sensor_poses, &columns)?;
     // A file is diagnosed as the command line's check diagnoses it (joint angles read the other
     // ways too); arrays as they are.
-    let source = match robot_poses.extract::<PathBuf>() {
-        Ok(path) => Some(columns.source(path)?),
-        Err(_) => None,
-    };
-    let diagnosis = py.detach(|| match &source {
-        Some(source) => handeye_io::diagnose_source(source, &stations, setup),
-        None => handeye::diagnose(&stations, setup),
+    let diagnosis = py.detach(|| match &origin {
+        Origin::File(read) => handeye_io::diagnose_source(&read.source, &stations, setup),
+        Origin::Arrays => handeye::diagnose(&stations, setup),
     });
     let json =
         handeye_io::to_json(&CheckReport::new(&diagnosis, setup)).map_err(|e| PyValueError::new_err(e.to_string()))?;
