@@ -210,7 +210,8 @@ def matrix(report):
 
 def handeye_solve(binary, stations, setup, camera_file, extra=()):
     out = subprocess.run([binary, "solve", stations, "--setup", setup, "--target", TARGET,
-                          "--camera", camera_file, "--format", "json", *extra], capture_output=True, text=True)
+                          "--camera", camera_file, "--format", "json", "--allow-undetermined", *extra],
+                         capture_output=True, text=True)
     if out.returncode != 0:
         raise RuntimeError(out.stderr)
     report = json.loads(out.stdout)

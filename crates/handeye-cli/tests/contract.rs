@@ -13,7 +13,22 @@ use std::path::PathBuf;
 
 /// Keys a build may print that the recorded release did not (dotted paths below the report's root):
 /// additions to the contract, never renames.
-const ADDED_KEYS: &[&str] = &["diagnostics.fit", "noise.shown_rot_deg", "noise.shown_trans_mm"];
+const ADDED_KEYS: &[&str] = &[
+    "diagnostics.fit",
+    "noise.shown_rot_deg",
+    "noise.shown_trans_mm",
+    // Issue 17: whose noise it is.
+    "noise.robot_estimated",
+    "noise.robot_rot_separable",
+    "noise.robot_trans_separable",
+    "noise.robot_share_rot",
+    "noise.robot_share_trans",
+    "noise.limited_by",
+];
+
+/// The starts of text lines a build prints that the recorded release did not (issue 17: which
+/// noise source limits X).
+const ADDED_LINES: &[&str] = &["Whose noise ("];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -87,6 +102,7 @@ const NEW_WARNINGS: &[(&str, &str)] = &[
 /// `text` without the lines of [`NEW_WARNINGS`].
 fn without_new_warnings(text: &str) -> String {
     text.split_inclusive('\n')
+        .filter(|line| !ADDED_LINES.iter().any(|start| line.starts_with(start)))
         .filter(|line| {
             let l = line.trim_start_matches("handeye: ").trim_start();
             !NEW_WARNINGS
@@ -144,6 +160,25 @@ const MOVED: &[(&str, &str)] = &[
         "camodocal.report",
         "issue 11: one more fit after the consensus (the page shows ml)",
     ),
+    // Issue 17: the robot's noise is estimated with X. On MoveIt's recording the data cannot tell it
+    // from the sensor's, so it is held at zero, and X moves by rounding only (1e-8 on a quaternion
+    // component, from the variance components' own sensor estimate, REML's, in the weights).
+    ("moveit.ml.", "issue 17: the robot's noise estimated with X"),
+    (
+        "moveit.all.",
+        "issue 17: the robot's noise estimated with X (the ml row)",
+    ),
+    (
+        "moveit.report",
+        "issue 17: the robot's noise estimated with X (the page shows ml)",
+    ),
+    // The wrong setup's answer (residuals 32° / 276 mm, 1σ 40 mm, drawn only with
+    // --allow-undetermined) means nothing; with the robot's noise estimated it is another
+    // meaningless answer, 20° from the recorded one.
+    (
+        "moveit-as-eye-in-hand.report",
+        "issue 17: the robot's noise estimated with X (an undetermined answer)",
+    ),
 ];
 
 /// How far a number of a [`MOVED`] output may be from the recorded one, by the quantity its place
@@ -167,8 +202,10 @@ fn moved_tolerance(path: &str) -> f64 {
 }
 
 /// How far a moved covariance entry may be, as a fraction of `sqrt(cᵢᵢ cⱼⱼ)` (its correlation's
-/// scale): twice the 0.0028 measured.
-const MOVED_COVARIANCE: f64 = 0.006;
+/// scale): twice the 0.0158 measured (issue 17: the sensor's noise is the variance components'
+/// REML estimate, which counts the twelve shared parameters per residual axis where the estimate
+/// before split them evenly; camodocal's variances grew by 1.7 %).
+const MOVED_COVARIANCE: f64 = 0.032;
 
 /// Outputs a later issue turned into refusals on purpose, with why: they must now exit 3 with no
 /// output and a message holding each of the words given.
@@ -216,7 +253,11 @@ fn moved(label: &str) -> bool {
 
 fn close(a: f64, b: f64, label: &str, path: &str) -> bool {
     let exact = 1e-12 * a.abs().max(b.abs()).max(1.0);
-    let tolerance = if moved(label) {
+    let tolerance = if moved(label) && (path.starts_with("noise.") || path.contains("].noise.")) {
+        // Issue 17: the noise levels are REML's estimate (see MOVED_COVARIANCE): 1.1 % on
+        // camodocal's, twice that allowed.
+        (0.022 * b.abs()).max(moved_tolerance(path)).max(exact)
+    } else if moved(label) {
         moved_tolerance(path).max(exact)
     } else {
         exact

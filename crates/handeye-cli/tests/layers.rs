@@ -24,6 +24,7 @@ const CORE: &[(&str, u32)] = &[
     ("uniqueness", 6),
     ("refine", 7),
     ("simulate", 8),
+    ("variance_components", 8),
     ("solver", 8),
     ("methods::andreff", 9),
     ("methods::daniilidis", 9),

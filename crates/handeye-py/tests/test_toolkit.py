@@ -257,3 +257,31 @@ def test_subpix_window_reproduces_opencvs_corners_and_calibration():
     assert abs(ours["rms"] - rms) < 1e-3
     with pytest.raises(ValueError, match="subpix_window: '0' is out of range"):
         handeye.calibrate_camera(left, target=board, subpix_window=0)
+
+
+def test_the_robot_noise_is_estimated_and_reported_as_the_command_reports_it(tmp_path, cli):
+    """Issue 17: robot poses off by 0.1° / 0.5 mm, the sensor nearly exact: `result.noise` names the
+    robot as the limit, its rotation noise near the truth (over 8 seeds, the mean within 15 %), and
+    the translation noise said to be inseparable from the sensor's at the pose level; the command
+    prints the same block for the same stations."""
+    estimates = []
+    for seed in range(8):
+        robot, sensor, _ = handeye.simulate(30, seed=seed, rot_noise_deg=0.02, trans_noise_mm=0.1,
+                                            robot_rot_noise_deg=0.1, robot_trans_noise_mm=0.5)
+        noise = handeye.solve(robot, sensor).noise
+        assert noise["robot_estimated"] and noise["robot_rot_separable"]
+        assert not noise["robot_trans_separable"] and noise["robot_trans_mm"] == 0.0
+        assert noise["limited_by"] in ("robot", "both") and noise["robot_share_rot"] > 0.5
+        estimates.append(noise["robot_rot_deg"])
+    assert abs(np.mean(estimates) / 0.1 - 1) < 0.15, estimates
+    stations = tmp_path / "stations.csv"
+    code, out, err = run(cli, "simulate", "--stations", "30", "--seed", "3", "--rot-noise-deg", "0.02",
+                         "--trans-noise-mm", "0.1", "--robot-rot-noise-deg", "0.1", "--robot-trans-noise-mm", "0.5",
+                         "--out", str(stations))
+    assert code == 0, err
+    code, out, err = run(cli, "solve", str(stations), "--format", "json")
+    assert code == 0, err
+    assert json.loads(out)["noise"] == handeye.solve(stations).noise
+    # Given, the robot's noise is used as given and not estimated.
+    given = handeye.solve(stations, robot_rot_noise_deg=0.1, robot_trans_noise_mm=0.5).noise
+    assert not given["robot_estimated"] and given["robot_rot_deg"] == pytest.approx(0.1)

@@ -73,9 +73,10 @@ pub struct NoiseRequest {
     pub sensor_rot_deg: Option<f64>,
     /// The sensor's translation σ (estimated when not given).
     pub sensor_trans_mm: Option<f64>,
-    /// The robot's rotation σ (0 when not given).
+    /// The robot's rotation σ (estimated when neither robot level is given, 0 when only the
+    /// other is).
     pub robot_rot_deg: Option<f64>,
-    /// The robot's translation σ (0 when not given).
+    /// The robot's translation σ (likewise).
     pub robot_trans_mm: Option<f64>,
 }
 
@@ -112,20 +113,25 @@ impl NoiseRequest {
         NoiseSpec {
             sensor_rot: self.sensor_rot_deg.map(f64::to_radians),
             sensor_trans: self.sensor_trans_mm.map(|v| v * 1e-3),
-            robot_rot: self.robot_rot_deg.unwrap_or(0.0).to_radians(),
-            robot_trans: self.robot_trans_mm.unwrap_or(0.0) * 1e-3,
+            robot_rot: self
+                .robot_given()
+                .then(|| self.robot_rot_deg.unwrap_or(0.0).to_radians()),
+            robot_trans: self.robot_given().then(|| self.robot_trans_mm.unwrap_or(0.0) * 1e-3),
         }
+    }
+
+    /// Whether either robot level is given (the robot's noise is then not estimated).
+    fn robot_given(&self) -> bool {
+        self.robot_rot_deg.is_some() || self.robot_trans_mm.is_some()
     }
 
     /// The robot noise for the pixel-level fit, when either level is given (the other then 0); when
     /// neither is, the pixel fit estimates it.
     pub fn robot(&self) -> Option<PoseNoise> {
-        (self.robot_rot_deg.is_some() || self.robot_trans_mm.is_some()).then(|| {
-            let spec = self.spec();
-            PoseNoise {
-                rotation: spec.robot_rot,
-                translation: spec.robot_trans,
-            }
+        let spec = self.spec();
+        Some(PoseNoise {
+            rotation: spec.robot_rot?,
+            translation: spec.robot_trans?,
         })
     }
 }
@@ -399,7 +405,7 @@ mod tests {
         let spec = asked.validated().unwrap().spec();
         assert_eq!(spec.sensor_rot, Some(0.1f64.to_radians()));
         assert_eq!(spec.sensor_trans, Some(1e-3));
-        assert_eq!((spec.robot_rot, spec.robot_trans), (0.0, 0.5e-3));
+        assert_eq!((spec.robot_rot, spec.robot_trans), (Some(0.0), Some(0.5e-3)));
         assert_eq!(
             asked.robot(),
             Some(PoseNoise {

@@ -31,10 +31,8 @@ use crate::camera::Camera;
 use crate::intrinsics::CalibrationFlags;
 use handeye::geometry::{MAX_SWEEPS, exp_rotation, skew};
 use handeye::lm::{self, Dense, FitStatus, LmOptions, Loss, Robust, median};
-use handeye::{Setup, Transform};
-#[cfg(test)]
-use nalgebra::Vector6;
-use nalgebra::{DMatrix, DVector, Matrix6, Vector2, Vector3};
+use handeye::{RobotNoise, RobotShare, Setup, Transform};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector2, Vector3, Vector6};
 
 /// Residuals beyond this many σ count linearly (Huber).
 pub const HUBER_SIGMAS: f64 = 3.0;
@@ -69,10 +67,17 @@ pub struct PixelFit {
     pub pixel_noise: f64,
     /// Whether σ was estimated.
     pub noise_estimated: bool,
-    /// Robot pose noise the stations were weighed by (given; zero when not).
+    /// Robot pose noise the stations were weighed by: given, or estimated from the pictures.
     pub robot_noise: PoseNoise,
-    /// How whole pictures move beyond their pixel noise, estimated from the residuals when no robot
-    /// noise is given (zero when it is): it widens the covariance.
+    /// Whether `robot_noise` was given or estimated.
+    pub robot_source: RobotNoise,
+    /// The robot noise's share of X's variance.
+    pub robot_share: RobotShare,
+    /// When the robot noise was estimated and not zero, how well each model predicted left-out
+    /// pictures; the fit is weighed by the robot noise only if that predicted them better.
+    pub held_out: Option<HeldOut>,
+    /// How whole pictures move beyond their pixel noise and the robot's, estimated from the residuals
+    /// when the robot noise is neither given nor seen (zero otherwise): it widens the covariance.
     pub picture_noise: PictureNoise,
     /// 6×6 covariance of X: (rot x, rot y, rot z, t x, t y, t z), rad and m, parent-frame axes.
     pub covariance: Option<Matrix6<f64>>,
@@ -505,7 +510,16 @@ pub fn fit_pixels(
             camera_sigma,
             pixel_noise: round.sigma,
             noise_estimated: options.pixel_noise.is_none(),
-            robot_noise: options.robot_noise.unwrap_or_default(),
+            robot_noise: round.robot_noise,
+            robot_source: match options.robot_noise {
+                Some(_) => RobotNoise::Given,
+                None => RobotNoise::Estimated {
+                    rotation_separable: true,
+                    translation_separable: true,
+                },
+            },
+            robot_share: round.robot_share(&x),
+            held_out: round.held_out,
             picture_noise: round.picture_noise,
             covariance,
             rms: inlier_rms(&station_rms, stations, &active),
@@ -533,9 +547,46 @@ struct Round {
     fit: lm::Fit<State, nalgebra::Dyn, DVector<f64>>,
     /// The pixel noise σ.
     sigma: f64,
-    /// The sandwich's middle, when the robot noise was not given (else the fit is weighed by it).
+    /// The sandwich's middle, when the robot noise was neither given nor seen (else the fit is
+    /// weighed by it).
     information: Option<DMatrix<f64>>,
     picture_noise: PictureNoise,
+    /// The robot noise the fit was weighed by.
+    robot_noise: PoseNoise,
+    /// The normal matrix of the fit with the robot poses taken as exact, to tell the robot's share.
+    exact_normal: Option<DMatrix<f64>>,
+    /// The left-out test, when the robot noise was estimated and not zero.
+    held_out: Option<HeldOut>,
+}
+
+impl Round {
+    /// The robot's share of X's variance: one less the share the pixels alone would leave (the
+    /// covariance with the robot taken as exact, σ² N₀⁻¹, against the fit's).
+    fn robot_share(&self, x: &Transform) -> RobotShare {
+        let (Some(exact), Some(end)) = (&self.exact_normal, &self.fit.end) else {
+            return RobotShare::default();
+        };
+        if self.robot_noise.is_zero() {
+            return RobotShare::default();
+        }
+        let (Some(e), Some(w)) = (exact.clone().try_inverse(), end.normal.clone().try_inverse()) else {
+            return RobotShare::default();
+        };
+        let _ = x;
+        let tr = |m: &DMatrix<f64>, from: usize| (from..from + 3).map(|k| m[(k, k)]).sum::<f64>();
+        let share = |from: usize| {
+            let (alone, all) = (tr(&e, from), tr(&w, from));
+            if all > 0.0 {
+                (1.0 - alone / all).clamp(0.0, 1.0)
+            } else {
+                0.0
+            }
+        };
+        RobotShare {
+            rotation: share(0),
+            translation: share(3),
+        }
+    }
 }
 
 /// A least-squares pass for the noise scale the Huber bound is measured in, the Huber fit, and
@@ -549,35 +600,240 @@ fn fit_round(problem: &HandEyeProblem, state: State, options: &PixelFitOptions) 
     let sigma0 = options.pixel_noise.unwrap_or((first_end.cost / dof).sqrt().max(1e-6));
     let mut fit = minimize(problem, first.state, Loss::Huber(HUBER_SIGMAS * sigma0))?;
     // Robot noise the user gave weighs the stations: the maximum-likelihood fit under it, as the
-    // pose-level `ml` does. Otherwise the robot poses are taken as exact, and what moves whole
-    // pictures is estimated afterwards, only to widen the covariance (a sandwich). Weighing by
-    // such an estimate instead moved the stereo rig's X five times further from stereoCalibrate's:
-    // an isotropic estimate says how much a picture moves, not in which directions.
-    let (sigma, picture_noise) = noise_components(problem, &fit.state, HUBER_SIGMAS * sigma0, options.pixel_noise)?;
-    let given = options.robot_noise;
+    // pose-level `ml` does.
+    let bound = HUBER_SIGMAS * sigma0;
+    let (sigma, picture_noise) = noise_components(problem, &fit.state, bound, options.pixel_noise)?;
+    let exact_normal = fit.end.as_ref().map(|e| e.normal.clone());
+    // Otherwise the robot noise is what the pictures show of it ([`robot_noise`]), re-estimated
+    // once at the fit it weighs, and weighed by only if that fit predicts left-out pictures
+    // better than the fit that takes the robot poses as exact ([`held_out_rms`]). An arm's pose
+    // errs alike at every station, and weighing by it is worth up to ten times in X's accuracy;
+    // a "robot" whose poses come from another camera's PnP (the stereo rig) errs along its own
+    // optical axis, and an arm's model of it moved the rig's X five times further from
+    // stereoCalibrate's. The left-out pictures tell the two apart ([`EXACT_MARGIN`]).
+    let mut held_out = None;
+    let robot = match options.robot_noise {
+        Some(r) => r,
+        None => {
+            let first = robot_noise(problem, &fit.state, bound, sigma)?;
+            if first.is_zero() {
+                first
+            } else {
+                let exact = fit.clone();
+                let weighed = HandEyeProblem {
+                    robot: Some((first, sigma)),
+                    ..*problem
+                };
+                fit = minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma))?;
+                let robot = robot_noise(problem, &fit.state, bound, sigma)?;
+                let weighed = HandEyeProblem {
+                    robot: (!robot.is_zero()).then_some((robot, sigma)),
+                    ..*problem
+                };
+                let scores = (held_out_rms(problem, &exact.state), held_out_rms(&weighed, &fit.state));
+                held_out = Some(HeldOut {
+                    exact: scores.0.unwrap_or(f64::INFINITY),
+                    weighed: scores.1.unwrap_or(f64::INFINITY),
+                    robot,
+                });
+                match scores {
+                    (Some(e), Some(w)) if e >= (1.0 - EXACT_MARGIN) * w => robot,
+                    _ => {
+                        fit = exact;
+                        PoseNoise::default()
+                    }
+                }
+            }
+        }
+    };
     let weighed = HandEyeProblem {
-        robot: given.filter(|r| !r.is_zero()).map(|r| (r, sigma)),
+        robot: (!robot.is_zero()).then_some((robot, sigma)),
         ..*problem
     };
-    let (information, picture_noise) = match given {
-        Some(r) => {
-            if !r.is_zero() {
-                fit = minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma))?;
-            }
-            (None, PictureNoise::default())
-        }
-        None => {
-            let middle = sandwich_middle(&weighed, &fit.state, HUBER_SIGMAS * sigma0, sigma, &picture_noise)?;
-            (Some(middle), picture_noise)
-        }
+    let (information, picture_noise) = if !robot.is_zero() {
+        fit = minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma))?;
+        (None, PictureNoise::default())
+    } else if options.robot_noise.is_some() {
+        (None, PictureNoise::default())
+    } else {
+        // Nothing of the robot's shows: what moves whole pictures beyond the pixels' noise only
+        // widens the covariance (a sandwich). Weighing by that estimate instead moved the stereo
+        // rig's X five times further from stereoCalibrate's: an estimate of a picture's move in
+        // the board's frame says how much it moves, not which source moved it.
+        let middle = sandwich_middle(&weighed, &fit.state, bound, sigma, &picture_noise)?;
+        (Some(middle), picture_noise)
     };
     Some(Round {
         fit,
         sigma,
         information,
         picture_noise,
+        robot_noise: robot,
+        exact_normal,
+        held_out,
     })
 }
+
+/// The left-out test of an estimated robot noise: the RMS reprojection error of each picture
+/// predicted by a fit of the others, with the robot poses taken as exact and weighed by the
+/// robot noise the pictures show.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldOut {
+    /// With the robot poses taken as exact, pixels.
+    pub exact: f64,
+    /// Weighed by [`HeldOut::robot`], pixels.
+    pub weighed: f64,
+    /// The robot noise the pictures show.
+    pub robot: PoseNoise,
+}
+
+/// The RMS reprojection error of each active station predicted by a fit of the others, pixels,
+/// the fit of the others one Gauss–Newton step from `state` (the fit of all): with `Nᵢ`, `gᵢ`
+/// station i's share of the normal matrix and gradient (weighed as the problem weighs), the others'
+/// optimum is `state + δ`, `δ = −(N − Nᵢ)⁻¹ (g − gᵢ)`, and station i's plain reprojection error
+/// there `rᵢ + Jᵢ δ`. Exact for a linear problem; here a step of a few microradians from an
+/// optimum, and a hundred times cheaper than refitting every fold.
+fn held_out_rms(problem: &HandEyeProblem, state: &State) -> Option<f64> {
+    let exact = HandEyeProblem {
+        robot: None,
+        ..*problem
+    };
+    let want = Want {
+        jacobian: true,
+        ..Want::default()
+    };
+    let mut shares = vec![];
+    for (s, _) in problem.stations.iter().zip(problem.active).filter(|(_, a)| **a) {
+        let fitted = problem.station_rows(s, state, want)?;
+        let plain = exact.station_rows(s, state, want)?;
+        let normal = fitted.jacobian.transpose() * &fitted.jacobian;
+        let gradient = fitted.jacobian.transpose() * &fitted.residuals;
+        shares.push((normal, gradient, plain));
+    }
+    if shares.len() < 4 {
+        return None;
+    }
+    let params = 12 + problem.intrinsic_columns().len();
+    let (mut normal, mut gradient) = (DMatrix::zeros(params, params), DVector::zeros(params));
+    for (n, g, _) in &shares {
+        normal += n;
+        gradient += g;
+    }
+    let (mut sum, mut count) = (0.0, 0usize);
+    for (n, g, plain) in &shares {
+        let others = (&normal - n).cholesky()?;
+        let step = -others.solve(&(&gradient - g));
+        sum += (&plain.residuals + &plain.jacobian * step).norm_squared();
+        count += plain.residuals.len() / 2;
+    }
+    Some((sum / count.max(1) as f64).sqrt())
+}
+
+/// The robot's noise the pictures show at `state`, σ per axis, by maximum likelihood over its two
+/// variance components. Each picture's residuals (corners beyond `bound` pixels left out) give the
+/// robot move that best explains them, δᵢ = (GᵢᵀGᵢ)⁻¹ Gᵢᵀ rᵢ (Gᵢ: the rows' derivative with respect
+/// to the robot pose), which scatters by `Cᵢ + D`: `Cᵢ = σ² (GᵢᵀGᵢ)⁻¹` from the pixel noise and
+/// `D = diag(σ_rr² I, σ_rt² I)` from the robot. D solves the likelihood equations
+/// `Σᵢ δᵢᵀ Pᵢ Eₖ Pᵢ δᵢ · n / (n − 2) = Σᵢ tr(Pᵢ Eₖ)` (Pᵢ = (Cᵢ + D)⁻¹, Eₖ the rotation or
+/// translation block; n / (n − 2) for the twelve parameters the n stations share, as in
+/// [`noise_components`]) by Fisher scoring, each level held at zero where the pixels explain
+/// the moves alone. Unlike a picture's move in the board's frame, the robot's is the same kind of
+/// error at every station, so weighing by it is a model of the cell, not of one recording.
+fn robot_noise(problem: &HandEyeProblem, state: &State, bound: f64, sigma: f64) -> Option<PoseNoise> {
+    let exact = HandEyeProblem {
+        robot: None,
+        ..*problem
+    };
+    let want = Want {
+        robot: true,
+        ..Want::default()
+    };
+    let mut moves = vec![];
+    for (s, _) in problem.stations.iter().zip(problem.active).filter(|(_, a)| **a) {
+        let all = exact.station_rows(s, state, want)?;
+        let keep: Vec<usize> = (0..all.residuals.len() / 2)
+            .filter(|&k| all.residuals.fixed_rows::<2>(2 * k).norm() <= bound)
+            .flat_map(|k| [2 * k, 2 * k + 1])
+            .collect();
+        if keep.len() < 8 {
+            continue;
+        }
+        let r = all.residuals.select_rows(keep.iter());
+        let g = all.robot.select_rows(keep.iter());
+        let gtg = Matrix6::from_fn(|i, j| g.column(i).dot(&g.column(j)));
+        let Some(inverse) = gtg.try_inverse() else { continue };
+        let gtr = Vector6::from_fn(|i, _| g.column(i).dot(&r));
+        moves.push((inverse * gtr, inverse * (sigma * sigma)));
+    }
+    if moves.len() < 4 {
+        return Some(PoseNoise::default());
+    }
+    let n = moves.len() as f64;
+    let inflation = n / (n - 2.0);
+    let block = |k: usize| Matrix6::from_fn(|i, j| if i == j && i / 3 == k { 1.0 } else { 0.0 });
+    let e = [block(0), block(1)];
+    // Start where the moves' excess over the pixels' share says, per block.
+    let mut theta = [0.0f64; 2];
+    for (k, ek) in e.iter().enumerate() {
+        let excess: f64 = moves
+            .iter()
+            .map(|(d, c)| (ek * d).norm_squared() * inflation - (ek * c).trace())
+            .sum();
+        theta[k] = (excess / (3.0 * n)).max(0.0);
+    }
+    for _ in 0..ROBOT_NOISE_ITERATIONS {
+        let (mut q, mut tr, mut fisher) = ([0.0f64; 2], [0.0f64; 2], nalgebra::Matrix2::<f64>::zeros());
+        for (d, c) in &moves {
+            let p = (c + e[0] * theta[0] + e[1] * theta[1]).try_inverse()?;
+            let pd = p * d;
+            let pe = [p * e[0], p * e[1]];
+            for k in 0..2 {
+                q[k] += (pd.transpose() * e[k] * pd)[0] * inflation;
+                tr[k] += pe[k].trace();
+                for l in 0..2 {
+                    fisher[(k, l)] += pe[k].component_mul(&pe[l].transpose()).sum();
+                }
+            }
+        }
+        // Levels at zero that their equation pulls below it take no step.
+        let active: Vec<usize> = (0..2).filter(|&k| theta[k] > 0.0 || q[k] > tr[k]).collect();
+        let mut change: f64 = 0.0;
+        match active.as_slice() {
+            [] => break,
+            [k] => {
+                let step = (q[*k] - tr[*k]) / fisher[(*k, *k)];
+                let before = theta[*k];
+                theta[*k] = (before + step).max(0.0);
+                change = (theta[*k] - before).abs() / before.max(theta[*k]).max(f64::MIN_POSITIVE);
+            }
+            _ => {
+                let step = fisher.try_inverse()? * nalgebra::Vector2::new(q[0] - tr[0], q[1] - tr[1]);
+                for k in 0..2 {
+                    let before = theta[k];
+                    theta[k] = (before + step[k]).max(0.0);
+                    change = change.max((theta[k] - before).abs() / before.max(theta[k]).max(f64::MIN_POSITIVE));
+                }
+            }
+        }
+        if change < 1e-6 {
+            break;
+        }
+    }
+    Some(PoseNoise {
+        rotation: theta[0].sqrt(),
+        translation: theta[1].sqrt(),
+    })
+}
+
+/// The robot poses are taken as exact after all only when that predicts left-out pictures better
+/// by more than this fraction: where the robot's noise is real the held-out error is mostly that
+/// noise's, and both models predict within a few per cent of each other (0.5 % apart on a
+/// simulated run where weighing is worth 3× in X), while the stereo rig's camera-posed "robot"
+/// predicts 1.9× worse weighed.
+const EXACT_MARGIN: f64 = 0.1;
+
+/// Fisher-scoring iterations of [`robot_noise`] at most.
+const ROBOT_NOISE_ITERATIONS: usize = 30;
 
 /// Each station's RMS reprojection error at `state`, pixels.
 fn station_rms(problem: &HandEyeProblem, state: &State) -> Option<Vec<f64>> {
@@ -831,8 +1087,58 @@ mod tests {
         }
     }
 
-    /// Robot poses off by 0.05° / 0.2 mm, which the fit is not told: the pictures' pose noise is
-    /// estimated, and X lands within the reported 3σ on every axis in at least 18 of 20 runs (and so it
+    /// Robot poses off by 0.1° / 0.5 mm, which the fit is not told: it estimates the robot's noise
+    /// from the pictures (within half of the truth in every run, the mean within 15 %: at 15 stations the translation comes out 12 % low), and X's
+    /// error is within 1.15× that of the fit told the truth, over 12 runs of both setups, and
+    /// less than half the error of the fit that takes the robot as exact (0.35× measured).
+    #[test]
+    fn the_robot_noise_is_estimated_from_the_pictures() {
+        let (mut est, mut told, mut exact, mut rot, mut trans) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let runs = 12;
+        for seed in 0..runs {
+            let setup = if seed % 2 == 0 {
+                Setup::EyeInHand
+            } else {
+                Setup::EyeToHand
+            };
+            let (stations, sim) = corners_with_robot_noise(setup, 300 + seed, 0.1, 0.1, 0.5);
+            let error = |robot_noise| {
+                let options = PixelFitOptions {
+                    robot_noise,
+                    ..PixelFitOptions::default()
+                };
+                let fit = fit_near_truth(setup, &stations, &sim, &options);
+                (fit.transform.translation_distance(&sim.transform).powi(2), fit)
+            };
+            let (e, fit) = error(None);
+            assert!(matches!(fit.robot_source, RobotNoise::Estimated { .. }));
+            let (r, t) = (
+                fit.robot_noise.rotation.to_degrees() / 0.1,
+                fit.robot_noise.translation / 0.5e-3,
+            );
+            assert!(
+                (0.5..1.5).contains(&r) && (0.5..1.5).contains(&t),
+                "seed {seed}: {r} {t} {:?}",
+                fit.held_out
+            );
+            rot += r / runs as f64;
+            trans += t / runs as f64;
+            est += e;
+            told += error(Some(PoseNoise {
+                rotation: 0.1f64.to_radians(),
+                translation: 0.5e-3,
+            }))
+            .0;
+            exact += error(Some(PoseNoise::default())).0;
+        }
+        assert!((rot - 1.0).abs() < 0.15 && (trans - 1.0).abs() < 0.15, "{rot} {trans}");
+        let (est, told, exact) = (est.sqrt(), told.sqrt(), exact.sqrt());
+        assert!(est < 1.15 * told, "{est} vs told {told}");
+        assert!(est < 0.5 * exact, "{est} vs exact {exact}");
+    }
+
+    /// Robot poses off by 0.05° / 0.2 mm, which the fit is not told: the robot's noise (or the
+    /// pictures' pose noise) is estimated, and X lands within the reported 3σ on every axis in at least 18 of 20 runs (and so it
     /// does when the fit is told the robot noise). Counting
     /// every corner as independent (the covariance σ² N⁻¹ alone) the same runs fall outside 3σ most of
     /// the time, which is what this test is here to catch.
@@ -854,7 +1160,9 @@ mod tests {
                 };
                 let fit = fit_near_truth(setup, &stations, &sim, &options);
                 if robot_noise.is_none() {
-                    assert!(fit.picture_noise.rotation() > 0.0 && fit.picture_noise.translation() > 0.0);
+                    // Either the robot's noise is weighed by, or what moves whole pictures widens σ.
+                    let weighed = !fit.robot_noise.is_zero();
+                    assert!(weighed || (fit.picture_noise.rotation() > 0.0 && fit.picture_noise.translation() > 0.0));
                 }
                 let c = fit.covariance.unwrap();
                 let dr = nalgebra::Rotation3::from_matrix_unchecked(

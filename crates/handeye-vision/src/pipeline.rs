@@ -389,6 +389,8 @@ pub fn calibrate_detected(
             noise: picture,
             noise_shown: picture,
             noise_estimated: fit.noise_estimated,
+            robot_noise: fit.robot_source,
+            robot_share: fit.robot_share,
             uncertainty: fit.covariance.map(Uncertainty::from_covariance),
             outliers: fit.outliers.clone(),
             ransac: false,

@@ -79,6 +79,7 @@ mod station;
 mod testing;
 mod transform;
 mod uniqueness;
+mod variance_components;
 
 pub use calibration::{
     ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, Calibration, DEFAULT_MIN_MOTION_ANGLE_DEG, Implausible,
@@ -91,7 +92,7 @@ pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
 pub use lm::{FitStatus, LmOptions};
 pub use methods::{Method, UnknownMethod};
 pub use one_equation::Solvability;
-pub use refine::{NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, Uncertainty};
+pub use refine::{NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, RobotNoise, RobotShare, Uncertainty};
 pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
 pub use simulate::{
     MAX_SIMULATED_STATIONS, OUTLIER_MAX_ROTATION, OUTLIER_MAX_TRANSLATION, Simulation, SimulationConfig,

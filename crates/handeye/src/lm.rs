@@ -70,7 +70,7 @@ impl LmOptions {
     };
 
     /// These settings with at most `max_iterations` steps.
-    pub fn with_max_iterations(self, max_iterations: usize) -> LmOptions {
+    pub const fn with_max_iterations(self, max_iterations: usize) -> LmOptions {
         LmOptions { max_iterations, ..self }
     }
 }

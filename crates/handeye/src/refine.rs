@@ -41,17 +41,25 @@ type Params = SVector<f64, 12>;
 /// 6 × 12 Jacobian of one station's residual.
 type Jacobian = SMatrix<f64, 6, 12>;
 
-/// The noise the user gave: sensor levels may be missing (then estimated), robot levels default to 0.
+/// The noise the user gave: levels not given are estimated from the data with X
+/// (restricted maximum likelihood over the variance components).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct NoiseSpec {
     /// Sensor rotation σ, radians, if known.
     pub sensor_rot: Option<f64>,
     /// Sensor translation σ, metres, if known.
     pub sensor_trans: Option<f64>,
-    /// Robot rotation σ, radians.
-    pub robot_rot: f64,
-    /// Robot translation σ, metres.
-    pub robot_trans: f64,
+    /// Robot rotation σ, radians, if known.
+    pub robot_rot: Option<f64>,
+    /// Robot translation σ, metres, if known.
+    pub robot_trans: Option<f64>,
+}
+
+impl NoiseSpec {
+    /// Whether both robot levels are given (nothing of the robot's to estimate).
+    pub fn robot_given(&self) -> bool {
+        self.robot_rot.is_some() && self.robot_trans.is_some()
+    }
 }
 
 /// What the refinement of the `ml` method found beyond X and the second constant.
@@ -64,6 +72,10 @@ pub struct Refinement {
     pub noise_shown: NoiseModel,
     /// Whether the sensor noise was estimated from the residuals (else given).
     pub noise_estimated: bool,
+    /// Where the robot's noise levels in [`Refinement::noise`] came from.
+    pub robot_noise: RobotNoise,
+    /// How much of X's variance the robot's noise accounts for, under [`Refinement::noise`].
+    pub robot_share: RobotShare,
     /// Covariance of X, if the final normal matrix is invertible.
     pub uncertainty: Option<Uncertainty>,
     /// 0-based indices of stations judged bad and left out.
@@ -74,6 +86,32 @@ pub struct Refinement {
     pub iterations: usize,
     /// How the final fit ended.
     pub status: FitStatus,
+}
+
+/// Where the robot's noise levels came from.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum RobotNoise {
+    /// As given (both levels), or taken as 0 where the data cannot tell.
+    #[default]
+    Given,
+    /// Estimated from the residuals with X (restricted maximum likelihood).
+    Estimated {
+        /// Whether the data tell the robot's rotation noise from the sensor's; if not, it is
+        /// reported as 0 and the sensor's level carries it.
+        rotation_separable: bool,
+        /// The same for the translation noise (never, from poses alone).
+        translation_separable: bool,
+    },
+}
+
+/// The robot's share of X's variance, rotation and translation each (0: the sensor limits X, 1:
+/// the robot does).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RobotShare {
+    /// Of the rotation's variance.
+    pub rotation: f64,
+    /// Of the translation's variance.
+    pub translation: f64,
 }
 
 /// Noise levels, σ per axis: radians and metres.
@@ -139,14 +177,14 @@ fn right_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// Residual of one observation for given W and Z: (δ, ε) and the prediction.
-fn residual(obs: &Observation, a: &Transform, w: &Transform, z: &Transform) -> (Vector6<f64>, Transform) {
+pub(crate) fn residual(obs: &Observation, a: &Transform, w: &Transform, z: &Transform) -> (Vector6<f64>, Transform) {
     let p = *w * *a * *z;
     let delta = log_rotation(&(obs.measured.rotation * p.rotation.transpose()));
     let eps = obs.measured.translation - p.translation;
     (Vector6::new(delta.x, delta.y, delta.z, eps.x, eps.y, eps.z), p)
 }
 
-fn jacobian(r: &Vector6<f64>, p: &Transform) -> Jacobian {
+pub(crate) fn jacobian(r: &Vector6<f64>, p: &Transform) -> Jacobian {
     let jinv = right_jacobian_inverse(&Vector3::new(r[0], r[1], r[2]));
     let mut j = Jacobian::zeros();
     j.fixed_view_mut::<3, 3>(0, 0).copy_from(&-jinv);
@@ -230,7 +268,7 @@ pub(crate) fn information(obs: &[Observation], w: &Transform, z: &Transform, noi
 }
 
 /// ∂(δ, ε)/∂(robot pose perturbation), by central differences.
-fn robot_jacobian(o: &Observation, w: &Transform, z: &Transform) -> Matrix6<f64> {
+pub(crate) fn robot_jacobian(o: &Observation, w: &Transform, z: &Transform) -> Matrix6<f64> {
     let h = 1e-6;
     let mut g = Matrix6::zeros();
     for k in 0..6 {

@@ -185,8 +185,8 @@ fn robot_noise_enters_the_weights() {
         ..Default::default()
     };
     let with_robot = NoiseSpec {
-        robot_rot: 0.05f64.to_radians(),
-        robot_trans: 0.5e-3,
+        robot_rot: Some(0.05f64.to_radians()),
+        robot_trans: Some(0.5e-3),
         ..sensor_only
     };
     let a = calibrate(
@@ -224,9 +224,16 @@ fn the_fit_reports_how_it_stopped() {
     let r = cal.refinement.unwrap();
     assert_eq!(r.status, FitStatus::Converged);
     assert!(r.iterations >= 1 && r.iterations < 100, "{}", r.iterations);
+    // The robot taken as exact: estimating its noise refits from an optimum, where one step
+    // converges.
     let one_step = SolveOptions {
         lm: handeye::LmOptions {
             max_iterations: 1,
+            ..Default::default()
+        },
+        noise: NoiseSpec {
+            robot_rot: Some(0.0),
+            robot_trans: Some(0.0),
             ..Default::default()
         },
         ..Default::default()

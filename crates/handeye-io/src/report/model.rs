@@ -4,8 +4,8 @@
 use super::phrases;
 use super::units::{Numbering, as_given, by_row, deg, mm};
 use handeye::{
-    Calibration, Diagnosis, FitStatus, Frame, Method, MethodResult, MotionCheck, Setup, Simulation, SimulationConfig,
-    StationResidual, Transform, Verdict, WarningKind,
+    Calibration, Diagnosis, FitStatus, Frame, Method, MethodResult, MotionCheck, RobotNoise, Setup, Simulation,
+    SimulationConfig, StationResidual, Transform, Verdict, WarningKind,
 };
 use serde::{Serialize, Serializer};
 
@@ -119,6 +119,44 @@ pub struct NoiseReport {
     pub shown_rot_deg: f64,
     /// The sensor translation noise the inliers' residuals show, millimetres.
     pub shown_trans_mm: f64,
+    /// Whether the robot noise was estimated from the residuals with X (else given).
+    pub robot_estimated: bool,
+    /// Whether the data tell the robot's rotation noise from the sensor's (when not, it is
+    /// reported as 0 and the sensor's level carries it). True when given.
+    pub robot_rot_separable: bool,
+    /// The same for the translation noise: from poses alone, never (the flange's position error
+    /// reaches the sensor's translation like the sensor's own); from pictures, yes.
+    pub robot_trans_separable: bool,
+    /// The robot noise's share of X's rotation variance, 0 to 1.
+    pub robot_share_rot: f64,
+    /// The robot noise's share of X's translation variance, 0 to 1.
+    pub robot_share_trans: f64,
+    /// Which source limits X: `robot`, `sensor`, or `both` (the robot the rotation and the sensor
+    /// the translation, or the other way round).
+    pub limited_by: LimitedBy,
+}
+
+/// Which noise source limits X (a share of its variance above one half).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitedBy {
+    /// The robot's poses, in rotation and translation.
+    Robot,
+    /// The sensor's observations (or the pictures' corners), in both.
+    Sensor,
+    /// One in rotation, the other in translation.
+    Both,
+}
+
+impl LimitedBy {
+    /// From the robot's shares of X's rotation and translation variance.
+    pub fn from_shares(rotation: f64, translation: f64) -> Self {
+        match (rotation > 0.5, translation > 0.5) {
+            (true, true) => LimitedBy::Robot,
+            (false, false) => LimitedBy::Sensor,
+            _ => LimitedBy::Both,
+        }
+    }
 }
 
 /// One station's residual.
@@ -508,6 +546,24 @@ impl Report {
             estimated: r.noise_estimated,
             shown_rot_deg: deg(r.noise_shown.sensor_rot),
             shown_trans_mm: mm(r.noise_shown.sensor_trans),
+            robot_estimated: matches!(r.robot_noise, RobotNoise::Estimated { .. }),
+            robot_rot_separable: !matches!(
+                r.robot_noise,
+                RobotNoise::Estimated {
+                    rotation_separable: false,
+                    ..
+                }
+            ),
+            robot_trans_separable: !matches!(
+                r.robot_noise,
+                RobotNoise::Estimated {
+                    translation_separable: false,
+                    ..
+                }
+            ),
+            robot_share_rot: r.robot_share.rotation,
+            robot_share_trans: r.robot_share.translation,
+            limited_by: LimitedBy::from_shares(r.robot_share.rotation, r.robot_share.translation),
         });
         let outliers = r.map_or(vec![], |r| {
             r.outliers

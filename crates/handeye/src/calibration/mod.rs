@@ -100,6 +100,8 @@ mod tests {
             noise,
             noise_shown: noise,
             noise_estimated: false,
+            robot_noise: crate::refine::RobotNoise::Given,
+            robot_share: crate::refine::RobotShare::default(),
             uncertainty: Some(Uncertainty::from_covariance(Matrix6::identity() * 1e-8)),
             outliers,
             ransac: false,

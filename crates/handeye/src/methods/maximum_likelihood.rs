@@ -45,6 +45,7 @@ use crate::solver::{Problem, Solution, Solver, SolverError};
 use crate::station::Setup;
 use crate::transform::Transform;
 use crate::uniqueness::line_angle;
+use crate::variance_components::{self, Components};
 use nalgebra::Vector6;
 
 /// χ²₆ at 0.999: residuals beyond it mark a station as an outlier.
@@ -110,8 +111,8 @@ fn estimate(res: &[Vector6<f64>], active: &[bool], robust: bool, spec: &NoiseSpe
     NoiseModel {
         sensor_rot: spec.sensor_rot.unwrap_or(sr2.sqrt().max(NOISE_FLOOR)),
         sensor_trans: spec.sensor_trans.unwrap_or(st2.sqrt().max(NOISE_FLOOR)),
-        robot_rot: spec.robot_rot,
-        robot_trans: spec.robot_trans,
+        robot_rot: spec.robot_rot.unwrap_or(0.0),
+        robot_trans: spec.robot_trans.unwrap_or(0.0),
     }
 }
 
@@ -219,7 +220,9 @@ impl MaximumLikelihood {
     /// throughout.
     fn solve_checking_given_noise(&self, problem: &Problem) -> Result<Solution, SolverError> {
         let spec = problem.noise;
-        if spec.sensor_rot.is_none() && spec.sensor_trans.is_none() {
+        // With the robot's noise estimated too, whatever the residuals show beyond the sensor
+        // noise given is the robot's: there is nothing to check the given levels against.
+        if (spec.sensor_rot.is_none() && spec.sensor_trans.is_none()) || !spec.robot_given() {
             return self.solve_in_order(problem);
         }
         let estimating = Problem {
@@ -271,17 +274,28 @@ impl MaximumLikelihood {
     fn solve_in_order(&self, problem: &Problem) -> Result<Solution, SolverError> {
         let obs = observations(problem);
         let spec = problem.noise;
+        // Stations are screened against the scatter the data show when the robot's noise is not
+        // given: sensor noise given alone cannot say how far a good station may lie.
+        let screening = if spec.robot_given() {
+            spec
+        } else {
+            NoiseSpec {
+                sensor_rot: None,
+                sensor_trans: None,
+                ..spec
+            }
+        };
         let all = vec![true; obs.len()];
         let (w0, z0) = self.best_start(problem, &obs)?;
         // A first fit of all stations under a robust noise estimate.
-        let noise0 = estimate(&refine::residuals(&obs, &w0, &z0), &all, true, &spec);
+        let noise0 = estimate(&refine::residuals(&obs, &w0, &z0), &all, true, &screening);
         let info0 = refine::information(&obs, &w0, &z0, &noise0);
         let first = refine::fit(&obs, &info0, &vec![1.0; obs.len()], w0, z0, &problem.lm);
         let res1 = refine::residuals(&obs, &first.w, &first.z);
-        let robust = estimate(&res1, &all, true, &spec);
+        let robust = estimate(&res1, &all, true, &screening);
         let costs1 = refine::information(&obs, &first.w, &first.z, &robust).mahalanobis(&res1);
         let consensus = if looks_bad(&costs1) && obs.len() > 3 {
-            ransac(problem, &obs, &robust).map(|found| consensus_inliers(&obs, &found, &robust, &spec))
+            ransac(problem, &obs, &robust).map(|found| consensus_inliers(&obs, &found, &robust, &screening))
         } else {
             None
         };
@@ -291,21 +305,24 @@ impl MaximumLikelihood {
         // round, if they differ (more rounds peel good stations off one by one, each tightening
         // the noise).
         let fit = |inliers: &[bool], w, z| fit_inliers(problem, &obs, inliers, w, z);
-        let (mut f, (mut noise, mut shown), next) = fit(&inliers, w, z)?;
-        if next != inliers && next.iter().filter(|&&i| i).count() >= 3 {
-            inliers = next;
-            (f, (noise, shown), _) = fit(&inliers, f.w, f.z)?;
+        let mut found = fit(&inliers, w, z)?;
+        if found.next != inliers && found.next.iter().filter(|&&i| i).count() >= 3 {
+            inliers = found.next.clone();
+            found = fit(&inliers, found.fit.w, found.fit.z)?;
         }
         // From a consensus start the weights were set by the noise at a three-station hypothesis,
         // whose rotation-to-translation balance can be far off; one more fit with the noise of the
         // optimum makes the answer the likelihood's, not the start's.
         if used_ransac {
-            (f, (noise, shown), _) = fit(&inliers, f.w, f.z)?;
+            found = fit(&inliers, found.fit.w, found.fit.z)?;
         }
+        let f = found.fit;
         let refinement = Refinement {
-            noise,
-            noise_shown: shown,
+            noise: found.noise,
+            noise_shown: found.shown,
             noise_estimated: spec.sensor_rot.is_none() || spec.sensor_trans.is_none(),
+            robot_noise: found.components.robot_noise(&spec),
+            robot_share: found.components.robot_share,
             uncertainty: refine::uncertainty(&f),
             outliers: inliers
                 .iter()
@@ -412,17 +429,34 @@ fn consensus_inliers(
     (wh, zh, costs.iter().map(|&s| s / scale <= OUTLIER_CHI2).collect())
 }
 
+/// Rounds of (noise levels, fit) when the robot's noise is estimated with X: the first fit's weights
+/// take the robot as exact, the second's are close to the optimum's, the third's change X by a
+/// small fraction of its σ.
+const JOINT_ROUNDS: usize = 2;
+
+/// What [`fit_inliers`] found.
+struct InlierFit {
+    fit: refine::Fit,
+    /// The noise used for the weights and the covariance.
+    noise: NoiseModel,
+    /// The sensor noise the inliers show (estimated, whatever was given).
+    shown: NoiseModel,
+    /// The components of `noise` as estimated (or given).
+    components: Components,
+    /// The stations within the threshold at the optimum.
+    next: Vec<bool>,
+}
+
 /// A fit of the inliers with the noise they show, and the stations within the threshold at its
 /// optimum. The covariance is taken with the noise given, or else the noise the inliers show at the
-/// optimum; the noise returned is (used, shown).
-#[allow(clippy::type_complexity)]
+/// optimum.
 fn fit_inliers(
     problem: &Problem,
     obs: &[Observation],
     inliers: &[bool],
     w: Transform,
     z: Transform,
-) -> Result<(refine::Fit, (NoiseModel, NoiseModel), Vec<bool>), SolverError> {
+) -> Result<InlierFit, SolverError> {
     let spec = problem.noise;
     let unknown_sensor = NoiseSpec {
         sensor_rot: None,
@@ -433,18 +467,50 @@ fn fit_inliers(
         return Err(SolverError::NoConsensus);
     }
     let weights: Vec<f64> = inliers.iter().map(|&i| if i { 1.0 } else { 0.0 }).collect();
-    let noise = estimate(&refine::residuals(obs, &w, &z), inliers, false, &spec);
-    let f = refine::fit(
-        obs,
-        &refine::information(obs, &w, &z, &noise),
-        &weights,
-        w,
-        z,
-        &problem.lm,
-    );
+    let fit = |noise: &NoiseModel, w: Transform, z: Transform| {
+        refine::fit(
+            obs,
+            &refine::information(obs, &w, &z, noise),
+            &weights,
+            w,
+            z,
+            &problem.lm,
+        )
+    };
+    let mut noise = estimate(&refine::residuals(obs, &w, &z), inliers, false, &spec);
+    let mut f = fit(&noise, w, z);
+    // The cheap estimate ([`estimate`]) puts all of the residuals down to the sensor: right only
+    // when the robot is exact.
+    let robot_exact = spec.robot_rot == Some(0.0) && spec.robot_trans == Some(0.0);
+    if !spec.robot_given() {
+        for _ in 0..JOINT_ROUNDS {
+            noise = variance_components::estimate(obs, &weights, &f.w, &f.z, &spec, &noise).noise;
+            f = fit(&noise, f.w, f.z);
+        }
+    }
     let res = refine::residuals(obs, &f.w, &f.z);
-    let noise = estimate(&res, inliers, false, &spec);
-    let shown = estimate(&res, inliers, false, &unknown_sensor);
+    let (components, shown) = if !robot_exact {
+        let start = estimate(&res, inliers, false, &spec);
+        let c = variance_components::estimate(obs, &weights, &f.w, &f.z, &spec, &start);
+        let shown = match (spec.sensor_rot, spec.sensor_trans) {
+            (None, None) => c.shown,
+            _ => {
+                let start = estimate(&res, inliers, false, &unknown_sensor);
+                variance_components::estimate(obs, &weights, &f.w, &f.z, &unknown_sensor, &start).shown
+            }
+        };
+        (c, shown)
+    } else {
+        let noise = estimate(&res, inliers, false, &spec);
+        let c = Components {
+            noise,
+            shown: noise,
+            separable: [true, true],
+            robot_share: variance_components::robot_share(obs, &weights, &f.w, &f.z, &noise),
+        };
+        (c, estimate(&res, inliers, false, &unknown_sensor))
+    };
+    let noise = components.noise;
     let judged = NoiseModel {
         sensor_rot: noise.sensor_rot.max(shown.sensor_rot),
         sensor_trans: noise.sensor_trans.max(shown.sensor_trans),
@@ -457,5 +523,11 @@ fn fit_inliers(
         .collect();
     let info = refine::information(obs, &f.w, &f.z, &noise);
     let normal = refine::normal_matrix(obs, &info, &weights, &f.w, &f.z);
-    Ok((refine::Fit { normal, ..f }, (noise, shown), next))
+    Ok(InlierFit {
+        fit: refine::Fit { normal, ..f },
+        noise,
+        shown,
+        components,
+        next,
+    })
 }
