@@ -99,6 +99,19 @@ const NEW_WARNINGS: &[(&str, &str)] = &[
     ("noise-below-data", "the sensor noise given "),
 ];
 
+/// A page without the sections a build draws that the recorded release did not (issue 17: the
+/// `Noise` section, which says which source limits X).
+fn without_added_sections(page: &str) -> String {
+    const START: &str = "<h2>Noise</h2><p id=\"noise\">";
+    match page.find(START) {
+        Some(at) => match page[at..].find("</p>") {
+            Some(end) => format!("{}{}", &page[..at], &page[at + end + "</p>".len()..]),
+            None => page.to_string(),
+        },
+        None => page.to_string(),
+    }
+}
+
 /// `text` without the lines of [`NEW_WARNINGS`].
 fn without_new_warnings(text: &str) -> String {
     text.split_inclusive('\n')
@@ -466,7 +479,7 @@ fn check_solve(input_name: &str) {
         report(&[]).success();
     }
     assert_text(
-        &std::fs::read_to_string(&page).unwrap(),
+        &without_added_sections(&std::fs::read_to_string(&page).unwrap()),
         &fixture(&format!("{input_name}.report.html")),
         &format!("{input_name}.report"),
     );

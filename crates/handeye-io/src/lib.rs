@@ -43,10 +43,10 @@ pub use read::{
 pub use report::{
     CameraModel, CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornerRefinerReport,
     CornersReport, DiagnosticsReport, Distance, Figure, FindingReport, FitReport, FormatError, FrameNameError, Frames,
-    ImageReport, LimitedBy, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport, Numbering,
-    Outcome, PixelNoiseReport, QuaternionReport, RenderingReport, Report, ResidualsReport, SolvabilityReport,
-    StationReport, TransformReport, TruthReport, UncertaintyReport, UniquenessReport, WarningReport, by_row,
-    check_text, comparison_text, frame_name, html_page, html_page_undetermined, printable, ros2, solve_text, to_json,
-    to_yaml, urdf, urdf_rpy,
+    HeldOutReport, ImageReport, LimitedBy, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport,
+    Numbering, Outcome, PixelNoiseReport, QuaternionReport, RenderingReport, Report, ResidualsReport,
+    SolvabilityReport, StationReport, TransformReport, TruthReport, UncertaintyReport, UniquenessReport, WarningReport,
+    by_row, check_text, comparison_text, frame_name, html_page, html_page_undetermined, printable, ros2, solve_text,
+    to_json, to_yaml, urdf, urdf_rpy,
 };
 pub use write::{PictureRow, picture_stations_csv, robot_poses_csv, stations_csv};

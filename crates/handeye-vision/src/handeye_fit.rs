@@ -76,6 +76,8 @@ pub struct PixelFit {
     /// When the robot noise was estimated and not zero, how well each model predicted left-out
     /// pictures; the fit is weighed by the robot noise only if that predicted them better.
     pub held_out: Option<HeldOut>,
+    /// The robot noise the pictures show, whether or not it was given or weighed by.
+    pub robot_shown: PoseNoise,
     /// How whole pictures move beyond their pixel noise and the robot's, estimated from the residuals
     /// when the robot noise is neither given nor seen (zero otherwise): it widens the covariance.
     pub picture_noise: PictureNoise,
@@ -120,7 +122,8 @@ pub struct PoseNoise {
 }
 
 impl PoseNoise {
-    fn is_zero(&self) -> bool {
+    /// Whether both levels are zero.
+    pub fn is_zero(&self) -> bool {
         self.rotation == 0.0 && self.translation == 0.0
     }
 }
@@ -520,6 +523,7 @@ pub fn fit_pixels(
             },
             robot_share: round.robot_share(&x),
             held_out: round.held_out,
+            robot_shown: round.robot_shown,
             picture_noise: round.picture_noise,
             covariance,
             rms: inlier_rms(&station_rms, stations, &active),
@@ -557,6 +561,8 @@ struct Round {
     exact_normal: Option<DMatrix<f64>>,
     /// The left-out test, when the robot noise was estimated and not zero.
     held_out: Option<HeldOut>,
+    /// The robot noise the pictures show ([`robot_noise`]), whether or not it was given.
+    robot_shown: PoseNoise,
 }
 
 impl Round {
@@ -612,8 +618,13 @@ fn fit_round(problem: &HandEyeProblem, state: State, options: &PixelFitOptions) 
     // optical axis, and an arm's model of it moved the rig's X five times further from
     // stereoCalibrate's. The left-out pictures tell the two apart ([`EXACT_MARGIN`]).
     let mut held_out = None;
+    let mut shown = PoseNoise::default();
     let robot = match options.robot_noise {
-        Some(r) => r,
+        Some(r) => {
+            // What the pictures show of the robot's noise, to check the noise given against.
+            shown = robot_noise(problem, &fit.state, bound, sigma)?;
+            r
+        }
         None => {
             let first = robot_noise(problem, &fit.state, bound, sigma)?;
             if first.is_zero() {
@@ -626,6 +637,7 @@ fn fit_round(problem: &HandEyeProblem, state: State, options: &PixelFitOptions) 
                 };
                 fit = minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma))?;
                 let robot = robot_noise(problem, &fit.state, bound, sigma)?;
+                shown = robot;
                 let weighed = HandEyeProblem {
                     robot: (!robot.is_zero()).then_some((robot, sigma)),
                     ..*problem
@@ -671,6 +683,7 @@ fn fit_round(problem: &HandEyeProblem, state: State, options: &PixelFitOptions) 
         robot_noise: robot,
         exact_normal,
         held_out,
+        robot_shown: shown,
     })
 }
 

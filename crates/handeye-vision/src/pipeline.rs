@@ -16,8 +16,8 @@ use handeye::{
     Transform, Uncertainty, calibrate,
 };
 use handeye_io::{
-    CameraModel, CameraReport, CameraSigmaReport, CameraSource, CornerRefinerReport, ImageReport, ImageStationFile,
-    InputError, PixelNoiseReport, Report, TransformReport, by_row,
+    CameraModel, CameraReport, CameraSigmaReport, CameraSource, CornerRefinerReport, HeldOutReport, ImageReport,
+    ImageStationFile, InputError, PixelNoiseReport, Report, TransformReport, by_row,
 };
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -387,7 +387,11 @@ pub fn calibrate_detected(
         };
         let refinement = Refinement {
             noise: picture,
-            noise_shown: picture,
+            noise_shown: NoiseModel {
+                robot_rot: fit.robot_shown.rotation,
+                robot_trans: fit.robot_shown.translation,
+                ..picture
+            },
             noise_estimated: fit.noise_estimated,
             robot_noise: fit.robot_source,
             robot_share: fit.robot_share,
@@ -491,8 +495,13 @@ pub fn picture_report(pc: &PictureCalibration, stations: &[PictureStation]) -> R
         report.pixel_noise = Some(PixelNoiseReport::new(
             f.pixel_noise,
             f.noise_estimated,
-            f.picture_noise.rotation(),
-            f.picture_noise.translation(),
+            (f.picture_noise.rotation(), f.picture_noise.translation()),
+            (f.robot_shown.rotation, f.robot_shown.translation),
+            f.held_out.map(|h| HeldOutReport {
+                exact_px: h.exact,
+                weighed_px: h.weighed,
+                weighed: !f.robot_noise.is_zero(),
+            }),
         ));
     }
     report

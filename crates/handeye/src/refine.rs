@@ -67,8 +67,10 @@ impl NoiseSpec {
 pub struct Refinement {
     /// The noise used for the weights and the covariance.
     pub noise: NoiseModel,
-    /// The sensor noise the inliers' residuals show at the optimum (the dof-corrected estimate),
-    /// whether or not noise was given: given noise far below it is a mistake worth naming.
+    /// The noise the inliers' residuals show at the optimum, whether or not noise was given: the
+    /// sensor's (the dof-corrected estimate) and, when the robot's was given, the robot's as the
+    /// variance components estimate it (0 where they cannot tell). Given noise far below it is a
+    /// mistake worth naming.
     pub noise_shown: NoiseModel,
     /// Whether the sensor noise was estimated from the residuals (else given).
     pub noise_estimated: bool,

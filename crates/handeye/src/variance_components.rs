@@ -23,6 +23,13 @@
 //! translation noise at the pose level is always so: an isotropic error of the flange's position
 //! reaches the sensor's translation residual as an isotropic error, like the sensor's own.
 //!
+//! Two rules keep the weights from trusting what the data barely show. A robot level below
+//! [`SIGNIFICANCE`] standard errors (`√(2 (F⁻¹)_kk)`) is held at zero and the rest estimated
+//! again: where the robot is exact its estimate is mostly noise, and weighing by it cost 24 % of
+//! X's rotation accuracy on 8 eye-to-hand stations. And a sensor level is weighed at no less than
+//! its standard error (the estimate itself is [`Components::shown`]): at zero the fit would read
+//! the robot's rotation off the rotation residual as exact and correct the translation by it.
+//!
 //! Which source limits X: the covariance of X is `N⁻¹ = Σₖ N⁻¹ (Σᵢ Jᵢᵀ Pᵢ θₖ Qᵢₖ Pᵢ Jᵢ) N⁻¹`, one
 //! term per component; [`Components::robot_share`] is the robot terms' share of its trace (rotation
 //! and translation each relative to their own scale).

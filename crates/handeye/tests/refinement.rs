@@ -343,3 +343,124 @@ fn noise_given_too_low_leaves_no_good_station_out_and_is_warned_of() {
         assert!(warned.is_some(), "seed {seed}");
     }
 }
+
+fn noisy(setup: Setup, seed: u64, stations: usize, noise: handeye::NoiseModel) -> Simulation {
+    simulate(&SimulationConfig {
+        noise,
+        ..config(setup, seed, stations)
+    })
+    .unwrap()
+}
+
+/// Issue 17: robot poses off by 0.1° / 0.5 mm, the sensor's by 0.05° / 0.3 mm, 300 eye-in-hand
+/// stations. The robot's rotation noise is recovered (within 10 %), its translation noise named
+/// inseparable from the sensor's (the sensor's level then carries both: √(0.3² + 0.5²) = 0.58 mm,
+/// within 10 %), the sensor's rotation noise within 25 %, and the robot named as the limit of X's
+/// rotation.
+#[test]
+fn the_robot_noise_is_estimated_with_x() {
+    let truth = handeye::NoiseModel {
+        sensor_rot: 0.05f64.to_radians(),
+        sensor_trans: 0.3e-3,
+        robot_rot: 0.1f64.to_radians(),
+        robot_trans: 0.5e-3,
+    };
+    let sim = noisy(Setup::EyeInHand, 21, 300, truth);
+    let cal = calibrate(&sim.stations, Setup::EyeInHand, &SolveOptions::default()).unwrap();
+    let r = cal.refinement.unwrap();
+    let near = |got: f64, want: f64, within: f64| (got / want - 1.0).abs() < within;
+    assert!(near(r.noise.robot_rot, truth.robot_rot, 0.1), "{:?}", r.noise);
+    assert_eq!(
+        r.robot_noise,
+        handeye::RobotNoise::Estimated {
+            rotation_separable: true,
+            translation_separable: false
+        }
+    );
+    assert_eq!(r.noise.robot_trans, 0.0);
+    assert!(
+        near(
+            r.noise.sensor_trans,
+            (0.3e-3f64.powi(2) + 0.5e-3f64.powi(2)).sqrt(),
+            0.1
+        ),
+        "{:?}",
+        r.noise
+    );
+    assert!(near(r.noise.sensor_rot, truth.sensor_rot, 0.25), "{:?}", r.noise);
+    assert!(r.robot_share.rotation > 0.5, "{:?}", r.robot_share);
+}
+
+/// Issue 17: with the sensor alone noisy, the robot's noise is held at zero in most runs (its
+/// estimate under two standard errors), and X is as accurate as when the robot is given as exact:
+/// over 12 runs within 2 % in RMS.
+#[test]
+fn pure_sensor_noise_holds_the_robot_at_zero() {
+    let (mut zero, mut est, mut exact) = (0, 0.0, 0.0);
+    let given_exact = SolveOptions {
+        noise: NoiseSpec {
+            robot_rot: Some(0.0),
+            robot_trans: Some(0.0),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    for seed in 0..12 {
+        let setup = if seed % 2 == 0 {
+            Setup::EyeInHand
+        } else {
+            Setup::EyeToHand
+        };
+        let sim = noisy(
+            setup,
+            40 + seed,
+            12,
+            handeye::NoiseModel {
+                sensor_rot: 0.1f64.to_radians(),
+                sensor_trans: 1e-3,
+                ..Default::default()
+            },
+        );
+        let a = calibrate(&sim.stations, setup, &SolveOptions::default()).unwrap();
+        let b = calibrate(&sim.stations, setup, &given_exact).unwrap();
+        zero += (a.refinement.unwrap().noise.robot_rot == 0.0) as usize;
+        est += a.transform.translation_distance(&sim.transform).powi(2);
+        exact += b.transform.translation_distance(&sim.transform).powi(2);
+    }
+    assert!(zero >= 9, "{zero} of 12 held at zero");
+    assert!((est / exact).sqrt() < 1.02, "{}", (est / exact).sqrt());
+}
+
+/// Issue 17: robot noise given far below what the data show of it is warned of, with both figures.
+#[test]
+fn robot_noise_given_far_below_the_data_is_warned_of() {
+    let sim = noisy(
+        Setup::EyeInHand,
+        7,
+        40,
+        handeye::NoiseModel {
+            sensor_rot: 0.02f64.to_radians(),
+            sensor_trans: 0.1e-3,
+            robot_rot: 0.2f64.to_radians(),
+            robot_trans: 1e-3,
+        },
+    );
+    let told = |rot_deg: f64| SolveOptions {
+        noise: NoiseSpec {
+            robot_rot: Some(rot_deg.to_radians()),
+            robot_trans: Some(0.0),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let warned = |options: &SolveOptions| {
+        calibrate(&sim.stations, Setup::EyeInHand, options)
+            .unwrap()
+            .warnings
+            .iter()
+            .any(|w| w.kind() == handeye::WarningKind::RobotNoiseBelowData)
+    };
+    assert!(warned(&told(0.01)));
+    assert!(!warned(&told(0.2)));
+    assert!(!warned(&SolveOptions::default()));
+}

@@ -394,6 +394,13 @@ fn page(
         report.residuals.rms_translation_mm,
         residual_figures(report)
     );
+    if let Some(n) = &report.noise {
+        put!(
+            out,
+            "<h2>Noise</h2><p id=\"noise\">{}.</p>",
+            esc(&n.in_words(report.pixel_noise.as_ref()))
+        );
+    }
     let u = &report.diagnostics.uniqueness;
     put!(
         out,

@@ -136,6 +136,43 @@ pub struct NoiseReport {
     pub limited_by: LimitedBy,
 }
 
+impl NoiseReport {
+    /// Which source limits X, in words: how far each source scatters and the robot's share of X's
+    /// variance.
+    pub fn in_words(&self, pixel_noise: Option<&PixelNoiseReport>) -> String {
+        let n = self;
+        let how = if n.robot_estimated { "estimated" } else { "as given" };
+        let rot = if n.robot_rot_separable {
+            format!("{:.4}°", n.robot_rot_deg)
+        } else {
+            "(rotation not told from the sensor's)".to_string()
+        };
+        let trans = if n.robot_trans_separable {
+            format!("{:.3} mm", n.robot_trans_mm)
+        } else {
+            "(translation not told from the sensor's)".to_string()
+        };
+        let sensor = match pixel_noise {
+            Some(p) => format!("the camera's corners by {:.3} px", p.px),
+            None => format!(
+                "the sensor's poses by {:.4}° / {:.3} mm",
+                n.sensor_rot_deg, n.sensor_trans_mm
+            ),
+        };
+        let limits = match n.limited_by {
+            LimitedBy::Robot => "the robot limits X",
+            LimitedBy::Sensor => "the sensor limits X",
+            LimitedBy::Both => "both limit X",
+        };
+        format!(
+            "Whose noise ({how}): the robot's poses scatter by {rot} / {trans}, {sensor}: {limits} ({:.0} % of its \
+             rotation variance and {:.0} % of its translation variance are the robot's)",
+            100.0 * n.robot_share_rot,
+            100.0 * n.robot_share_trans
+        )
+    }
+}
+
 /// Which noise source limits X (a share of its variance above one half).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -467,17 +504,46 @@ pub struct PixelNoiseReport {
     pub picture_rot_deg: f64,
     /// The same, millimetres.
     pub picture_trans_mm: f64,
+    /// The robot's pose noise the pictures show, σ per axis, degrees (whether or not the fit was
+    /// weighed by it).
+    pub robot_shown_rot_deg: f64,
+    /// The same, millimetres.
+    pub robot_shown_trans_mm: f64,
+    /// When the robot noise was estimated and not zero, the left-out test that decides whether the
+    /// fit is weighed by it: each picture's RMS reprojection error predicted from the others.
+    pub held_out: Option<HeldOutReport>,
+}
+
+/// The left-out test of an estimated robot noise (pixels).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HeldOutReport {
+    /// With the robot poses taken as exact.
+    pub exact_px: f64,
+    /// Weighed by the robot noise the pictures show.
+    pub weighed_px: f64,
+    /// Whether the fit was weighed by it.
+    pub weighed: bool,
 }
 
 impl PixelNoiseReport {
-    /// The pixel noise `px`, and how whole pictures move: `picture_rotation` radians and
-    /// `picture_translation` metres, σ per axis.
-    pub fn new(px: f64, estimated: bool, picture_rotation: f64, picture_translation: f64) -> Self {
+    /// The pixel noise `px`, and how whole pictures move: `picture` (rotation radians, translation
+    /// metres, σ per axis); what the pictures show of the robot's noise, `robot_shown` (the same
+    /// units); and the left-out test, if it ran.
+    pub fn new(
+        px: f64,
+        estimated: bool,
+        picture: (f64, f64),
+        robot_shown: (f64, f64),
+        held_out: Option<HeldOutReport>,
+    ) -> Self {
         Self {
             px,
             estimated,
-            picture_rot_deg: deg(picture_rotation),
-            picture_trans_mm: mm(picture_translation),
+            picture_rot_deg: deg(picture.0),
+            picture_trans_mm: mm(picture.1),
+            robot_shown_rot_deg: deg(robot_shown.0),
+            robot_shown_trans_mm: mm(robot_shown.1),
+            held_out,
         }
     }
 }

@@ -88,6 +88,15 @@ pub(super) fn warning(w: &Warning, number: &Numbering<'_>) -> String {
                 mm(shown.1)
             )
         }
+        Warning::RobotNoiseBelowData { given, shown } => format!(
+            "the robot noise given ({:.3}° / {:.3} mm) is far below what the residuals show of it ({:.3}° / {:.3} mm): \
+             the robot's poses were weighed as better than they are, and the uncertainty reported is too small. Give \
+             the noise the data show, or leave it out to have it estimated",
+            deg(given.0),
+            mm(given.1),
+            deg(shown.0),
+            mm(shown.1)
+        ),
         _ => format!("{w:?}"),
     }
 }

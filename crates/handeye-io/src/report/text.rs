@@ -1,8 +1,8 @@
 //! Reports for a person: the same facts as the JSON.
 
 use super::model::{
-    CameraReport, CameraSource, CheckReport, Comparison, CornerRefinerReport, ImageReport, LimitedBy, NoiseReport,
-    Outcome, Report, TransformReport,
+    CameraReport, CameraSource, CheckReport, Comparison, CornerRefinerReport, ImageReport, Outcome, Report,
+    TransformReport,
 };
 use handeye::{Setup, Verdict};
 use std::borrow::Cow;
@@ -176,7 +176,7 @@ pub fn solve_text(report: &Report) -> String {
             n.robot_rot_deg,
             n.robot_trans_mm
         );
-        line!(out, "{}", whose_noise(report, n));
+        line!(out, "{}", n.in_words(report.pixel_noise.as_ref()));
         if report.outliers.is_empty() {
             line!(out, "Outliers: none");
         } else {
@@ -252,6 +252,22 @@ fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, imag
                 noise.picture_rot_deg,
                 noise.picture_trans_mm,
             );
+            if let Some(h) = &noise.held_out {
+                line!(
+                    out,
+                    "The pictures show robot noise of {:.4}° / {:.3} mm; left-out pictures are predicted to {:.3} px \
+                     weighed by it and {:.3} px with the robot poses as exact: {}",
+                    noise.robot_shown_rot_deg,
+                    noise.robot_shown_trans_mm,
+                    h.weighed_px,
+                    h.exact_px,
+                    if h.weighed {
+                        "the fit is weighed by it"
+                    } else {
+                        "the robot poses are taken as exact (they err unlike an arm's: posed by another camera?)"
+                    }
+                );
+            }
         }
         _ => {
             line!(out, "Pictures: {detected} of {} with the board found", images.len());
@@ -369,38 +385,4 @@ pub fn check_text(report: &CheckReport) -> String {
         line!(out, "Next: {}.", next.message);
     }
     out
-}
-
-/// Which source limits X, in words: how far each source scatters and the robot's share of X's
-/// variance.
-fn whose_noise(report: &Report, n: &NoiseReport) -> String {
-    let how = if n.robot_estimated { "estimated" } else { "as given" };
-    let rot = if n.robot_rot_separable {
-        format!("{:.4}°", n.robot_rot_deg)
-    } else {
-        "(rotation not told from the sensor's)".to_string()
-    };
-    let trans = if n.robot_trans_separable {
-        format!("{:.3} mm", n.robot_trans_mm)
-    } else {
-        "(translation not told from the sensor's)".to_string()
-    };
-    let sensor = match &report.pixel_noise {
-        Some(p) => format!("the camera's corners by {:.3} px", p.px),
-        None => format!(
-            "the sensor's poses by {:.4}° / {:.3} mm",
-            n.sensor_rot_deg, n.sensor_trans_mm
-        ),
-    };
-    let limits = match n.limited_by {
-        LimitedBy::Robot => "the robot limits X",
-        LimitedBy::Sensor => "the sensor limits X",
-        LimitedBy::Both => "both limit X",
-    };
-    format!(
-        "Whose noise ({how}): the robot's poses scatter by {rot} / {trans}, {sensor}: {limits} ({:.0} % of its \
-         rotation variance and {:.0} % of its translation variance are the robot's)",
-        100.0 * n.robot_share_rot,
-        100.0 * n.robot_share_trans
-    )
 }

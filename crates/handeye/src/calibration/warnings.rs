@@ -4,7 +4,7 @@ use super::options::SolveOptions;
 use super::plausibility::{Implausible, implausible};
 use super::residuals::{RmsResiduals, rms};
 use crate::one_equation::Solvability;
-use crate::refine::{NOISE_BELOW_DATA_FRACTION, NoiseSpec, Refinement};
+use crate::refine::{NOISE_BELOW_DATA_FRACTION, NoiseSpec, Refinement, RobotNoise};
 use crate::station::{Setup, Station};
 use crate::transform::Transform;
 use crate::uniqueness::Uniqueness;
@@ -53,6 +53,8 @@ pub enum WarningKind {
     ImplausibleTranslation,
     /// The noise given is far below what the residuals show.
     NoiseBelowData,
+    /// The robot noise given is far below what the residuals show of it.
+    RobotNoiseBelowData,
 }
 
 impl WarningKind {
@@ -67,6 +69,7 @@ impl WarningKind {
             WarningKind::FewInliers => "few-inliers",
             WarningKind::ImplausibleTranslation => "implausible-translation",
             WarningKind::NoiseBelowData => "noise-below-data",
+            WarningKind::RobotNoiseBelowData => "robot-noise-below-data",
         }
     }
 }
@@ -141,6 +144,15 @@ pub enum Warning {
         /// The noise the residuals show, radians and metres.
         shown: (f64, f64),
     },
+    /// The robot noise given (rotation, translation; 0 for a level not given) is below
+    /// [`NOISE_BELOW_DATA_FRACTION`] of what the residuals show of it: the robot's poses were
+    /// weighed as better than they are, and the uncertainty is too small.
+    RobotNoiseBelowData {
+        /// The robot noise given, radians and metres.
+        given: (f64, f64),
+        /// The robot noise the residuals show, radians and metres.
+        shown: (f64, f64),
+    },
 }
 
 impl Warning {
@@ -155,6 +167,7 @@ impl Warning {
             Warning::FewInliers { .. } => WarningKind::FewInliers,
             Warning::ImplausibleTranslation(_) => WarningKind::ImplausibleTranslation,
             Warning::NoiseBelowData { .. } => WarningKind::NoiseBelowData,
+            Warning::RobotNoiseBelowData { .. } => WarningKind::RobotNoiseBelowData,
         }
     }
 }
@@ -182,7 +195,10 @@ impl WarningKind {
     pub(super) fn is_about_the_answer(self) -> bool {
         matches!(
             self,
-            WarningKind::ImplausibleTranslation | WarningKind::FewInliers | WarningKind::NoiseBelowData
+            WarningKind::ImplausibleTranslation
+                | WarningKind::FewInliers
+                | WarningKind::NoiseBelowData
+                | WarningKind::RobotNoiseBelowData
         )
     }
 }
@@ -204,6 +220,14 @@ fn refinement_warnings(r: Option<&Refinement>, stations: usize, given: &NoiseSpe
             given: (given.sensor_rot, given.sensor_trans),
             shown: (r.noise_shown.sensor_rot, r.noise_shown.sensor_trans),
         });
+    }
+    if r.robot_noise == RobotNoise::Given {
+        let g = (r.noise.robot_rot, r.noise.robot_trans);
+        let shown = (r.noise_shown.robot_rot, r.noise_shown.robot_trans);
+        let low = |g: f64, shown: f64| g < NOISE_BELOW_DATA_FRACTION * shown;
+        if low(g.0, shown.0) || low(g.1, shown.1) {
+            out.push(Warning::RobotNoiseBelowData { given: g, shown });
+        }
     }
     out
 }

@@ -510,6 +510,18 @@ fn fit_inliers(
         };
         (c, estimate(&res, inliers, false, &unknown_sensor))
     };
+    // Robot noise given is checked against what the data show of it (a warning when far below).
+    let mut shown = shown;
+    if spec.robot_given() {
+        let free_robot = NoiseSpec {
+            robot_rot: None,
+            robot_trans: None,
+            ..spec
+        };
+        let robot = variance_components::estimate(obs, &weights, &f.w, &f.z, &free_robot, &components.noise).shown;
+        shown.robot_rot = robot.robot_rot;
+        shown.robot_trans = robot.robot_trans;
+    }
     let noise = components.noise;
     let judged = NoiseModel {
         sensor_rot: noise.sensor_rot.max(shown.sensor_rot),
