@@ -269,23 +269,27 @@ pub(crate) fn information(obs: &[Observation], w: &Transform, z: &Transform, noi
     )
 }
 
-/// ∂(δ, ε)/∂(robot pose perturbation), by central differences.
+/// ∂(δ, ε)/∂(ρ, ε_robot), the residual's derivative with respect to the recorded robot pose
+/// perturbed as `simulate` perturbs it, `base_T_gripper ← (exp([ρ]×) R, t + ε_robot)`. With
+/// `u = ∂(log of P's rotation change)`, `log(exp(δ) exp(u)) ≈ δ + J_r⁻¹(δ) u`:
+/// - eye-in-hand (`A = T6⁻¹`): `R_P ← exp(−R_W R6ᵀ ρ) R_P`, `t_P ← t_P − R_W R6ᵀ (ρ × (t_Z − t6) + ε)`;
+/// - eye-to-hand (`A = T6`): `R_P ← exp(R_W ρ) R_P`, `t_P ← t_P + R_W (ρ × R6 t_Z + ε)`.
 pub(crate) fn robot_jacobian(o: &Observation, w: &Transform, z: &Transform) -> Matrix6<f64> {
-    let h = 1e-6;
+    let (r, _) = residual(o, &o.a, w, z);
+    let jinv = right_jacobian_inverse(&Vector3::new(r[0], r[1], r[2]));
+    let t6 = &o.base_t_gripper;
+    let (to_p, lever) = if o.a_is_inverse {
+        let back = w.rotation * t6.rotation.transpose();
+        (back, -(z.translation - t6.translation))
+    } else {
+        (-w.rotation, -(t6.rotation * z.translation))
+    };
+    // Eye-in-hand: δ += J_r⁻¹ R_W R6ᵀ ρ, ε += −R_W R6ᵀ [v]× ρ + R_W R6ᵀ ε (v = t_Z − t6).
+    // Eye-to-hand: δ += −J_r⁻¹ R_W ρ, ε += R_W [q]× ρ − R_W ε (q = R6 t_Z): to_p = −R_W, lever −q.
     let mut g = Matrix6::zeros();
-    for k in 0..6 {
-        let mut step = [Vector6::zeros(), Vector6::zeros()];
-        for (s, sign) in step.iter_mut().zip([1.0, -1.0]) {
-            let mut d = Vector6::zeros();
-            d[k] = sign * h;
-            let r = exp_rotation(&Vector3::new(d[0], d[1], d[2]));
-            let t = &o.base_t_gripper;
-            let perturbed = Transform::new(r * t.rotation, t.translation + Vector3::new(d[3], d[4], d[5]));
-            let a = if o.a_is_inverse { perturbed.inverse() } else { perturbed };
-            *s = residual(o, &a, w, z).0;
-        }
-        g.set_column(k, &((step[0] - step[1]) / (2.0 * h)));
-    }
+    g.fixed_view_mut::<3, 3>(0, 0).copy_from(&(jinv * to_p));
+    g.fixed_view_mut::<3, 3>(3, 0).copy_from(&(to_p * skew(&lever)));
+    g.fixed_view_mut::<3, 3>(3, 3).copy_from(&to_p);
     g
 }
 
@@ -471,6 +475,42 @@ mod tests {
             let numeric = (residual(&o, &o.a, &w1, &z1).0 - residual(&o, &o.a, &w2, &z2).0) / (2.0 * h);
             let err = (numeric - j.column(k)).norm();
             assert!(err < 1e-7, "column {k}: {err:e}\n{numeric}\n{}", j.column(k));
+        }
+    }
+
+    /// The analytic robot Jacobian against central differences of the residual, both setups.
+    #[test]
+    fn robot_jacobian_matches_finite_differences() {
+        let (o, w, z) = sample();
+        for a_is_inverse in [true, false] {
+            let t = o.base_t_gripper;
+            let o = Observation {
+                a: if a_is_inverse { t.inverse() } else { t },
+                measured: o.measured,
+                base_t_gripper: t,
+                a_is_inverse,
+            };
+            let g = robot_jacobian(&o, &w, &z);
+            let h = 1e-7;
+            for k in 0..6 {
+                let moved = |sign: f64| {
+                    let mut d = Vector6::zeros();
+                    d[k] = sign * h;
+                    let p = Transform::new(
+                        exp_rotation(&Vector3::new(d[0], d[1], d[2])) * t.rotation,
+                        t.translation + Vector3::new(d[3], d[4], d[5]),
+                    );
+                    let a = if a_is_inverse { p.inverse() } else { p };
+                    residual(&o, &a, &w, &z).0
+                };
+                let numeric = (moved(1.0) - moved(-1.0)) / (2.0 * h);
+                let err = (numeric - g.column(k)).norm();
+                assert!(
+                    err < 1e-6,
+                    "a_is_inverse {a_is_inverse}, column {k}: {err:e}\n{numeric}\n{}",
+                    g.column(k)
+                );
+            }
         }
     }
 

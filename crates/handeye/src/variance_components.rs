@@ -45,13 +45,13 @@ pub(crate) const MAX_INFLATION: f64 = 100.0;
 const SIGNIFICANCE: f64 = 2.0;
 /// Fisher-scoring iterations at most; relative change of every component below which it stops.
 const MAX_ITERATIONS: usize = 30;
-const TOLERANCE: f64 = 1e-6;
+const TOLERANCE: f64 = 1e-3;
 /// A sensor component never falls below this fraction of its start (variance), so that Σ stays
 /// invertible where the robot's share covers everything.
 const SENSOR_FLOOR: f64 = 1e-6;
 /// At most this many stations (the first, in the canonical order) estimate the components: beyond
 /// that their σ is known to a few per cent and more only costs time.
-const MAX_STATIONS: usize = 400;
+const MAX_STATIONS: usize = 200;
 
 type Jacobian = SMatrix<f64, 6, 12>;
 type Normal = SMatrix<f64, 12, 12>;
@@ -123,40 +123,56 @@ struct Pass {
     robot_share: RobotShare,
 }
 
-fn pass(stations: &[Station], theta: &Vector4<f64>) -> Option<Pass> {
-    let sigmas: Vec<Matrix6<f64>> = stations
-        .iter()
-        .map(|s| (0..4).map(|k| s.q[k] * theta[k]).sum())
+/// One pass at θ over the components with a level or `free` to take one (the robot's held at zero
+/// cost nothing); with `share`, the robot's share of X's variance too.
+fn pass(stations: &[Station], theta: &Vector4<f64>, free: &[usize], share: bool) -> Option<Pass> {
+    let wanted: Vec<usize> = (0..4)
+        .filter(|&k| k < 2 || theta[k] > 0.0 || free.contains(&k))
         .collect();
-    let p: Vec<Matrix6<f64>> = sigmas.iter().map(|s| s.try_inverse()).collect::<Option<_>>()?;
+    let mut inverses = Vec::with_capacity(stations.len());
     let mut normal = Normal::zeros();
     let mut gradient = SMatrix::<f64, 12, 1>::zeros();
-    for (s, p) in stations.iter().zip(&p) {
-        let jtp = s.j.transpose() * p;
-        normal += jtp * s.j;
-        gradient += jtp * s.r;
+    for s in stations {
+        let sigma: Matrix6<f64> = (0..4).filter(|&k| theta[k] != 0.0).map(|k| s.q[k] * theta[k]).sum();
+        let p = sigma.cholesky()?.inverse();
+        let pj = p * s.j;
+        normal += pj.transpose() * s.j;
+        gradient += pj.transpose() * s.r;
+        inverses.push((p, pj));
     }
     let n_inv = normal.try_inverse()?;
     let step = -(n_inv * gradient);
     let (mut q, mut e, mut fisher) = (Vector4::zeros(), Vector4::zeros(), Matrix4::zeros());
     let mut parts = [Normal::zeros(), Normal::zeros()];
-    for (s, p) in stations.iter().zip(&p) {
+    for (s, (p, pj)) in stations.iter().zip(&inverses) {
         let pr = p * (s.r + s.j * step);
-        let pj = p * s.j;
-        let r_ii = p - pj * n_inv * pj.transpose();
-        let rq: [Matrix6<f64>; 4] = std::array::from_fn(|k| r_ii * s.q[k]);
-        for k in 0..4 {
-            q[k] += (pr.transpose() * s.q[k] * pr)[0];
+        let r_ii = p - (pj * n_inv) * pj.transpose();
+        // R Qₖ: the sensor's Qₖ picks a block of columns, the robot's takes a product.
+        let rq: [Matrix6<f64>; 4] = std::array::from_fn(|k| match k {
+            0 | 1 if wanted.contains(&k) => {
+                let mut m = r_ii;
+                m.columns_mut(3 - 3 * k, 3).fill(0.0);
+                m
+            }
+            _ if wanted.contains(&k) => r_ii * s.q[k],
+            _ => Matrix6::zeros(),
+        });
+        for (a, &k) in wanted.iter().enumerate() {
+            q[k] += match k {
+                0 | 1 => pr.fixed_rows::<3>(3 * k).norm_squared(),
+                _ => (pr.transpose() * s.q[k] * pr)[0],
+            };
             e[k] += rq[k].trace();
-            for l in k..4 {
+            for &l in &wanted[a..] {
                 let f = trace_product(&rq[k], &rq[l]);
                 fisher[(k, l)] += f;
                 fisher[(l, k)] = fisher[(k, l)];
             }
         }
-        let robot = pj.transpose() * (s.q[2] * theta[2] + s.q[3] * theta[3]) * pj;
-        parts[0] += robot;
-        parts[1] += pj.transpose() * (s.q[0] * theta[0] + s.q[1] * theta[1]) * pj;
+        if share {
+            parts[0] += pj.transpose() * (s.q[2] * theta[2] + s.q[3] * theta[3]) * pj;
+            parts[1] += pj.transpose() * (s.q[0] * theta[0] + s.q[1] * theta[1]) * pj;
+        }
     }
     // X's covariance is the (ω_r, ω_t) block of N⁻¹ = N⁻¹ (robot + sensor) N⁻¹.
     let robot = n_inv * parts[0] * n_inv;
@@ -193,7 +209,9 @@ fn scaled_inverse(fisher: &Matrix4<f64>, free: &[usize]) -> Option<(Vec<f64>, na
 }
 
 /// The noise levels of `spec` that are not given, estimated from the stations with `weight > 0` at
-/// (W, Z), starting from `start` (its sensor levels must be positive).
+/// (W, Z), starting from `start` (its sensor levels must be positive; its robot levels, 0 or a
+/// previous estimate, start the robot's). `known`: which robot levels an earlier estimate of the same
+/// stations found separable, so that it is not judged again.
 pub(crate) fn estimate(
     obs: &[Observation],
     weights: &[f64],
@@ -201,6 +219,7 @@ pub(crate) fn estimate(
     z: &Transform,
     spec: &NoiseSpec,
     start: &NoiseModel,
+    known: Option<[bool; 2]>,
 ) -> Components {
     let stations: Vec<Station> = obs
         .iter()
@@ -213,28 +232,31 @@ pub(crate) fn estimate(
     let mut theta = Vector4::new(
         start.sensor_rot.powi(2),
         start.sensor_trans.powi(2),
-        spec.robot_rot.unwrap_or(0.0).powi(2),
-        spec.robot_trans.unwrap_or(0.0).powi(2),
+        spec.robot_rot.unwrap_or(start.robot_rot).powi(2),
+        spec.robot_trans.unwrap_or(start.robot_trans).powi(2),
     );
     let floor = [theta[0] * SENSOR_FLOOR, theta[1] * SENSOR_FLOOR];
     let mut separable = [true, true];
-    let mut robot_share = RobotShare::default();
     // Too few stations to tell anything apart: 6n residuals, twelve parameters.
     let mut free: Vec<usize> = (0..4).filter(|&k| given[k].is_none()).collect();
     if stations.len() < 4 {
         free.retain(|&k| k < 2);
         separable = [given[2].is_some(), given[3].is_some()];
     }
-    separate(&stations, &theta, &mut free, &mut separable);
+    match known {
+        Some(known) => {
+            separable = known;
+            free.retain(|&k| k < 2 || known[k - 2]);
+        }
+        None => separate(&stations, &theta, &mut free, &mut separable),
+    }
     // A robot level the data do not show above [`SIGNIFICANCE`] standard errors is held at zero and
     // the rest estimated again: weighing by a level that is mostly its own estimate's noise cost
     // accuracy where the robot was exact (eye-to-hand, 8 stations: 1.24× the rotation error).
+    let mut last = None;
     for _ in 0..2 {
-        if let Some(pass) = scoring(&stations, &mut theta, &free, &floor) {
-            robot_share = pass.robot_share;
-        }
-        let Some(pass) = pass(&stations, &theta) else { break };
-        let Some((scale, inverse)) = scaled_inverse(&pass.fisher, &free) else {
+        last = scoring(&stations, &mut theta, &free, &floor);
+        let Some((scale, inverse)) = last.as_ref().and_then(|p| scaled_inverse(&p.fisher, &free)) else {
             break;
         };
         let weak: Vec<usize> = free
@@ -250,6 +272,7 @@ pub(crate) fn estimate(
             free.retain(|&f| f != k);
             theta[k] = 0.0;
         }
+        last = None;
     }
     let levels = |theta: &Vector4<f64>| {
         let sd = |k: usize| theta[k].max(0.0).sqrt();
@@ -266,7 +289,8 @@ pub(crate) fn estimate(
     // and correct the translations by it, which the data do not support (on 20 eye-in-hand
     // stations with the robot's noise dominant, X's translation error was 1.26× that with this
     // floor).
-    if let Some((scale, inverse)) = pass(&stations, &theta).and_then(|p| scaled_inverse(&p.fisher, &free)) {
+    let last = last.or_else(|| pass(&stations, &theta, &free, false));
+    if let Some((scale, inverse)) = last.and_then(|p| scaled_inverse(&p.fisher, &free)) {
         for (a, &k) in free.iter().enumerate().filter(|(_, k)| **k < 2) {
             let standard_error = (2.0 * inverse[(a, a)]).sqrt() / scale[a];
             theta[k] = theta[k].max(standard_error);
@@ -276,7 +300,7 @@ pub(crate) fn estimate(
         noise: levels(&theta),
         shown,
         separable,
-        robot_share,
+        robot_share: pass(&stations, &theta, &[], true).map_or_else(RobotShare::default, |p| p.robot_share),
     }
 }
 
@@ -284,7 +308,9 @@ pub(crate) fn estimate(
 fn scoring(stations: &[Station], theta: &mut Vector4<f64>, free: &[usize], floor: &[f64; 2]) -> Option<Pass> {
     let mut last = None;
     for _ in 0..MAX_ITERATIONS {
-        let Some(pass) = pass(stations, theta) else { break };
+        let Some(pass) = pass(stations, theta, free, false) else {
+            break;
+        };
         // Components held at zero whose equation still pulls them below it take no step.
         let active: Vec<usize> = free
             .iter()
@@ -340,7 +366,7 @@ pub(crate) fn robot_share(
         noise.robot_rot.powi(2),
         noise.robot_trans.powi(2),
     );
-    pass(&stations, &theta).map_or_else(RobotShare::default, |p| p.robot_share)
+    pass(&stations, &theta, &[], true).map_or_else(RobotShare::default, |p| p.robot_share)
 }
 
 /// Leaves out of `free` the robot components the data cannot tell from the others, judged at a
@@ -354,7 +380,9 @@ fn separate(stations: &[Station], theta: &Vector4<f64>, free: &mut Vec<usize>, s
         trial[k] = trial[k - 2];
     }
     while free.iter().any(|&k| k >= 2) {
-        let Some(pass) = pass(stations, &trial) else { return };
+        let Some(pass) = pass(stations, &trial, free, false) else {
+            return;
+        };
         let worst = match scaled_inverse(&pass.fisher, free) {
             None => [3, 2].into_iter().find(|k| free.contains(k)),
             Some((_, inverse)) => free

@@ -433,6 +433,8 @@ fn consensus_inliers(
 /// take the robot as exact, the second's are close to the optimum's, the third's change X by a
 /// small fraction of its σ.
 const JOINT_ROUNDS: usize = 2;
+/// A noise level that moves by less than this fraction between rounds does not call for a refit.
+const REFIT_CHANGE: f64 = 0.01;
 
 /// What [`fit_inliers`] found.
 struct InlierFit {
@@ -482,21 +484,43 @@ fn fit_inliers(
     // The cheap estimate ([`estimate`]) puts all of the residuals down to the sensor: right only
     // when the robot is exact.
     let robot_exact = spec.robot_rot == Some(0.0) && spec.robot_trans == Some(0.0);
+    let mut known = None;
+    // The last estimate, while it was made at the fit's optimum (no refit after it).
+    let mut current = None;
     if !spec.robot_given() {
         for _ in 0..JOINT_ROUNDS {
-            noise = variance_components::estimate(obs, &weights, &f.w, &f.z, &spec, &noise).noise;
+            let mut c = variance_components::estimate(obs, &weights, &f.w, &f.z, &spec, &noise, known);
+            known = Some(c.separable);
+            // With the robot's levels at zero the sensor's are those of every station, as before
+            // (the components see at most a few hundred).
+            if c.noise.robot_rot == 0.0 && c.noise.robot_trans == 0.0 {
+                c.noise = estimate(&refine::residuals(obs, &f.w, &f.z), inliers, false, &spec);
+                c.shown = c.noise;
+            }
+            let next = c.noise;
+            // Weights within a per cent of those of the fit change X by far less than its σ.
+            let changed = |a: f64, b: f64| (a - b).abs() > REFIT_CHANGE * a.max(b);
+            let refit = changed(next.sensor_rot, noise.sensor_rot)
+                || changed(next.sensor_trans, noise.sensor_trans)
+                || changed(next.robot_rot, noise.robot_rot)
+                || changed(next.robot_trans, noise.robot_trans);
+            noise = next;
+            if !refit {
+                current = Some(c);
+                break;
+            }
             f = fit(&noise, f.w, f.z);
         }
     }
     let res = refine::residuals(obs, &f.w, &f.z);
     let (components, shown) = if !robot_exact {
-        let start = estimate(&res, inliers, false, &spec);
-        let c = variance_components::estimate(obs, &weights, &f.w, &f.z, &spec, &start);
+        let c =
+            current.unwrap_or_else(|| variance_components::estimate(obs, &weights, &f.w, &f.z, &spec, &noise, known));
         let shown = match (spec.sensor_rot, spec.sensor_trans) {
             (None, None) => c.shown,
             _ => {
                 let start = estimate(&res, inliers, false, &unknown_sensor);
-                variance_components::estimate(obs, &weights, &f.w, &f.z, &unknown_sensor, &start).shown
+                variance_components::estimate(obs, &weights, &f.w, &f.z, &unknown_sensor, &start, None).shown
             }
         };
         (c, shown)
@@ -518,7 +542,8 @@ fn fit_inliers(
             robot_trans: None,
             ..spec
         };
-        let robot = variance_components::estimate(obs, &weights, &f.w, &f.z, &free_robot, &components.noise).shown;
+        let robot =
+            variance_components::estimate(obs, &weights, &f.w, &f.z, &free_robot, &components.noise, None).shown;
         shown.robot_rot = robot.robot_rot;
         shown.robot_trans = robot.robot_trans;
     }
