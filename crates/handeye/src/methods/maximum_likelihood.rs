@@ -4,12 +4,18 @@
 //!    (Park & Martin, from the motions, and Shah, from the absolute poses: [`crate::methods`] wires
 //!    them in as [`MaximumLikelihood::starts`]).
 //! 2. Refine X and the second constant together from the absolute poses ([`crate::refine`]),
-//!    weighting each station by the sensor noise (and the robot's, if given).
+//!    weighting each station by the sensor noise and the robot's.
 //! 3. Noise: σ as given; otherwise estimated from the residuals, `σ_r² = Σ|δᵢ|² / (3n − 6)` and
 //!    `σ_t² = Σ|εᵢ|² / (3n − 6)` over the inlier stations (the twelve parameters split evenly between
 //!    rotation and translation), re-estimated once after refitting with the new weights. While outliers
 //!    are sought a robust estimate is used instead, `σ² = median |·|² / 2.366` (2.366 is the median of
-//!    χ² with 3 degrees of freedom).
+//!    χ² with 3 degrees of freedom). The robot's noise, unless given, is estimated with X
+//!    ([`crate::variance_components`]: REML over the sensor's and the robot's variances), in up to
+//!    two rounds of (levels, fit), a round skipped when no level moves by a per cent; with the
+//!    robot's levels at zero the sensor's stay the estimate above, over every station. While the
+//!    robot's noise is estimated, stations are screened against the data's own scatter, and given
+//!    sensor noise is not checked against the data (what the residuals show beyond it is the
+//!    robot's). Robot noise given is checked against what the data show of it.
 //! 4. Outliers: more stations whose Mahalanobis residual `rᵀ Σ⁻¹ r` exceeds χ²₆(0.999) = 22.46
 //!    under the robust noise estimate than chance allows, or one far beyond it, trigger a consensus
 //!    search over stations: minimal samples of 3 stations (giving motions whose axes are not
