@@ -1202,4 +1202,35 @@ mod tests {
         );
         assert!(naive_covered <= 10, "{naive_covered} of 20 within the pixel-only 3σ");
     }
+
+    /// Issue 17: the covariance holds with the robot's noise estimated. Robot poses off by 0.1° /
+    /// 0.5 mm, corners by 0.1 px, 20 runs of both setups: the median |error| / σ over the six axes of X
+    /// is within 0.5–0.85 (a Gaussian's is 0.674; 0.637 measured over 30 runs), and the fit is
+    /// weighed by the robot noise in at least 18 of the 20.
+    #[test]
+    fn the_uncertainty_holds_with_the_robot_noise_estimated() {
+        let (mut ratios, mut weighed) = (vec![], 0);
+        for seed in 0..20 {
+            let setup = if seed % 2 == 0 {
+                Setup::EyeInHand
+            } else {
+                Setup::EyeToHand
+            };
+            let (stations, sim) = corners_with_robot_noise(setup, 500 + seed, 0.1, 0.1, 0.5);
+            let fit = fit_near_truth(setup, &stations, &sim, &PixelFitOptions::default());
+            weighed += !fit.robot_noise.is_zero() as usize;
+            let c = fit.covariance.unwrap();
+            let dr =
+                nalgebra::Rotation3::from_matrix_unchecked(sim.transform.rotation * fit.transform.rotation.transpose())
+                    .scaled_axis();
+            let dt = sim.transform.translation - fit.transform.translation;
+            let e = Vector6::new(dr.x, dr.y, dr.z, dt.x, dt.y, dt.z);
+            ratios.extend((0..6).map(|k| e[k].abs() / c[(k, k)].sqrt()));
+        }
+        ratios.sort_by(f64::total_cmp);
+        let median = ratios[ratios.len() / 2];
+        assert!((0.5..0.85).contains(&median), "median |e|/σ {median}");
+        // The left-out test keeps the robot poses exact in a run or two where both predict alike.
+        assert!(weighed >= 18, "{weighed} of 20 weighed by the robot noise");
+    }
 }
