@@ -159,6 +159,24 @@ struct Want {
 }
 
 impl HandEyeProblem<'_> {
+    /// The same problem with its stations weighed by robot noise `robot` against pixel noise
+    /// `sigma` (none when zero).
+    fn weighed_by(&self, robot: PoseNoise, sigma: f64) -> Self {
+        HandEyeProblem {
+            robot: (!robot.is_zero()).then_some((robot, sigma)),
+            ..*self
+        }
+    }
+
+    /// The stations the fit uses.
+    fn active_stations(&self) -> impl Iterator<Item = &StationCorners> {
+        self.stations
+            .iter()
+            .zip(self.active)
+            .filter(|(_, a)| **a)
+            .map(|(s, _)| s)
+    }
+
     fn intrinsic_columns(&self) -> Vec<usize> {
         if !self.refine_camera {
             return vec![];
@@ -288,11 +306,8 @@ impl Dense for HandEyeProblem<'_> {
 
     fn evaluate(&self, state: &State, jacobian: bool) -> Option<(DVector<f64>, DMatrix<f64>)> {
         let blocks: Vec<StationRows> = self
-            .stations
-            .iter()
-            .zip(self.active)
-            .filter(|(_, a)| **a)
-            .map(|(s, _)| {
+            .active_stations()
+            .map(|s| {
                 self.station_rows(
                     s,
                     state,
@@ -360,13 +375,10 @@ fn noise_components(
         picture: true,
         ..Want::default()
     };
-    for (s, _) in problem.stations.iter().zip(problem.active).filter(|(_, a)| **a) {
+    for s in problem.active_stations() {
         let all = problem.station_rows(s, state, want)?;
         // Corners beyond the Huber bound are left out of the split, as they are of the fit.
-        let keep: Vec<usize> = (0..all.residuals.len() / 2)
-            .filter(|&k| all.residuals.fixed_rows::<2>(2 * k).norm() <= bound)
-            .flat_map(|k| [2 * k, 2 * k + 1])
-            .collect();
+        let keep = rows_within(&all.residuals, bound);
         if keep.len() < 8 {
             continue;
         }
@@ -393,6 +405,14 @@ fn noise_components(
     let clipped = eigen.eigenvalues.map(|v| v.max(0.0));
     let covariance = eigen.eigenvectors * Matrix6::from_diagonal(&clipped) * eigen.eigenvectors.transpose();
     Some((sigma, PictureNoise { covariance }))
+}
+
+/// The rows of the corners whose reprojection error is within `bound` pixels (both of each).
+fn rows_within(residuals: &DVector<f64>, bound: f64) -> Vec<usize> {
+    (0..residuals.len() / 2)
+        .filter(|&k| residuals.fixed_rows::<2>(2 * k).norm() <= bound)
+        .flat_map(|k| [2 * k, 2 * k + 1])
+        .collect()
 }
 
 /// How whole pictures move beyond their pixel noise: a 6×6 covariance of the board pose in the
@@ -443,7 +463,7 @@ fn sandwich_middle(
         picture: true,
         ..Want::default()
     };
-    for (s, _) in problem.stations.iter().zip(problem.active).filter(|(_, a)| **a) {
+    for s in problem.active_stations() {
         let mut rows = problem.station_rows(s, state, want)?;
         for k in 0..rows.residuals.len() / 2 {
             let weight = Loss::Huber(bound).weight(rows.residuals.fixed_rows::<2>(2 * k).norm_squared());
@@ -521,7 +541,7 @@ pub fn fit_pixels(
                     translation_separable: true,
                 },
             },
-            robot_share: round.robot_share(&x),
+            robot_share: round.robot_share(),
             held_out: round.held_out,
             robot_shown: round.robot_shown,
             picture_noise: round.picture_noise,
@@ -568,7 +588,7 @@ struct Round {
 impl Round {
     /// The robot's share of X's variance: one less the share the pixels alone would leave (the
     /// covariance with the robot taken as exact, σ² N₀⁻¹, against the fit's).
-    fn robot_share(&self, x: &Transform) -> RobotShare {
+    fn robot_share(&self) -> RobotShare {
         let (Some(exact), Some(end)) = (&self.exact_normal, &self.fit.end) else {
             return RobotShare::default();
         };
@@ -578,7 +598,6 @@ impl Round {
         let (Some(e), Some(w)) = (exact.clone().try_inverse(), end.normal.clone().try_inverse()) else {
             return RobotShare::default();
         };
-        let _ = x;
         let tr = |m: &DMatrix<f64>, from: usize| (from..from + 3).map(|k| m[(k, k)]).sum::<f64>();
         let share = |from: usize| {
             let (alone, all) = (tr(&e, from), tr(&w, from));
@@ -631,18 +650,17 @@ fn fit_round(problem: &HandEyeProblem, state: State, options: &PixelFitOptions) 
                 first
             } else {
                 let exact = fit.clone();
-                let weighed = HandEyeProblem {
-                    robot: Some((first, sigma)),
-                    ..*problem
-                };
-                fit = minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma))?;
+                fit = minimize(
+                    &problem.weighed_by(first, sigma),
+                    fit.state,
+                    Loss::Huber(HUBER_SIGMAS * sigma),
+                )?;
                 let robot = robot_noise(problem, &fit.state, bound, sigma)?;
                 shown = robot;
-                let weighed = HandEyeProblem {
-                    robot: (!robot.is_zero()).then_some((robot, sigma)),
-                    ..*problem
-                };
-                let scores = (held_out_rms(problem, &exact.state), held_out_rms(&weighed, &fit.state));
+                let scores = (
+                    held_out_rms(problem, &exact.state),
+                    held_out_rms(&problem.weighed_by(robot, sigma), &fit.state),
+                );
                 held_out = Some(HeldOut {
                     exact: scores.0.unwrap_or(f64::INFINITY),
                     weighed: scores.1.unwrap_or(f64::INFINITY),
@@ -658,10 +676,7 @@ fn fit_round(problem: &HandEyeProblem, state: State, options: &PixelFitOptions) 
             }
         }
     };
-    let weighed = HandEyeProblem {
-        robot: (!robot.is_zero()).then_some((robot, sigma)),
-        ..*problem
-    };
+    let weighed = problem.weighed_by(robot, sigma);
     let (information, picture_noise) = if !robot.is_zero() {
         fit = minimize(&weighed, fit.state, Loss::Huber(HUBER_SIGMAS * sigma))?;
         (None, PictureNoise::default())
@@ -716,7 +731,7 @@ fn held_out_rms(problem: &HandEyeProblem, state: &State) -> Option<f64> {
         ..Want::default()
     };
     let mut shares = vec![];
-    for (s, _) in problem.stations.iter().zip(problem.active).filter(|(_, a)| **a) {
+    for s in problem.active_stations() {
         let fitted = problem.station_rows(s, state, want)?;
         let plain = exact.station_rows(s, state, want)?;
         let normal = fitted.jacobian.transpose() * &fitted.jacobian;
@@ -762,12 +777,9 @@ fn robot_noise(problem: &HandEyeProblem, state: &State, bound: f64, sigma: f64) 
         ..Want::default()
     };
     let mut moves = vec![];
-    for (s, _) in problem.stations.iter().zip(problem.active).filter(|(_, a)| **a) {
+    for s in problem.active_stations() {
         let all = exact.station_rows(s, state, want)?;
-        let keep: Vec<usize> = (0..all.residuals.len() / 2)
-            .filter(|&k| all.residuals.fixed_rows::<2>(2 * k).norm() <= bound)
-            .flat_map(|k| [2 * k, 2 * k + 1])
-            .collect();
+        let keep = rows_within(&all.residuals, bound);
         if keep.len() < 8 {
             continue;
         }
@@ -984,6 +996,15 @@ mod tests {
         (stations, sim)
     }
 
+    /// X's error as its covariance states it: (δ, t_true − t_est), `R_true = exp([δ]×) R_est`.
+    fn error_of(fit: &PixelFit, sim: &handeye::Simulation) -> Vector6<f64> {
+        let dr =
+            nalgebra::Rotation3::from_matrix_unchecked(sim.transform.rotation * fit.transform.rotation.transpose())
+                .scaled_axis();
+        let dt = sim.transform.translation - fit.transform.translation;
+        Vector6::new(dr.x, dr.y, dr.z, dt.x, dt.y, dt.z)
+    }
+
     /// The fit from a start a little off the truth.
     fn fit_near_truth(
         setup: Setup,
@@ -1178,12 +1199,7 @@ mod tests {
                     assert!(weighed || (fit.picture_noise.rotation() > 0.0 && fit.picture_noise.translation() > 0.0));
                 }
                 let c = fit.covariance.unwrap();
-                let dr = nalgebra::Rotation3::from_matrix_unchecked(
-                    sim.transform.rotation * fit.transform.rotation.transpose(),
-                )
-                .scaled_axis();
-                let dt = sim.transform.translation - fit.transform.translation;
-                let error = Vector6::new(dr.x, dr.y, dr.z, dt.x, dt.y, dt.z);
+                let error = error_of(&fit, &sim);
                 (0..6).all(|k| error[k].abs() < 3.0 * c[(k, k)].sqrt()) as usize
             };
             covered += covers(None);
@@ -1220,11 +1236,7 @@ mod tests {
             let fit = fit_near_truth(setup, &stations, &sim, &PixelFitOptions::default());
             weighed += !fit.robot_noise.is_zero() as usize;
             let c = fit.covariance.unwrap();
-            let dr =
-                nalgebra::Rotation3::from_matrix_unchecked(sim.transform.rotation * fit.transform.rotation.transpose())
-                    .scaled_axis();
-            let dt = sim.transform.translation - fit.transform.translation;
-            let e = Vector6::new(dr.x, dr.y, dr.z, dt.x, dt.y, dt.z);
+            let e = error_of(&fit, &sim);
             ratios.extend((0..6).map(|k| e[k].abs() / c[(k, k)].sqrt()));
         }
         ratios.sort_by(f64::total_cmp);

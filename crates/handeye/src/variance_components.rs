@@ -109,6 +109,16 @@ fn station(o: &Observation, w: &Transform, z: &Transform) -> Station {
     }
 }
 
+/// The stations with `weight > 0` at (W, Z), at most [`MAX_STATIONS`] of them.
+fn stations(obs: &[Observation], weights: &[f64], w: &Transform, z: &Transform) -> Vec<Station> {
+    obs.iter()
+        .zip(weights)
+        .filter(|(_, wt)| **wt > 0.0)
+        .take(MAX_STATIONS)
+        .map(|(o, _)| station(o, w, z))
+        .collect()
+}
+
 /// `tr(A B)` for square matrices.
 fn trace_product(a: &Matrix6<f64>, b: &Matrix6<f64>) -> f64 {
     a.component_mul(&b.transpose()).sum()
@@ -221,13 +231,7 @@ pub(crate) fn estimate(
     start: &NoiseModel,
     known: Option<[bool; 2]>,
 ) -> Components {
-    let stations: Vec<Station> = obs
-        .iter()
-        .zip(weights)
-        .filter(|(_, wt)| **wt > 0.0)
-        .take(MAX_STATIONS)
-        .map(|(o, _)| station(o, w, z))
-        .collect();
+    let stations = stations(obs, weights, w, z);
     let given = [spec.sensor_rot, spec.sensor_trans, spec.robot_rot, spec.robot_trans];
     let mut theta = Vector4::new(
         start.sensor_rot.powi(2),
@@ -353,13 +357,7 @@ pub(crate) fn robot_share(
     z: &Transform,
     noise: &NoiseModel,
 ) -> RobotShare {
-    let stations: Vec<Station> = obs
-        .iter()
-        .zip(weights)
-        .filter(|(_, wt)| **wt > 0.0)
-        .take(MAX_STATIONS)
-        .map(|(o, _)| station(o, w, z))
-        .collect();
+    let stations = stations(obs, weights, w, z);
     let theta = Vector4::new(
         noise.sensor_rot.powi(2),
         noise.sensor_trans.powi(2),

@@ -487,6 +487,7 @@ fn fit_inliers(
     };
     let mut noise = estimate(&refine::residuals(obs, &w, &z), inliers, false, &spec);
     let mut f = fit(&noise, w, z);
+    let mut res = refine::residuals(obs, &f.w, &f.z);
     // The cheap estimate ([`estimate`]) puts all of the residuals down to the sensor: right only
     // when the robot is exact.
     let robot_exact = spec.robot_rot == Some(0.0) && spec.robot_trans == Some(0.0);
@@ -500,7 +501,7 @@ fn fit_inliers(
             // With the robot's levels at zero the sensor's are those of every station, as before
             // (the components see at most a few hundred).
             if c.noise.robot_rot == 0.0 && c.noise.robot_trans == 0.0 {
-                c.noise = estimate(&refine::residuals(obs, &f.w, &f.z), inliers, false, &spec);
+                c.noise = estimate(&res, inliers, false, &spec);
                 c.shown = c.noise;
             }
             let next = c.noise;
@@ -516,9 +517,9 @@ fn fit_inliers(
                 break;
             }
             f = fit(&noise, f.w, f.z);
+            res = refine::residuals(obs, &f.w, &f.z);
         }
     }
-    let res = refine::residuals(obs, &f.w, &f.z);
     let (components, shown) = if !robot_exact {
         let c =
             current.unwrap_or_else(|| variance_components::estimate(obs, &weights, &f.w, &f.z, &spec, &noise, known));
