@@ -121,6 +121,10 @@ def solve(
     allow_undetermined: bool = False,
     robot_joints: Optional["Kinematics"] = None,
     subpix_window: Optional[int] = None,
+    robot_units: Optional[str] = None,
+    sensor_units: Optional[str] = None,
+    robot_model: Optional[str] = None,
+    images: Optional[Path] = None,
 ) -> Result:
     """Finds X from (N, 4, 4) `base_T_gripper` and `sensor_T_target`, a station file, or pictures.
     An `ml` answer with a 1σ over the limits raises DegenerateMotionError unless allow_undetermined."""
@@ -136,6 +140,9 @@ def read_stations(
     sensor_file: Optional[Path] = None,
     join: str = "row",
     robot_joints: Optional["Kinematics"] = None,
+    robot_units: Optional[str] = None,
+    sensor_units: Optional[str] = None,
+    robot_model: Optional[str] = None,
 ) -> Tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The (N, 4, 4) robot and sensor poses of a station file, through the command line's readers."""
 
@@ -152,6 +159,9 @@ def check(
     sensor_file: Optional[Path] = None,
     join: str = "row",
     robot_joints: Optional["Kinematics"] = None,
+    robot_units: Optional[str] = None,
+    sensor_units: Optional[str] = None,
+    robot_model: Optional[str] = None,
 ) -> Check:
     """Diagnoses a recording, as `handeye check` does."""
 
@@ -179,6 +189,10 @@ def detect(
     angles: str = "rad",
     robot_joints: Optional["Kinematics"] = None,
     subpix_window: Optional[int] = None,
+    robot_units: Optional[str] = None,
+    sensor_units: Optional[str] = None,
+    robot_model: Optional[str] = None,
+    images: Optional[Path] = None,
 ) -> List[Dict[str, Any]]:
     """The board in every station's picture: ids, pixels and `sensor_T_target` per station."""
 

@@ -188,6 +188,11 @@ pub struct ColumnArgs {
     /// (column:NAME for a column of any name, `row` included).
     #[arg(long, default_value = "row", value_parser = parse_join, requires = "sensor_file")]
     join: Join,
+    /// From pictures (--target): the folder they are in. The image column's names are found there;
+    /// without an image column, the folder's pictures (.png, .jpg, .bmp, .tif) are the stations', one
+    /// each, in the order of their file names (img2 before img10).
+    #[arg(long, value_name = "DIR")]
+    images: Option<PathBuf>,
 }
 
 /// `--units`: the request layer's words, listed in help.
@@ -208,6 +213,8 @@ impl ColumnArgs {
             robot_rotation: self.robot_rotation,
             sensor_rotation: self.units.sensor_rotation,
             units: self.units.units,
+            robot_units: self.units.robot_units,
+            sensor_units: self.units.sensor_units,
             angles: self.units.angles,
             sensor_file: self.sensor_file.clone(),
             join: self.join.clone(),
@@ -215,6 +222,7 @@ impl ColumnArgs {
                 .kinematics_args
                 .layout(self.units.units.is_millimetres(), self.units.angles.is_degrees())
                 .filter(|_| self.robot_joints),
+            pictures: self.images.clone(),
         }
         .source(file)
     }
@@ -233,33 +241,49 @@ pub struct FkArgs {
 /// The sensor's rotation columns and the units of every column (shared by the station readers and fk).
 #[derive(Args)]
 pub struct UnitArgs {
-    /// Rotation columns of the sensor pose, as for --robot-rotation (fk: when the file has them, they
-    /// are written too).
+    /// Rotation columns of the sensor pose: quaternion (_qw _qx _qy _qz), quaternion-wxyz /
+    /// quaternion-xyzw (_q1.._q4), rotvec (_rx _ry _rz), euler-zyx-intrinsic and the like (_a1 _a2
+    /// _a3), matrix3 (_r11.._r33), matrix4 (_m11.._m44). fk: when the file has them, they are
+    /// written too.
     #[arg(long, default_value = "quaternion", value_parser = RotationSpec::parse)]
     sensor_rotation: RotationSpec,
-    /// Unit of translations in generic columns (the robot's unless a controller is named, and the
-    /// sensor's), of prismatic joints and of --tool.
+    /// Unit of translations in generic columns (the robot's unless a controller other than ur is
+    /// named, and the sensor's), of prismatic joints and of --tool.
     #[arg(long, default_value = "m", value_parser = length_unit())]
     units: LengthUnit,
+    /// Unit of the robot's translations (and prismatic joints and --tool) alone, in place of --units:
+    /// a UR pendant's mm beside a camera's m.
+    #[arg(long, value_parser = length_unit())]
+    robot_units: Option<LengthUnit>,
+    /// Unit of the sensor's translations alone, in place of --units.
+    #[arg(long, value_parser = length_unit())]
+    sensor_units: Option<LengthUnit>,
     /// Unit of rotation vectors and Euler angles in generic columns, and of revolute joints.
     #[arg(long, default_value = "rad", value_parser = angle_unit())]
     angles: AngleUnit,
 }
 
 impl FkArgs {
+    /// Whether the robot's lengths are in millimetres.
+    pub fn robot_millimetres(&self) -> bool {
+        self.units.robot_units.unwrap_or(self.units.units).is_millimetres()
+    }
+
     /// The joint file `file`, read as these options say.
     pub fn source(&self, file: PathBuf) -> StationSource {
-        let (millimetres, degrees) = (self.units.units.is_millimetres(), self.units.angles.is_degrees());
+        let u = &self.units;
+        let degrees = u.angles.is_degrees();
+        let robot_mm = u.robot_units.unwrap_or(u.units).is_millimetres();
         StationSource {
             layout: Layout {
                 sensor: PoseSpec {
-                    rotation: self.units.sensor_rotation,
-                    millimetres,
+                    rotation: u.sensor_rotation,
+                    millimetres: u.sensor_units.unwrap_or(u.units).is_millimetres(),
                     degrees,
                 },
                 ..Layout::CORE
             },
-            joints: self.kinematics_args.layout(millimetres, degrees),
+            joints: self.kinematics_args.layout(robot_mm, degrees),
             ..StationSource::file(file)
         }
     }
@@ -277,6 +301,17 @@ pub enum Format {
     Ros2,
     /// A URDF fixed joint placing the sensor by X.
     Urdf,
+}
+
+/// What `check` prints.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum CheckFormat {
+    /// For a person.
+    Text,
+    /// One JSON object on stdout.
+    Json,
+    /// The JSON report's keys, as YAML.
+    Yaml,
 }
 
 /// When an answer is too uncertain to print.
@@ -341,7 +376,7 @@ impl NoiseArgs {
 
 #[derive(Subcommand)]
 pub enum Command {
-    /// Find X from a station file (CSV with a header, or .json).
+    /// Find X from a station file (CSV with a header, .json or .yaml), or from pictures (--target).
     #[command(after_help = EXIT_HELP)]
     Solve {
         /// Station file: one row per station with robot_tx robot_ty robot_tz robot_qw robot_qx robot_qy robot_qz
@@ -359,12 +394,19 @@ pub enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
-        /// Parent frame name for --format ros2|urdf (default: tool0 eye-in-hand, base_link eye-to-hand).
+        /// Parent frame name for --format ros2|urdf (default: the robot's flange eye-in-hand, its base
+        /// eye-to-hand, as the poses name them: tool0 and base for UR, panda_link8 and panda_link0
+        /// for panda, a URDF's tip and base links; else tool0 and base_link).
         #[arg(long, value_parser = parse_frame)]
         parent_frame: Option<String>,
-        /// Child frame name for --format ros2|urdf (default: camera).
-        #[arg(long, default_value = "camera", value_parser = parse_frame)]
-        child_frame: String,
+        /// Child frame name for --format ros2|urdf (default: camera_optical_frame from pictures, as X
+        /// is then the OpenCV optical frame, z forward; camera from sensor poses).
+        #[arg(long, value_parser = parse_frame)]
+        child_frame: Option<String>,
+        /// Also publish the camera's body frame (REP 103: x forward, z up) under this name, between
+        /// the parent and the optical child frame (--format ros2|urdf; e.g. camera_link).
+        #[arg(long, value_parser = parse_frame)]
+        body_frame: Option<String>,
         /// Leave out motions that rotate less than this, degrees.
         #[arg(long, default_value_t = DEFAULT_MIN_MOTION_ANGLE_DEG, value_parser = quantity(Quantity::MinMotionRotation), allow_negative_numbers = true)]
         min_rotation_deg: f64,
@@ -385,9 +427,9 @@ pub enum Command {
         setup: SetupArg,
         #[command(flatten)]
         columns: ColumnArgs,
-        /// Output format: text or json.
+        /// Output format.
         #[arg(long, value_enum, default_value = "text")]
-        format: Format,
+        format: CheckFormat,
     },
     /// Write one self-contained HTML page with the result, its uncertainty, the residuals, the motion
     /// axes, every method side by side and the diagnosis.
@@ -418,6 +460,11 @@ pub enum Command {
         file: PathBuf,
         #[command(flatten)]
         args: FkArgs,
+        /// Print the poses as this controller shows them (ur: x y z in --robot-units or --units, and
+        /// the rotation vector in rad, as the pendant's TCP pose; kuka, abb, fanuc in their own
+        /// units), instead of the core columns.
+        #[arg(long, value_enum, default_value = "quaternion")]
+        robot_format: RobotFormatArg,
         /// Write here instead of stdout.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -426,11 +473,14 @@ pub enum Command {
         force: bool,
     },
     /// Find the board in every station's picture and write the stations with their sensor poses
-    /// (sensor_T_target by PnP) filled in.
+    /// (sensor_T_target by PnP) filled in: a station file in the core layout (robot and sensor
+    /// poses in metres and w x y z quaternions, whatever convention the robot columns came in), its
+    /// `image` column relative to the output, so that solve reads it as it stands.
     Detect {
         /// Station file (CSV) with robot columns and an `image` column (paths relative to the file).
         file: PathBuf,
-        /// The board: chessboard:COLSxROWS:SQUARE (inner corners, square in metres).
+        /// The board: chessboard:COLSxROWS:SQUARE (inner corners, square in metres) or
+        /// charuco:COLSxROWS:SQUARE:MARKER:DICT (squares; sides in metres; DICT as OpenCV names it).
         #[arg(long, value_parser = parse_target)]
         target: Target,
         /// The camera: OpenCV FileStorage YAML, ROS camera_info YAML or ViSP XML.
@@ -455,7 +505,8 @@ pub enum Command {
         /// The pictures.
         #[arg(required = true)]
         images: Vec<PathBuf>,
-        /// The board: chessboard:COLSxROWS:SQUARE (inner corners, square in metres).
+        /// The board: chessboard:COLSxROWS:SQUARE (inner corners, square in metres) or
+        /// charuco:COLSxROWS:SQUARE:MARKER:DICT (squares; sides in metres; DICT as OpenCV names it).
         #[arg(long, value_parser = parse_target)]
         target: Target,
         /// Where to write the camera file.
@@ -468,6 +519,19 @@ pub enum Command {
         flags: IntrinsicFlags,
         #[command(flatten)]
         refinement: CornerArgs,
+        /// Replace --out if it exists.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Draw a board to print, at true scale, with a 100 mm check bar and its spec under it.
+    Board {
+        /// The board, as --target takes it: chessboard:COLSxROWS:SQUARE (inner corners, square in
+        /// metres) or charuco:COLSxROWS:SQUARE:MARKER:DICT.
+        #[arg(value_parser = parse_target)]
+        target: Target,
+        /// Where to write it: .svg, .pdf or .png (300 dpi), by its extension.
+        #[arg(long)]
+        out: PathBuf,
         /// Replace --out if it exists.
         #[arg(long)]
         force: bool,
@@ -497,7 +561,8 @@ pub struct SimulatedPictures {
     /// `image` column instead of the sensor columns.
     #[arg(long)]
     pub images: Option<PathBuf>,
-    /// The board to render (with --images): chessboard:COLSxROWS:SQUARE.
+    /// The board to render (with --images): chessboard:COLSxROWS:SQUARE or
+    /// charuco:COLSxROWS:SQUARE:MARKER:DICT.
     #[arg(long, value_parser = parse_target, requires = "images", default_value = "chessboard:9x6:0.025")]
     pub target: Target,
     /// The camera to render with (with --images; default 640×480, f = 610 px, mild barrel distortion).
@@ -558,8 +623,10 @@ impl From<CameraFormatArg> for CameraFormat {
 #[derive(Args)]
 pub struct PictureArgs {
     /// Take the sensor poses from the pictures in the station file's `image` column, of this board:
-    /// chessboard:COLSxROWS:SQUARE (inner corners, square in metres). The sensor_* columns are then not
-    /// needed, and the default method fits the corners' pixels.
+    /// chessboard:COLSxROWS:SQUARE (inner corners, square in metres) or
+    /// charuco:COLSxROWS:SQUARE:MARKER:DICT (squares; sides in metres; DICT as OpenCV names it, e.g.
+    /// DICT_4X4_50). The sensor_* columns are then not needed, and the default method fits the
+    /// corners' pixels.
     #[arg(long, value_parser = parse_target)]
     pub target: Option<Target>,
     /// The camera (with --target): OpenCV FileStorage YAML, ROS camera_info YAML or ViSP XML.
@@ -771,6 +838,9 @@ impl Spelling for Flags {
             Opt::RobotRotation => "robot-rotation",
             Opt::SensorRotation => "sensor-rotation",
             Opt::Units => "units",
+            Opt::RobotUnits => "robot-units",
+            Opt::SensorUnits => "sensor-units",
+            Opt::Setup => "setup",
             Opt::Angles => "angles",
             Opt::OutlierFraction => "outliers",
             Opt::Stations => "stations",

@@ -1,6 +1,6 @@
 //! The commands: read through `handeye-io`, compute with `handeye`, write through `handeye-io`.
 
-use crate::args::{Flags, Format, MethodChoice};
+use crate::args::{CheckFormat, Flags, Format, MethodChoice};
 use crate::files::{refuse_overwrite, write_file};
 use crate::progress::with_spinner;
 use anyhow::{Context, bail};
@@ -84,14 +84,6 @@ fn refused(data: &StationFile) -> impl Fn(HandEyeError) -> Failure + '_ {
     |e| Failure::from(data.locate(e))
 }
 
-/// The default parent frame of the ROS outputs.
-pub fn default_parent_frame(setup: Setup) -> &'static str {
-    match setup {
-        Setup::EyeInHand => "tool0",
-        Setup::EyeToHand => "base_link",
-    }
-}
-
 /// ROS 2 and URDF publish one transform, so they do not go with `--method all`.
 pub fn refuse_all_with_one_transform(method: MethodChoice, format: Format) -> Result<(), Failure> {
     if matches!(method, MethodChoice::All) && matches!(format, Format::Ros2 | Format::Urdf) {
@@ -122,7 +114,7 @@ pub(crate) fn undetermined(
     let u = limits.and_then(|l| cal.undetermined(&l))?;
     let why = HandEyeError::Undetermined(u).to_string();
     // What else the answer showed often names the cause (the other setup fitting far better, say).
-    let report = Report::new(cal);
+    let report = spelled(Report::new(cal));
     let also: String = report
         .diagnostics
         .warnings
@@ -156,7 +148,7 @@ pub fn solve(
             let cal =
                 with_spinner("calibrating", || calibrate(&data.stations, setup, &options)).map_err(refused(&data))?;
             refuse_undetermined(&data.file, &cal, limits)?;
-            let report = Report::new(&cal);
+            let report = spelled(Report::new(&cal));
             (render(&report, format, frames)?, report.diagnostics.warnings)
         }
         MethodChoice::All => {
@@ -231,12 +223,23 @@ pub fn report(
             .as_ref()
             .map_err(Clone::clone)?;
         let refusal = undetermined(&data.file, cal, limits, UNDETERMINED_PAGE);
-        let default = Report::new(cal);
-        let check = CheckReport::new(&handeye_io::diagnose_source(source, &data.stations, setup), setup);
+        let default = spelled(Report::new(cal));
+        let check = spelled_check(CheckReport::new(
+            &handeye_io::diagnose_source(source, &data.stations, setup),
+            setup,
+        ));
         let comparison = Comparison::new(&rows);
+        let (parent, child) = handeye_io::default_frames(setup, source.robot_frames().as_ref(), false);
+        let frames = Frames {
+            parent: &parent,
+            child: &child,
+            body: None,
+        };
         let page = match &refusal {
-            Some((why, _)) => handeye_io::html_page_undetermined(&data.file, &default, &comparison, &check, &[], why),
-            None => handeye_io::html_page(&data.file, &default, &comparison, &check, &[]),
+            Some((why, _)) => {
+                handeye_io::html_page_undetermined(&data.file, &default, &comparison, &check, &[], &frames, why)
+            }
+            None => handeye_io::html_page(&data.file, &default, &comparison, &check, &[], &frames),
         };
         Ok((page, refusal.map(|(_, failure)| failure)))
     })
@@ -245,20 +248,31 @@ pub fn report(
     refusal.map_or(Ok(()), Err)
 }
 
+/// A report with its fixes spelled as flags.
+pub(crate) fn spelled(mut report: Report) -> Report {
+    report.spell_fixes(&|f| handeye_request::spell_fix(f, &Flags));
+    report
+}
+
+/// A diagnosis with its fixes spelled as flags.
+pub(crate) fn spelled_check(mut report: CheckReport) -> CheckReport {
+    report.spell_fixes(&|f| handeye_request::spell_fix(f, &Flags));
+    report
+}
+
 /// What `report` does with an answer the data do not determine.
 pub(crate) const UNDETERMINED_PAGE: &str = "The page is written with the diagnosis and no transform";
 
-pub fn check(source: &StationSource, setup: Setup, format: Format) -> Result<(), Failure> {
+pub fn check(source: &StationSource, setup: Setup, format: CheckFormat) -> Result<(), Failure> {
     let data = read(source)?;
     let diagnosis = with_spinner("checking", || {
         handeye_io::diagnose_source(source, &data.stations, setup)
     });
-    let report = CheckReport::new(&diagnosis, setup);
+    let report = spelled_check(CheckReport::new(&diagnosis, setup));
     let text = match format {
-        Format::Json => handeye_io::to_json(&report).map_err(anyhow::Error::from)?,
-        Format::Yaml => handeye_io::to_yaml(&report).map_err(anyhow::Error::from)?,
-        Format::Text => handeye_io::check_text(&report),
-        Format::Ros2 | Format::Urdf => return Err(usage("check reports as text, json or yaml")),
+        CheckFormat::Json => handeye_io::to_json(&report).map_err(anyhow::Error::from)?,
+        CheckFormat::Yaml => handeye_io::to_yaml(&report).map_err(anyhow::Error::from)?,
+        CheckFormat::Text => handeye_io::check_text(&report),
     };
     write_stdout(&text)?;
     Ok(())
@@ -302,7 +316,12 @@ pub(crate) fn read(source: &StationSource) -> Result<StationFile, InputError> {
 
 /// `fk`: `base_T_gripper` from the joints of `source`, as the robot columns of a station file, with
 /// the sensor columns when the file has them.
-pub fn fk(source: &StationSource, out: Option<&Path>, force: bool) -> Result<(), Failure> {
+pub fn fk(
+    source: &StationSource,
+    (format, millimetres): (handeye_io::RobotFormat, bool),
+    out: Option<&Path>,
+    force: bool,
+) -> Result<(), Failure> {
     if let Some(p) = out {
         refuse_overwrite(p, force)?;
     }
@@ -313,10 +332,19 @@ pub fn fk(source: &StationSource, out: Option<&Path>, force: bool) -> Result<(),
     for w in read.limit_warnings() {
         crate::progress::say(format_args!("handeye: warning: {w}"));
     }
-    let csv = if read.sensor.iter().all(Option::is_some) && !read.sensor.is_empty() {
-        handeye_io::stations_csv(&read.stations())
-    } else {
-        handeye_io::robot_poses_csv(&read.robot_poses())
+    let with_sensor = read.sensor.iter().all(Option::is_some) && !read.sensor.is_empty();
+    let csv = match format {
+        handeye_io::RobotFormat::Quaternion if with_sensor => handeye_io::stations_csv(&read.stations()),
+        handeye_io::RobotFormat::Quaternion => handeye_io::robot_poses_csv(&read.robot_poses()),
+        format => {
+            let sensor: Vec<handeye::Transform> = read.sensor.iter().flatten().copied().collect();
+            handeye_io::robot_format_csv(
+                format,
+                millimetres,
+                &read.robot_poses(),
+                with_sensor.then_some(sensor.as_slice()),
+            )
+        }
     };
     match out {
         Some(p) => write_file(p, csv.as_bytes(), force)?,
@@ -327,7 +355,12 @@ pub fn fk(source: &StationSource, out: Option<&Path>, force: bool) -> Result<(),
 
 pub(crate) fn write_stdout(text: &str) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
-    out.write_all(handeye_io::printable(text).as_bytes())
+    match out
+        .write_all(handeye_io::printable(text).as_bytes())
         .and_then(|_| out.flush())
-        .context("writing to stdout")
+    {
+        // The reader stopped reading (`| head`): what it wanted, it has.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other.context("writing to stdout"),
+    }
 }

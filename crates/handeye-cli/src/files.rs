@@ -44,10 +44,16 @@ pub(crate) fn write_file(path: &Path, contents: &[u8], force: bool) -> anyhow::R
         _ => Path::new("."),
     };
     let cannot = || format!("{}: cannot write", path.display());
-    let mut temporary = tempfile::Builder::new()
-        .prefix(".handeye-")
-        .tempfile_in(folder)
-        .with_context(cannot)?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".handeye-");
+    // As any tool's output: readable as the umask allows (a camera file read by a ROS node run as
+    // another user), not the private 0600 of a temporary file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut temporary = builder.tempfile_in(folder).with_context(cannot)?;
     temporary
         .write_all(contents)
         .and_then(|_| temporary.as_file().sync_all())

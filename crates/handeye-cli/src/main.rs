@@ -34,16 +34,29 @@ fn run(command: Command) -> Result<(), Failure> {
             format,
             parent_frame,
             child_frame,
+            body_frame,
             min_rotation_deg,
             noise,
             determination,
             pictures,
         } => {
             let setup = setup.into();
-            let parent = parent_frame.unwrap_or_else(|| commands::default_parent_frame(setup).to_string());
+            let robot_frames = columns.source(file.clone()).robot_frames();
+            let (default_parent, default_child) =
+                handeye_io::default_frames(setup, robot_frames.as_ref(), pictures.target.is_some());
+            let parent = parent_frame.unwrap_or(default_parent);
+            let child = child_frame.unwrap_or(default_child);
+            if let Some(body) = &body_frame
+                && (body == &parent || body == &child)
+            {
+                return Err(commands::usage(&format!(
+                    "--body-frame {body} must differ from the parent ({parent}) and child ({child}) frames"
+                )));
+            }
             let frames = Frames {
                 parent: &parent,
-                child: &child_frame,
+                child: &child,
+                body: body_frame.as_deref(),
             };
             let options = args::solve_options(min_rotation_deg, &noise)?;
             let limits = determination.limits()?;
@@ -92,7 +105,18 @@ fn run(command: Command) -> Result<(), Failure> {
             columns,
             format,
         } => commands::check(&columns.source(file), setup.into(), format),
-        Command::Fk { file, args, out, force } => commands::fk(&args.source(file), out.as_deref(), force),
+        Command::Fk {
+            file,
+            args,
+            robot_format,
+            out,
+            force,
+        } => commands::fk(
+            &args.source(file),
+            (robot_format.into(), args.robot_millimetres()),
+            out.as_deref(),
+            force,
+        ),
         Command::Detect {
             file,
             target,
@@ -128,6 +152,7 @@ fn run(command: Command) -> Result<(), Failure> {
             flags.flags(),
             force,
         ),
+        Command::Board { target, out, force } => pictures::board(&target, &out, force),
         Command::Simulate {
             run,
             out,

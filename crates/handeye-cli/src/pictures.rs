@@ -96,12 +96,12 @@ pub fn solve_pictures(
         let options = SolveOptions { method, ..*options };
         calibrate_detected(setup, &stations, target, run.clone(), &options, pixel)
     };
-    let one = |method: Method| solved(method).map(|pc| picture_report(&pc, &stations));
+    let one = |method: Method| solved(method).map(|pc| crate::commands::spelled(picture_report(&pc, &stations)));
     let (text, warnings) = match method {
         MethodChoice::One(m) => {
             let pc = with_spinner("calibrating", || solved(m)).map_err(|e| picture_failure(&file, e))?;
             crate::commands::refuse_undetermined(&file.file, &pc.calibration, limits)?;
-            let report = picture_report(&pc, &stations);
+            let report = crate::commands::spelled(picture_report(&pc, &stations));
             let text = crate::commands::render(&report, format, frames)?;
             (text, report.diagnostics.warnings)
         }
@@ -155,10 +155,16 @@ pub fn detect(
     .map_err(|e| picture_failure(&file, e))?;
     report_skipped(&file, &run.skipped());
     let detected = run.detected();
+    // The pictures as seen from where the output is, so that it reads from there.
+    let out_dir = out.parent().unwrap_or(Path::new(""));
+    let images: Vec<String> = stations
+        .iter()
+        .map(|s| relative_to(&s.path, out_dir).display().to_string())
+        .collect();
     let csv = picture_stations_csv(detected.iter().map(|(i, _, pose)| PictureRow {
         base_t_gripper: &stations[*i].base_t_gripper,
         sensor_t_target: Some(pose),
-        image: &stations[*i].name,
+        image: &images[*i],
     }));
     let mut listed = vec![];
     for &(i, detection, _) in &detected {
@@ -319,7 +325,9 @@ pub fn report(
     let (page, refusal) = with_spinner("building the report", || -> Result<_, PictureError> {
         warn_if_symmetric(target);
         let run = detect_run(&stations, target, refinement, &camera)?;
-        let parts = handeye_vision::picture_page(setup, &stations, target, run, &pixel)?;
+        let mut parts = handeye_vision::picture_page(setup, &stations, target, run, &pixel)?;
+        parts.report = crate::commands::spelled(parts.report);
+        parts.check = crate::commands::spelled_check(parts.check);
         let refusal = crate::commands::undetermined(
             &file.file,
             &parts.calibration.calibration,
@@ -327,13 +335,65 @@ pub fn report(
             crate::commands::UNDETERMINED_PAGE,
         );
         let (report, comparison, check, figures) = (&parts.report, &parts.comparison, &parts.check, &parts.figures);
+        let (parent, child) = handeye_io::default_frames(setup, source.robot_frames().as_ref(), true);
+        let frames = handeye_io::Frames {
+            parent: &parent,
+            child: &child,
+            body: None,
+        };
         let page = match &refusal {
-            Some((why, _)) => handeye_io::html_page_undetermined(&file.file, report, comparison, check, figures, why),
-            None => handeye_io::html_page(&file.file, report, comparison, check, figures),
+            Some((why, _)) => {
+                handeye_io::html_page_undetermined(&file.file, report, comparison, check, figures, &frames, why)
+            }
+            None => handeye_io::html_page(&file.file, report, comparison, check, figures, &frames),
         };
         Ok((page, refusal.map(|(_, failure)| failure)))
     })
     .map_err(|e| picture_failure(&file, e))?;
     crate::files::write_file(html, page.as_bytes(), force)?;
     refusal.map_or(Ok(()), Err)
+}
+
+/// `board`: the sheet of `target`, in the format `out`'s extension names.
+pub fn board(target: &Target, out: &Path, force: bool) -> Result<(), Failure> {
+    let ext = out
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    if !matches!(ext.as_str(), "svg" | "pdf" | "png") {
+        return Err(crate::commands::usage(&format!(
+            "--out {}: name a .svg, .pdf or .png file",
+            out.display()
+        )));
+    }
+    crate::files::refuse_overwrite(out, force)?;
+    let sheet = handeye_vision::sheet(target);
+    let bytes = match ext.as_str() {
+        "svg" => handeye_vision::sheet_svg(&sheet).into_bytes(),
+        "pdf" => handeye_vision::sheet_pdf(&sheet),
+        _ => handeye_vision::sheet_png(&sheet).map_err(|e| failed(format!("{}: {e}", out.display())))?,
+    };
+    crate::files::write_file(out, &bytes, force)?;
+    Ok(())
+}
+
+/// `path` relative to the folder `dir` (both as absolute paths), or absolute when they share no
+/// root.
+fn relative_to(path: &Path, dir: &Path) -> PathBuf {
+    let (Ok(path), Ok(dir)) = (std::path::absolute(path), std::path::absolute(dir)) else {
+        return path.to_path_buf();
+    };
+    let (p, d): (Vec<_>, Vec<_>) = (path.components().collect(), dir.components().collect());
+    let common = p.iter().zip(&d).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        return path;
+    }
+    let mut out = PathBuf::new();
+    for _ in common..d.len() {
+        out.push("..");
+    }
+    for c in &p[common..] {
+        out.push(c);
+    }
+    out
 }

@@ -1217,3 +1217,33 @@ fn generic_layout_errors() {
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("m.csv:1: missing column 'robot_rx'"));
 }
+
+/// Outputs were 0600 whatever the umask (the temporary file's mode): a camera file or a report
+/// could not be read by another user or a ROS node. Their mode follows the umask, as any tool's.
+#[test]
+fn written_files_follow_the_umask() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = TempDir::new().unwrap();
+    let bin = assert_cmd::cargo::cargo_bin("handeye");
+    for (umask, mode) in [("022", 0o644), ("077", 0o600), ("002", 0o664)] {
+        let (out, truth) = (
+            dir.path().join(format!("{umask}.csv")),
+            dir.path().join(format!("{umask}.json")),
+        );
+        let status = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "umask {umask} && exec \"$0\" simulate --stations 5 --out \"$1\" --truth \"$2\""
+            ))
+            .arg(&bin)
+            .arg(&out)
+            .arg(&truth)
+            .status()
+            .unwrap();
+        assert!(status.success());
+        for file in [&out, &truth] {
+            let got = std::fs::metadata(file).unwrap().permissions().mode() & 0o777;
+            assert_eq!(got, mode, "umask {umask}: {} is {got:o}", file.display());
+        }
+    }
+}

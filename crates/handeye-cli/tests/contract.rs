@@ -26,9 +26,74 @@ const ADDED_KEYS: &[&str] = &[
     "noise.limited_by",
 ];
 
+/// Keys added to every element of an array (issue 18: the option settings that fix a warning or a
+/// finding), named by the last part of their place.
+const ADDED_LEAVES: &[&str] = &["fix"];
+
 /// The starts of text lines a build prints that the recorded release did not (issue 17: which
 /// noise source limits X).
-const ADDED_LINES: &[&str] = &["Whose noise ("];
+const ADDED_LINES: &[&str] = &[
+    "Whose noise (",
+    // Issue 18: the angles as roll-pitch-yaw, and the answer again after the station table.
+    "  roll-pitch-yaw [deg]",
+    "Answer: ",
+];
+
+/// Sentences issue 18 rephrased on purpose, recorded → now: the setup-mismatch warning named
+/// `setup eye-to-hand`, not the option; it says "solve it as" and names the option as each front end
+/// spells it.
+const REPHRASED: &[(&str, &str)] = &[
+    (
+        "If so, solve with setup eye-to-hand",
+        "If so, solve it as eye-to-hand (fix: --setup eye-to-hand)",
+    ),
+    (
+        "If so, solve with setup eye-in-hand",
+        "If so, solve it as eye-in-hand (fix: --setup eye-in-hand)",
+    ),
+];
+
+/// The recorded text as issue 18 rephrased it ([`REPHRASED`]).
+fn rephrased(recorded: &str) -> String {
+    REPHRASED
+        .iter()
+        .fold(recorded.to_string(), |text, (old, new)| text.replace(old, new))
+}
+
+/// Outputs issue 18 changed on purpose, with why; they are held to what the change makes them
+/// instead ([`check_changed`]).
+const CHANGED: &[(&str, &str)] = &[
+    (
+        "moveit-as-eye-in-hand.check.",
+        "issue 18: eye-to-hand data checked as eye-in-hand headlined inverted-sensor-poses and advised a \
+         station; the setup is named, with its fix, and no station is advised",
+    ),
+    (
+        "moveit-as-eye-in-hand.report",
+        "issue 18: the page's diagnosis, as check's (the rest of the page as recorded)",
+    ),
+];
+
+fn changed(label: &str) -> bool {
+    CHANGED.iter().any(|(prefix, _)| label.starts_with(prefix))
+}
+
+/// What a [`CHANGED`] check output must say now.
+fn check_changed(label: &str, got: &Value) {
+    assert_eq!(got["verdict"], "fail", "{label}: {got}");
+    let first = &got["findings"][0];
+    assert_eq!(first["kind"], "setup-mismatch", "{label}: {got}");
+    assert_eq!(first["fix"][0]["option"], "setup", "{label}: {got}");
+    assert_eq!(first["fix"][0]["value"], "eye-to-hand", "{label}: {got}");
+    assert!(
+        first["message"]
+            .as_str()
+            .unwrap()
+            .contains("(fix: --setup eye-to-hand)"),
+        "{label}: {got}"
+    );
+    assert!(got["next_motion"].is_null(), "{label}: {got}");
+}
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -84,7 +149,7 @@ fn run_as_recorded(name: &str, args: &[&std::ffi::OsStr]) -> Option<String> {
     assert_eq!(out.status.code(), Some(status.parse().unwrap()), "{name}: exit status");
     assert_eq!(
         without_new_warnings(&String::from_utf8_lossy(&out.stderr)),
-        stderr,
+        rephrased(stderr),
         "{name}: stderr"
     );
     Some(without_new_warnings(&String::from_utf8(out.stdout).unwrap()))
@@ -100,16 +165,35 @@ const NEW_WARNINGS: &[(&str, &str)] = &[
 ];
 
 /// A page without the sections a build draws that the recorded release did not (issue 17: the
-/// `Noise` section, which says which source limits X).
+/// `Noise` section, which says which source limits X; issue 18: the `ROS 2` section, the snippet
+/// that publishes X).
 fn without_added_sections(page: &str) -> String {
-    const START: &str = "<h2>Noise</h2><p id=\"noise\">";
-    match page.find(START) {
-        Some(at) => match page[at..].find("</p>") {
-            Some(end) => format!("{}{}", &page[..at], &page[at + end + "</p>".len()..]),
+    let page = cut(page, "<h2>Noise</h2><p id=\"noise\">", "</p>");
+    without_charts(&cut(&page, "<h2>ROS 2</h2>", "</pre>"))
+}
+
+/// `page` without the first stretch from `start` to the next `end`, both included.
+fn cut(page: &str, start: &str, end: &str) -> String {
+    match page.find(start) {
+        Some(at) => match page[at..].find(end) {
+            Some(stop) => format!("{}{}", &page[..at], &page[at + stop + end.len()..]),
             None => page.to_string(),
         },
         None => page.to_string(),
     }
+}
+
+/// `page` without its bar charts, which issue 18 gave a value axis and station labels: the bars'
+/// figures are the report's, held by the JSON outputs.
+fn without_charts(page: &str) -> String {
+    let mut page = page.to_string();
+    while let Some(at) = page.find("<svg class=\"bars\"") {
+        match page[at..].find("</svg>") {
+            Some(stop) => page.replace_range(at..at + stop + "</svg>".len(), "[bars]"),
+            None => break,
+        }
+    }
+    page
 }
 
 /// `text` without the lines of [`NEW_WARNINGS`].
@@ -231,7 +315,7 @@ const REFUSED: &[(&str, &str, &[&str])] = &[
         &[
             "not determined well enough",
             "eye-to-hand setup far better",
-            "solve with setup eye-to-hand",
+            "(fix: --setup eye-to-hand)",
         ],
     ),
     (
@@ -321,6 +405,7 @@ fn masked(text: &str) -> String {
 
 /// `got` is the recorded text: byte for byte, or with numbers masked for a [`MOVED`] output.
 fn assert_text(got: &str, want: &str, label: &str) {
+    let want = &rephrased(want);
     if moved(label) {
         assert_eq!(masked(got), masked(want), "{label} (numbers masked)");
     } else {
@@ -353,8 +438,9 @@ fn same(got: &Value, want: &Value, label: &str, path: &str) {
                 let p = below(k);
                 // Inside `--method all`'s array the place is relative to each report.
                 let relative = p.split_once("].").map_or(p.as_str(), |(_, rest)| rest);
+                let leaf = p.rsplit('.').next().unwrap_or_default();
                 assert!(
-                    ADDED_KEYS.contains(&relative),
+                    ADDED_KEYS.contains(&relative) || ADDED_LEAVES.contains(&leaf),
                     "{label}: {p}: not in the recorded output"
                 );
             }
@@ -375,6 +461,7 @@ fn same(got: &Value, want: &Value, label: &str, path: &str) {
                 assert!(close(a, b, label, path), "{label}: {path}: {a} vs {b}");
             }
         },
+        (Value::String(g), Value::String(w)) => assert_eq!(g, &rephrased(w), "{label}: {path}"),
         _ => assert_eq!(got, want, "{label}: {path}"),
     }
 }
@@ -443,6 +530,21 @@ fn check_solve(input_name: &str) {
         ) else {
             continue;
         };
+        if changed(&name) {
+            if format != "text" {
+                let got: Value = match format {
+                    "json" => serde_json::from_str(&stdout).unwrap(),
+                    _ => yaml_serde::from_str(&stdout).unwrap(),
+                };
+                check_changed(&name, &got);
+            } else {
+                assert!(
+                    stdout.starts_with("fail [setup-mismatch]: ") && !stdout.contains("\nNext: "),
+                    "{stdout}"
+                );
+            }
+            continue;
+        }
         match format {
             "json" => assert_same(&serde_json::from_str(&stdout).unwrap(), &fixture_json(&name), &name),
             "yaml" => assert_same(
@@ -450,7 +552,7 @@ fn check_solve(input_name: &str) {
                 &fixture_json(&format!("{input_name}.check.json")),
                 &name,
             ),
-            _ => assert_eq!(stdout, fixture(&name), "{name}"),
+            _ => assert_eq!(stdout, rephrased(&fixture(&name)), "{name}"),
         }
     }
     let dir = tempfile::TempDir::new().unwrap();
@@ -478,11 +580,14 @@ fn check_solve(input_name: &str) {
     } else {
         report(&[]).success();
     }
-    assert_text(
-        &without_added_sections(&std::fs::read_to_string(&page).unwrap()),
-        &fixture(&format!("{input_name}.report.html")),
-        &format!("{input_name}.report"),
-    );
+    let mut got = without_added_sections(&std::fs::read_to_string(&page).unwrap());
+    let mut want = without_charts(&fixture(&format!("{input_name}.report.html")));
+    if changed(&label) {
+        assert!(got.contains("<li class=\"fail\"><b>setup-mismatch</b>: "), "{label}");
+        let findings = |page: &str| cut(page, "<ul id=\"findings\">", "</ul>");
+        (got, want) = (findings(&got), findings(&want));
+    }
+    assert_text(&got, &want, &label);
 }
 
 #[test]

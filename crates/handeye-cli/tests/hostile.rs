@@ -298,15 +298,55 @@ fn json_and_yaml_errors_name_the_station_and_duplicates() {
     );
 }
 
-/// Tab- or semicolon-separated files got "missing column" with no hint about the separator.
+/// Tab- or semicolon-separated files got "missing column" with a hint, and space-separated ones
+/// (UR's RTDE recorder) with none. All three are read as the comma-separated file, with the same
+/// answer; a separator that is none of them still gets the hint, and a decimal comma is named.
 #[test]
-fn a_wrong_separator_is_named() {
+fn tab_semicolon_and_space_separated_files_are_read() {
     let dir = TempDir::new().unwrap();
-    for (name, sep, word) in [("semi.csv", ";", "semicolons"), ("tab.csv", "\t", "tabs")] {
-        let text = format!("{}\n{}\n", HEADER.replace(',', sep), GOOD.replace(',', sep));
-        let err = solve_error(&dir, name, text.as_bytes());
-        assert!(err.contains("missing column") && err.contains(word), "{err}");
+    let sim = dir.path().join("sim.csv");
+    handeye()
+        .args(["simulate", "--stations", "8", "--rot-noise-deg", "0.1", "--out"])
+        .arg(&sim)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&sim).unwrap();
+    let solve = |path: &std::path::Path| {
+        let out = handeye()
+            .arg("solve")
+            .arg(path)
+            .args(["--format", "json"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["transform"]["matrix"].clone()
+    };
+    let expected = solve(&sim);
+    for (name, sep) in [
+        ("semi.csv", ";"),
+        ("tab.csv", "\t"),
+        ("spaces.txt", "   "),
+        ("space.csv", " "),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text.replace(',', sep)).unwrap();
+        assert_eq!(solve(&path), expected, "{name}");
     }
+    let text = format!("{}\n{}\n", HEADER.replace(',', "|"), GOOD.replace(',', "|"));
+    let err = solve_error(&dir, "bars.csv", text.as_bytes());
+    assert!(err.contains("missing column") && err.contains("bars"), "{err}");
+    let text = format!("{}\n{}\n", HEADER.replace(',', ";"), "0,5;0;0;1;0;0;0;0;0;0;1;0;0;0");
+    let err = solve_error(&dir, "decimal.csv", text.as_bytes());
+    assert!(
+        err.contains("decimal.csv:2: ") && err.contains("decimal comma"),
+        "{err}"
+    );
 }
 
 /// `handeye solve /dev/zero` read without limit (7 GB in 20 s). Devices, FIFOs, folders and files

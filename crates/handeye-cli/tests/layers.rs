@@ -71,11 +71,12 @@ const IO: &[(&str, u32)] = &[
     ("write", 2),
     ("report::units", 1),
     ("report::phrases", 2),
+    ("report::fixes", 2),
     ("report::model", 3),
-    ("report::text", 4),
     ("report::ros", 4),
-    ("report::html", 4),
-    ("report", 5),
+    ("report::text", 5),
+    ("report::html", 6),
+    ("report", 7),
 ];
 
 /// `handeye-vision`: the camera, the board, the picture and the solvers' loop, then poses, the
@@ -93,6 +94,8 @@ const VISION: &[(&str, u32)] = &[
     ("overlay", 2),
     ("intrinsics", 2),
     ("render", 2),
+    ("glyphs", 0),
+    ("board", 3),
     ("simulation", 3),
     ("handeye_fit", 3),
     ("pipeline", 4),

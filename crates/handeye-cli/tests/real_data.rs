@@ -231,7 +231,7 @@ fn the_default_setup_on_eye_to_hand_data_is_questioned() {
             .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(3), "{path}: {err}");
-        assert!(err.contains("solve with setup eye-to-hand"), "{path}: {err}");
+        assert!(err.contains("(fix: --setup eye-to-hand)"), "{path}: {err}");
         let got = run(path, &["--setup", "eye-in-hand", "--allow-undetermined"]);
         let warnings = got["diagnostics"]["warnings"].as_array().unwrap();
         let w = warnings.iter().find(|w| w["kind"] == "setup-mismatch");
@@ -430,13 +430,15 @@ fn check_names_each_injected_mistake() {
             None,
             "inverted-robot-poses",
         ),
+        // Eye-to-hand with sensor poses inverted reads exactly as eye-in-hand: the setup, the
+        // commoner mistake, is named, with the inversion that reads the same.
         (
             "inverted-sensor.csv",
             false,
             1.0,
             |_, r, s| (*r, s.try_inverse().unwrap()),
             None,
-            "inverted-sensor-poses",
+            "setup-mismatch",
         ),
         ("xyzw.csv", true, 1.0, same, None, "quaternion-order"),
         ("swapped.csv", false, 1.0, same, Some((10, 30)), "outlier-stations"),
@@ -448,6 +450,44 @@ fn check_names_each_injected_mistake() {
             "{name}: wanted {kind}, got {got}"
         );
         assert_ne!(got["verdict"], "ok", "{name}");
+        // A mistake in the data is fixed by no further station, and the finding names the option
+        // that fixes it when one does.
+        if kind != "outlier-stations" {
+            assert!(got["next_motion"].is_null(), "{name}: {got}");
+        }
+        let fix = |kind: &str| -> Vec<(String, String)> {
+            let found = got["findings"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|f| f["kind"] == kind)
+                .unwrap();
+            found["fix"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|f| {
+                    (
+                        f["option"].as_str().unwrap().into(),
+                        f["value"].as_str().unwrap().into(),
+                    )
+                })
+                .collect()
+        };
+        let named = |option: &str, value: &str| vec![(option.to_string(), value.to_string())];
+        match name {
+            "mm.csv" => assert_eq!(fix(kind), named("sensor_units", "mm"), "{got}"),
+            "inverted-sensor.csv" => {
+                assert_eq!(fix(kind), named("setup", "eye-in-hand"), "{got}");
+                let message = got["findings"][0]["message"].as_str().unwrap();
+                assert!(
+                    message.contains("sensor poses are inverted") && message.contains("(fix: --setup eye-in-hand)"),
+                    "{message}"
+                );
+            }
+            "xyzw.csv" => assert_eq!(fix(kind), named("robot_rotation", "quaternion-xyzw"), "{got}"),
+            _ => {}
+        }
         if kind == "outlier-stations" {
             let f = got["findings"]
                 .as_array()

@@ -74,6 +74,15 @@ pub enum Reason {
     },
     /// Nothing but blank or comment lines.
     EmptyFile,
+    /// A folder of pictures holds another number of them than there are stations.
+    PictureCount {
+        /// Stations in the file.
+        stations: usize,
+        /// Pictures in the folder.
+        pictures: usize,
+        /// The folder.
+        folder: String,
+    },
     /// The CSV header could not be read.
     Header {
         /// The CSV reader's words.
@@ -496,6 +505,15 @@ impl InputError {
         match &self.reason {
             Reason::CannotRead { error } => format!("cannot read: {error}"),
             Reason::EmptyFile => "empty file: expected a header line naming the columns".into(),
+            Reason::PictureCount {
+                stations,
+                pictures,
+                folder,
+            } => format!(
+                "{stations} stations but {pictures} pictures (.png, .jpg, .bmp, .tif) in {folder}: the pictures are \
+                 paired with the stations in the order of their file names, one each (or name each station's \
+                 picture in an image column)"
+            ),
             Reason::Header { error } => format!("cannot read the header: {error}"),
             Reason::Row { error } => format!("cannot read the row: {error}"),
             Reason::MissingColumn { column, header } => {
@@ -509,7 +527,14 @@ impl InputError {
             Reason::FieldCount { fields, header } => {
                 format!("this row has {fields} fields but the header has {header}")
             }
-            Reason::NotANumber { column, text } => format!("column {column}: '{text}' is not a number"),
+            Reason::NotANumber { column, text } => {
+                let hint = if text.contains(',') && text.replacen(',', ".", 1).parse::<f64>().is_ok() {
+                    " (a decimal comma? write the number with a point)"
+                } else {
+                    ""
+                };
+                format!("column {column}: '{text}' is not a number{hint}")
+            }
             Reason::NotFinite { column, text } => format!("column {column}: '{text}' is not a finite number"),
             Reason::EmptyField { column } => format!("column {column}: empty"),
             Reason::KeyNotFinite { key, value } => format!("key {key}: {value} is not a finite number"),

@@ -83,6 +83,30 @@ impl RobotFormat {
         }
     }
 
+    /// `t` as this format writes it (in [`RobotFormat::columns`] order), the inverse of
+    /// [`RobotFormat::pose`]; a UR pose's translation in millimetres when `millimetres` (the
+    /// pendant's), else metres. Euler angles come out with the middle one in [−90°, 90°].
+    pub fn values(self, t: &Transform, millimetres: bool) -> Vec<f64> {
+        let r = Rotation3::from_matrix_unchecked(t.rotation);
+        let mm = t.translation * 1e3;
+        let xyz = |v: Vector3<f64>| [v.x, v.y, v.z];
+        // nalgebra's euler angles are (roll, pitch, yaw) of R = Rz(yaw) Ry(pitch) Rx(roll).
+        let (roll, pitch, yaw) = r.euler_angles();
+        let [roll, pitch, yaw] = [roll, pitch, yaw].map(f64::to_degrees);
+        let [w, x, y, z] = t.quaternion_wxyz();
+        match self {
+            RobotFormat::Quaternion => [xyz(t.translation).as_slice(), &[w, x, y, z]].concat(),
+            RobotFormat::Ur => {
+                let v = r.scaled_axis();
+                let at = if millimetres { mm } else { t.translation };
+                [xyz(at), [v.x, v.y, v.z]].concat()
+            }
+            RobotFormat::Kuka => [xyz(mm), [yaw, pitch, roll]].concat(),
+            RobotFormat::Abb => [xyz(mm).as_slice(), &[w, x, y, z]].concat(),
+            RobotFormat::Fanuc => [xyz(mm), [roll, pitch, yaw]].concat(),
+        }
+    }
+
     /// `base_T_gripper` from this format's values (in [`RobotFormat::columns`] order).
     pub fn pose(self, v: &[f64]) -> Result<Transform, Reason> {
         let mm = Vector3::new(v[0], v[1], v[2]) * 1e-3;
@@ -301,6 +325,15 @@ impl PoseSpec {
     }
 }
 
+/// The frames a robot's poses are given between: its base and its flange (or tool).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RobotFrames {
+    /// The frame the poses are in.
+    pub base: String,
+    /// The frame the poses are of.
+    pub gripper: String,
+}
+
 /// Every column of a station file and how to read them: the robot pose (a controller's convention,
 /// or generic columns) and the sensor pose (generic columns).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -343,6 +376,13 @@ impl Layout {
     pub fn robot_pose(&self, v: &[f64]) -> Result<Transform, PoseError> {
         let robot = match self.robot_format {
             RobotFormat::Quaternion => self.robot.pose(PoseSide::Robot, v),
+            // The pendant shows millimetres where the controller's scripts use metres: the UR
+            // format's translation is in `--units`.
+            RobotFormat::Ur if self.robot.millimetres => {
+                let mut metres = v.to_vec();
+                metres.iter_mut().take(3).for_each(|t| *t *= 1e-3);
+                RobotFormat::Ur.pose(&metres)
+            }
             f => f.pose(v),
         };
         robot.map_err(|reason| PoseError {
@@ -554,6 +594,57 @@ mod tests {
             panic!("{err:?}")
         };
         assert_eq!(columns, ["sensor_qw", "sensor_qx", "sensor_qy", "sensor_qz"]);
+    }
+
+    /// Every controller's convention writes what it reads: `values` undoes `pose` (UR in m and in
+    /// mm), away from and at Euler angles' gimbal lock.
+    #[test]
+    fn each_format_writes_what_it_reads() {
+        let h = std::f64::consts::FRAC_PI_2;
+        for (axis, angle) in [
+            (Vector3::new(0.3, -0.5, 0.8), 2.1),
+            (Vector3::new(1.0, 0.0, 0.0), 0.0),
+            (Vector3::new(0.0, 1.0, 0.0), h),
+            (Vector3::new(0.2, 0.1, -1.0), 3.1),
+        ] {
+            let t = Transform::new(
+                *Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle).matrix(),
+                Vector3::new(0.4, -0.25, 0.9),
+            );
+            for format in RobotFormat::ALL {
+                for millimetres in [false, true] {
+                    let mut v = format.values(&t, millimetres);
+                    if format == RobotFormat::Ur && millimetres {
+                        v.iter_mut().take(3).for_each(|x| *x *= 1e-3);
+                    }
+                    let back = format.pose(&v).unwrap();
+                    assert!(
+                        (back.rotation - t.rotation).abs().max() < 1e-9,
+                        "{format:?} {axis} {angle}"
+                    );
+                    assert!((back.translation - t.translation).norm() < 1e-12, "{format:?}");
+                }
+            }
+        }
+    }
+
+    /// UR pendant values are in mm; `--units mm` was silently ignored with the UR format.
+    #[test]
+    fn ur_translations_follow_the_units() {
+        let v = [100.0, -250.0, 400.0, 0.1, 0.2, 0.3];
+        let layout = |millimetres| Layout {
+            robot_format: RobotFormat::Ur,
+            robot: PoseSpec {
+                millimetres,
+                ..PoseSpec::CORE
+            },
+            ..Layout::CORE
+        };
+        let mm = layout(true).robot_pose(&v).unwrap();
+        let m = layout(false).robot_pose(&[0.1, -0.25, 0.4, 0.1, 0.2, 0.3]).unwrap();
+        assert!((mm.translation - m.translation).norm() < 1e-15);
+        assert_eq!(mm.rotation, m.rotation);
+        assert_eq!(layout(false).robot_pose(&v).unwrap().translation.x, 100.0);
     }
 
     /// Found by fuzzing: a rotation vector of 1.8e280 rad (UR's, or generic in degrees) gave a NaN

@@ -34,7 +34,7 @@ pub use error::{
     ChainProblem, Document, Fix, InputError, LinkRole, MAX_ANGLE_RAD, PoseError, Reason, UnsupportedJoint,
 };
 pub use kinematics::{JointLayout, Kinematics, KinematicsSpec, generic_joint_columns, parse_dh_table, parse_urdf};
-pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RotationSpec, UnknownRotationLayout};
+pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RobotFrames, RotationSpec, UnknownRotationLayout};
 pub use read::{
     IMAGE_COLUMN, ImageStationFile, Join, JointFile, JointLimitWarning, StationFile, StationSource, degrees_refusal,
     diagnose_source, joint_readings, joint_values, parse_csv, parse_image_csv, parse_json, parse_yaml,
@@ -42,11 +42,11 @@ pub use read::{
 };
 pub use report::{
     CameraModel, CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornerRefinerReport,
-    CornersReport, DiagnosticsReport, Distance, Figure, FindingReport, FitReport, FormatError, FrameNameError, Frames,
-    HeldOutReport, ImageReport, LimitedBy, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport,
-    Numbering, Outcome, PixelNoiseReport, QuaternionReport, RenderingReport, Report, ResidualsReport,
-    SolvabilityReport, StationReport, TransformReport, TruthReport, UncertaintyReport, UniquenessReport, WarningReport,
-    by_row, check_text, comparison_text, frame_name, html_page, html_page_undetermined, printable, ros2, solve_text,
-    to_json, to_yaml, urdf, urdf_rpy,
+    CornersReport, DiagnosticsReport, Distance, Figure, FindingReport, FitReport, FixOption, FixReport, FormatError,
+    FrameNameError, Frames, HeldOutReport, ImageReport, LimitedBy, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport,
+    NextMotion, NoiseReport, Numbering, Outcome, PixelNoiseReport, QuaternionReport, RenderingReport, Report,
+    ResidualsReport, SolvabilityReport, StationReport, TransformReport, TruthReport, UncertaintyReport,
+    UniquenessReport, WarningReport, by_row, check_text, comparison_text, default_frames, frame_name, html_page,
+    html_page_undetermined, optical_t_body, printable, ros2, solve_text, to_json, to_yaml, urdf, urdf_rpy,
 };
-pub use write::{PictureRow, picture_stations_csv, robot_poses_csv, stations_csv};
+pub use write::{PictureRow, picture_stations_csv, robot_format_csv, robot_poses_csv, stations_csv};

@@ -21,6 +21,33 @@ pub fn stations_csv(stations: &[Station]) -> String {
     csv
 }
 
+/// Robot poses as a controller writes them: `format`'s columns (UR's translation in mm when
+/// `millimetres`), followed by the core sensor columns of `sensor` when there are some for every
+/// pose (what `handeye fk --robot-format` prints, to compare with the pendant).
+pub fn robot_format_csv(
+    format: crate::RobotFormat,
+    millimetres: bool,
+    poses: &[handeye::Transform],
+    sensor: Option<&[handeye::Transform]>,
+) -> String {
+    let mut header: Vec<&str> = format.columns().to_vec();
+    if sensor.is_some() {
+        header.extend(&COLUMNS[7..]);
+    }
+    let mut csv = header.join(",");
+    csv.push('\n');
+    for (k, t) in poses.iter().enumerate() {
+        let mut fields = format.values(t, millimetres);
+        if let Some(s) = sensor.and_then(|s| s.get(k)) {
+            fields.extend(s.translation.iter().copied());
+            fields.extend(s.quaternion_wxyz());
+        }
+        csv.push_str(&fields.iter().map(f64::to_string).collect::<Vec<_>>().join(","));
+        csv.push('\n');
+    }
+    csv
+}
+
 /// Robot poses alone as CSV, in the core layout's robot columns (what `handeye fk` prints when the
 /// joint file has no sensor columns).
 pub fn robot_poses_csv(poses: &[handeye::Transform]) -> String {

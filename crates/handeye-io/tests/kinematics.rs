@@ -167,13 +167,29 @@ fn urdf_mistakes_are_refused_where_they_are() {
     let e = urdf_error(&floating, None, Some("c"));
     assert_eq!(e.line, Some(8), "{e}");
     assert!(e.to_string().contains("floating"), "{e}");
-    // What urdf-rs refuses (an unknown joint type), in its words.
+    // An unknown joint type, at its joint's line.
     let banana = TWO_LINKS.replace("TYPE", "banana").replace("AXIS", "1 0 0");
     let e = urdf_error(&banana, None, Some("c"));
     assert!(
-        matches!(e.reason, Reason::Urdf { .. }) && e.to_string().contains("banana"),
+        matches!(e.reason, Reason::Urdf { .. }) && e.to_string().contains("banana") && e.line == Some(8),
         "{e}"
     );
+    // What a chain needs but the file lacks or misspells, each at its element's line.
+    for (from, to, says) in [
+        ("<parent link=\"a\"/>", "<parent/>", "<parent> has no link="),
+        ("<child link=\"c\"/>", "", "has no <child>"),
+        ("xyz=\"1 0 0\"", "xyz=\"1 0\"", "is not three numbers"),
+        ("type=\"revolute\"", "", "has no type="),
+    ] {
+        let text = TWO_LINKS.replace("TYPE", "revolute").replace("AXIS", "1 0 0");
+        assert!(text.contains(from), "{from} not in {text}");
+        let e = urdf_error(&text.replacen(from, to, 1), None, Some("c"));
+        assert!(
+            matches!(e.reason, Reason::Urdf { .. }) && e.to_string().contains(says),
+            "{from}: {e}"
+        );
+        assert!(e.line.is_some_and(|l| (5..=9).contains(&l)), "{from}: {e}");
+    }
     // Not a robot.
     let e = urdf_error("<sdf/>", None, None);
     assert!(e.to_string().contains("not <robot>"), "{e}");

@@ -111,6 +111,18 @@ pub(crate) fn refuse_undetermined(cal: &handeye::Calibration, limits: Option<han
     }
 }
 
+/// A report with its fixes spelled as keyword arguments.
+pub(crate) fn spelled(mut report: handeye_io::Report) -> handeye_io::Report {
+    report.spell_fixes(&|f| handeye_request::spell_fix(f, &Keywords));
+    report
+}
+
+/// A diagnosis with its fixes spelled as keyword arguments.
+pub(crate) fn spelled_check(mut report: handeye_io::CheckReport) -> handeye_io::CheckReport {
+    report.spell_fixes(&|f| handeye_request::spell_fix(f, &Keywords));
+    report
+}
+
 /// How Python writes the options a refusal names: its keyword arguments.
 pub(crate) struct Keywords;
 
@@ -135,6 +147,9 @@ impl Spelling for Keywords {
             Opt::RobotRotation => "robot_rotation",
             Opt::SensorRotation => "sensor_rotation",
             Opt::Units => "units",
+            Opt::RobotUnits => "robot_units",
+            Opt::SensorUnits => "sensor_units",
+            Opt::Setup => "setup",
             Opt::Angles => "angles",
             Opt::OutlierFraction => "outliers",
             Opt::Stations => "stations",
@@ -166,12 +181,14 @@ pub(crate) fn refused(e: RequestError) -> PyErr {
 
 /// A unit of length as Python names it.
 pub(crate) fn length_unit(units: &str) -> PyResult<LengthUnit> {
-    units.parse().map_err(|error| {
-        refused(RequestError::Unit {
-            option: Opt::Units,
-            error,
-        })
-    })
+    unit_of(Opt::Units, units)
+}
+
+/// The unit of length `option` names.
+pub(crate) fn unit_of(option: Opt, units: &str) -> PyResult<LengthUnit> {
+    units
+        .parse()
+        .map_err(|error| refused(RequestError::Unit { option, error }))
 }
 
 /// A unit of angle as Python names it.

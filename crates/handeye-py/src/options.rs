@@ -85,11 +85,40 @@ pub(crate) struct Columns<'a> {
     pub(crate) join: &'a str,
     /// The robot columns are joints, read with these kinematics.
     pub(crate) robot_joints: Option<&'a crate::kinematics::PyKinematics>,
+    /// The robot's and the sensor's translation units, when not `units`.
+    pub(crate) robot_units: Option<&'a str>,
+    pub(crate) sensor_units: Option<&'a str>,
+    /// The robot columns are joints of this built-in model (`robot_joints` names any other).
+    pub(crate) robot_model: Option<&'a str>,
+    /// The folder of the pictures, when not the station file's.
+    pub(crate) images: Option<PathBuf>,
 }
 
 impl Columns<'_> {
     pub(crate) fn source(&self, file: PathBuf) -> PyResult<StationSource> {
         let (units, angles) = (length_unit(self.units)?, angle_unit(self.angles)?);
+        let side = |option, u: Option<&str>| u.map(|u| crate::errors::unit_of(option, u)).transpose();
+        let robot_units = side(Opt::RobotUnits, self.robot_units)?;
+        let sensor_units = side(Opt::SensorUnits, self.sensor_units)?;
+        let robot_mm = robot_units.unwrap_or(units).is_millimetres();
+        let joints = match (self.robot_joints, self.robot_model) {
+            (Some(_), Some(_)) => {
+                return Err(pyo3::exceptions::PyValueError::new_err(
+                    "robot_joints= and robot_model= both name the kinematics: give one",
+                ));
+            }
+            (Some(k), None) => Some(k.layout(angles.is_degrees(), robot_mm)),
+            (None, Some(name)) => Some(handeye_io::JointLayout {
+                kinematics: handeye_io::KinematicsSpec::Model(
+                    handeye_request::robot_model(name).map_err(crate::errors::refused)?,
+                ),
+                degrees: angles.is_degrees(),
+                millimetres: robot_mm,
+                tool: None,
+                dh_convention: None,
+            }),
+            (None, None) => None,
+        };
         let request = ColumnsRequest {
             robot_format: handeye_request::robot_format(self.robot_format).map_err(refused)?,
             robot_rotation: handeye_request::rotation_layout(Opt::RobotRotation, self.robot_rotation)
@@ -97,12 +126,13 @@ impl Columns<'_> {
             sensor_rotation: handeye_request::rotation_layout(Opt::SensorRotation, self.sensor_rotation)
                 .map_err(refused)?,
             units,
+            robot_units,
+            sensor_units,
             angles,
             sensor_file: self.sensor_file.clone(),
             join: handeye_request::join(self.join).map_err(refused)?,
-            joints: self
-                .robot_joints
-                .map(|k| k.layout(angles.is_degrees(), units.is_millimetres())),
+            joints,
+            pictures: self.images.clone(),
         };
         Ok(request.source(file))
     }

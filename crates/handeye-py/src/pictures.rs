@@ -71,7 +71,7 @@ pub(crate) fn solve_pictures(
         })
         .map_err(|e| refused_pictures(&file, e))?;
     crate::errors::refuse_undetermined(&pc.calibration, pictures.limits)?;
-    let report = picture_report(&pc, &stations);
+    let report = crate::errors::spelled(picture_report(&pc, &stations));
     Ok(SolveResult::from_report(
         pc.calibration.transform,
         pc.calibration.target,
@@ -87,7 +87,7 @@ pub(crate) fn solve_pictures(
 /// when not, `skipped` says why. `subpix_window=N` places the corners as OpenCV's `cornerSubPix`
 /// with `winSize` (N, N).
 #[pyfunction]
-#[pyo3(signature = (stations, *, target, camera, robot_format="quaternion", robot_rotation="quaternion", units="m", angles="rad", robot_joints=None, subpix_window=None))]
+#[pyo3(signature = (stations, *, target, camera, robot_format="quaternion", robot_rotation="quaternion", units="m", angles="rad", robot_joints=None, subpix_window=None, robot_units=None, sensor_units=None, robot_model=None, images=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn detect<'py>(
     py: Python<'py>,
@@ -100,6 +100,10 @@ pub(crate) fn detect<'py>(
     angles: &str,
     robot_joints: Option<PyRef<'py, crate::kinematics::PyKinematics>>,
     subpix_window: Option<i64>,
+    robot_units: Option<&str>,
+    sensor_units: Option<&str>,
+    robot_model: Option<&str>,
+    images: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyList>> {
     let target = target_of(target)?;
     let refinement = refinement_of(subpix_window)?;
@@ -112,6 +116,10 @@ pub(crate) fn detect<'py>(
         sensor_file: None,
         join: "row",
         robot_joints: robot_joints.as_deref(),
+        robot_units,
+        sensor_units,
+        robot_model,
+        images,
     };
     let (file, stations) = picture_stations(&columns.source(stations)?)?;
     let camera = CameraRequest {

@@ -54,7 +54,7 @@ impl SolveResult {
             return Ok(j);
         }
         let text = match &self.source {
-            Source::Calibration(cal) => handeye_io::to_json(&Report::new(cal)),
+            Source::Calibration(cal) => handeye_io::to_json(&crate::errors::spelled(Report::new(cal))),
             Source::Report(report) => handeye_io::to_json(report.as_ref()),
         }
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -127,9 +127,40 @@ impl SolveResult {
         self.json().map(str::to_string)
     }
 
-    fn __repr__(&self) -> String {
+    /// What a person wants at a prompt: X's translation and roll-pitch-yaw, their 1σ, and how it
+    /// was found.
+    fn __repr__(&self) -> PyResult<String> {
         let t = self.x.translation * 1e3;
-        format!("<handeye.Result X translation [{:.3}, {:.3}, {:.3}] mm>", t.x, t.y, t.z)
+        let [r, p, y] = handeye_io::urdf_rpy(&self.x.rotation).map(f64::to_degrees);
+        let v: serde_json::Value =
+            serde_json::from_str(self.json()?).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let numbers = |key: &str| -> Option<Vec<f64>> {
+            v["uncertainty"][key]
+                .as_array()
+                .map(|a| a.iter().filter_map(serde_json::Value::as_f64).collect())
+        };
+        let sigma = match (numbers("translation_mm_1sigma"), numbers("rotation_deg_1sigma")) {
+            (Some(ts), Some(rs)) if ts.len() == 3 && rs.len() == 3 => format!(
+                " ±[{:.2}, {:.2}, {:.2}] mm ±[{:.3}, {:.3}, {:.3}]°",
+                ts[0], ts[1], ts[2], rs[0], rs[1], rs[2]
+            ),
+            _ => String::new(),
+        };
+        Ok(format!(
+            "<handeye.Result {} translation [{:.3}, {:.3}, {:.3}] mm, roll-pitch-yaw [{:.3}, {:.3}, {:.3}]°{sigma}; \
+             {} setup, method {}, {} stations, {} left out>",
+            v["transform"]["name"].as_str().unwrap_or("X"),
+            t.x,
+            t.y,
+            t.z,
+            r,
+            p,
+            y,
+            v["setup"].as_str().unwrap_or("?"),
+            v["method"].as_str().unwrap_or("?"),
+            v["stations"].as_u64().unwrap_or(0),
+            v["outliers"].as_array().map_or(0, Vec::len)
+        ))
     }
 }
 
@@ -176,7 +207,21 @@ impl Check {
         self.json.clone()
     }
 
+    /// The verdict and the kinds found.
     fn __repr__(&self) -> String {
-        "<handeye.Check>".to_string()
+        let v: serde_json::Value = serde_json::from_str(&self.json).unwrap_or_default();
+        let kinds: Vec<&str> = v["findings"]
+            .as_array()
+            .map(|a| a.iter().filter_map(|f| f["kind"].as_str()).collect())
+            .unwrap_or_default();
+        format!(
+            "<handeye.Check verdict {}{}>",
+            v["verdict"].as_str().unwrap_or("?"),
+            if kinds.is_empty() {
+                String::new()
+            } else {
+                format!(": {}", kinds.join(", "))
+            }
+        )
     }
 }

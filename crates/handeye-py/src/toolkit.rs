@@ -112,7 +112,7 @@ fn stations_of(
     angles="rad", sensor_file=None, join="row", target=None, camera=None, calibrate_camera=false,
     refine_camera=false, pixel_noise=None, fix_aspect=false, no_tangential=false, no_k3=false,
     max_rot_sigma_deg=2.0, max_trans_sigma_mm=25.0, allow_undetermined=false, robot_joints=None,
-    subpix_window=None
+    subpix_window=None, robot_units=None, sensor_units=None, robot_model=None, images=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
@@ -146,6 +146,10 @@ pub(crate) fn solve(
     allow_undetermined: bool,
     robot_joints: Option<PyRef<'_, crate::kinematics::PyKinematics>>,
     subpix_window: Option<i64>,
+    robot_units: Option<&str>,
+    sensor_units: Option<&str>,
+    robot_model: Option<&str>,
+    images: Option<PathBuf>,
 ) -> PyResult<SolveResult> {
     let setup = setup_of(setup)?;
     let limits = sigma_limits(max_rot_sigma_deg, max_trans_sigma_mm, allow_undetermined)?;
@@ -166,6 +170,10 @@ pub(crate) fn solve(
         sensor_file,
         join,
         robot_joints: robot_joints.as_deref(),
+        robot_units,
+        sensor_units,
+        robot_model,
+        images,
     };
     if let Some(target) = target {
         let path: PathBuf = robot_poses.extract().map_err(|_| {
@@ -205,7 +213,7 @@ pub(crate) fn solve(
 #[pyfunction]
 #[pyo3(signature = (
     path, *, robot_format="quaternion", robot_rotation="quaternion", sensor_rotation="quaternion",
-    units="m", angles="rad", sensor_file=None, join="row", robot_joints=None
+    units="m", angles="rad", sensor_file=None, join="row", robot_joints=None, robot_units=None, sensor_units=None, robot_model=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn read_stations<'py>(
@@ -219,6 +227,9 @@ pub(crate) fn read_stations<'py>(
     sensor_file: Option<PathBuf>,
     join: &str,
     robot_joints: Option<PyRef<'py, crate::kinematics::PyKinematics>>,
+    robot_units: Option<&str>,
+    sensor_units: Option<&str>,
+    robot_model: Option<&str>,
 ) -> PyResult<PosePair<'py>> {
     let columns = Columns {
         robot_format,
@@ -229,6 +240,10 @@ pub(crate) fn read_stations<'py>(
         sensor_file,
         join,
         robot_joints: robot_joints.as_deref(),
+        robot_units,
+        sensor_units,
+        robot_model,
+        images: None,
     };
     let file = columns.source(path)?.read().map_err(from_file)?;
     let robot: Vec<Transform> = file.stations.iter().map(|s| s.base_T_gripper).collect();
@@ -243,7 +258,7 @@ pub(crate) fn read_stations<'py>(
 #[pyo3(signature = (
     robot_poses, sensor_poses=None, *, setup="eye-in-hand", robot_format="quaternion",
     robot_rotation="quaternion", sensor_rotation="quaternion", units="m", angles="rad",
-    sensor_file=None, join="row", robot_joints=None
+    sensor_file=None, join="row", robot_joints=None, robot_units=None, sensor_units=None, robot_model=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn check(
@@ -259,6 +274,9 @@ pub(crate) fn check(
     sensor_file: Option<PathBuf>,
     join: &str,
     robot_joints: Option<PyRef<'_, crate::kinematics::PyKinematics>>,
+    robot_units: Option<&str>,
+    sensor_units: Option<&str>,
+    robot_model: Option<&str>,
 ) -> PyResult<Check> {
     let setup = setup_of(setup)?;
     let columns = Columns {
@@ -270,6 +288,10 @@ pub(crate) fn check(
         sensor_file,
         join,
         robot_joints: robot_joints.as_deref(),
+        robot_units,
+        sensor_units,
+        robot_model,
+        images: None,
     };
     let (stations, origin) = stations_of(robot_poses, sensor_poses, &columns)?;
     // A file is diagnosed as the command line's check diagnoses it (joint angles read the other
@@ -278,8 +300,8 @@ pub(crate) fn check(
         Origin::File(read) => handeye_io::diagnose_source(&read.source, &stations, setup),
         Origin::Arrays => handeye::diagnose(&stations, setup),
     });
-    let json =
-        handeye_io::to_json(&CheckReport::new(&diagnosis, setup)).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let json = handeye_io::to_json(&crate::errors::spelled_check(CheckReport::new(&diagnosis, setup)))
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok(Check::new(json))
 }
 

@@ -51,6 +51,12 @@ pub enum Opt {
     SensorRotation,
     /// The unit of lengths.
     Units,
+    /// The unit of the robot's lengths.
+    RobotUnits,
+    /// The unit of the sensor's lengths.
+    SensorUnits,
+    /// Which setup: eye-in-hand or eye-to-hand.
+    Setup,
     /// The unit of angles.
     Angles,
     /// The share of simulated outliers.

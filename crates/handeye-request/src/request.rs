@@ -222,6 +222,10 @@ pub struct ColumnsRequest {
     pub sensor_rotation: RotationSpec,
     /// The unit of translations (and prismatic joints, and a tool).
     pub units: LengthUnit,
+    /// The unit of the robot's translations (and prismatic joints), when not `units`.
+    pub robot_units: Option<LengthUnit>,
+    /// The unit of the sensor's translations, when not `units`.
+    pub sensor_units: Option<LengthUnit>,
     /// The unit of rotation vectors, Euler angles and revolute joints.
     pub angles: AngleUnit,
     /// A second file holding the sensor poses.
@@ -231,6 +235,8 @@ pub struct ColumnsRequest {
     /// The robot columns are joint values, read with these kinematics (its units are set from
     /// `units` and `angles`).
     pub joints: Option<JointLayout>,
+    /// The folder of the pictures, when not the station file's.
+    pub pictures: Option<PathBuf>,
 }
 
 impl Default for ColumnsRequest {
@@ -240,10 +246,13 @@ impl Default for ColumnsRequest {
             robot_rotation: RotationSpec::Quaternion,
             sensor_rotation: RotationSpec::Quaternion,
             units: LengthUnit::Metres,
+            robot_units: None,
+            sensor_units: None,
             angles: AngleUnit::Radians,
             sensor_file: None,
             join: Join::Row,
             joints: None,
+            pictures: None,
         }
     }
 }
@@ -278,8 +287,10 @@ pub fn join(text: &str) -> Result<Join, RequestError> {
 impl ColumnsRequest {
     /// Where the stations of `file` come from.
     pub fn source(&self, file: PathBuf) -> StationSource {
-        let (millimetres, degrees) = (self.units.is_millimetres(), self.angles.is_degrees());
-        let spec = |rotation| PoseSpec {
+        let degrees = self.angles.is_degrees();
+        let robot_mm = self.robot_units.unwrap_or(self.units).is_millimetres();
+        let sensor_mm = self.sensor_units.unwrap_or(self.units).is_millimetres();
+        let spec = |rotation, millimetres| PoseSpec {
             rotation,
             millimetres,
             degrees,
@@ -288,16 +299,17 @@ impl ColumnsRequest {
             file,
             layout: Layout {
                 robot_format: self.robot_format,
-                robot: spec(self.robot_rotation),
-                sensor: spec(self.sensor_rotation),
+                robot: spec(self.robot_rotation, robot_mm),
+                sensor: spec(self.sensor_rotation, sensor_mm),
             },
             sensor_file: self.sensor_file.clone(),
             join: self.join.clone(),
             joints: self.joints.clone().map(|j| JointLayout {
                 degrees,
-                millimetres,
+                millimetres: robot_mm,
                 ..j
             }),
+            pictures: self.pictures.clone(),
         }
     }
 }
@@ -388,6 +400,19 @@ pub fn picture_source(source: &StationSource) -> Result<(), RequestError> {
         Some(_) => Err(RequestError::SensorFileWithPictures),
         None => Ok(()),
     }
+}
+
+/// A fix as a front end writes it: `--robot-units mm`, `robot_units='mm'`.
+pub fn spell_fix(fix: &handeye_io::FixReport, spelling: &dyn crate::Spelling) -> String {
+    let option = match fix.option {
+        handeye_io::FixOption::Setup => Opt::Setup,
+        handeye_io::FixOption::RobotUnits => Opt::RobotUnits,
+        handeye_io::FixOption::SensorUnits => Opt::SensorUnits,
+        handeye_io::FixOption::RobotRotation => Opt::RobotRotation,
+        handeye_io::FixOption::SensorRotation => Opt::SensorRotation,
+        _ => Opt::Angles,
+    };
+    spelling.with_value(option, &fix.value)
 }
 
 #[cfg(test)]

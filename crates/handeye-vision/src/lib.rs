@@ -4,9 +4,11 @@
 #![deny(missing_docs)]
 #![warn(unreachable_pub)]
 
+mod board;
 mod camera;
 mod camera_file;
 mod detect;
+mod glyphs;
 mod handeye_fit;
 mod homography;
 mod intrinsics;
@@ -20,6 +22,7 @@ mod simulation;
 mod subpix;
 mod target;
 
+pub use board::{CHECK_BAR_MM, MAX_PNG_SIDE, PNG_DPI, Rect, Sheet, SheetError, sheet, sheet_pdf, sheet_png, sheet_svg};
 pub use camera::{Camera, PARAMETERS, Projection};
 pub use camera_file::{
     CameraFileError, CameraFormat, CameraNotes, ValueProblem, parse_camera, read_camera, write_camera,

@@ -1,5 +1,5 @@
 //! What the report page of a run from pictures shows: every method side by side on the same
-//! detections, the diagnosis of the posed stations, and the worst pictures with their corners drawn
+//! detections, the diagnosis of the answer shown, and the worst pictures with their corners drawn
 //! (detected, and where the answer puts them). The front ends decide what to do with an answer the
 //! data do not determine, and write the page.
 
@@ -10,7 +10,7 @@ use crate::pipeline::{
     DetectedRun, PictureCalibration, PictureError, PictureStation, calibrate_detected, picture_report,
 };
 use crate::target::Target;
-use handeye::{Method, Setup, SolveOptions, diagnose};
+use handeye::{Diagnosis, Finding, FindingKind, Method, Setup, SolveOptions, diagnose};
 use handeye_io::{CheckReport, Comparison, Figure, Report, by_row};
 
 /// How many of the worst pictures the page draws.
@@ -25,10 +25,31 @@ pub struct PicturePage {
     pub report: Report,
     /// Every method side by side, each held to the default method's motion budget.
     pub comparison: Comparison,
-    /// The diagnosis of the stations as the pictures posed them, numbered as the file's stations.
+    /// The diagnosis of the answer shown (outliers as the pixel-level fit left them out), numbered as
+    /// the file's stations.
     pub check: CheckReport,
     /// The [`WORST_SHOWN`] pictures of the largest reprojection error, drawn.
     pub figures: Vec<Figure>,
+}
+
+/// The diagnosis of the answer the page shows: the robot's data and the coverage as the pictures
+/// pose the stations, but the stations that disagree as the pixel-level fit found them (the
+/// per-picture poses, noisy along each optical axis, would name others than the fit leaves out).
+fn pictures_diagnosis(run: &DetectedRun, stations: &[PictureStation], setup: Setup, report: &Report) -> Diagnosis {
+    let mut diagnosis = diagnose(&run.posed(stations), setup);
+    diagnosis.findings.retain(|f| f.kind() != FindingKind::OutlierStations);
+    let used = run.used();
+    let left_out: Vec<usize> = report
+        .images
+        .iter()
+        .flatten()
+        .filter(|im| im.outlier)
+        .filter_map(|im| used.iter().position(|&u| u + 1 == im.station))
+        .collect();
+    if !left_out.is_empty() {
+        diagnosis.findings.push(Finding::OutlierStations { stations: left_out });
+    }
+    diagnosis
 }
 
 /// The page of `run`: every method solved on its detections, the default one first.
@@ -60,7 +81,9 @@ pub fn picture_page(
             _ => (m, solve(m).map(|pc| picture_report(&pc, stations))),
         })
         .collect();
-    let check = CheckReport::numbered(&diagnose(&run.posed(stations), setup), setup, &|i| by_row(used[i]));
+    let check = CheckReport::numbered(&pictures_diagnosis(&run, stations, setup, &report), setup, &|i| {
+        by_row(used[i])
+    });
     let mut worst: Vec<(usize, f64)> = report
         .images
         .iter()

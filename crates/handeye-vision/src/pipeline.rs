@@ -190,16 +190,16 @@ fn list(skipped: &[(String, DetectError)]) -> String {
 type Searched = (Picture, Result<Detection, DetectError>);
 
 /// The stations of a station file with an `image` column (its robot columns poses or joints), each
-/// picture found beside the file.
+/// picture found beside the file (or in the source's folder of pictures, which may also pair them
+/// by name order).
 pub fn read_picture_source(
     source: &handeye_io::StationSource,
 ) -> Result<(ImageStationFile, Vec<PictureStation>), InputError> {
-    Ok(with_pictures(&source.file, source.read_images()?))
+    Ok(with_pictures(&source.picture_folder(), source.read_images()?))
 }
 
-/// The file's stations, each picture found beside the file at `path`.
-fn with_pictures(path: &Path, file: ImageStationFile) -> (ImageStationFile, Vec<PictureStation>) {
-    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+/// The file's stations, each picture found in `dir`.
+fn with_pictures(dir: &Path, file: ImageStationFile) -> (ImageStationFile, Vec<PictureStation>) {
     let stations = file
         .robot
         .iter()

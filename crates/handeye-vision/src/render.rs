@@ -68,14 +68,14 @@ const WHITE: f64 = 235.0;
 const BACKGROUND: f64 = 110.0;
 
 /// A board ready to be looked at: its target and, for ChArUco, its markers' codes.
-struct Printed<'a> {
+pub(crate) struct Printed<'a> {
     target: &'a Target,
     /// Bits per marker side, and one code per marker (bit `y · n + x` set: cell (x, y) black).
     markers: Option<(usize, &'static [u64])>,
 }
 
 impl<'a> Printed<'a> {
-    fn new(target: &'a Target) -> Self {
+    pub(crate) fn new(target: &'a Target) -> Self {
         let markers = match target {
             Target::Chessboard { .. } => None,
             Target::Charuco { dictionary, .. } => {
@@ -87,7 +87,7 @@ impl<'a> Printed<'a> {
 
     /// The grey level of the board at board coordinates (metres): the squares, the markers, a white
     /// margin of half a square, then the background.
-    fn shade(&self, q: &Vector2<f64>) -> f64 {
+    pub(crate) fn shade(&self, q: &Vector2<f64>) -> f64 {
         match *self.target {
             Target::Chessboard { cols, rows, square } => {
                 // Squares from one square before corner 0 to one square after the last.
@@ -151,7 +151,7 @@ fn margin_or_background(q: &Vector2<f64>, lo_x: f64, hi_x: f64, lo_y: f64, hi_y:
 
 /// The marker in white square (i, j) of a ChArUco board `cols` squares wide: OpenCV numbers the white
 /// squares row by row, and square (0, 0) is black.
-fn charuco_marker_id(cols: usize, i: usize, j: usize) -> usize {
+pub(crate) fn charuco_marker_id(cols: usize, i: usize, j: usize) -> usize {
     // White squares in the rows above: half of each row, the odd rows one more when the width is odd.
     let above = if cols.is_multiple_of(2) {
         j * cols / 2

@@ -189,6 +189,13 @@ impl fmt::Display for Target {
 }
 
 impl Target {
+    /// The side of its squares, metres.
+    pub fn square(&self) -> f64 {
+        match *self {
+            Target::Chessboard { square, .. } | Target::Charuco { square, .. } => square,
+        }
+    }
+
     /// How many corners the whole board has.
     pub fn corner_count(&self) -> usize {
         let (c, r) = self.grid();

@@ -113,11 +113,9 @@ pub enum Undetermined {
 /// What [`Undetermined::LargeUncertainty`] found.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "X is not determined well enough to use: {}. {}. The next station worth recording rotates the wrist \
-     by 30° or more about [{:.2}, {:.2}, {:.2}] in the {frame} frame",
+    "X is not determined well enough to use: {}. {}",
     large_parts(rotation, translation),
-    large_reason(*near_parallel, *fits_other_setup),
-    next_axis[0], next_axis[1], next_axis[2]
+    large_advice(*near_parallel, *fits_other_setup, next_axis, *frame)
 )]
 pub struct LargeUncertainty {
     /// The least-determined rotation: axis (X's parent frame), 1σ and the limit, radians; `None`
@@ -180,10 +178,28 @@ fn as_typed(value: f64) -> f64 {
     format!("{value:.11e}").parse().unwrap_or(value)
 }
 
-fn large_reason(near_parallel: Option<f64>, fits_other_setup: Option<crate::Setup>) -> String {
+/// Why, and what to do: the other setup when it fits far better (no station would help then), else
+/// the cause and the next station worth recording.
+fn large_advice(
+    near_parallel: Option<f64>,
+    fits_other_setup: Option<crate::Setup>,
+    next_axis: &[f64; 3],
+    frame: Frame,
+) -> String {
     if let Some(setup) = fits_other_setup {
         return format!("The stations fit the {setup} setup far better: they were likely solved with the wrong one");
     }
+    format!(
+        "{}. The next station worth recording rotates the wrist by 30° or more about [{:.2}, {:.2}, {:.2}] in the \
+         {frame} frame",
+        large_reason(near_parallel),
+        next_axis[0],
+        next_axis[1],
+        next_axis[2]
+    )
+}
+
+fn large_reason(near_parallel: Option<f64>) -> String {
     match near_parallel.map(f64::to_degrees) {
         Some(a) => format!(
             "The rotation axes of all motions are nearly parallel (at most {a:.2}° apart): the rotation about \

@@ -1,7 +1,9 @@
-//! URDF robot descriptions, read with `urdf-rs`: the chain from a base link to a tip link, fixed
-//! joints folded into the next joint's origin. `urdf-rs` reports no lines, so the XML is first
-//! parsed with `roxmltree`, whose errors carry one, and a joint's problems are placed at its
-//! `<joint>` element.
+//! URDF robot descriptions: the chain from a base link to a tip link, fixed joints folded into the
+//! next joint's origin. The XML is parsed with `roxmltree`, and the elements a chain needs (`<link
+//! name>`, `<joint name type>` with `<parent link>`, `<child link>`, `<origin xyz rpy>`, `<axis
+//! xyz>`, `<limit lower upper>`, `<mimic>`) are read from it here, so that every problem is placed
+//! at its element's line. (`urdf-rs`, read before, gave no lines, and with its XML and regex stack
+//! was an eighth of a cold build.)
 
 use super::model::Kinematics;
 use crate::error::{ChainProblem, InputError, LinkRole, Reason, UnsupportedJoint};
@@ -58,83 +60,180 @@ impl Places<'_> {
         )
     }
 
-    fn not_finite(&self, j: &urdf_rs::Joint) -> InputError {
+    fn not_finite(&self, j: &UrdfJoint) -> InputError {
         self.at_joint(&j.name, ChainProblem::NotFinite { joint: j.name.clone() })
     }
 }
 
-/// The XML read twice: by `roxmltree`, for the lines `urdf-rs` does not give, and by `urdf-rs`.
-fn read<'a>(file: &'a str, text: &str) -> Result<(urdf_rs::Robot, Places<'a>), InputError> {
+/// A joint's type, as URDF names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum JointType {
+    Fixed,
+    Revolute,
+    Continuous,
+    Prismatic,
+    Floating,
+    Planar,
+    Spherical,
+}
+
+/// `<origin xyz rpy>`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Pose {
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+}
+
+/// What a chain needs of a `<joint>`.
+#[derive(Debug, Clone, PartialEq)]
+struct UrdfJoint {
+    name: String,
+    joint_type: JointType,
+    parent: String,
+    child: String,
+    origin: Pose,
+    axis: [f64; 3],
+    /// `<limit lower upper>`, 0 … 0 when absent (as URDF's defaults).
+    limit: (f64, f64),
+    mimic: bool,
+}
+
+/// The links' names and the joints.
+struct Robot {
+    links: Vec<String>,
+    joints: Vec<UrdfJoint>,
+}
+
+/// `n`'s first child element named `tag`.
+fn child<'a, 'input>(n: roxmltree::Node<'a, 'input>, tag: &str) -> Option<roxmltree::Node<'a, 'input>> {
+    n.children().find(|c| c.has_tag_name(tag))
+}
+
+/// The XML parsed, its root checked to be `<robot>`, and its links and joints read.
+fn read<'a>(file: &'a str, text: &str) -> Result<(Robot, Places<'a>), InputError> {
     let doc = roxmltree::Document::parse(text)
         .map_err(|e| InputError::new(file, Some(e.pos().row as usize), Reason::Xml { error: e.to_string() }))?;
+    let line = |n: roxmltree::Node| doc.text_pos_at(n.range().start).row as usize;
+    let bad = |n: roxmltree::Node, error: String| InputError::new(file, Some(line(n)), Reason::Urdf { error });
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
-        return Err(InputError::new(
-            file,
-            Some(doc.text_pos_at(root.range().start).row as usize),
-            Reason::Urdf {
-                error: format!("the root element is <{}>, not <robot>", root.tag_name().name()),
-            },
+        return Err(bad(
+            root,
+            format!("the root element is <{}>, not <robot>", root.tag_name().name()),
         ));
     }
-    let joint_lines = root
-        .children()
-        .filter(|n| n.has_tag_name("joint"))
-        .filter_map(|n| {
-            Some((
-                n.attribute("name")?.to_string(),
-                doc.text_pos_at(n.range().start).row as usize,
-            ))
-        })
-        .collect();
-    let robot = urdf_rs::read_from_string(text).map_err(|e| {
-        InputError::new(
-            file,
-            None,
-            Reason::Urdf {
-                error: e.to_string().trim_start_matches("custom: ").to_string(),
-            },
-        )
-    })?;
-    Ok((robot, Places { file, joint_lines }))
+    let attribute = |n: roxmltree::Node, name: &str| -> Result<String, InputError> {
+        n.attribute(name)
+            .map(str::to_string)
+            .ok_or_else(|| bad(n, format!("<{}> has no {name}=\"…\" attribute", n.tag_name().name())))
+    };
+    // Three numbers, as `xyz="0 0 0.1"`; `default` when the attribute is absent.
+    let triple = |n: roxmltree::Node, name: &str, default: [f64; 3]| -> Result<[f64; 3], InputError> {
+        let Some(text) = n.attribute(name) else {
+            return Ok(default);
+        };
+        let values: Option<Vec<f64>> = text.split_whitespace().map(|v| v.parse().ok()).collect();
+        match values.as_deref() {
+            Some(&[a, b, c]) => Ok([a, b, c]),
+            _ => Err(bad(
+                n,
+                format!("{name}=\"{text}\" of <{}> is not three numbers", n.tag_name().name()),
+            )),
+        }
+    };
+    let number = |n: roxmltree::Node, name: &str| -> Result<f64, InputError> {
+        match n.attribute(name) {
+            None => Ok(0.0),
+            Some(text) => text.trim().parse().map_err(|_| {
+                bad(
+                    n,
+                    format!("{name}=\"{text}\" of <{}> is not a number", n.tag_name().name()),
+                )
+            }),
+        }
+    };
+    let mut links = Vec::new();
+    let mut joints = Vec::new();
+    let mut joint_lines = HashMap::new();
+    for n in root.children().filter(roxmltree::Node::is_element) {
+        match n.tag_name().name() {
+            "link" => links.push(attribute(n, "name")?),
+            "joint" => {
+                let name = attribute(n, "name")?;
+                let type_name = attribute(n, "type")?;
+                let joint_type = match type_name.as_str() {
+                    "fixed" => JointType::Fixed,
+                    "revolute" => JointType::Revolute,
+                    "continuous" => JointType::Continuous,
+                    "prismatic" => JointType::Prismatic,
+                    "floating" => JointType::Floating,
+                    "planar" => JointType::Planar,
+                    "spherical" => JointType::Spherical,
+                    other => return Err(bad(n, format!("joint '{name}' has the unknown type '{other}'"))),
+                };
+                let link_of = |tag: &str| -> Result<String, InputError> {
+                    let element = child(n, tag).ok_or_else(|| bad(n, format!("joint '{name}' has no <{tag}>")))?;
+                    attribute(element, "link")
+                };
+                let origin = match child(n, "origin") {
+                    Some(o) => Pose {
+                        xyz: triple(o, "xyz", [0.0; 3])?,
+                        rpy: triple(o, "rpy", [0.0; 3])?,
+                    },
+                    None => Pose {
+                        xyz: [0.0; 3],
+                        rpy: [0.0; 3],
+                    },
+                };
+                let axis = match child(n, "axis") {
+                    Some(a) => triple(a, "xyz", [1.0, 0.0, 0.0])?,
+                    None => [1.0, 0.0, 0.0],
+                };
+                let limit = match child(n, "limit") {
+                    Some(l) => (number(l, "lower")?, number(l, "upper")?),
+                    None => (0.0, 0.0),
+                };
+                joint_lines.insert(name.clone(), line(n));
+                joints.push(UrdfJoint {
+                    parent: link_of("parent")?,
+                    child: link_of("child")?,
+                    name,
+                    joint_type,
+                    origin,
+                    axis,
+                    limit,
+                    mimic: child(n, "mimic").is_some(),
+                });
+            }
+            _ => {}
+        }
+    }
+    Ok((Robot { links, joints }, Places { file, joint_lines }))
 }
 
 /// The links and joints as a tree: each link's joint to its parent, and its children.
 struct Tree<'r> {
     joints: usize,
-    parent_joint: HashMap<&'r str, &'r urdf_rs::Joint>,
+    parent_joint: HashMap<&'r str, &'r UrdfJoint>,
     children: HashMap<&'r str, Vec<&'r str>>,
     known: BTreeSet<&'r str>,
 }
 
 impl<'r> Tree<'r> {
-    fn new(robot: &'r urdf_rs::Robot, places: &Places) -> Result<Self, InputError> {
-        let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+    fn new(robot: &'r Robot, places: &Places) -> Result<Self, InputError> {
+        let mut parent_joint: HashMap<&str, &UrdfJoint> = HashMap::new();
         let mut children: HashMap<&str, Vec<&str>> = HashMap::new();
         for j in &robot.joints {
-            if parent_joint.insert(j.child.link.as_str(), j).is_some() {
-                return Err(places.at_joint(
-                    &j.name,
-                    ChainProblem::TwoParents {
-                        link: j.child.link.clone(),
-                    },
-                ));
+            if parent_joint.insert(j.child.as_str(), j).is_some() {
+                return Err(places.at_joint(&j.name, ChainProblem::TwoParents { link: j.child.clone() }));
             }
-            children
-                .entry(j.parent.link.as_str())
-                .or_default()
-                .push(j.child.link.as_str());
+            children.entry(j.parent.as_str()).or_default().push(j.child.as_str());
         }
         let known = robot
             .links
             .iter()
-            .map(|l| l.name.as_str())
-            .chain(
-                robot
-                    .joints
-                    .iter()
-                    .flat_map(|j| [j.parent.link.as_str(), j.child.link.as_str()]),
-            )
+            .map(String::as_str)
+            .chain(robot.joints.iter().flat_map(|j| [j.parent.as_str(), j.child.as_str()]))
             .collect();
         Ok(Tree {
             joints: robot.joints.len(),
@@ -189,15 +288,15 @@ impl<'r> Tree<'r> {
     }
 
     /// The joints from a link up to the root, nearest first (a cycle is cut at the number of joints).
-    fn up(&self, from: &str) -> Vec<&'r urdf_rs::Joint> {
-        let mut joints: Vec<&urdf_rs::Joint> = Vec::new();
+    fn up(&self, from: &str) -> Vec<&'r UrdfJoint> {
+        let mut joints: Vec<&UrdfJoint> = Vec::new();
         let mut link = from;
         while let Some(j) = self.parent_joint.get(link) {
             if joints.len() > self.joints {
                 break;
             }
             joints.push(j);
-            link = j.parent.link.as_str();
+            link = j.parent.as_str();
         }
         joints
     }
@@ -206,9 +305,9 @@ impl<'r> Tree<'r> {
     /// that link. The base may hang from it by fixed joints (ur_description's `base`, the
     /// controller's frame, is such a sibling of the arm): the poses are then in the base's frame,
     /// that fixed transform undone.
-    fn path(&self, base: &str, tip: &str, places: &Places) -> Result<(Transform, Vec<&'r urdf_rs::Joint>), InputError> {
+    fn path(&self, base: &str, tip: &str, places: &Places) -> Result<(Transform, Vec<&'r UrdfJoint>), InputError> {
         let (tip_up, base_up) = (self.up(tip), self.up(base));
-        let parent_of = |j: &urdf_rs::Joint| j.parent.link.clone();
+        let parent_of = |j: &UrdfJoint| j.parent.clone();
         let tip_and_above: Vec<String> = std::iter::once(tip.to_string())
             .chain(tip_up.iter().map(|j| parent_of(j)))
             .collect();
@@ -225,7 +324,7 @@ impl<'r> Tree<'r> {
             return Err(not_below());
         };
         let base_side = &base_up[..meet];
-        if base_side.iter().any(|j| j.joint_type != urdf_rs::JointType::Fixed) {
+        if base_side.iter().any(|j| j.joint_type != JointType::Fixed) {
             return Err(not_below());
         }
         let common = if meet == 0 {
@@ -238,7 +337,7 @@ impl<'r> Tree<'r> {
             meet_t_base = meet_t_base * origin_of(&j.origin).ok_or_else(|| places.not_finite(j))?;
         }
         let down = tip_and_above.iter().position(|l| *l == common).unwrap_or(0);
-        let mut path: Vec<&urdf_rs::Joint> = tip_up[..down].to_vec();
+        let mut path: Vec<&UrdfJoint> = tip_up[..down].to_vec();
         path.reverse();
         Ok((meet_t_base, path))
     }
@@ -249,7 +348,7 @@ impl<'r> Tree<'r> {
 /// offset.
 fn fold_fixed_joints(
     mut pending: Transform,
-    path: &[&urdf_rs::Joint],
+    path: &[&UrdfJoint],
     places: &Places,
 ) -> Result<(Vec<Joint>, Transform), InputError> {
     let mut joints = Vec::new();
@@ -259,7 +358,7 @@ fn fold_fixed_joints(
             pending = pending * origin;
             continue;
         };
-        let axis = Vector3::from(j.axis.xyz.0);
+        let axis = Vector3::from(j.axis);
         if !axis.iter().all(|v| v.is_finite()) {
             return Err(places.not_finite(j));
         }
@@ -281,7 +380,7 @@ fn fold_fixed_joints(
 }
 
 /// A joint's kind on the chain: `None` for a fixed joint; refused when it is none a chain has.
-fn moving_kind(j: &urdf_rs::Joint, places: &Places) -> Result<Option<JointKind>, InputError> {
+fn moving_kind(j: &UrdfJoint, places: &Places) -> Result<Option<JointKind>, InputError> {
     let unsupported = |kind| {
         places.at_joint(
             &j.name,
@@ -292,28 +391,28 @@ fn moving_kind(j: &urdf_rs::Joint, places: &Places) -> Result<Option<JointKind>,
         )
     };
     let kind = match j.joint_type {
-        urdf_rs::JointType::Fixed => return Ok(None),
-        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => JointKind::Revolute,
-        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-        urdf_rs::JointType::Floating => return Err(unsupported(UnsupportedJoint::Floating)),
-        urdf_rs::JointType::Planar => return Err(unsupported(UnsupportedJoint::Planar)),
-        urdf_rs::JointType::Spherical => return Err(unsupported(UnsupportedJoint::Spherical)),
+        JointType::Fixed => return Ok(None),
+        JointType::Revolute | JointType::Continuous => JointKind::Revolute,
+        JointType::Prismatic => JointKind::Prismatic,
+        JointType::Floating => return Err(unsupported(UnsupportedJoint::Floating)),
+        JointType::Planar => return Err(unsupported(UnsupportedJoint::Planar)),
+        JointType::Spherical => return Err(unsupported(UnsupportedJoint::Spherical)),
     };
-    if j.mimic.is_some() {
+    if j.mimic {
         return Err(places.at_joint(&j.name, ChainProblem::MimicJoint { joint: j.name.clone() }));
     }
     Ok(Some(kind))
 }
 
 /// A moving joint's limits.
-fn limits_of(j: &urdf_rs::Joint, places: &Places) -> Result<Option<JointLimits>, InputError> {
+fn limits_of(j: &UrdfJoint, places: &Places) -> Result<Option<JointLimits>, InputError> {
     match j.joint_type {
-        // urdf-rs reads an absent <limit> as 0 … 0; a joint that cannot move has no use on a chain
-        // one calibrates with, so that is taken as no limits.
-        urdf_rs::JointType::Continuous => Ok(None),
-        _ if j.limit.lower == 0.0 && j.limit.upper == 0.0 => Ok(None),
+        // An absent <limit> reads as 0 … 0; a joint that cannot move has no use on a chain one
+        // calibrates with, so that is taken as no limits.
+        JointType::Continuous => Ok(None),
+        _ if j.limit == (0.0, 0.0) => Ok(None),
         _ => {
-            let (lower, upper) = (j.limit.lower, j.limit.upper);
+            let (lower, upper) = j.limit;
             if !(lower.is_finite() && upper.is_finite()) {
                 return Err(places.not_finite(j));
             }
@@ -334,8 +433,8 @@ fn limits_of(j: &urdf_rs::Joint, places: &Places) -> Result<Option<JointLimits>,
 
 /// A joint's `<origin xyz rpy>`: URDF's roll, pitch, yaw about the fixed x, y, z axes,
 /// `R = Rz(yaw) · Ry(pitch) · Rx(roll)`; `None` when a number is not finite.
-fn origin_of(pose: &urdf_rs::Pose) -> Option<Transform> {
-    let (xyz, rpy) = (pose.xyz.0, pose.rpy.0);
+fn origin_of(pose: &Pose) -> Option<Transform> {
+    let (xyz, rpy) = (pose.xyz, pose.rpy);
     if !xyz.iter().chain(&rpy).all(|v| v.is_finite()) {
         return None;
     }

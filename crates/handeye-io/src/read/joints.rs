@@ -269,11 +269,12 @@ fn finish(
 pub(super) fn joint_image_stations(
     path: &std::path::Path,
     joints: &JointLayout,
+    need_image: bool,
 ) -> Result<super::table::ImageStationFile, InputError> {
     let kinematics = joints.load()?;
     let reader = JointColumns::new(&kinematics.chain, None, joints);
     let (file, text) = read_text(path)?;
-    let (rows, images) = super::table::image_rows(&file, &text, &reader)?;
+    let (rows, images) = super::table::image_rows(&file, &text, &reader, need_image)?;
     let read = finish(rows, kinematics, joints.degrees)?;
     Ok(super::table::ImageStationFile {
         robot: read.robot_poses(),

@@ -22,6 +22,9 @@ pub struct StationSource {
     pub join: Join,
     /// The robot columns hold joint values, read so, instead of poses.
     pub joints: Option<JointLayout>,
+    /// The folder of the pictures (runs from pictures): the `image` column's names are found in it,
+    /// or, without that column, its pictures are the stations', in the order of their file names.
+    pub pictures: Option<PathBuf>,
 }
 
 impl StationSource {
@@ -33,6 +36,26 @@ impl StationSource {
             sensor_file: None,
             join: Join::Row,
             joints: None,
+            pictures: None,
+        }
+    }
+
+    /// The frames the robot's poses are given between, when the source says which robot: a
+    /// kinematic chain's base and tip, or a UR controller's `base` and `tool0`.
+    pub fn robot_frames(&self) -> Option<crate::RobotFrames> {
+        if let Some(joints) = &self.joints {
+            let chain = joints.load().ok()?.chain;
+            return Some(crate::RobotFrames {
+                base: chain.base_frame,
+                gripper: chain.tip_frame,
+            });
+        }
+        match self.layout.robot_format {
+            crate::RobotFormat::Ur => Some(crate::RobotFrames {
+                base: "base".into(),
+                gripper: "tool0".into(),
+            }),
+            _ => None,
         }
     }
 
@@ -73,11 +96,95 @@ impl StationSource {
     /// Reads a CSV station file whose sensor poses are pictures: robot columns (poses, or joints)
     /// and `image`. A sensor file does not apply.
     pub fn read_images(&self) -> Result<ImageStationFile, InputError> {
-        match &self.joints {
-            Some(joints) => super::joints::joint_image_stations(&self.file, joints),
-            None => read_image_stations(&self.file, &self.layout),
+        let need_image = self.pictures.is_none();
+        let mut read = match &self.joints {
+            Some(joints) => super::joints::joint_image_stations(&self.file, joints, need_image)?,
+            None => {
+                let (file, text) = read_text(&self.file)?;
+                super::table::image_csv(&file, &text, &self.layout, need_image)?
+            }
+        };
+        if let Some(folder) = &self.pictures
+            && read.images.iter().all(String::is_empty)
+        {
+            read.images = paired_pictures(folder, &read)?;
+        }
+        Ok(read)
+    }
+
+    /// The folder the pictures are found in: the one named, else the station file's.
+    pub fn picture_folder(&self) -> PathBuf {
+        match &self.pictures {
+            Some(folder) => folder.clone(),
+            None => self.file.parent().map(Path::to_path_buf).unwrap_or_default(),
         }
     }
+}
+
+/// The extensions of the pictures a folder's listing takes.
+const PICTURE_EXTENSIONS: [&str; 6] = ["png", "jpg", "jpeg", "bmp", "tif", "tiff"];
+
+/// The pictures of `folder`, in natural order of their names (`img2` before `img10`), one for each
+/// station of `read`: as many as there are stations, or an error that gives both counts.
+fn paired_pictures(folder: &Path, read: &ImageStationFile) -> Result<Vec<String>, InputError> {
+    let shown = folder.display().to_string();
+    let entries = std::fs::read_dir(folder).map_err(|e| {
+        InputError::new(
+            &shown,
+            None,
+            Reason::CannotRead {
+                error: format!("{e}; name the folder of the pictures"),
+            },
+        )
+    })?;
+    let mut names: Vec<String> = entries
+        .filter_map(Result::ok)
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .filter_map(|e| e.file_name().into_string().ok())
+        .filter(|n| {
+            Path::new(n)
+                .extension()
+                .is_some_and(|x| PICTURE_EXTENSIONS.contains(&x.to_string_lossy().to_ascii_lowercase().as_str()))
+        })
+        .collect();
+    names.sort_by(|a, b| natural_order(a, b));
+    if names.len() != read.robot.len() {
+        return Err(InputError::new(
+            &read.file,
+            None,
+            Reason::PictureCount {
+                stations: read.robot.len(),
+                pictures: names.len(),
+                folder: shown,
+            },
+        ));
+    }
+    Ok(names)
+}
+
+/// Names compared with their runs of digits as numbers: `img2.png` before `img10.png`.
+fn natural_order(a: &str, b: &str) -> std::cmp::Ordering {
+    fn parts(s: &str) -> Vec<(bool, String)> {
+        let mut out: Vec<(bool, String)> = Vec::new();
+        for c in s.chars() {
+            let digit = c.is_ascii_digit();
+            match out.last_mut() {
+                Some((d, run)) if *d == digit => run.push(c),
+                _ => out.push((digit, c.to_string())),
+            }
+        }
+        out
+    }
+    let key = |(digit, run): &(bool, String)| {
+        if *digit {
+            let trimmed = run.trim_start_matches('0');
+            (0, trimmed.len(), trimmed.to_string(), run.len())
+        } else {
+            (1, 0, run.to_lowercase(), 0)
+        }
+    };
+    let (pa, pb) = (parts(a), parts(b));
+    pa.iter().map(key).cmp(pb.iter().map(key)).then_with(|| a.cmp(b))
 }
 
 /// Reads a CSV station file whose sensor poses are pictures (robot columns and `image`).
@@ -170,4 +277,35 @@ pub fn joint_readings(source: &StationSource) -> Vec<(handeye::Mistake, Vec<hand
         .into_iter()
         .filter_map(|(mistake, layout)| Some((mistake, read_joint_file(source, &layout, true).ok()?.stations())))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::natural_order;
+
+    #[test]
+    fn pictures_sort_as_people_number_them() {
+        let mut names = vec![
+            "img10.png",
+            "img2.png",
+            "IMG1.png",
+            "img02.png",
+            "b.png",
+            "a10b.png",
+            "a9b.png",
+        ];
+        names.sort_by(|a, b| natural_order(a, b));
+        assert_eq!(
+            names,
+            [
+                "a9b.png",
+                "a10b.png",
+                "b.png",
+                "IMG1.png",
+                "img2.png",
+                "img02.png",
+                "img10.png"
+            ]
+        );
+    }
 }

@@ -8,6 +8,40 @@ use handeye::PoseSide;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
+/// What separates a table's fields, told from its header line: commas unless the header has none;
+/// then tabs, semicolons or spaces, whichever it has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Separator {
+    Comma,
+    Tab,
+    Semicolon,
+    Spaces,
+}
+
+impl Separator {
+    fn of(header: &str) -> Separator {
+        if header.contains(',') {
+            Separator::Comma
+        } else if header.contains('\t') {
+            Separator::Tab
+        } else if header.contains(';') {
+            Separator::Semicolon
+        } else if header.trim().contains(' ') {
+            Separator::Spaces
+        } else {
+            Separator::Comma
+        }
+    }
+
+    fn byte(self) -> u8 {
+        match self {
+            Separator::Tab => b'\t',
+            Separator::Semicolon => b';',
+            Separator::Comma | Separator::Spaces => b',',
+        }
+    }
+}
+
 /// A CSV file read into rows of text, each with its line.
 struct Table {
     file: String,
@@ -44,9 +78,21 @@ impl Table {
             return Err(err(Some(1), Reason::EmptyFile));
         };
         let line_at = |record: u64| line_of_record.get(record as usize).copied();
+        let separator = Separator::of(data.lines().next().unwrap_or_default());
+        if separator == Separator::Spaces {
+            // Fields are runs of anything but spaces: a run of spaces is one separator, as UR's
+            // RTDE recorder and most space-separated exports write them.
+            data = data
+                .lines()
+                .map(|l| l.split_whitespace().collect::<Vec<_>>().join(","))
+                .collect::<Vec<_>>()
+                .join("\n");
+            data.push('\n');
+        }
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(true)
+            .delimiter(separator.byte())
             .trim(csv::Trim::All)
             .from_reader(data.as_bytes());
         let headers = reader
@@ -306,7 +352,17 @@ pub struct ImageStationFile {
 /// Parses a CSV station file whose sensor poses are pictures: the layout's robot columns and
 /// [`IMAGE_COLUMN`]; `sensor_*` columns are not needed (and ignored if present).
 pub fn parse_image_csv(file: &str, text: &str, layout: &Layout) -> Result<ImageStationFile, InputError> {
-    let (rows, images) = image_rows(file, text, &RobotOnly(layout))?;
+    image_csv(file, text, layout, true)
+}
+
+/// [`parse_image_csv`], the `image` column optional unless `need_image` (each name then empty).
+pub(crate) fn image_csv(
+    file: &str,
+    text: &str,
+    layout: &Layout,
+    need_image: bool,
+) -> Result<ImageStationFile, InputError> {
+    let (rows, images) = image_rows(file, text, &RobotOnly(layout), need_image)?;
     Ok(ImageStationFile {
         file: rows.file,
         robot: rows.rows,
@@ -337,13 +393,18 @@ pub(crate) fn image_rows<C: Columns>(
     file: &str,
     text: &str,
     columns: &C,
+    need_image: bool,
 ) -> Result<(Rows<C::Row>, Vec<String>), InputError> {
     let table = Table::read(file, text)?;
     let names = columns
         .robot_names(&table.headers)
         .map_err(|reason| table.err(Some(table.header_line), reason))?;
     let index = table.columns(&names)?;
-    let image = table.column(IMAGE_COLUMN)?;
+    let image = match table.column(IMAGE_COLUMN) {
+        Ok(i) => Some(i),
+        Err(_) if !need_image && !table.headers.iter().any(|h| h == IMAGE_COLUMN) => None,
+        Err(e) => return Err(e),
+    };
     table.check_shape()?;
     let mut out = Rows::empty(file, table.last_line());
     let mut images = Vec::with_capacity(table.rows.len());
@@ -352,6 +413,11 @@ pub(crate) fn image_rows<C: Columns>(
         let read = columns
             .row(&values)
             .map_err(|pose| InputError::in_pose(file, Some(row.0), pose))?;
+        let Some(image) = image else {
+            out.push(read, row.0);
+            images.push(String::new());
+            continue;
+        };
         let name = row.1[image].trim();
         if name.is_empty() {
             return Err(InputError::new(

@@ -6,6 +6,7 @@
 use super::model::{
     CheckReport, Comparison, ImageReport, Outcome, Report, StationReport, TransformReport, UncertaintyReport,
 };
+use super::ros::Frames;
 use std::fmt::Write;
 
 fn esc(s: &str) -> String {
@@ -148,44 +149,116 @@ fn histogram_svg(label: &str, values: &[f64], unit: &str) -> String {
     svg
 }
 
+/// One bar: its label under the axis, its value, whether it is an outlier, and its tooltip.
+struct Bar {
+    label: String,
+    value: f64,
+    outlier: bool,
+    title: String,
+}
+
+/// A bar chart with a value axis (0, half and the largest value, in `unit`) and the bars' labels
+/// under them, as many as fit (every k-th when they do not all), so that a bar can be named
+/// without hovering over it.
+fn bars_svg(id: &str, title: &str, bars: &[Bar], unit: &str) -> String {
+    let n = bars.len().max(1) as f64;
+    let (w, h, left, right, top) = (760.0, 170.0, 56.0, 10.0, 24.0);
+    let base = h - 30.0;
+    let bar = (w - left - right) / n;
+    let max = bars.iter().map(|b| b.value).fold(0.0, f64::max).max(1e-12);
+    let mut svg = String::new();
+    let id = if id.is_empty() {
+        String::new()
+    } else {
+        format!(" id=\"{id}\"")
+    };
+    put!(
+        svg,
+        "<svg class=\"bars\"{id} viewBox=\"0 0 {w} {h}\" width=\"{w}\" height=\"{h}\" role=\"img\" aria-label=\"{}\">",
+        esc(title)
+    );
+    put!(svg, "<text x=\"{left}\" y=\"14\">{} [{unit}]</text>", esc(title));
+    for (i, b) in bars.iter().enumerate() {
+        let bh = (b.value / max) * (base - top);
+        put!(
+            svg,
+            "<rect class=\"{}\" x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{bh:.2}\"><title>{}</title></rect>",
+            if b.outlier { "outlier" } else { "ok" },
+            left + i as f64 * bar,
+            base - bh,
+            (bar * 0.8).max(0.5),
+            esc(&b.title)
+        );
+    }
+    // The value axis.
+    put!(
+        svg,
+        "<line x1=\"{left}\" y1=\"{top}\" x2=\"{left}\" y2=\"{base}\" stroke=\"#444\"/>\
+         <line x1=\"{left}\" y1=\"{base}\" x2=\"{}\" y2=\"{base}\" stroke=\"#444\"/>",
+        w - right
+    );
+    for f in [0.0, 0.5, 1.0] {
+        let y = base - f * (base - top);
+        put!(
+            svg,
+            "<text class=\"tick\" x=\"{}\" y=\"{:.1}\" text-anchor=\"end\" font-size=\"10\">{}</text>",
+            left - 4.0,
+            y + 3.0,
+            tick(f * max)
+        );
+    }
+    // Labels: every k-th, k so that they are at least 24 px apart.
+    let every = (24.0 / bar).ceil().max(1.0) as usize;
+    for (i, b) in bars.iter().enumerate().filter(|(i, _)| i % every == 0) {
+        put!(
+            svg,
+            "<text class=\"label\" x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\" font-size=\"10\">{}</text>",
+            left + (i as f64 + 0.4) * bar,
+            base + 12.0,
+            esc(&b.label)
+        );
+    }
+    put!(
+        svg,
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"10\">station</text></svg>",
+        left + (w - left - right) / 2.0,
+        h - 4.0
+    );
+    svg
+}
+
+/// An axis value, to three significant figures.
+fn tick(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else {
+        let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+        format!("{v:.digits$}")
+    }
+}
+
 /// Bars of each station's rotation and translation residual; outliers in red.
 fn residual_svg(report: &Report, stations: &[StationReport]) -> String {
-    let n = stations.len().max(1) as f64;
-    let (w, h, pad) = (760.0, 140.0, 30.0);
-    let bar = (w - 2.0 * pad) / n;
     let mut svg = String::new();
     for (label, values, unit) in residual_series(stations) {
-        let max = values.iter().copied().fold(0.0, f64::max).max(1e-12);
-        put!(
-            svg,
-            "<svg class=\"bars\" viewBox=\"0 0 {w} {}\" width=\"{w}\" height=\"{}\" role=\"img\" aria-label=\"{label} residual per station\">",
-            h + 30.0,
-            h + 30.0
-        );
-        put!(
-            svg,
-            "<text x=\"{pad}\" y=\"14\">{label} residual per station (max {max:.3} {unit})</text>"
-        );
-        for (i, (s, v)) in stations.iter().zip(&values).enumerate() {
-            let bh = (v / max) * (h - 30.0);
-            let x = pad + i as f64 * bar;
-            let outlier = report.is_outlier(s.station);
-            let class = if outlier { "outlier" } else { "ok" };
-            put!(
-                svg,
-                "<rect class=\"{class}\" x=\"{x:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{bh:.2}\"><title>station {}: {v:.4} {unit}{}</title></rect>",
-                h - bh,
-                (bar * 0.8).max(0.5),
-                s.station,
-                if outlier { " (outlier)" } else { "" }
-            );
-        }
-        put!(
-            svg,
-            "<line x1=\"{pad}\" y1=\"{h}\" x2=\"{}\" y2=\"{h}\" stroke=\"#444\"/>",
-            w - pad
-        );
-        svg.push_str("</svg>");
+        let bars: Vec<Bar> = stations
+            .iter()
+            .zip(&values)
+            .map(|(s, &v)| {
+                let outlier = report.is_outlier(s.station);
+                Bar {
+                    label: s.station.to_string(),
+                    value: v,
+                    outlier,
+                    title: format!(
+                        "station {}: {v:.4} {unit}{}",
+                        s.station,
+                        if outlier { " (outlier)" } else { "" }
+                    ),
+                }
+            })
+            .collect();
+        svg.push_str(&bars_svg("", &format!("{label} residual per station"), &bars, unit));
     }
     svg
 }
@@ -239,46 +312,19 @@ pub struct Figure {
 
 /// Bars of each picture's RMS reprojection error; skipped pictures have none, outliers are red.
 fn pictures_svg(images: &[ImageReport]) -> String {
-    let n = images.len().max(1) as f64;
-    let (w, h, pad) = (760.0, 140.0, 30.0);
-    let bar = (w - 2.0 * pad) / n;
-    let max = images
+    let bars: Vec<Bar> = images
         .iter()
-        .filter_map(|i| i.reprojection_rms_px)
-        .fold(0.0, f64::max)
-        .max(1e-12);
-    let mut svg = String::new();
-    put!(
-        svg,
-        "<svg class=\"bars\" id=\"image-rms\" viewBox=\"0 0 {w} {}\" width=\"{w}\" height=\"{}\" role=\"img\" aria-label=\"reprojection error per picture\">",
-        h + 30.0,
-        h + 30.0
-    );
-    put!(
-        svg,
-        "<text x=\"{pad}\" y=\"14\">reprojection RMS per picture (max {max:.3} px)</text>"
-    );
-    for (i, image) in images.iter().enumerate() {
-        let Some(v) = image.reprojection_rms_px else {
-            continue;
-        };
-        let bh = (v / max) * (h - 30.0);
-        let class = if image.outlier { "outlier" } else { "ok" };
-        put!(
-            svg,
-            "<rect class=\"{class}\" x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{bh:.2}\"><title>{}: {v:.3} px</title></rect>",
-            pad + i as f64 * bar,
-            h - bh,
-            (bar * 0.8).max(0.5),
-            esc(&image.file)
-        );
-    }
-    put!(
-        svg,
-        "<line x1=\"{pad}\" y1=\"{h}\" x2=\"{}\" y2=\"{h}\" stroke=\"#444\"/></svg>",
-        w - pad
-    );
-    svg
+        .filter_map(|image| {
+            let v = image.reprojection_rms_px?;
+            Some(Bar {
+                label: image.station.to_string(),
+                value: v,
+                outlier: image.outlier,
+                title: format!("station {}, {}: {v:.3} px", image.station, image.file),
+            })
+        })
+        .collect();
+    bars_svg("image-rms", "reprojection RMS per picture", &bars, "px")
 }
 
 /// Whether a URI is a base64 PNG and nothing else: the page embeds it in an attribute.
@@ -311,8 +357,9 @@ pub fn html_page(
     comparison: &Comparison,
     check: &CheckReport,
     figures: &[Figure],
+    frames: &Frames,
 ) -> String {
-    page(file, report, comparison, check, figures, None)
+    page(file, report, comparison, check, figures, frames, None)
 }
 
 /// The page of an answer the data do not determine: as [`html_page`], but in place of every
@@ -325,9 +372,10 @@ pub fn html_page_undetermined(
     comparison: &Comparison,
     check: &CheckReport,
     figures: &[Figure],
+    frames: &Frames,
     why: &str,
 ) -> String {
-    page(file, report, comparison, check, figures, Some(why))
+    page(file, report, comparison, check, figures, frames, Some(why))
 }
 
 fn page(
@@ -336,6 +384,7 @@ fn page(
     comparison: &Comparison,
     check: &CheckReport,
     figures: &[Figure],
+    frames: &Frames,
     undetermined: Option<&str>,
 ) -> String {
     let mut out = String::new();
@@ -384,7 +433,16 @@ fn page(
                 esc(why)
             );
         }
-        None => result_table(&mut out, report),
+        None => {
+            result_table(&mut out, report);
+            put!(
+                out,
+                "<h2>ROS 2</h2><p>X published between {} and {}:</p><pre id=\"ros2\">{}</pre>",
+                esc(frames.parent),
+                esc(frames.child),
+                esc(&super::ros::ros2(report, frames))
+            );
+        }
     }
     put!(
         out,
@@ -420,6 +478,13 @@ fn page(
                 .map_or("–".to_string(), |r| format!("{r:.3}")),
             pictures_svg(images)
         );
+        if let Some(camera) = &report.camera {
+            out.push_str("<div id=\"camera\">");
+            for line in super::text::pictures_summary(report, camera, images) {
+                put!(out, "<p>{}.</p>", esc(&line));
+            }
+            out.push_str("</div>");
+        }
         for f in figures.iter().filter(|f| is_png_data_uri(&f.data_uri)) {
             put!(
                 out,

@@ -4,6 +4,7 @@
 //! and HTML writers read the same structs. Units are converted in one place ([`units`]), by the model
 //! and the phrases, never by a writer.
 
+mod fixes;
 mod html;
 mod model;
 mod phrases;
@@ -11,8 +12,9 @@ mod ros;
 mod text;
 mod units;
 
+pub use fixes::{FixOption, FixReport};
 pub use html::{Figure, MAX_STATION_BARS, html_page, html_page_undetermined};
 pub use model::*;
-pub use ros::{FrameNameError, Frames, frame_name, ros2, urdf, urdf_rpy};
+pub use ros::{FrameNameError, Frames, default_frames, frame_name, optical_t_body, ros2, urdf, urdf_rpy};
 pub use text::{check_text, comparison_text, printable, solve_text};
 pub use units::{Numbering, by_row};

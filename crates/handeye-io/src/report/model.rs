@@ -236,6 +236,8 @@ pub struct WarningReport {
     pub kind: WarningKind,
     /// For a person.
     pub message: String,
+    /// The option settings that fix it, if any.
+    pub fix: Vec<super::fixes::FixReport>,
 }
 
 /// One motion's solvability.
@@ -669,6 +671,7 @@ impl Report {
                     .map(|w| WarningReport {
                         kind: w.kind(),
                         message: phrases::warning(w, number),
+                        fix: super::fixes::for_warning(w),
                     })
                     .collect(),
                 solvability: solvability(cal, number),
@@ -802,6 +805,8 @@ pub struct FindingReport {
     /// `warning` or `fail`.
     #[serde(serialize_with = "by_name")]
     pub severity: handeye::Severity,
+    /// The option settings that fix it, if any.
+    pub fix: Vec<super::fixes::FixReport>,
 }
 
 /// The next station worth recording.
@@ -849,6 +854,7 @@ impl CheckReport {
                     stations: f.stations().iter().map(|&i| number(i)).collect(),
                     message: phrases::finding(f, number),
                     severity: f.severity(),
+                    fix: super::fixes::for_finding(f),
                 })
                 .collect(),
             next_motion: d.next_axis.filter(|_| verdict != Verdict::Ok).map(|k| NextMotion {
@@ -944,4 +950,22 @@ pub fn to_json<T: Serialize>(report: &T) -> Result<String, FormatError> {
 pub fn to_yaml<T: Serialize>(report: &T) -> Result<String, FormatError> {
     // Through JSON's value, so that YAML says exactly what the JSON says (non-finite numbers as null).
     Ok(yaml_serde::to_string(&serde_json::to_value(report)?)?)
+}
+
+impl Report {
+    /// Appends to each warning the fixes it has, as `spell` writes them.
+    pub fn spell_fixes(&mut self, spell: &dyn Fn(&super::fixes::FixReport) -> String) {
+        for w in &mut self.diagnostics.warnings {
+            super::fixes::spelled(&mut w.message, &w.fix, spell);
+        }
+    }
+}
+
+impl CheckReport {
+    /// Appends to each finding the fixes it has, as `spell` writes them.
+    pub fn spell_fixes(&mut self, spell: &dyn Fn(&super::fixes::FixReport) -> String) {
+        for f in &mut self.findings {
+            super::fixes::spelled(&mut f.message, &f.fix, spell);
+        }
+    }
 }

@@ -58,7 +58,7 @@ pub(super) fn warning(w: &Warning, number: &Numbering<'_>) -> String {
             fits_residuals,
         } => format!(
             "the stations agree poorly with the {asked} setup ({:.2}° / {:.1} mm RMS residuals) but well with the \
-             {fits} setup ({:.2}° / {:.1} mm): is the sensor {}? If so, solve with setup {fits}",
+             {fits} setup ({:.2}° / {:.1} mm): is the sensor {}? If so, solve it as {fits}",
             deg(asked_residuals.rotation),
             mm(asked_residuals.translation),
             deg(fits_residuals.rotation),
@@ -221,6 +221,23 @@ pub(super) fn finding(f: &Finding, number: &Numbering<'_>) -> String {
             )
         }
         Finding::ImplausibleTranslation(i) => implausible(i),
+        Finding::SetupMismatch {
+            fits,
+            as_given,
+            read_so,
+        } => format!(
+            "the stations fit the {fits} setup far better (the sensor {}) — or, what reads the same, the sensor \
+             poses are inverted (target_T_sensor given for sensor_T_target): solved so they agree to {:.3}° / {:.2} mm \
+             RMS, as asked only to {:.3}° / {:.2} mm",
+            match fits {
+                Setup::EyeToHand => "fixed, with the target on the gripper",
+                Setup::EyeInHand => "on the gripper, with the target fixed",
+            },
+            deg(read_so.rotation),
+            mm(read_so.translation),
+            deg(as_given.rotation),
+            mm(as_given.translation)
+        ),
         _ => format!("{f:?}"),
     }
 }

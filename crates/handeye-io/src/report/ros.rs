@@ -1,8 +1,10 @@
 //! Outputs to paste into ROS: a ROS 2 `static_transform_publisher` command and launch snippet, and a
 //! URDF fixed joint, both publishing X between two named frames.
 
-use super::model::Report;
-use nalgebra::Matrix3;
+use super::model::{Report, TransformReport};
+use crate::layout::RobotFrames;
+use handeye::{Setup, Transform};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// Frame names for the ROS outputs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -11,6 +13,86 @@ pub struct Frames<'a> {
     pub parent: &'a str,
     /// The child frame.
     pub child: &'a str,
+    /// The camera's body frame (REP 103: x forward, y left, z up), when X's child is its optical
+    /// frame (z forward, x right, y down) and the body frame is to be published too.
+    pub body: Option<&'a str>,
+}
+
+/// X's frames in ROS when none are named: the robot's own (its base eye-to-hand, its flange
+/// eye-in-hand) when the poses say which robot, else `base_link` and `tool0`; the child is the
+/// camera's optical frame when X comes from pictures (the OpenCV frame, z forward), `camera`
+/// otherwise (whatever frame the sensor reports its poses in).
+pub fn default_frames(setup: Setup, robot: Option<&RobotFrames>, from_pictures: bool) -> (String, String) {
+    let parent = match (setup, robot) {
+        (Setup::EyeInHand, Some(r)) => r.gripper.clone(),
+        (Setup::EyeToHand, Some(r)) => r.base.clone(),
+        (Setup::EyeInHand, None) => "tool0".into(),
+        (Setup::EyeToHand, None) => "base_link".into(),
+    };
+    let child = if from_pictures {
+        "camera_optical_frame"
+    } else {
+        "camera"
+    };
+    (parent, child.into())
+}
+
+/// `optical_T_body`: REP 103's camera body frame (x forward, y left, z up) in the optical frame
+/// (x right, y down, z forward); its inverse is ROS's usual body → optical rpy (−π/2, 0, −π/2).
+pub fn optical_t_body() -> Transform {
+    let r = Matrix3::new(0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0);
+    Transform::new(r, Vector3::zeros())
+}
+
+/// One transform to publish: parent, child, translation and quaternion.
+struct Link<'a> {
+    parent: &'a str,
+    child: &'a str,
+    translation: [f64; 3],
+    quaternion: UnitQuaternion<f64>,
+}
+
+impl<'a> Link<'a> {
+    fn of(parent: &'a str, child: &'a str, t: &Transform) -> Self {
+        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(t.rotation));
+        // w ≥ 0, as the report writes it.
+        let q = if q.w < 0.0 {
+            UnitQuaternion::new_unchecked(-q.into_inner())
+        } else {
+            q
+        };
+        Link {
+            parent,
+            child,
+            translation: [t.translation.x, t.translation.y, t.translation.z],
+            quaternion: q,
+        }
+    }
+
+    /// The report's X, its numbers exactly as the report holds them.
+    fn of_report(parent: &'a str, child: &'a str, x: &TransformReport) -> Self {
+        let q = x.quaternion;
+        Link {
+            parent,
+            child,
+            translation: x.translation,
+            quaternion: UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z)),
+        }
+    }
+}
+
+/// The transforms the outputs publish: X, or with a body frame, parent → body and body → optical.
+fn links<'a>(report: &Report, frames: &Frames<'a>) -> Vec<Link<'a>> {
+    match frames.body {
+        None => vec![Link::of_report(frames.parent, frames.child, &report.transform)],
+        Some(body) => {
+            let parent_t_body = report.transform.transform() * optical_t_body();
+            vec![
+                Link::of(frames.parent, body, &parent_t_body),
+                Link::of(body, frames.child, &optical_t_body().inverse()),
+            ]
+        }
+    }
 }
 
 /// Why a name can't be a frame of the ROS outputs. ROS names: parts split by `/`, each a letter then
@@ -130,90 +212,147 @@ pub fn urdf_rpy(r: &Matrix3<f64>) -> [f64; 3] {
     }
 }
 
-/// A `static_transform_publisher` command and a ROS 2 launch snippet publishing X.
-pub fn ros2(report: &Report, frames: &Frames) -> String {
-    let t = report.transform.translation;
-    let q = report.transform.quaternion;
-    let (p, c) = (frames.parent, frames.child);
-    let args: Vec<String> = [
-        "--x",
-        &t[0].to_string(),
-        "--y",
-        &t[1].to_string(),
-        "--z",
-        &t[2].to_string(),
-        "--qx",
-        &q.x.to_string(),
-        "--qy",
-        &q.y.to_string(),
-        "--qz",
-        &q.z.to_string(),
-        "--qw",
-        &q.w.to_string(),
-        "--frame-id",
-        p,
-        "--child-frame-id",
-        c,
+/// The arguments of one `static_transform_publisher`.
+fn publisher_args(link: &Link) -> Vec<String> {
+    let t = link.translation;
+    let q = link.quaternion.quaternion();
+    [
+        "--x".to_string(),
+        t[0].to_string(),
+        "--y".into(),
+        t[1].to_string(),
+        "--z".into(),
+        t[2].to_string(),
+        "--qx".into(),
+        q.i.to_string(),
+        "--qy".into(),
+        q.j.to_string(),
+        "--qz".into(),
+        q.k.to_string(),
+        "--qw".into(),
+        q.w.to_string(),
+        "--frame-id".into(),
+        link.parent.to_string(),
+        "--child-frame-id".into(),
+        link.child.to_string(),
     ]
-    .iter()
-    .map(|a| a.to_string())
-    .collect();
-    // Names are meant to be checked by `frame_name` first; quoted all the same, so that no name can
-    // run in a shell or end a Python string.
-    let shell: Vec<String> = args
-        .iter()
-        .map(|a| {
-            if a.chars().all(|c| c.is_ascii_alphanumeric() || "-_./".contains(c)) {
-                a.clone()
-            } else {
-                shell_word(a)
-            }
-        })
-        .collect();
-    let quoted: Vec<String> = args.iter().map(|a| python_string(a)).collect();
-    let node: String = c
-        .chars()
-        .map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' })
-        .collect();
-    let comment = |name: &str| {
-        name.chars()
-            .map(|ch| if ch.is_control() { '\u{fffd}' } else { ch })
-            .collect::<String>()
-    };
-    format!(
-        "# {} from handeye ({} setup, method {}): {} → {}\nros2 run tf2_ros static_transform_publisher {}\n\n\
-         # In a ROS 2 Python launch file:\n\
-         from launch import LaunchDescription\nfrom launch_ros.actions import Node\n\n\
-         def generate_launch_description():\n    return LaunchDescription([\n        Node(\n            package='tf2_ros',\n\
-         \x20           executable='static_transform_publisher',\n            name='handeye_{node}',\n\
-         \x20           arguments=[{}],\n        ),\n    ])\n",
-        report.transform.name,
-        report.setup,
-        report.method,
-        comment(p),
-        comment(c),
-        shell.join(" "),
-        quoted.join(", ")
-    )
+    .into()
 }
 
-/// A URDF fixed `<joint>` placing the child frame in the parent frame by X.
-pub fn urdf(report: &Report, frames: &Frames) -> String {
-    let t = report.transform.translation;
-    let [r, p, y] = urdf_rpy(&report.transform.transform().rotation);
-    format!(
-        "<!-- {} from handeye ({} setup, method {}); rpy is URDF's fixed-axis roll-pitch-yaw, radians -->\n\
-         <joint name=\"{parent}_to_{child}\" type=\"fixed\">\n  <parent link=\"{parent}\"/>\n  <child link=\"{child}\"/>\n\
-         \x20 <origin xyz=\"{} {} {}\" rpy=\"{r} {p} {y}\"/>\n</joint>\n",
+/// `name` for a comment: control characters replaced.
+fn comment(name: &str) -> String {
+    name.chars()
+        .map(|ch| if ch.is_control() { '\u{fffd}' } else { ch })
+        .collect()
+}
+
+/// A `static_transform_publisher` command and a ROS 2 launch snippet publishing X (and, with a body
+/// frame, the camera's body and optical frames).
+pub fn ros2(report: &Report, frames: &Frames) -> String {
+    let links = links(report, frames);
+    // Names are meant to be checked by `frame_name` first; quoted all the same, so that no name can
+    // run in a shell or end a Python string.
+    let shell = |args: &[String]| -> String {
+        args.iter()
+            .map(|a| {
+                if a.chars().all(|c| c.is_ascii_alphanumeric() || "-_./".contains(c)) {
+                    a.clone()
+                } else {
+                    shell_word(a)
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let node = |name: &str| -> String {
+        name.chars()
+            .map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' })
+            .collect()
+    };
+    let mut out = format!(
+        "# {} from handeye ({} setup, method {}): {} → {}\n",
         report.transform.name,
         report.setup,
         report.method,
-        t[0],
-        t[1],
-        t[2],
-        parent = xml_text(frames.parent),
-        child = xml_text(frames.child)
-    )
+        comment(frames.parent),
+        comment(frames.child)
+    );
+    if let Some(body) = frames.body {
+        out.push_str(&format!(
+            "# Published as {} → {} (the camera's body frame, x forward, z up) and {} → {} (its optical frame, \
+             z forward). A camera driver that publishes {} → {} itself (as RealSense's and most do) needs only the first.\n",
+            comment(frames.parent),
+            comment(body),
+            comment(body),
+            comment(frames.child),
+            comment(body),
+            comment(frames.child)
+        ));
+    }
+    for link in &links {
+        out.push_str(&format!(
+            "ros2 run tf2_ros static_transform_publisher {}\n",
+            shell(&publisher_args(link))
+        ));
+    }
+    out.push_str(
+        "\n# In a ROS 2 Python launch file:\nfrom launch import LaunchDescription\nfrom launch_ros.actions import Node\n\n\
+         def generate_launch_description():\n    return LaunchDescription([\n",
+    );
+    for link in &links {
+        let quoted: Vec<String> = publisher_args(link).iter().map(|a| python_string(a)).collect();
+        out.push_str(&format!(
+            "        Node(\n            package='tf2_ros',\n            executable='static_transform_publisher',\n\
+             \x20           name='handeye_{}',\n            arguments=[{}],\n        ),\n",
+            node(link.child),
+            quoted.join(", ")
+        ));
+    }
+    out.push_str("    ])\n");
+    out
+}
+
+/// A URDF fixed `<joint>` placing the child frame in the parent frame by X (with a body frame, two
+/// joints and the body's link).
+pub fn urdf(report: &Report, frames: &Frames) -> String {
+    let mut out = format!(
+        "<!-- {} from handeye ({} setup, method {}); rpy is URDF's fixed-axis roll-pitch-yaw, radians -->\n",
+        report.transform.name, report.setup, report.method
+    );
+    let joint = |parent: &str, child: &str, t: [f64; 3], r: &Matrix3<f64>| {
+        let [roll, pitch, yaw] = urdf_rpy(r);
+        format!(
+            "<joint name=\"{parent}_to_{child}\" type=\"fixed\">\n  <parent link=\"{parent}\"/>\n  <child link=\"{child}\"/>\n\
+             \x20 <origin xyz=\"{} {} {}\" rpy=\"{roll} {pitch} {yaw}\"/>\n</joint>\n",
+            t[0],
+            t[1],
+            t[2],
+            parent = xml_text(parent),
+            child = xml_text(child)
+        )
+    };
+    match frames.body {
+        None => out.push_str(&joint(
+            frames.parent,
+            frames.child,
+            report.transform.translation,
+            &report.transform.transform().rotation,
+        )),
+        Some(body) => {
+            out.push_str(&format!(
+                "<!-- {} is the camera's body frame (x forward, z up), {} its optical frame (z forward) -->\n\
+                 <link name=\"{}\"/>\n",
+                xml_text(body),
+                xml_text(frames.child),
+                xml_text(body)
+            ));
+            for link in links(report, frames) {
+                let r = *link.quaternion.to_rotation_matrix().matrix();
+                out.push_str(&joint(link.parent, link.child, link.translation, &r));
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]

@@ -8,16 +8,18 @@ use handeye::{Setup, Verdict};
 use std::borrow::Cow;
 use std::fmt::Write;
 
-/// `text` safe to print on a terminal: control characters other than newline and tab (an escape
-/// sequence in a file name or a cell, say) as `\u{..}` escapes, so that a message can't move the
-/// cursor, recolour or retitle the user's terminal.
+/// `text` safe to print on a terminal: control characters other than newline (an escape sequence
+/// in a file name or a cell, say) as `\u{..}` escapes and a tab as `\t`, so that a message can't
+/// move the cursor, recolour or retitle the user's terminal, and a tab in a cell is seen as one.
 pub fn printable(text: &str) -> Cow<'_, str> {
-    if !text.chars().any(|c| c.is_control() && c != '\n' && c != '\t') {
+    if !text.chars().any(|c| c.is_control() && c != '\n') {
         return Cow::Borrowed(text);
     }
     let mut out = String::with_capacity(text.len() + 8);
     for c in text.chars() {
-        if c.is_control() && c != '\n' && c != '\t' {
+        if c == '\t' {
+            out.push_str("\\t");
+        } else if c.is_control() && c != '\n' {
             let _ = write!(out, "\\u{{{:x}}}", c as u32);
         } else {
             out.push(c);
@@ -67,6 +69,11 @@ fn write_transform(out: &mut String, name: &str, meaning: &str, t: &TransformRep
         q.x,
         q.y,
         q.z
+    );
+    let [r, pitch, y] = super::ros::urdf_rpy(&t.transform().rotation).map(f64::to_degrees);
+    line!(
+        out,
+        "  roll-pitch-yaw [deg]   {r:>12.6} {pitch:>12.6} {y:>12.6}  (fixed axes, as URDF: R = Rz(yaw) Ry(pitch) Rx(roll))"
     );
     line!(out, "  matrix (rotation | translation [m]):");
     for row in &m[..3] {
@@ -211,18 +218,36 @@ pub fn solve_text(report: &Report) -> String {
             line!(out, "warning: {}", w.message);
         }
     }
+    // The answer again, where a long station table has scrolled it away.
+    let t = &report.transform;
+    let [r, p, y] = super::ros::urdf_rpy(&t.transform().rotation).map(f64::to_degrees);
+    let sigma = report.uncertainty.as_ref().map_or(String::new(), |u| {
+        let (ts, rs) = (u.translation_mm_1sigma, u.rotation_deg_1sigma);
+        format!(
+            ", ±1σ [{:.2}, {:.2}, {:.2}] mm [{:.3}, {:.3}, {:.3}]°",
+            ts[0], ts[1], ts[2], rs[0], rs[1], rs[2]
+        )
+    });
+    line!(
+        out,
+        "Answer: {} translation [{:.2}, {:.2}, {:.2}] mm, roll-pitch-yaw [{r:.3}, {p:.3}, {y:.3}]°{sigma}",
+        t.name,
+        t.translation[0] * 1e3,
+        t.translation[1] * 1e3,
+        t.translation[2] * 1e3
+    );
     out
 }
 
-/// The camera and every picture's reprojection error.
-fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, images: &[ImageReport]) {
+/// The camera X was computed with (and its 1σ when estimated), the pictures' noise and the corner
+/// refiner, a line each: what the text and the HTML page both say of a run from pictures.
+pub(super) fn pictures_summary(report: &Report, camera: &CameraReport, images: &[ImageReport]) -> Vec<String> {
+    let mut lines = Vec::new();
     let source = match camera.source {
         CameraSource::File => "from the camera file",
         _ => "estimated from the pictures",
     };
-    line!(out);
-    line!(
-        out,
+    lines.push(format!(
         "Camera ({source}): {}×{} px, fx {:.3} fy {:.3} cx {:.3} cy {:.3}, distortion k1 k2 p1 p2 k3 = {:.5} {:.5} {:.5} {:.5} {:.5}",
         camera.width,
         camera.height,
@@ -235,26 +260,28 @@ fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, imag
         camera.distortion[2],
         camera.distortion[3],
         camera.distortion[4]
-    );
+    ));
+    if let Some(s) = &camera.sigma {
+        lines.push(format!(
+            "Camera 1σ: fx {:.3} fy {:.3} cx {:.3} cy {:.3} px, k1 k2 p1 p2 k3 {:.5} {:.5} {:.5} {:.5} {:.5}",
+            s.fx, s.fy, s.cx, s.cy, s.distortion[0], s.distortion[1], s.distortion[2], s.distortion[3], s.distortion[4]
+        ));
+    }
     let detected = images.iter().filter(|i| i.detected).count();
     match (report.reprojection_rms_px, &report.pixel_noise) {
         (Some(rms), Some(noise)) => {
-            line!(
-                out,
+            lines.push(format!(
                 "Pictures: {detected} of {} with the board found; reprojection {rms:.3} px RMS; pixel noise {:.3} px ({})",
                 images.len(),
                 noise.px,
                 if noise.estimated { "estimated" } else { "as given" }
-            );
-            line!(
-                out,
+            ));
+            lines.push(format!(
                 "Whole pictures move by {:.4}° / {:.3} mm (σ per axis) beyond their pixel noise; the uncertainty includes it",
-                noise.picture_rot_deg,
-                noise.picture_trans_mm,
-            );
+                noise.picture_rot_deg, noise.picture_trans_mm,
+            ));
             if let Some(h) = &noise.held_out {
-                line!(
-                    out,
+                lines.push(format!(
                     "The pictures show robot noise of {:.4}° / {:.3} mm; left-out pictures are predicted to {:.3} px \
                      weighed by it and {:.3} px with the robot poses as exact: {}",
                     noise.robot_shown_rot_deg,
@@ -266,18 +293,25 @@ fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, imag
                     } else {
                         "the robot poses are taken as exact (they err unlike an arm's: posed by another camera?)"
                     }
-                );
+                ));
             }
         }
-        _ => {
-            line!(out, "Pictures: {detected} of {} with the board found", images.len());
-        }
+        _ => lines.push(format!("Pictures: {detected} of {} with the board found", images.len())),
     }
-    if let Some(CornerRefinerReport::Subpix { half_window: n }) = report.corner_refiner {
-        line!(
-            out,
-            "Corners placed as OpenCV's cornerSubPix places them, winSize ({n}, {n})"
-        );
+    lines.push(match report.corner_refiner {
+        Some(CornerRefinerReport::Subpix { half_window: n }) => {
+            format!("Corners placed as OpenCV's cornerSubPix places them, winSize ({n}, {n})")
+        }
+        _ => "Corners placed by the detector's saddle-point refiner".to_string(),
+    });
+    lines
+}
+
+/// The camera and every picture's reprojection error.
+fn write_pictures(out: &mut String, report: &Report, camera: &CameraReport, images: &[ImageReport]) {
+    line!(out);
+    for l in pictures_summary(report, camera, images) {
+        line!(out, "{l}");
     }
     line!(out, "  station  corners  RMS [px]  image");
     for i in images {

@@ -3,7 +3,7 @@
 
 use super::answer::Calibration;
 use super::options::{MIN_STATIONS, SolveOptions};
-use super::residuals::{implied_targets, residuals};
+use super::residuals::{RmsResiduals, implied_targets, residuals};
 use super::warnings::{MotionCheck, Warning, answer_warnings, warnings};
 use crate::error::{HandEyeError, Undetermined};
 use crate::methods::Method;
@@ -23,6 +23,16 @@ const SETUP_SUSPECT_M: f64 = 0.01;
 /// The other setup's residuals must be below this fraction of ours, in both rotation and translation,
 /// for the setup to be questioned.
 const SETUP_BETTER_FRACTION: f64 = 0.25;
+
+/// Whether residuals this large make the other setup worth trying.
+pub(crate) fn setup_suspect(r: RmsResiduals) -> bool {
+    r.rotation.to_degrees() > SETUP_SUSPECT_DEG || r.translation > SETUP_SUSPECT_M
+}
+
+/// Whether the other setup's residuals `alt` are far below ours, `asked`.
+pub(crate) fn other_setup_fits(asked: RmsResiduals, alt: RmsResiduals) -> bool {
+    alt.rotation < SETUP_BETTER_FRACTION * asked.rotation && alt.translation < SETUP_BETTER_FRACTION * asked.translation
+}
 
 /// The preparations of one set of stations, made once for each (setup, motion budget) asked of them.
 pub(crate) struct Preparations<'a> {
@@ -68,16 +78,14 @@ impl<'a> Preparations<'a> {
     /// if it fits far better.
     fn setup_warning(&mut self, cal: &Calibration, budget: usize) -> Option<Warning> {
         let r = &cal.residuals;
-        if r.rms_rotation.to_degrees() <= SETUP_SUSPECT_DEG && r.rms_translation <= SETUP_SUSPECT_M {
+        if !setup_suspect(r.rms()) {
             return None;
         }
         let other = cal.setup.other();
         let alt = solve_prepared(self.get(other, budget).ok()?, cal.method)
             .ok()?
             .residuals;
-        let far_better = alt.rms_rotation < SETUP_BETTER_FRACTION * r.rms_rotation
-            && alt.rms_translation < SETUP_BETTER_FRACTION * r.rms_translation;
-        far_better.then_some(Warning::SetupMismatch {
+        other_setup_fits(r.rms(), alt.rms()).then_some(Warning::SetupMismatch {
             asked: cal.setup,
             asked_residuals: r.rms(),
             fits: other,

@@ -74,7 +74,7 @@ const EXACT_FIT: f64 = 1e-9;
 
 /// Whether a solution looks like a real set-up: the transform on the gripper side (a mounting, within
 /// reach of the flange) shorter than the one on the base side.
-fn plausible(cal: &Calibration) -> bool {
+pub(super) fn plausible(cal: &Calibration) -> bool {
     let (gripper_side, base_side) = match cal.setup {
         Setup::EyeInHand => (&cal.transform, &cal.target),
         Setup::EyeToHand => (&cal.target, &cal.transform),

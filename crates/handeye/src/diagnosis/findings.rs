@@ -86,6 +86,8 @@ pub enum FindingKind {
     JointAngleUnits,
     /// A DH table written in the other convention than declared.
     DhConvention,
+    /// The stations fit the other setup far better.
+    SetupMismatch,
 }
 
 impl FindingKind {
@@ -104,6 +106,7 @@ impl FindingKind {
             FindingKind::ImplausibleTranslation => "implausible-translation",
             FindingKind::JointAngleUnits => "joint-angle-units",
             FindingKind::DhConvention => "dh-convention",
+            FindingKind::SetupMismatch => "setup-mismatch",
         }
     }
 }
@@ -220,6 +223,15 @@ pub enum Finding {
     },
     /// X places the sensor implausibly far (units?).
     ImplausibleTranslation(crate::calibration::Implausible),
+    /// The stations fit the other setup far better than the one asked for.
+    SetupMismatch {
+        /// The setup that fits.
+        fits: crate::station::Setup,
+        /// Residuals as asked (Park & Martin's closed form).
+        as_given: RmsResiduals,
+        /// Residuals in the setup that fits.
+        read_so: RmsResiduals,
+    },
 }
 
 impl Finding {
@@ -243,13 +255,17 @@ impl Finding {
             Finding::Convention { mistake, .. } => mistake.kind(),
             Finding::OutlierStations { .. } => FindingKind::OutlierStations,
             Finding::ImplausibleTranslation(_) => FindingKind::ImplausibleTranslation,
+            Finding::SetupMismatch { .. } => FindingKind::SetupMismatch,
         }
     }
 
     /// How bad it is.
     pub fn severity(&self) -> Severity {
         match self {
-            Finding::TooFewStations { .. } | Finding::Undetermined(_) | Finding::Convention { .. } => Severity::Fail,
+            Finding::TooFewStations { .. }
+            | Finding::Undetermined(_)
+            | Finding::Convention { .. }
+            | Finding::SetupMismatch { .. } => Severity::Fail,
             Finding::NearParallelAxes { .. }
             | Finding::SmallRotations { .. }
             | Finding::OutlierStations { .. }

@@ -60,14 +60,25 @@ pub fn diagnose(stations: &[Station], setup: Setup) -> Diagnosis {
         return done(findings);
     };
     let as_given = judged.residuals.rms();
-    if let Some(i) = crate::calibration::implausible(setup, &judged.transform, stations) {
-        findings.push(Finding::ImplausibleTranslation(i));
+    // A mistake in the data is what no further station fixes: no next station is advised with one.
+    let mistaken = |mut findings: Vec<Finding>, f: Finding| {
+        findings.push(f);
+        Diagnosis {
+            findings,
+            next_axis: None,
+        }
+    };
+    if let Some(f) = other_setup(stations, setup, as_given) {
+        return mistaken(findings, f);
     }
     let mistake = units::unit_mismatch(stations, setup, as_given)
         .or_else(|| conventions::convention_mistake(stations, setup, as_given));
     if let Some(f) = mistake {
-        findings.push(f);
-        return done(findings);
+        // Units explain an implausibly long X, which is then no finding of its own.
+        return mistaken(findings, f);
+    }
+    if let Some(i) = crate::calibration::implausible(setup, &judged.transform, stations) {
+        findings.push(Finding::ImplausibleTranslation(i));
     }
     findings.extend(outliers::outlier_stations(
         &mut preparations,
@@ -75,4 +86,21 @@ pub fn diagnose(stations: &[Station], setup: Setup) -> Diagnosis {
         options.motion_budget(Method::Ml),
     ));
     done(findings)
+}
+
+/// The other setup, when the stations fit it far better (as `solve`'s `setup-mismatch` warning
+/// judges) with a plausible mounting: the most common mistake of all, which inverted poses on one
+/// side would otherwise be named for.
+fn other_setup(stations: &[Station], setup: Setup, as_given: crate::calibration::RmsResiduals) -> Option<Finding> {
+    if !crate::calibration::setup_suspect(as_given) {
+        return None;
+    }
+    let other = readings::judged(stations, setup.other())?;
+    (crate::calibration::other_setup_fits(as_given, other.residuals.rms()) && conventions::plausible(&other)).then(
+        || Finding::SetupMismatch {
+            fits: setup.other(),
+            as_given,
+            read_so: other.residuals.rms(),
+        },
+    )
 }
