@@ -124,6 +124,7 @@ def solve(
     robot_units: Optional[str] = None,
     sensor_units: Optional[str] = None,
     robot_model: Optional[str] = None,
+    columns: Optional[Dict[str, str]] = None,
     images: Optional[Path] = None,
 ) -> Result:
     """Finds X from (N, 4, 4) `base_T_gripper` and `sensor_T_target`, a station file, or pictures.
@@ -143,6 +144,7 @@ def read_stations(
     robot_units: Optional[str] = None,
     sensor_units: Optional[str] = None,
     robot_model: Optional[str] = None,
+    columns: Optional[Dict[str, str]] = None,
 ) -> Tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The (N, 4, 4) robot and sensor poses of a station file, through the command line's readers."""
 
@@ -162,6 +164,7 @@ def check(
     robot_units: Optional[str] = None,
     sensor_units: Optional[str] = None,
     robot_model: Optional[str] = None,
+    columns: Optional[Dict[str, str]] = None,
 ) -> Check:
     """Diagnoses a recording, as `handeye check` does."""
 
@@ -192,6 +195,7 @@ def detect(
     robot_units: Optional[str] = None,
     sensor_units: Optional[str] = None,
     robot_model: Optional[str] = None,
+    columns: Optional[Dict[str, str]] = None,
     images: Optional[Path] = None,
 ) -> List[Dict[str, Any]]:
     """The board in every station's picture: ids, pixels and `sensor_T_target` per station."""
@@ -216,6 +220,7 @@ class Kinematics:
         path: Optional[Path] = None,
         *,
         robot_model: Optional[str] = None,
+    columns: Optional[Dict[str, str]] = None,
         base_link: Optional[str] = None,
         tip_link: Optional[str] = None,
         tool: Optional[ArrayLike] = None,
@@ -234,6 +239,7 @@ def forward_kinematics(
     kinematics: Optional[Path] = None,
     *,
     robot_model: Optional[str] = None,
+    columns: Optional[Dict[str, str]] = None,
     base_link: Optional[str] = None,
     tip_link: Optional[str] = None,
     tool: Optional[ArrayLike] = None,

@@ -193,6 +193,15 @@ pub struct ColumnArgs {
     /// each, in the order of their file names (img2 before img10).
     #[arg(long, value_name = "DIR")]
     images: Option<PathBuf>,
+    /// The file's own name of a column, OURS=THEIRS (repeat it, or separate several by commas):
+    /// --column robot_x=x reads robot_x from the file's column x, as an export's header has it.
+    #[arg(long, value_name = "OURS=THEIRS", value_parser = parse_column)]
+    column: Vec<String>,
+}
+
+/// One `--column`, checked alone (two naming the same column are refused when the source is made).
+fn parse_column(s: &str) -> Result<String, RequestError> {
+    handeye_request::column_names(&[s]).map(|_| s.to_string())
 }
 
 /// `--units`: the request layer's words, listed in help.
@@ -207,8 +216,8 @@ fn angle_unit() -> impl TypedValueParser<Value = AngleUnit> {
 
 impl ColumnArgs {
     /// Where the stations of `file` come from.
-    pub fn source(&self, file: PathBuf) -> StationSource {
-        ColumnsRequest {
+    pub fn source(&self, file: PathBuf) -> Result<StationSource, RequestError> {
+        Ok(ColumnsRequest {
             robot_format: self.robot_format.into(),
             robot_rotation: self.robot_rotation,
             sensor_rotation: self.units.sensor_rotation,
@@ -223,8 +232,9 @@ impl ColumnArgs {
                 .layout(self.units.units.is_millimetres(), self.units.angles.is_degrees())
                 .filter(|_| self.robot_joints),
             pictures: self.images.clone(),
+            columns: handeye_request::column_names(&self.column)?,
         }
-        .source(file)
+        .source(file))
     }
 }
 
@@ -845,6 +855,7 @@ impl Spelling for Flags {
             Opt::OutlierFraction => "outliers",
             Opt::Stations => "stations",
             Opt::RobotModel => "robot-model",
+            Opt::Column => "column",
             _ => "?",
         };
         format!("--{flag}")

@@ -41,7 +41,7 @@ fn run(command: Command) -> Result<(), Failure> {
             pictures,
         } => {
             let setup = setup.into();
-            let robot_frames = columns.source(file.clone()).robot_frames();
+            let robot_frames = columns.source(file.clone())?.robot_frames();
             let (default_parent, default_child) =
                 handeye_io::default_frames(setup, robot_frames.as_ref(), pictures.target.is_some());
             let parent = parent_frame.unwrap_or(default_parent);
@@ -62,7 +62,7 @@ fn run(command: Command) -> Result<(), Failure> {
             let limits = determination.limits()?;
             match &pictures.target {
                 Some(target) => pictures::solve_pictures(
-                    &columns.source(file),
+                    &columns.source(file)?,
                     setup,
                     method,
                     &options,
@@ -73,7 +73,7 @@ fn run(command: Command) -> Result<(), Failure> {
                     target,
                     limits,
                 ),
-                None => commands::solve(&columns.source(file), setup, method, &options, format, &frames, limits),
+                None => commands::solve(&columns.source(file)?, setup, method, &options, format, &frames, limits),
             }
         }
         Command::Report {
@@ -88,7 +88,7 @@ fn run(command: Command) -> Result<(), Failure> {
             let limits = determination.limits()?;
             match &pictures.target {
                 Some(target) => pictures::report(
-                    &columns.source(file),
+                    &columns.source(file)?,
                     setup.into(),
                     &html,
                     force,
@@ -96,7 +96,7 @@ fn run(command: Command) -> Result<(), Failure> {
                     target,
                     limits,
                 ),
-                None => commands::report(&columns.source(file), setup.into(), &html, force, limits),
+                None => commands::report(&columns.source(file)?, setup.into(), &html, force, limits),
             }
         }
         Command::Check {
@@ -104,7 +104,7 @@ fn run(command: Command) -> Result<(), Failure> {
             setup,
             columns,
             format,
-        } => commands::check(&columns.source(file), setup.into(), format),
+        } => commands::check(&columns.source(file)?, setup.into(), format),
         Command::Fk {
             file,
             args,
@@ -127,7 +127,7 @@ fn run(command: Command) -> Result<(), Failure> {
             corners,
             force,
         } => pictures::detect(
-            &columns.source(file),
+            &columns.source(file)?,
             &target,
             refinement.refinement()?,
             &camera,

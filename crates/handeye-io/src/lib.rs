@@ -36,8 +36,8 @@ pub use error::{
 pub use kinematics::{JointLayout, Kinematics, KinematicsSpec, generic_joint_columns, parse_dh_table, parse_urdf};
 pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RobotFrames, RotationSpec, UnknownRotationLayout};
 pub use read::{
-    IMAGE_COLUMN, ImageStationFile, Join, JointFile, JointLimitWarning, StationFile, StationSource, degrees_refusal,
-    diagnose_source, joint_readings, joint_values, parse_csv, parse_image_csv, parse_json, parse_yaml,
+    ColumnNames, IMAGE_COLUMN, ImageStationFile, Join, JointFile, JointLimitWarning, StationFile, StationSource,
+    degrees_refusal, diagnose_source, joint_readings, joint_values, parse_csv, parse_image_csv, parse_json, parse_yaml,
     read_image_stations, read_input_text, read_joined, read_joint_file, read_joint_file_with_any_sensor, read_stations,
 };
 pub use report::{

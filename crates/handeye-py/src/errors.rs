@@ -154,6 +154,7 @@ impl Spelling for Keywords {
             Opt::OutlierFraction => "outliers",
             Opt::Stations => "stations",
             Opt::RobotModel => "robot_model",
+            Opt::Column => "columns",
             _ => "?",
         }
         .to_string()

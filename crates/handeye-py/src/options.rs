@@ -92,6 +92,8 @@ pub(crate) struct Columns<'a> {
     pub(crate) robot_model: Option<&'a str>,
     /// The folder of the pictures, when not the station file's.
     pub(crate) images: Option<PathBuf>,
+    /// The file's own names of columns: ours to theirs.
+    pub(crate) columns: Option<std::collections::HashMap<String, String>>,
 }
 
 impl Columns<'_> {
@@ -133,6 +135,16 @@ impl Columns<'_> {
             join: handeye_request::join(self.join).map_err(refused)?,
             joints,
             pictures: self.images.clone(),
+            columns: {
+                let mut given: Vec<String> = self
+                    .columns
+                    .iter()
+                    .flatten()
+                    .map(|(ours, theirs)| format!("{ours}={theirs}"))
+                    .collect();
+                given.sort();
+                handeye_request::column_names(&given).map_err(refused)?
+            },
         };
         Ok(request.source(file))
     }

@@ -87,7 +87,7 @@ pub(crate) fn solve_pictures(
 /// when not, `skipped` says why. `subpix_window=N` places the corners as OpenCV's `cornerSubPix`
 /// with `winSize` (N, N).
 #[pyfunction]
-#[pyo3(signature = (stations, *, target, camera, robot_format="quaternion", robot_rotation="quaternion", units="m", angles="rad", robot_joints=None, subpix_window=None, robot_units=None, sensor_units=None, robot_model=None, images=None))]
+#[pyo3(signature = (stations, *, target, camera, robot_format="quaternion", robot_rotation="quaternion", units="m", angles="rad", robot_joints=None, subpix_window=None, robot_units=None, sensor_units=None, robot_model=None, columns=None, images=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn detect<'py>(
     py: Python<'py>,
@@ -103,6 +103,7 @@ pub(crate) fn detect<'py>(
     robot_units: Option<&str>,
     sensor_units: Option<&str>,
     robot_model: Option<&str>,
+    columns: Option<std::collections::HashMap<String, String>>,
     images: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyList>> {
     let target = target_of(target)?;
@@ -120,6 +121,7 @@ pub(crate) fn detect<'py>(
         sensor_units,
         robot_model,
         images,
+        columns,
     };
     let (file, stations) = picture_stations(&columns.source(stations)?)?;
     let camera = CameraRequest {

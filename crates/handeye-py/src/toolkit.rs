@@ -112,7 +112,7 @@ fn stations_of(
     angles="rad", sensor_file=None, join="row", target=None, camera=None, calibrate_camera=false,
     refine_camera=false, pixel_noise=None, fix_aspect=false, no_tangential=false, no_k3=false,
     max_rot_sigma_deg=2.0, max_trans_sigma_mm=25.0, allow_undetermined=false, robot_joints=None,
-    subpix_window=None, robot_units=None, sensor_units=None, robot_model=None, images=None
+    subpix_window=None, robot_units=None, sensor_units=None, robot_model=None, columns=None, images=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
@@ -149,6 +149,7 @@ pub(crate) fn solve(
     robot_units: Option<&str>,
     sensor_units: Option<&str>,
     robot_model: Option<&str>,
+    columns: Option<std::collections::HashMap<String, String>>,
     images: Option<PathBuf>,
 ) -> PyResult<SolveResult> {
     let setup = setup_of(setup)?;
@@ -174,6 +175,7 @@ pub(crate) fn solve(
         sensor_units,
         robot_model,
         images,
+        columns,
     };
     if let Some(target) = target {
         let path: PathBuf = robot_poses.extract().map_err(|_| {
@@ -213,7 +215,7 @@ pub(crate) fn solve(
 #[pyfunction]
 #[pyo3(signature = (
     path, *, robot_format="quaternion", robot_rotation="quaternion", sensor_rotation="quaternion",
-    units="m", angles="rad", sensor_file=None, join="row", robot_joints=None, robot_units=None, sensor_units=None, robot_model=None
+    units="m", angles="rad", sensor_file=None, join="row", robot_joints=None, robot_units=None, sensor_units=None, robot_model=None, columns=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn read_stations<'py>(
@@ -230,6 +232,7 @@ pub(crate) fn read_stations<'py>(
     robot_units: Option<&str>,
     sensor_units: Option<&str>,
     robot_model: Option<&str>,
+    columns: Option<std::collections::HashMap<String, String>>,
 ) -> PyResult<PosePair<'py>> {
     let columns = Columns {
         robot_format,
@@ -244,6 +247,7 @@ pub(crate) fn read_stations<'py>(
         sensor_units,
         robot_model,
         images: None,
+        columns,
     };
     let file = columns.source(path)?.read().map_err(from_file)?;
     let robot: Vec<Transform> = file.stations.iter().map(|s| s.base_T_gripper).collect();
@@ -258,7 +262,7 @@ pub(crate) fn read_stations<'py>(
 #[pyo3(signature = (
     robot_poses, sensor_poses=None, *, setup="eye-in-hand", robot_format="quaternion",
     robot_rotation="quaternion", sensor_rotation="quaternion", units="m", angles="rad",
-    sensor_file=None, join="row", robot_joints=None, robot_units=None, sensor_units=None, robot_model=None
+    sensor_file=None, join="row", robot_joints=None, robot_units=None, sensor_units=None, robot_model=None, columns=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn check(
@@ -277,6 +281,7 @@ pub(crate) fn check(
     robot_units: Option<&str>,
     sensor_units: Option<&str>,
     robot_model: Option<&str>,
+    columns: Option<std::collections::HashMap<String, String>>,
 ) -> PyResult<Check> {
     let setup = setup_of(setup)?;
     let columns = Columns {
@@ -292,6 +297,7 @@ pub(crate) fn check(
         sensor_units,
         robot_model,
         images: None,
+        columns,
     };
     let (stations, origin) = stations_of(robot_poses, sensor_poses, &columns)?;
     // A file is diagnosed as the command line's check diagnoses it (joint angles read the other

@@ -2,6 +2,7 @@
 recordings read and round-tripped, and the exceptions."""
 import json
 import os
+import re
 
 import numpy as np
 import pytest
@@ -16,6 +17,16 @@ RECORDINGS = [
 ]
 
 
+def as_python(text):
+    """The command line's output with each spelled fix, `(fix: --setup eye-to-hand)`, as Python spells
+    it, `(fix: setup='eye-to-hand')`: the only words in which the two reports differ."""
+    def spelled(m):
+        words = m.group(1).split()
+        pairs = zip(words[0::2], words[1::2])
+        return "(fix: " + " ".join(f"{flag[2:].replace('-', '_')}='{value}'" for flag, value in pairs) + ")"
+    return re.sub(r"\(fix: ([^)]*)\)", spelled, text)
+
+
 @pytest.mark.parametrize("path,setup", RECORDINGS)
 @pytest.mark.parametrize("method", ["ml", "tsai", "shah"])
 def test_json_equals_the_commands(cli, path, setup, method):
@@ -23,6 +34,7 @@ def test_json_equals_the_commands(cli, path, setup, method):
     code, out, err = run(cli, "solve", data(path), "--setup", setup, "--method", method, "--format", "json",
                          "--allow-undetermined")
     assert code == 0, err
+    out = as_python(out)
     from_file = handeye.solve(data(path), setup=setup, method=method, allow_undetermined=True)
     assert from_file.to_json() == out
     assert from_file.to_dict() == json.loads(out)
@@ -74,15 +86,32 @@ def test_result_attributes(cli):
     assert handeye.solve(data("moveit-eye-to-hand/stations.csv"), setup="eye-to-hand", method="park").uncertainty is None
 
 
+def unspelled(report):
+    """A check report with each message's spelled fix taken off: the command line spells it as a
+    flag, Python as a keyword; the `fix` lists themselves must agree."""
+    out = json.loads(json.dumps(report))
+    for f in out["findings"]:
+        f["message"] = f["message"].split(" (fix: ")[0]
+    return out
+
+
 def test_check_equals_the_commands(cli):
     code, out, err = run(cli, "check", data("moveit-eye-to-hand/stations.csv"), "--format", "json")
     assert code == 0, err
     c = handeye.check(data("moveit-eye-to-hand/stations.csv"))
-    assert c.to_dict() == json.loads(out)
+    assert unspelled(c.to_dict()) == unspelled(json.loads(out))
     assert c.verdict == json.loads(out)["verdict"]
     assert isinstance(c.findings, list)
     robot, sensor = handeye.read_stations(data("moveit-eye-to-hand/stations.csv"))
-    assert handeye.check(robot, sensor).to_dict() == json.loads(out)
+    assert unspelled(handeye.check(robot, sensor).to_dict()) == unspelled(json.loads(out))
+    # Eye-to-hand data checked as eye-in-hand: the setup is named, with its fix as each front end
+    # spells it, and no station is advised.
+    first = c.findings[0]
+    assert first["kind"] == "setup-mismatch" and first["fix"] == [{"option": "setup", "value": "eye-to-hand"}]
+    assert first["message"].endswith("(fix: setup='eye-to-hand')")
+    assert json.loads(out)["findings"][0]["message"].endswith("(fix: --setup eye-to-hand)")
+    assert c.next_motion is None
+    assert repr(c) == "<handeye.Check verdict fail: setup-mismatch>"
 
 
 @pytest.mark.parametrize("path", ["moveit-eye-to-hand/stations.csv", "camodocal-eye-to-hand/stations.csv"])
@@ -285,3 +314,57 @@ def test_the_robot_noise_is_estimated_and_reported_as_the_command_reports_it(tmp
     # Given, the robot's noise is used as given and not estimated.
     given = handeye.solve(stations, robot_rot_noise_deg=0.1, robot_trans_noise_mm=0.5).noise
     assert not given["robot_estimated"] and given["robot_rot_deg"] == pytest.approx(0.1)
+
+
+def test_the_first_guesses_work(tmp_path, cli):
+    """solve(path, robot_model="ur5e") is what a user tries first; robot_units= reads a pendant's mm
+    beside a camera's m; images= pairs a folder of pictures; repr() says what a result holds."""
+    joints = data("kinematics", "ur5e-joints.csv")
+    by_model = handeye.solve(joints, robot_model="ur5e", angles="deg")
+    by_kinematics = handeye.solve(joints, robot_joints=handeye.Kinematics(robot_model="ur5e"), angles="deg")
+    np.testing.assert_allclose(by_model.X, by_kinematics.X, atol=1e-15)
+    with pytest.raises(ValueError, match="robot_joints= and robot_model= both"):
+        handeye.solve(joints, robot_model="ur5e", robot_joints=handeye.Kinematics(robot_model="ur5e"))
+    with pytest.raises(ValueError, match="robot_units"):
+        handeye.solve(joints, robot_model="ur5e", robot_units="furlongs")
+
+    # The robot's translations in mm, the sensor's in m.
+    robot, sensor = handeye.read_stations(data("moveit-eye-to-hand/stations.csv"))
+    with open(data("moveit-eye-to-hand/stations.csv")) as f:
+        lines = [l for l in f.read().splitlines() if not l.startswith("#")]
+    header = lines[0].split(",")
+    scaled = [lines[0]]
+    for line in lines[1:]:
+        v = line.split(",")
+        for k, name in enumerate(header):
+            if name in ("robot_tx", "robot_ty", "robot_tz"):
+                v[k] = repr(float(v[k]) * 1000)
+        scaled.append(",".join(v))
+    mixed = tmp_path / "mixed.csv"
+    mixed.write_text("\n".join(scaled) + "\n")
+    r2, s2 = handeye.read_stations(mixed, robot_units="mm")
+    np.testing.assert_allclose(r2, robot, atol=1e-12)
+    np.testing.assert_allclose(s2, sensor, atol=0)
+    # An export's own names, as the command line's --column takes them.
+    named = tmp_path / "named.csv"
+    named.write_text(mixed.read_text().replace("robot_tx,robot_ty,robot_tz", "X,Y,Z", 1))
+    r3, _ = handeye.read_stations(named, robot_units="mm", columns={"robot_tx": "X", "robot_ty": "Y", "robot_tz": "Z"})
+    np.testing.assert_allclose(r3, r2, atol=0)
+    with pytest.raises(ValueError, match="columns: 'robot_ty=X': the file's column is given to two of ours"):
+        handeye.read_stations(named, columns={"robot_tx": "X", "robot_ty": "X"})
+
+    # A folder of pictures with a UR export: as the command line pairs them.
+    folder = data("recipes", "ur-pictures")
+    args = dict(robot_format="ur", robot_units="mm", target="chessboard:9x6:0.025", calibrate_camera=True)
+    got = handeye.solve(os.path.join(folder, "poses.txt"), images=os.path.join(folder, "pictures"), **args)
+    code, out, err = run(cli, "solve", os.path.join(folder, "poses.txt"), "--images", os.path.join(folder, "pictures"),
+                         "--robot-format", "ur", "--robot-units", "mm", "--target", "chessboard:9x6:0.025",
+                         "--calibrate-camera", "--format", "json")
+    assert code == 0, err
+    np.testing.assert_allclose(got.X, np.array(json.loads(out)["transform"]["matrix"]), atol=1e-12)
+
+    text = repr(by_model)
+    assert text.startswith("<handeye.Result gripper_T_sensor translation [") and "roll-pitch-yaw [" in text, text
+    t = by_model.X[:3, 3] * 1000
+    assert f"[{t[0]:.3f}, {t[1]:.3f}, {t[2]:.3f}] mm" in text, text
+    assert "eye-in-hand setup, method ml, " in text and "±[" in text, text

@@ -65,6 +65,8 @@ pub enum Opt {
     Stations,
     /// A built-in robot model.
     RobotModel,
+    /// The file's own names of the columns.
+    Column,
 }
 
 /// How a front end writes its options.
@@ -120,6 +122,14 @@ pub enum RequestError {
     /// A join on nothing.
     #[error("the join needs 'row' or a column name")]
     EmptyJoin,
+    /// A column's name given that is not `OURS=THEIRS`, or names a column twice.
+    #[error("'{given}': {why}")]
+    ColumnName {
+        /// What was given.
+        given: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
     /// Two options that exclude each other.
     #[error("these two options exclude each other")]
     Conflict(Opt, Opt),
@@ -150,6 +160,7 @@ impl RequestError {
             RequestError::RobotModel(_) => format!("{}: {self}", spell.name(Opt::RobotModel)),
             RequestError::Stations(_) => format!("{}: {self}", spell.name(Opt::Stations)),
             RequestError::EmptyJoin => format!("{} needs 'row' or a column name", spell.name(Opt::Join)),
+            RequestError::ColumnName { .. } => format!("{}: {self}", spell.name(Opt::Column)),
             RequestError::Conflict(a, b) => format!("{} and {} exclude each other", spell.name(*a), spell.name(*b)),
             RequestError::SensorFileWithPictures => format!(
                 "{} reads the sensor poses from the pictures; {} does not apply",

@@ -25,6 +25,6 @@ pub use quantity::{
 };
 pub use request::{
     CameraRequest, ColumnsRequest, NoiseRequest, PictureRequest, SigmaRequest, SimulationRequest, SolveRequest,
-    corner_refinement, join, picture_source, robot_format, robot_model, rotation_layout, spell_fix,
+    column_names, corner_refinement, join, picture_source, robot_format, robot_model, rotation_layout, spell_fix,
 };
 pub use units::{AngleUnit, LengthUnit, UnknownUnit};

@@ -237,6 +237,8 @@ pub struct ColumnsRequest {
     pub joints: Option<JointLayout>,
     /// The folder of the pictures, when not the station file's.
     pub pictures: Option<PathBuf>,
+    /// The file's own names of some columns.
+    pub columns: handeye_io::ColumnNames,
 }
 
 impl Default for ColumnsRequest {
@@ -253,6 +255,7 @@ impl Default for ColumnsRequest {
             join: Join::Row,
             joints: None,
             pictures: None,
+            columns: handeye_io::ColumnNames::default(),
         }
     }
 }
@@ -310,6 +313,7 @@ impl ColumnsRequest {
                 ..j
             }),
             pictures: self.pictures.clone(),
+            columns: self.columns.clone(),
         }
     }
 }
@@ -400,6 +404,34 @@ pub fn picture_source(source: &StationSource) -> Result<(), RequestError> {
         Some(_) => Err(RequestError::SensorFileWithPictures),
         None => Ok(()),
     }
+}
+
+/// The file's own names of columns, each `OURS=THEIRS` (several in one, separated by commas):
+/// `robot_x=x,robot_y=y` reads our `robot_x` from the file's `x`. A name given twice, on either
+/// side, is refused.
+pub fn column_names<S: AsRef<str>>(given: &[S]) -> Result<handeye_io::ColumnNames, RequestError> {
+    let mut names: Vec<(String, String)> = Vec::new();
+    for spec in given {
+        for part in spec.as_ref().split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            let refuse = |why| RequestError::ColumnName {
+                given: part.to_string(),
+                why,
+            };
+            let (ours, theirs) = part
+                .split_once('=')
+                .map(|(o, t)| (o.trim(), t.trim()))
+                .filter(|(o, t)| !o.is_empty() && !t.is_empty())
+                .ok_or_else(|| refuse("name a column as OURS=THEIRS, e.g. robot_x=x"))?;
+            if names.iter().any(|(o, _)| o == ours) {
+                return Err(refuse("that column is named twice"));
+            }
+            if names.iter().any(|(_, t)| t == theirs) {
+                return Err(refuse("the file's column is given to two of ours"));
+            }
+            names.push((ours.to_string(), theirs.to_string()));
+        }
+    }
+    Ok(handeye_io::ColumnNames(names))
 }
 
 /// A fix as a front end writes it: `--robot-units mm`, `robot_units='mm'`.

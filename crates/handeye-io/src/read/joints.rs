@@ -209,12 +209,17 @@ pub(super) struct JointSource<'a> {
     pub(super) sensor: Option<PoseSpec>,
     pub(super) sensor_file: Option<&'a std::path::Path>,
     pub(super) join: &'a super::station_file::Join,
+    pub(super) names: &'a super::station_file::ColumnNames,
 }
 
 /// Reads the joint values of `source`, and its sensor poses when it names their columns, by `joints`.
 pub(super) fn read_joint_rows(source: &JointSource<'_>, joints: &JointLayout) -> Result<JointFile, InputError> {
     let kinematics = joints.load()?;
-    let reader = JointColumns::new(&kinematics.chain, source.sensor, joints);
+    let joint_columns = JointColumns::new(&kinematics.chain, source.sensor, joints);
+    let reader = super::station_file::Renamed {
+        inner: &joint_columns,
+        names: source.names,
+    };
     let rows: Rows<(Vec<f64>, Option<Transform>)> = match (source.sensor_file, source.sensor) {
         (Some(sensor), Some(_)) => joined_rows(source.file, sensor, &reader, source.join)?,
         _ => {
@@ -270,9 +275,14 @@ pub(super) fn joint_image_stations(
     path: &std::path::Path,
     joints: &JointLayout,
     need_image: bool,
+    names: &super::station_file::ColumnNames,
 ) -> Result<super::table::ImageStationFile, InputError> {
     let kinematics = joints.load()?;
-    let reader = JointColumns::new(&kinematics.chain, None, joints);
+    let joint_columns = JointColumns::new(&kinematics.chain, None, joints);
+    let reader = super::station_file::Renamed {
+        inner: &joint_columns,
+        names,
+    };
     let (file, text) = read_text(path)?;
     let (rows, images) = super::table::image_rows(&file, &text, &reader, need_image)?;
     let read = finish(rows, kinematics, joints.degrees)?;

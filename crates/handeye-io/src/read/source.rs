@@ -1,9 +1,10 @@
 //! Where stations come from: one file read by its extension, or two joined.
 
+use super::document::{json_rows, yaml_rows};
 use super::document::{parse_json, parse_yaml};
 use super::joints::{JointFile, JointSource};
-use super::station_file::{Join, StationFile, read_text};
-use super::table::{ImageStationFile, parse_csv, parse_image_csv, read_joined};
+use super::station_file::{ColumnNames, Join, Renamed, StationFile, read_text};
+use super::table::{ImageStationFile, csv_rows, joined_rows, parse_csv, parse_image_csv};
 use crate::error::{InputError, Reason};
 use crate::kinematics::{JointLayout, KinematicsSpec};
 use crate::layout::Layout;
@@ -25,6 +26,8 @@ pub struct StationSource {
     /// The folder of the pictures (runs from pictures): the `image` column's names are found in it,
     /// or, without that column, its pictures are the stations', in the order of their file names.
     pub pictures: Option<PathBuf>,
+    /// Columns the file names otherwise.
+    pub columns: ColumnNames,
 }
 
 impl StationSource {
@@ -37,6 +40,7 @@ impl StationSource {
             join: Join::Row,
             joints: None,
             pictures: None,
+            columns: ColumnNames::default(),
         }
     }
 
@@ -71,21 +75,36 @@ impl StationSource {
                 last_line: read.last_line,
             });
         }
+        let columns = Renamed {
+            inner: &self.layout,
+            names: &self.columns,
+        };
         match &self.sensor_file {
-            Some(sensor) => read_joined(&self.file, sensor, &self.layout, &self.join),
-            None => read_stations(&self.file, &self.layout),
+            Some(sensor) => joined_rows(&self.file, sensor, &columns, &self.join).map(StationFile::from),
+            None => {
+                let (file, text) = read_text(&self.file)?;
+                match extension(&self.file).as_str() {
+                    "yaml" | "yml" => yaml_rows(&file, &text, &columns),
+                    "json" => json_rows(&file, &text, &columns),
+                    _ => csv_rows(&file, &text, &columns),
+                }
+                .map(StationFile::from)
+            }
         }
     }
+}
+
+/// A file's extension, in lower case.
+fn extension(path: &Path) -> String {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default()
 }
 
 /// Reads a station file: `.json`, `.yaml` or `.yml` by its extension, CSV otherwise.
 pub fn read_stations(path: &Path, layout: &Layout) -> Result<StationFile, InputError> {
     let (file, text) = read_text(path)?;
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default();
-    match ext.as_str() {
+    match extension(path).as_str() {
         "yaml" | "yml" => parse_yaml(&file, &text, layout),
         "json" => parse_json(&file, &text, layout),
         _ => parse_csv(&file, &text, layout),
@@ -98,10 +117,10 @@ impl StationSource {
     pub fn read_images(&self) -> Result<ImageStationFile, InputError> {
         let need_image = self.pictures.is_none();
         let mut read = match &self.joints {
-            Some(joints) => super::joints::joint_image_stations(&self.file, joints, need_image)?,
+            Some(joints) => super::joints::joint_image_stations(&self.file, joints, need_image, &self.columns)?,
             None => {
                 let (file, text) = read_text(&self.file)?;
-                super::table::image_csv(&file, &text, &self.layout, need_image)?
+                super::table::image_csv(&file, &text, &self.layout, need_image, &self.columns)?
             }
         };
         if let Some(folder) = &self.pictures
@@ -207,6 +226,7 @@ pub fn read_joint_file(
             sensor: with_sensor.then_some(source.layout.sensor),
             sensor_file: source.sensor_file.as_deref(),
             join: &source.join,
+            names: &source.columns,
         },
         joints,
     )

@@ -167,6 +167,58 @@ pub(crate) trait Columns {
     fn row(&self, values: &[f64]) -> Result<Self::Row, crate::error::PoseError>;
 }
 
+/// The user's names of some columns: each `(ours, theirs)` reads our column `ours` from the file's
+/// column (or key) `theirs`, so that an export's own header (`x,y,z,rx,ry,rz`) reads without editing.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct ColumnNames(pub Vec<(String, String)>);
+
+impl ColumnNames {
+    fn theirs<'a>(&'a self, ours: &'a str) -> &'a str {
+        self.0.iter().find(|(o, _)| o == ours).map_or(ours, |(_, t)| t.as_str())
+    }
+
+    fn ours<'a>(&'a self, theirs: &'a str) -> &'a str {
+        self.0
+            .iter()
+            .find(|(_, t)| t == theirs)
+            .map_or(theirs, |(o, _)| o.as_str())
+    }
+
+    /// Whether no column is renamed.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+/// `inner`'s columns, each read under the name the user gave it.
+pub(crate) struct Renamed<'a, C> {
+    pub(crate) inner: &'a C,
+    pub(crate) names: &'a ColumnNames,
+}
+
+impl<C: Columns> Columns for Renamed<'_, C> {
+    type Row = C::Row;
+    fn robot_names(&self, available: &[String]) -> Result<Vec<String>, Reason> {
+        let ours: Vec<String> = available.iter().map(|a| self.names.ours(a).to_string()).collect();
+        Ok(self
+            .inner
+            .robot_names(&ours)?
+            .iter()
+            .map(|n| self.names.theirs(n).to_string())
+            .collect())
+    }
+    fn sensor_names(&self) -> Vec<String> {
+        self.inner
+            .sensor_names()
+            .iter()
+            .map(|n| self.names.theirs(n).to_string())
+            .collect()
+    }
+    fn row(&self, values: &[f64]) -> Result<Self::Row, crate::error::PoseError> {
+        self.inner.row(values)
+    }
+}
+
 impl Columns for crate::layout::Layout {
     type Row = Station;
     fn robot_names(&self, _: &[String]) -> Result<Vec<String>, Reason> {

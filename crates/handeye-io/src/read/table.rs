@@ -1,7 +1,7 @@
 //! CSV station files: a header naming the columns (any order, extra columns ignored), one station per
 //! row, `#` comment lines; and robot and sensor poses in two such files.
 
-use super::station_file::{Columns, Join, Rows, StationFile, finite, read_text};
+use super::station_file::{ColumnNames, Columns, Join, Renamed, Rows, StationFile, finite, read_text};
 use crate::error::{InputError, Reason};
 use crate::layout::Layout;
 use handeye::PoseSide;
@@ -352,17 +352,23 @@ pub struct ImageStationFile {
 /// Parses a CSV station file whose sensor poses are pictures: the layout's robot columns and
 /// [`IMAGE_COLUMN`]; `sensor_*` columns are not needed (and ignored if present).
 pub fn parse_image_csv(file: &str, text: &str, layout: &Layout) -> Result<ImageStationFile, InputError> {
-    image_csv(file, text, layout, true)
+    image_csv(file, text, layout, true, &ColumnNames::default())
 }
 
-/// [`parse_image_csv`], the `image` column optional unless `need_image` (each name then empty).
+/// [`parse_image_csv`], the `image` column optional unless `need_image` (each name then empty), and
+/// columns read under the names `names` gives them.
 pub(crate) fn image_csv(
     file: &str,
     text: &str,
     layout: &Layout,
     need_image: bool,
+    names: &ColumnNames,
 ) -> Result<ImageStationFile, InputError> {
-    let (rows, images) = image_rows(file, text, &RobotOnly(layout), need_image)?;
+    let columns = Renamed {
+        inner: &RobotOnly(layout),
+        names,
+    };
+    let (rows, images) = image_rows(file, text, &columns, need_image)?;
     Ok(ImageStationFile {
         file: rows.file,
         robot: rows.rows,

@@ -246,8 +246,8 @@ pub(super) fn finding(f: &Finding, number: &Numbering<'_>) -> String {
 fn implausible(i: &handeye::Implausible) -> String {
     format!(
         "X places the sensor {:.1} m away, beyond the {} m any set-up of this kind spans (the robot moves over {:.1} m): \
-         units? Translations in millimetres read as metres on both sides fit as well as metres, and make everything \
-         1000× larger",
+         units? Millimetres read as metres on both sides fit exactly as metres do, only 1000× larger, so nothing else \
+         shows it; millimetres on one side only, the check names as unit-mismatch, with its fix",
         i.metres, i.limit, i.robot_span
     )
 }
