@@ -483,9 +483,11 @@ pub enum Command {
         force: bool,
     },
     /// Find the board in every station's picture and write the stations with their sensor poses
-    /// (sensor_T_target by PnP) filled in: a station file in the core layout (robot and sensor
-    /// poses in metres and w x y z quaternions, whatever convention the robot columns came in), its
-    /// `image` column relative to the output, so that solve reads it as it stands.
+    /// (sensor_T_target by PnP) filled in.
+    ///
+    /// The output is a station file in the core layout (robot and sensor poses in metres and w x y z
+    /// quaternions, whatever convention the robot columns came in), its `image` column relative to
+    /// the output, so that solve reads it as it stands.
     Detect {
         /// Station file (CSV) with robot columns and an `image` column (paths relative to the file).
         file: PathBuf,

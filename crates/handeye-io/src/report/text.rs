@@ -130,6 +130,13 @@ pub fn solve_text(report: &Report) -> String {
             r[2]
         );
     }
+    if report.camera.is_some() {
+        line!(
+            out,
+            "  (the sensor frame is the camera's optical frame, as OpenCV's: x right, y down, z forward; ROS names \
+             it *_optical_frame)"
+        );
+    }
     write_transform(&mut out, report.target.name, target_meaning, &report.target);
     line!(out);
     let u = &d.uniqueness;
