@@ -1,7 +1,6 @@
 //! Where stations come from: one file read by its extension, or two joined.
 
-use super::document::{json_rows, yaml_rows};
-use super::document::{parse_json, parse_yaml};
+use super::document::{json_rows, parse_json, parse_yaml, yaml_rows};
 use super::joints::{JointFile, JointSource};
 use super::station_file::{ColumnNames, Join, Renamed, StationFile, read_text};
 use super::table::{ImageStationFile, csv_rows, joined_rows, parse_csv, parse_image_csv};

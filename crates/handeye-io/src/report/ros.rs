@@ -280,7 +280,7 @@ pub fn ros2(report: &Report, frames: &Frames) -> String {
     if let Some(body) = frames.body {
         out.push_str(&format!(
             "# Published as {} → {} (the camera's body frame, x forward, z up) and {} → {} (its optical frame, \
-             z forward). A camera driver that publishes {} → {} itself (as RealSense's and most do) needs only the first.\n",
+             z forward). A camera driver that publishes {} → {} itself (RealSense's does) needs only the first.\n",
             comment(frames.parent),
             comment(body),
             comment(body),
