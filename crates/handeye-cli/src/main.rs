@@ -41,7 +41,9 @@ fn run(command: Command) -> Result<(), Failure> {
             pictures,
         } => {
             let setup = setup.into();
-            let robot_frames = columns.source(file.clone())?.robot_frames();
+            let source = columns.source(file)?;
+            // The robot's frames only when no parent is named: for a URDF they cost its reading.
+            let robot_frames = parent_frame.is_none().then(|| source.robot_frames()).flatten();
             let (default_parent, default_child) =
                 handeye_io::default_frames(setup, robot_frames.as_ref(), pictures.target.is_some());
             let parent = parent_frame.unwrap_or(default_parent);
@@ -62,7 +64,7 @@ fn run(command: Command) -> Result<(), Failure> {
             let limits = determination.limits()?;
             match &pictures.target {
                 Some(target) => pictures::solve_pictures(
-                    &columns.source(file)?,
+                    &source,
                     setup,
                     method,
                     &options,
@@ -73,7 +75,7 @@ fn run(command: Command) -> Result<(), Failure> {
                     target,
                     limits,
                 ),
-                None => commands::solve(&columns.source(file)?, setup, method, &options, format, &frames, limits),
+                None => commands::solve(&source, setup, method, &options, format, &frames, limits),
             }
         }
         Command::Report {
