@@ -249,15 +249,13 @@ pub fn report(
 }
 
 /// A report with its fixes spelled as flags.
-pub(crate) fn spelled(mut report: Report) -> Report {
-    report.spell_fixes(&|f| handeye_request::spell_fix(f, &Flags));
-    report
+pub(crate) fn spelled(report: Report) -> Report {
+    handeye_request::spelled(report, &Flags)
 }
 
 /// A diagnosis with its fixes spelled as flags.
-pub(crate) fn spelled_check(mut report: CheckReport) -> CheckReport {
-    report.spell_fixes(&|f| handeye_request::spell_fix(f, &Flags));
-    report
+pub(crate) fn spelled_check(report: CheckReport) -> CheckReport {
+    handeye_request::spelled_check(report, &Flags)
 }
 
 /// What `report` does with an answer the data do not determine.

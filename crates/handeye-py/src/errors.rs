@@ -112,15 +112,13 @@ pub(crate) fn refuse_undetermined(cal: &handeye::Calibration, limits: Option<han
 }
 
 /// A report with its fixes spelled as keyword arguments.
-pub(crate) fn spelled(mut report: handeye_io::Report) -> handeye_io::Report {
-    report.spell_fixes(&|f| handeye_request::spell_fix(f, &Keywords));
-    report
+pub(crate) fn spelled(report: handeye_io::Report) -> handeye_io::Report {
+    handeye_request::spelled(report, &Keywords)
 }
 
 /// A diagnosis with its fixes spelled as keyword arguments.
-pub(crate) fn spelled_check(mut report: handeye_io::CheckReport) -> handeye_io::CheckReport {
-    report.spell_fixes(&|f| handeye_request::spell_fix(f, &Keywords));
-    report
+pub(crate) fn spelled_check(report: handeye_io::CheckReport) -> handeye_io::CheckReport {
+    handeye_request::spelled_check(report, &Keywords)
 }
 
 /// How Python writes the options a refusal names: its keyword arguments.

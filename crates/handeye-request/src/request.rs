@@ -435,7 +435,7 @@ pub fn column_names<S: AsRef<str>>(given: &[S]) -> Result<handeye_io::ColumnName
 }
 
 /// A fix as a front end writes it: `--robot-units mm`, `robot_units='mm'`.
-pub fn spell_fix(fix: &handeye_io::FixReport, spelling: &dyn crate::Spelling) -> String {
+fn spell_fix(fix: &handeye_io::FixReport, spelling: &dyn crate::Spelling) -> String {
     let option = match fix.option {
         handeye_io::FixOption::Setup => Opt::Setup,
         handeye_io::FixOption::RobotUnits => Opt::RobotUnits,
@@ -445,6 +445,18 @@ pub fn spell_fix(fix: &handeye_io::FixReport, spelling: &dyn crate::Spelling) ->
         _ => Opt::Angles,
     };
     spelling.with_value(option, &fix.value)
+}
+
+/// `report` with each warning's fixes spelled by `spelling` at the end of its message.
+pub fn spelled(mut report: handeye_io::Report, spelling: &dyn crate::Spelling) -> handeye_io::Report {
+    report.spell_fixes(&|f| spell_fix(f, spelling));
+    report
+}
+
+/// `report` with each finding's fixes spelled by `spelling` at the end of its message.
+pub fn spelled_check(mut report: handeye_io::CheckReport, spelling: &dyn crate::Spelling) -> handeye_io::CheckReport {
+    report.spell_fixes(&|f| spell_fix(f, spelling));
+    report
 }
 
 #[cfg(test)]
