@@ -71,13 +71,7 @@ pub(crate) fn board_pattern(target: &Target) -> (Vec<Rect>, [f64; 4]) {
                     }
                 }
             }
-            let paper = [
-                -1.5 * square,
-                -1.5 * square,
-                (cols as f64 + 0.5) * square,
-                (rows as f64 + 0.5) * square,
-            ];
-            (black, paper)
+            (black, crate::render::paper(target))
         }
         Target::Charuco {
             cols,
@@ -106,8 +100,7 @@ pub(crate) fn board_pattern(target: &Target) -> (Vec<Rect>, [f64; 4]) {
                         .unwrap_or(0);
                     for cy in 0..bits + 2 {
                         for cx in 0..bits + 2 {
-                            let border = cx == 0 || cy == 0 || cx > bits || cy > bits;
-                            if border || code >> ((cy - 1) * bits + (cx - 1)) & 1 == 1 {
+                            if crate::render::marker_cell_black(code, bits, cx, cy) {
                                 black.push(Rect {
                                     x: x + inset + cx as f64 * cell,
                                     y: y + inset + cy as f64 * cell,
@@ -119,11 +112,7 @@ pub(crate) fn board_pattern(target: &Target) -> (Vec<Rect>, [f64; 4]) {
                     }
                 }
             }
-            let (w, h) = (cols as f64 * square, rows as f64 * square);
-            (
-                black,
-                [-0.5 * square, -0.5 * square, w + 0.5 * square, h + 0.5 * square],
-            )
+            (black, crate::render::paper(target))
         }
     }
 }
@@ -242,25 +231,22 @@ fn pdf_string(text: &str) -> String {
 pub fn sheet_pdf(s: &Sheet) -> Vec<u8> {
     let pt = 72.0 / MM_PER_INCH;
     let (w, h) = (s.width_mm * pt, s.height_mm * pt);
-    let mut content = String::from("0 g\n");
-    for r in &s.black {
-        // PDF's y runs up from the bottom.
-        content.push_str(&format!(
-            "{:.4} {:.4} {:.4} {:.4} re f\n",
+    // A rectangle's `x y width height` in points; PDF's y runs up from the bottom.
+    let re = |r: &Rect| {
+        format!(
+            "{:.4} {:.4} {:.4} {:.4} re",
             r.x * pt,
             h - (r.y + r.height) * pt,
             r.width * pt,
             r.height * pt
-        ));
+        )
+    };
+    let mut content = String::from("0 g\n");
+    for r in &s.black {
+        content.push_str(&format!("{} f\n", re(r)));
     }
     let p = &s.paper;
-    content.push_str(&format!(
-        "0.75 G 0.28 w {:.4} {:.4} {:.4} {:.4} re S\n",
-        p.x * pt,
-        h - (p.y + p.height) * pt,
-        p.width * pt,
-        p.height * pt
-    ));
+    content.push_str(&format!("0.75 G 0.28 w {} S\n", re(p)));
     for (k, line) in s.text.iter().enumerate() {
         content.push_str(&format!(
             "BT /F1 {:.3} Tf {:.4} {:.4} Td ({}) Tj ET\n",

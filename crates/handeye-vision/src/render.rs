@@ -95,10 +95,7 @@ impl<'a> Printed<'a> {
                 if (0..=cols as i64).contains(&i) && (0..=rows as i64).contains(&j) {
                     return if (i + j) % 2 == 0 { BLACK } else { WHITE };
                 }
-                let lo = -1.5 * square;
-                let hi = (cols as f64 + 0.5) * square;
-                let hi_y = (rows as f64 + 0.5) * square;
-                margin_or_background(q, lo, hi, lo, hi_y)
+                margin_or_background(q, paper(self.target))
             }
             Target::Charuco {
                 cols,
@@ -109,8 +106,7 @@ impl<'a> Printed<'a> {
             } => {
                 let (i, j) = ((q.x / square).floor() as i64, (q.y / square).floor() as i64);
                 if !((0..cols as i64).contains(&i) && (0..rows as i64).contains(&j)) {
-                    let (w, h) = (cols as f64 * square, rows as f64 * square);
-                    return margin_or_background(q, -0.5 * square, w + 0.5 * square, -0.5 * square, h + 0.5 * square);
+                    return margin_or_background(q, paper(self.target));
                 }
                 if (i + j) % 2 == 0 {
                     return BLACK;
@@ -126,12 +122,8 @@ impl<'a> Printed<'a> {
                 }
                 let cell = marker / (bits + 2) as f64;
                 let (cx, cy) = ((u / cell) as usize, (v / cell) as usize);
-                if cx == 0 || cy == 0 || cx > bits || cy > bits {
-                    return BLACK;
-                }
                 let id = charuco_marker_id(cols as usize, i as usize, j as usize);
-                let code = codes.get(id).copied().unwrap_or(0);
-                if code >> ((cy - 1) * bits + (cx - 1)) & 1 == 1 {
+                if marker_cell_black(codes.get(id).copied().unwrap_or(0), bits, cx, cy) {
                     BLACK
                 } else {
                     WHITE
@@ -141,7 +133,32 @@ impl<'a> Printed<'a> {
     }
 }
 
-fn margin_or_background(q: &Vector2<f64>, lo_x: f64, hi_x: f64, lo_y: f64, hi_y: f64) -> f64 {
+/// The white paper the board is printed on, `(x0, y0, x1, y1)` in the board's frame (metres): half
+/// a square round its outer squares.
+pub(crate) fn paper(target: &Target) -> [f64; 4] {
+    match *target {
+        Target::Chessboard { cols, rows, square } => [
+            -1.5 * square,
+            -1.5 * square,
+            (cols as f64 + 0.5) * square,
+            (rows as f64 + 0.5) * square,
+        ],
+        Target::Charuco { cols, rows, square, .. } => [
+            -0.5 * square,
+            -0.5 * square,
+            (cols as f64 + 0.5) * square,
+            (rows as f64 + 0.5) * square,
+        ],
+    }
+}
+
+/// Whether cell (cx, cy) of a marker of `bits` × `bits` code cells inside a one-cell border is
+/// black: the border, and the code's set bits (bit `y · bits + x` for cell (x + 1, y + 1)).
+pub(crate) fn marker_cell_black(code: u64, bits: usize, cx: usize, cy: usize) -> bool {
+    cx == 0 || cy == 0 || cx > bits || cy > bits || code >> ((cy - 1) * bits + (cx - 1)) & 1 == 1
+}
+
+fn margin_or_background(q: &Vector2<f64>, [lo_x, lo_y, hi_x, hi_y]: [f64; 4]) -> f64 {
     if q.x >= lo_x && q.x <= hi_x && q.y >= lo_y && q.y <= hi_y {
         WHITE
     } else {
