@@ -37,7 +37,8 @@ impl Separator {
         match self {
             Separator::Tab => b'\t',
             Separator::Semicolon => b';',
-            Separator::Comma | Separator::Spaces => b',',
+            Separator::Spaces => b' ',
+            Separator::Comma => b',',
         }
     }
 }
@@ -80,14 +81,12 @@ impl Table {
         let line_at = |record: u64| line_of_record.get(record as usize).copied();
         let separator = Separator::of(data.lines().next().unwrap_or_default());
         if separator == Separator::Spaces {
-            // Fields are runs of anything but spaces: a run of spaces is one separator, as UR's
-            // RTDE recorder and most space-separated exports write them.
+            // A run of spaces is one separator, as UR's RTDE recorder and most space-separated
+            // exports write them.
             data = data
                 .lines()
-                .map(|l| l.split_whitespace().collect::<Vec<_>>().join(","))
-                .collect::<Vec<_>>()
-                .join("\n");
-            data.push('\n');
+                .map(|l| l.split_whitespace().collect::<Vec<_>>().join(" ") + "\n")
+                .collect();
         }
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
