@@ -844,6 +844,7 @@ impl Spelling for Flags {
             Opt::Target => "target",
             Opt::Camera => "camera",
             Opt::CalibrateCamera => "calibrate-camera",
+            Opt::RefineCamera => "refine-camera",
             Opt::SensorFile => "sensor-file",
             Opt::Join => "join",
             Opt::RobotFormat => "robot-format",

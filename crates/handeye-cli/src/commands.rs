@@ -283,7 +283,7 @@ pub fn simulate(
     force: bool,
 ) -> anyhow::Result<()> {
     if let (Some(o), Some(t)) = (out, truth)
-        && o == t
+        && crate::files::same_file(o, t)
     {
         bail!("--out and --truth name the same file {}", o.display());
     }

@@ -4,7 +4,7 @@
 
 use anyhow::{Context, bail};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Component, Path, PathBuf};
 
 /// Refuses, before any work is done, to write `path` when something is there already (a link, even
 /// a dangling one, included) unless `force`; and, even with `force`, when it is a folder.
@@ -67,4 +67,32 @@ pub(crate) fn write_file(path: &Path, contents: &[u8], force: bool) -> anyhow::R
             .with_context(|| format!("{}: appeared while writing; not overwriting it", path.display()))?;
     }
     Ok(())
+}
+
+/// Whether two outputs are one file under two spellings (`out/a.csv`, `out/../out/a.csv`, a link
+/// to the folder): their folders resolved where they exist, folded by hand where they do not yet.
+pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
+    fn resolved(p: &Path) -> Option<PathBuf> {
+        let name = p.file_name()?;
+        let folder = match p.parent() {
+            Some(q) if !q.as_os_str().is_empty() => q,
+            _ => Path::new("."),
+        };
+        let folder = std::fs::canonicalize(folder).ok().or_else(|| {
+            let absolute = std::path::absolute(folder).ok()?;
+            let mut folded = PathBuf::new();
+            for c in absolute.components() {
+                match c {
+                    Component::ParentDir => {
+                        folded.pop();
+                    }
+                    Component::CurDir => {}
+                    other => folded.push(other),
+                }
+            }
+            Some(folded)
+        })?;
+        Some(folder.join(name))
+    }
+    a == b || matches!((resolved(a), resolved(b)), (Some(x), Some(y)) if x == y)
 }

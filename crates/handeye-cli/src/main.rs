@@ -14,13 +14,29 @@ use handeye_io::Frames;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    match run(Cli::parse().command) {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return refused_arguments(&e),
+    };
+    match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
             progress::say(format_args!("handeye: {}", f.message));
             ExitCode::from(f.status)
         }
     }
+}
+
+/// clap's refusal (or help) printed as clap prints it, with every control character of the values it
+/// echoes escaped: `--method $'\e[31m'` must not drive the terminal.
+fn refused_arguments(e: &clap::Error) -> ExitCode {
+    if !e.use_stderr() {
+        // Help and version: our own words, printed as they are.
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    eprint!("{}", handeye_io::printable(&e.render().to_string()));
+    ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2))
 }
 
 /// The command, as its options say: each builds its request, calls the libraries, and writes.

@@ -14,7 +14,7 @@ use handeye_request::CameraRequest;
 use handeye_vision::{
     CalibrationFlags, CameraChoice, CameraFormat, CameraNotes, CornerRefinement, PictureError, PictureStation,
     PixelFitOptions, Rendering, Target, calibrate_detected, camera_from_pictures, camera_report, detect_run,
-    picture_report, read_camera, simulate_pictures, write_camera,
+    picture_report, read_camera, simulate_pictures_with, write_camera,
 };
 use std::path::{Path, PathBuf};
 
@@ -132,7 +132,7 @@ pub fn detect(
     force: bool,
 ) -> Result<(), Failure> {
     if let Some(c) = corners
-        && c == out
+        && crate::files::same_file(c, out)
     {
         return Err(failed(format!(
             "--out and --corners name the same file {}",
@@ -240,7 +240,7 @@ pub fn simulate(
     force: bool,
 ) -> Result<(), Failure> {
     if let (Some(o), Some(t)) = (out, truth)
-        && o == t
+        && crate::files::same_file(o, t)
     {
         return Err(failed(format!("--out and --truth name the same file {}", o.display())));
     }
@@ -255,29 +255,42 @@ pub fn simulate(
         blur_px: options.blur_px,
         noise_grey: options.image_noise,
     };
-    let run = with_spinner("rendering", || {
-        simulate_pictures(config, &camera, &options.target, &rendering)
-    })
-    .map_err(anyhow::Error::from)?;
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     // Pictures are named from the station files' point of view: relative to the stations file's folder
     // when the folder of pictures is inside it, else as given.
     let base = out.and_then(Path::parent).filter(|p| !p.as_os_str().is_empty());
     let mut names = vec![];
-    for (k, picture) in run.pictures.iter().enumerate() {
-        let path = dir.join(format!("station{:03}.png", k + 1));
-        refuse_overwrite(&path, force)?;
-        picture
-            .save_png(&path)
-            .map_err(|e| failed(format!("{}: cannot write: {e}", path.display())))?;
-        let named = match base {
-            Some(b) => path
-                .strip_prefix(b)
-                .map(Path::to_path_buf)
-                .unwrap_or_else(|_| path.clone()),
-            None => path.clone(),
-        };
-        names.push(named.display().to_string());
+    // Each picture is written as soon as it is drawn, through the writer every output uses (a link
+    // is replaced, never followed), and dropped.
+    let run = with_spinner("rendering", || {
+        simulate_pictures_with(config, &camera, &options.target, &rendering, |k, picture| {
+            let path = dir.join(format!("station{:03}.png", k + 1));
+            refuse_overwrite(&path, force).map_err(|e| e.to_string())?;
+            let png = picture
+                .to_png()
+                .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+            crate::files::write_file(&path, &png, force).map_err(|e| format!("{e:#}"))?;
+            let named = match base {
+                Some(b) => path
+                    .strip_prefix(b)
+                    .map(Path::to_path_buf)
+                    .unwrap_or_else(|_| path.clone()),
+                None => path.clone(),
+            };
+            names.push(named.display().to_string());
+            Ok(())
+        })
+    })
+    .map_err(anyhow::Error::from)?;
+    if !run.left_out.is_empty() {
+        let asked = run.left_out.len() + run.simulation.stations.len();
+        crate::progress::say(format_args!(
+            "handeye: warning: {} of the {asked} stations asked for could not be aimed so that the whole board is in view, and were left \
+             out: {} pictures written, and the stations file and truth list those {}",
+            run.left_out.len(),
+            run.simulation.stations.len(),
+            run.simulation.stations.len()
+        ));
     }
     let csv = picture_stations_csv(run.simulation.stations.iter().zip(&names).map(|(s, image)| PictureRow {
         base_t_gripper: &s.base_T_gripper,
@@ -299,7 +312,13 @@ pub fn simulate(
                 blur_px: options.blur_px,
                 image_noise: options.image_noise,
             }),
-            ..TruthReport::new(config, &run.simulation)
+            ..TruthReport::new(
+                &SimulationConfig {
+                    stations: run.simulation.stations.len(),
+                    ..*config
+                },
+                &run.simulation,
+            )
         };
         let doc = handeye_io::to_json(&truth).map_err(anyhow::Error::from)?;
         crate::files::write_file(p, doc.as_bytes(), force)?;

@@ -734,3 +734,349 @@ fn an_implausible_mounting_is_questioned() {
         "{w:?}"
     );
 }
+
+// Issue 19: hostile input, round two (camera files, URDF and DH files, YAML depth and size).
+
+fn write(dir: &TempDir, name: &str, text: &str) -> PathBuf {
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn ur5e_joints() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/kinematics/ur5e-joints.csv")
+}
+
+/// A URDF of `n` revolute joints in a chain, each `joint` written by `joint(k)` (or the default).
+fn chain_urdf(n: usize, joint: impl Fn(usize) -> Option<String>) -> String {
+    let mut s = String::from("<robot name=\"r\">\n<link name=\"l0\"/>\n");
+    for k in 1..=n {
+        s.push_str(&format!("<link name=\"l{k}\"/>\n"));
+        s.push_str(&joint(k).unwrap_or_else(|| {
+            format!(
+                "<joint name=\"j{k}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{k}\"/>\
+                 <origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/><axis xyz=\"0 0 1\"/></joint>\n",
+                k - 1
+            )
+        }));
+    }
+    s.push_str("</robot>\n");
+    s
+}
+
+fn fk(dir: &TempDir, urdf: &str, joints: &str) -> (i32, String, String) {
+    let kinematics = write(dir, "robot.urdf", urdf);
+    let angles = write(dir, "joints.csv", joints);
+    let out = handeye()
+        .args([
+            "fk",
+            angles.to_str().unwrap(),
+            "--kinematics",
+            kinematics.to_str().unwrap(),
+        ])
+        .timeout(std::time::Duration::from_secs(120))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+/// Deeply nested XML overflowed the stack (SIGABRT) in the URDF and camera readers; deep YAML flow
+/// collections took quadratic time in the station, DH and camera readers.
+#[test]
+fn deep_nesting_is_refused_at_its_line() {
+    let dir = TempDir::new().unwrap();
+    let deep_xml = format!(
+        "<robot name=\"r\">\n{}{}</robot>",
+        "<a>".repeat(100_000),
+        "</a>".repeat(100_000)
+    );
+    let (code, _, err) = fk(&dir, &deep_xml, "joint_1\n0\n");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("robot.urdf:2: nested more than 64 levels deep"), "{err}");
+
+    let camera = write(
+        &dir,
+        "camera.xml",
+        &format!("{}{}", "<a>".repeat(20_000), "</a>".repeat(20_000)),
+    );
+    let (code, err) = stderr_of(&[
+        "simulate",
+        "--stations",
+        "3",
+        "--images",
+        dir.path().join("pictures").to_str().unwrap(),
+        "--camera",
+        camera.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("camera.xml") && err.contains("nested more than 64 levels deep"),
+        "{err}"
+    );
+
+    let deep_yaml = format!("- robot_tx: {}{}\n", "[".repeat(100_000), "]".repeat(100_000));
+    let stations = write(&dir, "stations.yaml", &deep_yaml);
+    let out = handeye()
+        .args(["solve", stations.to_str().unwrap()])
+        .timeout(std::time::Duration::from_secs(60))
+        .output()
+        .unwrap();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("stations.yaml:1: nested more than 64 levels deep"),
+        "{err}"
+    );
+
+    let dh = write(
+        &dir,
+        "table.yaml",
+        &format!("convention: standard\njoints: {}\n", "{".repeat(50_000)),
+    );
+    let out = handeye()
+        .args([
+            "fk",
+            ur5e_joints().to_str().unwrap(),
+            "--kinematics",
+            dh.to_str().unwrap(),
+        ])
+        .timeout(std::time::Duration::from_secs(60))
+        .output()
+        .unwrap();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("table.yaml:2: nested more than 64 levels deep"), "{err}");
+}
+
+/// Reading a URDF was quadratic in its chain's length (100,000 joints: 292 s): a line number was
+/// found by counting from the start for every joint.
+#[test]
+fn a_long_chain_is_read_in_linear_time() {
+    let dir = TempDir::new().unwrap();
+    let n = 40_000;
+    let (code, out, err) = fk(&dir, &chain_urdf(n, |_| None), &format!("joint_1\n{}\n", 0.0));
+    // Every joint needs a column: the refusal names the first missing one, after the whole file is read.
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("joint_2"), "{err}");
+    assert!(out.is_empty());
+}
+
+/// URDF numbers were not checked: an axis of 1e200 overflowed its norm (fk printed non-rotations),
+/// an origin of 1e300 printed a 301-digit translation, a joint named twice was driven by one column,
+/// and a joint column beyond the chain was ignored.
+#[test]
+fn urdf_numbers_and_names_are_checked() {
+    let dir = TempDir::new().unwrap();
+    let with = |k: usize, axis: &str, xyz: &str| {
+        (k == 2).then(|| {
+            format!(
+                "<joint name=\"j2\" type=\"revolute\"><parent link=\"l1\"/><child link=\"l2\"/><origin xyz=\"{xyz}\"/>\
+                 <axis xyz=\"{axis}\"/></joint>\n"
+            )
+        })
+    };
+    let joints = "joint_1,joint_2\n0.3,0.4\n";
+    let (code, huge_axis, err) = fk(&dir, &chain_urdf(2, |k| with(k, "0 0 1e200", "0 0 0.1")), joints);
+    assert_eq!(code, 0, "{err}");
+    let (_, unit_axis, _) = fk(&dir, &chain_urdf(2, |k| with(k, "0 0 1", "0 0 0.1")), joints);
+    assert_eq!(huge_axis, unit_axis);
+
+    let (code, out, err) = fk(&dir, &chain_urdf(2, |k| with(k, "0 0 1", "0 0 1e300")), joints);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(err.contains("robot.urdf:6: joint 'j2' has a length beyond"), "{err}");
+
+    let twice = chain_urdf(2, |k| {
+        (k == 2).then(|| {
+            "<joint name=\"j1\" type=\"revolute\"><parent link=\"l1\"/><child link=\"l2\"/><axis xyz=\"0 0 1\"/>\
+             </joint>\n"
+                .to_string()
+        })
+    });
+    let (code, _, err) = fk(&dir, &twice, "j1\n0.1\n");
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("robot.urdf:6: not a URDF robot description: a second joint named 'j1'"),
+        "{err}"
+    );
+
+    let (code, _, err) = fk(&dir, &chain_urdf(2, |_| None), "joint_1,joint_2,joint_3\n0.1,0.2,0.3\n");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("column 'joint_3' names no joint of the chain"), "{err}");
+}
+
+/// A camera file had the station files' 512 MiB cap (a 100 MB YAML reached 8.8 GB and aborted), no
+/// upper bound on a ViSP picture's size (4e9 × 4e9 aborted on a 192 GB allocation), and any focal
+/// length or distortion; its faults were called a station file's ("cannot read: cannot read: … name
+/// a station file").
+#[test]
+fn camera_files_are_bounded_and_their_values_checked() {
+    let dir = TempDir::new().unwrap();
+    let simulate_with = |camera: &Path| {
+        let out = handeye()
+            .args(["simulate", "--stations", "3", "--images"])
+            .arg(dir.path().join("pictures"))
+            .arg("--camera")
+            .arg(camera)
+            .timeout(std::time::Duration::from_secs(60))
+            .output()
+            .unwrap();
+        (out.status.code().unwrap_or(-1), String::from_utf8(out.stderr).unwrap())
+    };
+    let yaml = |w: &str, h: &str, k: &str, d: &str| {
+        format!(
+            "image_width: {w}\nimage_height: {h}\ncamera_matrix: {{rows: 3, cols: 3, data: [{k}]}}\n\
+             distortion_coefficients: {{rows: 1, cols: 5, data: [{d}]}}\n"
+        )
+    };
+    let visp = |w: &str| {
+        format!(
+            "<root><camera><image_width>{w}</image_width><image_height>{w}</image_height><model>\
+             <type>perspectiveProjWithoutDistortion</type><px>600</px><py>600</py><u0>320</u0><v0>240</v0></model>\
+             </camera></root>"
+        )
+    };
+    let fine = "610, 0, 320, 0, 610, 240, 0, 0, 1";
+    for (name, text, says) in [
+        (
+            "visp.xml",
+            visp("4000000000"),
+            "image_width: beyond the largest picture read",
+        ),
+        (
+            "huge.yml",
+            yaml("100000", "100000", fine, "0, 0, 0, 0, 0"),
+            "image_width: beyond the largest picture read",
+        ),
+        (
+            "tiny-focal.yml",
+            yaml("640", "480", "1e-300, 0, 320, 0, 1e-300, 240, 0, 0, 1", "0, 0, 0, 0, 0"),
+            "camera_matrix: the focal lengths (fx, fy) must be between",
+        ),
+        (
+            "wild-k1.yml",
+            yaml("640", "480", fine, "1e30, 0, 0, 0, 0"),
+            "distortion_coefficients: k1 k2 k3 beyond",
+        ),
+        (
+            "skew.yml",
+            yaml("640", "480", "610, 5, 320, 0, 610, 240, 0, 0, 1", "0, 0, 0, 0, 0"),
+            "camera_matrix: not a camera matrix [fx 0 cx; 0 fy cy; 0 0 1]",
+        ),
+        (
+            "far-centre.yml",
+            yaml("640", "480", "610, 0, 5000, 0, 610, 240, 0, 0, 1", "0, 0, 0, 0, 0"),
+            "camera_matrix: the principal point",
+        ),
+    ] {
+        let (code, err) = simulate_with(&write(&dir, name, &text));
+        assert_eq!(code, 1, "{name}: {err}");
+        assert!(err.contains(&format!("{name}: {says}")), "{name}: {err}");
+    }
+    // A file far beyond any camera's few hundred bytes, a folder and a FIFO: named as a camera file's faults.
+    let big = dir.path().join("big.yml");
+    std::fs::File::create(&big).unwrap().set_len(100 << 20).unwrap();
+    let (code, err) = simulate_with(&big);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("big.yml: cannot read: larger than 1 MiB, the most a camera file may be"),
+        "{err}"
+    );
+    let (code, err) = simulate_with(dir.path());
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("cannot read: a folder; name a camera file"), "{err}");
+    assert!(
+        !err.contains("cannot read: cannot read") && !err.contains("station"),
+        "{err}"
+    );
+}
+
+/// A YAML station file is read whole at about 15 times its size (500,000 stations: 3.1 GB):
+/// beyond 64 MiB it is refused, with the formats that are read a station at a time.
+#[test]
+fn a_yaml_station_file_has_a_cap_of_its_own() {
+    let dir = TempDir::new().unwrap();
+    let big = dir.path().join("big.yaml");
+    let mut text = String::with_capacity(65 << 20);
+    while text.len() <= 64 << 20 {
+        text.push_str("# padding, as a long recording's YAML would be long\n");
+    }
+    std::fs::write(&big, text).unwrap();
+    let (code, err) = stderr_of(&["solve", big.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("at most 64 MiB") && err.contains("as CSV or JSON"),
+        "{err}"
+    );
+}
+
+/// `check` said "ok" on poses paired with the wrong stations (sensor rows shuffled) where `solve`
+/// found a 56° RMS Lemma-4 mismatch; so with joints.
+#[test]
+fn check_names_mispaired_poses() {
+    let dir = TempDir::new().unwrap();
+    // The sensor rows turned one place: each robot pose paired with the next station's sensor pose.
+    let shift = |text: &str, sensor_from: usize| {
+        let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+        let (header, rows) = (lines[0], &lines[1..]);
+        let split = |l: &str| -> (String, String) {
+            let fields: Vec<&str> = l.split(',').collect();
+            (fields[..sensor_from].join(","), fields[sensor_from..].join(","))
+        };
+        let mut out = format!("{header}\n");
+        for k in 0..rows.len() {
+            let (robot, _) = split(rows[k]);
+            let (_, sensor) = split(rows[(k + 1) % rows.len()]);
+            out.push_str(&format!("{robot},{sensor}\n"));
+        }
+        out
+    };
+    let moveit_text = std::fs::read_to_string(moveit()).unwrap();
+    let shifted = write(&dir, "shifted.csv", &shift(&moveit_text, 7));
+    let report = check_json(&shifted, &["--setup", "eye-to-hand"]);
+    assert_eq!(report["verdict"], "fail", "{report}");
+    assert_eq!(report["findings"][0]["kind"], "mispaired-poses", "{report}");
+    // As recorded, no such finding.
+    let report = check_json(&moveit(), &["--setup", "eye-to-hand"]);
+    assert!(!report.to_string().contains("mispaired"), "{report}");
+
+    let joints_text = std::fs::read_to_string(ur5e_joints()).unwrap();
+    let shifted = write(&dir, "joints.csv", &shift(&joints_text, 6));
+    let report = check_json(
+        &shifted,
+        &["--robot-joints", "--robot-model", "ur5e", "--angles", "deg"],
+    );
+    assert_eq!(report["verdict"], "fail", "{report}");
+    assert!(
+        report["findings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f["kind"] == "mispaired-poses"),
+        "{report}"
+    );
+}
+
+/// Two outputs naming one file through two spellings overwrote each other.
+#[test]
+fn one_file_under_two_spellings_is_refused() {
+    let dir = TempDir::new().unwrap();
+    std::fs::create_dir(dir.path().join("out")).unwrap();
+    let a = dir.path().join("out/a.csv");
+    let b = dir.path().join("out/../out/a.csv");
+    let (code, err) = stderr_of(&[
+        "simulate",
+        "--stations",
+        "5",
+        "--out",
+        a.to_str().unwrap(),
+        "--truth",
+        b.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("--out and --truth name the same file"), "{err}");
+    assert!(!a.exists());
+}

@@ -310,10 +310,8 @@ fn charuco_pictures_solve_in_both_setups() {
 
 /// A blank picture: no board in it.
 fn blank(path: &Path, width: u32, height: u32) {
-    handeye_vision::Picture::from_gray(width, height, vec![128; (width * height) as usize])
-        .unwrap()
-        .save_png(path)
-        .unwrap();
+    let picture = handeye_vision::Picture::from_gray(width, height, vec![128; (width * height) as usize]).unwrap();
+    std::fs::write(path, picture.to_png().unwrap()).unwrap();
 }
 
 /// The rig's stations with some pictures swapped for others, in `dir`.
@@ -389,11 +387,19 @@ fn picture_errors_name_file_line_and_picture() {
     assert_eq!(got["images"][2]["detected"], false);
     assert_eq!(got["stations"], 12);
     // Fewer than three left: an error naming the skipped pictures.
-    let blanks: Vec<(usize, &str)> = (1..=11).map(|r| (r, blank_path.as_str())).collect();
+    // Each station its own picture (one picture named twice is refused as such).
+    let paths: Vec<String> = (1..=11)
+        .map(|r| {
+            let path = dir.path().join(format!("blank{r}.png"));
+            std::fs::copy(dir.path().join("blank.png"), &path).unwrap();
+            path.display().to_string()
+        })
+        .collect();
+    let blanks: Vec<(usize, &str)> = (1..=11).map(|r| (r, paths[r - 1].as_str())).collect();
     let mostly_blank = stations_with(dir.path(), &blanks);
     let err = solve_fails(&mostly_blank, &camera, 1);
     assert!(
-        err.contains("only 2 of 13 images show a usable board") && err.contains("blank.png (no chessboard found)"),
+        err.contains("only 2 of 13 images show a usable board") && err.contains("blank11.png (no chessboard found)"),
         "{err}"
     );
     // A picture of another size than the camera's: both sizes named.
@@ -588,4 +594,205 @@ fn a_tiny_picture_is_skipped_not_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(err.contains("tiny.png (the picture is 1×17 px"), "{err}");
     assert!(!dir.path().join("camera.yml").exists());
+}
+
+// Issue 19: pictures as hostile input.
+
+/// CRC-32 (ISO-HDLC, PNG's), for a patched header to stay a valid chunk.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
+/// A small PNG whose header declares `width` × `height` (its pixels the small one's).
+fn png_declaring(width: u32, height: u32) -> Vec<u8> {
+    let picture = handeye_vision::Picture::from_gray(64, 48, vec![128; 64 * 48]).unwrap();
+    let mut png = picture.to_png().unwrap();
+    // Signature (8), IHDR's length (4) and type (4), then width and height, then its CRC at 29.
+    png[16..20].copy_from_slice(&width.to_be_bytes());
+    png[20..24].copy_from_slice(&height.to_be_bytes());
+    let crc = crc32(&png[12..29]);
+    png[29..33].copy_from_slice(&crc.to_be_bytes());
+    png
+}
+
+/// A rig JPEG whose start-of-frame declares `width` × `height`.
+fn jpeg_declaring(width: u16, height: u16) -> Vec<u8> {
+    let mut jpeg = std::fs::read(rig().join("right01.jpg")).unwrap();
+    let sof = jpeg
+        .windows(2)
+        .position(|w| w[0] == 0xFF && (w[1] == 0xC0 || w[1] == 0xC2))
+        .unwrap();
+    jpeg[sof + 5..sof + 7].copy_from_slice(&height.to_be_bytes());
+    jpeg[sof + 7..sof + 9].copy_from_slice(&width.to_be_bytes());
+    jpeg
+}
+
+fn solve_fails_in_time(stations: &Path, extra: &[&str]) -> String {
+    let out = handeye()
+        .arg("solve")
+        .arg(stations)
+        .args(["--target", BOARD])
+        .args(extra)
+        .timeout(std::time::Duration::from_secs(60))
+        .output()
+        .unwrap();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+/// A picture was decoded and searched in full before its size was compared with the camera's (a
+/// 389 KB PNG declaring 20,000 × 20,000: 665 s and 8.2 GB); a FIFO named as a picture blocked
+/// forever; a JPEG cut in half was decoded with grey fill and its corners used.
+#[test]
+fn pictures_are_checked_before_they_are_decoded() {
+    let dir = TempDir::new().unwrap();
+    let camera = rig_camera();
+    let put = |name: &str, bytes: &[u8]| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, bytes).unwrap();
+        path.display().to_string()
+    };
+    let png = put("huge.png", &png_declaring(20_000, 20_000));
+    let err = solve_fails_in_time(&stations_with(dir.path(), &[(2, &png)]), &["--camera", &camera]);
+    assert!(
+        err.contains("stations.csv:4: image") && err.contains("is 20000×20000 pixels but the camera is 640×480"),
+        "{err}"
+    );
+    let jpeg = put("patched.jpg", &jpeg_declaring(8000, 8000));
+    let err = solve_fails_in_time(&stations_with(dir.path(), &[(1, &jpeg)]), &["--camera", &camera]);
+    assert!(err.contains("is 8000×8000 pixels but the camera is 640×480"), "{err}");
+    // Without a camera, a declared size beyond any picture is refused before it is decoded.
+    let vast = put("vast.png", &png_declaring(40_000, 40_000));
+    let err = solve_fails_in_time(&stations_with(dir.path(), &[(1, &vast)]), &["--calibrate-camera"]);
+    assert!(
+        err.contains("its header declares 40000 × 40000 pixels, beyond the largest picture read"),
+        "{err}"
+    );
+    let whole = std::fs::read(rig().join("right02.jpg")).unwrap();
+    let cut = put("cut.jpg", &whole[..whole.len() / 2]);
+    let err = solve_fails_in_time(&stations_with(dir.path(), &[(2, &cut)]), &["--camera", &camera]);
+    assert!(
+        err.contains("stations.csv:4: cannot read image") && err.contains("cut short"),
+        "{err}"
+    );
+    let fifo = dir.path().join("pipe.png");
+    assert!(
+        std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let fifo = fifo.display().to_string();
+    let err = solve_fails_in_time(&stations_with(dir.path(), &[(3, &fifo)]), &["--camera", &camera]);
+    assert!(
+        err.contains("not a regular file (a device, FIFO or socket); name a picture"),
+        "{err}"
+    );
+}
+
+/// `simulate --images --force` wrote a picture through a symbolic link, though the refusal promises
+/// links are replaced, never followed; stations it could not aim were dropped without a word (20
+/// asked, 7 written, the truth saying 20).
+#[test]
+fn simulated_pictures_are_written_as_every_output_is() {
+    let dir = TempDir::new().unwrap();
+    let pictures = dir.path().join("pictures");
+    std::fs::create_dir(&pictures).unwrap();
+    let victim = dir.path().join("victim.txt");
+    std::fs::write(&victim, "mine").unwrap();
+    std::os::unix::fs::symlink(&victim, pictures.join("station001.png")).unwrap();
+    let simulate = |force: bool, board: &str, truth: &Path| {
+        let mut cmd = handeye();
+        cmd.args(["simulate", "--stations", "20", "--target", board, "--images"])
+            .arg(&pictures)
+            .arg("--out")
+            .arg(dir.path().join("stations.csv"))
+            .arg("--truth")
+            .arg(truth);
+        if force {
+            cmd.arg("--force");
+        }
+        cmd.output().unwrap()
+    };
+    let out = simulate(false, BOARD, &dir.path().join("truth.json"));
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is a symbolic link"));
+    let out = simulate(true, BOARD, &dir.path().join("truth.json"));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "mine");
+    let written = std::fs::symlink_metadata(pictures.join("station001.png")).unwrap();
+    assert!(written.is_file());
+
+    // A board too large to keep in view from some stations.
+    let out = simulate(true, "chessboard:40x30:0.04", &dir.path().join("truth.json"));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8(out.stderr).unwrap();
+    let truth: Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("truth.json")).unwrap()).unwrap();
+    let kept = truth["stations"].as_u64().unwrap();
+    assert!(kept < 20, "{truth}");
+    assert!(
+        err.contains(&format!(
+            "{} of the 20 stations asked for could not be aimed",
+            20 - kept
+        )),
+        "{err}"
+    );
+    let rows = std::fs::read_to_string(dir.path().join("stations.csv")).unwrap();
+    assert_eq!(
+        rows.lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with("robot_"))
+            .count() as u64,
+        kept
+    );
+}
+
+/// A square size of 0.001 m on the rig's 25 mm board was taken: X landed 0.3 m off with a σ of 7–10
+/// mm, and the refusal blamed "motions too few or too small". The scale that makes the pictures
+/// agree with the robot is named instead; 4 % off (a printer's "fit to page") is named too.
+#[test]
+fn a_wrong_square_size_is_named_as_such() {
+    let camera = rig_camera();
+    for (square, says) in [("0.001", "look 24.8"), ("0.024", "look 1.03")] {
+        let out = handeye()
+            .arg("solve")
+            .arg(rig().join("stations.csv"))
+            .args(["--target", &format!("chessboard:9x6:{square}"), "--camera", &camera])
+            .output()
+            .unwrap();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(
+            err.contains(&format!("the board's squares {says}")) && err.contains("with squares of 0.0249 m"),
+            "{square}: {err}"
+        );
+    }
+}
+
+/// Every row naming the same picture was refused as "the robot does not rotate" (it rotates 180°).
+#[test]
+fn one_picture_for_two_stations_is_named() {
+    let dir = TempDir::new().unwrap();
+    let same = rig().join("right01.jpg").display().to_string();
+    let err = solve_fails_in_time(
+        &stations_with(dir.path(), &[(1, &same), (4, &same)]),
+        &["--camera", &rig_camera()],
+    );
+    assert!(
+        err.contains("stations.csv:6: image") && err.contains("is named by station 1 too"),
+        "{err}"
+    );
 }

@@ -225,6 +225,13 @@ pub enum Reason {
     /// The calibration refused the stations (boxed: it is the largest reason by far, and every
     /// reader's error carries a reason).
     Calibration(Box<HandEyeError>),
+    /// A YAML station file too large to read whole.
+    YamlTooLarge {
+        /// The most read, MiB.
+        max_mib: u64,
+    },
+    /// YAML or XML nested deeper than any file read here (and than its parser can take).
+    TooDeep,
     /// A robot description that is not well-formed XML.
     Xml {
         /// The XML parser's words.
@@ -580,6 +587,11 @@ impl InputError {
                 )
             }
             Reason::Calibration(e) => e.to_string(),
+            Reason::YamlTooLarge { max_mib } => format!(
+                "a YAML station file is read whole, at about 15 times its size in memory, and may be at most \
+                 {max_mib} MiB: write a recording this long as CSV or JSON"
+            ),
+            Reason::TooDeep => crate::TooDeep { line: 0 }.to_string(),
             Reason::Xml { error } => format!("not well-formed XML: {error}"),
             Reason::Urdf { error } => format!("not a URDF robot description: {error}"),
             Reason::Chain(problem) => problem.to_string(),

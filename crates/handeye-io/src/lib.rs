@@ -35,10 +35,12 @@ pub use error::{
 };
 pub use kinematics::{JointLayout, Kinematics, KinematicsSpec, generic_joint_columns, parse_dh_table, parse_urdf};
 pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RobotFrames, RotationSpec, UnknownRotationLayout};
+pub use read::nesting::{MAX_NESTING, TooDeep, check_xml_nesting, check_yaml_nesting};
 pub use read::{
-    ColumnNames, IMAGE_COLUMN, ImageStationFile, Join, JointFile, JointLimitWarning, StationFile, StationSource,
-    degrees_refusal, diagnose_source, joint_readings, joint_values, parse_csv, parse_image_csv, parse_json, parse_yaml,
-    read_image_stations, read_input_text, read_joined, read_joint_file, read_joint_file_with_any_sensor, read_stations,
+    ColumnNames, IMAGE_COLUMN, ImageStationFile, InputKind, Join, JointFile, JointLimitWarning, StationFile,
+    StationSource, degrees_refusal, diagnose_source, joint_readings, joint_values, parse_csv, parse_image_csv,
+    parse_json, parse_yaml, read_image_stations, read_input_bytes, read_input_text, read_joined, read_joint_file,
+    read_joint_file_with_any_sensor, read_stations,
 };
 pub use report::{
     CameraModel, CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornerRefinerReport,

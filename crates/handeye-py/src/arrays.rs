@@ -61,9 +61,22 @@ fn with_numbers<R>(
         return f(&items.shape, &|i| items.at(i));
     }
     let py = obj.py();
-    let converted = py
-        .import("numpy")?
-        .call_method1("asarray", (obj, "float64"))
+    let numpy = py.import("numpy")?;
+    // As numpy reads it, first: a complex (or boolean, or object) array would be cast to float64
+    // with at most a warning, the imaginary parts dropped.
+    let as_is = numpy
+        .call_method1("asarray", (obj,))
+        .map_err(|e| bad_array(format!("{what}: not an array of numbers ({e})")))?;
+    let kind: String = as_is.getattr("dtype")?.getattr("kind")?.extract()?;
+    if !matches!(kind.as_str(), "f" | "i" | "u") {
+        let dtype = as_is.getattr("dtype")?.str()?.to_string();
+        let what_it_is = if kind == "c" { "real numbers" } else { "numbers" };
+        return Err(bad_array(format!(
+            "{what}: not an array of {what_it_is} (its dtype is {dtype})"
+        )));
+    }
+    let converted = numpy
+        .call_method1("asarray", (as_is, "float64"))
         .map_err(|e| bad_array(format!("{what}: not an array of numbers ({e})")))?;
     let a = converted
         .cast::<PyArrayDyn<f64>>()
@@ -206,6 +219,16 @@ pub(crate) fn poses_rt(
             rs.len(),
             ts.len()
         )));
+    }
+    // Named here, where the rotations and the translations are still apart: a 4×4 pose no longer
+    // tells which argument a NaN came from.
+    for (k, (r, t)) in rs.iter().zip(&ts).enumerate() {
+        if !r.iter().all(|v| v.is_finite()) {
+            return Err(bad_array(format!("{r_name}[{k}] contains a non-finite number")));
+        }
+        if !t.iter().all(|v| v.is_finite()) {
+            return Err(bad_array(format!("{t_name}[{k}] contains a non-finite number")));
+        }
     }
     Ok(rs.into_iter().zip(ts).map(|(r, t)| Transform::new(r, t)).collect())
 }

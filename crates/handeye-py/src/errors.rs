@@ -91,6 +91,12 @@ pub(crate) fn from_core(e: CoreError, robot: &str, sensor: &str) -> PyErr {
         CoreError::NonFinite { station, side } => {
             bad_array(format!("{}[{station}] contains a non-finite number", name(side)))
         }
+        CoreError::AbsurdTranslation { station, side, metres } => bad_array(format!(
+            "{}[{station}]: the translation is {metres:.3e} m long, beyond the {} km any recording spans; check its \
+             units",
+            name(side),
+            handeye::MAX_TRANSLATION_M / 1e3
+        )),
         CoreError::InvalidRotation { station, side, defect } => {
             bad_array(format!("{}[{station}] is not a rotation matrix: {defect}", name(side)))
         }
@@ -139,6 +145,7 @@ impl Spelling for Keywords {
             Opt::Target => "target",
             Opt::Camera => "camera",
             Opt::CalibrateCamera => "calibrate_camera",
+            Opt::RefineCamera => "refine_camera",
             Opt::SensorFile => "sensor_file",
             Opt::Join => "join",
             Opt::RobotFormat => "robot_format",
@@ -198,4 +205,70 @@ pub(crate) fn angle_unit(angles: &str) -> PyResult<AngleUnit> {
             error,
         })
     })
+}
+
+/// What a Python int beyond 64 bits reads as in a refusal: its digits, at most 40.
+fn int_words(obj: &Bound<'_, PyAny>) -> String {
+    let text = obj.str().map(|s| s.to_string()).unwrap_or_default();
+    match text.char_indices().nth(40) {
+        None => text,
+        Some((cut, _)) => format!("{}… ({} digits)", &text[..cut], text.len()),
+    }
+}
+
+/// A whole-number argument. pyo3 names the argument of a TypeError only, so an int too large for
+/// 64 bits raised a bare "OverflowError: int too big to convert"; `out_of_range` words the refusal
+/// of such a number as the option's own range would.
+pub(crate) fn whole(obj: &Bound<'_, PyAny>, name: &str, out_of_range: impl FnOnce(String) -> String) -> PyResult<i64> {
+    if obj.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "argument '{name}': a whole number, not a bool"
+        )));
+    }
+    obj.extract::<i64>().map_err(|e| {
+        if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(obj.py()) {
+            PyValueError::new_err(format!("{name}: {}", out_of_range(int_words(obj))))
+        } else {
+            pyo3::exceptions::PyTypeError::new_err(format!("argument '{name}': {}", e.value(obj.py())))
+        }
+    })
+}
+
+/// `simulate`'s `stations`, named when it is no count.
+pub(crate) fn station_count(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+    let words = |given| handeye_request::StationCountError { given }.to_string();
+    let n = whole(obj, "stations", words)?;
+    usize::try_from(n).map_err(|_| PyValueError::new_err(format!("stations: {}", words(n.to_string()))))
+}
+
+/// `simulate`'s `seed`: any 64-bit whole number.
+pub(crate) fn seed(obj: &Bound<'_, PyAny>) -> PyResult<u64> {
+    let words = |given| {
+        format!(
+            "'{given}' is out of range: a seed is a whole number from 0 to {}",
+            u64::MAX
+        )
+    };
+    if !obj.is_instance_of::<pyo3::types::PyBool>()
+        && let Ok(seed) = obj.extract::<u64>()
+    {
+        return Ok(seed);
+    }
+    let n = whole(obj, "seed", words)?;
+    Err(PyValueError::new_err(format!("seed: {}", words(n.to_string()))))
+}
+
+/// `subpix_window`, its range the request layer's.
+pub(crate) fn subpix_window(obj: &Bound<'_, PyAny>) -> PyResult<Option<i64>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    whole(obj, "subpix_window", |given| {
+        handeye_request::OutOfRange {
+            quantity: handeye_request::Quantity::SubpixHalfWindow,
+            given,
+        }
+        .to_string()
+    })
+    .map(Some)
 }

@@ -79,6 +79,17 @@ impl PyKinematics {
                 Some(poses(&one, "tool")?[0])
             }
         };
+        if let Some(t) = &tool {
+            if !t.rotation.iter().chain(t.translation.iter()).all(|v| v.is_finite()) {
+                return Err(bad_array("tool: contains a non-finite number"));
+            }
+            if t.translation.amax() > handeye::MAX_TRANSLATION_M {
+                return Err(bad_array(format!(
+                    "tool: its translation is beyond the {} km any recording spans; check its units (metres)",
+                    handeye::MAX_TRANSLATION_M / 1e3
+                )));
+            }
+        }
         if let Some(t) = &tool
             && handeye::Transform::checked(t.rotation, t.translation).is_err()
         {

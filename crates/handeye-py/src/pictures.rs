@@ -99,7 +99,7 @@ pub(crate) fn detect<'py>(
     units: &str,
     angles: &str,
     robot_joints: Option<PyRef<'py, crate::kinematics::PyKinematics>>,
-    subpix_window: Option<i64>,
+    #[pyo3(from_py_with = crate::errors::subpix_window)] subpix_window: Option<i64>,
     robot_units: Option<&str>,
     sensor_units: Option<&str>,
     robot_model: Option<&str>,
@@ -174,7 +174,7 @@ pub(crate) fn calibrate_camera<'py>(
     fix_aspect: bool,
     no_tangential: bool,
     no_k3: bool,
-    subpix_window: Option<i64>,
+    #[pyo3(from_py_with = crate::errors::subpix_window)] subpix_window: Option<i64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let target = target_of(target)?;
     let refinement = refinement_of(subpix_window)?;

@@ -9,7 +9,7 @@ use crate::options::{Columns, Noise, method_named, setup_of, sigma_limits};
 use crate::results::{Check, SolveResult};
 use handeye::{Station, Transform, calibrate};
 use handeye_io::{CheckReport, StationFile, StationSource, TruthReport};
-use handeye_request::SimulationRequest;
+use handeye_request::{Opt, SimulationRequest};
 use numpy::PyArray3;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -49,6 +49,17 @@ fn stations_of(
     sensor_poses: Option<&Bound<'_, PyAny>>,
     columns: &Columns,
 ) -> PyResult<(Vec<Station>, Origin)> {
+    // A path as bytes (as os.listdir(b".") gives it) is a path, not an array of its bytes.
+    let decoded;
+    let robot_poses = if robot_poses.is_instance_of::<pyo3::types::PyBytes>() {
+        decoded = robot_poses
+            .py()
+            .import("os")?
+            .call_method1("fsdecode", (robot_poses,))?;
+        &decoded
+    } else {
+        robot_poses
+    };
     if let Ok(path) = robot_poses.extract::<PathBuf>() {
         if sensor_poses.is_some() {
             return Err(PyValueError::new_err(
@@ -145,7 +156,7 @@ pub(crate) fn solve(
     max_trans_sigma_mm: f64,
     allow_undetermined: bool,
     robot_joints: Option<PyRef<'_, crate::kinematics::PyKinematics>>,
-    subpix_window: Option<i64>,
+    #[pyo3(from_py_with = crate::errors::subpix_window)] subpix_window: Option<i64>,
     robot_units: Option<&str>,
     sensor_units: Option<&str>,
     robot_model: Option<&str>,
@@ -201,6 +212,21 @@ pub(crate) fn solve(
         };
         return crate::pictures::solve_pictures(py, &columns.source(path)?, setup, &options, &noise, target, &pictures);
     }
+    handeye_request::picture_options_without_target(
+        &[
+            (Opt::Camera, camera.is_some()),
+            (Opt::CalibrateCamera, calibrate_camera),
+            (Opt::RefineCamera, refine_camera),
+            (Opt::PixelNoise, pixel_noise.is_some()),
+            (Opt::SubpixWindow, subpix_window.is_some()),
+        ],
+        &handeye_request::CameraRequest {
+            camera: camera.clone(),
+            calibrate_camera,
+            ..Default::default()
+        },
+    )
+    .map_err(crate::errors::refused)?;
     let (stations, origin) = stations_of(robot_poses, sensor_poses, &columns)?;
     let cal = py
         .detach(|| calibrate(&stations, setup, &options))
@@ -300,6 +326,9 @@ pub(crate) fn check(
         columns,
     };
     let (stations, origin) = stations_of(robot_poses, sensor_poses, &columns)?;
+    // Arrays are checked as `solve` checks them (a file's reader has): a diagnosis of NaNs or of
+    // reflections would say nothing true.
+    handeye::validate_stations(&stations).map_err(|e| origin.refused(e))?;
     // A file is diagnosed as the command line's check diagnoses it (joint angles read the other
     // ways too); arrays as they are.
     let diagnosis = py.detach(|| match &origin {
@@ -326,9 +355,9 @@ pub(crate) fn check(
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate<'py>(
     py: Python<'py>,
-    stations: usize,
+    #[pyo3(from_py_with = crate::errors::station_count)] stations: usize,
     setup: &str,
-    seed: u64,
+    #[pyo3(from_py_with = crate::errors::seed)] seed: u64,
     rot_noise_deg: f64,
     trans_noise_mm: f64,
     robot_rot_noise_deg: f64,

@@ -179,7 +179,7 @@ def test_bad_arguments_raise():
         handeye.calibrate_hand_eye(bent, tg, rs, ts)
     nan = [t.copy() for t in ts]
     nan[4][1] = np.nan
-    with pytest.raises(handeye.InputError, match=r"R_target2cam\[4\] contains a non-finite number"):
+    with pytest.raises(handeye.InputError, match=r"t_target2cam\[4\] contains a non-finite number"):
         handeye.calibrate_hand_eye(rg, tg, rs, nan)
     with pytest.raises(ValueError, match="unknown method|no method|'nope'"):
         handeye.calibrate_hand_eye(rg, tg, rs, ts, method="nope")

@@ -39,6 +39,8 @@ pub enum Opt {
     Camera,
     /// Estimating the camera from the pictures.
     CalibrateCamera,
+    /// Refining a camera file's intrinsics with X.
+    RefineCamera,
     /// The file of sensor poses.
     SensorFile,
     /// How two files' rows are paired.
@@ -136,6 +138,9 @@ pub enum RequestError {
     /// Sensor poses from a file and from pictures at once.
     #[error("the sensor poses come from the pictures; a sensor file does not apply")]
     SensorFileWithPictures,
+    /// An option of picture runs given without the pictures' target.
+    #[error("this option applies to pictures, and needs the target")]
+    NeedsTarget(Opt),
     /// Pictures without a camera.
     #[error("pictures need the camera: a camera file, or estimating it")]
     NoCamera,
@@ -166,6 +171,11 @@ impl RequestError {
                 "{} reads the sensor poses from the pictures; {} does not apply",
                 spell.name(Opt::Target),
                 spell.name(Opt::SensorFile)
+            ),
+            RequestError::NeedsTarget(option) => format!(
+                "{} applies to pictures (a station file with an image column): give {} too, or leave it out",
+                spell.name(*option),
+                spell.with_value(Opt::Target, "SPEC")
             ),
             RequestError::NoCamera => format!(
                 "{} needs the camera: {}, or {} to estimate it",

@@ -25,7 +25,7 @@ pub use quantity::{
 };
 pub use request::{
     CameraRequest, ColumnsRequest, NoiseRequest, PictureRequest, SigmaRequest, SimulationRequest, SolveRequest,
-    column_names, corner_refinement, join, picture_source, robot_format, robot_model, rotation_layout, spelled,
-    spelled_check,
+    column_names, corner_refinement, join, picture_options_without_target, picture_source, robot_format, robot_model,
+    rotation_layout, spelled, spelled_check,
 };
 pub use units::{AngleUnit, LengthUnit, UnknownUnit};

@@ -185,7 +185,7 @@ impl Quantity {
         } else {
             Err(OutOfRange {
                 quantity: self,
-                given: value.to_string(),
+                given: number_words(value),
             })
         }
     }
@@ -207,11 +207,11 @@ impl Quantity {
             .parse::<i64>()
             .map_err(|_| OutOfRange {
                 quantity: self,
-                given: text.to_string(),
+                given: bounded(text),
             })
             .and_then(|v| {
                 self.check_whole(v).map_err(|e| OutOfRange {
-                    given: text.to_string(),
+                    given: bounded(text),
                     ..e
                 })
             })
@@ -228,9 +228,28 @@ impl Quantity {
             Ok(x) if self.range().contains(x) => Ok(x),
             _ => Err(OutOfRange {
                 quantity: self,
-                given: text.to_string(),
+                given: bounded(text),
             }),
         }
+    }
+}
+
+/// A number as a refusal quotes it: 1e300 as `1e300`, not its 301 digits.
+fn number_words(value: f64) -> String {
+    let a = value.abs();
+    if value.is_finite() && a != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    }
+}
+
+/// What was written, as a refusal quotes it: at most 40 characters, and the length of the rest.
+fn bounded(text: &str) -> String {
+    const MOST: usize = 40;
+    match text.char_indices().nth(MOST) {
+        None => text.to_string(),
+        Some((cut, _)) => format!("{}… ({} more bytes)", &text[..cut], text.len() - cut),
     }
 }
 
@@ -258,9 +277,7 @@ pub use handeye::MAX_SIMULATED_STATIONS;
 pub fn station_count(text: &str) -> Result<usize, StationCountError> {
     match text.trim().parse::<usize>() {
         Ok(n) => check_station_count(n),
-        _ => Err(StationCountError {
-            given: text.to_string(),
-        }),
+        _ => Err(StationCountError { given: bounded(text) }),
     }
 }
 

@@ -346,6 +346,18 @@ impl CameraRequest {
     }
 }
 
+/// Refuses options of picture runs given for poses (`given`: each option and whether it was set), and
+/// a camera file given with estimating the camera, which exclude each other with or without pictures.
+pub fn picture_options_without_target(given: &[(Opt, bool)], camera: &CameraRequest) -> Result<(), RequestError> {
+    if camera.camera.is_some() && camera.calibrate_camera {
+        return Err(RequestError::Conflict(Opt::Camera, Opt::CalibrateCamera));
+    }
+    match given.iter().find(|(_, set)| *set) {
+        Some((option, _)) => Err(RequestError::NeedsTarget(*option)),
+        None => Ok(()),
+    }
+}
+
 /// What a run from pictures is asked to do, beyond the camera.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PictureRequest {

@@ -32,6 +32,17 @@ fn detection(c: &mut Criterion) {
         &Rendering::default(),
         &mut <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1),
     );
+    let huge_camera = Camera {
+        distortion: [-0.1, 0.02, 0.0, 0.0, 0.0],
+        ..Camera::pinhole(4096, 3000, 3800.0, 3800.0, 2048.0, 1500.0)
+    };
+    let huge = render(
+        &RayGrid::new(&huge_camera),
+        &target,
+        &pose,
+        &Rendering::default(),
+        &mut <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1),
+    );
     let mut group = c.benchmark_group("detect");
     group.bench_function("640x480 (rig left01)", |b| {
         b.iter(|| detect(black_box(&small), &target))
@@ -46,6 +57,7 @@ fn detection(c: &mut Criterion) {
     });
     group.sample_size(10);
     group.bench_function("2448x2048 (rendered)", |b| b.iter(|| detect(black_box(&big), &target)));
+    group.bench_function("4096x3000 (rendered)", |b| b.iter(|| detect(black_box(&huge), &target)));
     group.finish();
 }
 

@@ -64,7 +64,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 1.0 - edges.iter().cloned().fold(f64::MAX, f64::min) / edges.iter().cloned().fold(0.0, f64::max);
             let picture = render(&grid, &target, &pose, &Rendering::default(), &mut rng);
             let name = format!("tilt{:02}_{made:02}.png", tilt as u32);
-            picture.save_png(&out.join(&name))?;
+            std::fs::write(out.join(&name), picture.to_png()?)?;
             for (k, p) in truth.iter().enumerate() {
                 writeln!(truth_file, "{name},{k},{},{}", p.x, p.y)?;
             }

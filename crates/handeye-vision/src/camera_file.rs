@@ -69,6 +69,24 @@ pub enum ValueProblem {
     /// A distortion model other than plumb_bob.
     #[error("only the plumb_bob (k1 k2 p1 p2 k3) model is supported")]
     Model,
+    /// A picture side beyond [`MAX_SIDE`] or a picture beyond [`MAX_PIXELS`].
+    #[error("beyond the largest picture read ({MAX_SIDE} pixels a side, {} megapixels)", MAX_PIXELS / 1_000_000)]
+    Size,
+    /// Focal lengths that give no field of view a pinhole lens has.
+    #[error(
+        "the focal lengths (fx, fy) must be between 0.044 and 300 times the picture's longest side, in pixels \
+         (a field of view of 170° to 0.2°)"
+    )]
+    FocalRange,
+    /// A principal point far outside the picture.
+    #[error("the principal point (cx, cy) is more than a picture's width or height outside the picture")]
+    PrincipalPoint,
+    /// A camera matrix not of the form [fx 0 cx; 0 fy cy; 0 0 1].
+    #[error("not a camera matrix [fx 0 cx; 0 fy cy; 0 0 1] (skew, or a last row other than 0 0 1)")]
+    NotPinhole,
+    /// Distortion terms beyond any lens.
+    #[error("k1 k2 k3 beyond ±10000 or p1 p2 beyond ±1: no lens distorts so")]
+    DistortionRange,
     /// A ViSP file without a perspective projection model.
     #[error("no perspectiveProjWithDistortion or perspectiveProjWithoutDistortion model")]
     NoModel,
@@ -80,15 +98,24 @@ fn bad(key: &'static str, problem: ValueProblem) -> CameraFileError {
 
 /// Reads a camera file in any of the three formats.
 pub fn read_camera(path: &Path) -> Result<Camera, CameraFileError> {
-    let text = handeye_io::read_input_text(path).map_err(|e| CameraFileError::Read(e.message()))?;
+    let text = handeye_io::read_input_text(path, handeye_io::InputKind::Camera).map_err(|e| match e.reason {
+        handeye_io::Reason::CannotRead { error } => CameraFileError::Read(error),
+        _ => CameraFileError::Read(e.message()),
+    })?;
     parse_camera(&text)
 }
 
 /// Parses a camera file's text in any of the three formats.
 pub fn parse_camera(text: &str) -> Result<Camera, CameraFileError> {
+    let too_deep = |e: handeye_io::TooDeep| CameraFileError::Syntax(format!("line {}: {e}", e.line));
+    if text.len() as u64 > handeye_io::InputKind::Camera.max_bytes() {
+        return Err(CameraFileError::Syntax("longer than any camera file".into()));
+    }
     if text.trim_start().starts_with('<') {
+        handeye_io::check_xml_nesting(text).map_err(too_deep)?;
         parse_visp(text)
     } else {
+        handeye_io::check_yaml_nesting(text).map_err(too_deep)?;
         parse_yaml(text)
     }
 }
@@ -125,10 +152,25 @@ fn count(doc: &yaml_serde::Value, key: &'static str) -> Result<u32, CameraFileEr
     let v = doc.get(key).ok_or(CameraFileError::MissingKey(key))?;
     untagged(v)
         .as_u64()
-        .filter(|n| *n > 0 && *n <= 100_000)
-        .map(|n| n as u32)
+        .filter(|n| *n > 0)
         .ok_or(bad(key, ValueProblem::NotACount))
+        .and_then(|n| side(key, n))
 }
+
+/// A picture's side, checked against [`MAX_SIDE`].
+fn side(key: &'static str, n: u64) -> Result<u32, CameraFileError> {
+    u32::try_from(n)
+        .ok()
+        .filter(|n| *n <= MAX_SIDE)
+        .ok_or(bad(key, ValueProblem::Size))
+}
+
+/// The longest side of a picture, pixels: twice that of the largest sensors sold (150 MP, 14,204 ×
+/// 10,652), and what keeps a rendered picture within [`MAX_PIXELS`].
+pub const MAX_SIDE: u32 = 30_000;
+
+/// The most pixels a picture may have: a 250 MP picture is 250 MB of grey levels.
+pub const MAX_PIXELS: u64 = 250_000_000;
 
 fn camera_from(width: u32, height: u32, k: &[f64], d: &[f64]) -> Result<Camera, CameraFileError> {
     if k.len() != 9 {
@@ -144,8 +186,33 @@ fn camera_from(width: u32, height: u32, k: &[f64], d: &[f64]) -> Result<Camera, 
     for (slot, v) in distortion.iter_mut().zip(d) {
         *slot = *v;
     }
+    if u64::from(width) * u64::from(height) > MAX_PIXELS {
+        return Err(bad("image_width", ValueProblem::Size));
+    }
     if !(k[0] > 0.0 && k[4] > 0.0) {
         return Err(bad("camera_matrix", ValueProblem::Focal));
+    }
+    // A field of view between 0.2° and 170°, and a principal point within a picture's width of the
+    // picture: a lens outside them is not a pinhole camera, and the numbers are a mistake (a focal
+    // length in metres, an exponent lost).
+    let longest = f64::from(width.max(height));
+    let focal_ok = |f: f64| f >= longest / (2.0 * 85f64.to_radians().tan()) && f <= longest * 300.0;
+    if !(focal_ok(k[0]) && focal_ok(k[4])) {
+        return Err(bad("camera_matrix", ValueProblem::FocalRange));
+    }
+    let (w, h) = (f64::from(width), f64::from(height));
+    if !((-w..=2.0 * w).contains(&k[2]) && (-h..=2.0 * h).contains(&k[5])) {
+        return Err(bad("camera_matrix", ValueProblem::PrincipalPoint));
+    }
+    if k[1].abs() > 1e-6 * k[0] || k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0 {
+        return Err(bad("camera_matrix", ValueProblem::NotPinhole));
+    }
+    // OpenCV's fits of the widest lenses it models reach k3 of some hundreds; tangential terms
+    // are a few thousandths.
+    if distortion[..2].iter().chain(&distortion[4..]).any(|k| k.abs() > 1e4)
+        || distortion[2..4].iter().any(|p| p.abs() > 1.0)
+    {
+        return Err(bad("distortion_coefficients", ValueProblem::DistortionRange));
     }
     Ok(Camera {
         width,
@@ -211,6 +278,7 @@ fn parse_visp(text: &str) -> Result<Camera, CameraFileError> {
             .ok_or(bad(key, ValueProblem::NotACount))
     };
     let (width, height) = (size("image_width")?, size("image_height")?);
+    let (width, height) = (side("image_width", width.into())?, side("image_height", height.into())?);
     let models: Vec<(String, roxmltree::Node)> = camera
         .children()
         .filter(|c| c.has_tag_name("model"))
@@ -237,6 +305,21 @@ fn parse_visp(text: &str) -> Result<Camera, CameraFileError> {
         1.0,
     ];
     camera_from(width, height, &k, &[kud, 0.0, 0.0, 0.0, 0.0])
+}
+
+/// A file name as it may stand in a YAML comment: every character YAML takes as a line break
+/// (`\n`, `\r`, U+0085, U+2028, U+2029), every other control character and quotes replaced, so
+/// that no name ends the comment and starts a key.
+fn comment_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}' | '\u{feff}' | '"' | '\\') {
+                '_'
+            } else {
+                c
+            }
+        })
+        .collect()
 }
 
 /// The format a camera is written in.
@@ -268,11 +351,7 @@ fn yaml_list(values: &[f64]) -> String {
 pub fn write_camera(camera: &Camera, format: CameraFormat, notes: &CameraNotes) -> String {
     let k = [camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0];
     let mut out = String::new();
-    let names: Vec<String> = notes
-        .views
-        .iter()
-        .map(|(f, _)| f.replace(['"', '\\', '\n'], "_"))
-        .collect();
+    let names: Vec<String> = notes.views.iter().map(|(f, _)| comment_safe(f)).collect();
     let view_rms: Vec<f64> = notes.views.iter().map(|v| v.1).collect();
     match format {
         CameraFormat::Opencv => {
@@ -432,5 +511,35 @@ mod tests {
             let text = write_camera(&cam, format, &notes);
             assert_eq!(parse_camera(&text).unwrap(), cam, "{format:?}:\n{text}");
         }
+    }
+
+    /// Issue 19: picture names with `\r`, U+0085, U+2028 or U+2029 (YAML line breaks, which the
+    /// sanitiser let through) ended the comment they were written in and started a key.
+    #[test]
+    fn picture_names_cannot_write_keys() {
+        let cam = Camera::pinhole(640, 480, 536.1, 535.9, 342.3, 235.6);
+        for brk in ["\r", "\u{85}", "\u{2028}", "\u{2029}", "\n", "\u{feff}", "\u{1b}"] {
+            let views = [(format!("a.png{brk}image_width: 9"), 0.2)];
+            let notes = CameraNotes {
+                sigma: &[0.4; 9],
+                rms: 0.19,
+                views: &views,
+            };
+            for format in [CameraFormat::Opencv, CameraFormat::Ros] {
+                let text = write_camera(&cam, format, &notes);
+                assert_eq!(parse_camera(&text).unwrap(), cam, "{brk:?} {format:?}:\n{text}");
+                assert!(!text.contains(brk), "{brk:?} {format:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn deep_and_large_camera_files_are_refused() {
+        let deep = format!("{}{}", "<a>".repeat(20_000), "</a>".repeat(20_000));
+        assert!(matches!(parse_camera(&deep), Err(CameraFileError::Syntax(m)) if m.contains("nested more than")));
+        let flow = format!("image_width: {}", "[".repeat(200_000));
+        assert!(matches!(parse_camera(&flow), Err(CameraFileError::Syntax(m)) if m.contains("nested more than")));
+        let long = format!("image_width: 640\ndata: [{}]\n", "0, ".repeat(1 << 19));
+        assert!(matches!(parse_camera(&long), Err(CameraFileError::Syntax(m)) if m.contains("longer than")));
     }
 }

@@ -242,7 +242,80 @@ fn detect_charuco(picture: &Picture, target: &Target) -> Result<Detection, Detec
     check_consistency(det, inner_cols as usize, inner_rows as usize)
 }
 
+/// The shorter side, pixels, from which a picture is first searched on a copy shrunk by a whole
+/// factor to about [`SEARCH_SIDE`]: the corner detector's ring is a few pixels wide, and the
+/// corners of a 5 MP picture (squares of 100 px, edges blurred over several) are not corners to it.
+pub(crate) const LARGE_PICTURE_SIDE: u32 = 1200;
+
+/// The shorter side a large picture is shrunk to for the search (VGA's, where the detector works
+/// best).
+const SEARCH_SIDE: u32 = 480;
+
+/// A large picture's board: found on a copy shrunk by a whole factor, each corner then placed on
+/// the picture itself, by the saddle-point refiner where it accepts the corner and by OpenCV's
+/// `cornerSubPix` with a window scaled by the factor where it does not (the refiner's window is a
+/// few pixels, narrower than a blurred edge of a large picture).
+fn detect_large_chessboard(picture: &Picture, target: &Target) -> Option<Detection> {
+    let side = picture.width().min(picture.height());
+    // VGA's side first, then a copy a little larger and one a little smaller: which one keeps a
+    // board's squares best depends on how far away it is.
+    let mut factors: Vec<u32> = [SEARCH_SIDE, SEARCH_SIDE * 4 / 3, SEARCH_SIDE * 3 / 4]
+        .iter()
+        .map(|s| (side / s).max(2))
+        .collect();
+    factors.dedup();
+    factors
+        .into_iter()
+        .find_map(|factor| placed_on_picture(picture, target, factor))
+}
+
+/// The board found on `picture` shrunk by `factor`, its corners placed on `picture`.
+fn placed_on_picture(picture: &Picture, target: &Target, factor: u32) -> Option<Detection> {
+    let small = picture.shrunk(factor);
+    let (cols, rows) = target.grid();
+    let coarse = detect_chessboard_at(&small, target, false).ok()?;
+    let f = f64::from(factor);
+    let mut pixels = Vec::with_capacity(coarse.pixels.len());
+    for p in &coarse.pixels {
+        // Pixel centres at integers at both scales: small pixel i covers full pixels f·i … f·i + f − 1.
+        let seed = (p.add_scalar(0.5)) * f - Vector2::repeat(0.5);
+        let placed = refine_corner(picture, &seed)
+            .filter(|q| (q - seed).norm() <= f)
+            .unwrap_or_else(|| {
+                crate::subpix::refine_subpix(picture, seed, (2 * factor + 1).min(crate::MAX_SUBPIX_HALF))
+            });
+        if !placed.iter().all(|v| v.is_finite()) || (placed - seed).norm() > 2.0 * f {
+            return None;
+        }
+        pixels.push(placed);
+    }
+    let det = Detection {
+        ids: coarse.ids,
+        pixels,
+        worst_local_residual: 0.0,
+    };
+    // The local check at the picture's scale, its bound scaled as the picture was.
+    let (_, residual) = worst_local_residual(&det, cols as usize, rows as usize);
+    if residual > MAX_LOCAL_RESIDUAL_PX * f {
+        return None;
+    }
+    Some(Detection {
+        worst_local_residual: residual,
+        ..det
+    })
+}
+
 fn detect_chessboard(picture: &Picture, target: &Target) -> Result<Detection, DetectError> {
+    let large = picture.width().min(picture.height()) >= LARGE_PICTURE_SIDE;
+    if large && let Some(det) = detect_large_chessboard(picture, target) {
+        return Ok(det);
+    }
+    detect_chessboard_at(picture, target, large)
+}
+
+/// The board at the picture's own scale; `large` leaves out the retry on a copy upscaled 2×, which on
+/// a large picture costs seconds and finds nothing the shrunk copy did not.
+fn detect_chessboard_at(picture: &Picture, target: &Target, large: bool) -> Result<Detection, DetectError> {
     let (cols, rows) = target.grid();
     let base = ct::default_chess_config().with_refiner(ImageRefiner::saddle_point());
     let validate = |d: &ChessboardDetection| {
@@ -269,7 +342,12 @@ fn detect_chessboard(picture: &Picture, target: &Target) -> Result<Detection, De
     }
     // The retries, the detections with the most corners first: a smaller board elsewhere in the
     // picture (a monitor showing one) is taken only when nothing larger is a board.
-    let mut found: Vec<ChessboardDetection> = [base, base.with_upscale(UpscaleConfig::Fixed(2))]
+    let retries: &[_] = if large {
+        &[base]
+    } else {
+        &[base, base.with_upscale(UpscaleConfig::Fixed(2))]
+    };
+    let mut found: Vec<ChessboardDetection> = retries
         .iter()
         .flat_map(|chess| {
             ChessboardParams::sweep_default()

@@ -25,7 +25,8 @@ mod target;
 pub use board::{CHECK_BAR_MM, MAX_PNG_SIDE, PNG_DPI, Rect, Sheet, SheetError, sheet, sheet_pdf, sheet_png, sheet_svg};
 pub use camera::{Camera, PARAMETERS, Projection};
 pub use camera_file::{
-    CameraFileError, CameraFormat, CameraNotes, ValueProblem, parse_camera, read_camera, write_camera,
+    CameraFileError, CameraFormat, CameraNotes, MAX_PIXELS, MAX_SIDE, ValueProblem, parse_camera, read_camera,
+    write_camera,
 };
 pub use detect::{
     CornerRefinement, DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED_SHARE, MIN_CHARUCO_CORNERS,
@@ -37,14 +38,17 @@ pub use handeye_fit::{
 pub use intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
 pub use overlay::overlay_data_uri;
 pub use page::{PicturePage, WORST_SHOWN, picture_page};
-pub use picture::{Picture, PictureFileError};
+pub use picture::{Picture, PictureFile, PictureFileError};
 pub use pipeline::{
-    CameraChoice, CameraEstimate, DetectedRun, PictureCalibration, PictureCamera, PictureError, PictureOutcome,
-    PictureStation, calibrate_detected, calibrate_pictures, camera_from_pictures, camera_report, detect_run,
-    picture_report, read_picture_source,
+    BOARD_SCALE_TOLERANCE, CameraChoice, CameraEstimate, DetectedRun, PictureCalibration, PictureCamera, PictureError,
+    PictureOutcome, PictureStation, calibrate_detected, calibrate_pictures, camera_from_pictures, camera_report,
+    detect_run, picture_report, read_picture_source,
 };
 pub use pnp::solve_pnp;
-pub use render::{RayGrid, Rendering, board_in_view, render};
-pub use simulation::{PictureSimulation, VIEW_MARGIN_PX, simulate_pictures, simulation_camera};
+pub use render::{MAX_RENDER_PIXELS, RayGrid, Rendering, board_in_view, render};
+pub use simulation::{
+    PictureSimulation, PictureSimulationError, VIEW_MARGIN_PX, simulate_pictures, simulate_pictures_with,
+    simulation_camera,
+};
 pub use subpix::{MAX_SUBPIX_HALF, SUBPIX_EPS_PX, SUBPIX_ITERATIONS, refine_subpix};
 pub use target::{Field, Target, TargetError};

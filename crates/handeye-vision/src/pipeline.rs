@@ -8,7 +8,7 @@ use crate::camera::Camera;
 use crate::detect::{CornerRefinement, DetectError, Detection, detect_with};
 use crate::handeye_fit::{PixelFit, PixelFitOptions, StationCorners, fit_pixels};
 use crate::intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
-use crate::picture::Picture;
+use crate::picture::{PictureFile, PictureFileError};
 use crate::pnp::solve_pnp;
 use crate::target::Target;
 use handeye::{
@@ -127,6 +127,10 @@ impl DetectedRun {
     }
 }
 
+/// How far (as a share) the board's scale may be off before the pictures are refused: a printer's
+/// "fit to page" shrinks a board by 3–6 %, and that biases X's translation by as much.
+pub const BOARD_SCALE_TOLERANCE: f64 = 0.02;
+
 /// Why pictures gave no answer. Stations are 0-based in the file's order.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
@@ -170,6 +174,32 @@ pub enum PictureError {
         /// The skipped pictures, with why.
         skipped: Vec<(String, DetectError)>,
     },
+    /// The board's squares are not the size the target says: the pictures' translations and the
+    /// robot's motions agree only scaled.
+    #[error(
+        "the board's squares look {scale:.3}× as large as the target says ({square} m; ±{sigma:.3}): with squares of \
+         {:.4} m the pictures and the robot's motions agree. Measure the printed board (a printer may scale it) and \
+         give its square size",
+        square * scale
+    )]
+    BoardScale {
+        /// The factor the sensor's translations are short by.
+        scale: f64,
+        /// Its 1σ.
+        sigma: f64,
+        /// The square size given, metres.
+        square: f64,
+    },
+    /// Two stations name the same picture.
+    #[error("image '{name}' is named by station {} too: each station is its own picture", first + 1)]
+    SamePicture {
+        /// The later station.
+        station: usize,
+        /// The earlier one.
+        first: usize,
+        /// The picture as named.
+        name: String,
+    },
     /// The intrinsics could not be estimated.
     #[error("{0}")]
     Camera(#[from] CalibrationError),
@@ -185,9 +215,6 @@ fn list(skipped: &[(String, DetectError)]) -> String {
         .collect::<Vec<_>>()
         .join("; ")
 }
-
-/// A picture and what the search for the board in it found.
-type Searched = (Picture, Result<Detection, DetectError>);
 
 /// The stations of a station file with an `image` column (its robot columns poses or joints), each
 /// picture found beside the file (or in the source's folder of pictures, which may also pair them
@@ -218,12 +245,12 @@ impl PictureError {
     /// station's line, the rest at the file.
     pub fn located(&self, file: &ImageStationFile) -> String {
         match self {
-            PictureError::Unreadable { station, .. } | PictureError::WrongSize { station, .. } => {
-                match file.lines.get(*station) {
-                    Some(line) => format!("{}:{line}: {self}", file.file),
-                    None => format!("{}: {self}", file.file),
-                }
-            }
+            PictureError::Unreadable { station, .. }
+            | PictureError::WrongSize { station, .. }
+            | PictureError::SamePicture { station, .. } => match file.lines.get(*station) {
+                Some(line) => format!("{}:{line}: {self}", file.file),
+                None => format!("{}: {self}", file.file),
+            },
             PictureError::Calibration(HandEyeError::Undetermined(u)) => format!("{}: {u}", file.file),
             other => format!("{}: {other}", file.file),
         }
@@ -238,38 +265,57 @@ pub fn detect_run(
     corners: CornerRefinement,
     camera: &CameraChoice,
 ) -> Result<DetectedRun, PictureError> {
-    let pictures: Vec<Result<Searched, PictureError>> = stations
+    let unreadable = |i: usize, e: PictureFileError| PictureError::Unreadable {
+        station: i,
+        name: stations[i].name.clone(),
+        error: e.to_string(),
+    };
+    let mut seen: std::collections::HashMap<&Path, usize> = std::collections::HashMap::new();
+    for (i, s) in stations.iter().enumerate() {
+        if let Some(&first) = seen.get(s.path.as_path()) {
+            return Err(PictureError::SamePicture {
+                station: i,
+                first,
+                name: s.name.clone(),
+            });
+        }
+        seen.insert(&s.path, i);
+    }
+    // Every picture must be of the camera's size (or of the first picture's, when estimating),
+    // which each header tells before its pixels are decoded.
+    let (width, height) = match camera {
+        CameraChoice::Given(c) => (c.width, c.height),
+        CameraChoice::Estimate(_) => match stations.first() {
+            Some(s) => {
+                let first = PictureFile::read(&s.path).map_err(|e| unreadable(0, e))?;
+                (first.width(), first.height())
+            }
+            None => (0, 0),
+        },
+    };
+    // A picture at a time per thread, dropped once searched: a run's pictures never sit in memory
+    // together.
+    let detections: Vec<Result<Detection, DetectError>> = stations
         .par_iter()
         .enumerate()
         .map(|(i, s)| {
-            let picture = Picture::open(&s.path).map_err(|e| PictureError::Unreadable {
-                station: i,
-                name: s.name.clone(),
-                error: e.to_string(),
-            })?;
-            let found = detect_with(&picture, target, corners);
-            Ok((picture, found))
+            let file = PictureFile::read(&s.path).map_err(|e| unreadable(i, e))?;
+            if (file.width(), file.height()) != (width, height) {
+                return Err(PictureError::WrongSize {
+                    station: i,
+                    name: s.name.clone(),
+                    width: file.width(),
+                    height: file.height(),
+                    camera_width: width,
+                    camera_height: height,
+                });
+            }
+            let picture = file.decode().map_err(|e| unreadable(i, e))?;
+            Ok(detect_with(&picture, target, corners))
         })
-        .collect();
-    let pictures: Vec<Searched> = pictures.into_iter().collect::<Result<_, _>>()?;
-    // Every picture must be of the camera's size (or of the first picture's, when estimating).
-    let (width, height) = match camera {
-        CameraChoice::Given(c) => (c.width, c.height),
-        CameraChoice::Estimate(_) => pictures.first().map_or((0, 0), |(p, _)| (p.width(), p.height())),
-    };
-    for (i, (p, _)) in pictures.iter().enumerate() {
-        if (p.width(), p.height()) != (width, height) {
-            return Err(PictureError::WrongSize {
-                station: i,
-                name: stations[i].name.clone(),
-                width: p.width(),
-                height: p.height(),
-                camera_width: width,
-                camera_height: height,
-            });
-        }
-    }
-    let detections: Vec<Result<Detection, DetectError>> = pictures.into_iter().map(|(_, d)| d).collect();
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect::<Result<_, _>>()?;
     let usable = detections.iter().filter(|d| d.is_ok()).count();
     if usable < MIN_STATIONS {
         return Err(PictureError::TooFewBoards {
@@ -355,6 +401,16 @@ pub fn calibrate_detected(
     let detected = run.detected();
     let posed = run.posed(stations);
     let mut cal = calibrate(&posed, setup, options).map_err(PictureError::Calibration)?;
+    if let Some(s) = handeye::sensor_scale(&posed, setup, &cal.transform.rotation)
+        && (s.scale - 1.0).abs() > BOARD_SCALE_TOLERANCE
+        && (s.scale - 1.0).abs() > 5.0 * s.sigma
+    {
+        return Err(PictureError::BoardScale {
+            scale: s.scale,
+            sigma: s.sigma,
+            square: target.square(),
+        });
+    }
     if options.method != Method::Ml {
         return Ok(PictureCalibration {
             run,

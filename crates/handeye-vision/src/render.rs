@@ -16,6 +16,7 @@ use handeye::Transform;
 use nalgebra::{Vector2, Vector3};
 use rand::Rng;
 use rand_distr::StandardNormal;
+use rayon::prelude::*;
 
 /// Sub-samples per pixel along each axis.
 const SUPERSAMPLE: usize = 3;
@@ -38,10 +39,16 @@ impl Default for Rendering {
     }
 }
 
-/// Undistorted normalized coordinates of a camera's sub-sample grid, computed once per camera.
+/// The most pixels a picture is rendered with: its rays take 72 bytes a pixel (nine sub-samples of
+/// two f32), 1.4 GB at this size.
+pub const MAX_RENDER_PIXELS: u64 = 20_000_000;
+
+/// Undistorted normalized coordinates of a camera's sub-sample grid, computed once per camera. Held
+/// as f32 (a 24-bit mantissa places a ray to 1e-7 of the focal length, a ten-thousandth of a pixel
+/// at 4000 px) to halve the memory of a large camera's grid.
 pub struct RayGrid {
     camera: Camera,
-    rays: Vec<Vector2<f64>>,
+    rays: Vec<[f32; 2]>,
 }
 
 impl RayGrid {
@@ -53,10 +60,12 @@ impl RayGrid {
         );
         let step = 1.0 / SUPERSAMPLE as f64;
         let rays = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .into_par_iter()
+            .flat_map_iter(|y| (0..w).map(move |x| (x, y)))
             .map(|(x, y)| {
                 let px = Vector2::new((x as f64 + 0.5) * step - 0.5, (y as f64 + 0.5) * step - 0.5);
-                camera.undistort(&px)
+                let ray = camera.undistort(&px);
+                [ray.x as f32, ray.y as f32]
             })
             .collect();
         Self { camera: *camera, rays }
@@ -198,7 +207,7 @@ pub fn render(
     let row_len = w * SUPERSAMPLE;
     for (k, ray) in grid.rays.iter().enumerate() {
         let (sx, sy) = (k % row_len, k / row_len);
-        let d = Vector3::new(ray.x, ray.y, 1.0);
+        let d = Vector3::new(f64::from(ray[0]), f64::from(ray[1]), 1.0);
         let facing = normal.dot(&d);
         let grey = if facing.abs() > 1e-12 && along / facing > 0.0 {
             let p = d * (along / facing);

@@ -23,8 +23,12 @@ pub const VIEW_MARGIN_PX: f64 = 8.0;
 pub struct PictureSimulation {
     /// The stations (robot poses with robot noise; sensor poses exact) and the truth.
     pub simulation: Simulation,
-    /// Each station's picture.
+    /// Each station's picture (empty from [`simulate_pictures_with`], which hands them over one by
+    /// one).
     pub pictures: Vec<Picture>,
+    /// The stations asked for (0-based) that no re-aiming brought the whole board into view of:
+    /// left out of `simulation.stations`.
+    pub left_out: Vec<usize>,
     /// Each station's true corner pixels, in id order.
     pub corners: Vec<Vec<Vector2<f64>>>,
 }
@@ -96,13 +100,59 @@ pub fn simulation_camera() -> Camera {
     }
 }
 
-/// Simulates `config` with pictures taken by `camera` of `target`.
+/// What stops a simulation with pictures.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PictureSimulationError {
+    /// The stations could not be simulated.
+    #[error(transparent)]
+    Simulation(#[from] SimulationError),
+    /// What was to be done with a picture failed (its file could not be written).
+    #[error("{0}")]
+    Picture(String),
+    /// A camera too large to render pictures with.
+    #[error(
+        "the camera's pictures are {width} × {height} pixels; pictures are rendered with at most {} megapixels",
+        crate::render::MAX_RENDER_PIXELS / 1_000_000
+    )]
+    TooLarge {
+        /// Width, pixels.
+        width: u32,
+        /// Height, pixels.
+        height: u32,
+    },
+}
+
+/// Simulates `config` with pictures taken by `camera` of `target`, every picture kept.
 pub fn simulate_pictures(
     config: &SimulationConfig,
     camera: &Camera,
     target: &Target,
     rendering: &Rendering,
-) -> Result<PictureSimulation, SimulationError> {
+) -> Result<PictureSimulation, PictureSimulationError> {
+    let mut pictures = vec![];
+    let run = simulate_pictures_with(config, camera, target, rendering, |_, p| {
+        pictures.push(p);
+        Ok(())
+    })?;
+    Ok(PictureSimulation { pictures, ..run })
+}
+
+/// The same, each picture handed to `each` (with its index among the stations kept) as soon as it
+/// is drawn, and dropped after: a long run's pictures never sit in memory together.
+pub fn simulate_pictures_with(
+    config: &SimulationConfig,
+    camera: &Camera,
+    target: &Target,
+    rendering: &Rendering,
+    mut each: impl FnMut(usize, Picture) -> Result<(), String>,
+) -> Result<PictureSimulation, PictureSimulationError> {
+    if u64::from(camera.width) * u64::from(camera.height) > crate::render::MAX_RENDER_PIXELS {
+        return Err(PictureSimulationError::TooLarge {
+            width: camera.width,
+            height: camera.height,
+        });
+    }
     let mut exact = simulate(&SimulationConfig {
         noise: NoiseModel::default(),
         outlier_fraction: 0.0,
@@ -121,14 +171,16 @@ pub fn simulate_pictures(
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(config.seed ^ 0x9e37_79b9_7f4a_7c15);
     let grid = RayGrid::new(camera);
     let mut stations = vec![];
-    let mut pictures = vec![];
+    let mut left_out = vec![];
     let mut corners = vec![];
-    for s in &exact.stations {
+    for (i, s) in exact.stations.iter().enumerate() {
         let Some(s) = reaim(config.setup, &exact, s, camera, target) else {
+            left_out.push(i);
             continue;
         };
         let obj = s.sensor_T_target;
-        pictures.push(render(&grid, target, &obj, rendering, &mut rng));
+        each(stations.len(), render(&grid, target, &obj, rendering, &mut rng))
+            .map_err(PictureSimulationError::Picture)?;
         corners.push(
             target
                 .object_points()
@@ -152,7 +204,8 @@ pub fn simulate_pictures(
             outliers: vec![],
             ..exact
         },
-        pictures,
+        pictures: vec![],
+        left_out,
         corners,
     })
 }

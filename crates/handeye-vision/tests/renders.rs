@@ -34,7 +34,7 @@ fn solve_rendered(
         .enumerate()
         .map(|(i, (p, s))| {
             let path = dir.join(format!("{setup}-{i:02}.png"));
-            p.save_png(&path).unwrap();
+            std::fs::write(&path, p.to_png().unwrap()).unwrap();
             PictureStation {
                 base_t_gripper: s.base_T_gripper,
                 path,
@@ -119,5 +119,43 @@ fn noisy_renders_land_within_the_reported_uncertainty() {
                 u.translation_1sigma[k]
             );
         }
+    }
+}
+
+/// Issue 19: large pictures are searched on a shrunk copy and their corners placed on the picture
+/// itself: on renders of 5 MP every board is found and the corners are where they were drawn to a
+/// tenth of a pixel (`benches/vision.rs` times 12 MP).
+#[test]
+fn large_renders_give_the_corners() {
+    let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+    for (w, h, f, blur) in [(2448u32, 2048u32, 2300.0, 1.5)] {
+        let camera = Camera {
+            distortion: [-0.1, 0.02, 0.0, 0.0, 0.0],
+            ..Camera::pinhole(w, h, f, f, f64::from(w) / 2.0, f64::from(h) / 2.0)
+        };
+        let config = SimulationConfig {
+            stations: 3,
+            setup: Setup::EyeInHand,
+            seed: 3,
+            ..Default::default()
+        };
+        let rendering = Rendering {
+            blur_px: blur,
+            noise_grey: 2.0,
+        };
+        let run = simulate_pictures(&config, &camera, &target, &rendering).unwrap();
+        let (mut sum, mut n) = (0.0, 0);
+        for (p, truth) in run.pictures.iter().zip(&run.corners) {
+            let d = detect(p, &target).unwrap_or_else(|e| panic!("{w}×{h}, blur {blur}: {e}"));
+            for (a, b) in d.pixels.iter().zip(truth) {
+                sum += (a - b).norm_squared();
+                n += 1;
+            }
+        }
+        let rms = (sum / f64::from(n)).sqrt();
+        assert!(
+            rms < 0.15,
+            "{w}×{h}, blur {blur}: corners {rms:.3} px RMS from the truth"
+        );
     }
 }

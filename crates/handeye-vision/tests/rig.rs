@@ -150,3 +150,98 @@ fn subpix_window_reproduces_opencvs_corners() {
         "the saddle-point corners are within {saddle_worst} px of OpenCV's"
     );
 }
+
+/// A picture enlarged by `k` (bilinear, pixel centres at integers at both sizes): what a
+/// higher-resolution camera would see of the same scene, blurred as an upscale is.
+fn enlarged(picture: &Picture, k: f64) -> Picture {
+    let (w, h) = (
+        (f64::from(picture.width()) * k) as u32,
+        (f64::from(picture.height()) * k) as u32,
+    );
+    let mut pixels = Vec::with_capacity((w * h) as usize);
+    for y in 0..h {
+        let sy = (f64::from(y) + 0.5) / k - 0.5;
+        let (y0, fy) = (sy.floor(), sy - sy.floor());
+        for x in 0..w {
+            let sx = (f64::from(x) + 0.5) / k - 0.5;
+            let (x0, fx) = (sx.floor(), sx - sx.floor());
+            let g = |dx: i64, dy: i64| {
+                let (xi, yi) = (
+                    (x0 as i64 + dx).clamp(0, i64::from(picture.width()) - 1),
+                    (y0 as i64 + dy).clamp(0, i64::from(picture.height()) - 1),
+                );
+                f64::from(picture.at(xi, yi))
+            };
+            let v = (1.0 - fy) * ((1.0 - fx) * g(0, 0) + fx * g(1, 0)) + fy * ((1.0 - fx) * g(0, 1) + fx * g(1, 1));
+            pixels.push(v.round() as u8);
+        }
+    }
+    Picture::from_gray(w, h, pixels).unwrap()
+}
+
+/// Issue 19: the rig's pictures enlarged 4× (2560 × 1920, a 5 MP camera) were found in 2 of 13,
+/// after 87 s. Every board is now found, and X from them (the camera file scaled with them) is as
+/// near stereoCalibrate's as at their own size; at 12 MP (6.4×: 4096 × 3072) every board is found,
+/// each corner within a pixel or two (of the original's) of where the picture at its own size puts
+/// it, the enlargement's blur spread over six pixels.
+#[test]
+fn large_pictures_find_every_board() {
+    let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+    let dir = tempfile::TempDir::new().unwrap();
+    let k = 4.0;
+    let enlarged_stations: Vec<PictureStation> = stations()
+        .into_iter()
+        .map(|s| {
+            let path = dir.path().join(&s.name).with_extension("png");
+            let picture = enlarged(&Picture::open(&s.path).unwrap(), k);
+            std::fs::write(&path, picture.to_png().unwrap()).unwrap();
+            PictureStation { path, ..s }
+        })
+        .collect();
+    let c = read_camera(&data().join("right_intrinsics.yml")).unwrap();
+    let camera = Camera {
+        width: c.width * 4,
+        height: c.height * 4,
+        fx: c.fx * k,
+        fy: c.fy * k,
+        cx: (c.cx + 0.5) * k - 0.5,
+        cy: (c.cy + 0.5) * k - 0.5,
+        ..c
+    };
+    let pc = calibrate_pictures(
+        Setup::EyeInHand,
+        &enlarged_stations,
+        &target,
+        CornerRefinement::SaddlePoint,
+        &CameraChoice::Given(camera),
+        &SolveOptions::default(),
+        &PixelFitOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(pc.run.used().len(), 13);
+    let x = pc.calibration.transform;
+    let truth = left_t_right();
+    let (dt, dr) = (
+        x.translation_distance(&truth) * 1e3,
+        x.rotation_distance(&truth).to_degrees(),
+    );
+    assert!(dt < 1.0 && dr < 0.2, "×4: {dt:.3} mm / {dr:.4}° from stereoCalibrate");
+
+    let k = 6.4;
+    for (name, _) in opencv_corners().into_iter().step_by(4) {
+        let picture = Picture::open(&data().join(&name)).unwrap();
+        let at_size = detect(&picture, &target).unwrap();
+        let found = detect(&enlarged(&picture, k), &target).unwrap_or_else(|e| panic!("{name} ×{k}: {e}"));
+        assert_eq!(found.ids, at_size.ids, "{name} ×{k}");
+        let worst = found
+            .pixels
+            .iter()
+            .zip(&at_size.pixels)
+            .map(|(p, q)| ((p.add_scalar(0.5)) / k - q.add_scalar(0.5)).norm())
+            .fold(0.0, f64::max);
+        assert!(
+            worst < 2.0,
+            "{name} ×{k}: a corner {worst:.3} original pixels from the original's"
+        );
+    }
+}

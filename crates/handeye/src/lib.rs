@@ -72,6 +72,7 @@ mod motion;
 mod one_equation;
 mod refine;
 mod rotation;
+mod scale;
 mod simulate;
 mod solver;
 mod station;
@@ -85,7 +86,7 @@ pub use calibration::{
     ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, Calibration, DEFAULT_MIN_MOTION_ANGLE_DEG, Implausible,
     MAX_ALL_PAIRS, MAX_PLAUSIBLE_MOUNTING_M, MAX_PLAUSIBLE_SENSOR_DISTANCE_M, MIN_STATIONS, ML_MAX_MOTIONS,
     MethodResult, MotionCheck, Residuals, RmsResiduals, SigmaLimits, SolveOptions, StationResidual, Warning,
-    WarningKind, calibrate, calibrate_all, default_row, implausible, residuals,
+    WarningKind, calibrate, calibrate_all, default_row, implausible, residuals, validate_stations,
 };
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose, joint_reading_mistake};
 pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
@@ -94,6 +95,7 @@ pub use methods::{Method, UnknownMethod};
 pub use one_equation::Solvability;
 pub use refine::{NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, RobotNoise, RobotShare, Uncertainty};
 pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
+pub use scale::{SensorScale, sensor_scale};
 pub use simulate::{
     MAX_SIMULATED_STATIONS, OUTLIER_MAX_ROTATION, OUTLIER_MAX_TRANSLATION, Simulation, SimulationConfig,
     SimulationError, simulate,

@@ -68,6 +68,7 @@ enum KindFile {
 /// Reads a DH table written as above.
 pub fn parse_dh_table(file: &str, text: &str) -> Result<DhTable, InputError> {
     let refused = |line: Option<usize>, error: String| InputError::new(file, line, Reason::DhTable { error });
+    crate::check_yaml_nesting(text).map_err(|e| InputError::new(file, Some(e.line), Reason::TooDeep))?;
     let t: TableFile =
         yaml_serde::from_str(text).map_err(|e| refused(e.location().map(|l| l.line()), e.to_string()))?;
     let convention: DhConvention = t

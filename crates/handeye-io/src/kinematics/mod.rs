@@ -56,7 +56,7 @@ impl KinematicsSpec {
                 tip_link,
             } => {
                 let file = path.display().to_string();
-                let text = read_input_text(path)?;
+                let text = read_input_text(path, crate::InputKind::Kinematics)?;
                 if is_urdf(path, &text) {
                     parse_urdf(&file, &text, base_link.as_deref(), tip_link.as_deref())
                 } else {

@@ -6,11 +6,12 @@
 //! was an eighth of a cold build.)
 
 use super::model::Kinematics;
-use crate::error::{ChainProblem, InputError, LinkRole, Reason, UnsupportedJoint};
+use crate::error::{ChainProblem, InputError, LinkRole, MAX_ANGLE_RAD, Reason, UnsupportedJoint};
+use crate::read::station_file::LineIndex;
 use handeye::Transform;
 use handeye::kinematics::{Chain, Joint, JointKind, JointLimits};
 use nalgebra::{Rotation3, Vector3};
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeSet, HashMap, HashSet};
 
 /// The chain of a URDF from `base_link` (default: the root) to `tip_link` (default: the only leaf
 /// below the base).
@@ -63,6 +64,15 @@ impl Places<'_> {
     fn not_finite(&self, j: &UrdfJoint) -> InputError {
         self.at_joint(&j.name, ChainProblem::NotFinite { joint: j.name.clone() })
     }
+
+    /// The origin [`origin_of`] refused: not finite, or beyond what a robot has.
+    fn bad_origin(&self, j: &UrdfJoint) -> InputError {
+        if j.origin.xyz.iter().chain(&j.origin.rpy).all(|v| v.is_finite()) {
+            self.at_joint(&j.name, ChainProblem::AbsurdLength { joint: j.name.clone() })
+        } else {
+            self.not_finite(j)
+        }
+    }
 }
 
 /// A joint's type, as URDF names it.
@@ -111,9 +121,12 @@ fn child<'a, 'input>(n: roxmltree::Node<'a, 'input>, tag: &str) -> Option<roxmlt
 
 /// The XML parsed, its root checked to be `<robot>`, and its links and joints read.
 fn read<'a>(file: &'a str, text: &str) -> Result<(Robot, Places<'a>), InputError> {
+    crate::check_xml_nesting(text).map_err(|e| InputError::new(file, Some(e.line), Reason::TooDeep))?;
     let doc = roxmltree::Document::parse(text)
         .map_err(|e| InputError::new(file, Some(e.pos().row as usize), Reason::Xml { error: e.to_string() }))?;
-    let line = |n: roxmltree::Node| doc.text_pos_at(n.range().start).row as usize;
+    // roxmltree's own `text_pos_at` counts from the start each time, quadratic over a long chain.
+    let lines = LineIndex::new(text);
+    let line = |n: roxmltree::Node| lines.line(n.range().start);
     let bad = |n: roxmltree::Node, error: String| InputError::new(file, Some(line(n)), Reason::Urdf { error });
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
@@ -157,7 +170,13 @@ fn read<'a>(file: &'a str, text: &str) -> Result<(Robot, Places<'a>), InputError
     let mut joint_lines = HashMap::new();
     for n in root.children().filter(roxmltree::Node::is_element) {
         match n.tag_name().name() {
-            "link" => links.push(attribute(n, "name")?),
+            "link" => {
+                let name = attribute(n, "name")?;
+                if links.contains(&name) {
+                    return Err(bad(n, format!("a second link named '{name}'")));
+                }
+                links.push(name);
+            }
             "joint" => {
                 let name = attribute(n, "name")?;
                 let type_name = attribute(n, "type")?;
@@ -193,7 +212,12 @@ fn read<'a>(file: &'a str, text: &str) -> Result<(Robot, Places<'a>), InputError
                     Some(l) => (number(l, "lower")?, number(l, "upper")?),
                     None => (0.0, 0.0),
                 };
-                joint_lines.insert(name.clone(), line(n));
+                if joint_lines.insert(name.clone(), line(n)).is_some() {
+                    return Err(bad(
+                        n,
+                        format!("a second joint named '{name}': one joint column would drive both"),
+                    ));
+                }
                 joints.push(UrdfJoint {
                     parent: link_of("parent")?,
                     child: link_of("child")?,
@@ -311,9 +335,10 @@ impl<'r> Tree<'r> {
         let tip_and_above: Vec<String> = std::iter::once(tip.to_string())
             .chain(tip_up.iter().map(|j| parent_of(j)))
             .collect();
+        let above_tip: HashSet<&str> = tip_and_above.iter().map(String::as_str).collect();
         let meet = std::iter::once(base.to_string())
             .chain(base_up.iter().map(|j| parent_of(j)))
-            .position(|l| tip_and_above.contains(&l));
+            .position(|l| above_tip.contains(l.as_str()));
         let not_below = || {
             places.at_file(ChainProblem::NotBelow {
                 tip: tip.to_string(),
@@ -334,7 +359,7 @@ impl<'r> Tree<'r> {
         };
         let mut meet_t_base = Transform::identity();
         for j in base_side.iter().rev() {
-            meet_t_base = meet_t_base * origin_of(&j.origin).ok_or_else(|| places.not_finite(j))?;
+            meet_t_base = meet_t_base * origin_of(&j.origin).ok_or_else(|| places.bad_origin(j))?;
         }
         let down = tip_and_above.iter().position(|l| *l == common).unwrap_or(0);
         let mut path: Vec<&UrdfJoint> = tip_up[..down].to_vec();
@@ -353,7 +378,7 @@ fn fold_fixed_joints(
 ) -> Result<(Vec<Joint>, Transform), InputError> {
     let mut joints = Vec::new();
     for j in path {
-        let origin = origin_of(&j.origin).ok_or_else(|| places.not_finite(j))?;
+        let origin = origin_of(&j.origin).ok_or_else(|| places.bad_origin(j))?;
         let Some(kind) = moving_kind(j, places)? else {
             pending = pending * origin;
             continue;
@@ -362,10 +387,14 @@ fn fold_fixed_joints(
         if !axis.iter().all(|v| v.is_finite()) {
             return Err(places.not_finite(j));
         }
-        let length = axis.norm();
-        if length < 1e-12 {
+        // Scaled by its largest entry first: the norm of `1e200 0 0` overflows, of `1e-200 0 0`
+        // underflows, and both are directions.
+        let largest = axis.amax();
+        if largest < 1e-12 {
             return Err(places.at_joint(&j.name, ChainProblem::ZeroAxis { joint: j.name.clone() }));
         }
+        let axis = axis / largest;
+        let length = axis.norm();
         joints.push(Joint {
             name: j.name.clone(),
             kind,
@@ -436,6 +465,9 @@ fn limits_of(j: &UrdfJoint, places: &Places) -> Result<Option<JointLimits>, Inpu
 fn origin_of(pose: &Pose) -> Option<Transform> {
     let (xyz, rpy) = (pose.xyz, pose.rpy);
     if !xyz.iter().chain(&rpy).all(|v| v.is_finite()) {
+        return None;
+    }
+    if xyz.iter().any(|v| v.abs() > handeye::MAX_TRANSLATION_M) || rpy.iter().any(|v| v.abs() > MAX_ANGLE_RAD) {
         return None;
     }
     let r = Rotation3::from_axis_angle(&Vector3::z_axis(), rpy[2])

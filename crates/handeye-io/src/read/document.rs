@@ -95,8 +95,23 @@ pub fn parse_yaml(file: &str, text: &str, layout: &Layout) -> Result<StationFile
     yaml_rows(file, text, layout).map(StationFile::from)
 }
 
+/// The largest YAML station file read, bytes. Its parser holds the whole document's events and
+/// values at once, about 15 times the text (a 200 MB file took 3.1 GB), where JSON and CSV are read
+/// a station at a time.
+pub(crate) const MAX_YAML_BYTES: u64 = 64 << 20;
+
 /// Rows of a YAML text read by `reader`.
 pub(crate) fn yaml_rows<C: Columns>(file: &str, text: &str, reader: &C) -> Result<Rows<C::Row>, InputError> {
+    if text.len() as u64 > MAX_YAML_BYTES {
+        return Err(InputError::new(
+            file,
+            None,
+            Reason::YamlTooLarge {
+                max_mib: MAX_YAML_BYTES >> 20,
+            },
+        ));
+    }
+    crate::check_yaml_nesting(text).map_err(|e| InputError::new(file, Some(e.line), Reason::TooDeep))?;
     let mut columns = None;
     let not_a_list = |line: Option<usize>, error: Option<String>| {
         InputError::new(
@@ -165,21 +180,26 @@ fn second_mention(text: &str, key: &str, item_lines: &[usize]) -> (Option<usize>
     for (i, l) in text.lines().enumerate() {
         let line = i + 1;
         let item = item_lines.partition_point(|&s| s <= line).checked_sub(1);
-        let written = l.trim_start().trim_start_matches("- ").trim_start();
-        let named = [key.to_string(), format!("\"{key}\""), format!("'{key}'")]
+        // Each mention on the line: at its start (after `- `) as a block mapping writes it, or after
+        // `{` or `,` as a flow mapping does.
+        let mentions = [key.to_string(), format!("\"{key}\""), format!("'{key}'")]
             .iter()
-            .any(|k| {
-                written
-                    .strip_prefix(k.as_str())
-                    .is_some_and(|rest| rest.trim_start().starts_with(':'))
-            });
-        if !named {
-            continue;
+            .map(|k| {
+                l.match_indices(k.as_str())
+                    .filter(|(at, k)| {
+                        let before = l[..*at].trim_end();
+                        let starts = before.is_empty() || before.ends_with(['{', ',', '-']);
+                        starts && l[at + k.len()..].trim_start().starts_with(':')
+                    })
+                    .count()
+            })
+            .sum::<usize>();
+        for _ in 0..mentions {
+            if seen == Some(item) {
+                return (Some(line), item);
+            }
+            seen = Some(item);
         }
-        if seen == Some(item) {
-            return (Some(line), item);
-        }
-        seen = Some(item);
     }
     (None, None)
 }

@@ -42,20 +42,30 @@ impl Columns for JointColumns<'_> {
         let named: Vec<String> = self.chain.joint_names().iter().map(|s| s.to_string()).collect();
         let generic = generic_joint_columns(named.len());
         let has = |c: &String| available.contains(c);
-        if named.iter().all(has) {
-            return Ok(named);
+        // A joint column beyond the chain (`joint_7` of a six-joint arm) is a file for another
+        // robot, or a chain cut short: refused, not ignored.
+        let chosen = if named.iter().all(has) {
+            Some(&named)
+        } else if generic.iter().all(has) {
+            Some(&generic)
+        } else {
+            None
+        };
+        let outside = |names: &[String]| {
+            available
+                .iter()
+                .find(|c| looks_like_a_joint(c) && !names.contains(c))
+                .cloned()
+        };
+        let unknown = match chosen {
+            Some(names) => outside(names),
+            None => outside(&[named.clone(), generic.clone()].concat()),
+        };
+        if let Some(column) = unknown {
+            return Err(Reason::UnknownJoint { column, joints: named });
         }
-        if generic.iter().all(has) {
-            return Ok(generic);
-        }
-        if let Some(column) = available
-            .iter()
-            .find(|c| looks_like_a_joint(c) && !named.contains(c) && !generic.contains(c))
-        {
-            return Err(Reason::UnknownJoint {
-                column: column.clone(),
-                joints: named,
-            });
+        if let Some(names) = chosen {
+            return Ok(names.clone());
         }
         // The missing column of whichever naming the file mostly uses.
         let present = |names: &[String]| names.iter().filter(|c| has(c)).count();

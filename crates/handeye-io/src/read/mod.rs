@@ -4,6 +4,7 @@
 
 mod document;
 mod joints;
+pub(crate) mod nesting;
 mod source;
 pub(crate) mod station_file;
 mod strict;
@@ -15,7 +16,9 @@ pub use source::{
     StationSource, diagnose_source, joint_readings, read_image_stations, read_joint_file,
     read_joint_file_with_any_sensor, read_stations,
 };
-pub use station_file::{ColumnNames, Join, JointLimitWarning, StationFile, read_input_text};
+pub use station_file::{
+    ColumnNames, InputKind, Join, JointLimitWarning, StationFile, read_input_bytes, read_input_text,
+};
 pub use table::{IMAGE_COLUMN, ImageStationFile, parse_csv, parse_image_csv, read_joined};
 
 #[cfg(test)]

@@ -56,10 +56,47 @@ pub enum Join {
 /// this a file is a mistake (or `/dev/zero`-like) rather than a recording.
 pub(crate) const MAX_INPUT_BYTES: u64 = 512 * 1024 * 1024;
 
-/// The text of a file, or the error that says why not: only regular files (not devices, FIFOs or
-/// folders, which may never end) of at most [`MAX_INPUT_BYTES`], in UTF-8, a byte order mark
-/// dropped.
-pub(super) fn read_text(path: &Path) -> Result<(String, String), InputError> {
+/// What an input file is meant to be: what its errors call it, and the most of it that is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum InputKind {
+    /// Robot and sensor poses, joint angles, or picture rows.
+    Stations,
+    /// A camera's intrinsics (OpenCV, ROS or ViSP): a few hundred bytes.
+    Camera,
+    /// A URDF or a DH table.
+    Kinematics,
+    /// A picture (PNG, JPEG, …).
+    Picture,
+}
+
+impl InputKind {
+    /// What a user would call it, with its article.
+    pub fn noun(self) -> &'static str {
+        match self {
+            InputKind::Stations => "a station file",
+            InputKind::Camera => "a camera file",
+            InputKind::Kinematics => "a URDF or DH table",
+            InputKind::Picture => "a picture",
+        }
+    }
+
+    /// The most bytes read: what no real file of the kind comes near. A camera file of 1 MiB is
+    /// a thousand times the largest written; the largest URDFs published (with every link's
+    /// inertia and collision meshes inline) are a few MiB.
+    pub fn max_bytes(self) -> u64 {
+        match self {
+            InputKind::Stations | InputKind::Picture => MAX_INPUT_BYTES,
+            InputKind::Camera => 1 << 20,
+            InputKind::Kinematics => 32 << 20,
+        }
+    }
+}
+
+/// The bytes of a file, or the error that says why not: only regular files (not devices, FIFOs or
+/// folders, which may never end, and which are refused before they are opened) of at most
+/// `kind`'s [`InputKind::max_bytes`].
+pub fn read_input_bytes(path: &Path, kind: InputKind) -> Result<Vec<u8>, InputError> {
     let file = path.display().to_string();
     let cannot = |error: String| InputError::new(&file, None, Reason::CannotRead { error });
     let meta = std::fs::metadata(path).map_err(|e| cannot(e.to_string()))?;
@@ -69,25 +106,40 @@ pub(super) fn read_text(path: &Path) -> Result<(String, String), InputError> {
         } else {
             "not a regular file (a device, FIFO or socket)"
         };
-        return Err(cannot(format!("{what}; name a station file")));
+        return Err(cannot(format!("{what}; name {}", kind.noun())));
     }
+    let max = kind.max_bytes();
     let too_big = || {
-        cannot(format!(
-            "larger than {} MiB, the most a station file may be",
-            MAX_INPUT_BYTES >> 20
-        ))
+        let size = if max >= 1 << 20 {
+            format!("{} MiB", max >> 20)
+        } else {
+            format!("{} KiB", max >> 10)
+        };
+        cannot(format!("larger than {size}, the most {} may be", kind.noun()))
     };
-    if meta.len() > MAX_INPUT_BYTES {
+    if meta.len() > max {
         return Err(too_big());
     }
     // Read through a limit as well: the file may grow after its size was read.
     let mut bytes = Vec::with_capacity(meta.len() as usize);
     std::fs::File::open(path)
-        .and_then(|f| std::io::Read::read_to_end(&mut std::io::Read::take(f, MAX_INPUT_BYTES + 1), &mut bytes))
+        .and_then(|f| std::io::Read::read_to_end(&mut std::io::Read::take(f, max + 1), &mut bytes))
         .map_err(|e| cannot(e.to_string()))?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
+    if bytes.len() as u64 > max {
         return Err(too_big());
     }
+    Ok(bytes)
+}
+
+/// The text of a file, or the error that says why not: [`read_input_bytes`], in UTF-8, a byte
+/// order mark dropped.
+pub(super) fn read_text(path: &Path) -> Result<(String, String), InputError> {
+    read_text_of(path, InputKind::Stations)
+}
+
+fn read_text_of(path: &Path, kind: InputKind) -> Result<(String, String), InputError> {
+    let file = path.display().to_string();
+    let bytes = read_input_bytes(path, kind)?;
     let mut text = String::from_utf8(bytes).map_err(|e| {
         let line = e.as_bytes()[..e.utf8_error().valid_up_to()]
             .iter()
@@ -108,33 +160,36 @@ pub(super) fn read_text(path: &Path) -> Result<(String, String), InputError> {
     Ok((file, text))
 }
 
-/// The text of an input file (a station file, a camera file): only a regular file of at most
-/// 512 MiB, in UTF-8, without its byte order mark.
-pub fn read_input_text(path: &Path) -> Result<String, InputError> {
-    read_text(path).map(|(_, text)| text)
+/// The text of an input file of `kind`: only a regular file of at most its
+/// [`InputKind::max_bytes`], in UTF-8, without its byte order mark.
+pub fn read_input_text(path: &Path, kind: InputKind) -> Result<String, InputError> {
+    read_text_of(path, kind).map(|(_, text)| text)
 }
 
 /// The 1-based line of a byte offset of a text, in logarithmic time: line numbers of many stations
 /// in a long file cost no more than reading it.
-pub(super) struct LineIndex {
+pub(crate) struct LineIndex {
     /// The offset of each line's first byte.
     starts: Vec<usize>,
 }
 
 impl LineIndex {
-    pub(super) fn new(text: &str) -> Self {
+    pub(crate) fn new(text: &str) -> Self {
+        let bytes = text.as_bytes();
         let mut starts = vec![0];
+        // A lone `\r` ends a line too (old Mac files; the CSV reader takes it so), a `\r\n` once.
         starts.extend(
-            text.bytes()
+            bytes
+                .iter()
                 .enumerate()
-                .filter(|(_, b)| *b == b'\n')
+                .filter(|&(i, &b)| b == b'\n' || (b == b'\r' && bytes.get(i + 1) != Some(&b'\n')))
                 .map(|(i, _)| i + 1),
         );
         Self { starts }
     }
 
     /// The line holding byte `offset` (a `\r\n` ends a line as `\n` does).
-    pub(super) fn line(&self, offset: usize) -> usize {
+    pub(crate) fn line(&self, offset: usize) -> usize {
         self.starts.partition_point(|&s| s <= offset)
     }
 }

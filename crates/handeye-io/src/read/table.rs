@@ -66,7 +66,11 @@ impl Table {
         // either. So each data line is one record, and a record's index gives its line.
         let mut data = String::with_capacity(text.len());
         let mut line_of_record = Vec::new();
-        for (i, line) in text.lines().enumerate() {
+        // Lines end at `\n`, `\r\n` or a lone `\r` (old Mac files), as the CSV reader ends records.
+        let lines = text
+            .split('\n')
+            .flat_map(|l| l.strip_suffix('\r').unwrap_or(l).split('\r'));
+        for (i, line) in lines.enumerate() {
             let trimmed = line.trim_start();
             if trimmed.is_empty() || trimmed.starts_with('#') {
                 continue;

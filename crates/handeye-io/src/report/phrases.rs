@@ -238,6 +238,16 @@ pub(super) fn finding(f: &Finding, number: &Numbering<'_>) -> String {
             deg(as_given.rotation),
             mm(as_given.translation)
         ),
+        Finding::MispairedPoses { rms, worst, stations } => format!(
+            "robot and sensor rotate by different angles: {:.2}° RMS over the motions, up to {:.2}° between stations \
+             {} and {} (they must be equal whatever X is, Lemma 4): the robot and sensor poses are paired with the \
+             wrong stations (rows shuffled or shifted, or joined on the wrong column), and no answer from them means \
+             anything",
+            deg(*rms),
+            deg(*worst),
+            number(stations.0),
+            number(stations.1)
+        ),
         _ => format!("{f:?}"),
     }
 }

@@ -17,6 +17,7 @@ pub use crate::motion::MAX_ALL_PAIRS;
 pub use answer::Calibration;
 pub use options::{DEFAULT_MIN_MOTION_ANGLE_DEG, MIN_STATIONS, ML_MAX_MOTIONS, SigmaLimits, SolveOptions};
 pub use plausibility::{Implausible, MAX_PLAUSIBLE_MOUNTING_M, MAX_PLAUSIBLE_SENSOR_DISTANCE_M, implausible};
+pub use prepare::validate_stations;
 pub(crate) use prepare::{Preparations, other_setup_fits, setup_suspect, solve_prepared};
 pub use residuals::{Residuals, RmsResiduals, StationResidual, residuals};
 pub use warnings::{ANGLE_MISMATCH_WARN_DEG, AXIAL_MISMATCH_WARN_M, MotionCheck, Warning, WarningKind};

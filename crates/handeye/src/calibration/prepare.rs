@@ -112,8 +112,10 @@ pub(crate) struct Prepared<'a> {
     pub(crate) warnings: Vec<Warning>,
 }
 
-/// Checks that every pose is finite and every rotation a rotation matrix; names the first bad station.
-fn validate(stations: &[Station]) -> Result<(), HandEyeError> {
+/// Checks that every pose is finite, every translation within [`MAX_TRANSLATION_M`] and every
+/// rotation a rotation matrix; names the first bad station. `calibrate` checks so before anything
+/// else; a diagnosis of stations from elsewhere than the readers should too.
+pub fn validate_stations(stations: &[Station]) -> Result<(), HandEyeError> {
     for (station, s) in stations.iter().enumerate() {
         for (side, t) in [
             (PoseSide::Robot, &s.base_T_gripper),
@@ -122,7 +124,13 @@ fn validate(stations: &[Station]) -> Result<(), HandEyeError> {
             if t.rotation.iter().chain(t.translation.iter()).any(|x| !x.is_finite()) {
                 return Err(HandEyeError::NonFinite { station, side });
             }
-            let metres = t.translation.norm();
+            // Scaled first: the norm of 1e300 overflows to inf, which the message would print.
+            let largest = t.translation.amax();
+            let metres = if largest > 0.0 {
+                largest * (t.translation / largest).norm()
+            } else {
+                0.0
+            };
             // Finite, as just checked.
             if metres > MAX_TRANSLATION_M {
                 return Err(HandEyeError::AbsurdTranslation { station, side, metres });
@@ -143,7 +151,7 @@ fn prepare<'a>(
     options: &SolveOptions,
     budget: usize,
 ) -> Result<Prepared<'a>, HandEyeError> {
-    validate(stations)?;
+    validate_stations(stations)?;
     if stations.len() < MIN_STATIONS {
         return Err(HandEyeError::TooFewStations {
             got: stations.len(),

@@ -88,6 +88,8 @@ pub enum FindingKind {
     DhConvention,
     /// The stations fit the other setup far better.
     SetupMismatch,
+    /// Robot and sensor rotate by different angles (Lemma 4): poses paired with the wrong station.
+    MispairedPoses,
 }
 
 impl FindingKind {
@@ -107,6 +109,7 @@ impl FindingKind {
             FindingKind::JointAngleUnits => "joint-angle-units",
             FindingKind::DhConvention => "dh-convention",
             FindingKind::SetupMismatch => "setup-mismatch",
+            FindingKind::MispairedPoses => "mispaired-poses",
         }
     }
 }
@@ -232,6 +235,16 @@ pub enum Finding {
         /// Residuals in the setup that fits.
         read_so: RmsResiduals,
     },
+    /// Robot and sensor rotate by different angles between stations, far beyond noise (Lemma 4
+    /// holds for any X): the poses are paired with the wrong stations.
+    MispairedPoses {
+        /// RMS of θ_A − θ_B over the motions, radians.
+        rms: f64,
+        /// The largest, radians.
+        worst: f64,
+        /// Between these stations (0-based).
+        stations: (usize, usize),
+    },
 }
 
 impl Finding {
@@ -256,6 +269,7 @@ impl Finding {
             Finding::OutlierStations { .. } => FindingKind::OutlierStations,
             Finding::ImplausibleTranslation(_) => FindingKind::ImplausibleTranslation,
             Finding::SetupMismatch { .. } => FindingKind::SetupMismatch,
+            Finding::MispairedPoses { .. } => FindingKind::MispairedPoses,
         }
     }
 
@@ -265,7 +279,8 @@ impl Finding {
             Finding::TooFewStations { .. }
             | Finding::Undetermined(_)
             | Finding::Convention { .. }
-            | Finding::SetupMismatch { .. } => Severity::Fail,
+            | Finding::SetupMismatch { .. }
+            | Finding::MispairedPoses { .. } => Severity::Fail,
             Finding::NearParallelAxes { .. }
             | Finding::SmallRotations { .. }
             | Finding::OutlierStations { .. }

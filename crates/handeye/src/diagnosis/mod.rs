@@ -12,6 +12,7 @@ mod conventions;
 mod coverage;
 mod findings;
 mod outliers;
+mod pairing;
 mod readings;
 mod units;
 
@@ -49,15 +50,26 @@ pub fn diagnose(stations: &[Station], setup: Setup) -> Diagnosis {
         next_axis,
     } = coverage::coverage(&mut preparations, setup, options.motion_budget(readings::JUDGE));
     let done = |findings| Diagnosis { findings, next_axis };
+    // Where nothing is solved, angles that disagree beyond noise are still the first thing to name.
+    let with_pairing = |mut findings: Vec<Finding>| match pairing::mispaired(stations) {
+        Some(f) => {
+            findings.push(f);
+            Diagnosis {
+                findings,
+                next_axis: None,
+            }
+        }
+        None => done(findings),
+    };
     if findings.iter().any(|f| f.severity() == Severity::Fail) {
-        return done(findings);
+        return with_pairing(findings);
     }
     let judged = preparations
         .get(setup, options.motion_budget(readings::JUDGE))
         .ok()
         .and_then(|p| solve_prepared(p, readings::JUDGE).ok());
     let Some(judged) = judged else {
-        return done(findings);
+        return with_pairing(findings);
     };
     let as_given = judged.residuals.rms();
     // A mistake in the data is what no further station fixes: no next station is advised with one.
@@ -71,8 +83,10 @@ pub fn diagnose(stations: &[Station], setup: Setup) -> Diagnosis {
     if let Some(f) = other_setup(stations, setup, as_given) {
         return mistaken(findings, f);
     }
+    // A quaternion order misread also breaks Lemma 4, and is tried first: it names its fix.
     let mistake = units::unit_mismatch(stations, setup, as_given)
-        .or_else(|| conventions::convention_mistake(stations, setup, as_given));
+        .or_else(|| conventions::convention_mistake(stations, setup, as_given))
+        .or_else(|| pairing::mispaired(stations));
     if let Some(f) = mistake {
         // Units explain an implausibly long X, which is then no finding of its own.
         return mistaken(findings, f);
