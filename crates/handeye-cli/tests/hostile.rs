@@ -1080,3 +1080,94 @@ fn one_file_under_two_spellings_is_refused() {
     assert!(err.contains("--out and --truth name the same file"), "{err}");
     assert!(!a.exists());
 }
+
+/// Values the argument parser checks (`--method`, `--target`, `--robot-model`, `--robot-rotation`,
+/// `--robot-format`) were echoed with raw control characters.
+#[test]
+fn values_the_parser_refuses_are_escaped() {
+    for option in [
+        "--method",
+        "--robot-model",
+        "--robot-rotation",
+        "--robot-format",
+        "--setup",
+    ] {
+        let (code, err) = stderr_of(&["solve", moveit().to_str().unwrap(), option, "x\u{1b}[31my\u{7}"]);
+        assert_eq!(code, 2, "{option}: {err}");
+        assert!(!err.contains('\u{1b}') && !err.contains('\u{7}'), "{option}: {err:?}");
+        assert!(err.contains("x\\u{1b}[31my\\u{7}"), "{option}: {err:?}");
+    }
+    let (code, err) = stderr_of(&["solve", moveit().to_str().unwrap(), "--target", "chessboard:\u{1b}[2J"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!err.contains('\u{1b}'), "{err:?}");
+}
+
+/// A 200 MB header cell was echoed whole in the error (1.2 GB RSS); `--kinematics /etc/passwd`
+/// echoed the file; CR-only line endings were all line 1; a duplicate key in a YAML flow mapping
+/// had no line.
+#[test]
+fn messages_quote_little_and_place_what_they_quote() {
+    let dir = TempDir::new().unwrap();
+    let cell = "x".repeat(2_000_000);
+    let long = write(&dir, "long.csv", &format!("{cell},robot_ty\n1,2\n"));
+    let (code, err) = stderr_of(&["solve", long.to_str().unwrap()]);
+    assert_eq!(code, 1, "{}", &err[..200.min(err.len())]);
+    assert!(err.len() < 2_000, "{} bytes", err.len());
+    assert!(err.contains("more bytes)"), "{err}");
+
+    let (code, err) = stderr_of(&["fk", ur5e_joints().to_str().unwrap(), "--kinematics", "/etc/passwd"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(!err.contains("root:") && err.contains("not a DH table"), "{err}");
+
+    let header = "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz";
+    let row = "0,0,0,1,0,0,0,0,0,0,1,0,0,0";
+    let cr = write(
+        &dir,
+        "cr.csv",
+        &format!("{header}\r{row}\r{row}\r0,0,x,1,0,0,0,0,0,0,1,0,0,0\r"),
+    );
+    let (code, err) = stderr_of(&["solve", cr.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("cr.csv:4: column robot_tz: 'x' is not a number"), "{err}");
+
+    let flow = write(
+        &dir,
+        "flow.yaml",
+        &format!(
+            "- {{{}}}\n- {{robot_tx: 0, robot_tx: 1}}\n",
+            header
+                .split(',')
+                .map(|k| format!("{k}: 0"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    );
+    let (code, err) = stderr_of(&["solve", flow.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("flow.yaml:2: station 2: key 'robot_tx' appears twice"),
+        "{err}"
+    );
+}
+
+/// A JSON station file given with pictures was read as CSV, and its first line called a joint column.
+#[test]
+fn pictures_come_with_a_csv_station_file() {
+    let dir = TempDir::new().unwrap();
+    let json = write(&dir, "joints.json", "[{\"shoulder_pan_joint\": 1}]\n");
+    let (code, err) = stderr_of(&[
+        "solve",
+        json.to_str().unwrap(),
+        "--robot-joints",
+        "--robot-model",
+        "ur5e",
+        "--target",
+        "chessboard:9x6:0.025",
+        "--calibrate-camera",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("joints.json: stations with pictures are read from CSV"),
+        "{err}"
+    );
+}

@@ -24,6 +24,7 @@ const CORE: &[(&str, u32)] = &[
     ("uniqueness", 6),
     ("refine", 7),
     ("simulate", 8),
+    ("scale", 9),
     ("variance_components", 8),
     ("solver", 8),
     ("methods::andreff", 9),
@@ -50,6 +51,7 @@ const CORE: &[(&str, u32)] = &[
     ("diagnosis::units", 19),
     ("diagnosis::conventions", 19),
     ("diagnosis::outliers", 19),
+    ("diagnosis::pairing", 19),
     ("diagnosis", 20),
 ];
 
@@ -57,6 +59,7 @@ const CORE: &[(&str, u32)] = &[
 const IO: &[(&str, u32)] = &[
     ("error", 0),
     ("layout", 1),
+    ("read::nesting", 1),
     ("read::station_file", 2),
     ("read::strict", 2),
     ("read::table", 3),

@@ -796,3 +796,20 @@ fn one_picture_for_two_stations_is_named() {
         "{err}"
     );
 }
+
+/// A board spec smaller than the printed board said "the board is not whole".
+#[test]
+fn a_target_smaller_than_the_board_is_named() {
+    let out = handeye()
+        .arg("solve")
+        .arg(rig().join("stations.csv"))
+        .args(["--target", "chessboard:7x5:0.025", "--camera", &rig_camera()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("the board in the picture has 9×6 inner corners, more than the 7×5 the target says"),
+        "{err}"
+    );
+}

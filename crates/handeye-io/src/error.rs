@@ -37,6 +37,47 @@ impl LinkRole {
 /// The largest rotation-vector or Euler angle read, radians (about 1,600 turns).
 pub const MAX_ANGLE_RAD: f64 = 1e4;
 
+/// The most characters of a value from the input a message quotes (a 200 MB header cell was
+/// echoed whole).
+const TEXT_CHARS: usize = 80;
+
+/// The most characters of a parser's words a message quotes (they may quote the input themselves:
+/// a whole file read as one YAML string).
+const ERROR_CHARS: usize = 300;
+
+/// The most items of a list (a header's columns) a message names.
+const LIST_ITEMS: usize = 40;
+
+/// `text` as a message quotes it: at most `most` characters, then how much was left out.
+pub(crate) fn bounded(text: &str, most: usize) -> std::borrow::Cow<'_, str> {
+    match text.char_indices().nth(most) {
+        None => std::borrow::Cow::Borrowed(text),
+        Some((cut, _)) => std::borrow::Cow::Owned(format!("{}… ({} more bytes)", &text[..cut], text.len() - cut)),
+    }
+}
+
+/// Items joined with commas, each bounded, at most [`LIST_ITEMS`] of them.
+fn listed(items: &[String]) -> String {
+    let mut out: Vec<String> = items
+        .iter()
+        .take(LIST_ITEMS)
+        .map(|i| bounded(i, TEXT_CHARS).into_owned())
+        .collect();
+    if items.len() > LIST_ITEMS {
+        out.push(format!("… and {} more", items.len() - LIST_ITEMS));
+    }
+    out.join(", ")
+}
+
+/// The deepest nesting read (YAML flow collections, XML elements): far beyond any real file, far
+/// below what a parser cannot take.
+pub const MAX_NESTING: usize = 64;
+
+/// What a text nested beyond [`MAX_NESTING`] is told.
+pub(crate) fn too_deep_words() -> String {
+    format!("nested more than {MAX_NESTING} levels deep (no file read here nests more than a few)")
+}
+
 /// An input problem, located.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputError {
@@ -225,6 +266,11 @@ pub enum Reason {
     /// The calibration refused the stations (boxed: it is the largest reason by far, and every
     /// reader's error carries a reason).
     Calibration(Box<HandEyeError>),
+    /// A station file of pictures written as JSON or YAML, which are read as poses only.
+    PicturesNotCsv {
+        /// Its extension.
+        extension: String,
+    },
     /// A YAML station file too large to read whole.
     YamlTooLarge {
         /// The most read, MiB.
@@ -510,7 +556,7 @@ impl InputError {
     fn reason_message(&self) -> String {
         let side = self.side.map_or("", PoseSide::name);
         match &self.reason {
-            Reason::CannotRead { error } => format!("cannot read: {error}"),
+            Reason::CannotRead { error } => format!("cannot read: {}", bounded(error, ERROR_CHARS)),
             Reason::EmptyFile => "empty file: expected a header line naming the columns".into(),
             Reason::PictureCount {
                 stations,
@@ -521,16 +567,19 @@ impl InputError {
                  paired with the stations in the order of their file names, one each (or name each station's \
                  picture in an image column)"
             ),
-            Reason::Header { error } => format!("cannot read the header: {error}"),
-            Reason::Row { error } => format!("cannot read the row: {error}"),
+            Reason::Header { error } => format!("cannot read the header: {}", bounded(error, ERROR_CHARS)),
+            Reason::Row { error } => format!("cannot read the row: {}", bounded(error, ERROR_CHARS)),
             Reason::MissingColumn { column, header } => {
                 format!(
-                    "missing column '{column}' (the header has: {}){}",
-                    header.join(", "),
+                    "missing column '{}' (the header has: {}){}",
+                    bounded(column, TEXT_CHARS),
+                    listed(header),
                     separator_hint(header)
                 )
             }
-            Reason::DuplicateColumn { column } => format!("column '{column}' appears more than once"),
+            Reason::DuplicateColumn { column } => {
+                format!("column '{}' appears more than once", bounded(column, TEXT_CHARS))
+            }
             Reason::FieldCount { fields, header } => {
                 format!("this row has {fields} fields but the header has {header}")
             }
@@ -540,16 +589,37 @@ impl InputError {
                 } else {
                     ""
                 };
-                format!("column {column}: '{text}' is not a number{hint}")
+                format!(
+                    "column {}: '{}' is not a number{hint}",
+                    bounded(column, TEXT_CHARS),
+                    bounded(text, TEXT_CHARS)
+                )
             }
-            Reason::NotFinite { column, text } => format!("column {column}: '{text}' is not a finite number"),
+            Reason::NotFinite { column, text } => format!(
+                "column {}: '{}' is not a finite number",
+                bounded(column, TEXT_CHARS),
+                bounded(text, TEXT_CHARS)
+            ),
             Reason::EmptyField { column } => format!("column {column}: empty"),
-            Reason::KeyNotFinite { key, value } => format!("key {key}: {value} is not a finite number"),
-            Reason::KeyNotANumber { key, value } => format!("key {key}: {value} is not a number"),
-            Reason::MissingKey { key } => format!("missing key '{key}'"),
-            Reason::DuplicateKey { key } => format!("key '{key}' appears twice in one object; give it once"),
+            Reason::KeyNotFinite { key, value } => format!(
+                "key {}: {} is not a finite number",
+                bounded(key, TEXT_CHARS),
+                bounded(value, TEXT_CHARS)
+            ),
+            Reason::KeyNotANumber { key, value } => format!(
+                "key {}: {} is not a number",
+                bounded(key, TEXT_CHARS),
+                bounded(value, TEXT_CHARS)
+            ),
+            Reason::MissingKey { key } => format!("missing key '{}'", bounded(key, TEXT_CHARS)),
+            Reason::DuplicateKey { key } => format!(
+                "key '{}' appears twice in one object; give it once",
+                bounded(key, TEXT_CHARS)
+            ),
             Reason::NotAStationList { document, error } => {
-                let error = error.as_ref().map_or(String::new(), |e| format!(": {e}"));
+                let error = error
+                    .as_ref()
+                    .map_or(String::new(), |e| format!(": {}", bounded(e, ERROR_CHARS)));
                 match document {
                     Document::Json => format!(
                         "not a station list{error} (expected an array of objects with keys robot_tx … sensor_qz, \
@@ -578,8 +648,16 @@ impl InputError {
             } => format!(
                 "{sensor_rows} sensor rows but {robot_rows} robot rows in {robot_file}: joined by row they must match"
             ),
-            Reason::DuplicateId { column, id } => format!("{column} '{id}' appears more than once"),
-            Reason::UnmatchedId { column, id, other_file } => format!("{column} '{id}' has no row in {other_file}"),
+            Reason::DuplicateId { column, id } => format!(
+                "{} '{}' appears more than once",
+                bounded(column, TEXT_CHARS),
+                bounded(id, TEXT_CHARS)
+            ),
+            Reason::UnmatchedId { column, id, other_file } => format!(
+                "{} '{}' has no row in {other_file}",
+                bounded(column, TEXT_CHARS),
+                bounded(id, TEXT_CHARS)
+            ),
             Reason::TooFewStations { got, need } => {
                 format!(
                     "only {got} station{}; at least {need} are needed (two motions with non-parallel rotation axes)",
@@ -587,18 +665,26 @@ impl InputError {
                 )
             }
             Reason::Calibration(e) => e.to_string(),
+            Reason::PicturesNotCsv { extension } => format!(
+                "stations with pictures are read from CSV (the robot columns and an image column, or the robot \
+                 columns alone beside a folder of pictures); this file is .{}",
+                bounded(extension, TEXT_CHARS)
+            ),
             Reason::YamlTooLarge { max_mib } => format!(
                 "a YAML station file is read whole, at about 15 times its size in memory, and may be at most \
                  {max_mib} MiB: write a recording this long as CSV or JSON"
             ),
-            Reason::TooDeep => crate::TooDeep { line: 0 }.to_string(),
-            Reason::Xml { error } => format!("not well-formed XML: {error}"),
-            Reason::Urdf { error } => format!("not a URDF robot description: {error}"),
+            Reason::TooDeep => too_deep_words(),
+            Reason::Xml { error } => format!("not well-formed XML: {}", bounded(error, ERROR_CHARS)),
+            Reason::Urdf { error } => {
+                format!("not a URDF robot description: {}", bounded(error, ERROR_CHARS))
+            }
             Reason::Chain(problem) => problem.to_string(),
-            Reason::DhTable { error } => format!("not a DH table: {error}"),
+            Reason::DhTable { error } => format!("not a DH table: {}", bounded(error, ERROR_CHARS)),
             Reason::UnknownJoint { column, joints } => format!(
-                "column '{column}' names no joint of the chain: its joints are {}",
-                joints.join(", ")
+                "column '{}' names no joint of the chain: its joints are {}",
+                bounded(column, TEXT_CHARS),
+                listed(joints)
             ),
             Reason::MissingJointColumn { column, joints } => format!(
                 "missing joint column '{column}': give one column per joint, joint_1 … joint_{} or the joints' names \

@@ -64,7 +64,7 @@ def test_complex_arrays_are_refused(run):
     robot, sensor = run
     with pytest.raises(handeye.InputError, match="not an array of real numbers.*complex"):
         handeye.solve(robot.astype(complex), sensor)
-    with pytest.raises(handeye.InputError, match=r"not an array of numbers \(its dtype is \|b1\)"):
+    with pytest.raises(handeye.InputError, match=r"not an array of numbers \(its dtype is bool\)"):
         handeye.solve(robot.astype(bool), sensor)
 
 

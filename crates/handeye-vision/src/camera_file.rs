@@ -19,6 +19,7 @@
 //! the extra terms are zero.
 
 use crate::camera::{Camera, PARAMETERS};
+use crate::picture::{MAX_PIXELS, MAX_SIDE};
 use handeye_io::CameraModel;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -164,13 +165,6 @@ fn side(key: &'static str, n: u64) -> Result<u32, CameraFileError> {
         .filter(|n| *n <= MAX_SIDE)
         .ok_or(bad(key, ValueProblem::Size))
 }
-
-/// The longest side of a picture, pixels: twice that of the largest sensors sold (150 MP, 14,204 ×
-/// 10,652), and what keeps a rendered picture within [`MAX_PIXELS`].
-pub const MAX_SIDE: u32 = 30_000;
-
-/// The most pixels a picture may have: a 250 MP picture is 250 MB of grey levels.
-pub const MAX_PIXELS: u64 = 250_000_000;
 
 fn camera_from(width: u32, height: u32, k: &[f64], d: &[f64]) -> Result<Camera, CameraFileError> {
     if k.len() != 9 {
@@ -528,7 +522,13 @@ mod tests {
             for format in [CameraFormat::Opencv, CameraFormat::Ros] {
                 let text = write_camera(&cam, format, &notes);
                 assert_eq!(parse_camera(&text).unwrap(), cam, "{brk:?} {format:?}:\n{text}");
-                assert!(!text.contains(brk), "{brk:?} {format:?}");
+                assert!(
+                    !text.lines().any(|l| l.starts_with("image_width: 9")),
+                    "{brk:?} {format:?}:\n{text}"
+                );
+                if brk != "\n" {
+                    assert!(!text.contains(brk), "{brk:?} {format:?}");
+                }
             }
         }
     }

@@ -77,6 +77,21 @@ pub enum DetectError {
         /// Expected corners along y.
         rows: u32,
     },
+    /// A grid of more corners than the target's, in both directions or one.
+    #[error(
+        "the board in the picture has {found_cols}×{found_rows} inner corners, more than the {cols}×{rows} the target \
+         says: give the whole board (chessboard:{found_cols}x{found_rows}:SQUARE), counting inner corners"
+    )]
+    LargerBoard {
+        /// Inner corners found along the target's first direction.
+        found_cols: u32,
+        /// Along its second.
+        found_rows: u32,
+        /// The target's.
+        cols: u32,
+        /// The target's.
+        rows: u32,
+    },
     /// Too few ChArUco corners (or all on one line) for a pose.
     #[error("{found} ChArUco corners found (not all on one line), at least {needed} needed")]
     TooFewCorners {
@@ -486,6 +501,22 @@ fn label(picture: &Picture, d: &ChessboardDetection, cols: u32, rows: u32) -> Re
     let most = windows.iter().map(|w| w.0).max().unwrap_or(0);
     let best: Vec<_> = windows.iter().filter(|w| w.0 == most).map(|w| w.1).collect();
     let [(u0, v0, w, h)] = best[..] else {
+        // Several whole windows: the board in the picture is larger than the target says.
+        if most == (cols * rows) as usize {
+            let (across, down) = ((umax - umin + 1) as u32, (vmax - vmin + 1) as u32);
+            let (larger, smaller) = (across.max(down), across.min(down));
+            let (found_cols, found_rows) = if cols >= rows {
+                (larger, smaller)
+            } else {
+                (smaller, larger)
+            };
+            return Err(DetectError::LargerBoard {
+                found_cols,
+                found_rows,
+                cols,
+                rows,
+            });
+        }
         return Err(not_whole);
     };
     if most + max_repaired(cols, rows) < (w * h) as usize {

@@ -25,8 +25,7 @@ mod target;
 pub use board::{CHECK_BAR_MM, MAX_PNG_SIDE, PNG_DPI, Rect, Sheet, SheetError, sheet, sheet_pdf, sheet_png, sheet_svg};
 pub use camera::{Camera, PARAMETERS, Projection};
 pub use camera_file::{
-    CameraFileError, CameraFormat, CameraNotes, MAX_PIXELS, MAX_SIDE, ValueProblem, parse_camera, read_camera,
-    write_camera,
+    CameraFileError, CameraFormat, CameraNotes, ValueProblem, parse_camera, read_camera, write_camera,
 };
 pub use detect::{
     CornerRefinement, DetectError, Detection, MAX_LOCAL_RESIDUAL_PX, MAX_REPAIRED_SHARE, MIN_CHARUCO_CORNERS,
@@ -38,7 +37,7 @@ pub use handeye_fit::{
 pub use intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
 pub use overlay::overlay_data_uri;
 pub use page::{PicturePage, WORST_SHOWN, picture_page};
-pub use picture::{Picture, PictureFile, PictureFileError};
+pub use picture::{MAX_PIXELS, MAX_SIDE, Picture, PictureFile, PictureFileError};
 pub use pipeline::{
     BOARD_SCALE_TOLERANCE, CameraChoice, CameraEstimate, DetectedRun, PictureCalibration, PictureCamera, PictureError,
     PictureOutcome, PictureStation, calibrate_detected, calibrate_pictures, camera_from_pictures, camera_report,

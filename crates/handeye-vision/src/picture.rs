@@ -6,6 +6,13 @@ use nalgebra::Vector2;
 use std::path::Path;
 use thiserror::Error;
 
+/// The longest side of a picture, pixels: twice that of the largest sensors sold (150 MP, 14,204 ×
+/// 10,652), with [`MAX_PIXELS`] the bound of what is decoded.
+pub const MAX_SIDE: u32 = 30_000;
+
+/// The most pixels a picture may have: a 250 MP picture is 250 MB of grey levels.
+pub const MAX_PIXELS: u64 = 250_000_000;
+
 /// A grayscale picture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Picture(pub(crate) GrayImage);
@@ -65,17 +72,17 @@ impl PictureFile {
         self.height
     }
 
-    /// The picture's grey levels, refused beyond [`MAX_PIXELS`](crate::MAX_PIXELS) before any is
+    /// The picture's grey levels, refused beyond [`MAX_PIXELS`](MAX_PIXELS) before any is
     /// decoded. A JPEG cut short is refused: its decoder fills what is missing with grey and says
     /// nothing, and the corners found on the edge of the fill are off.
     pub fn decode(self) -> Result<Picture, PictureFileError> {
         let (width, height) = (self.width, self.height);
-        if u64::from(width) * u64::from(height) > crate::MAX_PIXELS || width.max(height) > crate::MAX_SIDE {
+        if u64::from(width) * u64::from(height) > MAX_PIXELS || width.max(height) > MAX_SIDE {
             return Err(PictureFileError(format!(
                 "its header declares {width} × {height} pixels, beyond the largest picture read ({} pixels a \
                  side, {} megapixels)",
-                crate::MAX_SIDE,
-                crate::MAX_PIXELS / 1_000_000
+                MAX_SIDE,
+                MAX_PIXELS / 1_000_000
             )));
         }
         if self.format == image::ImageFormat::Jpeg && !jpeg_is_whole(&self.bytes) {

@@ -8,6 +8,10 @@ use std::fmt;
 use std::str::FromStr;
 use thiserror::Error;
 
+/// The smallest square (or marker) side, metres: a microscope's calibration targets have squares of
+/// some micrometres; below that a side is an exponent slip (1e-9 drew a sheet of nothing).
+const MIN_SIDE_M: f64 = 1e-6;
+
 /// A calibration board.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -96,13 +100,13 @@ pub enum Field {
     #[error("COLS and ROWS must be whole numbers of inner corners from 2 to 200")]
     Counts,
     /// The square side.
-    #[error("SQUARE must be the square side in metres, above 0 and below 10")]
+    #[error("SQUARE must be the square side in metres, from 1e-6 (a micrometre) to below 10")]
     Square,
     /// The two counts of a ChArUco board.
     #[error("COLS and ROWS must be whole numbers of squares from 3 to 200")]
     Squares,
     /// The marker side.
-    #[error("MARKER must be the marker side in metres, above 0 and below SQUARE")]
+    #[error("MARKER must be the marker side in metres, from 1e-6 (a micrometre) to below SQUARE")]
     Marker,
     /// The field count of a ChArUco spec.
     #[error("a ChArUco board is charuco:COLSxROWS:SQUARE:MARKER:DICT, e.g. charuco:7x5:0.04:0.03:DICT_4X4_50")]
@@ -129,7 +133,7 @@ impl FromStr for Target {
         let length = |s: &str, below: f64, bad: Field| {
             s.parse::<f64>()
                 .ok()
-                .filter(|v| v.is_finite() && *v > 0.0 && *v < below)
+                .filter(|v| v.is_finite() && *v >= MIN_SIDE_M && *v < below)
                 .ok_or(field(bad))
         };
         match parts.as_slice() {

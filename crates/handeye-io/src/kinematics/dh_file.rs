@@ -69,8 +69,16 @@ enum KindFile {
 pub fn parse_dh_table(file: &str, text: &str) -> Result<DhTable, InputError> {
     let refused = |line: Option<usize>, error: String| InputError::new(file, line, Reason::DhTable { error });
     crate::check_yaml_nesting(text).map_err(|e| InputError::new(file, Some(e.line), Reason::TooDeep))?;
-    let t: TableFile =
-        yaml_serde::from_str(text).map_err(|e| refused(e.location().map(|l| l.line()), e.to_string()))?;
+    let t: TableFile = yaml_serde::from_str(text).map_err(|e| {
+        // The parser quotes the value it met; a file that is one long string (any text file
+        // named by mistake) would be quoted whole.
+        let words = e.to_string();
+        let words = match words.strip_prefix("invalid type: string") {
+            Some(_) => "the file is plain text, not a YAML mapping with convention: and joints:".to_string(),
+            None => words,
+        };
+        refused(e.location().map(|l| l.line()), words)
+    })?;
     let convention: DhConvention = t
         .convention
         .parse()

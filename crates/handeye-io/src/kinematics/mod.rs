@@ -11,7 +11,7 @@ pub use model::Kinematics;
 pub use urdf::parse_urdf;
 
 use crate::error::InputError;
-use crate::read::station_file::read_input_text;
+use crate::read::station_file::{InputKind, read_input_text};
 use handeye::Transform;
 use handeye::kinematics::{DhConvention, DhTable, RobotModel};
 use std::path::{Path, PathBuf};
@@ -56,7 +56,7 @@ impl KinematicsSpec {
                 tip_link,
             } => {
                 let file = path.display().to_string();
-                let text = read_input_text(path, crate::InputKind::Kinematics)?;
+                let text = read_input_text(path, InputKind::Kinematics)?;
                 if is_urdf(path, &text) {
                     parse_urdf(&file, &text, base_link.as_deref(), tip_link.as_deref())
                 } else {

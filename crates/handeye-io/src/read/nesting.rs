@@ -4,10 +4,8 @@
 //! limit), while every file read here nests a few levels: a station list three, a camera file four,
 //! a URDF five or six.
 
+pub use crate::error::MAX_NESTING;
 use std::fmt;
-
-/// The deepest nesting read: far beyond any real file, far below what a parser cannot take.
-pub const MAX_NESTING: usize = 64;
 
 /// A text nested deeper than [`MAX_NESTING`]: the 1-based line where it went past.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -114,6 +114,18 @@ impl StationSource {
     /// Reads a CSV station file whose sensor poses are pictures: robot columns (poses, or joints)
     /// and `image`. A sensor file does not apply.
     pub fn read_images(&self) -> Result<ImageStationFile, InputError> {
+        let extension = self
+            .file
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        if matches!(extension.as_str(), "json" | "yaml" | "yml") {
+            return Err(InputError::new(
+                self.file.display().to_string(),
+                None,
+                Reason::PicturesNotCsv { extension },
+            ));
+        }
         let need_image = self.pictures.is_none();
         let mut read = match &self.joints {
             Some(joints) => super::joints::joint_image_stations(&self.file, joints, need_image, &self.columns)?,
