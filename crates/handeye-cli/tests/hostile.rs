@@ -852,17 +852,39 @@ fn deep_nesting_is_refused_at_its_line() {
     assert!(err.contains("table.yaml:2: nested more than 64 levels deep"), "{err}");
 }
 
-/// Reading a URDF was quadratic in its chain's length (100,000 joints: 292 s): a line number was
-/// found by counting from the start for every joint.
+/// Reading a URDF, and the joint columns of a chain that long, was quadratic in its length (100,000
+/// joints: 292 s): a line number was found by counting from the start for every joint, and each
+/// column and link was looked up in a list. 50,000 joints now take a few seconds; before, minutes.
 #[test]
 fn a_long_chain_is_read_in_linear_time() {
     let dir = TempDir::new().unwrap();
-    let n = 40_000;
-    let (code, out, err) = fk(&dir, &chain_urdf(n, |_| None), &format!("joint_1\n{}\n", 0.0));
-    // Every joint needs a column: the refusal names the first missing one, after the whole file is read.
-    assert_eq!(code, 1, "{err}");
-    assert!(err.contains("joint_2"), "{err}");
-    assert!(out.is_empty());
+    let n = 50_000;
+    let header: Vec<String> = (1..=n).map(|k| format!("joint_{k}")).collect();
+    let values = vec!["0.001"; n];
+    let joints = format!("{}\n{}\n", header.join(","), values.join(","));
+    let kinematics = write(&dir, "robot.urdf", &chain_urdf(n, |_| None));
+    let angles = write(&dir, "joints.csv", &joints);
+    let out = handeye()
+        .args([
+            "fk",
+            angles.to_str().unwrap(),
+            "--kinematics",
+            kinematics.to_str().unwrap(),
+        ])
+        .timeout(std::time::Duration::from_secs(60))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    // A chain of 0.1 m links along z, each turned 0.001 rad about it: the tip 5 km up.
+    let text = String::from_utf8(out.stdout).unwrap();
+    let row: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!((row[2] - 0.1 * n as f64).abs() < 1e-6, "{row:?}");
 }
 
 /// URDF numbers were not checked: an axis of 1e200 overflowed its norm (fk printed non-rotations),

@@ -166,13 +166,14 @@ fn read<'a>(file: &'a str, text: &str) -> Result<(Robot, Places<'a>), InputError
         }
     };
     let mut links = Vec::new();
+    let mut link_names = HashSet::new();
     let mut joints = Vec::new();
     let mut joint_lines = HashMap::new();
     for n in root.children().filter(roxmltree::Node::is_element) {
         match n.tag_name().name() {
             "link" => {
                 let name = attribute(n, "name")?;
-                if links.contains(&name) {
+                if !link_names.insert(name.clone()) {
                     return Err(bad(n, format!("a second link named '{name}'")));
                 }
                 links.push(name);

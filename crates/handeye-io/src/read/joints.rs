@@ -41,7 +41,9 @@ impl Columns for JointColumns<'_> {
     fn robot_names(&self, available: &[String]) -> Result<Vec<String>, Reason> {
         let named: Vec<String> = self.chain.joint_names().iter().map(|s| s.to_string()).collect();
         let generic = generic_joint_columns(named.len());
-        let has = |c: &String| available.contains(c);
+        // Sets, not lists: a chain of 100,000 joints made these checks quadratic.
+        let present: std::collections::HashSet<&str> = available.iter().map(String::as_str).collect();
+        let has = |c: &String| present.contains(c.as_str());
         // A joint column beyond the chain (`joint_7` of a six-joint arm) is a file for another
         // robot, or a chain cut short: refused, not ignored.
         let chosen = if named.iter().all(has) {
@@ -52,9 +54,10 @@ impl Columns for JointColumns<'_> {
             None
         };
         let outside = |names: &[String]| {
+            let names: std::collections::HashSet<&str> = names.iter().map(String::as_str).collect();
             available
                 .iter()
-                .find(|c| looks_like_a_joint(c) && !names.contains(c))
+                .find(|c| looks_like_a_joint(c) && !names.contains(c.as_str()))
                 .cloned()
         };
         let unknown = match chosen {

@@ -156,7 +156,19 @@ impl Table {
     }
 
     fn columns(&self, names: &[String]) -> Result<Vec<usize>, InputError> {
-        names.iter().map(|c| self.column(c)).collect()
+        // Each header's positions, found once: a column at a time is quadratic in a wide header
+        // (a chain of 100,000 joints).
+        let mut positions: std::collections::HashMap<&str, Vec<usize>> = std::collections::HashMap::new();
+        for (i, h) in self.headers.iter().enumerate() {
+            positions.entry(h.as_str()).or_default().push(i);
+        }
+        names
+            .iter()
+            .map(|c| match positions.get(c.as_str()).map(Vec::as_slice) {
+                Some([i]) => Ok(*i),
+                _ => self.column(c),
+            })
+            .collect()
     }
 
     /// The first row with a different number of fields than the header, as an error. Checked after
