@@ -16,10 +16,7 @@ pub struct TooDeep {
 
 impl fmt::Display for TooDeep {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "nested more than {MAX_NESTING} levels deep (no file read here nests more than a few)"
-        )
+        f.write_str(&crate::error::too_deep_words())
     }
 }
 

@@ -5,37 +5,30 @@
 
 use super::findings::Finding;
 use crate::calibration::ANGLE_MISMATCH_WARN_DEG;
+use crate::motion::select_pairs;
 use crate::rotation::angle;
 use crate::station::Station;
 
-/// Motions compared at most: every pair up to 64 stations, a fixed sample beyond.
+/// Motions compared at most: every pair up to 64 stations, a spread sample beyond.
 const MAX_PAIRS: usize = 2016;
 
 /// The finding, when the RMS Lemma-4 mismatch over the motions is ten times what `solve` already
 /// warns about: far beyond any noise (a robot and a camera agree on angles to a few hundredths of a
 /// degree), and the mistake that makes the answer meaningless.
 pub(super) fn mispaired(stations: &[Station]) -> Option<Finding> {
-    let n = stations.len();
-    let pairs = n * n.saturating_sub(1) / 2;
-    let step = pairs.div_ceil(MAX_PAIRS).max(1);
     let (mut sum, mut count) = (0.0, 0usize);
     let mut worst = (0.0f64, 0, 0);
-    let mut k = 0usize;
-    for i in 0..n {
-        for j in i + 1..n {
-            k += 1;
-            if !k.is_multiple_of(step) {
-                continue;
-            }
-            let (si, sj) = (&stations[i], &stations[j]);
-            let a = si.base_T_gripper.rotation.transpose() * sj.base_T_gripper.rotation;
-            let b = si.sensor_T_target.rotation * sj.sensor_T_target.rotation.transpose();
-            let d = (angle(&a) - angle(&b)).abs();
-            sum += d * d;
-            count += 1;
-            if d > worst.0 {
-                worst = (d, i, j);
-            }
+    // The motions' own pairs (every pair up to the budget, a spread sample beyond): a loop over
+    // every pair would be quadratic in a million stations.
+    for (i, j) in select_pairs(stations, MAX_PAIRS) {
+        let (si, sj) = (&stations[i], &stations[j]);
+        let a = si.base_T_gripper.rotation.transpose() * sj.base_T_gripper.rotation;
+        let b = si.sensor_T_target.rotation * sj.sensor_T_target.rotation.transpose();
+        let d = (angle(&a) - angle(&b)).abs();
+        sum += d * d;
+        count += 1;
+        if d > worst.0 {
+            worst = (d, i.min(j), i.max(j));
         }
     }
     if count == 0 {
