@@ -48,8 +48,9 @@ const ERROR_CHARS: usize = 300;
 /// The most items of a list (a header's columns) a message names.
 const LIST_ITEMS: usize = 40;
 
-/// `text` as a message quotes it: at most `most` characters, then how much was left out.
-pub(crate) fn bounded(text: &str, most: usize) -> std::borrow::Cow<'_, str> {
+/// `text` as a message quotes it: at most `most` characters, then how much was left out (the one
+/// bound every front end's refusals use too).
+pub fn bounded(text: &str, most: usize) -> std::borrow::Cow<'_, str> {
     match text.char_indices().nth(most) {
         None => std::borrow::Cow::Borrowed(text),
         Some((cut, _)) => std::borrow::Cow::Owned(format!("{}… ({} more bytes)", &text[..cut], text.len() - cut)),

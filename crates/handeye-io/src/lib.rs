@@ -31,7 +31,7 @@ mod report;
 mod write;
 
 pub use error::{
-    ChainProblem, Document, Fix, InputError, LinkRole, MAX_ANGLE_RAD, PoseError, Reason, UnsupportedJoint,
+    ChainProblem, Document, Fix, InputError, LinkRole, MAX_ANGLE_RAD, PoseError, Reason, UnsupportedJoint, bounded,
 };
 pub use kinematics::{JointLayout, Kinematics, KinematicsSpec, generic_joint_columns, parse_dh_table, parse_urdf};
 pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RobotFrames, RotationSpec, UnknownRotationLayout};

@@ -246,11 +246,7 @@ fn number_words(value: f64) -> String {
 
 /// What was written, as a refusal quotes it: at most 40 characters, and the length of the rest.
 fn bounded(text: &str) -> String {
-    const MOST: usize = 40;
-    match text.char_indices().nth(MOST) {
-        None => text.to_string(),
-        Some((cut, _)) => format!("{}… ({} more bytes)", &text[..cut], text.len() - cut),
-    }
+    handeye_io::bounded(text, 40).into_owned()
 }
 
 /// A number outside its quantity's range, or no number at all.
