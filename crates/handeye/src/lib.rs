@@ -55,6 +55,8 @@
 //! 10. `methods` — one file per method, and the list of them ([`Method`]).
 //! 11. `error` — what can go wrong.
 //! 12. `calibration` — the pipeline; `diagnosis` — what is wrong with a recording, on top of it.
+//! 13. `prediction` — what an answer means at a working point, in mm, and how two answers differ;
+//!     `cross_validation` — each station predicted by the answer of the others.
 //!
 //! The library does no I/O and prints nothing.
 #![deny(missing_docs)]
@@ -62,6 +64,7 @@
 
 mod calibration;
 pub mod consensus;
+mod cross_validation;
 mod diagnosis;
 mod error;
 pub mod kinematics;
@@ -70,6 +73,7 @@ pub mod lm;
 mod methods;
 mod motion;
 mod one_equation;
+mod prediction;
 mod refine;
 mod rotation;
 mod scale;
@@ -88,11 +92,16 @@ pub use calibration::{
     MethodResult, MotionCheck, Residuals, RmsResiduals, SigmaLimits, SolveOptions, StationResidual, Warning,
     WarningKind, calibrate, calibrate_all, default_row, implausible, residuals, validate_stations,
 };
+pub use cross_validation::{CrossValidation, FOLDS, HeldOutStation, LEAVE_ONE_OUT_MAX, cross_validate};
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose, joint_reading_mistake};
 pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
 pub use lm::{FitStatus, LmOptions};
 pub use methods::{Method, UnknownMethod};
 pub use one_equation::Solvability;
+pub use prediction::{
+    Answer, EllipsoidAxis, ErrorTerm, PointPrediction, PointShift, Prediction, Shift, Sighting, board_point, compare,
+    locate_points, predict, predict_point, reference_station, touch_sigmas,
+};
 pub use refine::{NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, RobotNoise, RobotShare, Uncertainty};
 pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
 pub use scale::{SensorScale, sensor_scale};

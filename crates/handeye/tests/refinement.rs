@@ -464,3 +464,200 @@ fn robot_noise_given_far_below_the_data_is_warned_of() {
     assert!(!warned(&told(0.2)));
     assert!(!warned(&SolveOptions::default()));
 }
+
+/// The `--at` ellipsoid holds: over simulated runs (both setups, the robot's noise dominating or the
+/// sensor's), the realised error of a point seen from a fresh robot reading falls inside the 1σ
+/// ellipsoid as often as a 3-D Gaussian's does (19.9 %) and inside 2σ likewise (73.9 %). Eye-to-hand
+/// with the robot's translation noise dominant is the exception the physics makes: from poses, that
+/// noise reaches the sensor's translation exactly as the sensor's own does, the fit's sensor level
+/// carries both, and a point the fixed camera sees is moved by the sensor's part alone: the
+/// ellipsoid is then larger than the error (it covers more, never less).
+#[test]
+fn the_predicted_point_ellipsoid_covers_as_a_gaussian_does() {
+    for (setup, robot_dominates, given, at_least_1, at_least_2) in [
+        (Setup::EyeInHand, true, false, None, None),
+        (Setup::EyeInHand, false, false, None, None),
+        (Setup::EyeToHand, false, false, None, None),
+        (Setup::EyeToHand, true, false, Some(0.199), Some(0.739)),
+        (Setup::EyeInHand, true, true, None, None),
+        (Setup::EyeToHand, true, true, None, None),
+    ] {
+        let (f1, f2) = point_coverage(setup, robot_dominates, given, 120);
+        let case =
+            format!("{setup}, robot dominates: {robot_dominates}, given: {given}: {f1} inside 1σ, {f2} inside 2σ");
+        match (at_least_1, at_least_2) {
+            (Some(a), Some(b)) => assert!(f1 >= a - 0.05 && f2 >= b - 0.05, "{case}"),
+            // 120 runs: a binomial's standard error is 3.7 points at 20 %, 4.0 at 74 %.
+            _ => assert!((f1 - 0.199).abs() < 0.09 && (f2 - 0.739).abs() < 0.09, "{case}"),
+        }
+    }
+}
+
+/// The share of `runs` simulated runs whose realised point error falls within 1σ and 2σ of the
+/// predicted ellipsoid.
+fn point_coverage(setup: Setup, robot_dominates: bool, truth_given: bool, runs: u64) -> (f64, f64) {
+    use handeye::geometry::exp_rotation;
+    use nalgebra::Vector3;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    let g = Normal::new(0.0, 1.0).unwrap();
+    let noise = if robot_dominates {
+        handeye::NoiseModel {
+            sensor_rot: 0.03f64.to_radians(),
+            sensor_trans: 0.2e-3,
+            robot_rot: 0.1f64.to_radians(),
+            robot_trans: 0.5e-3,
+        }
+    } else {
+        handeye::NoiseModel {
+            sensor_rot: 0.2f64.to_radians(),
+            sensor_trans: 1e-3,
+            robot_rot: 0.02f64.to_radians(),
+            robot_trans: 0.1e-3,
+        }
+    };
+    let (mut inside1, mut inside2) = (0, 0);
+    for seed in 0..runs {
+        let sim = simulate(&SimulationConfig {
+            stations: 15,
+            setup,
+            seed: 1000 + seed,
+            noise,
+            ..Default::default()
+        })
+        .unwrap();
+        let options = SolveOptions {
+            // Given, every level is the truth: the same fit told the true noises.
+            noise: if truth_given {
+                NoiseSpec {
+                    sensor_rot: Some(noise.sensor_rot),
+                    sensor_trans: Some(noise.sensor_trans),
+                    robot_rot: Some(noise.robot_rot),
+                    robot_trans: Some(noise.robot_trans),
+                }
+            } else {
+                NoiseSpec::default()
+            },
+            ..SolveOptions::default()
+        };
+        let cal = calibrate(&sim.stations, setup, &options).unwrap();
+        let r = cal.refinement.as_ref().unwrap();
+        let cov = r.uncertainty.unwrap().covariance;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let v = |s: f64, rng: &mut rand_chacha::ChaCha8Rng| Vector3::from_fn(|_, _| g.sample(rng) * s);
+        // A fresh view: a recorded pose taken as the truth, read again with the robot's noise, and
+        // the board's origin where the true chain puts it, seen with the sensor's.
+        let t6_true = sim.stations[(seed as usize) % 15].base_T_gripper;
+        let (p_true, q_true) = match setup {
+            Setup::EyeInHand => {
+                let q = sim.target.translation;
+                ((t6_true * sim.transform).inverse().transform_point(&q), q)
+            }
+            Setup::EyeToHand => {
+                let q = t6_true.transform_point(&sim.target.translation);
+                (sim.transform.inverse().transform_point(&q), q)
+            }
+        };
+        let t6_read = handeye::Transform::new(
+            exp_rotation(&v(noise.robot_rot, &mut rng)) * t6_true.rotation,
+            t6_true.translation + v(noise.robot_trans, &mut rng),
+        );
+        let p_read = p_true + v(noise.sensor_trans, &mut rng);
+        let sighting = handeye::Sighting::with_noise(&r.noise, Vector3::zeros());
+        let answer = handeye::Answer::of(&cal).unwrap();
+        assert_eq!((answer.covariance, answer.noise), (cov, r.noise));
+        let pred = handeye::predict_point(&answer, &t6_read, &p_read, &sighting);
+        let m = pred.sigmas_to(&q_true, &nalgebra::Matrix3::zeros()).unwrap();
+        inside1 += usize::from(m <= 1.0);
+        inside2 += usize::from(m <= 2.0);
+    }
+    (inside1 as f64 / runs as f64, inside2 as f64 / runs as f64)
+}
+
+/// Stations with the robot's and the sensor's noise drawn afresh (as `simulate` draws them).
+fn with_fresh_noise(
+    exact: &[handeye::Station],
+    noise: &handeye::NoiseModel,
+    rng: &mut rand_chacha::ChaCha8Rng,
+) -> Vec<handeye::Station> {
+    use handeye::geometry::exp_rotation;
+    use rand_distr::{Distribution, Normal};
+    let g = Normal::new(0.0, 1.0).unwrap();
+    let mut v = |s: f64| nalgebra::Vector3::from_fn(|_, _| g.sample(rng) * s);
+    let mut perturb = |t: &handeye::Transform, r: f64, s: f64| {
+        let (dr, dt) = (v(r), v(s));
+        handeye::Transform::new(exp_rotation(&dr) * t.rotation, t.translation + dt)
+    };
+    exact
+        .iter()
+        .map(|s| handeye::Station {
+            base_T_gripper: perturb(&s.base_T_gripper, noise.robot_rot, noise.robot_trans),
+            sensor_T_target: perturb(&s.sensor_T_target, noise.sensor_rot, noise.sensor_trans),
+        })
+        .collect()
+}
+
+/// `compare`'s verdict: two recordings of one cell (the same stations, fresh noise, the robot's
+/// dominating) are the same at 3σ in at least 95 % of pairs; with the second cell's X moved by 5σ
+/// (of the two answers combined, at the working point), moved in at least 95 %.
+#[test]
+fn compare_tells_a_moved_sensor_from_noise() {
+    use rand::SeedableRng;
+    let noise = handeye::NoiseModel {
+        sensor_rot: 0.03f64.to_radians(),
+        sensor_trans: 0.2e-3,
+        robot_rot: 0.1f64.to_radians(),
+        robot_trans: 0.5e-3,
+    };
+    let pairs = 200;
+    for setup in [Setup::EyeInHand, Setup::EyeToHand] {
+        let (mut same, mut moved) = (0, 0);
+        for seed in 0..pairs {
+            let exact = simulate(&SimulationConfig {
+                stations: 15,
+                setup,
+                seed: 500 + seed,
+                ..Default::default()
+            })
+            .unwrap();
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let solve = |stations: &[handeye::Station]| {
+                let cal = calibrate(stations, setup, &SolveOptions::default()).unwrap();
+                let cov = cal.refinement.as_ref().unwrap().uncertainty.unwrap().covariance;
+                (cal, cov)
+            };
+            let (a, cov_a) = solve(&with_fresh_noise(&exact.stations, &noise, &mut rng));
+            let (b, cov_b) = solve(&with_fresh_noise(&exact.stations, &noise, &mut rng));
+            let point = handeye::board_point(&exact.stations, &[]).unwrap();
+            let shift = handeye::compare(&a.transform, Some(&cov_a), &b.transform, Some(&cov_b), &[point]);
+            same += usize::from(shift.worst_sigmas().unwrap() <= 3.0);
+
+            // X moved by 5σ along a random direction: every sensor pose as the moved X sees the target.
+            let e = nalgebra::Vector3::new((seed as f64).sin(), (seed as f64 * 1.7).cos(), 0.5).normalize();
+            let unit = handeye::compare(
+                &a.transform,
+                Some(&cov_a),
+                &handeye::Transform::new(a.transform.rotation, a.transform.translation + e * 1e-6),
+                Some(&cov_a),
+                &[point],
+            );
+            let sigma = unit.points[0].sigma.unwrap();
+            let x_moved =
+                handeye::Transform::new(exact.transform.rotation, exact.transform.translation + e * 5.0 * sigma);
+            let moved_exact: Vec<handeye::Station> = exact
+                .stations
+                .iter()
+                .map(|s| handeye::Station {
+                    base_T_gripper: s.base_T_gripper,
+                    sensor_T_target: x_moved.inverse() * setup.robot_pose(s).inverse() * exact.target,
+                })
+                .collect();
+            let (c, cov_c) = solve(&with_fresh_noise(&moved_exact, &noise, &mut rng));
+            let shift = handeye::compare(&a.transform, Some(&cov_a), &c.transform, Some(&cov_c), &[point]);
+            moved += usize::from(shift.worst_sigmas().unwrap() > 3.0);
+        }
+        let (same, moved) = (same as f64 / pairs as f64, moved as f64 / pairs as f64);
+        // 200 pairs: a binomial's standard error is 1.4 points at 96 %; BENCHMARKS.md has 400.
+        assert!(same >= 0.95 && moved >= 0.94, "{setup}: same {same}, moved {moved}");
+    }
+}

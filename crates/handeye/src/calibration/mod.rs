@@ -10,7 +10,7 @@ mod answer;
 mod options;
 mod plausibility;
 mod prepare;
-mod residuals;
+pub(crate) mod residuals;
 mod warnings;
 
 pub use crate::motion::MAX_ALL_PAIRS;
