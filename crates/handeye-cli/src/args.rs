@@ -426,6 +426,8 @@ pub enum Command {
         determination: DeterminationArgs,
         #[command(flatten)]
         pictures: PictureArgs,
+        #[command(flatten)]
+        accuracy: AccuracyArgs,
     },
     /// Diagnose a station file before trusting an answer: coverage, parallel axes, unit and convention
     /// mistakes, bad stations. Exits 0 whatever the verdict (it is in the output); 1 on unreadable input.
@@ -461,6 +463,8 @@ pub enum Command {
         pictures: PictureArgs,
         #[command(flatten)]
         determination: DeterminationArgs,
+        #[command(flatten)]
+        accuracy: AccuracyArgs,
     },
     /// Print base_T_gripper from joint angles, in the robot_* columns of a station file, to compare with
     /// the pendant before calibrating. Sensor columns in the file are written too, so that the output
@@ -564,6 +568,112 @@ pub enum Command {
         #[command(flatten)]
         pictures: SimulatedPictures,
     },
+    /// How far X moved between two calibrations (solve --format json of each), at the working points
+    /// and in degrees, against the two answers' combined uncertainty. Exit 0 the same within noise, 4
+    /// moved beyond --max-sigma.
+    Compare {
+        /// The first calibration (the reference).
+        a: PathBuf,
+        /// The second.
+        b: PathBuf,
+        /// A working point "x y z" (metres, sensor frame), repeatable (default: the points A was
+        /// predicted at, its board's mean position).
+        #[arg(long, value_name = "\"X Y Z\"", value_parser = parse_at, allow_hyphen_values = true)]
+        at: Vec<nalgebra::Vector3<f64>>,
+        /// How many σ the working points may move before X is called moved (default 3).
+        #[arg(long, value_parser = quantity(Quantity::MaxSigma), allow_negative_numbers = true)]
+        max_sigma: Option<f64>,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: CheckFormat,
+    },
+    /// Locate the board of one picture in the robot base frame with a calibration: its pose and
+    /// every corner's position, with 1σ, as the robot must touch them.
+    Locate {
+        /// The calibration (solve --format json).
+        calibration: PathBuf,
+        /// The picture.
+        #[arg(long)]
+        image: PathBuf,
+        /// The robot pose the picture was taken at, base_T_gripper: "x y z qw qx qy qz" (metres, unit
+        /// quaternion) or 16 numbers of the 4×4 matrix row by row (eye-in-hand; eye-to-hand does not
+        /// need it).
+        #[arg(long, value_parser = parse_robot_pose, allow_hyphen_values = true)]
+        robot_pose: Option<handeye::Transform>,
+        /// The board: chessboard:COLSxROWS:SQUARE or charuco:COLSxROWS:SQUARE:MARKER:DICT.
+        #[arg(long, value_parser = parse_target)]
+        target: Target,
+        /// The camera: OpenCV FileStorage YAML, ROS camera_info YAML or ViSP XML.
+        #[arg(long)]
+        camera: PathBuf,
+        /// Only these corners (ids as the board numbers them, row by row from 0), repeatable.
+        #[arg(long)]
+        corner: Vec<usize>,
+        #[command(flatten)]
+        refinement: CornerArgs,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: CheckFormat,
+    },
+    /// The touch test: the TCP positions the robot reached touching board corners, against where the
+    /// calibration puts them. TOUCHES is a station file (CSV) with an `image` column and the robot
+    /// pose each picture was taken at (any robot layout, as for solve), and the columns `corner` and
+    /// `touch_x touch_y touch_z` (metres, base frame). Exit 0 every touch within --max-sigma of its
+    /// prediction, 4 if not.
+    Verify {
+        /// The calibration (solve --format json).
+        calibration: PathBuf,
+        /// The touches.
+        touches: PathBuf,
+        /// The board: chessboard:COLSxROWS:SQUARE or charuco:COLSxROWS:SQUARE:MARKER:DICT.
+        #[arg(long, value_parser = parse_target)]
+        target: Target,
+        /// The camera: OpenCV FileStorage YAML, ROS camera_info YAML or ViSP XML.
+        #[arg(long)]
+        camera: PathBuf,
+        #[command(flatten)]
+        columns: ColumnArgs,
+        #[command(flatten)]
+        refinement: CornerArgs,
+        /// How many σ a touch may be from its prediction (default 3).
+        #[arg(long, value_parser = quantity(Quantity::MaxSigma), allow_negative_numbers = true)]
+        max_sigma: Option<f64>,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: CheckFormat,
+    },
+}
+
+/// What an answer means where the robot works.
+#[derive(Args)]
+pub struct AccuracyArgs {
+    /// A working point "x y z" (metres, sensor frame), repeatable: where it lands in the base frame,
+    /// its 1σ ellipsoid in mm and the term that dominates it (ml; default: the board's mean position
+    /// as the sensor saw it).
+    #[arg(long, value_name = "\"X Y Z\"", value_parser = parse_at, allow_hyphen_values = true)]
+    pub at: Vec<nalgebra::Vector3<f64>>,
+    /// Skip the cross-validation (each station's sensor pose predicted by the answer of the others:
+    /// one solve per station, 10 beyond 30 stations).
+    #[arg(long)]
+    pub no_cross_validation: bool,
+}
+
+impl AccuracyArgs {
+    /// The request.
+    pub fn request(&self) -> handeye_request::AccuracyRequest {
+        handeye_request::AccuracyRequest {
+            points: self.at.clone(),
+            cross_validation: !self.no_cross_validation,
+        }
+    }
+}
+
+fn parse_at(s: &str) -> Result<nalgebra::Vector3<f64>, RequestError> {
+    handeye_request::work_point(s)
+}
+
+fn parse_robot_pose(s: &str) -> Result<handeye::Transform, RequestError> {
+    handeye_request::robot_pose(s)
 }
 
 /// `simulate --images`: the pictures each station's camera takes of the board.
@@ -859,6 +969,9 @@ impl Spelling for Flags {
             Opt::Stations => "stations",
             Opt::RobotModel => "robot-model",
             Opt::Column => "column",
+            Opt::At => "at",
+            Opt::RobotPose => "robot-pose",
+            Opt::MaxSigma => "max-sigma",
             _ => "?",
         };
         format!("--{flag}")

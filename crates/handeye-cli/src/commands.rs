@@ -11,7 +11,7 @@ use handeye_io::{
     CheckReport, Comparison, Fix, Frames, InputError, LinkRole, Report, StationFile, StationSource, TruthReport,
     WarningReport,
 };
-use handeye_request::{ErrorClass, RequestError, class_of_input};
+use handeye_request::{AccuracyRequest, ErrorClass, RequestError, class_of_input};
 use std::io::Write;
 use std::path::Path;
 
@@ -138,9 +138,10 @@ pub fn solve(
     options: &SolveOptions,
     format: Format,
     frames: &Frames,
-    limits: Option<SigmaLimits>,
+    (limits, accuracy): (Option<SigmaLimits>, &AccuracyRequest),
 ) -> Result<(), Failure> {
     refuse_all_with_one_transform(method, format)?;
+    refuse_points_with_all(method, accuracy)?;
     let data = read(source)?;
     let (text, warnings) = match method {
         MethodChoice::One(method) => {
@@ -148,7 +149,17 @@ pub fn solve(
             let cal =
                 with_spinner("calibrating", || calibrate(&data.stations, setup, &options)).map_err(refused(&data))?;
             refuse_undetermined(&data.file, &cal, limits)?;
-            let report = spelled(Report::new(&cal));
+            let report = with_spinner("cross-validating", || {
+                handeye_request::with_accuracy(
+                    spelled(Report::new(&cal)),
+                    &cal,
+                    &data.stations,
+                    &options,
+                    accuracy,
+                    &handeye_io::by_row,
+                    None,
+                )
+            })?;
             (render(&report, format, frames)?, report.diagnostics.warnings)
         }
         MethodChoice::All => {
@@ -159,7 +170,32 @@ pub fn solve(
             if let Some((_, Ok(cal))) = rows.first() {
                 refuse_undetermined(&data.file, cal, limits)?;
             }
-            let comparison = Comparison::new(&rows);
+            // Each row as the method alone gives it, its prediction at the board too (the
+            // cross-validation of every method would cost a solve per station each; working points
+            // are refused with all).
+            let predicted = AccuracyRequest::default();
+            let reports = rows
+                .iter()
+                .map(|(m, r)| {
+                    let report = r.as_ref().map_err(Clone::clone).map(|cal| {
+                        let options = SolveOptions { method: *m, ..*options };
+                        let report = Report::new(cal);
+                        handeye_request::with_accuracy(
+                            report.clone(),
+                            cal,
+                            &data.stations,
+                            &options,
+                            &predicted,
+                            &handeye_io::by_row,
+                            None,
+                        )
+                        // Without working points nothing is refused.
+                        .unwrap_or(report)
+                    });
+                    (*m, report)
+                })
+                .collect();
+            let comparison = Comparison::of_reports(reports);
             let warnings = comparison
                 .first()
                 .map(|r| r.diagnostics.warnings.clone())
@@ -168,6 +204,16 @@ pub fn solve(
         }
     };
     publish(&text, &warnings, format)
+}
+
+/// Working points are predicted from one answer's covariance, not from a table of methods.
+pub fn refuse_points_with_all(method: MethodChoice, accuracy: &AccuracyRequest) -> Result<(), Failure> {
+    if matches!(method, MethodChoice::All) && !accuracy.points.is_empty() {
+        return Err(usage(
+            "--at predicts from one answer: pick one --method (ml gives the covariance), not all",
+        ));
+    }
+    Ok(())
 }
 
 /// `--method all` in the chosen format (ROS 2 and URDF, which publish one transform, get the table).
@@ -206,24 +252,37 @@ pub fn report(
     setup: Setup,
     html: &Path,
     force: bool,
-    limits: Option<SigmaLimits>,
+    (limits, accuracy): (Option<SigmaLimits>, &AccuracyRequest),
 ) -> Result<(), Failure> {
     refuse_overwrite(html, force)?;
     let data = read(source)?;
-    let (page, refusal) = with_spinner("building the report", || -> Result<_, HandEyeError> {
+    let (page, refusal) = with_spinner("building the report", || -> Result<_, Failure> {
         // The page shows every method, and its result is the default method's.
-        let rows = calibrate_all(&data.stations, setup, &SolveOptions::side_by_side())?;
+        let rows = calibrate_all(&data.stations, setup, &SolveOptions::side_by_side()).map_err(refused(&data))?;
         // calibrate_all has a row for every method; were the default's missing, it gave no start.
         let missing = || HandEyeError::MethodFailed {
             method: SolveOptions::default().method,
             source: handeye::SolverError::NoStart,
         };
         let cal = handeye::default_row(&rows)
-            .ok_or_else(missing)?
+            .ok_or_else(missing)
+            .map_err(refused(&data))?
             .as_ref()
-            .map_err(Clone::clone)?;
+            .map_err(|e| refused(&data)(e.clone()))?;
         let refusal = undetermined(&data.file, cal, limits, UNDETERMINED_PAGE);
         let default = spelled(Report::new(cal));
+        let default = match refusal {
+            Some(_) => default,
+            None => handeye_request::with_accuracy(
+                default,
+                cal,
+                &data.stations,
+                &SolveOptions::side_by_side(),
+                accuracy,
+                &handeye_io::by_row,
+                None,
+            )?,
+        };
         let check = spelled_check(CheckReport::new(
             &handeye_io::diagnose_source(source, &data.stations, setup),
             setup,
@@ -242,8 +301,7 @@ pub fn report(
             None => handeye_io::html_page(&data.file, &default, &comparison, &check, &[], &frames),
         };
         Ok((page, refusal.map(|(_, failure)| failure)))
-    })
-    .map_err(refused(&data))?;
+    })?;
     write_file(html, page.as_bytes(), force)?;
     refusal.map_or(Ok(()), Err)
 }

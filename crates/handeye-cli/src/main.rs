@@ -1,6 +1,7 @@
 //! `handeye`: hand-eye calibration from recorded robot and sensor poses. Argument parsing and thin
 //! commands; the work is in the `handeye` library, files and reports in `handeye-io`.
 
+mod accuracy;
 mod args;
 mod commands;
 mod files;
@@ -55,6 +56,7 @@ fn run(command: Command) -> Result<(), Failure> {
             noise,
             determination,
             pictures,
+            accuracy,
         } => {
             let setup = setup.into();
             let source = columns.source(file)?;
@@ -89,9 +91,17 @@ fn run(command: Command) -> Result<(), Failure> {
                     &pictures.pixel_options(noise.request().robot())?,
                     &pictures,
                     target,
-                    limits,
+                    (limits, &accuracy.request()),
                 ),
-                None => commands::solve(&source, setup, method, &options, format, &frames, limits),
+                None => commands::solve(
+                    &source,
+                    setup,
+                    method,
+                    &options,
+                    format,
+                    &frames,
+                    (limits, &accuracy.request()),
+                ),
             }
         }
         Command::Report {
@@ -102,6 +112,7 @@ fn run(command: Command) -> Result<(), Failure> {
             force,
             pictures,
             determination,
+            accuracy,
         } => {
             let limits = determination.limits()?;
             match &pictures.target {
@@ -112,9 +123,15 @@ fn run(command: Command) -> Result<(), Failure> {
                     force,
                     &pictures,
                     target,
-                    limits,
+                    (limits, &accuracy.request()),
                 ),
-                None => commands::report(&columns.source(file)?, setup.into(), &html, force, limits),
+                None => commands::report(
+                    &columns.source(file)?,
+                    setup.into(),
+                    &html,
+                    force,
+                    (limits, &accuracy.request()),
+                ),
             }
         }
         Command::Check {
@@ -184,5 +201,49 @@ fn run(command: Command) -> Result<(), Failure> {
                 None => commands::simulate(&config, out.as_deref(), truth.as_deref(), force).map_err(Failure::from),
             }
         }
+        Command::Compare {
+            a,
+            b,
+            at,
+            max_sigma,
+            format,
+        } => accuracy::compare(&a, &b, &at, max_sigma, format),
+        Command::Locate {
+            calibration,
+            image,
+            robot_pose,
+            target,
+            camera,
+            corner,
+            refinement,
+            format,
+        } => accuracy::locate(
+            &calibration,
+            &image,
+            robot_pose,
+            &target,
+            &camera,
+            &corner,
+            refinement.refinement()?,
+            format,
+        ),
+        Command::Verify {
+            calibration,
+            touches,
+            target,
+            camera,
+            columns,
+            refinement,
+            max_sigma,
+            format,
+        } => accuracy::verify(
+            &calibration,
+            &columns.source(touches)?,
+            &target,
+            &camera,
+            refinement.refinement()?,
+            max_sigma,
+            format,
+        ),
     }
 }

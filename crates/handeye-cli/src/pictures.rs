@@ -10,11 +10,11 @@ use handeye_io::{
     CameraReport, CameraSource, Comparison, CornersReport, Frames, ImageStationFile, PictureRow, RenderingReport,
     Report, StationSource, TruthReport, picture_stations_csv,
 };
-use handeye_request::CameraRequest;
+use handeye_request::{AccuracyRequest, CameraRequest};
 use handeye_vision::{
-    CalibrationFlags, CameraChoice, CameraFormat, CameraNotes, CornerRefinement, PictureError, PictureStation,
-    PixelFitOptions, Rendering, Target, calibrate_detected, camera_from_pictures, camera_report, detect_run,
-    picture_report, read_camera, simulate_pictures_with, write_camera,
+    CalibrationFlags, CameraChoice, CameraFormat, CameraNotes, CornerRefinement, PictureCalibration, PictureError,
+    PictureStation, PixelFitOptions, Rendering, Target, calibrate_detected, camera_from_pictures, camera_report,
+    detect_run, picture_report, read_camera, simulate_pictures_with, write_camera,
 };
 use std::path::{Path, PathBuf};
 
@@ -80,9 +80,10 @@ pub fn solve_pictures(
     pixel: &PixelFitOptions,
     pictures: &PictureArgs,
     target: &Target,
-    limits: Option<handeye::SigmaLimits>,
+    (limits, accuracy): (Option<handeye::SigmaLimits>, &AccuracyRequest),
 ) -> Result<(), Failure> {
     crate::commands::refuse_all_with_one_transform(method, format)?;
+    crate::commands::refuse_points_with_all(method, accuracy)?;
     let (file, stations) = picture_stations(source)?;
     let camera = pictures_camera(pictures)?;
     let refinement = pictures.refinement.refinement()?;
@@ -102,6 +103,10 @@ pub fn solve_pictures(
             let pc = with_spinner("calibrating", || solved(m)).map_err(|e| picture_failure(&file, e))?;
             crate::commands::refuse_undetermined(&file.file, &pc.calibration, limits)?;
             let report = crate::commands::spelled(picture_report(&pc, &stations));
+            let options = SolveOptions { method: m, ..*options };
+            let report = with_spinner("cross-validating", || {
+                with_picture_accuracy(report, &pc, &stations, target, &options, accuracy)
+            })?;
             let text = crate::commands::render(&report, format, frames)?;
             (text, report.diagnostics.warnings)
         }
@@ -119,6 +124,39 @@ pub fn solve_pictures(
         }
     };
     crate::commands::publish(&text, &warnings, format)
+}
+
+/// A picture run's report with its accuracy sections: predictions at the working points, and each
+/// station cross-validated at pose level, its corners' error in pixels too.
+fn with_picture_accuracy(
+    report: Report,
+    pc: &PictureCalibration,
+    stations: &[PictureStation],
+    target: &Target,
+    options: &SolveOptions,
+    accuracy: &AccuracyRequest,
+) -> Result<Report, handeye_request::RequestError> {
+    let used = pc.run.used();
+    let posed = pc.run.posed(stations);
+    // The camera X was computed with: the pixel fit's when it refined the intrinsics.
+    let camera = pc
+        .pixel
+        .as_ref()
+        .filter(|f| f.camera_sigma.is_some())
+        .map_or(pc.run.camera, |f| f.camera);
+    let px = |cv: &handeye::CrossValidation| {
+        let predicted: Vec<Option<handeye::Transform>> = cv.stations.iter().map(|h| h.predicted).collect();
+        handeye_vision::predicted_corner_rms(&pc.run, target, &camera, &predicted)
+    };
+    handeye_request::with_accuracy(
+        report,
+        &pc.calibration,
+        &posed,
+        options,
+        accuracy,
+        &|i| handeye_io::by_row(used[i]),
+        Some(&px),
+    )
 }
 
 /// `detect`: the stations with their sensor poses filled in from the pictures.
@@ -334,17 +372,18 @@ pub fn report(
     force: bool,
     pictures: &PictureArgs,
     target: &Target,
-    limits: Option<handeye::SigmaLimits>,
+    (limits, accuracy): (Option<handeye::SigmaLimits>, &AccuracyRequest),
 ) -> Result<(), Failure> {
     refuse_overwrite(html, force)?;
     let (file, stations) = picture_stations(source)?;
     let camera = pictures_camera(pictures)?;
     let refinement = pictures.refinement.refinement()?;
     let pixel = pictures.pixel_options(None)?;
-    let (page, refusal) = with_spinner("building the report", || -> Result<_, PictureError> {
+    let (page, refusal) = with_spinner("building the report", || -> Result<_, Failure> {
         warn_if_symmetric(target);
-        let run = detect_run(&stations, target, refinement, &camera)?;
-        let mut parts = handeye_vision::picture_page(setup, &stations, target, run, &pixel)?;
+        let run = detect_run(&stations, target, refinement, &camera).map_err(|e| picture_failure(&file, e))?;
+        let mut parts = handeye_vision::picture_page(setup, &stations, target, run, &pixel)
+            .map_err(|e| picture_failure(&file, e))?;
         parts.report = crate::commands::spelled(parts.report);
         parts.check = crate::commands::spelled_check(parts.check);
         let refusal = crate::commands::undetermined(
@@ -353,6 +392,16 @@ pub fn report(
             limits,
             crate::commands::UNDETERMINED_PAGE,
         );
+        if refusal.is_none() {
+            parts.report = with_picture_accuracy(
+                parts.report,
+                &parts.calibration,
+                &stations,
+                target,
+                &SolveOptions::side_by_side(),
+                accuracy,
+            )?;
+        }
         let (report, comparison, check, figures) = (&parts.report, &parts.comparison, &parts.check, &parts.figures);
         let (parent, child) = handeye_io::default_frames(setup, source.robot_frames().as_ref(), true);
         let frames = handeye_io::Frames {
@@ -367,8 +416,7 @@ pub fn report(
             None => handeye_io::html_page(&file.file, report, comparison, check, figures, &frames),
         };
         Ok((page, refusal.map(|(_, failure)| failure)))
-    })
-    .map_err(|e| picture_failure(&file, e))?;
+    })?;
     crate::files::write_file(html, page.as_bytes(), force)?;
     refusal.map_or(Ok(()), Err)
 }

@@ -628,7 +628,7 @@ fn method_all_rows_are_the_methods_alone() {
         let out = handeye()
             .arg("solve")
             .arg(&csv)
-            .args(["--method", method, "--format", "json"])
+            .args(["--method", method, "--format", "json", "--no-cross-validation"])
             .output()
             .unwrap();
         assert!(
@@ -1246,4 +1246,235 @@ fn written_files_follow_the_umask() {
             assert_eq!(got, mode, "umask {umask}: {} is {got:o}", file.display());
         }
     }
+}
+
+/// Issue 20: `--at` gives each point's place in the base frame and its 1σ ellipsoid, and the JSON's
+/// `prediction` and `cross_validation` keys are as the contract names them; exact data predict every
+/// station exactly.
+#[test]
+fn working_points_and_cross_validation() {
+    let dir = TempDir::new().unwrap();
+    for setup in ["eye-in-hand", "eye-to-hand"] {
+        let (csv, truth) = simulate(dir.path(), setup, &[]);
+        let out = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args([
+                "--setup",
+                setup,
+                "--format",
+                "json",
+                "--at",
+                "0 0 0.5",
+                "--at",
+                "0.1,-0.05,0.6",
+            ])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let p = &got["prediction"];
+        assert_eq!(p["points_from"], "given", "{setup}");
+        assert_eq!(p["station"].is_null(), setup == "eye-to-hand", "{setup}");
+        let points = p["points"].as_array().unwrap();
+        assert_eq!(points.len(), 2);
+        // Where the true X puts the point (eye-in-hand, from the station the prediction names).
+        let truth: Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+        let x = matrix(&truth["transform"]);
+        let stations = handeye_io::read_stations(&csv, &handeye_io::Layout::CORE)
+            .unwrap()
+            .stations;
+        let t6 = match p["station"].as_u64() {
+            Some(k) => stations[k as usize - 1].base_T_gripper.to_matrix(),
+            None => nalgebra::Matrix4::identity(),
+        };
+        let q = t6 * x * nalgebra::Vector4::new(0.1, -0.05, 0.6, 1.0);
+        for i in 0..3 {
+            assert!(
+                (points[1]["base_point"][i].as_f64().unwrap() - q[i]).abs() < 1e-9,
+                "{setup}"
+            );
+        }
+        for key in [
+            "covariance_mm2",
+            "axes",
+            "largest_sigma_mm",
+            "terms",
+            "dominant",
+            "advice",
+        ] {
+            assert!(!points[0][key].is_null(), "{setup}: {key}");
+        }
+        let cv = &got["cross_validation"];
+        assert_eq!(cv["scheme"], "leave-one-out");
+        assert_eq!(cv["stations"].as_array().unwrap().len(), 12);
+        assert!(cv["rms_translation_mm"].as_f64().unwrap() < 1e-6, "{setup}: {cv}");
+        assert_eq!(
+            cv["spread_frame"],
+            if setup == "eye-in-hand" { "base" } else { "gripper" }
+        );
+        // The text says both.
+        let text = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args(["--setup", setup, "--at", "0 0 0.5"])
+            .output()
+            .unwrap();
+        let text = String::from_utf8(text.stdout).unwrap();
+        assert!(text.contains("Cross-validation (leave-one-out, 12 solves)"), "{text}");
+        assert!(text.contains("At the work (the points given"), "{text}");
+        // Without it, no cross-validation, and the board's mean position is the point.
+        let plain = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args(["--setup", setup, "--format", "json", "--no-cross-validation"])
+            .output()
+            .unwrap();
+        let plain: Value = serde_json::from_slice(&plain.stdout).unwrap();
+        assert!(plain["cross_validation"].is_null());
+        assert_eq!(plain["prediction"]["points_from"], "board");
+    }
+}
+
+/// `compare`: exit 0 for the same answer, 4 for one moved beyond `--max-sigma`, and each refusal
+/// names its cause (FILE:LINE for a file that is not a calibration).
+#[test]
+fn compare_exits_by_its_verdict_and_refuses_what_it_cannot_compare() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(
+        dir.path(),
+        "eye-in-hand",
+        &["--rot-noise-deg", "0.1", "--trans-noise-mm", "0.5"],
+    );
+    let save = |name: &str, args: &[&str]| {
+        let out = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args(["--format", "json"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        let path = dir.path().join(name);
+        std::fs::write(&path, &out.stdout).unwrap();
+        path
+    };
+    let a = save("a.json", &[]);
+    let ok = handeye()
+        .arg("compare")
+        .arg(&a)
+        .arg(&a)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(ok.status.code(), Some(0));
+    let same: Value = serde_json::from_slice(&ok.stdout).unwrap();
+    assert_eq!(same["verdict"], "same");
+    for key in [
+        "rotation_deg",
+        "rotation_sigmas",
+        "translation_mm",
+        "points",
+        "worst_sigmas",
+        "summary",
+    ] {
+        assert!(!same[key].is_null(), "{key}");
+    }
+    let mut moved: Value = serde_json::from_str(&std::fs::read_to_string(&a).unwrap()).unwrap();
+    let t = moved["transform"]["matrix"][1][3].as_f64().unwrap();
+    moved["transform"]["matrix"][1][3] = serde_json::json!(t + 0.02);
+    let b = dir.path().join("b.json");
+    std::fs::write(&b, moved.to_string()).unwrap();
+    handeye()
+        .arg("compare")
+        .arg(&a)
+        .arg(&b)
+        .assert()
+        .code(4)
+        .stdout(predicate::str::contains("moved 20.0"))
+        .stderr(predicate::str::contains("beyond 3σ"));
+    // Far beyond the limit given, the same.
+    handeye()
+        .arg("compare")
+        .arg(&a)
+        .arg(&b)
+        .args(["--max-sigma", "100"])
+        .assert()
+        .code(0);
+    let tsai = save("tsai.json", &["--method", "tsai"]);
+    let eth = {
+        let (csv, _) = simulate(dir.path(), "eye-to-hand", &[]);
+        let out = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args(["--setup", "eye-to-hand", "--format", "json"])
+            .output()
+            .unwrap();
+        let p = dir.path().join("eth.json");
+        std::fs::write(&p, &out.stdout).unwrap();
+        p
+    };
+    let all = save("all.json", &["--method", "all"]);
+    let garbage = dir.path().join("garbage.json");
+    std::fs::write(&garbage, "{\n  \"setup\": \"eye-in-hand\",\n  \"method\": 1\n}").unwrap();
+    let not_rigid = dir.path().join("scaled.json");
+    let mut scaled: Value = serde_json::from_str(&std::fs::read_to_string(&a).unwrap()).unwrap();
+    scaled["transform"]["matrix"][0][0] = serde_json::json!(2.0);
+    std::fs::write(&not_rigid, serde_json::to_string_pretty(&scaled).unwrap()).unwrap();
+    let g = garbage.display().to_string();
+    for (other, code, words) in [
+        (&tsai, 1, "no uncertainty (method tsai)".to_string()),
+        (&eth, 1, "two calibrations of one cell share their setup".to_string()),
+        (&all, 1, "the comparison of every method".to_string()),
+        (&garbage, 1, format!("{g}:3: not a calibration")),
+        (&not_rigid, 1, "not a calibration: transform's matrix".to_string()),
+    ] {
+        handeye()
+            .arg("compare")
+            .arg(&a)
+            .arg(other)
+            .assert()
+            .code(code)
+            .stderr(predicate::str::contains(words));
+    }
+    for bad in ["0 0", "0 0 nan", "0 0 1e9", "x y z"] {
+        handeye()
+            .arg("compare")
+            .arg(&a)
+            .arg(&a)
+            .args(["--at", bad])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("--at"));
+    }
+    handeye()
+        .arg("compare")
+        .arg(&a)
+        .arg(&a)
+        .args(["--max-sigma", "0"])
+        .assert()
+        .code(2);
+}
+
+/// `--at` asks for a covariance: refused with a method that has none, and with `--method all`.
+#[test]
+fn working_points_need_one_answer_with_a_covariance() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(dir.path(), "eye-in-hand", &[]);
+    handeye()
+        .arg("solve")
+        .arg(&csv)
+        .args(["--method", "tsai", "--at", "0 0 0.5"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "--at: working points need the answer's covariance",
+        ));
+    handeye()
+        .arg("solve")
+        .arg(&csv)
+        .args(["--method", "all", "--at", "0 0 0.5"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("pick one --method"));
 }

@@ -24,6 +24,9 @@ const ADDED_KEYS: &[&str] = &[
     "noise.robot_share_rot",
     "noise.robot_share_trans",
     "noise.limited_by",
+    // Issue 20: what the answer means at the work, and each station predicted by the others.
+    "prediction",
+    "cross_validation",
 ];
 
 /// Keys added to every element of an array (issue 18: the option settings that fix a warning or a
@@ -37,6 +40,14 @@ const ADDED_LINES: &[&str] = &[
     // Issue 18: the angles as roll-pitch-yaw, and the answer again after the station table.
     "  roll-pitch-yaw [deg]",
     "Answer: ",
+    // Issue 20: cross-validation and the prediction at the work.
+    "Cross-validation (",
+    "  worst predicted stations: ",
+    "  where each station puts the ",
+    "At the work (",
+    "  sensor [",
+    "    X rotation ",
+    "  (the robot's translation noise ",
 ];
 
 /// Sentences issue 18 rephrased on purpose, recorded → now: the setup-mismatch warning named
@@ -166,9 +177,13 @@ const NEW_WARNINGS: &[(&str, &str)] = &[
 
 /// A page without the sections a build draws that the recorded release did not (issue 17: the
 /// `Noise` section, which says which source limits X; issue 18: the `ROS 2` section, the snippet
-/// that publishes X).
+/// that publishes X; issue 20: the accuracy sections).
 fn without_added_sections(page: &str) -> String {
     let page = cut(page, "<h2>Noise</h2><p id=\"noise\">", "</p>");
+    // Issue 20: cross-validation, the working point and the 3-D view of the cell.
+    let page = cut(&page, "<h2>Cross-validation</h2>", "</div>");
+    let page = cut(&page, "<h2>At the work</h2>", "</div>");
+    let page = cut(&page, "<h2>The cell in 3-D</h2>", "</div>");
     without_charts(&cut(&page, "<h2>ROS 2</h2>", "</pre>"))
 }
 

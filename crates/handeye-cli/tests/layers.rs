@@ -53,6 +53,8 @@ const CORE: &[(&str, u32)] = &[
     ("diagnosis::outliers", 19),
     ("diagnosis::pairing", 19),
     ("diagnosis", 20),
+    ("prediction", 17),
+    ("cross_validation", 17),
 ];
 
 /// `handeye-io`: errors and layouts, then readers and the report model, then the writers.
@@ -64,6 +66,7 @@ const IO: &[(&str, u32)] = &[
     ("read::strict", 2),
     ("read::table", 3),
     ("read::document", 3),
+    ("read::calibration", 3),
     ("kinematics::model", 2),
     ("kinematics::urdf", 3),
     ("kinematics::dh_file", 3),
@@ -77,6 +80,9 @@ const IO: &[(&str, u32)] = &[
     ("report::fixes", 2),
     ("report::model", 3),
     ("report::ros", 4),
+    ("report::accuracy", 2),
+    ("report::scene", 4),
+    ("report::touch", 4),
     ("report::text", 5),
     ("report::html", 6),
     ("report", 7),
@@ -117,6 +123,7 @@ const CLI: &[(&str, u32)] = &[
     ("files", 0),
     ("commands", 1),
     ("pictures", 2),
+    ("accuracy", 2),
 ];
 
 /// `handeye-py`: the exceptions and the array conversions, then the drop-ins, the options and the

@@ -813,3 +813,289 @@ fn a_target_smaller_than_the_board_is_named() {
         "{err}"
     );
 }
+
+/// A camera file in OpenCV's FileStorage YAML, written here from the truth's camera (not by the
+/// code under test).
+fn opencv_camera_file(path: &Path, camera: &Value) {
+    let f = |k: &str| camera[k].as_f64().unwrap();
+    let d: Vec<String> = camera["distortion"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| format!("{:e}", v.as_f64().unwrap()))
+        .collect();
+    let text = format!(
+        "%YAML:1.0\n---\nimage_width: {}\nimage_height: {}\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   \
+         data: [ {:e}, 0., {:e}, 0., {:e}, {:e}, 0., 0., 1. ]\ndistortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   \
+         dt: d\n   data: [ {} ]\n",
+        camera["width"],
+        camera["height"],
+        f("fx"),
+        f("cx"),
+        f("fy"),
+        f("cy"),
+        d.join(", ")
+    );
+    std::fs::write(path, text).unwrap();
+}
+
+/// Issue 20: `locate` on renders puts the board's corners where the truth has them, each coordinate
+/// within 2σ in at least 90 % of cases (both setups); `verify` passes touches at the true corners
+/// and exits 4 for touches 5 mm off.
+#[test]
+fn located_corners_are_where_the_truth_has_them_and_touches_verify() {
+    let dir = TempDir::new().unwrap();
+    let (mut inside, mut total) = (0, 0);
+    for setup in ["eye-in-hand", "eye-to-hand"] {
+        let (csv, truth) = (
+            dir.path().join(format!("{setup}.csv")),
+            dir.path().join(format!("{setup}.json")),
+        );
+        handeye()
+            .args([
+                "simulate",
+                "--stations",
+                "8",
+                "--seed",
+                "11",
+                "--setup",
+                setup,
+                "--target",
+                BOARD,
+                "--images",
+            ])
+            .arg(dir.path().join(setup))
+            .arg("--out")
+            .arg(&csv)
+            .arg("--truth")
+            .arg(&truth)
+            .assert()
+            .success();
+        let truth: Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+        let camera = dir.path().join(format!("{setup}-camera.yml"));
+        opencv_camera_file(&camera, &truth["camera"]);
+        let out = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args(["--setup", setup, "--target", BOARD, "--camera"])
+            .arg(&camera)
+            .args(["--format", "json", "--no-cross-validation"])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let calibration = dir.path().join(format!("{setup}-calibration.json"));
+        std::fs::write(&calibration, &out.stdout).unwrap();
+        let z = matrix(&truth["target"]);
+        let stations = handeye_io::read_image_stations(&csv, &handeye_io::Layout::CORE).unwrap();
+        let mut touches = String::from(
+            "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,image,corner,touch_x,touch_y,touch_z\n",
+        );
+        let mut off = touches.clone();
+        for (k, (pose, image)) in stations.robot.iter().zip(&stations.images).enumerate() {
+            let t = pose.translation;
+            let [qw, qx, qy, qz] = pose.quaternion_wxyz();
+            let robot_pose = format!("{} {} {} {qw} {qx} {qy} {qz}", t.x, t.y, t.z);
+            let out = handeye()
+                .arg("locate")
+                .arg(&calibration)
+                .arg("--image")
+                .arg(dir.path().join(image))
+                .args(["--robot-pose", &robot_pose, "--target", BOARD, "--camera"])
+                .arg(&camera)
+                .args(["--format", "json"])
+                .output()
+                .unwrap();
+            assert!(
+                out.status.success(),
+                "{setup} {image}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+            // The truth: the board where the true constant puts it (the robot poses are exact).
+            let base_t_target = match setup {
+                "eye-in-hand" => z,
+                _ => pose.to_matrix() * z,
+            };
+            let corners = got["corners"].as_array().unwrap();
+            assert_eq!(corners.len(), 54, "{setup} {image}");
+            for c in corners {
+                let q: Vec<f64> = (0..3).map(|i| c["target_point"][i].as_f64().unwrap()).collect();
+                let want = base_t_target * nalgebra::Vector4::new(q[0], q[1], q[2], 1.0);
+                let p = &c["prediction"];
+                for i in 0..3 {
+                    let err = (p["base_point"][i].as_f64().unwrap() - want[i]) * 1e3;
+                    let sigma = p["covariance_mm2"][i][i].as_f64().unwrap().sqrt();
+                    inside += usize::from(err.abs() <= 2.0 * sigma);
+                    total += 1;
+                }
+            }
+            // A touch at every fourth picture's corner k, where the truth has it, and 5 mm off.
+            if k % 2 == 0 {
+                let id = [0usize, 8, 45, 53][k / 2];
+                let q = nalgebra::Vector4::new((id % 9) as f64 * 0.025, (id / 9) as f64 * 0.025, 0.0, 1.0);
+                let at = base_t_target * q;
+                let row = |dz: f64| {
+                    format!(
+                        "{},{},{},{qw},{qx},{qy},{qz},{image},{id},{},{},{}\n",
+                        t.x,
+                        t.y,
+                        t.z,
+                        at.x,
+                        at.y,
+                        at.z + dz
+                    )
+                };
+                touches.push_str(&row(0.0));
+                off.push_str(&row(0.005));
+            }
+        }
+        let (good, bad) = (
+            dir.path().join(format!("{setup}-touches.csv")),
+            dir.path().join(format!("{setup}-off.csv")),
+        );
+        std::fs::write(&good, touches).unwrap();
+        std::fs::write(&bad, off).unwrap();
+        let verify = |file: &Path| {
+            handeye()
+                .arg("verify")
+                .arg(&calibration)
+                .arg(file)
+                .args(["--target", BOARD, "--camera"])
+                .arg(&camera)
+                .args(["--format", "json"])
+                .output()
+                .unwrap()
+        };
+        let ok = verify(&good);
+        assert_eq!(
+            ok.status.code(),
+            Some(0),
+            "{setup}: {}",
+            String::from_utf8_lossy(&ok.stderr)
+        );
+        let report: Value = serde_json::from_slice(&ok.stdout).unwrap();
+        assert_eq!(report["verdict"], "consistent");
+        assert_eq!(report["touches"].as_array().unwrap().len(), 4);
+        assert!(report["rms_mm"].as_f64().unwrap() < 0.5, "{setup}: {report}");
+        let off = verify(&bad);
+        assert_eq!(off.status.code(), Some(4), "{setup}");
+        let report: Value = serde_json::from_slice(&off.stdout).unwrap();
+        assert_eq!(report["verdict"], "inconsistent");
+        assert!((report["max_mm"].as_f64().unwrap() - 5.0).abs() < 0.5);
+    }
+    let share = inside as f64 / total as f64;
+    assert!(share >= 0.9, "{inside} of {total} corner coordinates within 2σ");
+}
+
+/// `locate` and `verify` refuse what they cannot do, each saying why and where.
+#[test]
+fn locate_and_verify_refuse_bad_requests() {
+    let dir = TempDir::new().unwrap();
+    let rig_stations = rig().join("stations.csv");
+    let out = handeye()
+        .arg("solve")
+        .arg(&rig_stations)
+        .args([
+            "--target",
+            BOARD,
+            "--camera",
+            &rig_camera(),
+            "--format",
+            "json",
+            "--no-cross-validation",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let calibration = dir.path().join("rig.json");
+    std::fs::write(&calibration, &out.stdout).unwrap();
+    let picture = rig().join("right01.jpg");
+    let locate = |extra: &[&str]| {
+        let mut cmd = handeye();
+        cmd.arg("locate").arg(&calibration).arg("--image").arg(&picture);
+        cmd.args(["--target", BOARD, "--camera", &rig_camera()]).args(extra);
+        cmd.assert()
+    };
+    locate(&[])
+        .code(2)
+        .stderr(predicate::str::contains("--robot-pose is needed eye-in-hand"));
+    let pose = "0 0 0 1 0 0 0";
+    locate(&["--robot-pose", pose, "--corner", "54"])
+        .code(2)
+        .stderr(predicate::str::contains("corners 0 to 53"));
+    locate(&["--robot-pose", "0 0 0 2 0 0 0"])
+        .code(2)
+        .stderr(predicate::str::contains("quaternion that is not of unit length"));
+    locate(&["--robot-pose", "1 2 3"])
+        .code(2)
+        .stderr(predicate::str::contains("is not a pose"));
+    locate(&["--robot-pose", pose, "--corner", "0"])
+        .success()
+        .stdout(predicate::str::contains("board found"));
+    // A picture of another size than the camera's, and a board that is not in it.
+    let small = dir.path().join("small.png");
+    std::fs::write(
+        &small,
+        handeye_vision::Picture::from_gray(32, 24, vec![128; 32 * 24])
+            .unwrap()
+            .to_png()
+            .unwrap(),
+    )
+    .unwrap();
+    handeye()
+        .arg("locate")
+        .arg(&calibration)
+        .arg("--image")
+        .arg(&small)
+        .args(["--robot-pose", pose, "--target", BOARD, "--camera", &rig_camera()])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("is 32×24 pixels but the camera is 640×480"));
+    handeye()
+        .arg("locate")
+        .arg(&calibration)
+        .arg("--image")
+        .arg(&picture)
+        .args([
+            "--robot-pose",
+            pose,
+            "--target",
+            "chessboard:7x4:0.025",
+            "--camera",
+            &rig_camera(),
+        ])
+        .assert()
+        .code(1);
+    // Touches: a corner id that is not the board's, at its line; a missing column, at the header.
+    let header =
+        "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,image,corner,touch_x,touch_y,touch_z\n";
+    let image = picture.display().to_string();
+    let cases = [
+        (
+            format!("{header}0,0,0,1,0,0,0,{image},2.5,0,0,0\n"),
+            ":2: corner 2.5 is not one of",
+        ),
+        (
+            format!("{header}0,0,0,1,0,0,0,{image},0,0,0,0\n0,0,0,1,0,0,0,{image},99,0,0,0\n"),
+            ":3: corner 99",
+        ),
+        (format!("{header}0,0,0,1,0,0,0,{image},0,0,nan,0\n"), ":2:"),
+        (
+            "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz,image,corner\n".to_string()
+                + &format!("0,0,0,1,0,0,0,{image},0\n"),
+            ":1: ",
+        ),
+    ];
+    for (text, words) in cases {
+        let file = dir.path().join("touches.csv");
+        std::fs::write(&file, text).unwrap();
+        handeye()
+            .arg("verify")
+            .arg(&calibration)
+            .arg(&file)
+            .args(["--target", BOARD, "--camera", &rig_camera()])
+            .assert()
+            .code(1)
+            .stderr(predicate::str::contains(format!("touches.csv{words}")));
+    }
+}

@@ -39,7 +39,7 @@ pub const MAX_ANGLE_RAD: f64 = 1e4;
 
 /// The most characters of a value from the input a message quotes (a 200 MB header cell was
 /// echoed whole).
-const TEXT_CHARS: usize = 80;
+pub(crate) const TEXT_CHARS: usize = 80;
 
 /// The most characters of a parser's words a message quotes (they may quote the input themselves:
 /// a whole file read as one YAML string).
@@ -279,6 +279,12 @@ pub enum Reason {
     },
     /// YAML or XML nested deeper than any file read here (and than its parser can take).
     TooDeep,
+    /// A calibration file (`handeye solve --format json`) that is not one, or holds no usable
+    /// answer.
+    NotACalibration {
+        /// Why.
+        why: String,
+    },
     /// A robot description that is not well-formed XML.
     Xml {
         /// The XML parser's words.
@@ -676,6 +682,7 @@ impl InputError {
                  {max_mib} MiB: write a recording this long as CSV or JSON"
             ),
             Reason::TooDeep => too_deep_words(),
+            Reason::NotACalibration { why } => format!("not a calibration: {}", bounded(why, ERROR_CHARS)),
             Reason::Xml { error } => format!("not well-formed XML: {}", bounded(error, ERROR_CHARS)),
             Reason::Urdf { error } => {
                 format!("not a URDF robot description: {}", bounded(error, ERROR_CHARS))

@@ -37,18 +37,21 @@ pub use kinematics::{JointLayout, Kinematics, KinematicsSpec, generic_joint_colu
 pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RobotFrames, RotationSpec, UnknownRotationLayout};
 pub use read::nesting::{MAX_NESTING, TooDeep, check_xml_nesting, check_yaml_nesting};
 pub use read::{
-    ColumnNames, IMAGE_COLUMN, ImageStationFile, InputKind, Join, JointFile, JointLimitWarning, StationFile,
-    StationSource, degrees_refusal, diagnose_source, joint_readings, joint_values, parse_csv, parse_image_csv,
-    parse_json, parse_yaml, read_image_stations, read_input_bytes, read_input_text, read_joined, read_joint_file,
-    read_joint_file_with_any_sensor, read_stations,
+    ColumnNames, IMAGE_COLUMN, ImageStationFile, InputKind, Join, JointFile, JointLimitWarning, SavedCalibration,
+    StationFile, StationSource, degrees_refusal, diagnose_source, joint_readings, joint_values, parse_calibration,
+    parse_csv, parse_image_csv, parse_json, parse_yaml, read_calibration, read_image_stations, read_input_bytes,
+    read_input_text, read_joined, read_joint_file, read_joint_file_with_any_sensor, read_number_columns, read_stations,
 };
 pub use report::{
-    CameraModel, CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison, CornerRefinerReport,
-    CornersReport, DiagnosticsReport, Distance, Figure, FindingReport, FitReport, FixOption, FixReport, FormatError,
-    FrameNameError, Frames, HeldOutReport, ImageReport, LimitedBy, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport,
-    NextMotion, NoiseReport, Numbering, Outcome, PixelNoiseReport, QuaternionReport, RenderingReport, Report,
-    ResidualsReport, SolvabilityReport, StationReport, TransformReport, TruthReport, UncertaintyReport,
-    UniquenessReport, WarningReport, by_row, check_text, comparison_text, default_frames, frame_name, html_page,
-    html_page_undetermined, optical_t_body, printable, ros2, solve_text, to_json, to_yaml, urdf, urdf_rpy,
+    AxisReport, CameraModel, CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison,
+    CornerRefinerReport, CornerReport, CornersReport, CrossValidationReport, DiagnosticsReport, Distance, Figure,
+    FindingReport, FitReport, FixOption, FixReport, FormatError, FrameNameError, Frames, HeldOutReport, ImageReport,
+    LimitedBy, LocateReport, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport, NextMotion, NoiseReport, Numbering,
+    Outcome, PixelNoiseReport, PointReport, PointShiftReport, PredictedStationReport, PredictionReport,
+    QuaternionReport, RenderingReport, Report, ResidualsReport, ShiftReport, SolvabilityReport, SpreadReport,
+    StationReport, TermsReport, TouchReport, TransformReport, TruthReport, UncertaintyReport, UniquenessReport,
+    VerifyReport, WarningReport, advice, by_row, check_text, comparison_text, default_frames, frame_name, html_page,
+    html_page_undetermined, locate_text, optical_t_body, printable, ros2, shift_text, solve_text, to_json, to_yaml,
+    urdf, urdf_rpy, verify_text,
 };
 pub use write::{PictureRow, picture_stations_csv, robot_format_csv, robot_poses_csv, stations_csv};

@@ -69,6 +69,12 @@ pub enum Opt {
     RobotModel,
     /// The file's own names of the columns.
     Column,
+    /// A working point in the sensor frame.
+    At,
+    /// A robot pose given on the command line.
+    RobotPose,
+    /// How many σ two answers (or a touch and its prediction) may differ by.
+    MaxSigma,
 }
 
 /// How a front end writes its options.
@@ -144,6 +150,19 @@ pub enum RequestError {
     /// Pictures without a camera.
     #[error("pictures need the camera: a camera file, or estimating it")]
     NoCamera,
+    /// Working points asked of an answer without a covariance.
+    #[error("working points need the answer's covariance, which only the ml method gives")]
+    PointsNeedCovariance,
+    /// A point or pose that is not one.
+    #[error("'{given}' {why}")]
+    Numbers {
+        /// The option.
+        option: Opt,
+        /// What was given, bounded.
+        given: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
     /// A camera file that cannot be read.
     #[error("{}: {error}", .path.display())]
     Camera {
@@ -159,6 +178,7 @@ impl RequestError {
     pub fn message(&self, spell: &dyn Spelling) -> String {
         match self {
             RequestError::Value { option, .. }
+            | RequestError::Numbers { option, .. }
             | RequestError::Unit { option, .. }
             | RequestError::RotationLayout { option, .. } => format!("{}: {self}", spell.name(*option)),
             RequestError::RobotFormat { .. } => format!("{}: {self}", spell.name(Opt::RobotFormat)),
@@ -183,6 +203,7 @@ impl RequestError {
                 spell.with_value(Opt::Camera, "FILE"),
                 spell.switched_on(Opt::CalibrateCamera)
             ),
+            RequestError::PointsNeedCovariance => format!("{}: {self}", spell.name(Opt::At)),
             RequestError::Camera { .. } => self.to_string(),
         }
     }

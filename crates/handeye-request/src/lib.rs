@@ -19,13 +19,14 @@ mod units;
 
 pub use error::{ErrorClass, Opt, RequestError, Spelling, class_of, class_of_input, class_of_pictures};
 pub use quantity::{
-    DEFAULT_BLUR_PX, DEFAULT_IMAGE_NOISE, DEFAULT_MAX_ROT_SIGMA_DEG, DEFAULT_MAX_TRANS_SIGMA_MM, MAX_ROT_NOISE_DEG,
-    MAX_SIMULATED_STATIONS, MAX_TRANS_NOISE_MM, OutOfRange, Quantity, Range, StationCountError, check_station_count,
-    station_count,
+    DEFAULT_BLUR_PX, DEFAULT_IMAGE_NOISE, DEFAULT_MAX_ROT_SIGMA_DEG, DEFAULT_MAX_SIGMA, DEFAULT_MAX_TRANS_SIGMA_MM,
+    MAX_ROT_NOISE_DEG, MAX_SIMULATED_STATIONS, MAX_TRANS_NOISE_MM, OutOfRange, Quantity, Range, StationCountError,
+    check_station_count, station_count,
 };
 pub use request::{
-    CameraRequest, ColumnsRequest, NoiseRequest, PictureRequest, SigmaRequest, SimulationRequest, SolveRequest,
-    column_names, corner_refinement, join, picture_options_without_target, picture_source, robot_format, robot_model,
-    rotation_layout, spelled, spelled_check,
+    AccuracyRequest, CameraRequest, ColumnsRequest, CompareError, Compared, CornerErrors, MAX_WORK_POINT_M,
+    NoiseRequest, PictureRequest, SigmaRequest, SimulationRequest, SolveRequest, checked_work_point, column_names,
+    compare, corner_refinement, join, max_sigma, picture_options_without_target, picture_source, prediction_report,
+    robot_format, robot_model, robot_pose, rotation_layout, spelled, spelled_check, with_accuracy, work_point,
 };
 pub use units::{AngleUnit, LengthUnit, UnknownUnit};

@@ -37,6 +37,8 @@ pub enum Quantity {
     OutlierFraction,
     /// The half-size of OpenCV's corner window, pixels: a whole number from 1 to 100.
     SubpixHalfWindow,
+    /// How many σ two answers, or a touch and its prediction, may differ by: above 0, at most 100.
+    MaxSigma,
 }
 
 /// The largest rotation noise σ taken, degrees: beyond it a pose says nothing about rotation.
@@ -48,6 +50,9 @@ pub const MAX_TRANS_NOISE_MM: f64 = 1000.0;
 pub const DEFAULT_MAX_ROT_SIGMA_DEG: f64 = 2.0;
 /// The translation 1σ beyond which an answer is refused unless allowed, millimetres.
 pub const DEFAULT_MAX_TRANS_SIGMA_MM: f64 = 25.0;
+/// How many σ two answers, or a touch and its prediction, may differ by before they are called
+/// different.
+pub const DEFAULT_MAX_SIGMA: f64 = 3.0;
 /// The blur of simulated pictures, pixels.
 pub const DEFAULT_BLUR_PX: f64 = 0.7;
 /// The noise of simulated pictures, grey levels.
@@ -95,7 +100,7 @@ impl Range {
 
 impl Quantity {
     /// Every quantity.
-    pub const ALL: [Quantity; 14] = [
+    pub const ALL: [Quantity; 15] = [
         Quantity::SensorRotationNoise,
         Quantity::SensorTranslationNoise,
         Quantity::RobotRotationNoise,
@@ -110,6 +115,7 @@ impl Quantity {
         Quantity::ImageNoise,
         Quantity::OutlierFraction,
         Quantity::SubpixHalfWindow,
+        Quantity::MaxSigma,
     ];
 
     /// The values taken.
@@ -125,7 +131,7 @@ impl Quantity {
                 high_taken: false,
                 ..Range::from_zero(180.0)
             },
-            Quantity::PixelNoise => Range::above_zero(100.0),
+            Quantity::PixelNoise | Quantity::MaxSigma => Range::above_zero(100.0),
             Quantity::Blur => Range::from_zero(20.0),
             Quantity::ImageNoise => Range::from_zero(255.0),
             Quantity::OutlierFraction => Range::from_zero(1.0),
@@ -149,6 +155,7 @@ impl Quantity {
             | Quantity::OutlierFraction => Some(0.0),
             Quantity::Blur => Some(DEFAULT_BLUR_PX),
             Quantity::ImageNoise => Some(DEFAULT_IMAGE_NOISE),
+            Quantity::MaxSigma => Some(DEFAULT_MAX_SIGMA),
             Quantity::SensorRotationNoise
             | Quantity::SensorTranslationNoise
             | Quantity::PixelNoise
@@ -175,6 +182,7 @@ impl Quantity {
             Quantity::ImageNoise => "an image noise σ is from 0 to 255 grey levels",
             Quantity::OutlierFraction => "a fraction is from 0 to 1",
             Quantity::SubpixHalfWindow => "a window's half-size is a whole number from 1 to 100 pixels",
+            Quantity::MaxSigma => "a limit in σ is above 0 and at most 100",
         }
     }
 
@@ -317,6 +325,7 @@ mod tests {
             (ImageNoise, &[0.0, 255.0], &[256.0]),
             (OutlierFraction, &[0.0, 1.0], &[1.01, -0.1]),
             (SubpixHalfWindow, &[1.0, 100.0], &[0.0, 101.0]),
+            (MaxSigma, &[0.001, 100.0], &[0.0, 100.5]),
         ] {
             for &x in taken {
                 assert_eq!(q.check(x), Ok(x), "{q:?} {x}");

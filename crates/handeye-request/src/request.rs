@@ -559,3 +559,274 @@ mod tests {
         assert!(matches!(robot_format("yaskawa"), Err(RequestError::RobotFormat { .. })));
     }
 }
+
+/// The farthest a working point may lie from the sensor, metres: beyond any sensor's range.
+pub const MAX_WORK_POINT_M: f64 = 1000.0;
+
+/// Numbers written in `text`, separated by spaces or commas.
+fn numbers(option: Opt, text: &str, count: &[usize], why: &'static str) -> Result<Vec<f64>, RequestError> {
+    let refuse = |why| RequestError::Numbers {
+        option,
+        given: handeye_io::bounded(text, 40).into_owned(),
+        why,
+    };
+    let values: Vec<f64> = text
+        .split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|w| !w.is_empty())
+        .map(|w| w.parse::<f64>().map_err(|_| refuse(why)))
+        .collect::<Result<_, _>>()?;
+    if !count.contains(&values.len()) {
+        return Err(refuse(why));
+    }
+    if !values.iter().all(|v| v.is_finite()) {
+        return Err(refuse("has a number that is not finite"));
+    }
+    Ok(values)
+}
+
+/// A working point as written: `"x y z"`, metres in the sensor frame.
+pub fn work_point(text: &str) -> Result<nalgebra::Vector3<f64>, RequestError> {
+    let v = numbers(
+        Opt::At,
+        text,
+        &[3],
+        "is not a point: three numbers x y z, metres in the sensor frame",
+    )?;
+    checked_work_point(text, [v[0], v[1], v[2]])
+}
+
+/// A working point given as numbers (Python's arrays), checked as [`work_point`] checks one.
+pub fn checked_work_point(given: &str, p: [f64; 3]) -> Result<nalgebra::Vector3<f64>, RequestError> {
+    let refuse = |why| RequestError::Numbers {
+        option: Opt::At,
+        given: handeye_io::bounded(given, 40).into_owned(),
+        why,
+    };
+    if !p.iter().all(|v| v.is_finite()) {
+        return Err(refuse("has a number that is not finite"));
+    }
+    if p.iter().any(|v| v.abs() > MAX_WORK_POINT_M) {
+        return Err(refuse("is beyond 1000 m of the sensor: the point is in metres"));
+    }
+    Ok(nalgebra::Vector3::from(p))
+}
+
+/// A robot pose as written: `"x y z qw qx qy qz"` (metres, a unit quaternion, as a station file's
+/// default columns), or the 16 numbers of a 4×4 matrix row by row.
+pub fn robot_pose(text: &str) -> Result<handeye::Transform, RequestError> {
+    const WHY: &str = "is not a pose: x y z qw qx qy qz (metres, a unit quaternion), or the 16 numbers of a 4×4 \
+                       matrix row by row";
+    let v = numbers(Opt::RobotPose, text, &[7, 16], WHY)?;
+    let refuse = |why| RequestError::Numbers {
+        option: Opt::RobotPose,
+        given: handeye_io::bounded(text, 40).into_owned(),
+        why,
+    };
+    let pose = if v.len() == 7 {
+        handeye::Transform::from_quaternion(nalgebra::Vector3::new(v[0], v[1], v[2]), [v[3], v[4], v[5], v[6]])
+            .map_err(|_| refuse("has a quaternion that is not of unit length"))?
+    } else {
+        let m = nalgebra::Matrix4::from_row_slice(&v);
+        if (m.fixed_view::<1, 4>(3, 0) - nalgebra::RowVector4::new(0.0, 0.0, 0.0, 1.0)).amax() > 1e-9 {
+            return Err(refuse("is a matrix whose bottom row is not 0 0 0 1"));
+        }
+        handeye::Transform::checked(m.fixed_view::<3, 3>(0, 0).into(), m.fixed_view::<3, 1>(0, 3).into())
+            .map_err(|_| refuse("is a matrix whose rotation is not one"))?
+    };
+    if pose.translation.amax() > handeye::MAX_TRANSLATION_M {
+        return Err(refuse("is beyond 1000 km: the pose is in metres"));
+    }
+    Ok(pose)
+}
+
+/// The σ limit of `compare` and `verify`.
+pub fn max_sigma(value: Option<f64>) -> Result<f64, RequestError> {
+    match value {
+        Some(v) => checked(Quantity::MaxSigma, Opt::MaxSigma, v),
+        None => Ok(crate::quantity::DEFAULT_MAX_SIGMA),
+    }
+}
+
+/// What a front end asks of an answer's accuracy: the working points (none: the board's mean
+/// position) and whether to cross-validate.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AccuracyRequest {
+    /// Working points, sensor frame, metres (checked by [`work_point`]).
+    pub points: Vec<nalgebra::Vector3<f64>>,
+    /// Whether to cross-validate (each station predicted by the answer of the others).
+    pub cross_validation: bool,
+}
+
+/// A prediction of `cal`'s as reports give it: its stations numbered by `number`, and whether its
+/// sensor term carries the robot's translation noise too (estimated from poses, never separable).
+pub fn prediction_report(
+    cal: &handeye::Calibration,
+    prediction: &handeye::Prediction,
+    number: &handeye_io::Numbering<'_>,
+) -> handeye_io::PredictionReport {
+    let inseparable = cal.refinement.as_ref().is_some_and(|r| {
+        matches!(
+            r.robot_noise,
+            handeye::RobotNoise::Estimated {
+                translation_separable: false,
+                ..
+            }
+        )
+    });
+    handeye_io::PredictionReport::new(prediction, inseparable, number)
+}
+
+/// Each station's RMS corner error, pixels, from the poses a cross-validation predicted.
+pub type CornerErrors<'a> = dyn Fn(&handeye::CrossValidation) -> Vec<Option<f64>> + 'a;
+
+/// `report` with its accuracy sections: the predictions at the working points (`ml`, which has a
+/// covariance), and the cross-validation of `stations` solved with `options`. `number` numbers the
+/// stations as the report does; `px` gives each station's RMS corner error from its predicted pose
+/// (pictures), when the caller can compute it.
+pub fn with_accuracy(
+    mut report: handeye_io::Report,
+    cal: &handeye::Calibration,
+    stations: &[handeye::Station],
+    options: &SolveOptions,
+    accuracy: &AccuracyRequest,
+    number: &handeye_io::Numbering<'_>,
+    px: Option<&CornerErrors<'_>>,
+) -> Result<handeye_io::Report, RequestError> {
+    // The 3-D view draws every station's gripper; a million of them would only blot the page.
+    let step = (stations.len() / 2000).max(1);
+    report.robot_poses = stations
+        .iter()
+        .enumerate()
+        .step_by(step)
+        .map(|(i, s)| (number(i), s.base_T_gripper))
+        .collect();
+    match handeye::predict(cal, stations, &accuracy.points) {
+        Some(p) => report.prediction = Some(prediction_report(cal, &p, number)),
+        None if !accuracy.points.is_empty() => return Err(RequestError::PointsNeedCovariance),
+        None => {}
+    }
+    if accuracy.cross_validation {
+        let outliers = cal.refinement.as_ref().map_or(&[][..], |r| r.outliers.as_slice());
+        let options = SolveOptions {
+            method: cal.method,
+            ..*options
+        };
+        let cv = handeye::cross_validate(stations, cal.setup, &options, (&cal.transform, &cal.target), outliers);
+        let px = px.map(|f| f(&cv));
+        report.cross_validation = Some(handeye_io::CrossValidationReport::new(
+            &cv,
+            cal.setup,
+            number,
+            px.as_deref(),
+        ));
+    }
+    Ok(report)
+}
+
+/// One side of a comparison: a calibration as a file or a front end holds it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Compared {
+    /// What the user calls it (the file, or `a`).
+    pub name: String,
+    /// Its setup.
+    pub setup: Setup,
+    /// Its method's name.
+    pub method: String,
+    /// X.
+    pub transform: handeye::Transform,
+    /// X's covariance (`ml`).
+    pub covariance: Option<nalgebra::Matrix6<f64>>,
+    /// The working points it was predicted at (its board's mean position when none were named).
+    pub points: Vec<nalgebra::Vector3<f64>>,
+}
+
+impl Compared {
+    /// A calibration file's side.
+    pub fn of_file(saved: &handeye_io::SavedCalibration) -> Self {
+        Self {
+            name: saved.file.clone(),
+            setup: saved.setup,
+            method: saved.method.clone(),
+            transform: saved.transform,
+            covariance: saved.covariance,
+            points: if saved.points.is_empty() {
+                saved.board_point.into_iter().collect()
+            } else {
+                saved.points.clone()
+            },
+        }
+    }
+}
+
+/// Why two calibrations cannot be compared.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CompareError {
+    /// Not the same setup.
+    #[error("{a} is {a_setup} and {b} is {b_setup}: two calibrations of one cell share their setup")]
+    Setups {
+        /// The first's name.
+        a: String,
+        /// Its setup.
+        a_setup: Setup,
+        /// The second's name.
+        b: String,
+        /// Its setup.
+        b_setup: Setup,
+    },
+    /// One has no covariance.
+    #[error(
+        "{name}: the calibration has no uncertainty (method {method}): solve with the ml method, which gives X's \
+         covariance"
+    )]
+    NoCovariance {
+        /// Its name.
+        name: String,
+        /// Its method.
+        method: String,
+    },
+    /// No working point to compare at.
+    #[error("{name} holds no working point: name one (metres, sensor frame)")]
+    NoPoint {
+        /// The first's name.
+        name: String,
+    },
+}
+
+/// How far X moved from `a` to `b` at the working points (`at`, else `a`'s, else `b`'s), judged
+/// against `max_sigma` of the two answers' combined uncertainty.
+pub fn compare(
+    a: &Compared,
+    b: &Compared,
+    at: &[nalgebra::Vector3<f64>],
+    max_sigma: f64,
+) -> Result<handeye_io::ShiftReport, CompareError> {
+    if a.setup != b.setup {
+        return Err(CompareError::Setups {
+            a: a.name.clone(),
+            a_setup: a.setup,
+            b: b.name.clone(),
+            b_setup: b.setup,
+        });
+    }
+    let covariance = |c: &Compared| {
+        c.covariance.ok_or_else(|| CompareError::NoCovariance {
+            name: c.name.clone(),
+            method: handeye_io::bounded(&c.method, 40).into_owned(),
+        })
+    };
+    let (ca, cb) = (covariance(a)?, covariance(b)?);
+    let points = [at, &a.points, &b.points]
+        .into_iter()
+        .find(|p| !p.is_empty())
+        .ok_or_else(|| CompareError::NoPoint { name: a.name.clone() })?;
+    let shift = handeye::compare(&a.transform, Some(&ca), &b.transform, Some(&cb), points);
+    // A displacement against no σ at all (two exact answers) is beyond any limit.
+    let worst = shift.worst_sigmas().unwrap_or(f64::INFINITY);
+    Ok(handeye_io::ShiftReport::new(
+        [a.name.clone(), b.name.clone()],
+        a.setup,
+        &shift,
+        worst,
+        max_sigma,
+    ))
+}

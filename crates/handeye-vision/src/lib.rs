@@ -39,11 +39,11 @@ pub use overlay::overlay_data_uri;
 pub use page::{PicturePage, WORST_SHOWN, picture_page};
 pub use picture::{MAX_PIXELS, MAX_SIDE, Picture, PictureFile, PictureFileError};
 pub use pipeline::{
-    BOARD_SCALE_TOLERANCE, CameraChoice, CameraEstimate, DetectedRun, PictureCalibration, PictureCamera, PictureError,
-    PictureOutcome, PictureStation, calibrate_detected, calibrate_pictures, camera_from_pictures, camera_report,
-    detect_run, picture_report, read_picture_source,
+    BOARD_SCALE_TOLERANCE, CameraChoice, CameraEstimate, DetectedRun, Located, PictureCalibration, PictureCamera,
+    PictureError, PictureOutcome, PictureStation, calibrate_detected, calibrate_pictures, camera_from_pictures,
+    camera_report, detect_run, locate_board, picture_report, predicted_corner_rms, read_picture_source,
 };
-pub use pnp::solve_pnp;
+pub use pnp::{pixel_sigma, pose_covariance, solve_pnp};
 pub use render::{MAX_RENDER_PIXELS, RayGrid, Rendering, board_in_view, render};
 pub use simulation::{
     PictureSimulation, PictureSimulationError, VIEW_MARGIN_PX, simulate_pictures, simulate_pictures_with,

@@ -19,6 +19,7 @@ use handeye_io::{
     CameraModel, CameraReport, CameraSigmaReport, CameraSource, CornerRefinerReport, HeldOutReport, ImageReport,
     ImageStationFile, InputError, PixelNoiseReport, Report, TransformReport, by_row,
 };
+use nalgebra::Vector2;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -190,6 +191,16 @@ pub enum PictureError {
         /// The square size given, metres.
         square: f64,
     },
+    /// A picture without a usable board where one is needed.
+    #[error("image '{name}': {error}")]
+    NoBoard {
+        /// The station.
+        station: usize,
+        /// The picture as named.
+        name: String,
+        /// Why.
+        error: DetectError,
+    },
     /// Two stations name the same picture.
     #[error("image '{name}' is named by station {} too: each station is its own picture", first + 1)]
     SamePicture {
@@ -247,6 +258,7 @@ impl PictureError {
         match self {
             PictureError::Unreadable { station, .. }
             | PictureError::WrongSize { station, .. }
+            | PictureError::NoBoard { station, .. }
             | PictureError::SamePicture { station, .. } => match file.lines.get(*station) {
                 Some(line) => format!("{}:{line}: {self}", file.file),
                 None => format!("{}: {self}", file.file),
@@ -632,4 +644,108 @@ impl PictureCalibration {
             })
             .collect()
     }
+}
+
+/// Each detected station's RMS corner error, pixels, when its board is placed at `predicted`
+/// (`sensor_T_target` as the answer of the other stations predicts it, in the order of
+/// [`DetectedRun::used`]): cross-validation in the pictures' own unit.
+pub fn predicted_corner_rms(
+    run: &DetectedRun,
+    target: &Target,
+    camera: &Camera,
+    predicted: &[Option<Transform>],
+) -> Vec<Option<f64>> {
+    run.detected()
+        .iter()
+        .zip(predicted)
+        .map(|(&(_, detection, _), pose)| predicted_rms(detection_pixels(detection), target, camera, &(*pose)?))
+        .collect()
+}
+
+fn detection_pixels(d: &Detection) -> impl Iterator<Item = (usize, &Vector2<f64>)> {
+    d.ids.iter().copied().zip(&d.pixels)
+}
+
+/// The RMS distance of corners from where `pose` projects them, pixels (`None` if one falls
+/// behind the camera).
+fn predicted_rms<'a>(
+    corners: impl Iterator<Item = (usize, &'a Vector2<f64>)>,
+    target: &Target,
+    camera: &Camera,
+    pose: &Transform,
+) -> Option<f64> {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (id, pixel) in corners {
+        let seen = camera.project(&pose.transform_point(&target.object_point(id)))?;
+        sum += (seen - pixel).norm_squared();
+        n += 1;
+    }
+    Some((sum / n.max(1) as f64).sqrt())
+}
+
+/// A board located in one picture: its pose by PnP, how well it is known, and its corners.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Located {
+    /// `sensor_T_target`.
+    pub pose: Transform,
+    /// The pose's covariance from the corners' pixel noise ([`crate::pose_covariance`]), zero when
+    /// singular.
+    pub pose_covariance: nalgebra::Matrix6<f64>,
+    /// The pixel noise σ it was computed with, pixels.
+    pub pixel_sigma: f64,
+    /// The corners found.
+    pub detection: Detection,
+    /// PnP's RMS reprojection error, pixels.
+    pub rms_px: f64,
+}
+
+/// Finds the board in one picture (read header first, as [`detect_run`] reads them) and its pose,
+/// with the pose's covariance for the pixel noise `pixel_noise` (σ per coordinate; none: what the
+/// fit's residuals show).
+pub fn locate_board(
+    path: &Path,
+    name: &str,
+    target: &Target,
+    corners: CornerRefinement,
+    camera: &Camera,
+    pixel_noise: Option<f64>,
+) -> Result<Located, PictureError> {
+    let unreadable = |e: PictureFileError| PictureError::Unreadable {
+        station: 0,
+        name: name.to_string(),
+        error: e.to_string(),
+    };
+    let no_board = |error| PictureError::NoBoard {
+        station: 0,
+        name: name.to_string(),
+        error,
+    };
+    let file = PictureFile::read(path).map_err(unreadable)?;
+    if (file.width(), file.height()) != (camera.width, camera.height) {
+        return Err(PictureError::WrongSize {
+            station: 0,
+            name: name.to_string(),
+            width: file.width(),
+            height: file.height(),
+            camera_width: camera.width,
+            camera_height: camera.height,
+        });
+    }
+    let picture = file.decode().map_err(unreadable)?;
+    let detection = detect_with(&picture, target, corners).map_err(no_board)?;
+    let object: Vec<nalgebra::Vector3<f64>> = detection.ids.iter().map(|&k| target.object_point(k)).collect();
+    let (pose, _) = solve_pnp(camera, &object, &detection.pixels).ok_or_else(|| no_board(DetectError::NoBoard))?;
+    let rms_px = predicted_rms(detection_pixels(&detection), target, camera, &pose).unwrap_or(f64::INFINITY);
+    let pixel_sigma = pixel_noise
+        .or_else(|| crate::pnp::pixel_sigma(camera, &pose, &object, &detection.pixels))
+        .unwrap_or(0.0);
+    let pose_covariance = crate::pnp::pose_covariance(camera, &pose, &object, &detection.pixels, pixel_sigma)
+        .unwrap_or_else(nalgebra::Matrix6::zeros);
+    Ok(Located {
+        pose,
+        pose_covariance,
+        pixel_sigma,
+        detection,
+        rms_px,
+    })
 }

@@ -80,6 +80,33 @@ pub fn solve_pnp(camera: &Camera, object: &[Vector3<f64>], pixels: &[Vector2<f64
         .then(|| (fit.state, (cost / object.len() as f64).sqrt()))
 }
 
+/// The covariance of a board pose found from its corners' pixels, each pixel coordinate with noise
+/// σ `sigma_px`: σ² (JᵀJ)⁻¹, order (δ, ε) with `R ← exp([δ]×) R`, `t ← t + ε` (as
+/// [`handeye::Sighting::pose_covariance`] takes it); `None` when fewer than four corners or singular.
+pub fn pose_covariance(
+    camera: &Camera,
+    pose: &Transform,
+    object: &[Vector3<f64>],
+    pixels: &[Vector2<f64>],
+    sigma_px: f64,
+) -> Option<nalgebra::Matrix6<f64>> {
+    if object.len() < 4 || object.len() != pixels.len() || !sigma_px.is_finite() {
+        return None;
+    }
+    let (_, j) = PoseProblem { camera, object, pixels }.evaluate(pose, true)?;
+    let jtj: nalgebra::Matrix6<f64> = (j.transpose() * &j).fixed_view::<6, 6>(0, 0).into();
+    jtj.try_inverse().map(|c| c * sigma_px.powi(2))
+}
+
+/// The pixel noise σ per coordinate a pose's residuals show, `sqrt(Σ r² / (2n − 6))`, pixels.
+pub fn pixel_sigma(camera: &Camera, pose: &Transform, object: &[Vector3<f64>], pixels: &[Vector2<f64>]) -> Option<f64> {
+    if object.len() < 4 || object.len() != pixels.len() {
+        return None;
+    }
+    let (r, _) = PoseProblem { camera, object, pixels }.evaluate(pose, false)?;
+    Some((r.norm_squared() / (2 * object.len() - 6) as f64).sqrt())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -114,5 +141,50 @@ mod tests {
             assert_relative_eq!(got.to_matrix(), truth.to_matrix(), epsilon = 1e-9);
         }
         assert!(solve_pnp(&cam, &object[..3], &[Vector2::zeros(); 3]).is_none());
+    }
+
+    /// The pose covariance against the spread of poses fit to noisy pixels.
+    #[test]
+    fn the_pose_covariance_is_the_spread_of_fits() {
+        use rand::SeedableRng;
+        use rand_distr::{Distribution, Normal};
+        let cam = camera();
+        let object: Vec<Vector3<f64>> = (0..54)
+            .map(|k| Vector3::new((k % 9) as f64 * 0.025, (k / 9) as f64 * 0.025, 0.0))
+            .collect();
+        let truth = Transform::new(
+            exp_rotation(&Vector3::new(0.2, -0.3, 0.1)),
+            Vector3::new(-0.08, -0.05, 0.45),
+        );
+        let exact: Vec<Vector2<f64>> = object
+            .iter()
+            .map(|o| cam.project(&(truth.rotation * o + truth.translation)).unwrap())
+            .collect();
+        let predicted = pose_covariance(&cam, &truth, &object, &exact, 0.5).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let g = Normal::new(0.0, 0.5).unwrap();
+        let n = 2000;
+        let mut sum = nalgebra::Matrix6::zeros();
+        let mut sigmas = 0.0;
+        for _ in 0..n {
+            let pixels: Vec<Vector2<f64>> = exact
+                .iter()
+                .map(|p| p + Vector2::new(g.sample(&mut rng), g.sample(&mut rng)))
+                .collect();
+            let (got, _) = solve_pnp(&cam, &object, &pixels).unwrap();
+            let w = handeye::geometry::log_rotation(&(got.rotation * truth.rotation.transpose()));
+            let e = nalgebra::Vector6::new(w.x, w.y, w.z, 0.0, 0.0, 0.0)
+                + nalgebra::Vector6::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0) * (got.translation.x - truth.translation.x)
+                + nalgebra::Vector6::new(0.0, 0.0, 0.0, 0.0, 1.0, 0.0) * (got.translation.y - truth.translation.y)
+                + nalgebra::Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0) * (got.translation.z - truth.translation.z);
+            sum += e * e.transpose();
+            sigmas += pixel_sigma(&cam, &got, &object, &pixels).unwrap();
+        }
+        let spread = sum / n as f64;
+        for i in 0..6 {
+            let (p, s) = (predicted[(i, i)].sqrt(), spread[(i, i)].sqrt());
+            assert!((p / s - 1.0).abs() < 0.08, "axis {i}: predicted {p}, spread {s}");
+        }
+        assert!((sigmas / n as f64 / 0.5 - 1.0).abs() < 0.03);
     }
 }

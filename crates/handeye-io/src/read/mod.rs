@@ -2,6 +2,7 @@
 //! keyed like the columns), or robot and sensor poses in two CSV files joined by row or by an id
 //! column. Every error names the file and line.
 
+mod calibration;
 mod document;
 mod joints;
 pub(crate) mod nesting;
@@ -10,6 +11,7 @@ pub(crate) mod station_file;
 mod strict;
 mod table;
 
+pub use calibration::{SavedCalibration, parse_calibration, read_calibration};
 pub use document::{parse_json, parse_yaml};
 pub use joints::{JointFile, degrees_refusal, joint_values};
 pub use source::{
@@ -19,7 +21,7 @@ pub use source::{
 pub use station_file::{
     ColumnNames, InputKind, Join, JointLimitWarning, StationFile, read_input_bytes, read_input_text,
 };
-pub use table::{IMAGE_COLUMN, ImageStationFile, parse_csv, parse_image_csv, read_joined};
+pub use table::{IMAGE_COLUMN, ImageStationFile, parse_csv, parse_image_csv, read_joined, read_number_columns};
 
 #[cfg(test)]
 mod tests {

@@ -68,6 +68,8 @@ pub enum InputKind {
     Kinematics,
     /// A picture (PNG, JPEG, …).
     Picture,
+    /// A calibration `handeye solve --format json` wrote.
+    Calibration,
 }
 
 impl InputKind {
@@ -78,6 +80,7 @@ impl InputKind {
             InputKind::Camera => "a camera file",
             InputKind::Kinematics => "a URDF or DH table",
             InputKind::Picture => "a picture",
+            InputKind::Calibration => "a calibration file",
         }
     }
 
@@ -86,7 +89,7 @@ impl InputKind {
     /// inertia and collision meshes inline) are a few MiB.
     pub fn max_bytes(self) -> u64 {
         match self {
-            InputKind::Stations | InputKind::Picture => MAX_INPUT_BYTES,
+            InputKind::Stations | InputKind::Picture | InputKind::Calibration => MAX_INPUT_BYTES,
             InputKind::Camera => 1 << 20,
             InputKind::Kinematics => 32 << 20,
         }

@@ -454,3 +454,24 @@ pub(crate) fn image_rows<C: Columns>(
     }
     Ok((out, images))
 }
+
+/// The numbers of the named columns of a CSV table (extra columns ignored), each row with its line:
+/// the columns a command reads beside a station file's own (a touch test's `corner` and `touch_*`).
+pub fn read_number_columns(file: &str, text: &str, names: &[&str]) -> Result<Vec<(usize, Vec<f64>)>, InputError> {
+    let table = Table::read(file, text)?;
+    let names: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+    let index = table.columns(&names)?;
+    table.check_shape()?;
+    table
+        .rows
+        .iter()
+        .map(|(line, row)| {
+            index
+                .iter()
+                .zip(&names)
+                .map(|(&i, c)| finite(&row[i], c).map_err(|reason| table.err(Some(*line), reason)))
+                .collect::<Result<Vec<f64>, InputError>>()
+                .map(|v| (*line, v))
+        })
+        .collect()
+}

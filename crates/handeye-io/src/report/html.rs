@@ -301,6 +301,52 @@ fn axes_svg(axes: &[[f64; 3]], frame: &str) -> String {
     caption + &svg
 }
 
+/// Cross-validation (a bar per station of its predicted error), the working points, and the 3-D view.
+fn accuracy_sections(out: &mut String, report: &Report) {
+    if let Some(cv) = &report.cross_validation {
+        out.push_str("<h2>Cross-validation</h2><div id=\"cross-validation\">");
+        for line in super::text::cross_validation_lines(cv) {
+            put!(out, "<p>{}.</p>", esc(line.trim()));
+        }
+        let bars: Vec<Bar> = cv
+            .stations
+            .iter()
+            .filter_map(|s| {
+                let v = s.translation_mm?;
+                Some(Bar {
+                    label: s.station.to_string(),
+                    value: v,
+                    outlier: s.outlier,
+                    title: format!(
+                        "station {}: predicted by the others to {v:.3} mm, {:.4}°{}",
+                        s.station,
+                        s.rotation_deg.unwrap_or(0.0),
+                        if s.outlier { " (outlier)" } else { "" }
+                    ),
+                })
+            })
+            .collect();
+        out.push_str(&bars_svg(
+            "cross-validation-bars",
+            "each station's sensor pose as the others predict it, error",
+            &bars,
+            "mm",
+        ));
+        out.push_str("</div>");
+    }
+    if let Some(p) = &report.prediction {
+        out.push_str("<h2>At the work</h2><div id=\"prediction\">");
+        for line in super::text::prediction_lines(p) {
+            put!(out, "<p>{}</p>", esc(line.trim()));
+        }
+        out.push_str("</div>");
+    }
+    let scene = super::scene::scene_svg(report);
+    if !scene.is_empty() {
+        put!(out, "<h2>The cell in 3-D</h2>{scene}");
+    }
+}
+
 /// A picture for the page: an image already encoded as a `data:image/png;base64,…` URI.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Figure {
@@ -458,6 +504,9 @@ fn page(
             "<h2>Noise</h2><p id=\"noise\">{}.</p>",
             esc(&n.in_words(report.pixel_noise.as_ref()))
         );
+    }
+    if undetermined.is_none() {
+        accuracy_sections(&mut out, report);
     }
     let u = &report.diagnostics.uniqueness;
     put!(

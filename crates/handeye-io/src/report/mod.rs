@@ -4,17 +4,25 @@
 //! and HTML writers read the same structs. Units are converted in one place ([`units`]), by the model
 //! and the phrases, never by a writer.
 
+mod accuracy;
 mod fixes;
 mod html;
 mod model;
 mod phrases;
 mod ros;
+mod scene;
 mod text;
+mod touch;
 mod units;
 
+pub use accuracy::{
+    AxisReport, CrossValidationReport, PointReport, PointShiftReport, PredictedStationReport, PredictionReport,
+    ShiftReport, SpreadReport, TermsReport, advice,
+};
 pub use fixes::{FixOption, FixReport};
 pub use html::{Figure, MAX_STATION_BARS, html_page, html_page_undetermined};
 pub use model::*;
 pub use ros::{FrameNameError, Frames, default_frames, frame_name, optical_t_body, ros2, urdf, urdf_rpy};
-pub use text::{check_text, comparison_text, printable, solve_text};
+pub use text::{check_text, comparison_text, locate_text, printable, shift_text, solve_text, verify_text};
+pub use touch::{CornerReport, LocateReport, TouchReport, VerifyReport};
 pub use units::{Numbering, by_row};

@@ -37,7 +37,7 @@ named!(
     Frame
 );
 
-fn by_name<T: Named, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
+pub(super) fn by_name<T: Named, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(value.name())
 }
 
@@ -357,6 +357,15 @@ pub struct Report {
     /// How the corners were placed on the pictures (pictures only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub corner_refiner: Option<CornerRefinerReport>,
+    /// Where working points land in the base frame, with their 1σ ellipsoids (`ml`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prediction: Option<super::accuracy::PredictionReport>,
+    /// Each station predicted by the answer of the others.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_validation: Option<super::accuracy::CrossValidationReport>,
+    /// Every station's `base_T_gripper`, with its number (for the 3-D view; not in the JSON).
+    #[serde(skip)]
+    pub robot_poses: Vec<(usize, Transform)>,
     /// The rotation axis k_A of every motion used (for plotting; not in the JSON).
     #[serde(skip)]
     pub motion_axes: Vec<[f64; 3]>,
@@ -696,6 +705,9 @@ impl Report {
             reprojection_rms_px: None,
             pixel_noise: None,
             corner_refiner: None,
+            prediction: None,
+            cross_validation: None,
+            robot_poses: vec![],
             motion_axes: cal.motion_checks.iter().map(|c| c.axis_a.into()).collect(),
         }
     }

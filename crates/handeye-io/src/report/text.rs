@@ -216,6 +216,12 @@ pub fn solve_text(report: &Report) -> String {
     if let (Some(camera), Some(images)) = (&report.camera, &report.images) {
         write_pictures(&mut out, report, camera, images);
     }
+    if let Some(cv) = &report.cross_validation {
+        write_cross_validation(&mut out, cv);
+    }
+    if let Some(p) = &report.prediction {
+        write_prediction(&mut out, p);
+    }
     for note in &d.method_notes {
         line!(out, "note: {note}");
     }
@@ -424,6 +430,201 @@ pub fn check_text(report: &CheckReport) -> String {
     line!(out, "{verdict}");
     if let Some(next) = &report.next_motion {
         line!(out, "Next: {}.", next.message);
+    }
+    out
+}
+
+/// Cross-validation, as `solve` and `report` say it: the RMS first (the figure to quote), then the
+/// worst stations.
+pub(super) fn cross_validation_lines(cv: &super::accuracy::CrossValidationReport) -> Vec<String> {
+    let px = cv.rms_reprojection_px.map_or(String::new(), |p| format!(", {p:.3} px"));
+    let mut lines = vec![format!(
+        "Cross-validation ({}, {} solves): each station's sensor pose predicted by the others to {:.3} mm, {:.4}° RMS{px} \
+         (the accuracy to quote: unlike the residuals, it does not shrink by overfitting)",
+        cv.scheme, cv.folds, cv.rms_translation_mm, cv.rms_rotation_deg
+    )];
+    let unsolved = cv.stations.iter().filter(|s| s.translation_mm.is_none()).count();
+    if unsolved > 0 {
+        lines.push(format!(
+            "  {unsolved} stations could not be predicted: the others did not solve without them"
+        ));
+    }
+    let mut worst: Vec<_> = cv.stations.iter().filter(|s| s.translation_mm.is_some()).collect();
+    worst.sort_by(|a, b| {
+        b.translation_mm
+            .unwrap_or(0.0)
+            .total_cmp(&a.translation_mm.unwrap_or(0.0))
+    });
+    let listed: Vec<String> = worst
+        .iter()
+        .take(3)
+        .map(|s| {
+            format!(
+                "{} ({:.3} mm, {:.4}°{})",
+                s.station,
+                s.translation_mm.unwrap_or(0.0),
+                s.rotation_deg.unwrap_or(0.0),
+                if s.outlier { ", outlier" } else { "" }
+            )
+        })
+        .collect();
+    if !listed.is_empty() {
+        lines.push(format!("  worst predicted stations: {}", listed.join(", ")));
+    }
+    lines.push(format!(
+        "  where each station puts the {}: {:.3} mm RMS from the answer's",
+        if cv.spread_frame == "base" {
+            "target in the base frame"
+        } else {
+            "target on the gripper"
+        },
+        cv.spread_rms_mm
+    ));
+    lines
+}
+
+fn write_cross_validation(out: &mut String, cv: &super::accuracy::CrossValidationReport) {
+    for l in cross_validation_lines(cv) {
+        line!(out, "{l}");
+    }
+}
+
+/// The predictions at the working points, a few lines each.
+pub(super) fn prediction_lines(p: &super::accuracy::PredictionReport) -> Vec<String> {
+    let from = match p.station {
+        Some(s) => format!(", seen from station {s}'s robot pose"),
+        None => String::new(),
+    };
+    let what = if p.points_from == "board" {
+        "the board's mean position as the sensor saw it"
+    } else {
+        "the points given"
+    };
+    let mut lines = vec![format!("At the work ({what}{from}), 1σ in the base frame:")];
+    for pt in &p.points {
+        let (s, b) = (pt.sensor_point, pt.base_point);
+        lines.push(format!(
+            "  sensor [{:.3}, {:.3}, {:.3}] m → base [{:.4}, {:.4}, {:.4}] m: ±{:.3} mm largest ({:.3}, {:.3} mm on the \
+             other axes)",
+            s[0], s[1], s[2], b[0], b[1], b[2], pt.largest_sigma_mm, pt.axes[1].sigma_mm, pt.axes[2].sigma_mm
+        ));
+        let t = pt.terms;
+        lines.push(format!(
+            "    X rotation {:.3} mm, X translation {:.3} mm, robot {:.3} mm, sensor {:.3} mm: {}",
+            t.x_rotation_mm, t.x_translation_mm, t.robot_mm, t.sensor_mm, pt.advice
+        ));
+    }
+    if p.sensor_includes_robot {
+        lines.push(
+            "  (the robot's translation noise cannot be told from the sensor's in poses: the sensor term carries both)"
+                .into(),
+        );
+    }
+    lines
+}
+
+fn write_prediction(out: &mut String, p: &super::accuracy::PredictionReport) {
+    for l in prediction_lines(p) {
+        line!(out, "{l}");
+    }
+}
+
+/// `handeye compare`, for a person.
+pub fn shift_text(r: &super::accuracy::ShiftReport) -> String {
+    let mut out = String::new();
+    line!(out, "{} → {} ({}): {}", r.files[0], r.files[1], r.setup, r.summary);
+    let sig = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{v:.1}σ"));
+    line!(
+        out,
+        "  X rotation moved {:.4}° ({}), translation [{:.3}, {:.3}, {:.3}] mm",
+        r.rotation_deg,
+        sig(r.rotation_sigmas),
+        r.translation_mm[0],
+        r.translation_mm[1],
+        r.translation_mm[2]
+    );
+    for p in &r.points {
+        let s = p.sensor_point;
+        line!(
+            out,
+            "  at sensor [{:.3}, {:.3}, {:.3}] m: moved {:.3} mm ({}, 1σ {})",
+            s[0],
+            s[1],
+            s[2],
+            p.distance_mm,
+            sig(p.sigmas),
+            p.sigma_mm.map_or("n/a".into(), |v| format!("{v:.3} mm"))
+        );
+    }
+    out
+}
+
+/// `handeye locate`, for a person.
+pub fn locate_text(r: &super::touch::LocateReport) -> String {
+    let mut out = String::new();
+    line!(out, "{}: board found, PnP {:.3} px RMS", r.image, r.reprojection_rms_px);
+    write_transform(
+        &mut out,
+        r.base_t_target.name,
+        "the board in the robot base frame",
+        &r.base_t_target,
+    );
+    line!(out, "  corner  base x [m]   base y [m]   base z [m]   ±1σ largest [mm]");
+    for c in &r.corners {
+        let b = c.prediction.base_point;
+        line!(
+            out,
+            "  {:>6}  {:>11.5}  {:>11.5}  {:>11.5}  {:>16.3}",
+            c.id,
+            b[0],
+            b[1],
+            b[2],
+            c.prediction.largest_sigma_mm
+        );
+    }
+    out
+}
+
+/// `handeye verify`, for a person.
+pub fn verify_text(r: &super::touch::VerifyReport) -> String {
+    let mut out = String::new();
+    line!(
+        out,
+        "Touch test: {} touches, {:.3} mm RMS, {:.3} mm largest; {:.0} % within 1σ and {:.0} % within 2σ (a \
+         Gaussian's: 20 % and 74 %): {}",
+        r.touches.len(),
+        r.rms_mm,
+        r.max_mm,
+        r.within_1sigma * 100.0,
+        r.within_2sigma * 100.0,
+        if r.verdict == "consistent" {
+            format!("every touch within {}σ of the prediction", r.max_sigma)
+        } else {
+            format!(
+                "touches beyond {}σ: the calibration, the touches or the board are off",
+                r.max_sigma
+            )
+        }
+    );
+    line!(
+        out,
+        "  line  image  corner  residual [mm] (x y z)         distance [mm]  σ [mm]  σs"
+    );
+    for t in &r.touches {
+        line!(
+            out,
+            "  {:>4}  {}  {:>6}  {:>8.3} {:>8.3} {:>8.3}  {:>13.3}  {:>6.3}  {:>4.1}{}",
+            t.line,
+            t.image,
+            t.corner,
+            t.residual_mm[0],
+            t.residual_mm[1],
+            t.residual_mm[2],
+            t.distance_mm,
+            t.sigma_mm,
+            t.sigmas,
+            if t.within { "" } else { "  beyond" }
+        );
     }
     out
 }
