@@ -428,6 +428,8 @@ pub enum Command {
         pictures: PictureArgs,
         #[command(flatten)]
         accuracy: AccuracyArgs,
+        #[command(flatten)]
+        output: OutputArgs,
     },
     /// Diagnose a station file before trusting an answer: coverage, parallel axes, unit and convention
     /// mistakes, bad stations. Exits 0 whatever the verdict (it is in the output); 1 on unreadable input.
@@ -642,6 +644,18 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "text")]
         format: CheckFormat,
     },
+}
+
+/// Where `solve` writes.
+#[derive(Args)]
+pub struct OutputArgs {
+    /// Write the output here instead of stdout (never through a symbolic link; a file that exists
+    /// is replaced only with --force).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace --out if it exists.
+    #[arg(long, requires = "out")]
+    pub force: bool,
 }
 
 /// What an answer means where the robot works.

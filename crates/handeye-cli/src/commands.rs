@@ -136,7 +136,7 @@ pub fn solve(
     setup: Setup,
     method: MethodChoice,
     options: &SolveOptions,
-    format: Format,
+    (format, output): (Format, Output<'_>),
     frames: &Frames,
     (limits, accuracy): (Option<SigmaLimits>, &AccuracyRequest),
 ) -> Result<(), Failure> {
@@ -203,7 +203,7 @@ pub fn solve(
             (render_comparison(&comparison, format)?, warnings)
         }
     };
-    publish(&text, &warnings, format)
+    publish(&text, &warnings, format, output)
 }
 
 /// Working points are predicted from one answer's covariance, not from a table of methods.
@@ -225,9 +225,21 @@ pub fn render_comparison(comparison: &Comparison, format: Format) -> Result<Stri
     })
 }
 
-/// A solve's output on stdout, and its warnings on stderr unless the text already shows them.
-pub fn publish(text: &str, warnings: &[WarningReport], format: Format) -> Result<(), Failure> {
-    write_stdout(text)?;
+/// Where a solve's output goes: a file (and whether it may be replaced), or stdout.
+pub type Output<'a> = (Option<&'a Path>, bool);
+
+/// A solve's output on stdout (or in its file), and its warnings on stderr unless the text already
+/// shows them.
+pub fn publish(
+    text: &str,
+    warnings: &[WarningReport],
+    format: Format,
+    (out, force): Output<'_>,
+) -> Result<(), Failure> {
+    match out {
+        Some(path) => write_file(path, handeye_io::printable(text).as_bytes(), force)?,
+        None => write_stdout(text)?,
+    }
     if !matches!(format, Format::Text) {
         for w in warnings {
             crate::progress::say(format_args!("handeye: warning: {}", w.message));

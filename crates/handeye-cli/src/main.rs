@@ -57,8 +57,13 @@ fn run(command: Command) -> Result<(), Failure> {
             determination,
             pictures,
             accuracy,
+            output,
         } => {
             let setup = setup.into();
+            if let Some(out) = &output.out {
+                files::refuse_overwrite(out, output.force)?;
+            }
+            let output = (output.out.as_deref(), output.force);
             let source = columns.source(file)?;
             // The robot's frames only when no parent is named: for a URDF they cost its reading.
             let robot_frames = parent_frame.is_none().then(|| source.robot_frames()).flatten();
@@ -92,13 +97,14 @@ fn run(command: Command) -> Result<(), Failure> {
                     &pictures,
                     target,
                     (limits, &accuracy.request()),
+                    output,
                 ),
                 None => commands::solve(
                     &source,
                     setup,
                     method,
                     &options,
-                    format,
+                    (format, output),
                     &frames,
                     (limits, &accuracy.request()),
                 ),

@@ -81,6 +81,7 @@ pub fn solve_pictures(
     pictures: &PictureArgs,
     target: &Target,
     (limits, accuracy): (Option<handeye::SigmaLimits>, &AccuracyRequest),
+    output: crate::commands::Output<'_>,
 ) -> Result<(), Failure> {
     crate::commands::refuse_all_with_one_transform(method, format)?;
     crate::commands::refuse_points_with_all(method, accuracy)?;
@@ -123,7 +124,7 @@ pub fn solve_pictures(
             (crate::commands::render_comparison(&comparison, format)?, warnings)
         }
     };
-    crate::commands::publish(&text, &warnings, format)
+    crate::commands::publish(&text, &warnings, format, output)
 }
 
 /// A picture run's report with its accuracy sections: predictions at the working points, and each
@@ -148,6 +149,12 @@ fn with_picture_accuracy(
         let predicted: Vec<Option<handeye::Transform>> = cv.stations.iter().map(|h| h.predicted).collect();
         handeye_vision::predicted_corner_rms(&pc.run, target, &camera, &predicted)
     };
+    let pictures = handeye_request::PictureAccuracy {
+        corner_errors: &px,
+        pose_covariance: pc.pixel.as_ref().map_or(nalgebra::Matrix6::zeros(), |f| {
+            handeye_vision::picture_pose_covariance(&pc.run, target, &camera, f.pixel_noise)
+        }),
+    };
     handeye_request::with_accuracy(
         report,
         &pc.calibration,
@@ -155,7 +162,7 @@ fn with_picture_accuracy(
         options,
         accuracy,
         &|i| handeye_io::by_row(used[i]),
-        Some(&px),
+        Some(&pictures),
     )
 }
 

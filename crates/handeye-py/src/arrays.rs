@@ -205,6 +205,42 @@ pub(crate) fn translations(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<V
     })
 }
 
+/// One homogeneous 4×4 pose: a rotation that is one, finite, bottom row (0, 0, 0, 1).
+pub(crate) fn single_pose(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Transform> {
+    let m = with_numbers(obj, what, |shape, at| match shape {
+        [4, 4] => Ok(Matrix4::from_fn(|i, j| at(&[i, j]))),
+        _ => Err(bad_array(format!("{what}: expected a 4×4 pose; got shape {shape:?}"))),
+    })?;
+    if !m.iter().all(|v| v.is_finite()) {
+        return Err(bad_array(format!("{what} contains a non-finite number")));
+    }
+    if [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]] != [0.0, 0.0, 0.0, 1.0] {
+        return Err(bad_array(format!("{what}: the bottom row is not [0, 0, 0, 1]")));
+    }
+    let t: Vector3<f64> = m.fixed_view::<3, 1>(0, 3).into_owned();
+    if t.amax() > handeye::MAX_TRANSLATION_M {
+        return Err(bad_array(format!(
+            "{what}: the translation is beyond 1000 km: it is in metres"
+        )));
+    }
+    Transform::checked(m.fixed_view::<3, 3>(0, 0).into_owned(), t).map_err(|e| bad_array(format!("{what}: {e}")))
+}
+
+/// Points in metres: one (3,) or N (N, 3), each checked as the command line's `--at` is.
+pub(crate) fn points(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Vector3<f64>>> {
+    let raw: Vec<[f64; 3]> = with_numbers(obj, what, |shape, at| match shape {
+        [3] => Ok(vec![[at(&[0]), at(&[1]), at(&[2])]]),
+        [n, 3] => Ok((0..*n).map(|k| [at(&[k, 0]), at(&[k, 1]), at(&[k, 2])]).collect()),
+        _ => Err(bad_array(format!(
+            "{what}: expected a point (3,) or N points (N, 3), metres; got shape {shape:?}"
+        ))),
+    })?;
+    raw.iter()
+        .enumerate()
+        .map(|(k, p)| handeye_request::checked_work_point(&format!("{what}[{k}]"), *p).map_err(crate::errors::refused))
+        .collect()
+}
+
 /// Poses from OpenCV's separate rotations and translations, the two of the same length.
 pub(crate) fn poses_rt(
     r: &Bound<'_, PyAny>,

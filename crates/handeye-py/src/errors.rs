@@ -160,6 +160,9 @@ impl Spelling for Keywords {
             Opt::Stations => "stations",
             Opt::RobotModel => "robot_model",
             Opt::Column => "columns",
+            Opt::At => "at",
+            Opt::RobotPose => "base_T_gripper",
+            Opt::MaxSigma => "max_sigma",
             _ => "?",
         }
         .to_string()

@@ -7,6 +7,8 @@
 //! - The toolkit: `solve` (from (N, 4, 4) arrays `base_T_gripper` and `sensor_T_target`, a station
 //!   file, or pictures), `read_stations`, `check`, `simulate`, `detect` and `calibrate_camera`, through
 //!   the libraries the `handeye` command uses, so that `Result.to_json()` is its `--format json`.
+//! - What an answer means in millimetres: `Result.predict` (working points in the base frame, with
+//!   their 1σ), `Result.cross_validation`, and `compare` (how far X moved between two calibrations).
 //! - Forward kinematics: `Kinematics` (a URDF, a DH table, a built-in arm) and
 //!   `forward_kinematics`, the robot poses from joint angles as `handeye fk` computes them.
 //!
@@ -43,7 +45,7 @@ mod handeye_module {
     #[pymodule_export]
     use super::results::{Check, SolveResult};
     #[pymodule_export]
-    use super::toolkit::{_time_calibrate, check, read_stations, simulate, solve};
+    use super::toolkit::{_time_calibrate, check, compare, read_stations, simulate, solve};
 
     use pyo3::prelude::*;
 

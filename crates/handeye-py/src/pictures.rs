@@ -52,7 +52,7 @@ pub(crate) fn solve_pictures(
     py: Python<'_>,
     source: &StationSource,
     setup: Setup,
-    options: &SolveOptions,
+    (options, points): (&SolveOptions, Vec<nalgebra::Vector3<f64>>),
     noise: &Noise,
     target: &str,
     pictures: &PictureOptions,
@@ -72,9 +72,33 @@ pub(crate) fn solve_pictures(
         .map_err(|e| refused_pictures(&file, e))?;
     crate::errors::refuse_undetermined(&pc.calibration, pictures.limits)?;
     let report = crate::errors::spelled(picture_report(&pc, &stations));
+    if !points.is_empty() && handeye::Answer::of(&pc.calibration).is_none() {
+        return Err(refused(handeye_request::RequestError::PointsNeedCovariance));
+    }
+    let used = pc.run.used();
+    // The camera X was computed with: the pixel fit's when it refined the intrinsics.
+    let camera = pc
+        .pixel
+        .as_ref()
+        .filter(|f| f.camera_sigma.is_some())
+        .map_or(pc.run.camera, |f| f.camera);
+    let pose_covariance = pc.pixel.as_ref().map_or(nalgebra::Matrix6::zeros(), |f| {
+        handeye_vision::picture_pose_covariance(&pc.run, &target, &camera, f.pixel_noise)
+    });
+    let run = pc.run.clone();
+    let corner_errors: crate::results::CornerErrors = Box::new(move |cv: &handeye::CrossValidation| {
+        let predicted: Vec<Option<handeye::Transform>> = cv.stations.iter().map(|h| h.predicted).collect();
+        handeye_vision::predicted_corner_rms(&run, &target, &camera, &predicted)
+    });
     Ok(SolveResult::from_report(
-        pc.calibration.transform,
-        pc.calibration.target,
+        crate::results::Solved {
+            stations: pc.run.posed(&stations),
+            numbers: used.iter().map(|&i| handeye_io::by_row(i)).collect(),
+            cal: pc.calibration,
+            options: *options,
+            points,
+            pictures: Some((corner_errors, pose_covariance)),
+        },
         report,
     ))
 }

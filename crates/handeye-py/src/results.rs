@@ -2,7 +2,7 @@
 //! `Check` (a diagnosis).
 
 use crate::arrays::matrix4;
-use handeye::{Calibration, Transform};
+use handeye::{Calibration, SolveOptions, Station, Transform};
 use handeye_io::Report;
 use numpy::PyArray2;
 use pyo3::exceptions::PyValueError;
@@ -12,8 +12,25 @@ use std::sync::OnceLock;
 /// Where a `Result`'s report comes from: built only when asked for, so that a call that wants X
 /// alone pays for X alone.
 enum Source {
-    Calibration(Box<Calibration>),
+    Calibration,
     Report(Box<Report>),
+}
+
+/// Each station's RMS corner error from its predicted pose (pictures), for the cross-validation.
+pub(crate) type CornerErrors = Box<dyn Fn(&handeye::CrossValidation) -> Vec<Option<f64>> + Send + Sync>;
+
+/// What predictions and cross-validation need of a solve: the answer, the stations it came from
+/// (as the core took them) and how they were solved.
+pub(crate) struct Solved {
+    pub(crate) cal: Calibration,
+    pub(crate) stations: Vec<Station>,
+    pub(crate) options: SolveOptions,
+    /// Each station's 1-based number in the file (the rows the pictures were found in).
+    pub(crate) numbers: Vec<usize>,
+    /// The working points asked for at the solve.
+    pub(crate) points: Vec<nalgebra::Vector3<f64>>,
+    /// What a run from pictures adds: the corners' cross-validation, and PnP's pose covariance.
+    pub(crate) pictures: Option<(CornerErrors, nalgebra::Matrix6<f64>)>,
 }
 
 /// One calibration: `X` and `target` as 4×4 arrays, and the report the command line prints as JSON
@@ -27,42 +44,108 @@ pub(crate) struct SolveResult {
     x: Transform,
     target: Transform,
     source: Source,
+    solved: Solved,
+    /// The report without the cross-validation (which costs a solve per station).
     json: OnceLock<String>,
+    /// The whole report, as `--format json` prints it.
+    full: OnceLock<String>,
 }
 
 impl SolveResult {
-    pub(crate) fn from_calibration(cal: Calibration) -> Self {
+    pub(crate) fn from_calibration(solved: Solved) -> Self {
         Self {
-            x: cal.transform,
-            target: cal.target,
-            source: Source::Calibration(Box::new(cal)),
+            x: solved.cal.transform,
+            target: solved.cal.target,
+            source: Source::Calibration,
+            solved,
             json: OnceLock::new(),
+            full: OnceLock::new(),
         }
     }
 
-    pub(crate) fn from_report(x: Transform, target: Transform, report: Report) -> Self {
+    pub(crate) fn from_report(solved: Solved, report: Report) -> Self {
         Self {
-            x,
-            target,
+            x: solved.cal.transform,
+            target: solved.cal.target,
             source: Source::Report(Box::new(report)),
+            solved,
             json: OnceLock::new(),
+            full: OnceLock::new(),
         }
+    }
+}
+
+/// What the sensor's sighting adds beyond the fit's noise: PnP's pose covariance from pictures.
+impl Solved {
+    fn sighting(&self) -> nalgebra::Matrix6<f64> {
+        self.pictures.as_ref().map_or(nalgebra::Matrix6::zeros(), |p| p.1)
+    }
+}
+
+impl SolveResult {
+    /// The answer, for `compare`.
+    pub(crate) fn answer(&self) -> (&Calibration, Vec<nalgebra::Vector3<f64>>) {
+        let s = &self.solved;
+        let points = match (
+            s.points.is_empty(),
+            handeye::predict(&s.cal, &s.stations, &[], &s.sighting()),
+        ) {
+            (false, _) => s.points.clone(),
+            (true, Some(p)) => p.points.iter().map(|q| q.sensor_point).collect(),
+            (true, None) => vec![],
+        };
+        (&s.cal, points)
+    }
+
+    fn report(&self, cross_validation: bool) -> PyResult<Report> {
+        let s = &self.solved;
+        let report = match &self.source {
+            Source::Calibration => crate::errors::spelled(Report::new(&s.cal)),
+            Source::Report(report) => report.as_ref().clone(),
+        };
+        let accuracy = handeye_request::AccuracyRequest {
+            points: s.points.clone(),
+            cross_validation,
+        };
+        let numbers = &s.numbers;
+        let pictures = s.pictures.as_ref().map(|(f, c)| handeye_request::PictureAccuracy {
+            corner_errors: f.as_ref(),
+            pose_covariance: *c,
+        });
+        handeye_request::with_accuracy(
+            report,
+            &s.cal,
+            &s.stations,
+            &s.options,
+            &accuracy,
+            &|i| numbers.get(i).copied().unwrap_or(i + 1),
+            pictures.as_ref(),
+        )
+        .map_err(crate::errors::refused)
     }
 
     fn json(&self) -> PyResult<&str> {
         if let Some(j) = self.json.get() {
             return Ok(j);
         }
-        let text = match &self.source {
-            Source::Calibration(cal) => handeye_io::to_json(&crate::errors::spelled(Report::new(cal))),
-            Source::Report(report) => handeye_io::to_json(report.as_ref()),
-        }
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let text = handeye_io::to_json(&self.report(false)?).map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(self.json.get_or_init(|| text))
     }
 
+    fn full_json(&self, py: Python<'_>) -> PyResult<&str> {
+        if let Some(j) = self.full.get() {
+            return Ok(j);
+        }
+        let report = py.detach(|| self.report(true))?;
+        let text = handeye_io::to_json(&report).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(self.full.get_or_init(|| text))
+    }
+
     fn key<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
-        self.to_dict(py)?.get_item(key)
+        // A key the report leaves out (`prediction` of a method without a covariance) is None.
+        py.import("json")?
+            .call_method1("loads", (self.json()?,))?
+            .call_method1("get", (key,))
     }
 }
 
@@ -117,14 +200,68 @@ impl SolveResult {
         self.key(py, "method")
     }
 
-    /// The report as a dict: the command line's `--format json`, key for key.
+    /// Where the working points land in the robot base frame, with their 1σ ellipsoids in mm and
+    /// the term that dominates each (`ml`): the points given to `solve(at=...)`, or the board's
+    /// mean position as the sensor saw it. `None` for the closed-form methods.
+    #[getter]
+    fn prediction<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.key(py, "prediction")
+    }
+
+    /// Each station's sensor pose predicted by the answer of the other stations (leave-one-out; 10
+    /// folds beyond 30 stations): `rms_translation_mm`, `rms_rotation_deg` (the accuracy to quote),
+    /// per station, and where each station puts the constant transform (`spread`). Computed when
+    /// first asked for: one solve per fold.
+    #[getter]
+    fn cross_validation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("json")?
+            .call_method1("loads", (self.full_json(py)?,))?
+            .call_method1("get", ("cross_validation",))
+    }
+
+    /// Where `points` (metres in the sensor frame: one (3,) or (N, 3)) land in the robot base
+    /// frame, with their 1σ ellipsoids in mm and the dominant term, as `handeye solve --at` gives
+    /// them. Eye-in-hand they are seen from `base_T_gripper` (4×4), or from the station nearest
+    /// the mean gripper position. Raises `ValueError` for a method without a covariance.
+    #[pyo3(signature = (points, base_T_gripper=None))]
+    #[allow(non_snake_case)]
+    fn predict<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        base_T_gripper: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let s = &self.solved;
+        let points = crate::arrays::points(points, "points")?;
+        let refuse = || crate::errors::refused(handeye_request::RequestError::PointsNeedCovariance);
+        let mut prediction = handeye::predict(&s.cal, &s.stations, &points, &s.sighting()).ok_or_else(refuse)?;
+        if let Some(pose) = base_T_gripper {
+            let pose = crate::arrays::single_pose(pose, "base_T_gripper")?;
+            let answer = handeye::Answer::of(&s.cal).ok_or_else(refuse)?;
+            let mut sighting = handeye::Sighting::with_noise(&answer.noise, nalgebra::Vector3::zeros());
+            sighting.pose_covariance += s.sighting();
+            prediction.station = None;
+            prediction.points = points
+                .iter()
+                .map(|p| handeye::predict_point(&answer, &pose, p, &sighting))
+                .collect();
+        }
+        let numbers = &s.numbers;
+        let report =
+            handeye_request::prediction_report(&s.cal, &prediction, &|i| numbers.get(i).copied().unwrap_or(i + 1));
+        let text = handeye_io::to_json(&report).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    /// The report as a dict: the command line's `--format json`, key for key (with the
+    /// cross-validation, computed when first asked for).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        py.import("json")?.call_method1("loads", (self.json()?,))
+        py.import("json")?.call_method1("loads", (self.full_json(py)?,))
     }
 
     /// The report as the command line's `--format json` prints it.
-    fn to_json(&self) -> PyResult<String> {
-        self.json().map(str::to_string)
+    fn to_json(&self, py: Python<'_>) -> PyResult<String> {
+        self.full_json(py).map(str::to_string)
     }
 
     /// What a person wants at a prompt: X's translation and roll-pitch-yaw, their 1σ, and how it

@@ -123,7 +123,8 @@ fn stations_of(
     angles="rad", sensor_file=None, join="row", target=None, camera=None, calibrate_camera=false,
     refine_camera=false, pixel_noise=None, fix_aspect=false, no_tangential=false, no_k3=false,
     max_rot_sigma_deg=2.0, max_trans_sigma_mm=25.0, allow_undetermined=false, robot_joints=None,
-    subpix_window=None, robot_units=None, sensor_units=None, robot_model=None, columns=None, images=None
+    subpix_window=None, robot_units=None, sensor_units=None, robot_model=None, columns=None, images=None,
+    at=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
@@ -162,8 +163,13 @@ pub(crate) fn solve(
     robot_model: Option<&str>,
     columns: Option<std::collections::HashMap<String, String>>,
     images: Option<PathBuf>,
+    at: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<SolveResult> {
     let setup = setup_of(setup)?;
+    let points = at
+        .map(|a| crate::arrays::points(a, "at"))
+        .transpose()?
+        .unwrap_or_default();
     let limits = sigma_limits(max_rot_sigma_deg, max_trans_sigma_mm, allow_undetermined)?;
     let noise = Noise {
         rot_noise_deg,
@@ -210,7 +216,15 @@ pub(crate) fn solve(
             refinement: crate::pictures::refinement_of(subpix_window)?,
             limits,
         };
-        return crate::pictures::solve_pictures(py, &columns.source(path)?, setup, &options, &noise, target, &pictures);
+        return crate::pictures::solve_pictures(
+            py,
+            &columns.source(path)?,
+            setup,
+            (&options, points),
+            &noise,
+            target,
+            &pictures,
+        );
     }
     handeye_request::picture_options_without_target(
         &[
@@ -232,7 +246,20 @@ pub(crate) fn solve(
         .detach(|| calibrate(&stations, setup, &options))
         .map_err(|e| origin.refused(e))?;
     refuse_undetermined(&cal, limits)?;
-    Ok(SolveResult::from_calibration(cal))
+    if !points.is_empty() && handeye::Answer::of(&cal).is_none() {
+        return Err(crate::errors::refused(
+            handeye_request::RequestError::PointsNeedCovariance,
+        ));
+    }
+    let numbers = (1..=stations.len()).collect();
+    Ok(SolveResult::from_calibration(crate::results::Solved {
+        cal,
+        stations,
+        options,
+        numbers,
+        points,
+        pictures: None,
+    }))
 }
 
 /// The robot and sensor poses of a station file, as (N, 4, 4) arrays `base_T_gripper` and
@@ -421,4 +448,57 @@ pub(crate) fn _time_calibrate(
             })
             .collect()
     }))
+}
+
+/// One side of `compare`: a `Result`, or the path of a calibration `handeye solve --format json`
+/// wrote.
+fn compared(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<handeye_request::Compared> {
+    if let Ok(result) = obj.cast::<SolveResult>() {
+        let (cal, points) = result.get().answer();
+        return Ok(handeye_request::Compared {
+            name: name.to_string(),
+            setup: cal.setup,
+            method: cal.method.name().to_string(),
+            transform: cal.transform,
+            covariance: handeye::Answer::of(cal).map(|a| a.covariance),
+            points,
+        });
+    }
+    let path: PathBuf = obj.extract().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{name}: a Result, or the path of a calibration (handeye solve --format json)"
+        ))
+    })?;
+    let saved = handeye_io::read_calibration(&path).map_err(from_file)?;
+    Ok(handeye_request::Compared::of_file(&saved))
+}
+
+/// How far X moved between two calibrations of one cell, `a` and `b` (each a `Result`, or the path
+/// of a calibration `handeye solve --format json` wrote), at the working points `at` (metres, sensor
+/// frame: (3,) or (N, 3); default `a`'s), against the two answers' combined uncertainty, as
+/// `handeye compare` says it.
+///
+/// Returns a dict: `verdict` (`same` or `moved`, beyond `max_sigma` σ), `summary`, `worst_sigmas`,
+/// each point's `displacement_mm` and `sigmas`, and the rotation between the two X. Raises
+/// `ValueError` when the two cannot be compared (other setups, no covariance), `InputError` for an
+/// unreadable file.
+#[pyfunction]
+#[pyo3(signature = (a, b, *, at=None, max_sigma=3.0))]
+pub(crate) fn compare<'py>(
+    py: Python<'py>,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
+    at: Option<&Bound<'py, PyAny>>,
+    max_sigma: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let max_sigma = handeye_request::max_sigma(Some(max_sigma)).map_err(refused)?;
+    let points = at
+        .map(|p| crate::arrays::points(p, "at"))
+        .transpose()?
+        .unwrap_or_default();
+    let (ca, cb) = (compared(a, "a")?, compared(b, "b")?);
+    let report =
+        handeye_request::compare(&ca, &cb, &points, max_sigma).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let text = handeye_io::to_json(&report).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
 }

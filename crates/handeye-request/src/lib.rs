@@ -25,8 +25,9 @@ pub use quantity::{
 };
 pub use request::{
     AccuracyRequest, CameraRequest, ColumnsRequest, CompareError, Compared, CornerErrors, MAX_WORK_POINT_M,
-    NoiseRequest, PictureRequest, SigmaRequest, SimulationRequest, SolveRequest, checked_work_point, column_names,
-    compare, corner_refinement, join, max_sigma, picture_options_without_target, picture_source, prediction_report,
-    robot_format, robot_model, robot_pose, rotation_layout, spelled, spelled_check, with_accuracy, work_point,
+    NoiseRequest, PictureAccuracy, PictureRequest, SigmaRequest, SimulationRequest, SolveRequest, checked_work_point,
+    column_names, compare, corner_refinement, join, max_sigma, picture_options_without_target, picture_source,
+    prediction_report, robot_format, robot_model, robot_pose, rotation_layout, spelled, spelled_check, with_accuracy,
+    work_point,
 };
 pub use units::{AngleUnit, LengthUnit, UnknownUnit};

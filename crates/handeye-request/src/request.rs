@@ -679,10 +679,19 @@ pub fn prediction_report(
 /// Each station's RMS corner error, pixels, from the poses a cross-validation predicted.
 pub type CornerErrors<'a> = dyn Fn(&handeye::CrossValidation) -> Vec<Option<f64>> + 'a;
 
+/// What a run from pictures adds to its accuracy: the corners' error of each station predicted by
+/// the others, and how well a picture locates the board (PnP's pose covariance at the pixel noise,
+/// over the run's pictures).
+pub struct PictureAccuracy<'a> {
+    /// The cross-validation's corner errors.
+    pub corner_errors: &'a CornerErrors<'a>,
+    /// The board pose's covariance from one picture ([`handeye::Sighting::pose_covariance`]).
+    pub pose_covariance: nalgebra::Matrix6<f64>,
+}
+
 /// `report` with its accuracy sections: the predictions at the working points (`ml`, which has a
 /// covariance), and the cross-validation of `stations` solved with `options`. `number` numbers the
-/// stations as the report does; `px` gives each station's RMS corner error from its predicted pose
-/// (pictures), when the caller can compute it.
+/// stations as the report does; `pictures` is what a run from pictures adds.
 pub fn with_accuracy(
     mut report: handeye_io::Report,
     cal: &handeye::Calibration,
@@ -690,7 +699,7 @@ pub fn with_accuracy(
     options: &SolveOptions,
     accuracy: &AccuracyRequest,
     number: &handeye_io::Numbering<'_>,
-    px: Option<&CornerErrors<'_>>,
+    pictures: Option<&PictureAccuracy<'_>>,
 ) -> Result<handeye_io::Report, RequestError> {
     // The 3-D view draws every station's gripper; a million of them would only blot the page.
     let step = (stations.len() / 2000).max(1);
@@ -700,7 +709,8 @@ pub fn with_accuracy(
         .step_by(step)
         .map(|(i, s)| (number(i), s.base_T_gripper))
         .collect();
-    match handeye::predict(cal, stations, &accuracy.points) {
+    let sighting = pictures.map_or(nalgebra::Matrix6::zeros(), |p| p.pose_covariance);
+    match handeye::predict(cal, stations, &accuracy.points, &sighting) {
         Some(p) => report.prediction = Some(prediction_report(cal, &p, number)),
         None if !accuracy.points.is_empty() => return Err(RequestError::PointsNeedCovariance),
         None => {}
@@ -712,7 +722,7 @@ pub fn with_accuracy(
             ..*options
         };
         let cv = handeye::cross_validate(stations, cal.setup, &options, (&cal.transform, &cal.target), outliers);
-        let px = px.map(|f| f(&cv));
+        let px = pictures.map(|p| (p.corner_errors)(&cv));
         report.cross_validation = Some(handeye_io::CrossValidationReport::new(
             &cv,
             cal.setup,

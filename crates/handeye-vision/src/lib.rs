@@ -41,7 +41,8 @@ pub use picture::{MAX_PIXELS, MAX_SIDE, Picture, PictureFile, PictureFileError};
 pub use pipeline::{
     BOARD_SCALE_TOLERANCE, CameraChoice, CameraEstimate, DetectedRun, Located, PictureCalibration, PictureCamera,
     PictureError, PictureOutcome, PictureStation, calibrate_detected, calibrate_pictures, camera_from_pictures,
-    camera_report, detect_run, locate_board, picture_report, predicted_corner_rms, read_picture_source,
+    camera_report, detect_run, locate_board, picture_pose_covariance, picture_report, predicted_corner_rms,
+    read_picture_source,
 };
 pub use pnp::{pixel_sigma, pose_covariance, solve_pnp};
 pub use render::{MAX_RENDER_PIXELS, RayGrid, Rendering, board_in_view, render};

@@ -683,6 +683,28 @@ fn predicted_rms<'a>(
     Some((sum / n.max(1) as f64).sqrt())
 }
 
+/// How well one picture of the run locates the board: PnP's pose covariance at the pixel noise
+/// `pixel_sigma` (σ per coordinate), averaged over the run's pictures (zero when none gives one).
+pub fn picture_pose_covariance(
+    run: &DetectedRun,
+    target: &Target,
+    camera: &Camera,
+    pixel_sigma: f64,
+) -> nalgebra::Matrix6<f64> {
+    let all: Vec<nalgebra::Matrix6<f64>> = run
+        .detected()
+        .iter()
+        .filter_map(|&(_, d, pose)| {
+            let object: Vec<nalgebra::Vector3<f64>> = d.ids.iter().map(|&k| target.object_point(k)).collect();
+            crate::pnp::pose_covariance(camera, &pose, &object, &d.pixels, pixel_sigma)
+        })
+        .collect();
+    if all.is_empty() {
+        return nalgebra::Matrix6::zeros();
+    }
+    all.iter().sum::<nalgebra::Matrix6<f64>>() / all.len() as f64
+}
+
 /// A board located in one picture: its pose by PnP, how well it is known, and its corners.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Located {

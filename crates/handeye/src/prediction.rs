@@ -275,8 +275,15 @@ pub struct Prediction {
 
 /// Where `points` (sensor frame, metres; none: the board's mean position) land in the base frame
 /// by `cal`, over the `stations` it was solved from; `None` when `cal` has no covariance (methods
-/// other than `ml`).
-pub fn predict(cal: &Calibration, stations: &[Station], points: &[Vector3<f64>]) -> Option<Prediction> {
+/// other than `ml`). `sensor_pose` is how well the sensor locates what it sees beyond the noise the
+/// fit found (a pose covariance as [`Sighting::pose_covariance`]: from pictures, PnP's at the pixel
+/// noise; from poses, zero).
+pub fn predict(
+    cal: &Calibration,
+    stations: &[Station],
+    points: &[Vector3<f64>],
+    sensor_pose: &Matrix6<f64>,
+) -> Option<Prediction> {
     let answer = Answer::of(cal)?;
     let skip = &cal.refinement.as_ref()?.outliers;
     let station = match cal.setup {
@@ -290,7 +297,8 @@ pub fn predict(cal: &Calibration, stations: &[Station], points: &[Vector3<f64>])
     } else {
         vec![board_point(stations, skip)?]
     };
-    let sighting = Sighting::with_noise(&answer.noise, Vector3::zeros());
+    let mut sighting = Sighting::with_noise(&answer.noise, Vector3::zeros());
+    sighting.pose_covariance += sensor_pose;
     let points = points
         .iter()
         .map(|p| predict_point(&answer, &pose, p, &sighting))
