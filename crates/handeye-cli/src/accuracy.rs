@@ -111,43 +111,42 @@ fn camera(path: &Path) -> Result<handeye_vision::Camera, Failure> {
     handeye_vision::read_camera(path).map_err(|e| failed(format!("{}: {e}", path.display())))
 }
 
-/// `locate CALIBRATION --image PICTURE`.
-#[allow(clippy::too_many_arguments)]
-pub fn locate(
-    calibration: &Path,
-    image: &Path,
-    robot_pose: Option<Transform>,
-    target: &Target,
-    camera_file: &Path,
+/// The pictures `locate` is asked for.
+pub enum Pictures {
+    /// One picture, and the robot pose it was taken at.
+    One {
+        /// The picture.
+        image: std::path::PathBuf,
+        /// `base_T_gripper` (eye-in-hand).
+        robot_pose: Option<Transform>,
+    },
+    /// Every picture of a station file.
+    File(StationSource),
+}
+
+/// One picture located: its board's pose and the corners `corners` (all when none) in the base
+/// frame.
+fn located_report(
+    cal: &SavedCalibration,
+    cov: &Matrix6<f64>,
+    (image, name, pose): (&Path, &str, &Transform),
+    (target, camera): (&Target, &handeye_vision::Camera),
     corners: &[usize],
     refinement: CornerRefinement,
-    format: CheckFormat,
-) -> Result<(), Failure> {
-    let cal = read_calibration(calibration)?;
-    let cov = covariance(&cal)?;
-    let pose = pose_for(cal.setup, robot_pose)?;
-    let camera = camera(camera_file)?;
-    let name = image.display().to_string();
-    let located =
-        locate_board(image, &name, target, refinement, &camera, cal.pixel_noise).map_err(|e| failed(e.to_string()))?;
-    if let Some(&k) = corners.iter().find(|&&k| k >= target.corner_count()) {
-        return Err(usage(&format!(
-            "--corner {k}: {target} has corners 0 to {}",
-            target.corner_count() - 1
-        )));
-    }
+) -> Result<LocateReport, String> {
+    let located = locate_board(image, name, target, refinement, camera, cal.pixel_noise).map_err(|e| e.to_string())?;
     if let Some(&k) = corners.iter().find(|k| !located.detection.ids.contains(k)) {
-        return Err(failed(format!("{name}: corner {k} was not found in the picture")));
+        return Err(format!("{name}: corner {k} was not found in the picture"));
     }
     let ids: Vec<usize> = if corners.is_empty() {
         located.detection.ids.clone()
     } else {
         corners.to_vec()
     };
-    let predictions = corners_in_base(&cal, &cov, &pose, &located, target, &ids);
-    let report = LocateReport {
-        image: name,
-        base_t_target: TransformReport::new("base_T_target", &board_in_base(&cal, &pose, &located)),
+    let predictions = corners_in_base(cal, cov, pose, &located, target, &ids);
+    Ok(LocateReport {
+        image: name.to_string(),
+        base_t_target: TransformReport::new("base_T_target", &board_in_base(cal, pose, &located)),
         sensor_t_target: TransformReport::new("sensor_T_target", &located.pose),
         reprojection_rms_px: located.rms_px,
         corners: ids
@@ -162,8 +161,63 @@ pub fn locate(
                 }
             })
             .collect(),
-    };
-    print(&report, format, handeye_io::locate_text)
+    })
+}
+
+/// `locate CALIBRATION (--image PICTURE | --stations FILE)`.
+pub fn locate(
+    calibration: &Path,
+    pictures: &Pictures,
+    (target, camera_file): (&Target, &Path),
+    corners: &[usize],
+    refinement: CornerRefinement,
+    format: CheckFormat,
+) -> Result<(), Failure> {
+    let cal = read_calibration(calibration)?;
+    let cov = covariance(&cal)?;
+    if let Some(&k) = corners.iter().find(|&&k| k >= target.corner_count()) {
+        return Err(usage(&format!(
+            "--corner {k}: {target} has corners 0 to {}",
+            target.corner_count() - 1
+        )));
+    }
+    let camera = camera(camera_file)?;
+    let both = (target, &camera);
+    match pictures {
+        Pictures::One { image, robot_pose } => {
+            let pose = pose_for(cal.setup, *robot_pose)?;
+            let name = image.display().to_string();
+            let report =
+                located_report(&cal, &cov, (image, &name, &pose), both, corners, refinement).map_err(failed)?;
+            print(&report, format, handeye_io::locate_text)
+        }
+        Pictures::File(source) => {
+            handeye_request::picture_source(source)?;
+            let (file, stations) = handeye_vision::read_picture_source(source)?;
+            let mut reports = Vec::new();
+            for (k, s) in stations.iter().enumerate() {
+                let pose = match cal.setup {
+                    Setup::EyeInHand => s.base_t_gripper,
+                    Setup::EyeToHand => Transform::identity(),
+                };
+                match located_report(&cal, &cov, (&s.path, &s.name, &pose), both, corners, refinement) {
+                    Ok(r) => reports.push(r),
+                    // A picture without the board is named and left out, as solve leaves it out.
+                    Err(why) => crate::progress::say(format_args!(
+                        "handeye: {}:{}: skipped: {why}",
+                        file.file,
+                        file.lines.get(k).copied().unwrap_or(0)
+                    )),
+                }
+            }
+            if reports.is_empty() {
+                return Err(failed(format!("{}: no picture shows the board", file.file)));
+            }
+            print(&reports, format, |r: &Vec<LocateReport>| {
+                r.iter().map(handeye_io::locate_text).collect::<Vec<_>>().join("\n")
+            })
+        }
+    }
 }
 
 /// `verify CALIBRATION TOUCHES`.

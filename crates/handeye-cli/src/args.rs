@@ -595,13 +595,19 @@ pub enum Command {
         /// The calibration (solve --format json).
         calibration: PathBuf,
         /// The picture.
-        #[arg(long)]
-        image: PathBuf,
+        #[arg(long, required_unless_present = "stations", conflicts_with = "stations")]
+        image: Option<PathBuf>,
         /// The robot pose the picture was taken at, base_T_gripper: "x y z qw qx qy qz" (metres, unit
         /// quaternion) or 16 numbers of the 4×4 matrix row by row (eye-in-hand; eye-to-hand does not
         /// need it).
-        #[arg(long, value_parser = parse_robot_pose, allow_hyphen_values = true)]
+        #[arg(long, value_parser = parse_robot_pose, allow_hyphen_values = true, conflicts_with = "stations")]
         robot_pose: Option<handeye::Transform>,
+        /// Instead of one picture, every picture of a station file (CSV) with an `image` column and
+        /// the robot pose each was taken at (any robot layout, as for solve).
+        #[arg(long)]
+        stations: Option<PathBuf>,
+        #[command(flatten)]
+        columns: ColumnArgs,
         /// The board: chessboard:COLSxROWS:SQUARE or charuco:COLSxROWS:SQUARE:MARKER:DICT.
         #[arg(long, value_parser = parse_target)]
         target: Target,
@@ -670,6 +676,10 @@ pub struct AccuracyArgs {
     /// one solve per station, 10 beyond 30 stations).
     #[arg(long)]
     pub no_cross_validation: bool,
+    /// Cross-validate beyond 5,000 stations too (unasked, it is not run there: ten solves of nine
+    /// tenths of the stations take about seven times the solve).
+    #[arg(long, conflicts_with = "no_cross_validation")]
+    pub cross_validation: bool,
 }
 
 impl AccuracyArgs {
@@ -678,6 +688,7 @@ impl AccuracyArgs {
         handeye_request::AccuracyRequest {
             points: self.at.clone(),
             cross_validation: !self.no_cross_validation,
+            cross_validation_always: self.cross_validation,
         }
     }
 }

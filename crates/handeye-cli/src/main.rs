@@ -218,21 +218,32 @@ fn run(command: Command) -> Result<(), Failure> {
             calibration,
             image,
             robot_pose,
+            stations,
+            columns,
             target,
             camera,
             corner,
             refinement,
             format,
-        } => accuracy::locate(
-            &calibration,
-            &image,
-            robot_pose,
-            &target,
-            &camera,
-            &corner,
-            refinement.refinement()?,
-            format,
-        ),
+        } => {
+            let pictures = match (image, stations) {
+                (Some(image), _) => accuracy::Pictures::One { image, robot_pose },
+                (None, Some(file)) => accuracy::Pictures::File(columns.source(file)?),
+                (None, None) => {
+                    return Err(commands::usage(
+                        "name a picture (--image) or a station file (--stations)",
+                    ));
+                }
+            };
+            accuracy::locate(
+                &calibration,
+                &pictures,
+                (&target, &camera),
+                &corner,
+                refinement.refinement()?,
+                format,
+            )
+        }
         Command::Verify {
             calibration,
             touches,

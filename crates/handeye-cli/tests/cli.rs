@@ -377,7 +377,7 @@ fn outputs_are_never_written_through_a_symbolic_link() {
         [link, dangling]
     };
     type Arguments<'a> = &'a dyn Fn(&Path) -> Vec<std::ffi::OsString>;
-    let writers: [Arguments; 3] = [
+    let writers: [Arguments; 4] = [
         &|out| {
             vec![
                 "simulate".into(),
@@ -401,6 +401,7 @@ fn outputs_are_never_written_through_a_symbolic_link() {
             ]
         },
         &|out| vec!["report".into(), data.clone().into(), "--html".into(), out.into()],
+        &|out| vec!["solve".into(), data.clone().into(), "--out".into(), out.into()],
     ];
     for args in writers {
         for out in make_links() {

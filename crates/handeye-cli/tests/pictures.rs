@@ -1032,6 +1032,38 @@ fn locate_and_verify_refuse_bad_requests() {
     locate(&["--robot-pose", pose, "--corner", "0"])
         .success()
         .stdout(predicate::str::contains("board found"));
+    // Every picture of a station file at once, each from its own robot pose.
+    let all = handeye()
+        .arg("locate")
+        .arg(&calibration)
+        .arg("--stations")
+        .arg(&rig_stations)
+        .args([
+            "--target",
+            BOARD,
+            "--camera",
+            &rig_camera(),
+            "--corner",
+            "0",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(all.status.success(), "{}", String::from_utf8_lossy(&all.stderr));
+    let all: Value = serde_json::from_slice(&all.stdout).unwrap();
+    assert_eq!(all.as_array().unwrap().len(), 13);
+    assert_eq!(all[0]["corners"].as_array().unwrap().len(), 1);
+    handeye()
+        .arg("locate")
+        .arg(&calibration)
+        .arg("--stations")
+        .arg(&rig_stations)
+        .arg("--image")
+        .arg(&picture)
+        .args(["--target", BOARD, "--camera", &rig_camera()])
+        .assert()
+        .code(2);
     // A picture of another size than the camera's, and a board that is not in it.
     let small = dir.path().join("small.png");
     std::fs::write(

@@ -184,4 +184,58 @@ fn a_long_recording_gets_histograms_and_a_sample() {
     assert!(bars < 2 * (2_000 + 40) + 100, "{bars} bars");
     assert!(page.len() < 3_000_000, "{} bytes", page.len());
     assert!(page.contains("(outlier)"), "the sample shows no outlier");
+    // Beyond 5,000 stations the cross-validation runs only when asked, and the page says so.
+    assert!(
+        page.contains("Cross-validation: not run for 20000 stations"),
+        "no word of the cross-validation"
+    );
+}
+
+/// Issue 20: the page draws the cell in 3-D from three sides and names every frame it draws (the
+/// base, the gripper, the sensor, the target, each working point), a gripper per station; it has the
+/// cross-validation's bars and the working points' lines.
+#[test]
+fn the_page_names_every_frame_it_draws() {
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("r.html");
+    Command::cargo_bin("handeye")
+        .unwrap()
+        .arg("report")
+        .arg(data("moveit-eye-to-hand/stations.csv"))
+        .args([
+            "--setup",
+            "eye-to-hand",
+            "--at",
+            "0,0,0.8",
+            "--at",
+            "0.1,0,0.8",
+            "--html",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let page = std::fs::read_to_string(&out).unwrap();
+    let start = page.find("<div id=\"scene\">").expect("a 3-D view");
+    let scene = &page[start..start + page[start..].find("</div>").unwrap()];
+    let views: Vec<&str> = scene.split("<svg class=\"scene\"").skip(1).collect();
+    assert_eq!(views.len(), 3, "three viewpoints");
+    for (view, name) in views.iter().zip(["top", "front", "side"]) {
+        assert!(view.contains(&format!("aria-label=\"{name}")), "{name}");
+        let labels: Vec<&str> = view
+            .split("class=\"frame\"")
+            .skip(1)
+            .filter_map(|t| t.split_once('>').map(|(_, rest)| rest.split('<').next().unwrap_or("")))
+            .collect();
+        for frame in ["base", "gripper", "sensor", "target", "point 1", "point 2"] {
+            assert!(labels.contains(&frame), "{name}: {frame} not labelled in {labels:?}");
+        }
+        // The view's axes are named, and every station's gripper is drawn.
+        assert!(view.contains("→ ") && view.contains("↑ "), "{name}");
+        assert_eq!(view.matches("<g class=\"gripper\">").count(), 50, "{name}");
+        // Each point with its ellipse.
+        assert_eq!(view.matches("<ellipse").count(), 2, "{name}");
+    }
+    assert!(page.contains("id=\"cross-validation-bars\""));
+    assert!(page.contains("<h2>At the work</h2>"));
+    assert!(!page.contains("NaN"));
 }

@@ -106,6 +106,7 @@ impl SolveResult {
         let accuracy = handeye_request::AccuracyRequest {
             points: s.points.clone(),
             cross_validation,
+            cross_validation_always: false,
         };
         let numbers = &s.numbers;
         let pictures = s.pictures.as_ref().map(|(f, c)| handeye_request::PictureAccuracy {
@@ -211,7 +212,8 @@ impl SolveResult {
     /// Each station's sensor pose predicted by the answer of the other stations (leave-one-out; 10
     /// folds beyond 30 stations): `rms_translation_mm`, `rms_rotation_deg` (the accuracy to quote),
     /// per station, and where each station puts the constant transform (`spread`). Computed when
-    /// first asked for: one solve per fold.
+    /// first asked for (or by `to_dict()`): one solve per fold. Beyond 5,000 stations, as on the
+    /// command line, it is not run (None; `to_dict()["cross_validation_skipped"]` says so).
     #[getter]
     fn cross_validation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         py.import("json")?

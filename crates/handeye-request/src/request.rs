@@ -647,14 +647,21 @@ pub fn max_sigma(value: Option<f64>) -> Result<f64, RequestError> {
     }
 }
 
+/// Beyond this many stations the cross-validation (ten solves of nine tenths of them) is run only
+/// when asked for: at 20,000 stations it takes seven times the solve.
+pub const CROSS_VALIDATION_MAX_STATIONS: usize = 5_000;
+
 /// What a front end asks of an answer's accuracy: the working points (none: the board's mean
 /// position) and whether to cross-validate.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct AccuracyRequest {
     /// Working points, sensor frame, metres (checked by [`work_point`]).
     pub points: Vec<nalgebra::Vector3<f64>>,
-    /// Whether to cross-validate (each station predicted by the answer of the others).
+    /// Whether to cross-validate (each station predicted by the answer of the others), up to
+    /// [`CROSS_VALIDATION_MAX_STATIONS`].
     pub cross_validation: bool,
+    /// Cross-validate beyond [`CROSS_VALIDATION_MAX_STATIONS`] too.
+    pub cross_validation_always: bool,
 }
 
 /// A prediction of `cal`'s as reports give it: its stations numbered by `number`, and whether its
@@ -715,7 +722,14 @@ pub fn with_accuracy(
         None if !accuracy.points.is_empty() => return Err(RequestError::PointsNeedCovariance),
         None => {}
     }
-    if accuracy.cross_validation {
+    let too_many = stations.len() > CROSS_VALIDATION_MAX_STATIONS && !accuracy.cross_validation_always;
+    if accuracy.cross_validation && too_many {
+        report.cross_validation_skipped = Some(handeye_io::CrossValidationSkipped {
+            stations: stations.len(),
+            most: CROSS_VALIDATION_MAX_STATIONS,
+        });
+    }
+    if accuracy.cross_validation && !too_many {
         let outliers = cal.refinement.as_ref().map_or(&[][..], |r| r.outliers.as_slice());
         let options = SolveOptions {
             method: cal.method,

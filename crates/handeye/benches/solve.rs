@@ -1,6 +1,7 @@
 //! Solve time of `calibrate` on simulated runs: shiu-ahmad at 20, 1,000 and 10,000 stations,
 //! every method at 20 stations, the default pipeline (ml) at 20, 1,000 and 100,000 stations, and
-//! `calibrate_all` (every method, each as it runs alone) at 20 and 1,000 stations.
+//! `calibrate_all` (every method, each as it runs alone) at 20 and 1,000 stations, and the accuracy
+//! sections `solve` adds (cross-validation, prediction) at 20 and 1,000.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a benchmark: a failed unwrap stops it, as it should
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -87,5 +88,34 @@ fn every_method(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, by_size, by_method, default_pipeline, every_method);
+/// What `solve` adds to the answer (issue 20): the cross-validation (20 stations: 20 solves; 1,000: ten
+/// folds) and the prediction at the board.
+fn accuracy(c: &mut Criterion) {
+    let mut group = c.benchmark_group("accuracy");
+    for &n in &[20usize, 1000] {
+        let stations = run(n);
+        if n >= 1000 {
+            group.sample_size(10);
+        }
+        let cal = calibrate(&stations, Setup::EyeInHand, &SolveOptions::default()).unwrap();
+        let outliers = cal.refinement.as_ref().unwrap().outliers.clone();
+        group.bench_with_input(BenchmarkId::new("cross-validation", n), &stations, |b, stations| {
+            b.iter(|| {
+                handeye::cross_validate(
+                    black_box(stations),
+                    Setup::EyeInHand,
+                    &SolveOptions::default(),
+                    (&cal.transform, &cal.target),
+                    &outliers,
+                )
+            })
+        });
+        group.bench_with_input(BenchmarkId::new("prediction", n), &stations, |b, stations| {
+            b.iter(|| handeye::predict(&cal, black_box(stations), &[], &nalgebra::Matrix6::zeros()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, by_size, by_method, default_pipeline, every_method, accuracy);
 criterion_main!(benches);

@@ -416,7 +416,8 @@ mod tests {
     proptest! {
         #[test]
         fn rot_is_nalgebras_axis_angle(k in unit(), theta in 0.0..PI) {
-            prop_assert!((rot(&k, theta) - reference(&k, theta)).abs().max() < 1e-15);
+            // Two roundings of entries up to 1 apart: a few ulps (2.2e-16 each), not one.
+            prop_assert!((rot(&k, theta) - reference(&k, theta)).abs().max() < 4e-15);
         }
 
         #[test]

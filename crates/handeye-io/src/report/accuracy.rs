@@ -330,3 +330,13 @@ impl ShiftReport {
         }
     }
 }
+
+/// Why a report has no cross-validation though one was asked for: too many stations for it to run
+/// unasked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct CrossValidationSkipped {
+    /// Stations.
+    pub stations: usize,
+    /// The most it runs for unless asked.
+    pub most: usize,
+}

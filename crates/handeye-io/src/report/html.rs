@@ -308,9 +308,16 @@ fn accuracy_sections(out: &mut String, report: &Report) {
         for line in super::text::cross_validation_lines(cv) {
             put!(out, "<p>{}.</p>", esc(line.trim()));
         }
+        // Beyond what bars can show, every k-th station (and the histogram of all).
+        let step = cv.stations.len().div_ceil(SAMPLED_BARS).max(1);
+        if cv.stations.len() > MAX_STATION_BARS {
+            let all: Vec<f64> = cv.stations.iter().filter_map(|s| s.translation_mm).collect();
+            out.push_str(&histogram_svg("cross-validation", &all, "mm"));
+        }
         let bars: Vec<Bar> = cv
             .stations
             .iter()
+            .step_by(if cv.stations.len() > MAX_STATION_BARS { step } else { 1 })
             .filter_map(|s| {
                 let v = s.translation_mm?;
                 Some(Bar {
@@ -333,6 +340,13 @@ fn accuracy_sections(out: &mut String, report: &Report) {
             "mm",
         ));
         out.push_str("</div>");
+    }
+    if let Some(s) = &report.cross_validation_skipped {
+        put!(
+            out,
+            "<h2>Cross-validation</h2><p>{}.</p>",
+            esc(&super::text::skipped_words(s))
+        );
     }
     if let Some(p) = &report.prediction {
         out.push_str("<h2>At the work</h2><div id=\"prediction\">");

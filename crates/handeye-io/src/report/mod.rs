@@ -16,8 +16,8 @@ mod touch;
 mod units;
 
 pub use accuracy::{
-    AxisReport, CrossValidationReport, PointReport, PointShiftReport, PredictedStationReport, PredictionReport,
-    ShiftReport, SpreadReport, TermsReport, advice,
+    AxisReport, CrossValidationReport, CrossValidationSkipped, PointReport, PointShiftReport, PredictedStationReport,
+    PredictionReport, ShiftReport, SpreadReport, TermsReport, advice,
 };
 pub use fixes::{FixOption, FixReport};
 pub use html::{Figure, MAX_STATION_BARS, html_page, html_page_undetermined};

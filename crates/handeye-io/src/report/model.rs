@@ -366,6 +366,9 @@ pub struct Report {
     /// Every station's `base_T_gripper`, with its number (for the 3-D view; not in the JSON).
     #[serde(skip)]
     pub robot_poses: Vec<(usize, Transform)>,
+    /// Why there is no cross-validation though one was asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_validation_skipped: Option<super::accuracy::CrossValidationSkipped>,
     /// The rotation axis k_A of every motion used (for plotting; not in the JSON).
     #[serde(skip)]
     pub motion_axes: Vec<[f64; 3]>,
@@ -707,6 +710,7 @@ impl Report {
             corner_refiner: None,
             prediction: None,
             cross_validation: None,
+            cross_validation_skipped: None,
             robot_poses: vec![],
             motion_axes: cal.motion_checks.iter().map(|c| c.axis_a.into()).collect(),
         }

@@ -219,6 +219,9 @@ pub fn solve_text(report: &Report) -> String {
     if let Some(cv) = &report.cross_validation {
         write_cross_validation(&mut out, cv);
     }
+    if let Some(s) = &report.cross_validation_skipped {
+        line!(out, "{}", skipped_words(s));
+    }
     if let Some(p) = &report.prediction {
         write_prediction(&mut out, p);
     }
@@ -627,4 +630,13 @@ pub fn verify_text(r: &super::touch::VerifyReport) -> String {
         );
     }
     out
+}
+
+/// Why the cross-validation was not run, for a person.
+pub(super) fn skipped_words(s: &super::accuracy::CrossValidationSkipped) -> String {
+    format!(
+        "Cross-validation: not run for {} stations (beyond {} it runs only when asked: ten solves of nine tenths \
+         of them)",
+        s.stations, s.most
+    )
 }
