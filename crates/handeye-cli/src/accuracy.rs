@@ -121,7 +121,7 @@ pub enum Pictures {
         robot_pose: Option<Transform>,
     },
     /// Every picture of a station file.
-    File(StationSource),
+    File(Box<StationSource>),
 }
 
 /// One picture located: its board's pose and the corners `corners` (all when none) in the base

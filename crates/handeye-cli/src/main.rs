@@ -228,7 +228,7 @@ fn run(command: Command) -> Result<(), Failure> {
         } => {
             let pictures = match (image, stations) {
                 (Some(image), _) => accuracy::Pictures::One { image, robot_pose },
-                (None, Some(file)) => accuracy::Pictures::File(columns.source(file)?),
+                (None, Some(file)) => accuracy::Pictures::File(Box::new(columns.source(file)?)),
                 (None, None) => {
                     return Err(commands::usage(
                         "name a picture (--image) or a station file (--stations)",
