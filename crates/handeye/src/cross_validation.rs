@@ -82,6 +82,7 @@ pub fn cross_validate(
         use rayon::prelude::*;
         (0..count).into_par_iter().map(solve_fold).collect()
     };
+    let outliers: std::collections::HashSet<usize> = outliers.iter().copied().collect();
     let held: Vec<HeldOutStation> = stations
         .iter()
         .enumerate()

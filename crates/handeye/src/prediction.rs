@@ -226,16 +226,17 @@ pub fn predict_point(
 /// The mean position, in the sensor frame, at which the sensor saw the target over `stations`
 /// (except those in `skip`): the working point when the user names none.
 pub fn board_point(stations: &[Station], skip: &[usize]) -> Option<Vector3<f64>> {
-    let kept: Vec<Vector3<f64>> = kept(stations, skip).map(|s| s.sensor_T_target.translation).collect();
+    let kept: Vec<Vector3<f64>> = kept(stations, skip)
+        .map(|(_, s)| s.sensor_T_target.translation)
+        .collect();
     (!kept.is_empty()).then(|| kept.iter().sum::<Vector3<f64>>() / kept.len() as f64)
 }
 
-fn kept<'a>(stations: &'a [Station], skip: &'a [usize]) -> impl Iterator<Item = &'a Station> + 'a {
-    stations
-        .iter()
-        .enumerate()
-        .filter(move |(i, _)| !skip.contains(i))
-        .map(|(_, s)| s)
+/// The stations not in `skip`, with their indices (a set: a list's `contains` is quadratic in a
+/// hundred thousand stations with a thousand outliers).
+fn kept<'a>(stations: &'a [Station], skip: &[usize]) -> impl Iterator<Item = (usize, &'a Station)> + 'a {
+    let skip: std::collections::HashSet<usize> = skip.iter().copied().collect();
+    stations.iter().enumerate().filter(move |(i, _)| !skip.contains(i))
 }
 
 /// The station (0-based, not in `skip`) whose gripper stands nearest the mean gripper position: the
@@ -246,13 +247,10 @@ pub fn reference_station(stations: &[Station], skip: &[usize]) -> Option<usize> 
         return None;
     }
     let mean = kept(stations, skip)
-        .map(|s| s.base_T_gripper.translation)
+        .map(|(_, s)| s.base_T_gripper.translation)
         .sum::<Vector3<f64>>()
         / n as f64;
-    stations
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| !skip.contains(i))
+    kept(stations, skip)
         .min_by(|a, b| {
             let da = (a.1.base_T_gripper.translation - mean).norm();
             let db = (b.1.base_T_gripper.translation - mean).norm();
