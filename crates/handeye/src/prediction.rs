@@ -335,17 +335,27 @@ pub fn locate_points(
 /// axis, metres) added; and the 1σ along the residual, metres.
 pub fn touch_sigmas(prediction: &PointPrediction, touched: &Vector3<f64>, robot_trans: f64) -> (Option<f64>, f64) {
     let extra = Matrix3::identity() * robot_trans.powi(2);
-    let d = touched - prediction.base_point;
-    let n = d.norm();
-    let along = if n > 0.0 {
-        let u = d / n;
-        (u.transpose() * (prediction.covariance + extra) * u)[(0, 0)]
-            .max(0.0)
-            .sqrt()
-    } else {
-        prediction.largest_sigma()
-    };
+    let along = sigma_along(&(prediction.covariance + extra), &(touched - prediction.base_point))
+        .unwrap_or_else(|| prediction.largest_sigma());
     (prediction.sigmas_to(touched, &extra), along)
+}
+
+/// The 1σ of covariance `c` along `d`, in `d`'s unit; `None` for a zero `d`, which has no direction.
+fn sigma_along(c: &Matrix3<f64>, d: &Vector3<f64>) -> Option<f64> {
+    let n = d.norm();
+    (n > 0.0).then(|| {
+        let u = d / n;
+        (u.transpose() * c * u)[(0, 0)].max(0.0).sqrt()
+    })
+}
+
+/// A length in σ: zero for no length, `None` without a positive σ to measure it by.
+fn in_sigmas(length: f64, sigma: Option<f64>) -> Option<f64> {
+    match sigma {
+        _ if length == 0.0 => Some(0.0),
+        Some(s) if s > 0.0 => Some(length / s),
+        _ => None,
+    }
 }
 
 /// How one point moved between two calibrations.
@@ -363,12 +373,7 @@ pub struct PointShift {
 impl PointShift {
     /// The displacement in σ of the two answers combined.
     pub fn sigmas(&self) -> Option<f64> {
-        let d = self.displacement.norm();
-        match self.sigma {
-            _ if d == 0.0 => Some(0.0),
-            Some(s) if s > 0.0 => Some(d / s),
-            _ => None,
-        }
+        in_sigmas(self.displacement.norm(), self.sigma)
     }
 }
 
@@ -388,12 +393,7 @@ pub struct Shift {
 impl Shift {
     /// The rotation's angle in σ of the two answers combined.
     pub fn rotation_sigmas(&self) -> Option<f64> {
-        let a = self.rotation.norm();
-        match self.rotation_sigma {
-            _ if a == 0.0 => Some(0.0),
-            Some(s) if s > 0.0 => Some(a / s),
-            _ => None,
-        }
+        in_sigmas(self.rotation.norm(), self.rotation_sigma)
     }
 
     /// The largest displacement of a point in σ: what says whether X moved where the work is.
@@ -416,23 +416,16 @@ pub fn compare(
 ) -> Shift {
     let combined = a_cov.zip(b_cov).map(|(a, b)| a + b);
     let rotation = log_rotation(&(b.rotation * a.rotation.transpose()));
-    let along = |c: &Matrix3<f64>, d: &Vector3<f64>| {
-        let n = d.norm();
-        (n > 0.0).then(|| {
-            let u = d / n;
-            (u.transpose() * c * u)[(0, 0)].max(0.0).sqrt()
-        })
-    };
     let rotation_sigma = combined
         .as_ref()
-        .and_then(|c| along(&c.fixed_view::<3, 3>(0, 0).into(), &rotation));
+        .and_then(|c| sigma_along(&c.fixed_view::<3, 3>(0, 0).into(), &rotation));
     let points = points
         .iter()
         .map(|p| {
             let displacement = b.transform_point(p) - a.transform_point(p);
             let sigma = combined.as_ref().and_then(|c| {
                 let [whole, _, _] = through_x(a, c, p, &Matrix3::identity());
-                along(&whole, &displacement)
+                sigma_along(&whole, &displacement)
             });
             PointShift {
                 sensor_point: *p,
