@@ -4,8 +4,8 @@ use crate::args::CheckFormat;
 use crate::commands::{Failure, usage, write_stdout};
 use handeye::{Setup, Transform};
 use handeye_io::{
-    CornerReport, LocateReport, PointReport, SavedCalibration, StationSource, TouchReport, TransformReport,
-    VerifyReport, read_calibration,
+    CornerReport, LocateReport, PointReport, SavedCalibration, StationSource, TouchReport, TouchVerdict,
+    TransformReport, VerifyReport, read_calibration,
 };
 use handeye_request::{CompareError, Compared};
 use handeye_vision::{CornerRefinement, Located, Target, locate_board};
@@ -57,7 +57,7 @@ pub fn compare(
         e => failed(e.to_string()),
     })?;
     print(&report, format, handeye_io::shift_text)?;
-    if report.verdict == "moved" {
+    if report.verdict == handeye_io::ShiftVerdict::Moved {
         return Err(Failure {
             status: EXIT_BEYOND,
             message: report.summary,
@@ -124,6 +124,23 @@ pub enum Pictures {
     File(Box<StationSource>),
 }
 
+/// Why one picture could not be located.
+enum Unlocated {
+    /// The picture, or the board in it.
+    Picture(handeye_vision::PictureError),
+    /// A corner asked for is not among those found.
+    Corner { name: String, corner: usize },
+}
+
+impl std::fmt::Display for Unlocated {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Unlocated::Picture(e) => write!(f, "{e}"),
+            Unlocated::Corner { name, corner } => write!(f, "{name}: corner {corner} was not found in the picture"),
+        }
+    }
+}
+
 /// One picture located: its board's pose and the corners `corners` (all when none) in the base
 /// frame.
 fn located_report(
@@ -133,10 +150,13 @@ fn located_report(
     (target, camera): (&Target, &handeye_vision::Camera),
     corners: &[usize],
     refinement: CornerRefinement,
-) -> Result<LocateReport, String> {
-    let located = locate_board(image, name, target, refinement, camera, cal.pixel_noise).map_err(|e| e.to_string())?;
-    if let Some(&k) = corners.iter().find(|k| !located.detection.ids.contains(k)) {
-        return Err(format!("{name}: corner {k} was not found in the picture"));
+) -> Result<LocateReport, Unlocated> {
+    let located = locate_board(image, name, target, refinement, camera, cal.pixel_noise).map_err(Unlocated::Picture)?;
+    if let Some(&corner) = corners.iter().find(|k| !located.detection.ids.contains(k)) {
+        return Err(Unlocated::Corner {
+            name: name.to_string(),
+            corner,
+        });
     }
     let ids: Vec<usize> = if corners.is_empty() {
         located.detection.ids.clone()
@@ -187,8 +207,8 @@ pub fn locate(
         Pictures::One { image, robot_pose } => {
             let pose = pose_for(cal.setup, *robot_pose)?;
             let name = image.display().to_string();
-            let report =
-                located_report(&cal, &cov, (image, &name, &pose), both, corners, refinement).map_err(failed)?;
+            let report = located_report(&cal, &cov, (image, &name, &pose), both, corners, refinement)
+                .map_err(|e| failed(e.to_string()))?;
             print(&report, format, handeye_io::locate_text)
         }
         Pictures::File(source) => {
@@ -312,7 +332,11 @@ pub fn verify(
         within_1sigma: share(1.0),
         within_2sigma: share(2.0),
         max_sigma,
-        verdict: if all_within { "consistent" } else { "inconsistent" },
+        verdict: if all_within {
+            TouchVerdict::Consistent
+        } else {
+            TouchVerdict::Inconsistent
+        },
         touches: rows,
     };
     print(&report, format, handeye_io::verify_text)?;

@@ -47,11 +47,11 @@ pub use report::{
     CornerRefinerReport, CornerReport, CornersReport, CrossValidationReport, CrossValidationSkipped, DiagnosticsReport,
     Distance, Figure, FindingReport, FitReport, FixOption, FixReport, FormatError, FrameNameError, Frames,
     HeldOutReport, ImageReport, LimitedBy, LocateReport, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport, NextMotion,
-    NoiseReport, Numbering, Outcome, PixelNoiseReport, PointReport, PointShiftReport, PredictedStationReport,
-    PredictionReport, QuaternionReport, RenderingReport, Report, ResidualsReport, ShiftReport, SolvabilityReport,
-    SpreadReport, StationReport, TermsReport, TouchReport, TransformReport, TruthReport, UncertaintyReport,
-    UniquenessReport, VerifyReport, WarningReport, advice, by_row, check_text, comparison_text, default_frames,
-    frame_name, html_page, html_page_undetermined, locate_text, optical_t_body, printable, ros2, shift_text,
-    solve_text, to_json, to_yaml, urdf, urdf_rpy, verify_text,
+    NoiseReport, Numbering, Outcome, PixelNoiseReport, PointReport, PointShiftReport, PointsFrom,
+    PredictedStationReport, PredictionReport, QuaternionReport, RenderingReport, Report, ResidualsReport, ShiftReport,
+    ShiftVerdict, SolvabilityReport, SpreadReport, StationReport, TermsReport, TouchReport, TouchVerdict,
+    TransformReport, TruthReport, UncertaintyReport, UniquenessReport, VerifyReport, WarningReport, advice, by_row,
+    check_text, comparison_text, default_frames, frame_name, html_page, html_page_undetermined, locate_text,
+    optical_t_body, printable, ros2, shift_text, solve_text, to_json, to_yaml, urdf, urdf_rpy, verify_text,
 };
 pub use write::{PictureRow, picture_stations_csv, robot_format_csv, robot_poses_csv, stations_csv};

@@ -2,7 +2,7 @@
 //! answers differ, in display units.
 
 use super::units::{Numbering, deg, mm};
-use handeye::{CrossValidation, ErrorTerm, PointPrediction, Prediction, Setup, Shift};
+use handeye::{CrossValidation, ErrorTerm, Frame, PointPrediction, Prediction, Setup, Shift};
 use serde::{Serialize, Serializer};
 
 fn term_name<S: Serializer>(value: &ErrorTerm, s: S) -> Result<S::Ok, S::Error> {
@@ -11,6 +11,30 @@ fn term_name<S: Serializer>(value: &ErrorTerm, s: S) -> Result<S::Ok, S::Error> 
 
 fn setup_name<S: Serializer>(value: &Setup, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(value.name())
+}
+
+fn frame_name<S: Serializer>(value: &Frame, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(value.name())
+}
+
+/// Where a prediction's points came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PointsFrom {
+    /// Named by the user (`--at`).
+    Given,
+    /// The board's mean position as the sensor saw it.
+    Board,
+}
+
+/// What `compare` says of two calibrations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShiftVerdict {
+    /// Within the limit of the two answers' combined σ.
+    Same,
+    /// Beyond it.
+    Moved,
 }
 
 fn array(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
@@ -112,7 +136,7 @@ pub struct PredictionReport {
     pub station: Option<usize>,
     /// `given` (the points named with `--at`) or `board` (the board's mean position as the sensor
     /// saw it).
-    pub points_from: &'static str,
+    pub points_from: PointsFrom,
     /// Whether the fit could not tell the robot's translation noise from the sensor's (from poses it
     /// never can): the sensor term then carries both, and eye-to-hand the ellipsoid is larger than
     /// the error.
@@ -126,7 +150,7 @@ impl PredictionReport {
     pub fn new(p: &Prediction, sensor_includes_robot: bool, number: &Numbering<'_>) -> Self {
         Self {
             station: p.station.map(number),
-            points_from: if p.named { "given" } else { "board" },
+            points_from: if p.named { PointsFrom::Given } else { PointsFrom::Board },
             sensor_includes_robot,
             points: p.points.iter().map(PointReport::new).collect(),
         }
@@ -180,7 +204,8 @@ pub struct CrossValidationReport {
     pub stations: Vec<PredictedStationReport>,
     /// The frame the spread is in: `base` (eye-in-hand: where each station puts the board) or
     /// `gripper`.
-    pub spread_frame: &'static str,
+    #[serde(serialize_with = "frame_name")]
+    pub spread_frame: Frame,
     /// RMS length of the spread's offsets, outliers aside, millimetres.
     pub spread_rms_mm: f64,
     /// Where each station puts the constant transform.
@@ -230,8 +255,8 @@ impl CrossValidationReport {
             solved: "at pose level, with the options of the answer",
             stations,
             spread_frame: match setup {
-                Setup::EyeInHand => "base",
-                Setup::EyeToHand => "gripper",
+                Setup::EyeInHand => Frame::Base,
+                Setup::EyeToHand => Frame::Gripper,
             },
             spread_rms_mm: mm((kept.iter().sum::<f64>() / kept.len().max(1) as f64).sqrt()),
             spread: cv
@@ -285,7 +310,7 @@ pub struct ShiftReport {
     /// The limit, σ.
     pub max_sigma: f64,
     /// `same` or `moved`.
-    pub verdict: &'static str,
+    pub verdict: ShiftVerdict,
     /// In words.
     pub summary: String,
 }
@@ -325,7 +350,7 @@ impl ShiftReport {
             points,
             worst_sigmas: worst,
             max_sigma,
-            verdict: if moved { "moved" } else { "same" },
+            verdict: if moved { ShiftVerdict::Moved } else { ShiftVerdict::Same },
             summary,
         }
     }

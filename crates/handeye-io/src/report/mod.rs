@@ -16,13 +16,13 @@ mod touch;
 mod units;
 
 pub use accuracy::{
-    AxisReport, CrossValidationReport, CrossValidationSkipped, PointReport, PointShiftReport, PredictedStationReport,
-    PredictionReport, ShiftReport, SpreadReport, TermsReport, advice,
+    AxisReport, CrossValidationReport, CrossValidationSkipped, PointReport, PointShiftReport, PointsFrom,
+    PredictedStationReport, PredictionReport, ShiftReport, ShiftVerdict, SpreadReport, TermsReport, advice,
 };
 pub use fixes::{FixOption, FixReport};
 pub use html::{Figure, MAX_STATION_BARS, html_page, html_page_undetermined};
 pub use model::*;
 pub use ros::{FrameNameError, Frames, default_frames, frame_name, optical_t_body, ros2, urdf, urdf_rpy};
 pub use text::{check_text, comparison_text, locate_text, printable, shift_text, solve_text, verify_text};
-pub use touch::{CornerReport, LocateReport, TouchReport, VerifyReport};
+pub use touch::{CornerReport, LocateReport, TouchReport, TouchVerdict, VerifyReport};
 pub use units::{Numbering, by_row};

@@ -476,7 +476,7 @@ pub(super) fn cross_validation_lines(cv: &super::accuracy::CrossValidationReport
     }
     lines.push(format!(
         "  where each station puts the {}: {:.3} mm RMS from the answer's",
-        if cv.spread_frame == "base" {
+        if cv.spread_frame == handeye::Frame::Base {
             "target in the base frame"
         } else {
             "target on the gripper"
@@ -498,7 +498,7 @@ pub(super) fn prediction_lines(p: &super::accuracy::PredictionReport) -> Vec<Str
         Some(s) => format!(", seen from station {s}'s robot pose"),
         None => String::new(),
     };
-    let what = if p.points_from == "board" {
+    let what = if p.points_from == super::accuracy::PointsFrom::Board {
         "the board's mean position as the sensor saw it"
     } else {
         "the points given"
@@ -600,7 +600,7 @@ pub fn verify_text(r: &super::touch::VerifyReport) -> String {
         r.max_mm,
         r.within_1sigma * 100.0,
         r.within_2sigma * 100.0,
-        if r.verdict == "consistent" {
+        if r.verdict == super::touch::TouchVerdict::Consistent {
             format!("every touch within {}σ of the prediction", r.max_sigma)
         } else {
             format!(

@@ -73,5 +73,15 @@ pub struct VerifyReport {
     /// The limit, σ.
     pub max_sigma: f64,
     /// `consistent` (every touch within the limit) or `inconsistent`.
-    pub verdict: &'static str,
+    pub verdict: TouchVerdict,
+}
+
+/// What the touch test says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TouchVerdict {
+    /// Every touch within the limit of its prediction.
+    Consistent,
+    /// Some beyond it.
+    Inconsistent,
 }
