@@ -128,12 +128,12 @@ pub fn parse_calibration(file: &str, text: &str) -> Result<SavedCalibration, Inp
             ),
         )
     })?;
-    let transform =
-        rigid(&saved.transform, setup.transform_name(), "transform").map_err(|w| fail(at("transform"), w))?;
-    let target = rigid(&saved.target, setup.target_name(), "target").map_err(|w| fail(at("target"), w))?;
+    let transform = rigid(&saved.transform, setup.transform_name(), "transform")
+        .map_err(|w| fail(at("transform"), w.to_string()))?;
+    let target = rigid(&saved.target, setup.target_name(), "target").map_err(|w| fail(at("target"), w.to_string()))?;
     let covariance = saved
         .uncertainty
-        .map(|u| covariance(&u.covariance).map_err(|w| fail(at("covariance"), w)))
+        .map(|u| covariance(&u.covariance).map_err(|w| fail(at("covariance"), w.to_string())))
         .transpose()?;
     let noise = match saved.noise {
         Some(n) => {
@@ -195,50 +195,82 @@ pub fn parse_calibration(file: &str, text: &str) -> Result<SavedCalibration, Inp
     })
 }
 
+/// What is wrong with a saved transform or covariance.
+#[derive(Debug, thiserror::Error)]
+enum Defect {
+    #[error("{key} is '{found}', where the setup's is {want}")]
+    WrongName {
+        key: &'static str,
+        found: String,
+        want: &'static str,
+    },
+    #[error("{key}'s matrix has an entry that is not finite")]
+    NotFinite { key: &'static str },
+    #[error("{key}'s matrix: the bottom row is not 0 0 0 1")]
+    BottomRow { key: &'static str },
+    #[error("{key}'s translation is beyond 1000 km")]
+    TooFar { key: &'static str },
+    #[error("{key}'s matrix: {defect}")]
+    NotARotation {
+        key: &'static str,
+        defect: handeye::RotationDefect,
+    },
+    #[error("the covariance has an entry that is not finite")]
+    CovarianceNotFinite,
+    #[error("the covariance is not symmetric")]
+    NotSymmetric,
+    #[error("the covariance's σ are beyond 180° or 1000 km")]
+    CovarianceTooLarge,
+    #[error("the covariance's eigenvalues do not converge")]
+    NoEigenvalues,
+    #[error("the covariance is not positive semi-definite")]
+    NotPositive,
+}
+
 /// The transform a saved matrix holds, if it is one, and named as `setup` names it.
-fn rigid(t: &SavedTransform, name: &str, key: &str) -> Result<Transform, String> {
-    if t.name != name {
-        return Err(format!(
-            "{key} is '{}', where the setup's is {name}",
-            crate::bounded(&t.name, crate::error::TEXT_CHARS)
-        ));
+fn rigid(t: &SavedTransform, want: &'static str, key: &'static str) -> Result<Transform, Defect> {
+    if t.name != want {
+        return Err(Defect::WrongName {
+            key,
+            found: crate::bounded(&t.name, crate::error::TEXT_CHARS).into_owned(),
+            want,
+        });
     }
     let m = Matrix4::from_fn(|i, j| t.matrix[i][j]);
     if !m.iter().all(|v| v.is_finite()) {
-        return Err(format!("{key}'s matrix has an entry that is not finite"));
+        return Err(Defect::NotFinite { key });
     }
     if (m.fixed_view::<1, 4>(3, 0) - nalgebra::RowVector4::new(0.0, 0.0, 0.0, 1.0)).amax() > 1e-9 {
-        return Err(format!("{key}'s matrix: the bottom row is not 0 0 0 1"));
+        return Err(Defect::BottomRow { key });
     }
     let translation: Vector3<f64> = m.fixed_view::<3, 1>(0, 3).into();
     if translation.amax() > MAX_TRANSLATION_M {
-        return Err(format!("{key}'s translation is beyond 1000 km"));
+        return Err(Defect::TooFar { key });
     }
     let rotation: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into();
-    Transform::checked(rotation, translation).map_err(|e| format!("{key}'s matrix: {e}"))
+    Transform::checked(rotation, translation).map_err(|defect| Defect::NotARotation { key, defect })
 }
 
 /// A covariance, if it is one: finite, symmetric, positive semi-definite, its σ below 180° and
 /// 1000 km.
-fn covariance(c: &[[f64; 6]; 6]) -> Result<Matrix6<f64>, String> {
+fn covariance(c: &[[f64; 6]; 6]) -> Result<Matrix6<f64>, Defect> {
     let m = Matrix6::from_fn(|i, j| c[i][j]);
     if !m.iter().all(|v| v.is_finite()) {
-        return Err("the covariance has an entry that is not finite".into());
+        return Err(Defect::CovarianceNotFinite);
     }
     let scale = m.amax().max(f64::MIN_POSITIVE);
     if (m - m.transpose()).amax() > 1e-9 * scale {
-        return Err("the covariance is not symmetric".into());
+        return Err(Defect::NotSymmetric);
     }
     let limits = [std::f64::consts::PI.powi(2); 3]
         .into_iter()
         .chain([MAX_TRANSLATION_M.powi(2); 3]);
     if m.diagonal().iter().zip(limits).any(|(v, l)| *v > l) {
-        return Err("the covariance's σ are beyond 180° or 1000 km".into());
+        return Err(Defect::CovarianceTooLarge);
     }
-    let eig = SymmetricEigen::try_new(m, f64::EPSILON, handeye::geometry::MAX_SWEEPS)
-        .ok_or_else(|| "the covariance's eigenvalues do not converge".to_string())?;
+    let eig = SymmetricEigen::try_new(m, f64::EPSILON, handeye::geometry::MAX_SWEEPS).ok_or(Defect::NoEigenvalues)?;
     if eig.eigenvalues.min() < -1e-9 * scale {
-        return Err("the covariance is not positive semi-definite".into());
+        return Err(Defect::NotPositive);
     }
     Ok(m)
 }
