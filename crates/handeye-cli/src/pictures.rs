@@ -139,21 +139,11 @@ fn with_picture_accuracy(
 ) -> Result<Report, handeye_request::RequestError> {
     let used = pc.run.used();
     let posed = pc.run.posed(stations);
-    // The camera X was computed with: the pixel fit's when it refined the intrinsics.
-    let camera = pc
-        .pixel
-        .as_ref()
-        .filter(|f| f.camera_sigma.is_some())
-        .map_or(pc.run.camera, |f| f.camera);
-    let px = |cv: &handeye::CrossValidation| {
-        let predicted: Vec<Option<handeye::Transform>> = cv.stations.iter().map(|h| h.predicted).collect();
-        handeye_vision::predicted_corner_rms(&pc.run, target, &camera, &predicted)
-    };
+    let camera = pc.camera();
+    let px = |cv: &handeye::CrossValidation| handeye_vision::predicted_corner_rms(&pc.run, target, &camera, cv);
     let pictures = handeye_request::PictureAccuracy {
         corner_errors: &px,
-        pose_covariance: pc.pixel.as_ref().map_or(nalgebra::Matrix6::zeros(), |f| {
-            handeye_vision::picture_pose_covariance(&pc.run, target, &camera, f.pixel_noise)
-        }),
+        pose_covariance: pc.picture_pose_covariance(target),
     };
     handeye_request::with_accuracy(
         report,

@@ -76,20 +76,11 @@ pub(crate) fn solve_pictures(
         return Err(refused(handeye_request::RequestError::PointsNeedCovariance));
     }
     let used = pc.run.used();
-    // The camera X was computed with: the pixel fit's when it refined the intrinsics.
-    let camera = pc
-        .pixel
-        .as_ref()
-        .filter(|f| f.camera_sigma.is_some())
-        .map_or(pc.run.camera, |f| f.camera);
-    let pose_covariance = pc.pixel.as_ref().map_or(nalgebra::Matrix6::zeros(), |f| {
-        handeye_vision::picture_pose_covariance(&pc.run, &target, &camera, f.pixel_noise)
-    });
+    let camera = pc.camera();
+    let pose_covariance = pc.picture_pose_covariance(&target);
     let run = pc.run.clone();
-    let corner_errors: crate::results::CornerErrors = Box::new(move |cv: &handeye::CrossValidation| {
-        let predicted: Vec<Option<handeye::Transform>> = cv.stations.iter().map(|h| h.predicted).collect();
-        handeye_vision::predicted_corner_rms(&run, &target, &camera, &predicted)
-    });
+    let corner_errors: crate::results::CornerErrors =
+        Box::new(move |cv: &handeye::CrossValidation| handeye_vision::predicted_corner_rms(&run, &target, &camera, cv));
     Ok(SolveResult::from_report(
         crate::results::Solved {
             stations: pc.run.posed(&stations),

@@ -646,20 +646,39 @@ impl PictureCalibration {
     }
 }
 
-/// Each detected station's RMS corner error, pixels, when its board is placed at `predicted`
-/// (`sensor_T_target` as the answer of the other stations predicts it, in the order of
-/// [`DetectedRun::used`]): cross-validation in the pictures' own unit.
+/// Each detected station's RMS corner error, pixels, when its board is placed where the answer of
+/// the other stations predicts it (`cv`'s stations, in the order of [`DetectedRun::used`]):
+/// cross-validation in the pictures' own unit.
 pub fn predicted_corner_rms(
     run: &DetectedRun,
     target: &Target,
     camera: &Camera,
-    predicted: &[Option<Transform>],
+    cv: &handeye::CrossValidation,
 ) -> Vec<Option<f64>> {
     run.detected()
         .iter()
-        .zip(predicted)
-        .map(|(&(_, detection, _), pose)| predicted_rms(detection_pixels(detection), target, camera, &(*pose)?))
+        .zip(&cv.stations)
+        .map(|(&(_, detection, _), held)| predicted_rms(detection_pixels(detection), target, camera, &held.predicted?))
         .collect()
+}
+
+impl PictureCalibration {
+    /// The camera X was computed with: the pixel fit's when it refined the intrinsics, else the
+    /// run's.
+    pub fn camera(&self) -> Camera {
+        self.pixel
+            .as_ref()
+            .filter(|f| f.camera_sigma.is_some())
+            .map_or(self.run.camera, |f| f.camera)
+    }
+
+    /// How well one picture of the run locates the board: PnP's pose covariance at the pixel noise
+    /// the pixel fit found ([`picture_pose_covariance`]; zero without a pixel fit).
+    pub fn picture_pose_covariance(&self, target: &Target) -> nalgebra::Matrix6<f64> {
+        self.pixel.as_ref().map_or(nalgebra::Matrix6::zeros(), |f| {
+            picture_pose_covariance(&self.run, target, &self.camera(), f.pixel_noise)
+        })
+    }
 }
 
 fn detection_pixels(d: &Detection) -> impl Iterator<Item = (usize, &Vector2<f64>)> {
