@@ -335,12 +335,69 @@ pub struct DeterminationArgs {
     /// this, millimetres (ml).
     #[arg(long, default_value_t = DEFAULT_MAX_TRANS_SIGMA_MM, value_parser = quantity(Quantity::MaxTranslationSigma), allow_negative_numbers = true)]
     max_trans_sigma_mm: f64,
-    /// Print the answer even when it exceeds those limits, with its σ.
+    /// Print the answer even when it exceeds those limits, with its σ; with motions that leave
+    /// part of X free (a SCARA, a gantry) and nothing known given, with the target's origin held
+    /// at 0 along what is free (marked free).
     #[arg(long)]
     allow_undetermined: bool,
+    /// Where every motion turns about one axis k (a SCARA): the target origin's height along k,
+    /// metres, in the frame the target is fixed in (the base eye-in-hand: the board's height, read
+    /// along the base's z when k is within 2° of it; the gripper eye-to-hand: its offset on the
+    /// tool along the tool's z).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    target_height: Option<f64>,
+    /// Where every motion turns about one axis k: the sensor origin's offset along k, metres, in
+    /// the frame it is fixed in (the gripper eye-in-hand: from the flange along the tool's z; the
+    /// base eye-to-hand: the camera's height).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    sensor_offset: Option<f64>,
+    /// Where no motion turns (a gantry), or every one about one axis: the target origin's position
+    /// "x y z", metres, in the frame it is fixed in (eye-in-hand: the board's origin in the base
+    /// frame, touched with the tool).
+    #[arg(long, value_name = "\"X Y Z\"", value_parser = parse_target_position, allow_hyphen_values = true)]
+    target_position: Option<[f64; 3]>,
+    /// As --target-position, the sensor origin's position in the frame it is fixed in.
+    #[arg(long, value_name = "\"X Y Z\"", value_parser = parse_sensor_position, allow_hyphen_values = true)]
+    sensor_position: Option<[f64; 3]>,
+    /// The 1σ of the known height, offset or position, millimetres (default: exact).
+    #[arg(long, value_name = "MM", value_parser = quantity(Quantity::KnownSigma), allow_negative_numbers = true)]
+    known_sigma_mm: Option<f64>,
+}
+
+fn parse_target_position(s: &str) -> Result<[f64; 3], RequestError> {
+    handeye_request::known_position(Opt::TargetPosition, s)
+}
+
+fn parse_sensor_position(s: &str) -> Result<[f64; 3], RequestError> {
+    handeye_request::known_position(Opt::SensorPosition, s)
 }
 
 impl DeterminationArgs {
+    /// What the user knows of what the motions may leave free.
+    pub fn known(&self) -> handeye_request::KnownRequest {
+        handeye_request::KnownRequest {
+            target_height: self.target_height,
+            sensor_offset: self.sensor_offset,
+            target_position: self.target_position,
+            sensor_position: self.sensor_position,
+            sigma_mm: self.known_sigma_mm,
+        }
+    }
+
+    /// `options` with what is known, and whether to answer with what is free held.
+    pub fn solve_options(&self, options: SolveOptions) -> Result<SolveOptions, RequestError> {
+        SolveRequest {
+            known: self.known(),
+            ..SolveRequest::default()
+        }
+        .options()
+        .map(|known| SolveOptions {
+            constraint: known.constraint,
+            allow_undetermined: self.allow_undetermined,
+            ..options
+        })
+    }
+
     /// The limits, or `None` when the answer is to be printed whatever its σ.
     pub fn limits(&self) -> Result<Option<handeye::SigmaLimits>, RequestError> {
         SigmaRequest {
@@ -873,6 +930,25 @@ pub struct SimulationArgs {
     /// Random seed: the same seed gives the same run.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// The robot: arm (a six-axis wrist that turns every way), scara (the tool points down and
+    /// turns about the vertical only: a camera over a table) or gantry (it never turns).
+    #[arg(long, value_enum, default_value = "arm")]
+    robot: RobotArg,
+    /// A SCARA's tilt between its shoulder's and its wrist's axes, degrees (0 to 10; real arms:
+    /// hundredths).
+    #[arg(long, default_value_t = 0.0, value_parser = quantity(Quantity::ScaraTilt), allow_negative_numbers = true)]
+    tilt_deg: f64,
+}
+
+/// The robot a simulation drives.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum RobotArg {
+    /// A six-axis arm.
+    Arm,
+    /// A SCARA.
+    Scara,
+    /// A gantry.
+    Gantry,
 }
 
 impl SimulationArgs {
@@ -887,6 +963,12 @@ impl SimulationArgs {
             robot_rot_deg: self.robot_rot_noise_deg,
             robot_trans_mm: self.robot_trans_noise_mm,
             outliers: self.outliers,
+            robot: match self.robot {
+                RobotArg::Arm => handeye_request::SimulatedRobotRequest::Arm,
+                RobotArg::Scara => handeye_request::SimulatedRobotRequest::Scara,
+                RobotArg::Gantry => handeye_request::SimulatedRobotRequest::Gantry,
+            },
+            tilt_deg: self.tilt_deg,
         }
         .config()
     }
@@ -997,6 +1079,13 @@ impl Spelling for Flags {
             Opt::At => "at",
             Opt::RobotPose => "robot-pose",
             Opt::MaxSigma => "max-sigma",
+            Opt::TargetHeight => "target-height",
+            Opt::SensorOffset => "sensor-offset",
+            Opt::TargetPosition => "target-position",
+            Opt::SensorPosition => "sensor-position",
+            Opt::KnownSigma => "known-sigma-mm",
+            Opt::ScaraTilt => "tilt-deg",
+            Opt::AllowUndetermined => "allow-undetermined",
             _ => "?",
         };
         format!("--{flag}")

@@ -47,18 +47,28 @@ impl From<anyhow::Error> for Failure {
     }
 }
 
+/// The options that apply a fix, as the command line spells them.
+pub(crate) fn flags_for(fix: Option<Fix>) -> &'static str {
+    match fix {
+        Some(Fix::NameLink(LinkRole::Base)) => " (--base-link)",
+        Some(Fix::NameLink(LinkRole::Tip)) => " (--tip-link)",
+        Some(Fix::AnglesInDegrees) => " (--angles deg)",
+        Some(Fix::KnownAlongAxis) => {
+            " (--target-height M or --sensor-offset M; --allow-undetermined answers with the target at 0 along k, marked free)"
+        }
+        Some(Fix::KnownPosition) => {
+            " (--target-position \"X Y Z\" or --sensor-position \"X Y Z\"; --allow-undetermined answers with the target at the origin, marked free)"
+        }
+        _ => "",
+    }
+}
+
 impl From<InputError> for Failure {
     fn from(e: InputError) -> Self {
         // The library names what to set; the command names its option.
-        let option = match e.fix() {
-            Some(Fix::NameLink(LinkRole::Base)) => " (--base-link)",
-            Some(Fix::NameLink(LinkRole::Tip)) => " (--tip-link)",
-            Some(Fix::AnglesInDegrees) => " (--angles deg)",
-            _ => "",
-        };
         Failure {
             status: exit_status(class_of_input(&e)),
-            message: format!("{e}{option}"),
+            message: format!("{e}{}", flags_for(e.fix())),
         }
     }
 }
@@ -262,15 +272,29 @@ pub(crate) fn render(report: &Report, format: Format, frames: &Frames) -> Result
 pub fn report(
     source: &StationSource,
     setup: Setup,
-    html: &Path,
-    force: bool,
+    (html, force): (&Path, bool),
+    options: &SolveOptions,
     (limits, accuracy): (Option<SigmaLimits>, &AccuracyRequest),
 ) -> Result<(), Failure> {
     refuse_overwrite(html, force)?;
     let data = read(source)?;
     let (page, refusal) = with_spinner("building the report", || -> Result<_, Failure> {
-        // The page shows every method, and its result is the default method's.
-        let rows = calibrate_all(&data.stations, setup, &SolveOptions::side_by_side()).map_err(refused(&data))?;
+        // The page shows every method, and its result is the default method's. Motions that leave
+        // part of X free with nothing known to fix it still get their page: the diagnosis, and no
+        // transform (the answer is computed with the free part held, to draw the rest).
+        let (rows, free) = match calibrate_all(&data.stations, setup, options) {
+            Err(e) if handeye_io::Fix::for_calibration(&e).is_some() => {
+                let held = SolveOptions {
+                    allow_undetermined: true,
+                    ..*options
+                };
+                let why = e.to_string();
+                let failure = refused(&data)(e);
+                let rows = calibrate_all(&data.stations, setup, &held).map_err(refused(&data))?;
+                (rows, Some((why, failure)))
+            }
+            rows => (rows.map_err(refused(&data))?, None),
+        };
         // calibrate_all has a row for every method; were the default's missing, it gave no start.
         let missing = || HandEyeError::MethodFailed {
             method: SolveOptions::default().method,
@@ -281,7 +305,16 @@ pub fn report(
             .map_err(refused(&data))?
             .as_ref()
             .map_err(|e| refused(&data)(e.clone()))?;
-        let refusal = undetermined(&data.file, cal, limits, UNDETERMINED_PAGE);
+        let refusal = match free {
+            Some((why, failure)) => Some((
+                why,
+                Failure {
+                    message: format!("{}. {UNDETERMINED_PAGE}", failure.message),
+                    ..failure
+                },
+            )),
+            None => undetermined(&data.file, cal, limits, UNDETERMINED_PAGE),
+        };
         let default = spelled(Report::new(cal));
         let default = match refusal {
             Some(_) => default,
@@ -289,7 +322,7 @@ pub fn report(
                 default,
                 cal,
                 &data.stations,
-                &SolveOptions::side_by_side(),
+                options,
                 accuracy,
                 &handeye_io::by_row,
                 None,

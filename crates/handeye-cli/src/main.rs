@@ -83,7 +83,7 @@ fn run(command: Command) -> Result<(), Failure> {
                 child: &child,
                 body: body_frame.as_deref(),
             };
-            let options = args::solve_options(min_rotation_deg, &noise)?;
+            let options = determination.solve_options(args::solve_options(min_rotation_deg, &noise)?)?;
             let limits = determination.limits()?;
             match &pictures.target {
                 Some(target) => pictures::solve_pictures(
@@ -121,21 +121,22 @@ fn run(command: Command) -> Result<(), Failure> {
             accuracy,
         } => {
             let limits = determination.limits()?;
+            let options = determination.solve_options(handeye::SolveOptions::side_by_side())?;
             match &pictures.target {
                 Some(target) => pictures::report(
                     &columns.source(file)?,
                     setup.into(),
-                    &html,
-                    force,
+                    (&html, force),
                     &pictures,
                     target,
+                    &options,
                     (limits, &accuracy.request()),
                 ),
                 None => commands::report(
                     &columns.source(file)?,
                     setup.into(),
-                    &html,
-                    force,
+                    (&html, force),
+                    &options,
                     (limits, &accuracy.request()),
                 ),
             }

@@ -39,9 +39,13 @@ fn pictures_camera(pictures: &PictureArgs) -> Result<CameraChoice, Failure> {
 
 /// A refusal of the pictures, at the file and line it concerns.
 fn picture_failure(file: &ImageStationFile, e: PictureError) -> Failure {
+    let fix = match &e {
+        PictureError::Calibration(c) => handeye_io::Fix::for_calibration(c),
+        _ => None,
+    };
     Failure {
         status: crate::commands::exit_status(handeye_request::class_of_pictures(&e)),
-        message: e.located(file),
+        message: format!("{}{}", e.located(file), crate::commands::flags_for(fix)),
     }
 }
 
@@ -365,10 +369,10 @@ pub fn simulate(
 pub fn report(
     source: &StationSource,
     setup: Setup,
-    html: &Path,
-    force: bool,
+    (html, force): (&Path, bool),
     pictures: &PictureArgs,
     target: &Target,
+    options: &SolveOptions,
     (limits, accuracy): (Option<handeye::SigmaLimits>, &AccuracyRequest),
 ) -> Result<(), Failure> {
     refuse_overwrite(html, force)?;
@@ -379,7 +383,7 @@ pub fn report(
     let (page, refusal) = with_spinner("building the report", || -> Result<_, Failure> {
         warn_if_symmetric(target);
         let run = detect_run(&stations, target, refinement, &camera).map_err(|e| picture_failure(&file, e))?;
-        let mut parts = handeye_vision::picture_page(setup, &stations, target, run, &pixel)
+        let mut parts = handeye_vision::picture_page(setup, &stations, target, run, options, &pixel)
             .map_err(|e| picture_failure(&file, e))?;
         parts.report = crate::commands::spelled(parts.report);
         parts.check = crate::commands::spelled_check(parts.check);
@@ -390,14 +394,8 @@ pub fn report(
             crate::commands::UNDETERMINED_PAGE,
         );
         if refusal.is_none() {
-            parts.report = with_picture_accuracy(
-                parts.report,
-                &parts.calibration,
-                &stations,
-                target,
-                &SolveOptions::side_by_side(),
-                accuracy,
-            )?;
+            parts.report =
+                with_picture_accuracy(parts.report, &parts.calibration, &stations, target, options, accuracy)?;
         }
         let (report, comparison, check, figures) = (&parts.report, &parts.comparison, &parts.check, &parts.figures);
         let (parent, child) = handeye_io::default_frames(setup, source.robot_frames().as_ref(), true);

@@ -149,7 +149,15 @@ fn json_input_gives_the_same_answer_as_csv() {
 fn fails(dir: &TempDir, name: &str, content: &str, code: i32) -> String {
     let path = dir.path().join(name);
     std::fs::write(&path, content).unwrap();
-    let out = handeye().arg("solve").arg(&path).output().unwrap();
+    let err = fails_file(&path, &[], code);
+    // NaN may appear only where the user wrote it.
+    assert!(content.contains("NaN") || !err.contains("NaN"), "{err}");
+    err
+}
+
+/// `solve FILE ARGS` fails with `code`, printing nothing on stdout and no panic; its stderr.
+fn fails_file(path: &Path, args: &[&str], code: i32) -> String {
+    let out = handeye().arg("solve").arg(path).args(args).output().unwrap();
     assert_eq!(
         out.status.code(),
         Some(code),
@@ -163,8 +171,6 @@ fn fails(dir: &TempDir, name: &str, content: &str, code: i32) -> String {
     );
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(!err.contains("panicked"), "{err}");
-    // NaN may appear only where the user wrote it.
-    assert!(content.contains("NaN") || !err.contains("NaN"), "{err}");
     err
 }
 
@@ -314,9 +320,13 @@ fn parallel_axes_are_refused_with_their_own_status() {
         let (ix, iy, iz) = (-(ca * tx + sa * ty), -(-sa * tx + ca * ty), -tz);
         csv.push_str(&format!("{tx},{ty},{tz},{c},0,0,{s},{ix},{iy},{iz},{c},0,0,{}\n", -s));
     }
+    // Turns about z with translations: the rotation is determined, the height is not.
     let err = fails(&dir, "parallel.csv", &csv, 3);
-    assert!(err.contains("parallel"), "{err}");
-    assert!(err.contains("undetermined") && err.contains("perpendicular"), "{err}");
+    assert!(err.contains("every motion turns about one direction"), "{err}");
+    assert!(
+        err.contains("translation along k is not") && err.contains("--target-height M"),
+        "{err}"
+    );
     // Without rotation at all, the same status and a message that says so.
     let mut still = format!("{HEADER}\n");
     for i in 0..4 {
@@ -497,8 +507,9 @@ fn simulate_to_stdout_is_reproducible() {
     assert_eq!(text.lines().next().unwrap(), HEADER);
 }
 
-#[test]
-fn near_parallel_axes_are_solved_with_a_warning() {
+/// Rotations about base z, and one about an axis `tilt_deg` off it; X and the target as in
+/// the tests below, the target at height 0.
+fn near_parallel_run(dir: &Path, tilt_deg: f64) -> (PathBuf, handeye::Transform) {
     use handeye::Transform;
     use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
     let rot = |k: &Vector3<f64>, theta: f64| -> Matrix3<f64> {
@@ -512,9 +523,7 @@ fn near_parallel_axes_are_solved_with_a_warning() {
         rot(&Vector3::new(-0.6, 0.1, 0.8).normalize(), 1.1),
         Vector3::new(0.6, 0.1, 0.0),
     );
-    // Rotations about base z, and one about an axis 1.5° off it: every motion axis is within a few
-    // degrees of z, but not within 0.5°.
-    let tilted = Vector3::new(1.5f64.to_radians().sin(), 0.0, 1.5f64.to_radians().cos());
+    let tilted = Vector3::new(tilt_deg.to_radians().sin(), 0.0, tilt_deg.to_radians().cos());
     let mut csv = format!("{HEADER}\n");
     for i in 0..6 {
         let r = if i == 5 {
@@ -531,25 +540,48 @@ fn near_parallel_axes_are_solved_with_a_warning() {
         }
         csv.push_str(&(fields.join(",") + "\n"));
     }
-    let dir = TempDir::new().unwrap();
-    let path = dir.path().join("near.csv");
+    let path = dir.join(format!("near-{tilt_deg}.csv"));
     std::fs::write(&path, csv).unwrap();
+    (path, x)
+}
+
+#[test]
+fn axes_a_few_degrees_apart_are_solved_as_they_are() {
+    // One axis 2.5° off the others (motion axes up to 6° apart): the data determine every
+    // direction, and nothing is held.
+    let dir = TempDir::new().unwrap();
+    let (path, x) = near_parallel_run(dir.path(), 2.5);
     let got = solve_json(&path, "eye-in-hand");
-    let warnings = got["diagnostics"]["warnings"].as_array().unwrap();
-    assert!(
-        warnings.iter().any(|w| w["kind"] == "near-parallel-axes"),
-        "{warnings:?}"
-    );
+    assert_eq!(got["motion_class"]["class"], "general");
+    assert_eq!(got["constraints"], serde_json::json!([]));
     let err = (matrix(&got["transform"]) - x.to_matrix()).abs().max();
     assert!(err < 1e-8, "{err:e}");
-    handeye()
+}
+
+#[test]
+fn axes_a_degree_apart_need_the_height_and_are_exact_with_it() {
+    // One axis a degree off the others: the data determine X's height 30 times less well than the
+    // rest, so it is named free; given the target's height (0), X is exact.
+    let dir = TempDir::new().unwrap();
+    let (path, x) = near_parallel_run(dir.path(), 1.0);
+    let err = fails_file(&path, &[], 3);
+    assert!(
+        err.contains("translation along k is not") && err.contains("--target-height"),
+        "{err}"
+    );
+    let out = handeye()
         .arg("solve")
         .arg(&path)
-        .assert()
-        .success()
-        .stdout(predicate::str::contains(
-            "warning: the motion rotation axes are nearly parallel",
-        ));
+        .args(["--target-height", "0", "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(got["motion_class"]["class"], "parallel-rotation-axes");
+    assert_eq!(got["constraints"][0]["quantity"], "target_height");
+    assert_eq!(got["constraints"][0]["source"], "user");
+    let err = (matrix(&got["transform"]) - x.to_matrix()).abs().max();
+    assert!(err < 1e-8, "{err:e}");
 }
 
 #[test]
@@ -1478,4 +1510,125 @@ fn working_points_need_one_answer_with_a_covariance() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("pick one --method"));
+}
+
+/// `solve FILE ARGS --format json`, which must succeed.
+fn solve_with(file: &Path, args: &[&str]) -> Value {
+    let out = handeye()
+        .arg("solve")
+        .arg(file)
+        .args(args)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// A SCARA's and a gantry's exact runs, both setups: refused without a known value, naming the
+/// options; exact with the truth's; `check` names the class as a warning; an arm's run keeps a
+/// known value given as unused.
+#[test]
+fn robots_that_cannot_turn_every_way_are_solved_with_one_known_value() {
+    let dir = TempDir::new().unwrap();
+    for setup in ["eye-in-hand", "eye-to-hand"] {
+        let d = dir.path().join(format!("scara-{setup}"));
+        std::fs::create_dir_all(&d).unwrap();
+        let (csv, truth) = simulate(&d, setup, &["--robot", "scara", "--tilt-deg", "0.05"]);
+        let truth: Value = serde_json::from_str(&std::fs::read_to_string(truth).unwrap()).unwrap();
+        let err = fails_file(&csv, &["--setup", setup], 3);
+        assert!(err.contains("--target-height M or --sensor-offset M"), "{err}");
+        // The truth's target height (eye-in-hand, base z) or camera height (eye-to-hand, base z).
+        let (flag, value) = match setup {
+            "eye-in-hand" => ("--target-height", matrix(&truth["target"])[(2, 3)]),
+            _ => ("--sensor-offset", matrix(&truth["transform"])[(2, 3)]),
+        };
+        let value = value.to_string();
+        let got = solve_with(&csv, &["--setup", setup, flag, &value]);
+        assert_eq!(got["motion_class"]["class"], "parallel-rotation-axes");
+        assert!(got["motion_class"]["axis_base"][2].as_f64().unwrap() > 0.9999);
+        assert_eq!(got["constraints"][0]["source"], "user");
+        assert_eq!(got["constraints"][0]["used"], true);
+        for key in ["transform", "target"] {
+            let err = (matrix(&got[key]) - matrix(&truth[key])).abs().max();
+            assert!(err < 1e-8, "{setup} {key}: {err:e}");
+        }
+        let text = handeye()
+            .arg("solve")
+            .arg(&csv)
+            .args(["--setup", setup, flag, &value])
+            .output()
+            .unwrap();
+        let text = String::from_utf8(text.stdout).unwrap();
+        assert!(
+            text.contains("Motions: parallel-rotation-axes") && text.contains("Held: the "),
+            "{text}"
+        );
+        let check = handeye()
+            .arg("check")
+            .arg(&csv)
+            .args(["--setup", setup, "--format", "json"])
+            .output()
+            .unwrap();
+        assert!(check.status.success());
+        let check: Value = serde_json::from_slice(&check.stdout).unwrap();
+        assert_eq!(check["verdict"], "warning");
+        assert_eq!(check["findings"][0]["kind"], "parallel-rotation-axes");
+        assert!(
+            check["findings"][0]["message"]
+                .as_str()
+                .unwrap()
+                .contains("solvable with one known value")
+        );
+
+        let g = d.join("gantry");
+        std::fs::create_dir_all(&g).unwrap();
+        let (csv, truth) = simulate(&g, setup, &["--robot", "gantry"]);
+        let truth: Value = serde_json::from_str(&std::fs::read_to_string(truth).unwrap()).unwrap();
+        let err = fails_file(&csv, &["--setup", setup], 3);
+        assert!(err.contains("--target-position"), "{err}");
+        // A height does not fix three free directions.
+        fails_file(&csv, &["--setup", setup, "--target-height", "0.1"], 3);
+        let t = matrix(&truth["target"]);
+        let position = format!("{},{},{}", t[(0, 3)], t[(1, 3)], t[(2, 3)]);
+        let got = solve_with(&csv, &["--setup", setup, "--target-position", &position]);
+        assert_eq!(got["motion_class"]["class"], "translation-only");
+        assert_eq!(got["constraints"].as_array().unwrap().len(), 3);
+        let err = (matrix(&got["transform"]) - matrix(&truth["transform"])).abs().max();
+        assert!(err < 1e-8, "gantry {setup}: {err:e}");
+    }
+    let (csv, _) = simulate(dir.path(), "eye-in-hand", &[]);
+    let got = solve_with(&csv, &["--target-height", "0.1"]);
+    assert_eq!(got["motion_class"]["class"], "general");
+    assert_eq!(got["constraints"][0]["used"], false);
+}
+
+/// Known values that are not values, or two at once, or a σ without one: exit 2, naming the flag.
+#[test]
+fn bad_known_values_are_refused_by_name() {
+    let dir = TempDir::new().unwrap();
+    let (csv, _) = simulate(dir.path(), "eye-in-hand", &["--robot", "scara"]);
+    for (args, names) in [
+        (
+            &["--target-height", "0.1", "--sensor-offset", "0.2"][..],
+            "--target-height and --sensor-offset",
+        ),
+        (&["--known-sigma-mm", "1"][..], "--known-sigma-mm"),
+        (
+            &["--known-sigma-mm", "0", "--target-height", "0"][..],
+            "--known-sigma-mm",
+        ),
+        (&["--target-height", "NaN"][..], "--target-height"),
+        (&["--target-height", "1e6"][..], "--target-height"),
+        (&["--target-position", "1,2"][..], "--target-position"),
+        (&["--sensor-position", "1,2,inf"][..], "--sensor-position"),
+    ] {
+        let err = fails_file(&csv, args, 2);
+        assert!(err.contains(names), "{args:?}: {err}");
+    }
+    handeye()
+        .args(["simulate", "--stations", "5", "--robot", "scara", "--tilt-deg", "20"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("tilt"));
 }

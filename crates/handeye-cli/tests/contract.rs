@@ -24,6 +24,9 @@ const ADDED_KEYS: &[&str] = &[
     "noise.robot_share_rot",
     "noise.robot_share_trans",
     "noise.limited_by",
+    // Issue 21: what the motions determine, and what was held where they leave X free.
+    "motion_class",
+    "constraints",
     // Issue 20: what the answer means at the work, and each station predicted by the others.
     "prediction",
     "cross_validation",
@@ -37,6 +40,10 @@ const ADDED_LEAVES: &[&str] = &["fix"];
 /// noise source limits X).
 const ADDED_LINES: &[&str] = &[
     "Whose noise (",
+    // Issue 21: the motions' class and what was held, when they leave X free.
+    "Motions: ",
+    "Held: ",
+    "Known ",
     // Issue 18: the angles as roll-pitch-yaw, and the answer again after the station table.
     "  roll-pitch-yaw [deg]",
     "Answer: ",

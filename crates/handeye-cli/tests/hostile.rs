@@ -433,8 +433,9 @@ fn one_axis_csv(dir: &TempDir) -> PathBuf {
 }
 
 /// Noisy one-axis recordings were solved with a warning and exit 0, X up to 1.9 m off. They are
-/// refused: exit 3, no transform, the undetermined direction and why ("parallel"), and the motion
-/// to add; --allow-undetermined prints the answer with its σ.
+/// refused: exit 3, no transform, what is free (X's translation along the axis) and the options
+/// that fix it; --allow-undetermined prints the answer with it held at 0 and marked free, and the
+/// truth's height gives X.
 #[test]
 fn what_the_data_cannot_determine_is_refused() {
     let dir = TempDir::new().unwrap();
@@ -453,44 +454,39 @@ fn what_the_data_cannot_determine_is_refused() {
             "{format}: printed {}",
             String::from_utf8_lossy(&out.stdout)
         );
-        assert!(err.contains("not determined well enough"), "{err}");
-        assert!(err.contains("parallel"), "{err}");
-        assert!(err.contains("next station worth recording"), "{err}");
+        assert!(err.contains("every motion turns about one direction"), "{err}");
+        assert!(err.contains("translation along k is not"), "{err}");
+        assert!(err.contains("--target-height M or --sensor-offset M"), "{err}");
         assert!(err.contains("--allow-undetermined"), "{err}");
     }
-    let out = handeye()
-        .arg("solve")
-        .arg(&file)
-        .args(["--format", "json", "--allow-undetermined"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(0));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let sigma = v["uncertainty"]["translation_mm_1sigma"].as_array().unwrap();
-    let worst = sigma.iter().map(|s| s.as_f64().unwrap()).fold(0.0, f64::max);
-    assert!(worst > 25.0, "{sigma:?}");
-    // Limits above its σ take it.
-    let rot = v["uncertainty"]["rotation_deg_1sigma"].as_array().unwrap();
-    let worst_rot = rot.iter().map(|s| s.as_f64().unwrap()).fold(0.0, f64::max);
-    handeye()
-        .arg("solve")
-        .arg(&file)
-        .args([
-            "--max-rot-sigma-deg",
-            &format!("{}", (worst_rot * 2.0).clamp(2.0, 45.0)),
-        ])
-        .args(["--max-trans-sigma-mm", &format!("{}", (worst * 2.0).min(1000.0))])
-        .assert()
-        .code(if worst * 2.0 <= 1000.0 && worst_rot * 2.0 <= 45.0 {
-            0
-        } else {
-            3
-        });
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = handeye()
+            .arg("solve")
+            .arg(&file)
+            .args(["--format", "json"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let v = json(&["--allow-undetermined"]);
+    assert_eq!(v["constraints"][0]["source"], "free");
+    assert_eq!(v["constraints"][0]["value_m"], 0.0);
+    // The board lies at height 0 in the base frame, but the axis is tilted 11° from the base's z:
+    // what is free is along k, and the answer with the truth's position given is within millimetres.
+    let v = json(&["--target-position", "0.6,0.1,0"]);
+    assert_eq!(v["constraints"][0]["quantity"], "target_position");
+    let t: Vec<f64> = (0..3)
+        .map(|i| v["transform"]["matrix"][i][3].as_f64().unwrap())
+        .collect();
+    let off = ((t[0] - 0.05).powi(2) + (t[1] + 0.02).powi(2) + (t[2] - 0.11).powi(2)).sqrt();
+    assert!(off < 0.01, "{t:?}");
 }
 
 /// `report` drew an undetermined answer's transform like any other. The page is still written, for
 /// its diagnosis, but with no transform on it (neither the result's nor any method's), and the
-/// status is 3; --allow-undetermined draws it.
+/// status is 3; a known height draws it.
 #[test]
 fn the_report_of_what_the_data_cannot_determine_shows_no_transform() {
     let dir = TempDir::new().unwrap();
@@ -505,29 +501,38 @@ fn the_report_of_what_the_data_cannot_determine_shows_no_transform() {
         .unwrap();
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(out.status.code(), Some(3), "{err}");
-    assert!(err.contains("parallel") && err.contains("no transform"), "{err}");
+    assert!(
+        err.contains("every motion turns about one direction") && err.contains("no transform"),
+        "{err}"
+    );
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(html.contains("id=\"undetermined\""), "{html}");
-    assert!(html.contains("parallel"));
+    assert!(html.contains("parallel-rotation-axes"));
     assert!(!html.contains("id=\"result\""), "the result's table is drawn");
     assert!(html.contains("id=\"findings\"") && html.contains("id=\"methods\""));
-    // No method's position either: each row says "not shown" where x, y, z were.
+    // No method's position either: ml's row says "not shown" where x, y, z were, the others that
+    // only ml holds what is free.
     let methods = &html[html.find("id=\"methods\"").unwrap()..];
     let methods = &methods[..methods.find("</table>").unwrap()];
     assert_eq!(
-        methods.matches("not shown").count(),
-        methods.matches("<tr><th>").count() - 1
+        methods.matches("not shown").count() + methods.matches("only ml holds it").count(),
+        methods.matches("<tr><th>").count() - 1,
+        "{methods}"
     );
     handeye()
         .arg("report")
         .arg(&file)
         .arg("--html")
         .arg(&page)
-        .args(["--force", "--allow-undetermined"])
+        .args(["--force", "--target-height", "0"])
         .assert()
         .success();
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(html.contains("id=\"result\"") && !html.contains("id=\"undetermined\""));
+    assert!(
+        html.contains("id=\"constraints\"") && html.contains("Held: the target"),
+        "{html}"
+    );
 }
 
 /// The recordings we ship, and simulate's runs, are not refused.

@@ -22,6 +22,22 @@ pub enum Fix {
     NameLink(LinkRole),
     /// Declare the angles in degrees.
     AnglesInDegrees,
+    /// Give a known height or offset along the axis every motion turns about.
+    KnownAlongAxis,
+    /// Give a known position (no motion turns).
+    KnownPosition,
+}
+
+impl Fix {
+    /// What to give when a calibration is refused: a known value where the motions leave part of X
+    /// free.
+    pub fn for_calibration(e: &HandEyeError) -> Option<Fix> {
+        match e {
+            HandEyeError::Undetermined(handeye::Undetermined::FreeAlongAxis { .. }) => Some(Fix::KnownAlongAxis),
+            HandEyeError::Undetermined(handeye::Undetermined::FreeTranslation { .. }) => Some(Fix::KnownPosition),
+            _ => None,
+        }
+    }
 }
 
 impl LinkRole {
@@ -547,6 +563,7 @@ impl InputError {
                 _ => None,
             },
             Reason::LooksLikeDegrees { .. } => Some(Fix::AnglesInDegrees),
+            Reason::Calibration(e) => Fix::for_calibration(e),
             _ => None,
         }
     }

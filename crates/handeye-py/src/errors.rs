@@ -73,10 +73,20 @@ pub(crate) fn from_file(e: FileError) -> PyErr {
 /// The keyword that fixes `e`, as a hint after its message: the library names what to set, Python
 /// names its keyword.
 pub(crate) fn keyword_for(e: &FileError) -> &'static str {
-    match e.fix() {
+    keyword_of(e.fix())
+}
+
+pub(crate) fn keyword_of(fix: Option<Fix>) -> &'static str {
+    match fix {
         Some(Fix::NameLink(LinkRole::Base)) => " (base_link=)",
         Some(Fix::NameLink(LinkRole::Tip)) => " (tip_link=)",
         Some(Fix::AnglesInDegrees) => " (angles=\"deg\")",
+        Some(Fix::KnownAlongAxis) => {
+            " (target_height= or sensor_offset=, metres; allow_undetermined=True answers with the target at 0 along k, marked free)"
+        }
+        Some(Fix::KnownPosition) => {
+            " (target_position= or sensor_position=, metres; allow_undetermined=True answers with the target at the origin, marked free)"
+        }
         _ => "",
     }
 }
@@ -100,6 +110,14 @@ pub(crate) fn from_core(e: CoreError, robot: &str, sensor: &str) -> PyErr {
         CoreError::InvalidRotation { station, side, defect } => {
             bad_array(format!("{}[{station}] is not a rotation matrix: {defect}", name(side)))
         }
+        CoreError::Undetermined(handeye::Undetermined::FreeAlongAxis { .. }) => exception(
+            handeye_request::class_of(&e),
+            format!("{e}{}", keyword_of(Some(Fix::KnownAlongAxis))),
+        ),
+        CoreError::Undetermined(handeye::Undetermined::FreeTranslation { .. }) => exception(
+            handeye_request::class_of(&e),
+            format!("{e}{}", keyword_of(Some(Fix::KnownPosition))),
+        ),
         _ => exception(handeye_request::class_of(&e), e.to_string()),
     }
 }
@@ -163,6 +181,13 @@ impl Spelling for Keywords {
             Opt::At => "at",
             Opt::RobotPose => "base_T_gripper",
             Opt::MaxSigma => "max_sigma",
+            Opt::TargetHeight => "target_height",
+            Opt::SensorOffset => "sensor_offset",
+            Opt::TargetPosition => "target_position",
+            Opt::SensorPosition => "sensor_position",
+            Opt::KnownSigma => "known_sigma_mm",
+            Opt::ScaraTilt => "tilt_deg",
+            Opt::AllowUndetermined => "allow_undetermined",
             _ => "?",
         }
         .to_string()

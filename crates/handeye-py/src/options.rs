@@ -57,11 +57,18 @@ impl Noise {
         }
     }
 
-    pub(crate) fn options(&self, method: Method) -> PyResult<SolveOptions> {
+    pub(crate) fn options(
+        &self,
+        method: Method,
+        known: handeye_request::KnownRequest,
+        allow_undetermined: bool,
+    ) -> PyResult<SolveOptions> {
         SolveRequest {
             method,
             min_rotation_deg: self.min_rotation_deg,
             noise: self.request(),
+            known,
+            allow_undetermined,
         }
         .options()
         .map_err(refused)

@@ -40,7 +40,14 @@ fn target_of(spec: &str) -> PyResult<Target> {
 
 /// A refusal of the pictures, as its class says, with the command line's `FILE:LINE:` message.
 fn refused_pictures(file: &ImageStationFile, e: PictureError) -> PyErr {
-    exception(handeye_request::class_of_pictures(&e), e.located(file))
+    let fix = match &e {
+        PictureError::Calibration(c) => handeye_io::Fix::for_calibration(c),
+        _ => None,
+    };
+    exception(
+        handeye_request::class_of_pictures(&e),
+        format!("{}{}", e.located(file), crate::errors::keyword_of(fix)),
+    )
 }
 
 fn picture_stations(source: &StationSource) -> PyResult<(ImageStationFile, Vec<handeye_vision::PictureStation>)> {

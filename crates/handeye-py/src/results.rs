@@ -195,6 +195,22 @@ impl SolveResult {
         self.key(py, "noise")
     }
 
+    /// What was held where the motions leave X free (a SCARA's height, a gantry's position): dicts
+    /// of `quantity`, `object`, `frame`, `direction`, `value_m`, `sigma_mm`, `source` (`user`, or
+    /// `free` when held at 0 by `allow_undetermined=True`) and `used`; empty for a general run.
+    #[getter]
+    fn constraints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.key(py, "constraints")
+    }
+
+    /// What the motions determine: `class` (`general`, `parallel-rotation-axes`,
+    /// `translation-only`), `free_dof`, and for parallel axes their common axis in the base,
+    /// gripper and sensor frames.
+    #[getter]
+    fn motion_class<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.key(py, "motion_class")
+    }
+
     /// The method's name.
     #[getter]
     fn method<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {

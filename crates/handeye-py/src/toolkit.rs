@@ -124,7 +124,8 @@ fn stations_of(
     refine_camera=false, pixel_noise=None, fix_aspect=false, no_tangential=false, no_k3=false,
     max_rot_sigma_deg=2.0, max_trans_sigma_mm=25.0, allow_undetermined=false, robot_joints=None,
     subpix_window=None, robot_units=None, sensor_units=None, robot_model=None, columns=None, images=None,
-    at=None
+    at=None, target_height=None, sensor_offset=None, target_position=None, sensor_position=None,
+    known_sigma_mm=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
@@ -164,8 +165,20 @@ pub(crate) fn solve(
     columns: Option<std::collections::HashMap<String, String>>,
     images: Option<PathBuf>,
     at: Option<&Bound<'_, PyAny>>,
+    target_height: Option<f64>,
+    sensor_offset: Option<f64>,
+    target_position: Option<[f64; 3]>,
+    sensor_position: Option<[f64; 3]>,
+    known_sigma_mm: Option<f64>,
 ) -> PyResult<SolveResult> {
     let setup = setup_of(setup)?;
+    let known = handeye_request::KnownRequest {
+        target_height,
+        sensor_offset,
+        target_position,
+        sensor_position,
+        sigma_mm: known_sigma_mm,
+    };
     let points = at
         .map(|a| crate::arrays::points(a, "at"))
         .transpose()?
@@ -178,7 +191,7 @@ pub(crate) fn solve(
         robot_trans_noise_mm,
         min_rotation_deg,
     };
-    let options = noise.options(method_named(method)?)?;
+    let options = noise.options(method_named(method)?, known, allow_undetermined)?;
     let columns = Columns {
         robot_format,
         robot_rotation,
@@ -370,14 +383,16 @@ pub(crate) fn check(
 /// A simulated run, as `handeye simulate` writes it: a camera viewing a target from varied
 /// directions, with Gaussian noise per axis on the sensor (`rot_noise_deg`, `trans_noise_mm`) and the
 /// robot (`robot_rot_noise_deg`, `robot_trans_noise_mm`), and a fraction `outliers` of sensor poses
-/// corrupted (by up to 20° and 50 mm). The same seed gives the same run.
+/// corrupted (by up to 20° and 50 mm). The same seed gives the same run. `robot="scara"` (the tool
+/// turns about the vertical only; `tilt_deg` between its axes) or `"gantry"` (it never turns) make
+/// runs whose motions leave part of X free.
 ///
 /// Returns `(robot_poses, sensor_poses, truth)`: two (N, 4, 4) arrays and the truth as a dict (`transform`,
 /// `target`, the 1-based `outliers`, and the settings).
 #[pyfunction]
 #[pyo3(signature = (
     stations, *, setup="eye-in-hand", seed=1, rot_noise_deg=0.0, trans_noise_mm=0.0,
-    robot_rot_noise_deg=0.0, robot_trans_noise_mm=0.0, outliers=0.0
+    robot_rot_noise_deg=0.0, robot_trans_noise_mm=0.0, outliers=0.0, robot="arm", tilt_deg=0.0
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate<'py>(
@@ -390,7 +405,11 @@ pub(crate) fn simulate<'py>(
     robot_rot_noise_deg: f64,
     robot_trans_noise_mm: f64,
     outliers: f64,
+    robot: &str,
+    tilt_deg: f64,
 ) -> PyResult<SimulatedRun<'py>> {
+    let robot = handeye_request::SimulatedRobotRequest::from_name(robot)
+        .ok_or_else(|| PyValueError::new_err(format!("robot={robot:?}: one of 'arm', 'scara', 'gantry'")))?;
     let config = SimulationRequest {
         stations,
         setup: setup_of(setup)?,
@@ -400,6 +419,8 @@ pub(crate) fn simulate<'py>(
         robot_rot_deg: robot_rot_noise_deg,
         robot_trans_mm: robot_trans_noise_mm,
         outliers,
+        robot,
+        tilt_deg,
     }
     .config()
     .map_err(refused)?;
@@ -436,7 +457,7 @@ pub(crate) fn _time_calibrate(
         robot_trans_noise_mm: None,
         min_rotation_deg: handeye::DEFAULT_MIN_MOTION_ANGLE_DEG,
     }
-    .options(method_named(method)?)?;
+    .options(method_named(method)?, handeye_request::KnownRequest::default(), false)?;
     Ok(py.detach(|| {
         (0..repeat)
             .map(|_| {

@@ -75,6 +75,21 @@ pub enum Opt {
     RobotPose,
     /// How many σ two answers (or a touch and its prediction) may differ by.
     MaxSigma,
+    /// The target's height (or offset) along a SCARA's axis.
+    TargetHeight,
+    /// The sensor's offset (or height) along a SCARA's axis.
+    SensorOffset,
+    /// The target's position, for a gantry.
+    TargetPosition,
+    /// The sensor's position, for a gantry.
+    SensorPosition,
+    /// The σ of a known height, offset or position.
+    KnownSigma,
+    /// A simulated SCARA's axis tilt.
+    ScaraTilt,
+    /// Answering with what the motions leave free held at a documented value, or beyond the σ
+    /// limits.
+    AllowUndetermined,
 }
 
 /// How a front end writes its options.
@@ -150,6 +165,12 @@ pub enum RequestError {
     /// Pictures without a camera.
     #[error("pictures need the camera: a camera file, or estimating it")]
     NoCamera,
+    /// More than one known value, where one fixes what the motions leave free.
+    #[error("give one known height, offset or position, not two")]
+    TwoKnown(Opt, Opt),
+    /// A σ for a known value that was not given.
+    #[error("a σ for a known value needs the value")]
+    SigmaWithoutKnown,
     /// Working points asked of an answer without a covariance.
     #[error("working points need the answer's covariance, which only the ml method gives")]
     PointsNeedCovariance,
@@ -187,6 +208,15 @@ impl RequestError {
             RequestError::EmptyJoin => format!("{} needs 'row' or a column name", spell.name(Opt::Join)),
             RequestError::ColumnName { .. } => format!("{}: {self}", spell.name(Opt::Column)),
             RequestError::Conflict(a, b) => format!("{} and {} exclude each other", spell.name(*a), spell.name(*b)),
+            RequestError::TwoKnown(a, b) => format!(
+                "{} and {}: give one known height, offset or position (one fixes what the motions leave free)",
+                spell.name(*a),
+                spell.name(*b)
+            ),
+            RequestError::SigmaWithoutKnown => format!(
+                "{} is the σ of a known height, offset or position: give one too",
+                spell.name(Opt::KnownSigma)
+            ),
             RequestError::SensorFileWithPictures => format!(
                 "{} reads the sensor poses from the pictures; {} does not apply",
                 spell.name(Opt::Target),

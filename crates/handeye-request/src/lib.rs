@@ -25,9 +25,10 @@ pub use quantity::{
 };
 pub use request::{
     AccuracyRequest, CROSS_VALIDATION_MAX_STATIONS, CameraRequest, ColumnsRequest, CompareError, Compared,
-    CornerErrors, MAX_WORK_POINT_M, NoiseRequest, PictureAccuracy, PictureRequest, SigmaRequest, SimulationRequest,
-    SolveRequest, checked_work_point, column_names, compare, corner_refinement, join, max_sigma,
-    picture_options_without_target, picture_source, prediction_report, robot_format, robot_model, robot_pose,
-    rotation_layout, spelled, spelled_check, with_accuracy, work_point,
+    CornerErrors, KnownRequest, MAX_KNOWN_M, MAX_WORK_POINT_M, NoiseRequest, PictureAccuracy, PictureRequest,
+    SigmaRequest, SimulatedRobotRequest, SimulationRequest, SolveRequest, checked_work_point, column_names, compare,
+    corner_refinement, join, known_position, max_sigma, picture_options_without_target, picture_source,
+    prediction_report, robot_format, robot_model, robot_pose, rotation_layout, spelled, spelled_check, with_accuracy,
+    work_point,
 };
 pub use units::{AngleUnit, LengthUnit, UnknownUnit};

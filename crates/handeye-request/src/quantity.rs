@@ -39,6 +39,10 @@ pub enum Quantity {
     SubpixHalfWindow,
     /// How many σ two answers, or a touch and its prediction, may differ by: above 0, at most 100.
     MaxSigma,
+    /// The σ of a known height, offset or position, millimetres: above 0, at most 1000.
+    KnownSigma,
+    /// A simulated SCARA's tilt between its axes, degrees: 0 to 10.
+    ScaraTilt,
 }
 
 /// The largest rotation noise σ taken, degrees: beyond it a pose says nothing about rotation.
@@ -100,7 +104,7 @@ impl Range {
 
 impl Quantity {
     /// Every quantity.
-    pub const ALL: [Quantity; 15] = [
+    pub const ALL: [Quantity; 17] = [
         Quantity::SensorRotationNoise,
         Quantity::SensorTranslationNoise,
         Quantity::RobotRotationNoise,
@@ -116,6 +120,8 @@ impl Quantity {
         Quantity::OutlierFraction,
         Quantity::SubpixHalfWindow,
         Quantity::MaxSigma,
+        Quantity::KnownSigma,
+        Quantity::ScaraTilt,
     ];
 
     /// The values taken.
@@ -132,6 +138,8 @@ impl Quantity {
                 ..Range::from_zero(180.0)
             },
             Quantity::PixelNoise | Quantity::MaxSigma => Range::above_zero(100.0),
+            Quantity::KnownSigma => Range::above_zero(MAX_TRANS_NOISE_MM),
+            Quantity::ScaraTilt => Range::from_zero(10.0),
             Quantity::Blur => Range::from_zero(20.0),
             Quantity::ImageNoise => Range::from_zero(255.0),
             Quantity::OutlierFraction => Range::from_zero(1.0),
@@ -152,14 +160,16 @@ impl Quantity {
             | Quantity::RobotTranslationNoise
             | Quantity::SimulatedRotationNoise
             | Quantity::SimulatedTranslationNoise
-            | Quantity::OutlierFraction => Some(0.0),
+            | Quantity::OutlierFraction
+            | Quantity::ScaraTilt => Some(0.0),
             Quantity::Blur => Some(DEFAULT_BLUR_PX),
             Quantity::ImageNoise => Some(DEFAULT_IMAGE_NOISE),
             Quantity::MaxSigma => Some(DEFAULT_MAX_SIGMA),
             Quantity::SensorRotationNoise
             | Quantity::SensorTranslationNoise
             | Quantity::PixelNoise
-            | Quantity::SubpixHalfWindow => None,
+            | Quantity::SubpixHalfWindow
+            | Quantity::KnownSigma => None,
         }
     }
 
@@ -183,6 +193,8 @@ impl Quantity {
             Quantity::OutlierFraction => "a fraction is from 0 to 1",
             Quantity::SubpixHalfWindow => "a window's half-size is a whole number from 1 to 100 pixels",
             Quantity::MaxSigma => "a limit in σ is above 0 and at most 100",
+            Quantity::KnownSigma => "a known value's σ is above 0 and at most 1000 mm",
+            Quantity::ScaraTilt => "a SCARA's axis tilt is from 0 to 10 degrees",
         }
     }
 

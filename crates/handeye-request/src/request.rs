@@ -44,6 +44,34 @@ pub struct SimulationRequest {
     pub robot_trans_mm: f64,
     /// The share of sensor poses corrupted.
     pub outliers: f64,
+    /// The kind of robot.
+    pub robot: SimulatedRobotRequest,
+    /// A SCARA's tilt between its axes, degrees.
+    pub tilt_deg: f64,
+}
+
+/// The kind of robot a simulation drives, as users name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SimulatedRobotRequest {
+    /// A six-axis arm.
+    #[default]
+    Arm,
+    /// A SCARA.
+    Scara,
+    /// A gantry.
+    Gantry,
+}
+
+impl SimulatedRobotRequest {
+    /// From its name: `arm`, `scara` or `gantry`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "arm" => Some(Self::Arm),
+            "scara" => Some(Self::Scara),
+            "gantry" => Some(Self::Gantry),
+            _ => None,
+        }
+    }
 }
 
 impl SimulationRequest {
@@ -62,6 +90,13 @@ impl SimulationRequest {
             },
             seed: self.seed,
             outlier_fraction: checked(Quantity::OutlierFraction, Opt::OutlierFraction, self.outliers)?,
+            robot: match self.robot {
+                SimulatedRobotRequest::Arm => handeye::SimulatedRobot::Arm,
+                SimulatedRobotRequest::Scara => handeye::SimulatedRobot::Scara {
+                    tilt: checked(Quantity::ScaraTilt, Opt::ScaraTilt, self.tilt_deg)?.to_radians(),
+                },
+                SimulatedRobotRequest::Gantry => handeye::SimulatedRobot::Gantry,
+            },
         })
     }
 }
@@ -186,6 +221,10 @@ pub struct SolveRequest {
     pub min_rotation_deg: f64,
     /// The noise given.
     pub noise: NoiseRequest,
+    /// What the user knows of what the motions may leave free.
+    pub known: KnownRequest,
+    /// Answer even when the motions leave part of X free and nothing known fixes it.
+    pub allow_undetermined: bool,
 }
 
 impl Default for SolveRequest {
@@ -194,6 +233,8 @@ impl Default for SolveRequest {
             method: Method::Ml,
             min_rotation_deg: handeye::DEFAULT_MIN_MOTION_ANGLE_DEG,
             noise: NoiseRequest::default(),
+            known: KnownRequest::default(),
+            allow_undetermined: false,
         }
     }
 }
@@ -206,9 +247,88 @@ impl SolveRequest {
             method: self.method,
             min_motion_angle: min.to_radians(),
             noise: self.noise.validated()?.spec(),
+            constraint: self.known.constraint()?,
+            allow_undetermined: self.allow_undetermined,
             ..SolveOptions::default()
         })
     }
+}
+
+/// The largest known height, offset or position coordinate, metres: beyond it the value is in
+/// another unit (or a slip).
+pub const MAX_KNOWN_M: f64 = 100.0;
+
+/// What a user knows that fixes what a SCARA's or a gantry's motions leave free: metres in the
+/// frame the target or the sensor is fixed in (see [`handeye::Known`]), σ in millimetres.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct KnownRequest {
+    /// The target origin's height along the common axis.
+    pub target_height: Option<f64>,
+    /// The sensor origin's offset along it.
+    pub sensor_offset: Option<f64>,
+    /// The target origin's position.
+    pub target_position: Option<[f64; 3]>,
+    /// The sensor origin's position.
+    pub sensor_position: Option<[f64; 3]>,
+    /// Its σ, millimetres (exact when not given).
+    pub sigma_mm: Option<f64>,
+}
+
+impl KnownRequest {
+    /// The constraint, checked: one value at most, finite and within [`MAX_KNOWN_M`], its σ in range.
+    pub fn constraint(&self) -> Result<Option<handeye::Constraint>, RequestError> {
+        use handeye::Known;
+        let mut given: Vec<(Opt, Known)> = vec![];
+        if let Some(v) = self.target_height {
+            given.push((Opt::TargetHeight, Known::TargetHeight(v)));
+        }
+        if let Some(v) = self.sensor_offset {
+            given.push((Opt::SensorOffset, Known::SensorOffset(v)));
+        }
+        if let Some(p) = self.target_position {
+            given.push((Opt::TargetPosition, Known::TargetPosition(p)));
+        }
+        if let Some(p) = self.sensor_position {
+            given.push((Opt::SensorPosition, Known::SensorPosition(p)));
+        }
+        if let [(a, _), (b, _), ..] = given.as_slice() {
+            return Err(RequestError::TwoKnown(*a, *b));
+        }
+        let sigma = checked_optional(Quantity::KnownSigma, Opt::KnownSigma, self.sigma_mm)?.map(|s| s * 1e-3);
+        let Some(&(option, known)) = given.first() else {
+            return match sigma {
+                Some(_) => Err(RequestError::SigmaWithoutKnown),
+                None => Ok(None),
+            };
+        };
+        let values: Vec<f64> = match known {
+            Known::TargetHeight(v) | Known::SensorOffset(v) => vec![v],
+            Known::TargetPosition(p) | Known::SensorPosition(p) => p.to_vec(),
+        };
+        let refuse = |why| RequestError::Numbers {
+            option,
+            given: values.iter().map(f64::to_string).collect::<Vec<_>>().join(" "),
+            why,
+        };
+        if !values.iter().all(|v| v.is_finite()) {
+            return Err(refuse("has a number that is not finite"));
+        }
+        if values.iter().any(|v| v.abs() > MAX_KNOWN_M) {
+            return Err(refuse("is beyond 100 m: the value is in metres"));
+        }
+        Ok(Some(handeye::Constraint { known, sigma }))
+    }
+}
+
+/// A known position as written: `"x y z"`, metres in the frame the target or the sensor is fixed in.
+pub fn known_position(option: Opt, text: &str) -> Result<[f64; 3], RequestError> {
+    let v = numbers(
+        option,
+        text,
+        &[3],
+        "is not a position: three numbers x y z, metres in the frame it is fixed in",
+    )?;
+    Ok([v[0], v[1], v[2]])
 }
 
 /// How a station file's columns are written.

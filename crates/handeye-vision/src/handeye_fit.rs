@@ -31,7 +31,7 @@ use crate::camera::Camera;
 use crate::intrinsics::CalibrationFlags;
 use handeye::geometry::{MAX_SWEEPS, exp_rotation, skew};
 use handeye::lm::{self, Dense, FitStatus, LmOptions, Loss, Robust, median};
-use handeye::{RobotNoise, RobotShare, Setup, Transform};
+use handeye::{HeldDirection, RobotNoise, RobotShare, Setup, Transform};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector2, Vector3, Vector6};
 
 /// Residuals beyond this many σ count linearly (Huber).
@@ -136,7 +136,15 @@ struct HandEyeProblem<'a> {
     flags: CalibrationFlags,
     /// Robot noise and the pixel noise it is weighed against; `None`: robot poses taken as exact.
     robot: Option<(PoseNoise, f64)>,
+    /// Directions the motions leave free, held at a value (a SCARA's, a gantry's).
+    held: &'a [HeldDirection],
+    /// The pixels a held row's σ counts as (the pixel noise given, else [`HELD_PIXELS`]).
+    held_pixels: f64,
 }
+
+/// The pixels a held value's σ counts as when no pixel noise is given: a held row is weighed as
+/// one residual of that many pixels per σ of the value.
+pub const HELD_PIXELS: f64 = 0.3;
 
 /// (W = X⁻¹, C, camera).
 type State = (Transform, Transform, Camera);
@@ -175,6 +183,23 @@ impl HandEyeProblem<'_> {
             .zip(self.active)
             .filter(|(_, a)| **a)
             .map(|(s, _)| s)
+    }
+
+    /// The held rows at `state`: residuals in pixels (offset / σ × [`HeldDirection`]'s pixels) and
+    /// their Jacobian.
+    fn held_rows(&self, (w, c, _): &State) -> (DVector<f64>, DMatrix<f64>) {
+        let cols = 12 + self.intrinsic_columns().len();
+        let mut r = DVector::zeros(self.held.len());
+        let mut j = DMatrix::zeros(self.held.len(), cols);
+        for (k, h) in self.held.iter().enumerate() {
+            let scale = self.held_pixels / h.fit_sigma();
+            let (offset, grad) = h.offset(w, c);
+            r[k] = offset * scale;
+            for (col, g) in grad.iter().enumerate() {
+                j[(k, col)] = g * scale;
+            }
+        }
+        (r, j)
     }
 
     fn intrinsic_columns(&self) -> Vec<usize> {
@@ -318,7 +343,8 @@ impl Dense for HandEyeProblem<'_> {
                 )
             })
             .collect::<Option<_>>()?;
-        let rows: usize = blocks.iter().map(|b| b.residuals.len()).sum();
+        let (held_r, held_j) = self.held_rows(state);
+        let rows: usize = blocks.iter().map(|b| b.residuals.len()).sum::<usize>() + held_r.len();
         let cols = 12 + self.intrinsic_columns().len();
         let mut r = DVector::zeros(rows);
         let mut j = DMatrix::zeros(if jacobian { rows } else { 0 }, cols);
@@ -330,6 +356,11 @@ impl Dense for HandEyeProblem<'_> {
                 j.view_mut((at, 0), (n, cols)).copy_from(&b.jacobian);
             }
             at += n;
+        }
+        // Last, after every station's pairs of rows (a held row is one residual).
+        r.rows_mut(at, held_r.len()).copy_from(&held_r);
+        if jacobian {
+            j.view_mut((at, 0), (held_r.len(), cols)).copy_from(&held_j);
         }
         Some((r, j))
     }
@@ -472,6 +503,9 @@ fn sandwich_middle(
         let shared = rows.jacobian.transpose() * &rows.picture * &spread;
         middle += rows.jacobian.transpose() * &rows.jacobian * (sigma * sigma) + &shared * shared.transpose();
     }
+    // A held row's residual has the variance of its σ in pixels.
+    let (_, held) = problem.held_rows(state);
+    middle += held.transpose() * &held * problem.held_pixels.powi(2);
     Some(middle)
 }
 
@@ -492,8 +526,8 @@ pub fn fit_pixels(
     setup: Setup,
     stations: &[StationCorners],
     camera: &Camera,
-    x0: &Transform,
-    target0: &Transform,
+    (x0, target0): (&Transform, &Transform),
+    held: &[HeldDirection],
     options: &PixelFitOptions,
 ) -> Option<PixelFit> {
     let mut active = vec![true; stations.len()];
@@ -510,6 +544,8 @@ pub fn fit_pixels(
             refine_camera: options.refine_camera,
             flags: options.flags,
             robot: None,
+            held,
+            held_pixels: options.pixel_noise.unwrap_or(HELD_PIXELS),
         };
         let round = fit_round(&problem, state, options)?;
         // Per-station RMS over every station, left out or not, at this estimate.
@@ -741,8 +777,8 @@ fn held_out_rms(problem: &HandEyeProblem, state: &State) -> Option<f64> {
     if shares.len() < 4 {
         return None;
     }
-    let params = 12 + problem.intrinsic_columns().len();
-    let (mut normal, mut gradient) = (DMatrix::zeros(params, params), DVector::zeros(params));
+    let (held_r, held_j) = problem.held_rows(state);
+    let (mut normal, mut gradient) = (held_j.transpose() * &held_j, held_j.transpose() * &held_r);
     for (n, g, _) in &shares {
         normal += n;
         gradient += g;
@@ -1016,8 +1052,8 @@ mod tests {
             setup,
             stations,
             &camera(),
-            &nudged(&sim.transform),
-            &nudged(&sim.target),
+            (&nudged(&sim.transform), &nudged(&sim.target)),
+            &[],
             options,
         )
         .unwrap()
@@ -1080,6 +1116,8 @@ mod tests {
                 refine_camera: false,
                 flags: CalibrationFlags::default(),
                 robot: None,
+                held: &[],
+                held_pixels: HELD_PIXELS,
             };
             let state = (nudged(&sim.transform).inverse(), nudged(&sim.target), camera());
             let s = &stations[2];

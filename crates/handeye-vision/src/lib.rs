@@ -32,7 +32,8 @@ pub use detect::{
     MIN_CHARUCO_MARKERS, MIN_MARKER_BORDER, MIN_PICTURE_SIDE, detect, detect_with,
 };
 pub use handeye_fit::{
-    HUBER_SIGMAS, OUTLIER_RMS_FACTOR, PictureNoise, PixelFit, PixelFitOptions, PoseNoise, StationCorners, fit_pixels,
+    HELD_PIXELS, HUBER_SIGMAS, OUTLIER_RMS_FACTOR, PictureNoise, PixelFit, PixelFitOptions, PoseNoise, StationCorners,
+    fit_pixels,
 };
 pub use intrinsics::{CalibrationError, CalibrationFlags, CameraCalibration, View, calibrate_camera};
 pub use overlay::overlay_data_uri;

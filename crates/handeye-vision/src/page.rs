@@ -58,17 +58,17 @@ pub fn picture_page(
     stations: &[PictureStation],
     target: &Target,
     run: DetectedRun,
+    budget: &SolveOptions,
     pixel: &PixelFitOptions,
 ) -> Result<PicturePage, PictureError> {
     let used = run.used();
-    let budget = SolveOptions::side_by_side();
     let solve = |method: Method| {
         calibrate_detected(
             setup,
             stations,
             target,
             run.clone(),
-            &SolveOptions { method, ..budget },
+            &SolveOptions { method, ..*budget },
             pixel,
         )
     };

@@ -438,7 +438,14 @@ pub fn calibrate_detected(
             pixels: detection.pixels.clone(),
         })
         .collect();
-    let fit = fit_pixels(setup, &corners, &run.camera, &cal.transform, &cal.target, pixel);
+    let fit = fit_pixels(
+        setup,
+        &corners,
+        &run.camera,
+        (&cal.transform, &cal.target),
+        &cal.freedom.held,
+        pixel,
+    );
     if let Some(fit) = &fit {
         // The pose-level noise given does not apply to corners; the picture noise is what the
         // pixel fit found beyond its pixel noise.

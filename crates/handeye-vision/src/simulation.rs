@@ -49,8 +49,15 @@ fn board_centre(target: &Target) -> Vector3<f64> {
     points.iter().sum::<Vector3<f64>>() / points.len() as f64
 }
 
-/// The station re-aimed so that the whole board is in view, or `None` when that fails.
-fn reaim(setup: Setup, sim: &Simulation, s: &Station, camera: &Camera, target: &Target) -> Option<Station> {
+/// The station re-aimed so that the whole board is in view, or `None` when that fails. A robot that
+/// cannot turn every way (`turns`: false) is re-aimed by moving, never by turning.
+fn reaim(
+    (setup, turns): (Setup, bool),
+    sim: &Simulation,
+    s: &Station,
+    camera: &Camera,
+    target: &Target,
+) -> Option<Station> {
     let mut obj = s.sensor_T_target;
     if board_in_view(camera, target, &obj, VIEW_MARGIN_PX) {
         return Some(*s);
@@ -58,12 +65,12 @@ fn reaim(setup: Setup, sim: &Simulation, s: &Station, camera: &Camera, target: &
     let centre = obj.rotation * board_centre(target) + obj.translation;
     obj = match setup {
         // Turn the camera: camera′_T_target = R⁻¹ · camera_T_target.
-        Setup::EyeInHand => {
+        Setup::EyeInHand if turns => {
             let r = turn_z_to(&centre.normalize());
             Transform::new(r.transpose() * obj.rotation, r.transpose() * obj.translation)
         }
-        // Move the board onto the axis at the same depth.
-        Setup::EyeToHand => Transform::new(obj.rotation, obj.translation + Vector3::new(-centre.x, -centre.y, 0.0)),
+        // Move the board (eye-in-hand: the camera) onto the axis at the same depth.
+        _ => Transform::new(obj.rotation, obj.translation + Vector3::new(-centre.x, -centre.y, 0.0)),
     };
     for _ in 0..40 {
         if board_in_view(camera, target, &obj, VIEW_MARGIN_PX) {
@@ -174,7 +181,8 @@ pub fn simulate_pictures_with(
     let mut left_out = vec![];
     let mut corners = vec![];
     for (i, s) in exact.stations.iter().enumerate() {
-        let Some(s) = reaim(config.setup, &exact, s, camera, target) else {
+        let turns = matches!(config.robot, handeye::SimulatedRobot::Arm);
+        let Some(s) = reaim((config.setup, turns), &exact, s, camera, target) else {
             left_out.push(i);
             continue;
         };

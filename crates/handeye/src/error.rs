@@ -104,6 +104,38 @@ pub enum Undetermined {
         /// The frame the axis is expressed in.
         frame: Frame,
     },
+    /// Every motion axis is parallel to one direction k and the translations fix the rotation
+    /// about it: X's translation along k is free, and nothing the user knows fixes it.
+    #[error(
+        "every motion turns about one direction, k = [{:.4}, {:.4}, {:.4}] in the base frame \
+         ([{:.4}, {:.4}, {:.4}] in the gripper frame; the largest angle between two motion axes is \
+         {:.3}°): X's rotation is determined, but its translation along k is not (the data alone \
+         give it a σ of {}). It is solvable with one known value: the {} height along k, or the {} \
+         offset along it; or add stations that tilt the wrist about another axis",
+        axes.axis_base[0], axes.axis_base[1], axes.axis_base[2],
+        axes.axis_gripper[0], axes.axis_gripper[1], axes.axis_gripper[2],
+        axes.largest_axis_angle.to_degrees(), metres(axes.free_sigma),
+        if *setup == crate::Setup::EyeInHand { "target's (the board's, in the base frame)" } else { "target's (on the tool, in the gripper frame)" },
+        if *setup == crate::Setup::EyeInHand { "sensor's (from the flange, in the gripper frame)" } else { "sensor's (the camera's height, in the base frame)" }
+    )]
+    FreeAlongAxis {
+        /// The common axis.
+        axes: crate::freedom::ParallelAxes,
+        /// The setup.
+        setup: crate::Setup,
+    },
+    /// No motion rotates, and the translations determine X's rotation, but not its translation
+    /// (a gantry): nothing the user knows fixes it.
+    #[error(
+        "no motion rotates (by more than {}°), so X's rotation is found from the translations, but \
+         its translation is not determined at all: give the target's position (its origin in the \
+         frame it is fixed in, a point touched with the tool) or the sensor's",
+        as_typed(min_angle.to_degrees())
+    )]
+    FreeTranslation {
+        /// The smallest motion rotation used, radians.
+        min_angle: f64,
+    },
     /// An answer was found, but its uncertainty along some direction exceeds the limits asked
     /// for: the data do not pin X down (the covariance at the optimum says so, whatever the reason).
     #[error(transparent)]
@@ -206,5 +238,16 @@ fn large_reason(near_parallel: Option<f64>) -> String {
              that axis and the translation along it are poorly determined"
         ),
         None => "The motions are too few or too small for the noise of the poses".to_string(),
+    }
+}
+
+/// A length for a message: "unbounded" when infinite, else millimetres or metres.
+fn metres(m: f64) -> String {
+    if !m.is_finite() {
+        "unbounded".into()
+    } else if m < 1.0 {
+        format!("{:.1} mm", m * 1e3)
+    } else {
+        format!("{m:.1} m")
     }
 }

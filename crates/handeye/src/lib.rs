@@ -50,7 +50,9 @@
 //! 5. `one_equation` — §3: the general solution of one A X = X B, solvability (Lemma 4).
 //! 6. `linear` — least-squares systems several methods share (eq. 4.5, eq. 4.7–4.8, A X = Z B).
 //! 7. `uniqueness` — Theorem 4, eq. 4.13–4.14.
-//! 8. `refine` — maximum-likelihood refinement and its covariance; `simulate` — simulated runs.
+//! 8. `refine` — maximum-likelihood refinement and its covariance; `simulate` — simulated runs;
+//!    `freedom` — what parallel axes (a SCARA) or no rotation (a gantry) leave free, how a run is
+//!    classified, and what the user fixes of it.
 //! 9. `solver` — the trait every method implements.
 //! 10. `methods` — one file per method, and the list of them ([`Method`]).
 //! 11. `error` — what can go wrong.
@@ -67,6 +69,7 @@ pub mod consensus;
 mod cross_validation;
 mod diagnosis;
 mod error;
+mod freedom;
 pub mod kinematics;
 mod linear;
 pub mod lm;
@@ -95,6 +98,10 @@ pub use calibration::{
 pub use cross_validation::{CrossValidation, FOLDS, HeldOutStation, LEAVE_ONE_OUT_MAX, cross_validate};
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose, joint_reading_mistake};
 pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
+pub use freedom::{
+    Constraint, FREE_SIGMA_RATIO, FREE_VALUE, Freedom, HeldBy, HeldDirection, HeldObject, Known, MotionClass,
+    ParallelAxes, SNAP_DEG,
+};
 pub use lm::{FitStatus, LmOptions};
 pub use methods::{Method, UnknownMethod};
 pub use one_equation::Solvability;
@@ -106,8 +113,8 @@ pub use refine::{NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, R
 pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
 pub use scale::{SensorScale, sensor_scale};
 pub use simulate::{
-    MAX_SIMULATED_STATIONS, OUTLIER_MAX_ROTATION, OUTLIER_MAX_TRANSLATION, Simulation, SimulationConfig,
-    SimulationError, simulate,
+    MAX_SIMULATED_STATIONS, OUTLIER_MAX_ROTATION, OUTLIER_MAX_TRANSLATION, SimulatedRobot, Simulation,
+    SimulationConfig, SimulationError, simulate,
 };
 pub use solver::{LinearSystem, MethodNote, SolverError};
 pub use station::{Frame, MAX_TRANSLATION_M, PoseSide, Setup, Station, UnknownSetup};

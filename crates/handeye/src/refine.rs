@@ -37,7 +37,7 @@ pub const NOISE_BELOW_DATA_FRACTION: f64 = 0.5;
 /// 12 × 12 normal matrix of the refinement.
 pub(crate) type Normal = SMatrix<f64, 12, 12>;
 /// 12-vector of parameters or gradient.
-type Params = SVector<f64, 12>;
+pub(crate) type Params = SVector<f64, 12>;
 /// 6 × 12 Jacobian of one station's residual.
 type Jacobian = SMatrix<f64, 6, 12>;
 
@@ -293,6 +293,80 @@ pub(crate) fn robot_jacobian(o: &Observation, w: &Transform, z: &Transform) -> M
     g
 }
 
+/// What a held row fixes: the target's origin (the second constant's translation) or the sensor's
+/// (X's translation), along a unit direction in the frame that thing is fixed in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum HeldPart {
+    /// `direction · t_Z`, Z the second constant.
+    Target,
+    /// `direction · t_X`, X = W⁻¹.
+    Sensor,
+}
+
+/// One pseudo-observation holding a direction the motions leave free (see [`crate::freedom`]):
+/// `(direction · t − value) / sigma` is added to the residuals.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct HeldRow {
+    /// Whose translation.
+    pub part: HeldPart,
+    /// Unit direction, in the frame the target (Z's parent) or the sensor (X's parent) is fixed in.
+    pub direction: Vector3<f64>,
+    /// The value held, metres.
+    pub value: f64,
+    /// Its σ, metres: the user's, or [`HELD_SIGMA`] for a value taken as exact.
+    pub sigma: f64,
+}
+
+/// The σ of a value held as exact: far below any data's, far above rounding at the scale of a
+/// robot (the normal matrix stays within 10¹⁰ of its data part's scale).
+pub(crate) const HELD_SIGMA: f64 = 1e-8;
+
+impl HeldRow {
+    /// The held quantity at (W, Z) and its derivative in the refinement's twelve parameters. Z's
+    /// right perturbation moves `t_Z` by `R_Z ζ_t`; W's left one moves `t_X = −R_Wᵀ t_W` by `−R_Wᵀ ω_t`
+    /// (to first order).
+    pub(crate) fn linearize(&self, w: &Transform, z: &Transform) -> (f64, Params) {
+        let mut c = Params::zeros();
+        match self.part {
+            HeldPart::Target => {
+                c.fixed_rows_mut::<3>(9)
+                    .copy_from(&(z.rotation.transpose() * self.direction));
+                (self.direction.dot(&z.translation), c)
+            }
+            HeldPart::Sensor => {
+                let t_x = -(w.rotation.transpose() * w.translation);
+                c.fixed_rows_mut::<3>(3).copy_from(&-(w.rotation * self.direction));
+                (self.direction.dot(&t_x), c)
+            }
+        }
+    }
+}
+
+/// The held rows of a problem: none for motions that determine X.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Held {
+    /// The rows.
+    pub rows: Vec<HeldRow>,
+}
+
+impl Held {
+    /// The rows' part of the normal matrix, the gradient and the cost at (W, Z).
+    pub(crate) fn linearize(&self, w: &Transform, z: &Transform) -> (Normal, Params, f64) {
+        let mut h = Normal::zeros();
+        let mut g = Params::zeros();
+        let mut cost = 0.0;
+        for row in &self.rows {
+            let (value, c) = row.linearize(w, z);
+            let r = (value - row.value) / row.sigma;
+            let c = c / row.sigma;
+            h += c * c.transpose();
+            g += c * r;
+            cost += r * r;
+        }
+        (h, g, cost)
+    }
+}
+
 /// The result of a refinement.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Fit {
@@ -315,13 +389,12 @@ struct Poses<'a> {
     obs: &'a [Observation],
     info: &'a Information,
     weights: &'a [f64],
+    held: &'a Held,
 }
 
 impl Poses<'_> {
     fn accumulate(&self, w: &Transform, z: &Transform, want_normal: bool) -> (Normal, Params, f64) {
-        let mut h = Normal::zeros();
-        let mut g = Params::zeros();
-        let mut cost = 0.0;
+        let (mut h, mut g, mut cost) = self.held.linearize(w, z);
         for (i, (o, &wt)) in self.obs.iter().zip(self.weights).enumerate() {
             if wt <= 0.0 {
                 continue;
@@ -373,11 +446,16 @@ pub(crate) fn fit(
     obs: &[Observation],
     info: &Information,
     weights: &[f64],
-    w0: Transform,
-    z0: Transform,
+    held: &Held,
+    (w0, z0): (Transform, Transform),
     options: &LmOptions,
 ) -> Fit {
-    let problem = Poses { obs, info, weights };
+    let problem = Poses {
+        obs,
+        info,
+        weights,
+        held,
+    };
     let fit = lm::minimize(&problem, (w0, z0), options);
     let (w, z) = fit.state;
     let (normal, cost) = fit.end.map_or((Normal::zeros(), f64::INFINITY), |l| (l.normal, l.cost));
@@ -391,15 +469,16 @@ pub(crate) fn fit(
     }
 }
 
-/// The normal matrix `Σᵢ wᵢ Jᵢᵀ Λᵢ Jᵢ` at (W, Z).
+/// The normal matrix `Σᵢ wᵢ Jᵢᵀ Λᵢ Jᵢ` at (W, Z), with the held rows'.
 pub(crate) fn normal_matrix(
     obs: &[Observation],
     info: &Information,
     weights: &[f64],
+    held: &Held,
     w: &Transform,
     z: &Transform,
 ) -> Normal {
-    let mut h = Normal::zeros();
+    let mut h = held.linearize(w, z).0;
     for (i, (o, &wt)) in obs.iter().zip(weights).enumerate() {
         if wt > 0.0 {
             let (r, p) = residual(o, &o.a, w, z);
@@ -559,7 +638,14 @@ mod tests {
         );
         let info = information(&obs, &w, &z, &noise);
         let ones = vec![1.0; obs.len()];
-        let f = fit(&obs, &info, &ones, nudge * w, z, &LmOptions::default());
+        let f = fit(
+            &obs,
+            &info,
+            &ones,
+            &Held::default(),
+            (nudge * w, z),
+            &LmOptions::default(),
+        );
         assert_eq!(f.status, FitStatus::Converged);
         assert!(f.iterations > 1 && f.iterations < 20, "{}", f.iterations);
         assert_relative_eq!(f.w.to_matrix(), w.to_matrix(), epsilon = 1e-10);
@@ -568,7 +654,7 @@ mod tests {
             max_iterations: 1,
             ..LmOptions::default()
         };
-        let g = fit(&obs, &info, &ones, nudge * w, z, &none);
+        let g = fit(&obs, &info, &ones, &Held::default(), (nudge * w, z), &none);
         assert_eq!((g.status, g.iterations), (FitStatus::IterationLimit, 1));
         assert!(g.cost < f64::MAX && g.cost > f.cost);
     }

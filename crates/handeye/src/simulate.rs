@@ -34,6 +34,9 @@ pub enum SimulationError {
     /// The outlier fraction is outside [0, 1].
     #[error("invalid simulation: the outlier fraction must be between 0 and 1")]
     OutlierFraction,
+    /// A SCARA's tilt that is negative, not finite or beyond 10°.
+    #[error("invalid simulation: the SCARA's axis tilt must be between 0 and 10 degrees")]
+    Tilt,
     /// No stations asked for.
     #[error("invalid simulation: at least one station is needed")]
     NoStations,
@@ -61,6 +64,36 @@ pub struct SimulationConfig {
     /// Fraction of stations whose sensor pose is corrupted (a mis-detected target): rotated by up to
     /// [`OUTLIER_MAX_ROTATION`] about a random axis and shifted by up to [`OUTLIER_MAX_TRANSLATION`].
     pub outlier_fraction: f64,
+    /// The kind of robot, which decides how the wrist may turn.
+    pub robot: SimulatedRobot,
+}
+
+/// The kind of robot a simulation drives.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum SimulatedRobot {
+    /// A six-axis arm: the wrist turns every way.
+    #[default]
+    Arm,
+    /// A SCARA (or a 4-axis palletiser) over a table: the tool points down and turns about the
+    /// vertical only, the shoulder and elbow about one axis and the wrist about another tilted from
+    /// it by `tilt` (radians: a real arm's hundredths of a degree, or 0).
+    Scara {
+        /// The angle between the arm's axes, radians.
+        tilt: f64,
+    },
+    /// A Cartesian gantry: the tool points down and never turns.
+    Gantry,
+}
+
+impl SimulatedRobot {
+    /// `arm`, `scara` or `gantry`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SimulatedRobot::Arm => "arm",
+            SimulatedRobot::Scara { .. } => "scara",
+            SimulatedRobot::Gantry => "gantry",
+        }
+    }
 }
 
 /// Largest rotation of a corrupted sensor pose, radians (20°; uniform in 0 up to it).
@@ -76,6 +109,7 @@ impl Default for SimulationConfig {
             noise: NoiseModel::default(),
             seed: 1,
             outlier_fraction: 0.0,
+            robot: SimulatedRobot::Arm,
         }
     }
 }
@@ -135,6 +169,86 @@ fn random_mounting(rng: &mut impl Rng) -> Transform {
     Transform::new(random_rotation(rng), dir * uniform(rng, 0.05, 0.15))
 }
 
+/// A robot over a table whose tool points down and turns about the vertical only (a SCARA) or not
+/// at all (a gantry). Eye-in-hand: a camera on the tool, within 10° of looking straight down,
+/// 0.3–0.6 m above a board lying on the table 2–10 cm above the base's origin. Eye-to-hand: a camera
+/// 1.0–1.2 m above the table looking down, the board on the tool facing it, 0.1–0.4 m above the
+/// base's origin. The tool goes anywhere within ±0.15 m of the middle of the view, at any turn.
+fn table_robot(rng: &mut ChaCha8Rng, config: &SimulationConfig, setup: Setup) -> (Transform, Transform, Vec<Station>) {
+    let down = rot(&Vector3::x(), PI);
+    // The shoulder's axis, and the wrist's tilted from it.
+    let shoulder = Vector3::z();
+    let wrist = match config.robot {
+        SimulatedRobot::Scara { tilt } => {
+            let azimuth = uniform(rng, -PI, PI);
+            Vector3::new(tilt.sin() * azimuth.cos(), tilt.sin() * azimuth.sin(), tilt.cos())
+        }
+        _ => Vector3::z(),
+    };
+    let turning = matches!(config.robot, SimulatedRobot::Scara { .. });
+    let tool = |rng: &mut ChaCha8Rng| {
+        if turning {
+            rot(&shoulder, uniform(rng, -PI, PI)) * rot(&wrist, uniform(rng, -PI / 2.0, PI / 2.0)) * down
+        } else {
+            down
+        }
+    };
+    let offset = |rng: &mut ChaCha8Rng| direction_near(rng, &Vector3::z(), PI) * uniform(rng, 0.05, 0.15);
+    let small = |rng: &mut ChaCha8Rng| {
+        exp_rotation(&(direction_near(rng, &Vector3::z(), PI) * uniform(rng, 0.0, 10f64.to_radians())))
+    };
+    let middle = Vector3::new(uniform(rng, 0.35, 0.55), uniform(rng, -0.1, 0.1), 0.0);
+    let near = |rng: &mut ChaCha8Rng, height: f64| {
+        middle + Vector3::new(uniform(rng, -0.15, 0.15), uniform(rng, -0.15, 0.15), height)
+    };
+    match setup {
+        Setup::EyeInHand => {
+            let x = Transform::new(small(rng) * rot(&Vector3::z(), uniform(rng, -PI, PI)), offset(rng));
+            let board = Transform::new(
+                rot(&Vector3::z(), uniform(rng, -PI, PI)),
+                middle + Vector3::new(0.0, 0.0, uniform(rng, 0.02, 0.1)),
+            );
+            let stations = (0..config.stations)
+                .map(|_| {
+                    let r6 = tool(rng);
+                    let height = board.translation.z + uniform(rng, 0.3, 0.6);
+                    let camera = near(rng, height);
+                    let t6 = Transform::new(r6, camera - r6 * x.translation);
+                    Station {
+                        base_T_gripper: t6,
+                        sensor_T_target: (t6 * x).inverse() * board,
+                    }
+                })
+                .collect();
+            (x, board, stations)
+        }
+        Setup::EyeToHand => {
+            let x = Transform::new(
+                small(rng) * down * rot(&Vector3::z(), uniform(rng, -PI, PI)),
+                middle + Vector3::new(0.0, 0.0, uniform(rng, 1.0, 1.2)),
+            );
+            // The board faces up, against the tool's z.
+            let on_tool = Transform::new(
+                down * small(rng) * rot(&Vector3::z(), uniform(rng, -PI, PI)),
+                offset(rng),
+            );
+            let stations = (0..config.stations)
+                .map(|_| {
+                    let r6 = tool(rng);
+                    let height = uniform(rng, 0.1, 0.4);
+                    let board = near(rng, height);
+                    let t6 = Transform::new(r6, board - r6 * on_tool.translation);
+                    Station {
+                        base_T_gripper: t6,
+                        sensor_T_target: x.inverse() * t6 * on_tool,
+                    }
+                })
+                .collect();
+            (x, on_tool, stations)
+        }
+    }
+}
+
 /// Simulates a calibration run.
 pub fn simulate(config: &SimulationConfig) -> Result<Simulation, SimulationError> {
     let n = &config.noise;
@@ -151,10 +265,16 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, SimulationError
     if config.stations > MAX_SIMULATED_STATIONS {
         return Err(SimulationError::TooManyStations(config.stations));
     }
+    if let SimulatedRobot::Scara { tilt } = config.robot
+        && !(0.0..=10f64.to_radians()).contains(&tilt)
+    {
+        return Err(SimulationError::Tilt);
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let mounting = random_mounting(&mut rng);
-    let (transform, target, exact): (Transform, Transform, Vec<Station>) = match config.setup {
-        Setup::EyeInHand => {
+    let (transform, target, exact): (Transform, Transform, Vec<Station>) = match (config.robot, config.setup) {
+        (SimulatedRobot::Scara { .. } | SimulatedRobot::Gantry, setup) => table_robot(&mut rng, config, setup),
+        (_, Setup::EyeInHand) => {
             let x = mounting;
             let base_t_target = Transform::new(
                 rot(&Vector3::z(), uniform(&mut rng, -PI, PI)),
@@ -176,7 +296,7 @@ pub fn simulate(config: &SimulationConfig) -> Result<Simulation, SimulationError
                 .collect();
             (x, base_t_target, stations)
         }
-        Setup::EyeToHand => {
+        (_, Setup::EyeToHand) => {
             let gripper_t_target = mounting;
             let workspace = Vector3::new(0.5, 0.0, 0.3);
             let position = workspace + direction_near(&mut rng, &Vector3::new(1.0, 0.0, 0.6).normalize(), 0.3) * 1.2;

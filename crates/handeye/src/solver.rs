@@ -9,9 +9,10 @@
 //! Methods of the form A X = X B read `Problem::families` (the motions); methods of the form A X = Z B
 //! read `Problem::robot_poses` and the stations' sensor poses, and return the second constant too.
 
+use crate::freedom::Gauge;
 use crate::lm::LmOptions;
 use crate::one_equation::GeneralSolution;
-use crate::refine::{NoiseSpec, Refinement};
+use crate::refine::{Held, NoiseSpec, Refinement};
 use crate::station::{Setup, Station};
 use crate::transform::Transform;
 use nalgebra::Matrix3;
@@ -35,6 +36,10 @@ pub(crate) struct Problem<'a> {
     pub noise: NoiseSpec,
     /// When iterative refinement stops.
     pub lm: LmOptions,
+    /// Directions the motions leave free, held at a value (empty when they determine X).
+    pub held: Held,
+    /// What the motions leave free, when they leave something.
+    pub gauge: Option<Gauge>,
 }
 
 /// What a method did of its own accord that the user should know.
@@ -145,6 +150,9 @@ pub enum SolverError {
     /// `ml`: neither closed form gave a starting point.
     #[error("no closed form to start from")]
     NoStart,
+    /// The motions leave part of X free, which only `ml` holds at what the user knows.
+    #[error("the motions leave part of X free: only ml holds it at a known value")]
+    HeldDirections,
     /// `ml`: fewer than three stations agree with each other.
     #[error("fewer than 3 stations agree with each other")]
     NoConsensus,

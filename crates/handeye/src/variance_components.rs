@@ -34,7 +34,7 @@
 //! term per component; [`Components::robot_share`] is the robot terms' share of its trace (rotation
 //! and translation each relative to their own scale).
 
-use crate::refine::{self, NoiseModel, NoiseSpec, Observation, RobotNoise, RobotShare};
+use crate::refine::{self, Held, NoiseModel, NoiseSpec, Observation, RobotNoise, RobotShare};
 use crate::transform::Transform;
 use nalgebra::{Matrix4, Matrix6, SMatrix, Vector4, Vector6};
 
@@ -109,14 +109,28 @@ fn station(o: &Observation, w: &Transform, z: &Transform) -> Station {
     }
 }
 
+/// The stations as the estimate sees them, and the held rows' part of the normal equations (a
+/// direction the motions leave free counts as a parameter fixed, not as one estimated).
+struct Stations {
+    list: Vec<Station>,
+    held_normal: Normal,
+    held_gradient: SMatrix<f64, 12, 1>,
+}
+
 /// The stations with `weight > 0` at (W, Z), at most [`MAX_STATIONS`] of them.
-fn stations(obs: &[Observation], weights: &[f64], w: &Transform, z: &Transform) -> Vec<Station> {
-    obs.iter()
-        .zip(weights)
-        .filter(|(_, wt)| **wt > 0.0)
-        .take(MAX_STATIONS)
-        .map(|(o, _)| station(o, w, z))
-        .collect()
+fn stations(obs: &[Observation], weights: &[f64], held: &Held, w: &Transform, z: &Transform) -> Stations {
+    let (held_normal, held_gradient, _) = held.linearize(w, z);
+    Stations {
+        list: obs
+            .iter()
+            .zip(weights)
+            .filter(|(_, wt)| **wt > 0.0)
+            .take(MAX_STATIONS)
+            .map(|(o, _)| station(o, w, z))
+            .collect(),
+        held_normal,
+        held_gradient,
+    }
 }
 
 /// `tr(A B)` for square matrices.
@@ -135,14 +149,14 @@ struct Pass {
 
 /// One pass at θ over the components with a level or `free` to take one (the robot's held at zero
 /// cost nothing); with `share`, the robot's share of X's variance too.
-fn pass(stations: &[Station], theta: &Vector4<f64>, free: &[usize], share: bool) -> Option<Pass> {
+fn pass(stations: &Stations, theta: &Vector4<f64>, free: &[usize], share: bool) -> Option<Pass> {
     let wanted: Vec<usize> = (0..4)
         .filter(|&k| k < 2 || theta[k] > 0.0 || free.contains(&k))
         .collect();
-    let mut inverses = Vec::with_capacity(stations.len());
-    let mut normal = Normal::zeros();
-    let mut gradient = SMatrix::<f64, 12, 1>::zeros();
-    for s in stations {
+    let mut inverses = Vec::with_capacity(stations.list.len());
+    let mut normal = stations.held_normal;
+    let mut gradient = stations.held_gradient;
+    for s in &stations.list {
         let sigma: Matrix6<f64> = (0..4).filter(|&k| theta[k] != 0.0).map(|k| s.q[k] * theta[k]).sum();
         let p = sigma.cholesky()?.inverse();
         let pj = p * s.j;
@@ -154,7 +168,7 @@ fn pass(stations: &[Station], theta: &Vector4<f64>, free: &[usize], share: bool)
     let step = -(n_inv * gradient);
     let (mut q, mut e, mut fisher) = (Vector4::zeros(), Vector4::zeros(), Matrix4::zeros());
     let mut parts = [Normal::zeros(), Normal::zeros()];
-    for (s, (p, pj)) in stations.iter().zip(&inverses) {
+    for (s, (p, pj)) in stations.list.iter().zip(&inverses) {
         let pr = p * (s.r + s.j * step);
         let r_ii = p - (pj * n_inv) * pj.transpose();
         // R Qₖ: the sensor's Qₖ picks a block of columns, the robot's takes a product.
@@ -222,16 +236,18 @@ fn scaled_inverse(fisher: &Matrix4<f64>, free: &[usize]) -> Option<(Vec<f64>, na
 /// (W, Z), starting from `start` (its sensor levels must be positive; its robot levels, 0 or a
 /// previous estimate, start the robot's). `known`: which robot levels an earlier estimate of the same
 /// stations found separable, so that it is not judged again.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn estimate(
     obs: &[Observation],
     weights: &[f64],
+    held: &Held,
     w: &Transform,
     z: &Transform,
     spec: &NoiseSpec,
     start: &NoiseModel,
     known: Option<[bool; 2]>,
 ) -> Components {
-    let stations = stations(obs, weights, w, z);
+    let stations = stations(obs, weights, held, w, z);
     let given = [spec.sensor_rot, spec.sensor_trans, spec.robot_rot, spec.robot_trans];
     let mut theta = Vector4::new(
         start.sensor_rot.powi(2),
@@ -243,7 +259,7 @@ pub(crate) fn estimate(
     let mut separable = [true, true];
     // Too few stations to tell anything apart: 6n residuals, twelve parameters.
     let mut free: Vec<usize> = (0..4).filter(|&k| given[k].is_none()).collect();
-    if stations.len() < 4 {
+    if stations.list.len() < 4 {
         free.retain(|&k| k < 2);
         separable = [given[2].is_some(), given[3].is_some()];
     }
@@ -309,7 +325,7 @@ pub(crate) fn estimate(
 }
 
 /// Fisher scoring of the `free` components from θ (see the module notes); the last pass.
-fn scoring(stations: &[Station], theta: &mut Vector4<f64>, free: &[usize], floor: &[f64; 2]) -> Option<Pass> {
+fn scoring(stations: &Stations, theta: &mut Vector4<f64>, free: &[usize], floor: &[f64; 2]) -> Option<Pass> {
     let mut last = None;
     for _ in 0..MAX_ITERATIONS {
         let Some(pass) = pass(stations, theta, free, false) else {
@@ -353,11 +369,12 @@ fn scoring(stations: &[Station], theta: &mut Vector4<f64>, free: &[usize], floor
 pub(crate) fn robot_share(
     obs: &[Observation],
     weights: &[f64],
+    held: &Held,
     w: &Transform,
     z: &Transform,
     noise: &NoiseModel,
 ) -> RobotShare {
-    let stations = stations(obs, weights, w, z);
+    let stations = stations(obs, weights, held, w, z);
     let theta = Vector4::new(
         noise.sensor_rot.powi(2),
         noise.sensor_trans.powi(2),
@@ -372,7 +389,7 @@ pub(crate) fn robot_share(
 /// where nothing is told apart): the most inflated first, while any exceeds [`MAX_INFLATION`], or
 /// the translation first while the free components' Fisher matrix is singular (exactly
 /// confounded).
-fn separate(stations: &[Station], theta: &Vector4<f64>, free: &mut Vec<usize>, separable: &mut [bool; 2]) {
+fn separate(stations: &Stations, theta: &Vector4<f64>, free: &mut Vec<usize>, separable: &mut [bool; 2]) {
     let mut trial = *theta;
     for &k in free.iter().filter(|&&k| k >= 2) {
         trial[k] = trial[k - 2];

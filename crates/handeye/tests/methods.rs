@@ -115,6 +115,8 @@ fn noisy_runs_agree_across_methods() {
 
 #[test]
 fn every_method_refuses_parallel_axes_with_the_same_error() {
+    // Turns about z with translations: X's rotation is fixed, its translation along z is not, and
+    // without a known height every method is refused alike, naming what is free.
     let mut rng = ChaCha8Rng::seed_from_u64(8);
     let x = random_transform(&mut rng, 0.5);
     let c = random_transform(&mut rng, 1.0);
@@ -136,7 +138,10 @@ fn every_method_refuses_parallel_axes_with_the_same_error() {
         .map(|&m| calibrate(&stations, Setup::EyeInHand, &with(m)).unwrap_err())
         .collect();
     assert!(
-        matches!(errors[0], HandEyeError::Undetermined(Undetermined::ParallelAxes { .. })),
+        matches!(
+            errors[0],
+            HandEyeError::Undetermined(Undetermined::FreeAlongAxis { .. })
+        ),
         "{}",
         errors[0]
     );

@@ -3,8 +3,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a test: a failed unwrap stops it, as it should
 
 use handeye::{
-    HandEyeError, MIN_STATIONS, Setup, SimulationConfig, SolveOptions, Station, Transform, Undetermined, Warning,
-    WarningKind, calibrate, simulate,
+    Constraint, HandEyeError, Known, MIN_STATIONS, Setup, SimulationConfig, SolveOptions, Station, Transform,
+    Undetermined, Warning, WarningKind, calibrate, simulate,
 };
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -83,23 +83,42 @@ proptest! {
         }
     }
 
+    /// Turns about one axis k with translations: refused without a known value, naming k, and exact
+    /// with X's translation along k given; turns about one line (no translation) leave the rotation
+    /// about k free too, and are refused whatever is known.
     #[test]
-    fn rotations_about_one_axis_are_refused(seed in any::<u64>(), n in MIN_STATIONS..15, e2h in any::<bool>()) {
+    fn rotations_about_one_axis_need_one_known_value(seed in any::<u64>(), n in MIN_STATIONS..15, e2h in any::<bool>()) {
         let setup = if e2h { Setup::EyeToHand } else { Setup::EyeInHand };
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let x = random_transform(&mut rng, 0.5);
         let c = random_transform(&mut rng, 1.0);
         let k = random_rotation(&mut rng).column(2).into_owned();
-        let stations: Vec<Station> = (0..n)
-            .map(|i| {
-                // Only rotations about k (in base for eye-in-hand ⇒ motions about k in the gripper frame
-                // too, since each A is conjugated by a rotation about k).
-                let r = rot(&k, 0.3 + 0.4 * i as f64);
-                let t = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
-                station(setup, &x, &c, Transform::new(r, t))
-            })
-            .collect();
+        let make = |rng: &mut ChaCha8Rng, moving: bool| -> Vec<Station> {
+            (0..n)
+                .map(|i| {
+                    // Only rotations about k (in base for eye-in-hand ⇒ motions about k in the gripper
+                    // frame too, since each A is conjugated by a rotation about k).
+                    let r = rot(&k, 0.3 + 0.4 * i as f64);
+                    let t = if moving { Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0)) } else { Vector3::zeros() };
+                    station(setup, &x, &c, Transform::new(r, t))
+                })
+                .collect()
+        };
+        let stations = make(&mut rng, true);
         let err = calibrate(&stations, setup, &SolveOptions::default()).unwrap_err();
+        let HandEyeError::Undetermined(Undetermined::FreeAlongAxis { axes, .. }) = &err else {
+            return Err(TestCaseError::fail(format!("{err}")));
+        };
+        let motion_axis = Vector3::from(if e2h { axes.axis_base } else { axes.axis_gripper });
+        prop_assert!(motion_axis.cross(&k).norm() < 1e-6, "{err}");
+        let known = SolveOptions {
+            constraint: Some(Constraint { known: Known::SensorPosition(x.translation.into()), sigma: None }),
+            ..SolveOptions::default()
+        };
+        let cal = calibrate(&stations, setup, &known).unwrap();
+        prop_assert!(cal.transform.rotation_distance(&x) < 1e-9 && cal.transform.translation_distance(&x) < 1e-9);
+        let turning = make(&mut rng, false);
+        let err = calibrate(&turning, setup, &known).unwrap_err();
         prop_assert!(matches!(err, HandEyeError::Undetermined(Undetermined::ParallelAxes { .. })), "{err}");
         prop_assert!(err.to_string().contains("parallel"));
     }

@@ -530,6 +530,10 @@ fn page(
         u.det_ctc,
         axes_svg(&report.motion_axes, report.setup.motion_frame().name())
     );
+    let freedom = super::text::freedom_lines(report);
+    if !freedom.is_empty() {
+        put!(out, "<p id=\"constraints\">{}</p>", esc(&freedom).replace('\n', "<br>"));
+    }
     if let Some(images) = &report.images {
         put!(
             out,

@@ -6,6 +6,7 @@
 
 mod accuracy;
 mod fixes;
+mod freedom;
 mod html;
 mod model;
 mod phrases;

@@ -372,6 +372,10 @@ pub struct Report {
     /// The rotation axis k_A of every motion used (for plotting; not in the JSON).
     #[serde(skip)]
     pub motion_axes: Vec<[f64; 3]>,
+    /// What the motions determine of X: general, parallel rotation axes (with k), translation only.
+    pub motion_class: super::freedom::MotionClassReport,
+    /// What was held where the motions leave X free, and known values given but not needed.
+    pub constraints: Vec<super::freedom::ConstraintReport>,
 }
 
 /// 1σ of estimated intrinsics.
@@ -652,6 +656,7 @@ impl Report {
                 .map(|r| StationReport::new(r, number))
                 .collect()
         });
+        let (motion_class, constraints) = super::freedom::freedom_report(&cal.freedom);
         let (i, j) = cal.uniqueness.best_pair;
         let rows = |k: usize| {
             cal.motion_checks
@@ -713,6 +718,8 @@ impl Report {
             cross_validation_skipped: None,
             robot_poses: vec![],
             motion_axes: cal.motion_checks.iter().map(|c| c.axis_a.into()).collect(),
+            motion_class,
+            constraints,
         }
     }
 

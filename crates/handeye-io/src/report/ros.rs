@@ -277,6 +277,9 @@ pub fn ros2(report: &Report, frames: &Frames) -> String {
         comment(frames.parent),
         comment(frames.child)
     );
+    for note in held_notes(report) {
+        out.push_str(&format!("# {note}\n"));
+    }
     if let Some(body) = frames.body {
         out.push_str(&format!(
             "# Published as {} → {} (the camera's body frame, x forward, z up) and {} → {} (its optical frame, \
@@ -312,6 +315,30 @@ pub fn ros2(report: &Report, frames: &Frames) -> String {
     out
 }
 
+/// What the motions left free and the value it was held at, a line each: numbers and fixed words
+/// only, so that they are safe in a shell comment and an XML one.
+fn held_notes(report: &Report) -> Vec<String> {
+    report
+        .constraints
+        .iter()
+        .filter_map(|h| {
+            let d = h.direction?;
+            let frame = h.frame.unwrap_or("");
+            let what = format!(
+                "the {}'s origin along [{:.4}, {:.4}, {:.4}] ({frame} frame) at {:.6} m",
+                h.object, d[0], d[1], d[2], h.value_m
+            );
+            Some(if h.source == "free" {
+                format!(
+                    "FREE: the motions do not determine X there, and nothing known fixed it: {what}; X means nothing along it"
+                )
+            } else {
+                format!("held, as given (the motions do not determine it): {what}")
+            })
+        })
+        .collect()
+}
+
 /// A URDF fixed `<joint>` placing the child frame in the parent frame by X (with a body frame, two
 /// joints and the body's link).
 pub fn urdf(report: &Report, frames: &Frames) -> String {
@@ -319,6 +346,9 @@ pub fn urdf(report: &Report, frames: &Frames) -> String {
         "<!-- {} from handeye ({} setup, method {}); rpy is URDF's fixed-axis roll-pitch-yaw, radians -->\n",
         report.transform.name, report.setup, report.method
     );
+    for note in held_notes(report) {
+        out.push_str(&format!("<!-- {note} -->\n"));
+    }
     let joint = |parent: &str, child: &str, t: [f64; 3], r: &Matrix3<f64>| {
         let [roll, pitch, yaw] = urdf_rpy(r);
         format!(

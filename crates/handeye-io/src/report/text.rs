@@ -152,6 +152,7 @@ pub fn solve_text(report: &Report) -> String {
         p2[1],
         u.det_ctc
     );
+    write_freedom(&mut out, report);
     if d.motions_left_out_small_rotation > 0 {
         line!(
             out,
@@ -639,4 +640,59 @@ pub(super) fn skipped_words(s: &super::accuracy::CrossValidationSkipped) -> Stri
          of them)",
         s.stations, s.most
     )
+}
+
+/// [`write_freedom`]'s lines, for the page.
+pub(super) fn freedom_lines(report: &Report) -> String {
+    let mut out = String::new();
+    write_freedom(&mut out, report);
+    out.trim_end().to_string()
+}
+
+/// The class of the motions when they leave part of X free, and each value held or not used.
+fn write_freedom(out: &mut String, report: &Report) {
+    let c = &report.motion_class;
+    if let Some(k) = c.axis_base {
+        line!(
+            out,
+            "Motions: {} (every motion turns about k = [{:.4}, {:.4}, {:.4}] in the base frame; X's translation \
+             along k is not determined by them, the data alone give it {})",
+            c.class,
+            k[0],
+            k[1],
+            k[2],
+            match c.free_sigma_mm.flatten() {
+                Some(s) => format!("a σ of {s:.1} mm"),
+                None => "no bound".into(),
+            }
+        );
+    } else if c.free_dof > 0 {
+        line!(
+            out,
+            "Motions: {} (no motion turns: X's rotation comes from the translations, its translation is not \
+             determined by them)",
+            c.class
+        );
+    }
+    for h in &report.constraints {
+        let Some(d) = h.direction else {
+            line!(out, "Known {} not used: the motions determine X without it", h.quantity);
+            continue;
+        };
+        let how = match (h.source, h.sigma_mm) {
+            ("free", _) => "FREE: nothing known fixes it; X along it means nothing".to_string(),
+            (_, Some(s)) => format!("as given, 1σ {s:.3} mm"),
+            _ => "as given, exact (X has no σ of its own along it)".to_string(),
+        };
+        line!(
+            out,
+            "Held: the {}'s origin along [{:.4}, {:.4}, {:.4}] ({} frame) at {:.6} m, {how}",
+            h.object,
+            d[0],
+            d[1],
+            d[2],
+            h.frame.unwrap_or(""),
+            h.value_m
+        );
+    }
 }

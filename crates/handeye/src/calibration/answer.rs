@@ -4,6 +4,7 @@ use super::options::SigmaLimits;
 use super::residuals::{Residuals, residuals};
 use super::warnings::{MotionCheck, Warning, WarningKind, answer_warnings};
 use crate::error::{LargeUncertainty, Undetermined, Weakest};
+use crate::freedom::Freedom;
 use crate::methods::Method;
 use crate::refine::{NoiseSpec, Refinement};
 use crate::solver::MethodNote;
@@ -45,6 +46,8 @@ pub struct Calibration {
     pub method_notes: Vec<MethodNote>,
     /// Noise, uncertainty and outliers (the `ml` method).
     pub refinement: Option<Refinement>,
+    /// What the motions determine of X, and what was held at a known value.
+    pub freedom: Freedom,
 }
 
 impl Calibration {

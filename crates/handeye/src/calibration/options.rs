@@ -1,6 +1,7 @@
 //! What a calibration is asked for: the options of a solve, and the σ limits beyond which its answer
 //! is refused.
 
+use crate::freedom::Constraint;
 use crate::lm::LmOptions;
 use crate::methods::Method;
 use crate::motion::MAX_ALL_PAIRS;
@@ -32,6 +33,12 @@ pub struct SolveOptions {
     pub noise: NoiseSpec,
     /// When the `ml` method's Levenberg–Marquardt stops.
     pub lm: LmOptions,
+    /// What the user knows that fixes what the motions leave free (a SCARA's or a gantry's run);
+    /// not used when they determine X.
+    pub constraint: Option<Constraint>,
+    /// With motions that leave part of X free and no constraint, answer anyway with the free part
+    /// at [`crate::FREE_VALUE`] (marked free), instead of refusing.
+    pub allow_undetermined: bool,
 }
 
 impl SolveOptions {
@@ -64,6 +71,8 @@ impl Default for SolveOptions {
             max_motions: MAX_ALL_PAIRS,
             noise: NoiseSpec::default(),
             lm: LmOptions::default(),
+            constraint: None,
+            allow_undetermined: false,
         }
     }
 }

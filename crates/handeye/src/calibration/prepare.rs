@@ -6,14 +6,16 @@ use super::options::{MIN_STATIONS, SolveOptions};
 use super::residuals::{RmsResiduals, implied_targets, residuals};
 use super::warnings::{MotionCheck, Warning, answer_warnings, warnings};
 use crate::error::{HandEyeError, Undetermined};
+use crate::freedom::{self, Freedom, Gauge, MotionClass};
 use crate::methods::Method;
 use crate::motion;
 use crate::one_equation::{GeneralSolution, align_half_turns};
+use crate::refine::Held;
 use crate::rotation::rotation_defect;
 use crate::solver::{Problem, SolverError};
 use crate::station::{MAX_TRANSLATION_M, PoseSide, Setup, Station};
 use crate::transform::Transform;
-use crate::uniqueness::{self, PARALLEL_AXES_DEG, Uniqueness};
+use crate::uniqueness::{self, NEAR_PARALLEL_AXES_DEG, PARALLEL_AXES_DEG, Uniqueness};
 use std::sync::Arc;
 
 /// Residuals above these (RMS; degrees, metres) make the other setup worth trying.
@@ -110,6 +112,8 @@ pub(crate) struct Prepared<'a> {
     pub(crate) motion_checks: Arc<[MotionCheck]>,
     /// Warnings that hold whatever the method.
     pub(crate) warnings: Vec<Warning>,
+    /// What the motions determine and what was held.
+    pub(crate) freedom: Freedom,
 }
 
 /// Checks that every pose is finite, every translation within [`MAX_TRANSLATION_M`] and every
@@ -170,21 +174,52 @@ fn prepare<'a>(
         }
     }
     let left_out = pairs.len() - used.len();
-    if families.is_empty() {
-        return Err(Undetermined::NoRotation {
-            excluded: left_out,
-            min_angle: options.min_motion_angle,
+    let robot_poses: Vec<Transform> = stations.iter().map(|s| setup.robot_pose(s)).collect();
+    let (class, uniq) = if families.is_empty() {
+        if !freedom::translations_span_a_plane(&robot_poses) {
+            return Err(Undetermined::NoRotation {
+                excluded: left_out,
+                min_angle: options.min_motion_angle,
+            }
+            .into());
         }
-        .into());
-    }
-    let axes: Vec<_> = families.iter().map(|f| f.a.axis).collect();
-    let uniq = uniqueness::assess(&axes).ok_or(HandEyeError::TooFewStations {
-        got: stations.len(),
-        need: MIN_STATIONS,
-    })?;
-    if uniq.is_parallel() {
-        return Err(parallel_error(&uniq, setup));
-    }
+        let none = Uniqueness {
+            largest_axis_angle: 0.0,
+            best_pair: (0, 0),
+            det_ctc: 0.0,
+            principal_axis: nalgebra::Vector3::z(),
+        };
+        (MotionClass::TranslationOnly, none)
+    } else {
+        let axes: Vec<_> = families.iter().map(|f| f.a.axis).collect();
+        let uniq = uniqueness::assess(&axes).ok_or(HandEyeError::TooFewStations {
+            got: stations.len(),
+            need: MIN_STATIONS,
+        })?;
+        // Rotation vectors this far apart determine every direction (σ along the worst within about
+        // 1/sin 5° of the others'); closer, the data decide.
+        let class = match freedom::weighted_axis(&families) {
+            Some((axis, spread)) if spread < NEAR_PARALLEL_AXES_DEG.to_radians() => {
+                match freedom::classify_parallel(
+                    &families,
+                    &robot_poses,
+                    stations,
+                    setup,
+                    axis,
+                    uniq.largest_axis_angle,
+                ) {
+                    Some(class) => class,
+                    // No parallel-axis start: the axes are not parallel enough for one, or they are
+                    // and the translations leave the rotation about them free too.
+                    None if uniq.is_parallel() => return Err(parallel_error(&uniq, setup)),
+                    None => MotionClass::General,
+                }
+            }
+            _ => MotionClass::General,
+        };
+        (class, uniq)
+    };
+    let (gauge, held, freedom) = held_for(class, setup, options, &robot_poses)?;
     let reference_rotation = align_half_turns(&mut families);
     let motion_checks: Vec<MotionCheck> = used
         .iter()
@@ -198,8 +233,11 @@ fn prepare<'a>(
             solvability: f.solvability(),
         })
         .collect();
-    let warnings = warnings(&uniq, left_out, pairs.len(), &motion_checks, options);
-    let robot_poses = stations.iter().map(|s| setup.robot_pose(s)).collect();
+    let mut warnings = warnings(&uniq, left_out, pairs.len(), &motion_checks, options);
+    if gauge.is_some() {
+        // What the near-parallel axes leave undetermined is held, and said so, not warned of.
+        warnings.retain(|w| !matches!(w, Warning::NearParallelAxes { .. }));
+    }
     Ok(Prepared {
         problem: Problem {
             stations,
@@ -209,7 +247,10 @@ fn prepare<'a>(
             reference_rotation,
             noise: options.noise,
             lm: options.lm,
+            held,
+            gauge,
         },
+        freedom,
         motions_formed: pairs.len(),
         all_pairs,
         uniqueness: uniq,
@@ -222,6 +263,9 @@ fn prepare<'a>(
 pub(crate) fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Calibration, HandEyeError> {
     let problem = &prepared.problem;
     let failed = |source| HandEyeError::MethodFailed { method, source };
+    if problem.gauge.is_some() && method != Method::Ml {
+        return Err(failed(SolverError::HeldDirections));
+    }
     let solution = method.solver().solve(problem).map_err(failed)?;
     let x = solution.transform;
     if !x.rotation.iter().chain(x.translation.iter()).all(|v| v.is_finite()) {
@@ -264,7 +308,63 @@ pub(crate) fn solve_prepared(prepared: &Prepared, method: Method) -> Result<Cali
         .concat(),
         method_notes: solution.notes,
         refinement: solution.refinement,
+        freedom: prepared.freedom.clone(),
     })
+}
+
+/// What is held for a run of `class`: nothing for a general one (a constraint given is kept as
+/// unused); else the user's constraint, or the documented value when asked to answer anyway, or the
+/// refusal that names what is free.
+fn held_for(
+    class: MotionClass,
+    setup: Setup,
+    options: &SolveOptions,
+    robot_poses: &[Transform],
+) -> Result<(Option<Gauge>, Held, Freedom), HandEyeError> {
+    let gauge = match class {
+        MotionClass::General => {
+            let freedom = Freedom {
+                unused: options.constraint,
+                ..Freedom::default()
+            };
+            return Ok((None, Held::default(), freedom));
+        }
+        MotionClass::ParallelAxes(p) => {
+            if options.constraint.is_none() && !options.allow_undetermined {
+                return Err(Undetermined::FreeAlongAxis { axes: p, setup }.into());
+            }
+            let (k, k_target) = freedom::common_axes(
+                match setup {
+                    Setup::EyeInHand => p.axis_gripper.into(),
+                    Setup::EyeToHand => p.axis_base.into(),
+                },
+                setup,
+                robot_poses,
+            );
+            Gauge::parallel(k, k_target)
+        }
+        MotionClass::TranslationOnly => {
+            if options.constraint.is_none() && !options.allow_undetermined {
+                return Err(Undetermined::FreeTranslation {
+                    min_angle: options.min_motion_angle,
+                }
+                .into());
+            }
+            Gauge::translation_only(robot_poses)
+        }
+    };
+    let Some((held, report)) = gauge.held(setup, options.constraint.as_ref()) else {
+        return Err(Undetermined::FreeTranslation {
+            min_angle: options.min_motion_angle,
+        }
+        .into());
+    };
+    let freedom = Freedom {
+        class,
+        held: report,
+        unused: None,
+    };
+    Ok((Some(gauge), held, freedom))
 }
 
 fn parallel_error(u: &Uniqueness, setup: Setup) -> HandEyeError {

@@ -90,6 +90,10 @@ pub enum FindingKind {
     SetupMismatch,
     /// Robot and sensor rotate by different angles (Lemma 4): poses paired with the wrong station.
     MispairedPoses,
+    /// Every motion turns about one direction (a SCARA): solvable with one known height or offset.
+    ParallelRotationAxes,
+    /// No motion rotates (a gantry): solvable with one known position.
+    TranslationOnly,
 }
 
 impl FindingKind {
@@ -110,6 +114,8 @@ impl FindingKind {
             FindingKind::DhConvention => "dh-convention",
             FindingKind::SetupMismatch => "setup-mismatch",
             FindingKind::MispairedPoses => "mispaired-poses",
+            FindingKind::ParallelRotationAxes => "parallel-rotation-axes",
+            FindingKind::TranslationOnly => "translation-only",
         }
     }
 }
@@ -265,6 +271,8 @@ impl Finding {
                     FindingKind::SmallRotations
                 }
             }
+            Finding::Undetermined(Undetermined::FreeAlongAxis { .. }) => FindingKind::ParallelRotationAxes,
+            Finding::Undetermined(Undetermined::FreeTranslation { .. }) => FindingKind::TranslationOnly,
             Finding::Convention { mistake, .. } => mistake.kind(),
             Finding::OutlierStations { .. } => FindingKind::OutlierStations,
             Finding::ImplausibleTranslation(_) => FindingKind::ImplausibleTranslation,
@@ -276,6 +284,10 @@ impl Finding {
     /// How bad it is.
     pub fn severity(&self) -> Severity {
         match self {
+            // Solvable with what the user knows: a warning that says what to give.
+            Finding::Undetermined(Undetermined::FreeAlongAxis { .. } | Undetermined::FreeTranslation { .. }) => {
+                Severity::Warning
+            }
             Finding::TooFewStations { .. }
             | Finding::Undetermined(_)
             | Finding::Convention { .. }

@@ -42,6 +42,7 @@
 //!    given; the calibration warns of it with the noise shown.
 
 use crate::consensus::{self, Consensus, Estimator, SCALE_FLOOR, SearchOptions};
+use crate::freedom::{self, Gauge};
 use crate::linear::translation_least_squares;
 use crate::lm::median;
 use crate::motion::{Motion, canonical_order};
@@ -124,6 +125,9 @@ fn estimate(res: &[Vector6<f64>], active: &[bool], robust: bool, spec: &NoiseSpe
 
 /// A closed-form (W, Z) from three stations, or `None` if their motions do not determine one.
 fn hypothesis(problem: &Problem, idx: [usize; 3]) -> Option<(Transform, Transform)> {
+    if let Some(gauge) = &problem.gauge {
+        return held_hypothesis(problem, gauge, idx);
+    }
     let families: Vec<GeneralSolution> = [(0, 1), (0, 2), (1, 2)]
         .iter()
         .map(|&(i, j)| {
@@ -152,6 +156,26 @@ fn hypothesis(problem: &Problem, idx: [usize; 3]) -> Option<(Transform, Transfor
     )?;
     let x = Transform::new(r_x, translation_least_squares(&families, &r_x)?);
     let z = Transform::mean(&idx.map(|i| problem.robot_poses[i] * x * problem.stations[i].sensor_T_target))?;
+    Some((x.inverse(), z))
+}
+
+/// The held start (see [`crate::freedom`]) from three stations, as (W, Z).
+fn held_hypothesis(problem: &Problem, gauge: &Gauge, idx: [usize; 3]) -> Option<(Transform, Transform)> {
+    let robot_poses = idx.map(|i| problem.robot_poses[i]);
+    let stations = idx.map(|i| problem.stations[i]);
+    let families: Vec<GeneralSolution> = [(0, 1), (0, 2), (1, 2)]
+        .iter()
+        .map(|&(i, j)| {
+            let t6 = [&robot_poses[i], &robot_poses[j]];
+            let obj = [&stations[i].sensor_T_target, &stations[j].sensor_T_target];
+            GeneralSolution::new(&Motion::between(idx[i], idx[j], t6, obj))
+        })
+        .filter(|f| f.a.angle > 0.05 && f.b.angle > 0.05)
+        .collect();
+    if gauge.axis.is_some() && families.is_empty() {
+        return None;
+    }
+    let (x, z) = freedom::start(&families, &robot_poses, &stations, gauge, &problem.held)?;
     Some((x.inverse(), z))
 }
 
@@ -261,7 +285,7 @@ impl MaximumLikelihood {
             .map(|k| if r.outliers.contains(&k) { 0.0 } else { 1.0 })
             .collect();
         let info = refine::information(&obs, &w, &z, &noise);
-        let normal = refine::normal_matrix(&obs, &info, &weights, &w, &z);
+        let normal = refine::normal_matrix(&obs, &info, &weights, &problem.held, &w, &z);
         r.uncertainty = refine::uncertainty(&refine::Fit {
             w,
             z,
@@ -296,7 +320,14 @@ impl MaximumLikelihood {
         // A first fit of all stations under a robust noise estimate.
         let noise0 = estimate(&refine::residuals(&obs, &w0, &z0), &all, true, &screening);
         let info0 = refine::information(&obs, &w0, &z0, &noise0);
-        let first = refine::fit(&obs, &info0, &vec![1.0; obs.len()], w0, z0, &problem.lm);
+        let first = refine::fit(
+            &obs,
+            &info0,
+            &vec![1.0; obs.len()],
+            &problem.held,
+            (w0, z0),
+            &problem.lm,
+        );
         let res1 = refine::residuals(&obs, &first.w, &first.z);
         let robust = estimate(&res1, &all, true, &screening);
         let costs1 = refine::information(&obs, &first.w, &first.z, &robust).mahalanobis(&res1);
@@ -351,6 +382,17 @@ impl MaximumLikelihood {
     /// The closed form whose answer the robust noise estimate scores best (the median of the
     /// stations' Mahalanobis costs), as (W, Z) = (X⁻¹, the second constant).
     fn best_start(&self, problem: &Problem, obs: &[Observation]) -> Result<(Transform, Transform), SolverError> {
+        if let Some(gauge) = &problem.gauge {
+            let (x, z) = freedom::start(
+                &problem.families,
+                &problem.robot_poses,
+                problem.stations,
+                gauge,
+                &problem.held,
+            )
+            .ok_or(SolverError::NoStart)?;
+            return Ok((x.inverse(), z));
+        }
         let all = vec![true; obs.len()];
         let score = |w: &Transform, z: &Transform| {
             let res = refine::residuals(obs, w, z);
@@ -480,8 +522,8 @@ fn fit_inliers(
             obs,
             &refine::information(obs, &w, &z, noise),
             &weights,
-            w,
-            z,
+            &problem.held,
+            (w, z),
             &problem.lm,
         )
     };
@@ -496,7 +538,7 @@ fn fit_inliers(
     let mut current = None;
     if !spec.robot_given() {
         for _ in 0..JOINT_ROUNDS {
-            let mut c = variance_components::estimate(obs, &weights, &f.w, &f.z, &spec, &noise, known);
+            let mut c = variance_components::estimate(obs, &weights, &problem.held, &f.w, &f.z, &spec, &noise, known);
             known = Some(c.separable);
             // With the robot's levels at zero the sensor's are those of every station, as before
             // (the components see at most a few hundred).
@@ -521,13 +563,15 @@ fn fit_inliers(
         }
     }
     let (components, shown) = if !robot_exact {
-        let c =
-            current.unwrap_or_else(|| variance_components::estimate(obs, &weights, &f.w, &f.z, &spec, &noise, known));
+        let c = current.unwrap_or_else(|| {
+            variance_components::estimate(obs, &weights, &problem.held, &f.w, &f.z, &spec, &noise, known)
+        });
         let shown = match (spec.sensor_rot, spec.sensor_trans) {
             (None, None) => c.shown,
             _ => {
                 let start = estimate(&res, inliers, false, &unknown_sensor);
-                variance_components::estimate(obs, &weights, &f.w, &f.z, &unknown_sensor, &start, None).shown
+                variance_components::estimate(obs, &weights, &problem.held, &f.w, &f.z, &unknown_sensor, &start, None)
+                    .shown
             }
         };
         (c, shown)
@@ -537,7 +581,7 @@ fn fit_inliers(
             noise,
             shown: noise,
             separable: [true, true],
-            robot_share: variance_components::robot_share(obs, &weights, &f.w, &f.z, &noise),
+            robot_share: variance_components::robot_share(obs, &weights, &problem.held, &f.w, &f.z, &noise),
         };
         (c, estimate(&res, inliers, false, &unknown_sensor))
     };
@@ -549,8 +593,17 @@ fn fit_inliers(
             robot_trans: None,
             ..spec
         };
-        let robot =
-            variance_components::estimate(obs, &weights, &f.w, &f.z, &free_robot, &components.noise, None).shown;
+        let robot = variance_components::estimate(
+            obs,
+            &weights,
+            &problem.held,
+            &f.w,
+            &f.z,
+            &free_robot,
+            &components.noise,
+            None,
+        )
+        .shown;
         shown.robot_rot = robot.robot_rot;
         shown.robot_trans = robot.robot_trans;
     }
@@ -566,7 +619,7 @@ fn fit_inliers(
         .map(|&v| v <= OUTLIER_CHI2)
         .collect();
     let info = refine::information(obs, &f.w, &f.z, &noise);
-    let normal = refine::normal_matrix(obs, &info, &weights, &f.w, &f.z);
+    let normal = refine::normal_matrix(obs, &info, &weights, &problem.held, &f.w, &f.z);
     Ok(InlierFit {
         fit: refine::Fit { normal, ..f },
         noise,
