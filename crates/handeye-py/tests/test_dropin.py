@@ -149,7 +149,8 @@ def test_robot_world_equals_opencv(name, flag):
 
 
 def test_where_opencv_answers_silently_we_refuse():
-    """Rotations about one axis only: X is not determined. cv2 returns a matrix; we raise."""
+    """Rotations about one axis only: X's translation along it is not determined. cv2 returns a
+    matrix; we raise, naming what is free."""
     robot, sensor, _ = clean(6, 1)
     axis = np.array([0.0, 0.0, 1.0])
     x = np.eye(4)
@@ -159,7 +160,7 @@ def test_where_opencv_answers_silently_we_refuse():
     sensor = np.array([np.linalg.inv(x) @ np.linalg.inv(r) @ target for r in robot])
     r_cv, _ = cv2.calibrateHandEye(*split(robot), *split(sensor))
     assert r_cv.shape == (3, 3)
-    with pytest.raises(handeye.DegenerateMotionError, match="parallel"):
+    with pytest.raises(handeye.DegenerateMotionError, match="translation along k is not"):
         handeye.calibrate_hand_eye(*split(robot), *split(sensor))
     with pytest.raises(ValueError):
         handeye.calibrate_hand_eye(*split(robot), *split(sensor), method="tsai")
