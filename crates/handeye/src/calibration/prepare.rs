@@ -235,8 +235,13 @@ fn prepare<'a>(
         .collect();
     let mut warnings = warnings(&uniq, left_out, pairs.len(), &motion_checks, options);
     if gauge.is_some() {
-        // What the near-parallel axes leave undetermined is held, and said so, not warned of.
-        warnings.retain(|w| !matches!(w, Warning::NearParallelAxes { .. }));
+        // What near-parallel axes, or no turn at all, leave undetermined is held and said so, not
+        // warned of.
+        let no_turn = class == MotionClass::TranslationOnly;
+        warnings.retain(|w| {
+            !matches!(w, Warning::NearParallelAxes { .. })
+                && !(no_turn && matches!(w, Warning::SmallRotationsLeftOut { .. }))
+        });
     }
     Ok(Prepared {
         problem: Problem {
