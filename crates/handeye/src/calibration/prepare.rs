@@ -238,9 +238,10 @@ fn prepare<'a>(
         // What near-parallel axes, or no turn at all, leave undetermined is held and said so, not
         // warned of.
         let no_turn = class == MotionClass::TranslationOnly;
-        warnings.retain(|w| {
-            !matches!(w, Warning::NearParallelAxes { .. })
-                && !(no_turn && matches!(w, Warning::SmallRotationsLeftOut { .. }))
+        warnings.retain(|w| match w {
+            Warning::NearParallelAxes { .. } => false,
+            Warning::SmallRotationsLeftOut { .. } => !no_turn,
+            _ => true,
         });
     }
     Ok(Prepared {
