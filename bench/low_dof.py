@@ -19,6 +19,7 @@
 Needs numpy, scipy and the Python package built (pip install ./crates/handeye-py); for 4 the
 command (cargo build --release). Usage:
 python3 bench/low_dof.py [--runs 40] [--renders 6] [--binary target/release/handeye]
+(--runs 0 or --renders 0 skips that part)
 """
 import argparse
 import json
@@ -153,7 +154,7 @@ def pictures(renders, binary):
                 truth = json.load(open(truth_file))
                 (flag, value), = known(truth, setup).items()
                 base = [binary, "solve", csv, "--setup", setup, "--target", "chessboard:9x6:0.025", "--camera", camera,
-                        "--" + flag.replace("_", "-"), repr(value), "--format", "json", "--no-cross-validation"]
+                        "--" + flag.replace("_", "-"), repr(float(value)), "--format", "json", "--no-cross-validation"]
                 for out, extra in ((ours, []), (ref, ["--robot-rot-noise-deg", "0.05", "--robot-trans-noise-mm", "0.2"])):
                     got = json.loads(subprocess.run(base + extra, check=True, capture_output=True).stdout)
                     x, t = np.array(got["transform"]["matrix"]), np.array(truth["transform"]["matrix"])
@@ -170,9 +171,10 @@ def main():
     parser.add_argument("--renders", type=int, default=6)
     parser.add_argument("--binary", default="target/release/handeye")
     args = parser.parse_args()
-    scara_table(args.runs)
-    gantry_table(args.runs)
-    classification(args.runs)
+    if args.runs > 0:
+        scara_table(args.runs)
+        gantry_table(args.runs)
+        classification(args.runs)
     if args.renders > 0:
         pictures(args.renders, args.binary)
 

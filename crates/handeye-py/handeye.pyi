@@ -53,6 +53,15 @@ class Result:
     def noise(self) -> Optional[Dict[str, Any]]: ...
     @property
     def method(self) -> str: ...
+    @property
+    def prediction(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def cross_validation(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def constraints(self) -> List[Dict[str, Any]]: ...
+    @property
+    def motion_class(self) -> Dict[str, Any]: ...
+    def predict(self, points: ArrayLike, base_T_gripper: Optional[ArrayLike] = None) -> List[Dict[str, Any]]: ...
     def to_dict(self) -> Dict[str, Any]: ...
     def to_json(self) -> str: ...
 
@@ -126,9 +135,17 @@ def solve(
     robot_model: Optional[str] = None,
     columns: Optional[Dict[str, str]] = None,
     images: Optional[Path] = None,
+    at: Optional[ArrayLike] = None,
+    target_height: Optional[float] = None,
+    sensor_offset: Optional[float] = None,
+    target_position: Optional[Sequence[float]] = None,
+    sensor_position: Optional[Sequence[float]] = None,
+    known_sigma_mm: Optional[float] = None,
 ) -> Result:
     """Finds X from (N, 4, 4) `base_T_gripper` and `sensor_T_target`, a station file, or pictures.
-    An `ml` answer with a 1σ over the limits raises DegenerateMotionError unless allow_undetermined."""
+    An `ml` answer with a 1σ over the limits raises DegenerateMotionError unless allow_undetermined.
+    A SCARA's or a gantry's run needs one known value (target_height, sensor_offset,
+    target_position or sensor_position, metres) or allow_undetermined."""
 
 def read_stations(
     path: Path,
@@ -178,8 +195,10 @@ def simulate(
     robot_rot_noise_deg: float = 0.0,
     robot_trans_noise_mm: float = 0.0,
     outliers: float = 0.0,
+    robot: str = "arm",
+    tilt_deg: float = 0.0,
 ) -> Tuple[NDArray[np.float64], NDArray[np.float64], Dict[str, Any]]:
-    """A simulated run: (robot_poses, sensor_poses, truth)."""
+    """A simulated run: (robot_poses, sensor_poses, truth); robot "arm", "scara" or "gantry"."""
 
 def detect(
     stations: Path,
@@ -239,7 +258,6 @@ def forward_kinematics(
     kinematics: Optional[Path] = None,
     *,
     robot_model: Optional[str] = None,
-    columns: Optional[Dict[str, str]] = None,
     base_link: Optional[str] = None,
     tip_link: Optional[str] = None,
     tool: Optional[ArrayLike] = None,
@@ -247,3 +265,12 @@ def forward_kinematics(
     units: str = "m",
 ) -> NDArray[np.float64]:
     """base_T_tip from joint values, as `handeye fk` computes it."""
+
+def compare(
+    a: Union[Result, Path],
+    b: Union[Result, Path],
+    *,
+    at: Optional[ArrayLike] = None,
+    max_sigma: float = 3.0,
+) -> Dict[str, Any]:
+    """How far two calibrations differ, in σ of both, at working points."""

@@ -368,3 +368,22 @@ def test_the_first_guesses_work(tmp_path, cli):
     t = by_model.X[:3, 3] * 1000
     assert f"[{t[0]:.3f}, {t[1]:.3f}, {t[2]:.3f}] mm" in text, text
     assert "eye-in-hand setup, method ml, " in text and "±[" in text, text
+
+
+def test_the_type_stubs_name_every_keyword_the_functions_take():
+    """The stubs that ship with the package drifted from the functions once (issue 20's `at`): each
+    function's parameters, as the extension reports them, are the stub's."""
+    import ast
+    import inspect
+    import pathlib
+
+    stub = ast.parse((pathlib.Path(__file__).parent.parent / "handeye.pyi").read_text())
+    checked = 0
+    for node in stub.body:
+        if isinstance(node, ast.FunctionDef) and hasattr(handeye, node.name):
+            args = node.args
+            stubbed = [a.arg for a in args.posonlyargs + args.args + args.kwonlyargs]
+            actual = list(inspect.signature(getattr(handeye, node.name)).parameters)
+            assert stubbed == actual, node.name
+            checked += 1
+    assert checked >= 10, checked

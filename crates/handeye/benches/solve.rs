@@ -1,7 +1,8 @@
 //! Solve time of `calibrate` on simulated runs: shiu-ahmad at 20, 1,000 and 10,000 stations,
 //! every method at 20 stations, the default pipeline (ml) at 20, 1,000 and 100,000 stations, and
 //! `calibrate_all` (every method, each as it runs alone) at 20 and 1,000 stations, and the accuracy
-//! sections `solve` adds (cross-validation, prediction) at 20 and 1,000.
+//! sections `solve` adds (cross-validation, prediction) at 20 and 1,000, and a SCARA's run with its
+//! height given at 20 and 1,000.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // a benchmark: a failed unwrap stops it, as it should
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -117,5 +118,42 @@ fn accuracy(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, by_size, by_method, default_pipeline, every_method, accuracy);
+/// A SCARA's run: the default pipeline with the board's height given, at 20 and 1,000 stations.
+fn low_dof(c: &mut Criterion) {
+    let mut group = c.benchmark_group("low-dof");
+    for &n in &[20usize, 1000] {
+        let sim = simulate(&SimulationConfig {
+            stations: n,
+            setup: Setup::EyeInHand,
+            noise: handeye::NoiseModel {
+                sensor_rot: 0.05f64.to_radians(),
+                sensor_trans: 0.3e-3,
+                robot_rot: 0.05f64.to_radians(),
+                robot_trans: 0.2e-3,
+            },
+            seed: 42,
+            robot: handeye::SimulatedRobot::Scara {
+                tilt: 0.05f64.to_radians(),
+            },
+            ..Default::default()
+        })
+        .expect("valid simulation");
+        if n >= 1000 {
+            group.sample_size(10);
+        }
+        let options = SolveOptions {
+            constraint: Some(handeye::Constraint {
+                known: handeye::Known::TargetHeight(sim.target.translation.z),
+                sigma: None,
+            }),
+            ..Default::default()
+        };
+        group.bench_with_input(BenchmarkId::new("scara-ml", n), &sim.stations, |b, stations| {
+            b.iter(|| calibrate(black_box(stations), Setup::EyeInHand, &options))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, by_size, by_method, default_pipeline, every_method, accuracy, low_dof);
 criterion_main!(benches);
