@@ -38,14 +38,7 @@ fn simulate(dir: &Path, setup: &str, extra: &[&str]) -> (PathBuf, PathBuf) {
 }
 
 fn solve_json(file: &Path, setup: &str) -> Value {
-    let out = handeye()
-        .arg("solve")
-        .arg(file)
-        .args(["--setup", setup, "--format", "json"])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
+    solve_with(file, &["--setup", setup])
 }
 
 fn matrix(v: &Value) -> nalgebra::Matrix4<f64> {
