@@ -155,5 +155,13 @@ fn low_dof(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, by_size, by_method, default_pipeline, every_method, accuracy, low_dof);
+criterion_group!(
+    benches,
+    by_size,
+    by_method,
+    default_pipeline,
+    every_method,
+    accuracy,
+    low_dof
+);
 criterion_main!(benches);
