@@ -1131,3 +1131,71 @@ fn locate_and_verify_refuse_bad_requests() {
             .stderr(predicate::str::contains(format!("touches.csv{words}")));
     }
 }
+
+/// A SCARA's pictures (the tool turns about the vertical only), both setups, 8 stations, the true
+/// camera given: refused without a known value, naming the options; with the truth's height, the
+/// pixel-level fit holds it and lands within a millimetre, marked in the JSON.
+#[test]
+fn a_scaras_pictures_solve_with_a_known_height() {
+    let dir = TempDir::new().unwrap();
+    let camera = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/recipes/touch-test/camera.yml");
+    for setup in ["eye-in-hand", "eye-to-hand"] {
+        let (csv, truth) = (
+            dir.path().join(format!("{setup}.csv")),
+            dir.path().join(format!("{setup}.json")),
+        );
+        handeye()
+            .args([
+                "simulate",
+                "--stations",
+                "8",
+                "--seed",
+                "4",
+                "--setup",
+                setup,
+                "--target",
+                BOARD,
+            ])
+            .args(["--robot", "scara", "--tilt-deg", "0.05", "--camera"])
+            .arg(&camera)
+            .arg("--images")
+            .arg(dir.path().join(setup))
+            .arg("--out")
+            .arg(&csv)
+            .arg("--truth")
+            .arg(&truth)
+            .assert()
+            .success();
+        let truth: Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+        let solve = |extra: &[&str]| {
+            handeye()
+                .arg("solve")
+                .arg(&csv)
+                .args(["--setup", setup, "--target", BOARD, "--camera"])
+                .arg(&camera)
+                .args(["--format", "json", "--no-cross-validation"])
+                .args(extra)
+                .output()
+                .unwrap()
+        };
+        let out = solve(&[]);
+        assert_eq!(out.status.code(), Some(3), "{setup}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--target-height M or --sensor-offset M"));
+        let (flag, value) = match setup {
+            "eye-in-hand" => ("--target-height", matrix(&truth["target"])[(2, 3)]),
+            _ => ("--sensor-offset", matrix(&truth["transform"])[(2, 3)]),
+        };
+        let out = solve(&[flag, &value.to_string()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(got["motion_class"]["class"], "parallel-rotation-axes");
+        assert_eq!(got["constraints"][0]["source"], "user");
+        assert!(
+            got["reprojection_rms_px"].as_f64().unwrap() < 0.5,
+            "{setup}: the pixel-level fit ran"
+        );
+        let x = matrix(&got["transform"]) - matrix(&truth["transform"]);
+        let off = x.fixed_view::<3, 1>(0, 3).norm();
+        assert!(off < 1e-3, "{setup}: {off}");
+    }
+}

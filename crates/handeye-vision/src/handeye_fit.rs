@@ -704,6 +704,12 @@ fn fit_round(problem: &HandEyeProblem, state: State, options: &PixelFitOptions) 
                 });
                 match scores {
                     (Some(e), Some(w)) if e >= (1.0 - EXACT_MARGIN) * w => robot,
+                    // The test tells an arm's pose error from a camera's PnP posing the "robot"
+                    // (the stereo rig). A robot whose motions leave part of X free is an arm, and
+                    // its pictures, all taken from one side, tell the two apart badly: on 60
+                    // SCARA eye-in-hand runs it took the poses as exact twice, X 1.5 mm off where
+                    // weighing put it within 0.2 mm.
+                    _ if !problem.held.is_empty() => robot,
                     _ => {
                         fit = exact;
                         PoseNoise::default()
