@@ -31,7 +31,7 @@
 //! it is fixed in.
 
 use crate::one_equation::GeneralSolution;
-use crate::refine::{self, Held, HeldPart, HeldRow, NoiseModel, Observation, Params};
+use crate::refine::{self, Held, HeldObject, HeldRow, NoiseModel, Params};
 use crate::rotation::{procrustes, rot};
 use crate::station::{Frame, Setup, Station};
 use crate::transform::Transform;
@@ -132,10 +132,10 @@ impl Known {
         }
     }
 
-    fn part(&self) -> HeldPart {
+    fn object(&self) -> HeldObject {
         match self {
-            Known::TargetHeight(_) | Known::TargetPosition(_) => HeldPart::Target,
-            Known::SensorOffset(_) | Known::SensorPosition(_) => HeldPart::Sensor,
+            Known::TargetHeight(_) | Known::TargetPosition(_) => HeldObject::Target,
+            Known::SensorOffset(_) | Known::SensorPosition(_) => HeldObject::Sensor,
         }
     }
 
@@ -160,33 +160,6 @@ impl Constraint {
     /// Whether its numbers are finite and its σ positive.
     pub fn is_valid(&self) -> bool {
         self.known.is_finite() && self.sigma.is_none_or(|s| s.is_finite() && s > 0.0)
-    }
-}
-
-/// Whose translation a held direction belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum HeldObject {
-    /// The target's origin (the second constant's translation).
-    Target,
-    /// The sensor's origin (X's translation).
-    Sensor,
-}
-
-impl HeldObject {
-    /// `target` or `sensor`.
-    pub fn name(self) -> &'static str {
-        match self {
-            HeldObject::Target => "target",
-            HeldObject::Sensor => "sensor",
-        }
-    }
-
-    /// The frame it is fixed in for `setup`.
-    pub fn frame(self, setup: Setup) -> Frame {
-        match (self, setup) {
-            (HeldObject::Target, Setup::EyeInHand) | (HeldObject::Sensor, Setup::EyeToHand) => Frame::Base,
-            _ => Frame::Gripper,
-        }
     }
 }
 
@@ -250,10 +223,7 @@ impl HeldDirection {
     /// coordinate's offset from its value, metres, and its derivative.
     pub fn offset(&self, w: &Transform, z: &Transform) -> (f64, [f64; 12]) {
         let row = HeldRow {
-            part: match self.object {
-                HeldObject::Target => HeldPart::Target,
-                HeldObject::Sensor => HeldPart::Sensor,
-            },
+            object: self.object,
             direction: Vector3::from(self.direction),
             value: self.value,
             sigma: self.fit_sigma(),
@@ -308,15 +278,11 @@ impl Gauge {
         };
         let known = constraint.map_or(Known::TargetPosition([FREE_VALUE; 3]), |c| c.known);
         let sigma = constraint.and_then(|c| c.sigma);
-        let part = known.part();
-        let object = match part {
-            HeldPart::Target => HeldObject::Target,
-            HeldPart::Sensor => HeldObject::Sensor,
-        };
+        let object = known.object();
         let rows: Vec<HeldRow> = match (self.axis, known) {
-            (Some(_), Known::TargetHeight(v) | Known::SensorOffset(v)) => vec![(self.along(part), v)],
+            (Some(_), Known::TargetHeight(v) | Known::SensorOffset(v)) => vec![(self.along(object), v)],
             (Some(_), Known::TargetPosition(p) | Known::SensorPosition(p)) => {
-                let d = self.along(part);
+                let d = self.along(object);
                 vec![(d, d.dot(&Vector3::from(p)))]
             }
             (None, Known::TargetPosition(p) | Known::SensorPosition(p)) => {
@@ -326,7 +292,7 @@ impl Gauge {
         }
         .into_iter()
         .map(|(direction, value)| HeldRow {
-            part,
+            object,
             direction,
             value,
             sigma: sigma.unwrap_or(refine::HELD_SIGMA),
@@ -347,15 +313,15 @@ impl Gauge {
         Some((Held { rows }, report))
     }
 
-    /// The direction a height or offset is measured along on `part`'s translation, in the frame it
-    /// is fixed in: the axis of that frame nearest the free direction, when one is within
+    /// The direction a height or offset is measured along on `object`'s translation, in the frame
+    /// it is fixed in: the axis of that frame nearest the free direction, when one is within
     /// [`SNAP_DEG`] (a SCARA's k is the base's z up to its tilt, and a height is read off z), else
     /// the free direction itself.
-    fn along(&self, part: HeldPart) -> Vector3<f64> {
+    fn along(&self, object: HeldObject) -> Vector3<f64> {
         let (x, z) = self.shifts[0];
-        let k = match part {
-            HeldPart::Target => z,
-            HeldPart::Sensor => x,
+        let k = match object {
+            HeldObject::Target => z,
+            HeldObject::Sensor => x,
         };
         let j = k.iamax();
         if k[j].abs() >= SNAP_DEG.to_radians().cos() {
@@ -374,15 +340,15 @@ impl Gauge {
         let mut a = nalgebra::DMatrix::zeros(m, m);
         let mut rhs = nalgebra::DVector::zeros(m);
         for (i, row) in held.rows.iter().enumerate() {
-            let now = match row.part {
-                HeldPart::Target => z.translation,
-                HeldPart::Sensor => x.translation,
+            let now = match row.object {
+                HeldObject::Target => z.translation,
+                HeldObject::Sensor => x.translation,
             };
             rhs[i] = row.value - row.direction.dot(&now);
             for (j, (dx, dz)) in self.shifts.iter().enumerate() {
-                a[(i, j)] = row.direction.dot(match row.part {
-                    HeldPart::Target => dz,
-                    HeldPart::Sensor => dx,
+                a[(i, j)] = row.direction.dot(match row.object {
+                    HeldObject::Target => dz,
+                    HeldObject::Sensor => dx,
                 });
             }
         }
@@ -555,23 +521,14 @@ pub(crate) fn classify_parallel(
     let gauge = Gauge::parallel(k, k_target);
     let held = Held {
         rows: vec![HeldRow {
-            part: HeldPart::Sensor,
+            object: HeldObject::Sensor,
             direction: k,
             value: 0.0,
             sigma: refine::HELD_SIGMA,
         }],
     };
     let (x, z) = start(families, robot_poses, stations, &gauge, &held)?;
-    let obs: Vec<Observation> = robot_poses
-        .iter()
-        .zip(stations)
-        .map(|(t6, s)| Observation {
-            a: t6.inverse(),
-            measured: s.sensor_T_target,
-            base_t_gripper: s.base_T_gripper,
-            a_is_inverse: setup == Setup::EyeInHand,
-        })
-        .collect();
+    let obs = refine::observations(robot_poses, stations, setup);
     let ones = vec![1.0; obs.len()];
     let noise_at = |w: &Transform, z: &Transform| {
         let res = refine::residuals(&obs, w, z);
@@ -600,8 +557,7 @@ pub(crate) fn classify_parallel(
     g.fixed_rows_mut::<3>(3).copy_from(&-(f.w.rotation * k));
     g.fixed_rows_mut::<3>(9)
         .copy_from(&(f.z.rotation.transpose() * k_target));
-    let mut c = Params::zeros();
-    c.fixed_rows_mut::<3>(3).copy_from(&-(f.w.rotation * k));
+    let c = held.rows[0].linearize(&f.w, &f.z).1;
     let q = complement(&c)?;
     let qnq = q.transpose() * data * q;
     let qnq_inv = qnq.try_inverse()?;

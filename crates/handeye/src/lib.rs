@@ -99,8 +99,8 @@ pub use cross_validation::{CrossValidation, FOLDS, HeldOutStation, LEAVE_ONE_OUT
 pub use diagnosis::{Diagnosis, Finding, FindingKind, Mistake, Severity, Verdict, diagnose, joint_reading_mistake};
 pub use error::{HandEyeError, LargeUncertainty, Undetermined, Weakest};
 pub use freedom::{
-    Constraint, FREE_SIGMA_RATIO, FREE_VALUE, Freedom, HeldBy, HeldDirection, HeldObject, Known, MotionClass,
-    ParallelAxes, SNAP_DEG,
+    Constraint, FREE_SIGMA_RATIO, FREE_VALUE, Freedom, HeldBy, HeldDirection, Known, MotionClass, ParallelAxes,
+    SNAP_DEG,
 };
 pub use lm::{FitStatus, LmOptions};
 pub use methods::{Method, UnknownMethod};
@@ -109,7 +109,9 @@ pub use prediction::{
     Answer, EllipsoidAxis, ErrorTerm, PointPrediction, PointShift, Prediction, Shift, Sighting, board_point, compare,
     locate_points, predict, predict_point, reference_station, touch_sigmas,
 };
-pub use refine::{NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, RobotNoise, RobotShare, Uncertainty};
+pub use refine::{
+    HeldObject, NOISE_BELOW_DATA_FRACTION, NoiseModel, NoiseSpec, Refinement, RobotNoise, RobotShare, Uncertainty,
+};
 pub use rotation::{ROTATION_TOLERANCE, RotationDefect};
 pub use scale::{SensorScale, sensor_scale};
 pub use simulate::{

@@ -27,6 +27,7 @@
 
 use crate::lm::{self, FitStatus, LeastSquares, Linearization, LmOptions};
 use crate::rotation::{exp_rotation, log_rotation, skew};
+use crate::station::{Frame, Setup, Station};
 use crate::transform::Transform;
 use nalgebra::{Const, Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
@@ -166,6 +167,21 @@ pub(crate) struct Observation {
     pub a_is_inverse: bool,
 }
 
+/// The stations as the refinement sees them, `robot_poses` being each station's T6 for `setup`
+/// ([`Setup::robot_pose`]): `Aᵢ = T6ᵢ⁻¹` and the measured `OBJᵢ`.
+pub(crate) fn observations(robot_poses: &[Transform], stations: &[Station], setup: Setup) -> Vec<Observation> {
+    robot_poses
+        .iter()
+        .zip(stations)
+        .map(|(t6, s)| Observation {
+            a: t6.inverse(),
+            measured: s.sensor_T_target,
+            base_t_gripper: s.base_T_gripper,
+            a_is_inverse: setup == Setup::EyeInHand,
+        })
+        .collect()
+}
+
 /// The right-Jacobian inverse of SO(3) at φ: `log(exp(φ) exp(−u)) ≈ φ − J_r⁻¹(φ) u`.
 fn right_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
     let theta = phi.norm();
@@ -293,14 +309,33 @@ pub(crate) fn robot_jacobian(o: &Observation, w: &Transform, z: &Transform) -> M
     g
 }
 
-/// What a held row fixes: the target's origin (the second constant's translation) or the sensor's
-/// (X's translation), along a unit direction in the frame that thing is fixed in.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum HeldPart {
-    /// `direction · t_Z`, Z the second constant.
+/// Whose translation a held direction (a held row) fixes: the target's origin (the second
+/// constant's translation) or the sensor's (X's), along a unit direction in the frame that thing is
+/// fixed in ([`HeldObject::frame`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeldObject {
+    /// The target's origin (the second constant's translation).
     Target,
-    /// `direction · t_X`, X = W⁻¹.
+    /// The sensor's origin (X's translation).
     Sensor,
+}
+
+impl HeldObject {
+    /// `target` or `sensor`.
+    pub fn name(self) -> &'static str {
+        match self {
+            HeldObject::Target => "target",
+            HeldObject::Sensor => "sensor",
+        }
+    }
+
+    /// The frame it is fixed in for `setup`.
+    pub fn frame(self, setup: Setup) -> Frame {
+        match (self, setup) {
+            (HeldObject::Target, Setup::EyeInHand) | (HeldObject::Sensor, Setup::EyeToHand) => Frame::Base,
+            _ => Frame::Gripper,
+        }
+    }
 }
 
 /// One pseudo-observation holding a direction the motions leave free (see [`crate::freedom`]):
@@ -308,7 +343,7 @@ pub(crate) enum HeldPart {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct HeldRow {
     /// Whose translation.
-    pub part: HeldPart,
+    pub object: HeldObject,
     /// Unit direction, in the frame the target (Z's parent) or the sensor (X's parent) is fixed in.
     pub direction: Vector3<f64>,
     /// The value held, metres.
@@ -327,13 +362,13 @@ impl HeldRow {
     /// (to first order).
     pub(crate) fn linearize(&self, w: &Transform, z: &Transform) -> (f64, Params) {
         let mut c = Params::zeros();
-        match self.part {
-            HeldPart::Target => {
+        match self.object {
+            HeldObject::Target => {
                 c.fixed_rows_mut::<3>(9)
                     .copy_from(&(z.rotation.transpose() * self.direction));
                 (self.direction.dot(&z.translation), c)
             }
-            HeldPart::Sensor => {
+            HeldObject::Sensor => {
                 let t_x = -(w.rotation.transpose() * w.translation);
                 c.fixed_rows_mut::<3>(3).copy_from(&-(w.rotation * self.direction));
                 (self.direction.dot(&t_x), c)

@@ -49,7 +49,6 @@ use crate::motion::{Motion, canonical_order};
 use crate::one_equation::GeneralSolution;
 use crate::refine::{self, NoiseModel, NoiseSpec, Observation, Refinement};
 use crate::solver::{Problem, Solution, Solver, SolverError};
-use crate::station::Setup;
 use crate::transform::Transform;
 use crate::uniqueness::line_angle;
 use crate::variance_components::{self, Components};
@@ -83,17 +82,7 @@ const MIN_SUSPECT_STATIONS: f64 = 2.0;
 const MEDIAN_SLACK_PER: usize = 20;
 
 fn observations(problem: &Problem) -> Vec<Observation> {
-    problem
-        .robot_poses
-        .iter()
-        .zip(problem.stations)
-        .map(|(t6, s)| Observation {
-            a: t6.inverse(),
-            measured: s.sensor_T_target,
-            base_t_gripper: s.base_T_gripper,
-            a_is_inverse: problem.setup == Setup::EyeInHand,
-        })
-        .collect()
+    refine::observations(&problem.robot_poses, problem.stations, problem.setup)
 }
 
 fn parts(r: &Vector6<f64>) -> (f64, f64) {
