@@ -386,13 +386,8 @@ impl DeterminationArgs {
 
     /// `options` with what is known, and whether to answer with what is free held.
     pub fn solve_options(&self, options: SolveOptions) -> Result<SolveOptions, RequestError> {
-        SolveRequest {
-            known: self.known(),
-            ..SolveRequest::default()
-        }
-        .options()
-        .map(|known| SolveOptions {
-            constraint: known.constraint,
+        Ok(SolveOptions {
+            constraint: self.known().constraint()?,
             allow_undetermined: self.allow_undetermined,
             ..options
         })

@@ -39,13 +39,9 @@ fn pictures_camera(pictures: &PictureArgs) -> Result<CameraChoice, Failure> {
 
 /// A refusal of the pictures, at the file and line it concerns.
 fn picture_failure(file: &ImageStationFile, e: PictureError) -> Failure {
-    let fix = match &e {
-        PictureError::Calibration(c) => handeye_io::Fix::for_calibration(c),
-        _ => None,
-    };
     Failure {
         status: crate::commands::exit_status(handeye_request::class_of_pictures(&e)),
-        message: format!("{}{}", e.located(file), crate::commands::flags_for(fix)),
+        message: format!("{}{}", e.located(file), crate::commands::flags_for(e.fix())),
     }
 }
 

@@ -40,13 +40,9 @@ fn target_of(spec: &str) -> PyResult<Target> {
 
 /// A refusal of the pictures, as its class says, with the command line's `FILE:LINE:` message.
 fn refused_pictures(file: &ImageStationFile, e: PictureError) -> PyErr {
-    let fix = match &e {
-        PictureError::Calibration(c) => handeye_io::Fix::for_calibration(c),
-        _ => None,
-    };
     exception(
         handeye_request::class_of_pictures(&e),
-        format!("{}{}", e.located(file), crate::errors::keyword_of(fix)),
+        format!("{}{}", e.located(file), crate::errors::keyword_of(e.fix())),
     )
 }
 

@@ -252,6 +252,15 @@ fn with_pictures(dir: &Path, file: ImageStationFile) -> (ImageStationFile, Vec<P
 }
 
 impl PictureError {
+    /// What to give to have an answer, as a calibration's refusal names it (a known value where the
+    /// motions leave part of X free).
+    pub fn fix(&self) -> Option<handeye_io::Fix> {
+        match self {
+            PictureError::Calibration(c) => handeye_io::Fix::for_calibration(c),
+            _ => None,
+        }
+    }
+
     /// The refusal's message at the file and line of `file` it concerns: a picture's problem at its
     /// station's line, the rest at the file.
     pub fn located(&self, file: &ImageStationFile) -> String {
