@@ -606,10 +606,35 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
-    /// Write a simulated run (the same CSV format) and its true transforms.
+    /// Plan a recording: the stations to drive to (reachable, the whole board in view, as
+    /// informative about X as the robot allows, in a short joint order), with X's predicted 1σ for
+    /// this plan and for more or fewer stations. --next RECORDING plans what to add to a recording.
+    Plan {
+        #[command(flatten)]
+        args: Box<PlanArgs>,
+    },
+    /// Joint values from robot poses (inverse kinematics), the mirror of fk: closed form for the UR
+    /// e-Series (the branch nearest the previous station's), numeric for other arms. A pose out of
+    /// reach is named with how far it is.
+    Ik {
+        /// A station file whose robot_* columns (or a controller's, --robot-format) hold the poses.
+        file: PathBuf,
+        #[command(flatten)]
+        args: IkArgs,
+        /// Write here instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Replace --out if it exists.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Write a simulated run (the same CSV format) and its true transforms; or, with --plan, the
+    /// pictures a plan's stations take.
     Simulate {
         #[command(flatten)]
         run: SimulationArgs,
+        #[command(flatten)]
+        plan: PlanTruthArgs,
         /// Write the stations here instead of stdout.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -751,6 +776,183 @@ fn parse_at(s: &str) -> Result<nalgebra::Vector3<f64>, RequestError> {
 
 fn parse_robot_pose(s: &str) -> Result<handeye::Transform, RequestError> {
     handeye_request::robot_pose(s)
+}
+
+/// `simulate --plan`: a plan's robot poses pictured with a true X and board pose.
+#[derive(Args)]
+pub struct PlanTruthArgs {
+    /// Picture the stations of this plan (`handeye plan --out`) instead of drawing stations: its
+    /// robot poses, seen with --x and --board-pose (needs --images).
+    #[arg(long, requires_all = ["images", "x", "board_pose"])]
+    pub plan: Option<PathBuf>,
+    /// With --plan: the true X, "x y z qw qx qy qz" (metres): gripper_T_sensor eye-in-hand,
+    /// base_T_sensor eye-to-hand (the plan's report prints the one it planned with).
+    #[arg(long, value_parser = parse_x, requires = "plan", allow_hyphen_values = true)]
+    pub x: Option<handeye::Transform>,
+    /// With --plan: the true board pose, "x y z qw qx qy qz": base_T_target eye-in-hand,
+    /// gripper_T_target eye-to-hand, in the board's frame (OpenCV's: z into the board).
+    #[arg(long, value_parser = parse_board_pose, requires = "plan", allow_hyphen_values = true)]
+    pub board_pose: Option<handeye::Transform>,
+}
+
+fn parse_x(s: &str) -> Result<handeye::Transform, RequestError> {
+    handeye_request::pose(Opt::X, s)
+}
+
+fn parse_board_pose(s: &str) -> Result<handeye::Transform, RequestError> {
+    handeye_request::pose(Opt::BoardPose, s)
+}
+
+fn parse_keep_out(s: &str) -> Result<[f64; 6], RequestError> {
+    handeye_request::keep_out_box(s)
+}
+
+fn parse_start_joints(s: &str) -> Result<Vec<f64>, RequestError> {
+    handeye_request::joint_values(Opt::StartJoints, s)
+}
+
+fn parse_joint_seed(s: &str) -> Result<Vec<f64>, RequestError> {
+    handeye_request::joint_values(Opt::JointSeed, s)
+}
+
+/// `plan`'s options.
+#[derive(Args)]
+#[command(group(clap::ArgGroup::new("kin").args(["kinematics", "robot_model"]).required(true)))]
+pub struct PlanArgs {
+    #[command(flatten)]
+    pub kinematics_args: KinematicsArgs,
+    /// Where the sensor is.
+    #[arg(long, value_enum, default_value = "eye-in-hand")]
+    pub setup: SetupArg,
+    /// How many stations to plan (3 to 500; default 12).
+    #[arg(long, conflicts_with = "until_mm")]
+    pub stations: Option<usize>,
+    /// Plan as many stations as bring X's predicted translation 1σ (root-sum-square over its axes)
+    /// down to this, millimetres (at most 500 stations).
+    #[arg(long, value_parser = quantity(Quantity::UntilSigma), allow_negative_numbers = true)]
+    pub until_mm: Option<f64>,
+    /// What has been recorded so far (a station file with sensor poses, as solve reads it, e.g.
+    /// detect's output): plan the stations to add to it, and say what they gain. Its answer
+    /// replaces --x and --board-pose.
+    #[arg(long, value_name = "RECORDING")]
+    pub next: Option<PathBuf>,
+    /// The board: chessboard:COLSxROWS:SQUARE or charuco:COLSxROWS:SQUARE:MARKER:DICT.
+    #[arg(long, value_parser = parse_target, default_value = "chessboard:9x6:0.025")]
+    pub target: Target,
+    /// The camera (OpenCV or ROS YAML; default 640×480, f = 610 px).
+    #[arg(long, conflicts_with = "fov_deg")]
+    pub camera: Option<PathBuf>,
+    /// A pinhole camera by its horizontal field of view, degrees (with --resolution).
+    #[arg(long, requires = "resolution")]
+    pub fov_deg: Option<f64>,
+    /// The pinhole camera's resolution, WIDTHxHEIGHT pixels (with --fov-deg).
+    #[arg(long, requires = "fov_deg")]
+    pub resolution: Option<String>,
+    /// X roughly, "x y z qw qx qy qz" (metres): gripper_T_sensor eye-in-hand (default: 6 cm off the
+    /// flange, looking along it), base_T_sensor eye-to-hand (default: 1.2 m out, looking at the start pose).
+    #[arg(long, value_parser = parse_x, allow_hyphen_values = true)]
+    pub x: Option<handeye::Transform>,
+    /// The board roughly, "x y z qw qx qy qz", in its own frame (z into the board): base_T_target
+    /// eye-in-hand (default: face up on the table under the start pose), gripper_T_target eye-to-hand
+    /// (default: centred on the flange, facing out).
+    #[arg(long, value_parser = parse_board_pose, allow_hyphen_values = true)]
+    pub board_pose: Option<handeye::Transform>,
+    /// The configuration to start from, degrees (mm for prismatic joints), one per joint: every
+    /// station takes the IK branch nearest to it (default: the model's ready pose, or the middle of
+    /// the limits).
+    #[arg(long, value_parser = parse_start_joints, allow_hyphen_values = true)]
+    pub start_joints_deg: Option<Vec<f64>>,
+    /// The board's largest tilt from the line of sight, degrees (default 45).
+    #[arg(long, value_parser = quantity(Quantity::MaxTilt), allow_negative_numbers = true)]
+    pub max_tilt_deg: Option<f64>,
+    /// The smallest side of a square in the picture, pixels (default 12).
+    #[arg(long, value_parser = quantity(Quantity::MinSquare), allow_negative_numbers = true)]
+    pub min_square_px: Option<f64>,
+    /// How far inside the picture every corner stays, pixels (default 8).
+    #[arg(long, value_parser = quantity(Quantity::ViewMargin), allow_negative_numbers = true)]
+    pub margin_px: Option<f64>,
+    /// The corners' expected noise σ, pixels (default 0.1).
+    #[arg(long, value_parser = quantity(Quantity::PixelNoise), allow_negative_numbers = true)]
+    pub pixel_noise: Option<f64>,
+    /// The robot's expected rotation noise σ per axis, degrees (default 0.05).
+    #[arg(long, value_parser = quantity(Quantity::RobotRotationNoise), allow_negative_numbers = true)]
+    pub robot_rot_noise_deg: Option<f64>,
+    /// The robot's expected translation noise σ per axis, millimetres (default 0.2).
+    #[arg(long, value_parser = quantity(Quantity::RobotTranslationNoise), allow_negative_numbers = true)]
+    pub robot_trans_noise_mm: Option<f64>,
+    /// No joint, the flange or the camera (the board, eye-to-hand) below this height, metres in
+    /// the base frame.
+    #[arg(long, allow_negative_numbers = true)]
+    pub floor_z: Option<f64>,
+    /// A box the robot keeps out of, "x0 y0 z0 x1 y1 z1" (metres, base frame; lower then upper corner).
+    #[arg(long, value_parser = parse_keep_out, allow_hyphen_values = true)]
+    pub keep_out: Option<[f64; 6]>,
+    /// A working point "x y z" (metres, sensor frame) whose error the plan minimises (default:
+    /// points at the board's typical distance in every direction).
+    #[arg(long, value_name = "\"X Y Z\"", value_parser = parse_at, allow_hyphen_values = true)]
+    pub at: Option<nalgebra::Vector3<f64>>,
+    /// Random seed of the candidate views: the same seed gives the same plan.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Write the stations here (CSV: robot_* columns, image, one column per joint in radians).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write the plan as a URScript program here (six-joint arms).
+    #[arg(long)]
+    pub urscript: Option<PathBuf>,
+    /// Output format of the report.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: CheckFormat,
+    /// Replace --out and --urscript if they exist.
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl PlanArgs {
+    /// The kinematics.
+    pub fn kinematics(&self) -> Option<JointLayout> {
+        self.kinematics_args.layout(false, false)
+    }
+
+    /// The built-in model, when one is named.
+    pub fn model(&self) -> Option<RobotModel> {
+        self.kinematics_args.robot_model
+    }
+}
+
+/// `ik`'s options.
+#[derive(Args)]
+#[command(group(clap::ArgGroup::new("kin").args(["kinematics", "robot_model"]).required(true)))]
+pub struct IkArgs {
+    #[command(flatten)]
+    pub kinematics_args: KinematicsArgs,
+    /// The joint values the first pose's solution is taken nearest to, in --angles (and --units for
+    /// prismatic joints); each later pose's is taken nearest to the one before it (default: the
+    /// model's ready pose, or the middle of the limits).
+    #[arg(long, value_parser = parse_joint_seed, allow_hyphen_values = true)]
+    pub seed: Option<Vec<f64>>,
+    /// How the robot pose columns are written: the core columns, or a controller's own convention.
+    #[arg(long, value_enum, default_value = "quaternion")]
+    pub robot_format: RobotFormatArg,
+    /// Unit of the robot's translations (and of prismatic joints written).
+    #[arg(long, default_value = "m", value_parser = length_unit())]
+    pub units: LengthUnit,
+    /// Unit of the joint angles written (and of --seed).
+    #[arg(long, default_value = "rad", value_parser = angle_unit())]
+    pub angles: AngleUnit,
+}
+
+impl IkArgs {
+    /// The kinematics.
+    pub fn kinematics(&self) -> Option<JointLayout> {
+        self.kinematics_args
+            .layout(self.units.is_millimetres(), self.angles.is_degrees())
+    }
+
+    /// The built-in model, when one is named.
+    pub fn model(&self) -> Option<RobotModel> {
+        self.kinematics_args.robot_model
+    }
 }
 
 /// `simulate --images`: the pictures each station's camera takes of the board.
@@ -901,8 +1103,8 @@ pub fn solve_options(min_rotation_deg: f64, noise: &NoiseArgs) -> Result<SolveOp
 #[derive(Args)]
 pub struct SimulationArgs {
     /// Number of stations (at most 1000000).
-    #[arg(long, value_parser = parse_station_count, allow_negative_numbers = true)]
-    stations: usize,
+    #[arg(long, value_parser = parse_station_count, allow_negative_numbers = true, required_unless_present = "plan", conflicts_with = "plan")]
+    stations: Option<usize>,
     /// Where the sensor is.
     #[arg(long, value_enum, default_value = "eye-in-hand")]
     setup: SetupArg,
@@ -950,7 +1152,8 @@ impl SimulationArgs {
     /// In the library's terms.
     pub fn config(&self) -> Result<SimulationConfig, RequestError> {
         SimulationRequest {
-            stations: self.stations,
+            // With --plan the plan's poses are the stations, and the count is not used.
+            stations: self.stations.unwrap_or(1),
             setup: self.setup.into(),
             seed: self.seed,
             sensor_rot_deg: self.rot_noise_deg,
@@ -1081,6 +1284,18 @@ impl Spelling for Flags {
             Opt::KnownSigma => "known-sigma-mm",
             Opt::ScaraTilt => "tilt-deg",
             Opt::AllowUndetermined => "allow-undetermined",
+            Opt::UntilSigma => "until-mm",
+            Opt::StartJoints => "start-joints-deg",
+            Opt::ViewMargin => "margin-px",
+            Opt::MaxTilt => "max-tilt-deg",
+            Opt::MinSquare => "min-square-px",
+            Opt::KeepOut => "keep-out",
+            Opt::Floor => "floor-z",
+            Opt::X => "x",
+            Opt::BoardPose => "board-pose",
+            Opt::JointSeed => "seed",
+            Opt::FieldOfView => "fov-deg",
+            Opt::Resolution => "resolution",
             _ => "?",
         };
         format!("--{flag}")

@@ -6,6 +6,7 @@ mod args;
 mod commands;
 mod files;
 mod pictures;
+mod planning;
 mod progress;
 
 use args::{Cli, Command};
@@ -195,16 +196,32 @@ fn run(command: Command) -> Result<(), Failure> {
             force,
         ),
         Command::Board { target, out, force } => pictures::board(&target, &out, force),
+        Command::Plan { args } => planning::plan(&args),
+        Command::Ik { file, args, out, force } => planning::ik(file, &args, out.as_deref(), force),
         Command::Simulate {
             run,
+            plan,
             out,
             truth,
             force,
             pictures,
         } => {
             let config = run.config()?;
+            let planned = match &plan.plan {
+                Some(path) => Some(planning::plan_poses(path)?),
+                None => None,
+            };
+            let truth_poses = plan.x.zip(plan.board_pose);
             match &pictures.images {
-                Some(dir) => pictures::simulate(&config, dir, &pictures, out.as_deref(), truth.as_deref(), force),
+                Some(dir) => pictures::simulate(
+                    &config,
+                    planned.as_deref().zip(truth_poses),
+                    dir,
+                    &pictures,
+                    out.as_deref(),
+                    truth.as_deref(),
+                    force,
+                ),
                 None => commands::simulate(&config, out.as_deref(), truth.as_deref(), force).map_err(Failure::from),
             }
         }

@@ -266,8 +266,12 @@ pub fn camera(
 }
 
 /// `simulate --images`: a run, its pictures, its stations (robot columns and `image`) and its truth.
+/// With `plan` (`simulate --plan`), its robot poses are the stations, seen with its true X and
+/// board pose; `config` then gives the setup, the robot noise and the seed.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate(
     config: &SimulationConfig,
+    plan: Option<(&[handeye::Transform], (handeye::Transform, handeye::Transform))>,
     dir: &Path,
     options: &SimulatedPictures,
     out: Option<&Path>,
@@ -298,7 +302,7 @@ pub fn simulate(
     // Each picture is written as soon as it is drawn, through the writer every output uses (a link
     // is replaced, never followed), and dropped.
     let run = with_spinner("rendering", || {
-        simulate_pictures_with(config, &camera, &options.target, &rendering, |k, picture| {
+        let each = |k: usize, picture: handeye_vision::Picture| {
             let path = dir.join(format!("station{:03}.png", k + 1));
             refuse_overwrite(&path, force).map_err(|e| e.to_string())?;
             let png = picture
@@ -314,10 +318,29 @@ pub fn simulate(
             };
             names.push(named.display().to_string());
             Ok(())
-        })
+        };
+        match plan {
+            Some((poses, truth)) => handeye_vision::simulate_plan_pictures(
+                config.setup,
+                poses,
+                truth,
+                &camera,
+                &options.target,
+                &rendering,
+                (config.noise.robot_rot, config.noise.robot_trans, config.seed),
+                each,
+            ),
+            None => simulate_pictures_with(config, &camera, &options.target, &rendering, each),
+        }
     })
     .map_err(anyhow::Error::from)?;
-    if !run.left_out.is_empty() {
+    if !run.left_out.is_empty() && plan.is_some() {
+        let rows: Vec<String> = run.left_out.iter().map(|i| (i + 1).to_string()).collect();
+        crate::progress::say(format_args!(
+            "handeye: warning: station(s) {} of the plan do not show the whole board with this X and board pose, and were left out",
+            rows.join(", ")
+        ));
+    } else if !run.left_out.is_empty() {
         let asked = run.left_out.len() + run.simulation.stations.len();
         crate::progress::say(format_args!(
             "handeye: warning: {} of the {asked} stations asked for could not be aimed so that the whole board is in view, and were left \

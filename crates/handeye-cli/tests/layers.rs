@@ -18,6 +18,7 @@ const CORE: &[(&str, u32)] = &[
     ("kinematics", 2),
     ("kinematics::dh", 3),
     ("kinematics::models", 4),
+    ("kinematics::ik", 3),
     ("motion", 3),
     ("one_equation", 4),
     ("linear", 5),
@@ -27,6 +28,7 @@ const CORE: &[(&str, u32)] = &[
     ("scale", 10),
     ("variance_components", 8),
     ("freedom", 8),
+    ("plan", 8),
     ("solver", 9),
     ("methods::andreff", 10),
     ("methods::daniilidis", 10),
@@ -82,6 +84,7 @@ const IO: &[(&str, u32)] = &[
     ("report::freedom", 2),
     ("report::model", 3),
     ("report::ros", 4),
+    ("report::plan", 4),
     ("report::accuracy", 2),
     ("report::scene", 4),
     ("report::touch", 4),
@@ -108,6 +111,7 @@ const VISION: &[(&str, u32)] = &[
     ("glyphs", 0),
     ("board", 3),
     ("simulation", 3),
+    ("plan", 3),
     ("handeye_fit", 3),
     ("pipeline", 4),
     ("page", 5),
@@ -115,7 +119,7 @@ const VISION: &[(&str, u32)] = &[
 
 /// `handeye-request`: the unit words and the quantities, then the refusals and error classes, then
 /// the requests.
-const REQUEST: &[(&str, u32)] = &[("units", 0), ("quantity", 0), ("error", 1), ("request", 2)];
+const REQUEST: &[(&str, u32)] = &[("units", 0), ("quantity", 0), ("error", 1), ("request", 2), ("plan", 2)];
 
 /// `handeye-cli`: the options, the spinner and stderr, and the output files, then the commands over
 /// them.
@@ -126,6 +130,7 @@ const CLI: &[(&str, u32)] = &[
     ("commands", 1),
     ("pictures", 2),
     ("accuracy", 2),
+    ("planning", 2),
 ];
 
 /// `handeye-py`: the exceptions and the array conversions, then the drop-ins, the options and the
@@ -138,6 +143,7 @@ const PY: &[(&str, u32)] = &[
     ("options", 3),
     ("results", 2),
     ("pictures", 4),
+    ("planning", 3),
     ("toolkit", 5),
 ];
 

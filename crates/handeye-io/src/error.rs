@@ -318,6 +318,11 @@ pub enum Reason {
         /// What is wrong.
         error: String,
     },
+    /// A robot pose no joint values reach within the limits.
+    Unreachable {
+        /// How far out of reach it is, in words.
+        why: String,
+    },
     /// A joint column named after no joint of the chain.
     UnknownJoint {
         /// The column.
@@ -706,6 +711,7 @@ impl InputError {
             }
             Reason::Chain(problem) => problem.to_string(),
             Reason::DhTable { error } => format!("not a DH table: {}", bounded(error, ERROR_CHARS)),
+            Reason::Unreachable { why } => format!("the robot pose is {why}"),
             Reason::UnknownJoint { column, joints } => format!(
                 "column '{}' names no joint of the chain: its joints are {}",
                 bounded(column, TEXT_CHARS),

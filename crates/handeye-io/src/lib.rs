@@ -40,18 +40,20 @@ pub use read::{
     ColumnNames, IMAGE_COLUMN, ImageStationFile, InputKind, Join, JointFile, JointLimitWarning, SavedCalibration,
     StationFile, StationSource, degrees_refusal, diagnose_source, joint_readings, joint_values, parse_calibration,
     parse_csv, parse_image_csv, parse_json, parse_yaml, read_calibration, read_image_stations, read_input_bytes,
-    read_input_text, read_joined, read_joint_file, read_joint_file_with_any_sensor, read_number_columns, read_stations,
+    read_input_text, read_joined, read_joint_file, read_joint_file_with_any_sensor, read_number_columns,
+    read_robot_poses, read_stations,
 };
 pub use report::{
-    AxisReport, CameraModel, CameraReport, CameraSigmaReport, CameraSource, CheckReport, Comparison,
+    AxisReport, CameraModel, CameraReport, CameraSigmaReport, CameraSource, CandidateCounts, CheckReport, Comparison,
     CornerRefinerReport, CornerReport, CornersReport, CrossValidationReport, CrossValidationSkipped, DiagnosticsReport,
     Distance, Figure, FindingReport, FitReport, FixOption, FixReport, FormatError, FrameNameError, Frames,
     HeldOutReport, ImageReport, LimitedBy, LocateReport, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport, NextMotion,
-    NoiseReport, Numbering, Outcome, PixelNoiseReport, PointReport, PointShiftReport, PointsFrom,
-    PredictedStationReport, PredictionReport, QuaternionReport, RenderingReport, Report, ResidualsReport, ShiftReport,
-    ShiftVerdict, SolvabilityReport, SpreadReport, StationReport, TermsReport, TouchReport, TouchVerdict,
-    TransformReport, TruthReport, UncertaintyReport, UniquenessReport, VerifyReport, WarningReport, advice, by_row,
-    check_text, comparison_text, default_frames, frame_name, html_page, html_page_undetermined, locate_text,
-    optical_t_body, printable, ros2, shift_text, solve_text, to_json, to_yaml, urdf, urdf_rpy, verify_text,
+    NoiseReport, Numbering, Outcome, PixelNoiseReport, PlanNoise, PlanReport, PlanStationReport, PointReport,
+    PointShiftReport, PointsFrom, PredictedSigma, PredictedStationReport, PredictionReport, QuaternionReport,
+    RenderingReport, Report, ResidualsReport, ShiftReport, ShiftVerdict, SolvabilityReport, SpreadReport,
+    StationReport, TermsReport, TouchReport, TouchVerdict, TransformReport, TruthReport, UncertaintyReport,
+    UniquenessReport, VerifyReport, WarningReport, advice, by_row, check_text, comparison_text, default_frames,
+    frame_name, html_page, html_page_undetermined, locate_text, optical_t_body, plan_csv, plan_text, printable, ros2,
+    shift_text, solve_text, to_json, to_yaml, urdf, urdf_rpy, urscript, verify_text,
 };
 pub use write::{PictureRow, picture_stations_csv, robot_format_csv, robot_poses_csv, stations_csv};

@@ -188,6 +188,18 @@ impl Spelling for Keywords {
             Opt::KnownSigma => "known_sigma_mm",
             Opt::ScaraTilt => "tilt_deg",
             Opt::AllowUndetermined => "allow_undetermined",
+            Opt::UntilSigma => "until_mm",
+            Opt::StartJoints => "start_joints_deg",
+            Opt::ViewMargin => "margin_px",
+            Opt::MaxTilt => "max_tilt_deg",
+            Opt::MinSquare => "min_square_px",
+            Opt::KeepOut => "keep_out",
+            Opt::Floor => "floor_z",
+            Opt::X => "x",
+            Opt::BoardPose => "board_pose",
+            Opt::JointSeed => "seed",
+            Opt::FieldOfView => "fov_deg",
+            Opt::Resolution => "resolution",
             _ => "?",
         }
         .to_string()

@@ -1,11 +1,12 @@
-//! Forward kinematics from Python: `Kinematics` (a URDF, a DH table or a built-in model) and
-//! `forward_kinematics`, through the readers the command line uses.
+//! Forward and inverse kinematics from Python: `Kinematics` (a URDF, a DH table or a built-in
+//! model), `forward_kinematics` and `inverse_kinematics`, through the readers the command line uses.
 
 use crate::arrays::{joint_rows, matrix4, poses, stack4};
 use crate::errors::{bad_array, from_file, input_error};
 use handeye::Transform;
-use handeye::kinematics::{Chain, JointKind};
+use handeye::kinematics::{Chain, InverseKinematics, JointKind};
 use handeye_io::{JointLayout, KinematicsSpec};
+use numpy::{IntoPyArray, ndarray::Array2};
 use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -26,6 +27,28 @@ pub(crate) struct PyKinematics {
 }
 
 impl PyKinematics {
+    /// The chain.
+    pub(crate) fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    /// The built-in model, when it is one.
+    pub(crate) fn model(&self) -> Option<handeye::kinematics::RobotModel> {
+        match &self.spec {
+            KinematicsSpec::Model(m) => Some(*m),
+            _ => None,
+        }
+    }
+
+    /// What the kinematics are, as reports name them: the model, or the file.
+    pub(crate) fn origin(&self) -> String {
+        match &self.spec {
+            KinematicsSpec::Model(m) => m.name().to_string(),
+            KinematicsSpec::File { path, .. } => path.display().to_string(),
+            _ => "kinematics".to_string(),
+        }
+    }
+
     /// The joint layout of a station file read with these kinematics.
     pub(crate) fn layout(&self, degrees: bool, millimetres: bool) -> JointLayout {
         JointLayout {
@@ -42,7 +65,7 @@ impl PyKinematics {
 impl PyKinematics {
     #[new]
     #[pyo3(signature = (path=None, *, robot_model=None, base_link=None, tip_link=None, tool=None))]
-    fn new(
+    pub(crate) fn new(
         path: Option<PathBuf>,
         robot_model: Option<String>,
         base_link: Option<String>,
@@ -212,6 +235,27 @@ impl PyKinematics {
         })
     }
 
+    /// Joint values putting the tip at `poses` (a 4×4, or (N, 4, 4)): (n,) or (N, n), in `angles`
+    /// and `units`. Closed form for the UR e-Series, numeric otherwise, within the joint limits; each
+    /// solution the one nearest the one before it (the first nearest `seed`, default the model's
+    /// ready pose or the middle of the limits). A pose out of reach raises `InputError` naming it
+    /// and how far out of reach it is.
+    #[pyo3(signature = (poses, seed=None, angles="rad", units="m"))]
+    fn inverse<'py>(
+        &self,
+        py: Python<'py>,
+        poses: &Bound<'py, PyAny>,
+        seed: Option<Vec<f64>>,
+        angles: &str,
+        units: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let units = (
+            crate::errors::angle_unit(angles)?.is_degrees(),
+            crate::errors::length_unit(units)?.is_millimetres(),
+        );
+        self.solve_all(py, poses, seed, self.model(), units)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "handeye.Kinematics({} joints, {} to {})",
@@ -239,4 +283,92 @@ pub(crate) fn forward_kinematics<'py>(
     units: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     PyKinematics::new(kinematics, robot_model, base_link, tip_link, tool)?.forward(py, joints, angles, units)
+}
+
+/// Poses given as one 4×4 or an (N, 4, 4) array, and whether it was one.
+pub(crate) fn pose_list(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<handeye::Transform>, bool)> {
+    let array = obj.py().import("numpy")?.call_method1("asarray", (obj, "float64"))?;
+    let one = array.getattr("ndim")?.extract::<usize>()? == 2;
+    let stacked = if one {
+        array
+            .call_method1("reshape", ((1, 4, 4),))
+            .map_err(|_| bad_array(format!("{what}: a 4×4 pose or an (N, 4, 4) array")))?
+    } else {
+        array
+    };
+    Ok((poses(&stacked, what)?, one))
+}
+
+impl PyKinematics {
+    fn solve_all<'py>(
+        &self,
+        py: Python<'py>,
+        poses: &Bound<'py, PyAny>,
+        seed: Option<Vec<f64>>,
+        model: Option<handeye::kinematics::RobotModel>,
+        (degrees, millimetres): (bool, bool),
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let chain = self.chain();
+        let (list, one) = pose_list(poses, "poses")?;
+        let unit = |k: usize| match (chain.joints[k].kind, degrees, millimetres) {
+            (JointKind::Revolute, true, _) => 180.0 / std::f64::consts::PI,
+            (JointKind::Prismatic, _, true) => 1e3,
+            _ => 1.0,
+        };
+        let n = chain.joints.len();
+        let mut seed: Vec<f64> = match seed {
+            Some(q) if q.len() == n && q.iter().all(|v| v.is_finite()) => {
+                q.iter().enumerate().map(|(k, v)| v / unit(k)).collect()
+            }
+            Some(q) => {
+                return Err(bad_array(format!(
+                    "seed: {} values for a chain of {n} joints, each a finite number",
+                    q.len()
+                )));
+            }
+            None => match model {
+                Some(m) => handeye_request::ready_pose(m),
+                None => chain
+                    .joints
+                    .iter()
+                    .map(|j| j.limits.map_or(0.0, |l| 0.5 * (l.lower + l.upper)))
+                    .collect(),
+            },
+        };
+        let ik = InverseKinematics::new(chain);
+        let mut rows = Vec::with_capacity(list.len());
+        for (k, pose) in list.iter().enumerate() {
+            let q = ik
+                .solve(pose, &seed)
+                .map_err(|e| input_error(format!("poses[{k}]: the robot pose is {e}"), None, None))?;
+            rows.push(q.iter().enumerate().map(|(j, v)| v * unit(j)).collect::<Vec<f64>>());
+            seed = q;
+        }
+        let array = Array2::from_shape_fn((rows.len(), n), |(i, j)| rows[i][j]).into_pyarray(py);
+        Ok(if one {
+            array.call_method1("reshape", (n,))?
+        } else {
+            array.into_any()
+        })
+    }
+}
+
+/// Joint values from robot poses, as `handeye ik` computes them: `Kinematics(kinematics,
+/// robot_model=..., ...).inverse(poses, seed, angles, units)`.
+#[pyfunction]
+#[pyo3(signature = (poses, kinematics=None, *, robot_model=None, base_link=None, tip_link=None, tool=None, seed=None, angles="rad", units="m"))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn inverse_kinematics<'py>(
+    py: Python<'py>,
+    poses: &Bound<'py, PyAny>,
+    kinematics: Option<PathBuf>,
+    robot_model: Option<String>,
+    base_link: Option<String>,
+    tip_link: Option<String>,
+    tool: Option<&Bound<'py, PyAny>>,
+    seed: Option<Vec<f64>>,
+    angles: &str,
+    units: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    PyKinematics::new(kinematics, robot_model, base_link, tip_link, tool)?.inverse(py, poses, seed, angles, units)
 }

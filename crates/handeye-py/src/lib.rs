@@ -10,7 +10,9 @@
 //! - What an answer means in millimetres: `Result.predict` (working points in the base frame, with
 //!   their 1σ), `Result.cross_validation`, and `compare` (how far X moved between two calibrations).
 //! - Forward kinematics: `Kinematics` (a URDF, a DH table, a built-in arm) and
-//!   `forward_kinematics`, the robot poses from joint angles as `handeye fk` computes them.
+//!   `forward_kinematics`, the robot poses from joint angles as `handeye fk` computes them; inverse
+//!   kinematics, `Kinematics.inverse` and `inverse_kinematics`, as `handeye ik`.
+//! - Planning: `plan`, the stations to record and what they are predicted to give, as `handeye plan`.
 //!
 //! `a_T_b` maps points in frame b into frame a. Eye-in-hand, X = `gripper_T_sensor`; eye-to-hand,
 //! X = `base_T_sensor`.
@@ -22,6 +24,7 @@ mod kinematics;
 mod opencv;
 mod options;
 mod pictures;
+mod planning;
 mod results;
 mod toolkit;
 
@@ -37,11 +40,13 @@ mod handeye_module {
     #[pymodule_export]
     use super::errors::{DegenerateMotionError, HandEyeError, InputError, PictureError};
     #[pymodule_export]
-    use super::kinematics::{PyKinematics, forward_kinematics};
+    use super::kinematics::{PyKinematics, forward_kinematics, inverse_kinematics};
     #[pymodule_export]
     use super::opencv::{calibrate_hand_eye, calibrate_robot_world_hand_eye};
     #[pymodule_export]
     use super::pictures::{calibrate_camera, detect};
+    #[pymodule_export]
+    use super::planning::plan;
     #[pymodule_export]
     use super::results::{Check, SolveResult};
     #[pymodule_export]

@@ -90,6 +90,30 @@ pub enum Opt {
     /// Answering with what the motions leave free held at a documented value, or beyond the σ
     /// limits.
     AllowUndetermined,
+    /// Planning as many stations as bring X's translation σ to a value.
+    UntilSigma,
+    /// The configuration a plan starts from.
+    StartJoints,
+    /// How far inside the picture a planned view keeps the board.
+    ViewMargin,
+    /// A planned view's largest tilt.
+    MaxTilt,
+    /// A planned view's smallest square.
+    MinSquare,
+    /// A box the robot keeps out of.
+    KeepOut,
+    /// The floor the robot keeps above.
+    Floor,
+    /// X given: roughly for a plan, exactly for a simulation.
+    X,
+    /// The board's pose given: roughly for a plan, exactly for a simulation.
+    BoardPose,
+    /// The joint values inverse kinematics starts from.
+    JointSeed,
+    /// A pinhole camera's horizontal field of view.
+    FieldOfView,
+    /// A pinhole camera's resolution.
+    Resolution,
 }
 
 /// How a front end writes its options.

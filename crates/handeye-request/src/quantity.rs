@@ -43,6 +43,14 @@ pub enum Quantity {
     KnownSigma,
     /// A simulated SCARA's tilt between its axes, degrees: 0 to 10.
     ScaraTilt,
+    /// The translation σ a plan is to reach, millimetres: above 0, at most 1000.
+    UntilSigma,
+    /// How far inside the picture a planned view keeps every corner, pixels: 0 to 1000.
+    ViewMargin,
+    /// A planned view's largest tilt of the board from the line of sight, degrees: above 0, at most 85.
+    MaxTilt,
+    /// A planned view's smallest side of a square, pixels: above 0, at most 1000.
+    MinSquare,
 }
 
 /// The largest rotation noise σ taken, degrees: beyond it a pose says nothing about rotation.
@@ -61,6 +69,12 @@ pub const DEFAULT_MAX_SIGMA: f64 = 3.0;
 pub const DEFAULT_BLUR_PX: f64 = 0.7;
 /// The noise of simulated pictures, grey levels.
 pub const DEFAULT_IMAGE_NOISE: f64 = 2.0;
+
+/// A planned view's largest tilt of the board from the line of sight, degrees: where corner
+/// detectors still find a chessboard reliably.
+pub const DEFAULT_MAX_TILT_DEG: f64 = 45.0;
+/// A planned view's smallest side of a square, pixels: where corners are still told apart.
+pub const DEFAULT_MIN_SQUARE_PX: f64 = 12.0;
 
 /// Where a quantity's values lie.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,7 +118,7 @@ impl Range {
 
 impl Quantity {
     /// Every quantity.
-    pub const ALL: [Quantity; 17] = [
+    pub const ALL: [Quantity; 21] = [
         Quantity::SensorRotationNoise,
         Quantity::SensorTranslationNoise,
         Quantity::RobotRotationNoise,
@@ -122,6 +136,10 @@ impl Quantity {
         Quantity::MaxSigma,
         Quantity::KnownSigma,
         Quantity::ScaraTilt,
+        Quantity::UntilSigma,
+        Quantity::ViewMargin,
+        Quantity::MaxTilt,
+        Quantity::MinSquare,
     ];
 
     /// The values taken.
@@ -140,6 +158,10 @@ impl Quantity {
             Quantity::PixelNoise | Quantity::MaxSigma => Range::above_zero(100.0),
             Quantity::KnownSigma => Range::above_zero(MAX_TRANS_NOISE_MM),
             Quantity::ScaraTilt => Range::from_zero(10.0),
+            Quantity::UntilSigma => Range::above_zero(MAX_TRANS_NOISE_MM),
+            Quantity::ViewMargin => Range::from_zero(1000.0),
+            Quantity::MaxTilt => Range::above_zero(85.0),
+            Quantity::MinSquare => Range::above_zero(1000.0),
             Quantity::Blur => Range::from_zero(20.0),
             Quantity::ImageNoise => Range::from_zero(255.0),
             Quantity::OutlierFraction => Range::from_zero(1.0),
@@ -165,11 +187,15 @@ impl Quantity {
             Quantity::Blur => Some(DEFAULT_BLUR_PX),
             Quantity::ImageNoise => Some(DEFAULT_IMAGE_NOISE),
             Quantity::MaxSigma => Some(DEFAULT_MAX_SIGMA),
+            Quantity::ViewMargin => Some(handeye_vision::VIEW_MARGIN_PX),
+            Quantity::MaxTilt => Some(DEFAULT_MAX_TILT_DEG),
+            Quantity::MinSquare => Some(DEFAULT_MIN_SQUARE_PX),
             Quantity::SensorRotationNoise
             | Quantity::SensorTranslationNoise
             | Quantity::PixelNoise
             | Quantity::SubpixHalfWindow
-            | Quantity::KnownSigma => None,
+            | Quantity::KnownSigma
+            | Quantity::UntilSigma => None,
         }
     }
 
@@ -195,6 +221,10 @@ impl Quantity {
             Quantity::MaxSigma => "a limit in σ is above 0 and at most 100",
             Quantity::KnownSigma => "a known value's σ is above 0 and at most 1000 mm",
             Quantity::ScaraTilt => "a SCARA's axis tilt is from 0 to 10 degrees",
+            Quantity::UntilSigma => "a translation σ to reach is above 0 and at most 1000 mm",
+            Quantity::ViewMargin => "a margin is from 0 to 1000 pixels",
+            Quantity::MaxTilt => "a tilt is above 0 and at most 85 degrees",
+            Quantity::MinSquare => "a square's side is above 0 and at most 1000 pixels",
         }
     }
 

@@ -704,6 +704,28 @@ fn numbers(option: Opt, text: &str, count: &[usize], why: &'static str) -> Resul
     Ok(values)
 }
 
+/// Joint values as written: numbers separated by spaces or commas (their units the caller's), at
+/// most 64 of them.
+pub fn joint_values(option: Opt, text: &str) -> Result<Vec<f64>, RequestError> {
+    numbers(
+        option,
+        text,
+        &(1..=64).collect::<Vec<_>>(),
+        "is not joint values: one number per joint, separated by spaces or commas",
+    )
+}
+
+/// A keep-out box as written: `"x0 y0 z0 x1 y1 z1"`, metres in the base frame.
+pub fn keep_out_box(text: &str) -> Result<[f64; 6], RequestError> {
+    let v = numbers(
+        Opt::KeepOut,
+        text,
+        &[6],
+        "is not a box: six numbers x0 y0 z0 x1 y1 z1, metres in the base frame",
+    )?;
+    Ok([v[0], v[1], v[2], v[3], v[4], v[5]])
+}
+
 /// A working point as written: `"x y z"`, metres in the sensor frame.
 pub fn work_point(text: &str) -> Result<nalgebra::Vector3<f64>, RequestError> {
     let v = numbers(
@@ -734,11 +756,16 @@ pub fn checked_work_point(given: &str, p: [f64; 3]) -> Result<nalgebra::Vector3<
 /// A robot pose as written: `"x y z qw qx qy qz"` (metres, a unit quaternion, as a station file's
 /// default columns), or the 16 numbers of a 4×4 matrix row by row.
 pub fn robot_pose(text: &str) -> Result<handeye::Transform, RequestError> {
+    pose(Opt::RobotPose, text)
+}
+
+/// A pose given to `option` as written, as [`robot_pose`] reads one.
+pub fn pose(option: Opt, text: &str) -> Result<handeye::Transform, RequestError> {
     const WHY: &str = "is not a pose: x y z qw qx qy qz (metres, a unit quaternion), or the 16 numbers of a 4×4 \
                        matrix row by row";
-    let v = numbers(Opt::RobotPose, text, &[7, 16], WHY)?;
+    let v = numbers(option, text, &[7, 16], WHY)?;
     let refuse = |why| RequestError::Numbers {
-        option: Opt::RobotPose,
+        option,
         given: handeye_io::bounded(text, 40).into_owned(),
         why,
     };

@@ -16,6 +16,7 @@ mod overlay;
 mod page;
 mod picture;
 mod pipeline;
+mod plan;
 mod pnp;
 mod render;
 mod simulation;
@@ -45,11 +46,12 @@ pub use pipeline::{
     camera_report, detect_run, locate_board, picture_pose_covariance, picture_report, predicted_corner_rms,
     read_picture_source,
 };
+pub use plan::{Cell, Plan, PlanError, PlanSettings, PlannedStation, Rejections, ViewLimits, plan};
 pub use pnp::{pixel_sigma, pose_covariance, solve_pnp};
 pub use render::{MAX_RENDER_PIXELS, RayGrid, Rendering, board_in_view, render};
 pub use simulation::{
     PictureSimulation, PictureSimulationError, VIEW_MARGIN_PX, simulate_pictures, simulate_pictures_with,
-    simulation_camera,
+    simulate_plan_pictures, simulation_camera,
 };
 pub use subpix::{MAX_SUBPIX_HALF, SUBPIX_EPS_PX, SUBPIX_ITERATIONS, refine_subpix};
 pub use target::{Field, Target, TargetError};

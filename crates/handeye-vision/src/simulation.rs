@@ -218,6 +218,70 @@ pub fn simulate_pictures_with(
     })
 }
 
+/// The pictures a given list of robot poses (a plan) takes with the true X and board pose `truth`
+/// (`gripper_T_sensor` or `base_T_sensor`; `base_T_target` or `gripper_T_target`, the board's
+/// frame), each handed to `each`; the robot poses then perturbed by `robot_noise` (σ rad, m), as
+/// the controller would report them. A pose that does not show the whole board is left out.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_plan_pictures(
+    setup: Setup,
+    robot_poses: &[Transform],
+    truth: (Transform, Transform),
+    camera: &Camera,
+    target: &Target,
+    rendering: &Rendering,
+    (robot_rot, robot_trans, seed): (f64, f64, u64),
+    mut each: impl FnMut(usize, Picture) -> Result<(), String>,
+) -> Result<PictureSimulation, PictureSimulationError> {
+    if u64::from(camera.width) * u64::from(camera.height) > crate::render::MAX_RENDER_PIXELS {
+        return Err(PictureSimulationError::TooLarge {
+            width: camera.width,
+            height: camera.height,
+        });
+    }
+    if ![robot_rot, robot_trans].iter().all(|v| v.is_finite() && *v >= 0.0) {
+        return Err(PictureSimulationError::Simulation(SimulationError::Noise));
+    }
+    let (x, c) = truth;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
+    let grid = RayGrid::new(camera);
+    let (mut stations, mut left_out, mut corners) = (vec![], vec![], vec![]);
+    for (i, t) in robot_poses.iter().enumerate() {
+        let obj = match setup {
+            Setup::EyeInHand => (*t * x).inverse() * c,
+            Setup::EyeToHand => x.inverse() * *t * c,
+        };
+        if !board_in_view(camera, target, &obj, 0.0) {
+            left_out.push(i);
+            continue;
+        }
+        each(stations.len(), render(&grid, target, &obj, rendering, &mut rng))
+            .map_err(PictureSimulationError::Picture)?;
+        corners.push(
+            target
+                .object_points()
+                .iter()
+                .filter_map(|o| camera.project(&(obj.rotation * o + obj.translation)))
+                .collect(),
+        );
+        stations.push(Station {
+            base_T_gripper: perturb(t, robot_rot, robot_trans, &mut rng),
+            sensor_T_target: obj,
+        });
+    }
+    Ok(PictureSimulation {
+        simulation: Simulation {
+            stations,
+            transform: x,
+            target: c,
+            outliers: vec![],
+        },
+        pictures: vec![],
+        left_out,
+        corners,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -52,7 +52,8 @@
 //! 7. `uniqueness` — Theorem 4, eq. 4.13–4.14.
 //! 8. `refine` — maximum-likelihood refinement and its covariance; `simulate` — simulated runs;
 //!    `freedom` — what parallel axes (a SCARA) or no rotation (a gantry) leave free, how a run is
-//!    classified, and what the user fixes of it.
+//!    classified, and what the user fixes of it; [`plan`] — which stations to record: the information
+//!    each would add about X under the fit's own model, and a D-optimal choice of them.
 //! 9. `solver` — the trait every method implements.
 //! 10. `methods` — one file per method, and the list of them ([`Method`]).
 //! 11. `error` — what can go wrong.
@@ -76,6 +77,7 @@ pub mod lm;
 mod methods;
 mod motion;
 mod one_equation;
+pub mod plan;
 mod prediction;
 mod refine;
 mod rotation;

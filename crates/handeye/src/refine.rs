@@ -531,9 +531,14 @@ pub(crate) fn residuals(obs: &[Observation], w: &Transform, z: &Transform) -> Ve
 
 /// The covariance of X from a fit's normal matrix (see the module notes), `None` if singular.
 pub(crate) fn uncertainty(fit: &Fit) -> Option<Uncertainty> {
-    let cov = fit.normal.try_inverse()?;
+    uncertainty_of(&fit.normal, &fit.w)
+}
+
+/// The covariance of X from a normal matrix at W, `None` if singular.
+pub(crate) fn uncertainty_of(normal: &Normal, w: &Transform) -> Option<Uncertainty> {
+    let cov = normal.try_inverse()?;
     let omega: Matrix6<f64> = cov.fixed_view::<6, 6>(0, 0).into();
-    let r_x = fit.w.rotation.transpose();
+    let r_x = w.rotation.transpose();
     let mut conv = Matrix6::zeros();
     conv.fixed_view_mut::<3, 3>(0, 0).copy_from(&-r_x);
     conv.fixed_view_mut::<3, 3>(3, 3).copy_from(&-r_x);

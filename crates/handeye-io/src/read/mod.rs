@@ -16,7 +16,7 @@ pub use document::{parse_json, parse_yaml};
 pub use joints::{JointFile, degrees_refusal, joint_values};
 pub use source::{
     StationSource, diagnose_source, joint_readings, read_image_stations, read_joint_file,
-    read_joint_file_with_any_sensor, read_stations,
+    read_joint_file_with_any_sensor, read_robot_poses, read_stations,
 };
 pub use station_file::{
     ColumnNames, InputKind, Join, JointLimitWarning, StationFile, read_input_bytes, read_input_text,

@@ -223,6 +223,13 @@ pub fn read_image_stations(path: &Path, layout: &Layout) -> Result<ImageStationF
     parse_image_csv(&file, &text, layout)
 }
 
+/// Reads the robot poses of a CSV station file (its robot columns; an `image` column and sensor
+/// columns may be there and are not needed): what `ik` turns into joint values.
+pub fn read_robot_poses(path: &Path, layout: &Layout) -> Result<ImageStationFile, InputError> {
+    let (file, text) = read_text(path)?;
+    super::table::image_csv(&file, &text, layout, false, &ColumnNames::default())
+}
+
 /// Reads the joint values of `source` by `joints` (its file, or its robot file when the sensor poses
 /// are in another), and the sensor poses with them when `with_sensor`. `source.joints` is not used:
 /// `joints` says how to read them.

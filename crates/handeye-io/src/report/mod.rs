@@ -10,6 +10,7 @@ mod freedom;
 mod html;
 mod model;
 mod phrases;
+mod plan;
 mod ros;
 mod scene;
 mod text;
@@ -23,6 +24,9 @@ pub use accuracy::{
 pub use fixes::{FixOption, FixReport};
 pub use html::{Figure, MAX_STATION_BARS, html_page, html_page_undetermined};
 pub use model::*;
+pub use plan::{
+    CandidateCounts, PlanNoise, PlanReport, PlanStationReport, PredictedSigma, plan_csv, plan_text, urscript,
+};
 pub use ros::{FrameNameError, Frames, default_frames, frame_name, optical_t_body, ros2, urdf, urdf_rpy};
 pub use text::{check_text, comparison_text, locate_text, printable, shift_text, solve_text, verify_text};
 pub use touch::{CornerReport, LocateReport, TouchReport, TouchVerdict, VerifyReport};

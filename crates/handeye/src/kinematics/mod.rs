@@ -10,9 +10,11 @@
 //! Angles are radians and lengths metres here; the readers convert what users write.
 
 mod dh;
+mod ik;
 mod models;
 
 pub use dh::{DhConvention, DhJoint, DhKind, DhTable, UnknownDhConvention};
+pub use ik::{InverseKinematics, REACHED_M, REACHED_RAD, Unreachable, UrGeometry, distance as joint_distance};
 pub use models::{RobotModel, UnknownRobotModel};
 
 use crate::rotation::rot;
@@ -151,6 +153,20 @@ impl Chain {
             t = t * joint.origin * joint.motion(v);
         }
         Ok(t * self.tip)
+    }
+
+    /// Where each joint's frame is (at its value, after its motion) and then the tip, base frame: the
+    /// points a floor or a keep-out box is checked against.
+    pub fn joint_frames(&self, q: &[f64]) -> Result<Vec<Transform>, KinematicsError> {
+        self.base_t_tip(q)?;
+        let mut t = Transform::identity();
+        let mut frames = Vec::with_capacity(q.len() + 1);
+        for (joint, &v) in self.joints.iter().zip(q) {
+            t = t * joint.origin * joint.motion(v);
+            frames.push(t);
+        }
+        frames.push(t * self.tip);
+        Ok(frames)
     }
 
     /// The joints' names, in chain order.
