@@ -239,7 +239,6 @@ class Kinematics:
         path: Optional[Path] = None,
         *,
         robot_model: Optional[str] = None,
-    columns: Optional[Dict[str, str]] = None,
         base_link: Optional[str] = None,
         tip_link: Optional[str] = None,
         tool: Optional[ArrayLike] = None,
@@ -252,6 +251,11 @@ class Kinematics:
     def tip_frame(self) -> str: ...
     def forward(self, joints: ArrayLike, angles: str = "rad", units: str = "m") -> NDArray[np.float64]:
         """base_T_tip: (N, 4, 4) for (N, joints) values, a 4×4 for one vector."""
+    def inverse(
+        self, poses: ArrayLike, seed: Optional[Sequence[float]] = None, angles: str = "rad", units: str = "m"
+    ) -> NDArray[np.float64]:
+        """Joint values putting the tip at `poses` (a 4×4 or (N, 4, 4)): (n,) or (N, n), each the
+        solution nearest the one before (the first nearest `seed`). Out of reach: InputError."""
 
 def forward_kinematics(
     joints: ArrayLike,
@@ -265,6 +269,49 @@ def forward_kinematics(
     units: str = "m",
 ) -> NDArray[np.float64]:
     """base_T_tip from joint values, as `handeye fk` computes it."""
+
+def inverse_kinematics(
+    poses: ArrayLike,
+    kinematics: Optional[Path] = None,
+    *,
+    robot_model: Optional[str] = None,
+    base_link: Optional[str] = None,
+    tip_link: Optional[str] = None,
+    tool: Optional[ArrayLike] = None,
+    seed: Optional[Sequence[float]] = None,
+    angles: str = "rad",
+    units: str = "m",
+) -> NDArray[np.float64]:
+    """Joint values from robot poses, as `handeye ik` computes them."""
+
+def plan(
+    robot_model: Optional[str] = None,
+    kinematics: Optional[Path] = None,
+    *,
+    setup: str = "eye-in-hand",
+    stations: Optional[int] = None,
+    until_mm: Optional[float] = None,
+    recorded: Optional[Path] = None,
+    target: str = "chessboard:9x6:0.025",
+    camera: Optional[Path] = None,
+    fov_deg: Optional[float] = None,
+    resolution: Optional[str] = None,
+    x: Optional[ArrayLike] = None,
+    board_pose: Optional[ArrayLike] = None,
+    start_joints_deg: Optional[Sequence[float]] = None,
+    max_tilt_deg: Optional[float] = None,
+    min_square_px: Optional[float] = None,
+    margin_px: Optional[float] = None,
+    pixel_noise: Optional[float] = None,
+    robot_rot_noise_deg: Optional[float] = None,
+    robot_trans_noise_mm: Optional[float] = None,
+    floor_z: Optional[float] = None,
+    keep_out: Optional[Sequence[float]] = None,
+    at: Optional[Sequence[float]] = None,
+    seed: Optional[int] = None,
+) -> Dict[str, Any]:
+    """A recording plan, as `handeye plan --format json` reports it, with `joints` (N, n),
+    `base_T_gripper` (N, 4, 4), `stations_csv` and `urscript` (None for other than six joints)."""
 
 def compare(
     a: Union[Result, Path],

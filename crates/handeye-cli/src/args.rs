@@ -807,12 +807,16 @@ fn parse_keep_out(s: &str) -> Result<[f64; 6], RequestError> {
     handeye_request::keep_out_box(s)
 }
 
-fn parse_start_joints(s: &str) -> Result<Vec<f64>, RequestError> {
-    handeye_request::joint_values(Opt::StartJoints, s)
+/// Joint values given as one argument, "q1 q2 …" (clap would read a bare `Vec` as many arguments).
+#[derive(Clone, Debug)]
+pub struct JointValues(pub Vec<f64>);
+
+fn parse_start_joints(s: &str) -> Result<JointValues, RequestError> {
+    handeye_request::joint_values(Opt::StartJoints, s).map(JointValues)
 }
 
-fn parse_joint_seed(s: &str) -> Result<Vec<f64>, RequestError> {
-    handeye_request::joint_values(Opt::JointSeed, s)
+fn parse_joint_seed(s: &str) -> Result<JointValues, RequestError> {
+    handeye_request::joint_values(Opt::JointSeed, s).map(JointValues)
 }
 
 /// `plan`'s options.
@@ -861,7 +865,7 @@ pub struct PlanArgs {
     /// station takes the IK branch nearest to it (default: the model's ready pose, or the middle of
     /// the limits).
     #[arg(long, value_parser = parse_start_joints, allow_hyphen_values = true)]
-    pub start_joints_deg: Option<Vec<f64>>,
+    pub start_joints_deg: Option<JointValues>,
     /// The board's largest tilt from the line of sight, degrees (default 45).
     #[arg(long, value_parser = quantity(Quantity::MaxTilt), allow_negative_numbers = true)]
     pub max_tilt_deg: Option<f64>,
@@ -930,7 +934,7 @@ pub struct IkArgs {
     /// prismatic joints); each later pose's is taken nearest to the one before it (default: the
     /// model's ready pose, or the middle of the limits).
     #[arg(long, value_parser = parse_joint_seed, allow_hyphen_values = true)]
-    pub seed: Option<Vec<f64>>,
+    pub seed: Option<JointValues>,
     /// How the robot pose columns are written: the core columns, or a controller's own convention.
     #[arg(long, value_enum, default_value = "quaternion")]
     pub robot_format: RobotFormatArg,

@@ -5,7 +5,7 @@ use crate::commands::{Failure, exit_status, usage, write_stdout};
 use crate::files::{refuse_overwrite, write_file};
 use anyhow::Context;
 use handeye::kinematics::{InverseKinematics, JointKind};
-use handeye_io::{InputError, Layout, Reason, StationSource};
+use handeye_io::{InputError, Layout, Reason};
 use handeye_request::{ErrorClass, PlanRequest};
 use std::path::{Path, PathBuf};
 
@@ -27,7 +27,12 @@ pub fn plan(args: &PlanArgs) -> Result<(), Failure> {
     let kinematics = layout.load()?;
     let camera = handeye_request::plan_camera(args.camera.as_deref(), args.fov_deg, args.resolution.as_deref())?;
     let recorded = match &args.next {
-        Some(path) => crate::commands::read(&StationSource::file(path.clone()))?.stations,
+        Some(path) => handeye_request::read_recording(path, &args.target, &camera).map_err(|e| match e {
+            handeye_request::RecordingError::Input(e) => Failure::from(e),
+            handeye_request::RecordingError::Pictures(file, e) => {
+                failure(handeye_request::class_of_pictures(&e), e.located(&file))
+            }
+        })?,
         None => vec![],
     };
     let setup: handeye::Setup = args.setup.into();
@@ -37,7 +42,7 @@ pub fn plan(args: &PlanArgs) -> Result<(), Failure> {
         until_mm: args.until_mm,
         x: args.x,
         board_pose: args.board_pose,
-        start_joints_deg: args.start_joints_deg.clone(),
+        start_joints_deg: args.start_joints_deg.as_ref().map(|j| j.0.clone()),
         max_tilt_deg: args.max_tilt_deg,
         min_square_px: args.min_square_px,
         margin_px: args.margin_px,
@@ -112,7 +117,7 @@ pub fn ik(file: PathBuf, args: &IkArgs, out: Option<&Path>, force: bool) -> Resu
         (JointKind::Prismatic, _, true) => 1e3,
         _ => 1.0,
     };
-    let mut seed: Vec<f64> = match &args.seed {
+    let mut seed: Vec<f64> = match args.seed.as_ref().map(|j| &j.0) {
         Some(q) if q.len() == chain.joints.len() => q.iter().enumerate().map(|(k, v)| v / unit(k)).collect(),
         Some(q) => {
             return Err(usage(&format!(

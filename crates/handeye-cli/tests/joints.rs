@@ -477,3 +477,156 @@ fn a_long_tool_in_millimetres_is_the_same_tool() {
     assert_eq!(metres, millimetres);
     assert_ne!(metres, robot_columns(&[]));
 }
+
+/// The numbers of a CSV printed by the command: every row after the header.
+fn rows(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+fn run_ok(args: &[&std::ffi::OsStr]) -> String {
+    let out = handeye().args(args).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Issue 22: `ik` is `fk`'s mirror. The UR5e recording's poses (fk, itself checked against numpy by
+/// the test above) come back to its own joint values through the closed form, and the poses of
+/// those to 1e-9; a Panda's through the numeric solver, within its limits.
+#[test]
+fn ik_gives_back_the_joints_fk_was_given() {
+    let dir = TempDir::new().unwrap();
+    let poses = dir.path().join("poses.csv");
+    let os = |s: &str| std::ffi::OsString::from(s);
+    let fk = run_ok(&[
+        &os("fk"),
+        joints().as_os_str(),
+        &os("--robot-model"),
+        &os("ur5e"),
+        &os("--angles"),
+        &os("deg"),
+    ]);
+    // The robot columns alone (fk writes the sensor's too).
+    let robot: String = fk
+        .lines()
+        .map(|l| l.split(',').take(7).collect::<Vec<_>>().join(","))
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&poses, robot + "\n").unwrap();
+    let ik = run_ok(&[
+        &os("ik"),
+        poses.as_os_str(),
+        &os("--robot-model"),
+        &os("ur5e"),
+        &os("--angles"),
+        &os("deg"),
+    ]);
+    assert!(
+        ik.starts_with(
+            "shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint\n"
+        )
+    );
+    let original: Vec<Vec<f64>> = std::fs::read_to_string(joints())
+        .unwrap()
+        .lines()
+        .skip(2)
+        .map(|l| l.split(',').take(6).map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let solved = rows(&ik);
+    assert_eq!(solved.len(), original.len());
+    for (a, b) in solved.iter().zip(&original) {
+        for (x, y) in a.iter().zip(b) {
+            let d = (x - y + 180.0).rem_euclid(360.0) - 180.0;
+            assert!(d.abs() < 1e-7, "{a:?} against {b:?}");
+        }
+    }
+    let back = dir.path().join("back.csv");
+    std::fs::write(&back, &ik).unwrap();
+    let again = run_ok(&[
+        &os("fk"),
+        back.as_os_str(),
+        &os("--robot-model"),
+        &os("ur5e"),
+        &os("--angles"),
+        &os("deg"),
+    ]);
+    for (a, b) in rows(&again).iter().zip(rows(&std::fs::read_to_string(&poses).unwrap())) {
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-9, "{a:?} against {b:?}");
+        }
+    }
+    // A Panda: joint values spread inside its limits, their poses, and back.
+    let q = [
+        [0.3, -0.4, 0.2, -2.1, 0.1, 1.9, 0.7],
+        [-0.8, 0.5, -0.3, -1.2, 0.6, 2.6, -1.1],
+        [1.2, -1.1, 0.9, -2.6, -0.7, 1.2, 2.0],
+    ];
+    let panda = dir.path().join("panda.csv");
+    let mut text = (1..=7).map(|k| format!("panda_joint{k}")).collect::<Vec<_>>().join(",") + "\n";
+    for r in &q {
+        text += &(r.map(|v| v.to_string()).join(",") + "\n");
+    }
+    std::fs::write(&panda, text).unwrap();
+    let fk = run_ok(&[&os("fk"), panda.as_os_str(), &os("--robot-model"), &os("panda")]);
+    let panda_poses = dir.path().join("panda-poses.csv");
+    std::fs::write(&panda_poses, &fk).unwrap();
+    let ik = run_ok(&[&os("ik"), panda_poses.as_os_str(), &os("--robot-model"), &os("panda")]);
+    let back = dir.path().join("panda-back.csv");
+    std::fs::write(&back, &ik).unwrap();
+    // fk warns of values outside the limits on stderr, which run_ok refuses.
+    let again = run_ok(&[&os("fk"), back.as_os_str(), &os("--robot-model"), &os("panda")]);
+    for (a, b) in rows(&again).iter().zip(rows(&fk)) {
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-9, "{a:?} against {b:?}");
+        }
+    }
+}
+
+/// A pose out of reach is named by file and line with how far it is; a seed of the wrong length
+/// and a missing robot are refused by name.
+#[test]
+fn ik_mistakes_are_named() {
+    let dir = TempDir::new().unwrap();
+    let poses = dir.path().join("poses.csv");
+    std::fs::write(
+        &poses,
+        "robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz\n0.4,0.1,0.3,0,1,0,0\n3,0,0.5,1,0,0,0\n",
+    )
+    .unwrap();
+    for model in ["ur5e", "panda"] {
+        let out = handeye()
+            .arg("ik")
+            .arg(&poses)
+            .args(["--robot-model", model])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{model}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(
+            err.contains("poses.csv:3: the robot pose is out of reach"),
+            "{model}: {err}"
+        );
+        assert!(err.contains(" mm and "), "{err}");
+        assert!(out.stdout.is_empty());
+    }
+    let out = handeye()
+        .arg("ik")
+        .arg(&poses)
+        .args(["--robot-model", "ur5e", "--seed", "0 0 0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--seed: 3 values for a robot of 6 joints"));
+    let out = handeye().arg("ik").arg(&poses).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = handeye()
+        .arg("ik")
+        .arg(dir.path().join("missing.csv"))
+        .args(["--robot-model", "ur5e"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+}

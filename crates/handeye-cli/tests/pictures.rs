@@ -1199,3 +1199,297 @@ fn a_scaras_pictures_solve_with_a_known_height() {
         assert!(off < 1e-3, "{setup}: {off}");
     }
 }
+
+fn pose_words(v: &Value) -> String {
+    let t = v["translation"].as_array().unwrap();
+    let q = &v["quaternion"];
+    [
+        t[0].clone(),
+        t[1].clone(),
+        t[2].clone(),
+        q["w"].clone(),
+        q["x"].clone(),
+        q["y"].clone(),
+        q["z"].clone(),
+    ]
+    .iter()
+    .map(|x| x.as_f64().unwrap().to_string())
+    .collect::<Vec<_>>()
+    .join(" ")
+}
+
+fn plan_json(dir: &Path, args: &[&str]) -> Value {
+    let out = handeye()
+        .current_dir(dir)
+        .arg("plan")
+        .args(args)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Issue 22, end to end on both cells: a plan's stations are reachable (fk of its joint columns is
+/// its robot columns), within the limits (fk warns of none), rendered with no station left out and
+/// every picture's board found, and solved to the X it was planned with; --next on that recording
+/// predicts a gain, and --until-mm stops where the σ asked for is reached.
+#[test]
+fn a_plan_is_reachable_renders_and_solves() {
+    let dir = TempDir::new().unwrap();
+    let camera = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/recipes/touch-test/camera.yml");
+    let camera = camera.to_str().unwrap();
+    for (model, setup) in [("ur5e", "eye-in-hand"), ("panda", "eye-to-hand")] {
+        let plan = plan_json(
+            dir.path(),
+            &[
+                "--robot-model",
+                model,
+                "--setup",
+                setup,
+                "--stations",
+                "8",
+                "--camera",
+                camera,
+                "--out",
+                "plan.csv",
+                "--force",
+            ],
+        );
+        assert_eq!(plan["stations"].as_array().unwrap().len(), 8, "{model}");
+        let p = plan["predicted"]["translation_mm"].as_f64().unwrap();
+        assert!(p > 0.0 && p < 5.0, "{model}: {p}");
+        let curve = plan["curve"].as_array().unwrap();
+        assert!(curve.len() >= 15, "{model}");
+        // fk of the joint columns, against the robot columns written beside them.
+        let fk = handeye()
+            .current_dir(dir.path())
+            .args(["fk", "plan.csv", "--robot-model", model])
+            .output()
+            .unwrap();
+        assert!(
+            fk.status.success() && fk.stderr.is_empty(),
+            "{}",
+            String::from_utf8_lossy(&fk.stderr)
+        );
+        let written = std::fs::read_to_string(dir.path().join("plan.csv")).unwrap();
+        let fk_rows: Vec<Vec<f64>> = String::from_utf8(fk.stdout)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        for (row, line) in fk_rows.iter().zip(written.lines().skip(1)) {
+            let robot: Vec<f64> = line.split(',').take(7).map(|x| x.parse().unwrap()).collect();
+            // The same rotation: q and −q alike.
+            let sign = if robot[3] * row[3] + robot[4] * row[4] < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            for k in 0..7 {
+                let (a, b) = (row[k], if k >= 3 { sign * robot[k] } else { robot[k] });
+                assert!((a - b).abs() < 1e-9, "{model}: {row:?} against {robot:?}");
+            }
+        }
+        let out = handeye()
+            .current_dir(dir.path())
+            .args([
+                "simulate", "--plan", "plan.csv", "--setup", setup, "--images", "pics", "--out", "rec.csv",
+            ])
+            .args([
+                "--x",
+                &pose_words(&plan["x"]),
+                "--board-pose",
+                &pose_words(&plan["board_pose"]),
+            ])
+            .args(["--camera", camera, "--force"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success() && out.stderr.is_empty(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let solved = handeye()
+            .current_dir(dir.path())
+            .args([
+                "solve", "rec.csv", "--setup", setup, "--target", BOARD, "--camera", camera, "--format", "json",
+            ])
+            .output()
+            .unwrap();
+        assert!(solved.status.success(), "{}", String::from_utf8_lossy(&solved.stderr));
+        let got: Value = serde_json::from_slice(&solved.stdout).unwrap();
+        let images = got["images"].as_array().unwrap();
+        assert_eq!(images.len(), 8);
+        assert!(
+            images.iter().all(|i| i["detected"] == true && i["corners"] == 54),
+            "{model}"
+        );
+        let (x, truth) = (matrix(&got["transform"]), matrix(&plan["x"]));
+        let off = (x.fixed_view::<3, 1>(0, 3) - truth.fixed_view::<3, 1>(0, 3)).norm();
+        assert!(off < 1e-3, "{model}: {off} m");
+        // What to add to that recording: its answer replaces the rough guess, and the plan gains.
+        let next = plan_json(
+            dir.path(),
+            &[
+                "--robot-model",
+                model,
+                "--setup",
+                setup,
+                "--stations",
+                "3",
+                "--camera",
+                camera,
+                "--next",
+                "rec.csv",
+            ],
+        );
+        let solved_rec = handeye()
+            .current_dir(dir.path())
+            .args([
+                "detect",
+                "rec.csv",
+                "--target",
+                BOARD,
+                "--camera",
+                camera,
+                "--out",
+                "poses.csv",
+                "--force",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            solved_rec.status.success(),
+            "{}",
+            String::from_utf8_lossy(&solved_rec.stderr)
+        );
+        let next_poses = plan_json(
+            dir.path(),
+            &[
+                "--robot-model",
+                model,
+                "--setup",
+                setup,
+                "--stations",
+                "3",
+                "--camera",
+                camera,
+                "--next",
+                "poses.csv",
+            ],
+        );
+        for n in [&next, &next_poses] {
+            if n["recorded"] == 0 {
+                continue;
+            }
+            let (before, after) = (
+                n["before"]["translation_mm"].as_f64().unwrap(),
+                n["predicted"]["translation_mm"].as_f64().unwrap(),
+            );
+            assert!(after < before, "{model}: {before} → {after}");
+            assert_eq!(n["predicted"]["stations"], 11);
+        }
+        assert_eq!(next_poses["recorded"], 8);
+    }
+    let until = plan_json(dir.path(), &["--robot-model", "ur5e", "--until-mm", "0.2"]);
+    let n = until["stations"].as_array().unwrap().len();
+    assert!(until["predicted"]["translation_mm"].as_f64().unwrap() <= 0.2);
+    let fewer = plan_json(dir.path(), &["--robot-model", "ur5e", "--until-mm", "0.4"]);
+    assert!(fewer["stations"].as_array().unwrap().len() < n);
+}
+
+/// Every way a plan can be asked for wrongly is refused by name, before anything is written; a
+/// cell with no usable view says why the views were turned down.
+#[test]
+fn plan_mistakes_are_named() {
+    let dir = TempDir::new().unwrap();
+    let refused = |args: &[&str], code: i32, says: &str| {
+        let out = handeye()
+            .current_dir(dir.path())
+            .arg("plan")
+            .args(args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(out.stdout.is_empty());
+    };
+    refused(&["--stations", "5"], 2, "--robot-model");
+    refused(&["--robot-model", "ur5e", "--stations", "2"], 2, "--stations");
+    refused(
+        &["--robot-model", "ur5e", "--stations", "5", "--until-mm", "0.3"],
+        2,
+        "--until-mm",
+    );
+    refused(&["--robot-model", "ur5e", "--max-tilt-deg", "95"], 2, "--max-tilt-deg");
+    refused(&["--robot-model", "ur5e", "--until-mm", "-1"], 2, "--until-mm");
+    refused(&["--robot-model", "ur5e", "--keep-out", "1 0 0 0 1 1"], 2, "--keep-out");
+    refused(&["--robot-model", "ur5e", "--keep-out", "1 0 0"], 2, "--keep-out");
+    refused(
+        &["--robot-model", "ur5e", "--start-joints-deg", "0 0 0"],
+        2,
+        "--start-joints-deg",
+    );
+    refused(
+        &["--robot-model", "ur5e", "--start-joints-deg", "0 0 0 0 0 900"],
+        2,
+        "--start-joints-deg",
+    );
+    refused(&["--robot-model", "ur5e", "--x", "0 0 0 2 0 0 0"], 2, "--x");
+    refused(
+        &["--robot-model", "ur5e", "--board-pose", "nan 0 0 1 0 0 0"],
+        2,
+        "--board-pose",
+    );
+    refused(&["--robot-model", "ur5e", "--fov-deg", "60"], 2, "--resolution");
+    refused(
+        &["--robot-model", "ur5e", "--fov-deg", "200", "--resolution", "640x480"],
+        2,
+        "--fov-deg",
+    );
+    refused(
+        &["--robot-model", "ur5e", "--fov-deg", "60", "--resolution", "640"],
+        2,
+        "--resolution",
+    );
+    refused(&["--robot-model", "ur5e", "--floor-z", "inf"], 2, "--floor-z");
+    refused(&["--robot-model", "ur5e", "--at", "0 0"], 2, "--at");
+    refused(&["--robot-model", "ur5e", "--camera", "missing.yml"], 1, "missing.yml");
+    refused(&["--robot-model", "ur5e", "--next", "missing.csv"], 1, "missing.csv");
+    refused(
+        &["--robot-model", "ur5e", "--min-square-px", "900"],
+        1,
+        "candidate views are usable",
+    );
+    refused(&["--robot-model", "panda", "--urscript", "p.script"], 2, "--urscript");
+    assert!(!dir.path().join("p.script").exists());
+    std::fs::write(dir.path().join("taken.csv"), "mine").unwrap();
+    refused(&["--robot-model", "ur5e", "--out", "taken.csv"], 1, "taken.csv");
+    assert_eq!(std::fs::read_to_string(dir.path().join("taken.csv")).unwrap(), "mine");
+    // simulate --plan needs the truth it pictures the plan with.
+    let out = handeye()
+        .current_dir(dir.path())
+        .args(["simulate", "--plan", "taken.csv", "--images", "pics"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = handeye()
+        .current_dir(dir.path())
+        .args([
+            "simulate",
+            "--plan",
+            "taken.csv",
+            "--images",
+            "pics",
+            "--x",
+            "0 0 0 1 0 0 0",
+        ])
+        .args(["--board-pose", "0 0 0 1 0 0 0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("taken.csv"));
+}

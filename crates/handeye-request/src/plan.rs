@@ -149,6 +149,41 @@ pub fn plan_camera(
     }
 }
 
+/// Why a recording could not be read for `plan --next`.
+#[derive(Debug)]
+pub enum RecordingError {
+    /// The file (as a station file with sensor poses, and as one with pictures).
+    Input(handeye_io::InputError),
+    /// Its pictures.
+    Pictures(Box<handeye_io::ImageStationFile>, handeye_vision::PictureError),
+}
+
+/// What has been recorded so far: a station file with sensor poses, or with pictures (an `image`
+/// column and no sensor columns), whose boards are then found with `camera`. Pictures whose board
+/// is not found are left out.
+pub fn read_recording(
+    path: &std::path::Path,
+    target: &Target,
+    camera: &Camera,
+) -> Result<Vec<handeye::Station>, RecordingError> {
+    let source = handeye_io::StationSource::file(path);
+    let poses_error = match source.read() {
+        Ok(file) => return Ok(file.stations),
+        Err(e) => e,
+    };
+    let Ok((file, stations)) = handeye_vision::read_picture_source(&source) else {
+        return Err(RecordingError::Input(poses_error));
+    };
+    let run = handeye_vision::detect_run(
+        &stations,
+        target,
+        handeye_vision::CornerRefinement::default(),
+        &handeye_vision::CameraChoice::Given(camera.clone()),
+    )
+    .map_err(|e| RecordingError::Pictures(Box::new(file), e))?;
+    Ok(run.posed(&stations))
+}
+
 /// The ready pose of a built-in model: UR's tool pointing down, the Panda's documented ready pose.
 pub fn ready_pose(model: RobotModel) -> Vec<f64> {
     match model {
