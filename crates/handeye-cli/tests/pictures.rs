@@ -1493,3 +1493,67 @@ fn plan_mistakes_are_named() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("taken.csv"));
 }
+
+/// Ten planned stations of a UR5e with a real arm's 0.1° and 0.5 mm of noise (bench/plan.py's
+/// seed 4): the left-out pictures once favoured taking the robot poses as exact by 1.22×, which put
+/// X 6 mm off. Taken as exact they predict left-out pictures ~90 times the pixels' noise, which
+/// exact poses never do: the fit weighs the robot's noise, and X is within a millimetre.
+#[test]
+fn an_arm_with_real_noise_is_weighed_on_a_planned_recording() {
+    let dir = TempDir::new().unwrap();
+    let camera = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/recipes/touch-test/camera.yml");
+    let camera = camera.to_str().unwrap();
+    let noise = ["--robot-rot-noise-deg", "0.1", "--robot-trans-noise-mm", "0.5"];
+    let out = handeye()
+        .current_dir(dir.path())
+        .args([
+            "plan",
+            "--robot-model",
+            "ur5e",
+            "--camera",
+            camera,
+            "--stations",
+            "10",
+            "--seed",
+            "4",
+        ])
+        .args(noise)
+        .args(["--pixel-noise", "0.027", "--out", "plan.csv"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let x = "0.003805591 0.050523388 0.059969959 0.999836357 -0.006567522 -0.001760471 0.016763872";
+    let board = "-0.590504129 -0.069441028 0.009096881 0.006282115 0.999847844 -0.016204345 -0.001497634";
+    let out = handeye()
+        .current_dir(dir.path())
+        .args([
+            "simulate",
+            "--plan",
+            "plan.csv",
+            "--x",
+            x,
+            "--board-pose",
+            board,
+            "--images",
+            "pics",
+        ])
+        .args(["--out", "rec.csv", "--camera", camera, "--seed", "4"])
+        .args(noise)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = handeye()
+        .current_dir(dir.path())
+        .args([
+            "solve", "rec.csv", "--target", BOARD, "--camera", camera, "--format", "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(got["pixel_noise"]["held_out"]["weighed"], true);
+    let t = matrix(&got["transform"]);
+    let truth = [0.003805591, 0.050523388, 0.059969959];
+    let off = (0..3).map(|i| (t[(i, 3)] - truth[i]).powi(2)).sum::<f64>().sqrt();
+    assert!(off < 1e-3, "{off} m");
+}

@@ -104,5 +104,74 @@ fn rig_solve(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, detection, rig_solve);
+/// Issue 22: a 20-station plan of a UR5e with its camera on the wrist (the board on the table under
+/// its ready pose, the command's defaults), and a 10-station one of a Panda holding the board before
+/// a camera 1.2 m away: 2000 candidate views drawn, reached, scored and chosen, on one core.
+fn planning(c: &mut Criterion) {
+    use handeye::kinematics::{InverseKinematics, RobotModel};
+    use handeye::plan::Enough;
+    use std::f64::consts::PI;
+    let target: Target = "chessboard:9x6:0.025".parse().unwrap();
+    let flip = *nalgebra::Rotation3::from_scaled_axis(Vector3::x() * PI).matrix();
+    let settings = |n| PlanSettings {
+        enough: Enough::Count(n),
+        limits: ViewLimits {
+            margin_px: 8.0,
+            max_tilt: 45f64.to_radians(),
+            min_square_px: 12.0,
+        },
+        pixel_sigma: 0.1,
+        robot_rot: 0.05f64.to_radians(),
+        robot_trans: 0.0002,
+        attempts: 2000,
+        seed: 1,
+        curve_to: 2 * n,
+        at: None,
+    };
+    let ur = RobotModel::Ur5e.table().chain();
+    let home = vec![0.0, -PI / 2.0, PI / 2.0, -PI / 2.0, -PI / 2.0, 0.0];
+    let flange = ur.base_t_tip(&home).unwrap().translation;
+    let ur_cell = Cell {
+        setup: Setup::EyeInHand,
+        ik: InverseKinematics::new(&ur),
+        home,
+        x: Transform::new(nalgebra::Matrix3::identity(), Vector3::new(0.0, 0.06, 0.06)),
+        target_pose: Transform::new(flip, Vector3::new(flange.x, flange.y, 0.0) - flip * target.centre()),
+        camera: simulation_camera(),
+        target: target.clone(),
+        floor_z: Some(0.0),
+        keep_out: None,
+    };
+    let panda = RobotModel::Panda.table().chain();
+    let home = vec![0.0, -PI / 4.0, 0.0, -3.0 * PI / 4.0, 0.0, PI / 2.0, PI / 4.0];
+    let p = panda.base_t_tip(&home).unwrap().translation;
+    let camera_at = p + Vector3::new(p.x, p.y, 0.0).normalize() * 1.2 + Vector3::z() * 0.3;
+    let look = (p - camera_at).normalize();
+    let side = look.cross(&Vector3::z()).normalize();
+    let panda_cell = Cell {
+        setup: Setup::EyeToHand,
+        ik: InverseKinematics::new(&panda),
+        home,
+        x: Transform::new(
+            nalgebra::Matrix3::from_columns(&[side, look.cross(&side), look]),
+            camera_at,
+        ),
+        target_pose: Transform::new(flip, Vector3::new(0.0, 0.0, 0.01) - flip * target.centre()),
+        camera: simulation_camera(),
+        target,
+        floor_z: Some(0.0),
+        keep_out: None,
+    };
+    let mut group = c.benchmark_group("plan");
+    group.sample_size(10);
+    group.bench_function("ur5e_eye_in_hand_20", |b| {
+        b.iter(|| plan(black_box(&ur_cell), &settings(20), &[]).unwrap())
+    });
+    group.bench_function("panda_eye_to_hand_10", |b| {
+        b.iter(|| plan(black_box(&panda_cell), &settings(10), &[]).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, detection, rig_solve, planning);
 criterion_main!(benches);

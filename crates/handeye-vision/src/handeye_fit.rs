@@ -703,7 +703,7 @@ fn fit_round(problem: &HandEyeProblem, state: State, options: &PixelFitOptions) 
                     robot,
                 });
                 match scores {
-                    (Some(e), Some(w)) if e >= (1.0 - EXACT_MARGIN) * w => robot,
+                    (Some(e), Some(w)) if e >= (1.0 - EXACT_MARGIN) * w || e > EXACT_MAX_PIXEL_SIGMAS * sigma => robot,
                     // The test tells an arm's pose error from a camera's PnP posing the "robot"
                     // (the stereo rig). A robot whose motions leave part of X free is an arm, and
                     // its pictures, all taken from one side, tell the two apart badly: on 60
@@ -898,6 +898,14 @@ fn robot_noise(problem: &HandEyeProblem, state: &State, bound: f64, sigma: f64) 
 /// simulated run where weighing is worth 3× in X), while the stereo rig's camera-posed "robot"
 /// predicts 1.9× worse weighed.
 const EXACT_MARGIN: f64 = 0.1;
+
+/// ... and only when, taken as exact, they predict left-out pictures within this many times the
+/// pixels' noise. Exact robot poses predict a left-out picture to about the pixels' noise (the
+/// stereo rig's camera-posed "robot": 2.8–3.1 σ); an arm's 0.1° and 0.5 mm put it 88 σ off on
+/// ten planned stations (issue 22), where chance had the exact model predict 1.22× better and X
+/// came out 6 mm off instead of 0.4 mm weighed. A margin alone cannot tell those from the rig with
+/// OpenCV's corner window (1.28× better exact, and exact is right there).
+const EXACT_MAX_PIXEL_SIGMAS: f64 = 10.0;
 
 /// Fisher-scoring iterations of [`robot_noise`] at most.
 const ROBOT_NOISE_ITERATIONS: usize = 30;
