@@ -178,7 +178,7 @@ pub fn read_recording(
         &stations,
         target,
         handeye_vision::CornerRefinement::default(),
-        &handeye_vision::CameraChoice::Given(camera.clone()),
+        &handeye_vision::CameraChoice::Given(*camera),
     )
     .map_err(|e| RecordingError::Pictures(Box::new(file), e))?;
     Ok(run.posed(&stations))

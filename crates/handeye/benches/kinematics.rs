@@ -29,14 +29,15 @@ fn inverse(c: &mut Criterion) {
     let ik = InverseKinematics::new(&ur);
     let q = [0.4, -1.1, 1.3, -1.7, -1.4, 0.6];
     let pose = ur.base_t_tip(&q).unwrap();
-    let seed = [0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0];
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+    let seed = [0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0];
     group.bench_function("ur5e_closed_form", |b| {
         b.iter(|| ik.solve(black_box(&pose), &seed).unwrap())
     });
     let panda = RobotModel::Panda.table().chain();
     let ik = InverseKinematics::new(&panda);
     let pose = panda.base_t_tip(&[0.3, -0.4, 0.2, -2.1, 0.1, 1.9, 0.7]).unwrap();
-    let seed = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let seed = [0.0, -FRAC_PI_4, 0.0, -3.0 * FRAC_PI_4, 0.0, FRAC_PI_2, FRAC_PI_4];
     group.bench_function("panda_numeric", |b| {
         b.iter(|| ik.solve(black_box(&pose), &seed).unwrap())
     });
