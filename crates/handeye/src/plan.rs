@@ -1,5 +1,5 @@
 //! Which stations to record: the information each candidate station would add about X, under the
-//! same model the maximum-likelihood fit uses (see [`crate::refine`]), and a choice of N stations
+//! same model the maximum-likelihood fit uses (the refinement's, [`crate::Refinement`]), and a choice of N stations
 //! that maximises it.
 //!
 //! Each station contributes `Jᵢᵀ Λᵢ Jᵢ` to the 12 × 12 normal matrix of (W = X⁻¹, Z), with Jᵢ the
