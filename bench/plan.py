@@ -254,7 +254,7 @@ def main():
                     r = render_and_solve(binary, setup, plan_csv, truth, regime, seed, tmp, "plan")
                     errs["plan"].append(r[:2] if r else None)
                     if r:
-                        detected += len(r[2].get("images", {}).get("used", [])) if isinstance(r[2].get("images"), dict) else 0
+                        detected += sum(1 for i in r[2]["images"] if i["detected"] and i["corners"] == 54)
                     asked += 10
                     g = render_and_solve(binary, setup, plan_csv, truth, regime, seed, tmp, "plan_given", given=True)
                     errs["plan, true noise given"].append(g[:2] if g else None)
@@ -264,7 +264,8 @@ def main():
                         write_poses(path, poses)
                         r = render_and_solve(binary, setup, path, truth, regime, seed, tmp, name.replace(" ", "_"))
                         errs[name].append(r[:2] if r else None)
-                print(f"\n{model} {setup}, {regime_name}, {a.seeds} seeds, corner noise {pixel_noise:.3f} px")
+                print(f"\n{model} {setup}, {regime_name}, {a.seeds} seeds, corner noise {pixel_noise:.3f} px; "
+                      f"planned pictures with the whole board found: {detected} of {asked}")
                 base_r = rms([e[0] for e in errs["plan"] if e])
                 base_t = rms([e[1] for e in errs["plan"] if e])
                 for name, e in errs.items():
