@@ -4,7 +4,7 @@ use crate::args::{CheckFormat, IkArgs, PlanArgs};
 use crate::commands::{Failure, exit_status, usage, write_stdout};
 use crate::files::{refuse_overwrite, write_file};
 use anyhow::Context;
-use handeye::kinematics::{InverseKinematics, JointKind};
+use handeye::kinematics::InverseKinematics;
 use handeye_io::{InputError, Layout, Reason};
 use handeye_request::{ErrorClass, PlanRequest};
 use std::path::{Path, PathBuf};
@@ -112,28 +112,14 @@ pub fn ik(file: PathBuf, args: &IkArgs, out: Option<&Path>, force: bool) -> Resu
         ..Layout::CORE
     };
     let poses = handeye_io::read_robot_poses(&file, &columns)?;
-    let unit = |k: usize| match (chain.joints[k].kind, degrees, millimetres) {
-        (JointKind::Revolute, true, _) => 180.0 / std::f64::consts::PI,
-        (JointKind::Prismatic, _, true) => 1e3,
-        _ => 1.0,
-    };
-    let mut seed: Vec<f64> = match args.seed.as_ref().map(|j| &j.0) {
-        Some(q) if q.len() == chain.joints.len() => q.iter().enumerate().map(|(k, v)| v / unit(k)).collect(),
-        Some(q) => {
-            return Err(usage(&format!(
-                "--seed: {} values for a robot of {} joints",
-                q.len(),
-                chain.joints.len()
-            )));
-        }
-        None => match args.model() {
-            Some(m) => handeye_request::ready_pose(m),
-            None => chain
-                .joints
-                .iter()
-                .map(|j| j.limits.map_or(0.0, |l| 0.5 * (l.lower + l.upper)))
-                .collect(),
-        },
+    let scales = handeye_request::joint_scales(chain, degrees, millimetres);
+    let given = args.seed.as_ref().map(|j| j.0.as_slice());
+    let Some(mut seed) = handeye_request::joint_seed(chain, args.model(), given, &scales) else {
+        return Err(usage(&format!(
+            "--seed: {} values for a robot of {} joints, each a finite number",
+            given.map_or(0, <[f64]>::len),
+            chain.joints.len()
+        )));
     };
     let ik = InverseKinematics::new(chain);
     let names: Vec<&str> = chain.joint_names();
@@ -149,7 +135,7 @@ pub fn ik(file: PathBuf, args: &IkArgs, out: Option<&Path>, force: bool) -> Resu
         csv += &(q
             .iter()
             .enumerate()
-            .map(|(k, v)| (v * unit(k)).to_string())
+            .map(|(k, v)| (v * scales[k]).to_string())
             .collect::<Vec<_>>()
             .join(",")
             + "\n");

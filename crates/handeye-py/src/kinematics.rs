@@ -310,30 +310,13 @@ impl PyKinematics {
     ) -> PyResult<Bound<'py, PyAny>> {
         let chain = self.chain();
         let (list, one) = pose_list(poses, "poses")?;
-        let unit = |k: usize| match (chain.joints[k].kind, degrees, millimetres) {
-            (JointKind::Revolute, true, _) => 180.0 / std::f64::consts::PI,
-            (JointKind::Prismatic, _, true) => 1e3,
-            _ => 1.0,
-        };
         let n = chain.joints.len();
-        let mut seed: Vec<f64> = match seed {
-            Some(q) if q.len() == n && q.iter().all(|v| v.is_finite()) => {
-                q.iter().enumerate().map(|(k, v)| v / unit(k)).collect()
-            }
-            Some(q) => {
-                return Err(bad_array(format!(
-                    "seed: {} values for a chain of {n} joints, each a finite number",
-                    q.len()
-                )));
-            }
-            None => match model {
-                Some(m) => handeye_request::ready_pose(m),
-                None => chain
-                    .joints
-                    .iter()
-                    .map(|j| j.limits.map_or(0.0, |l| 0.5 * (l.lower + l.upper)))
-                    .collect(),
-            },
+        let scales = handeye_request::joint_scales(chain, degrees, millimetres);
+        let Some(mut seed) = handeye_request::joint_seed(chain, model, seed.as_deref(), &scales) else {
+            return Err(bad_array(format!(
+                "seed: {} values for a chain of {n} joints, each a finite number",
+                seed.map_or(0, |s| s.len())
+            )));
         };
         let ik = InverseKinematics::new(chain);
         let mut rows = Vec::with_capacity(list.len());
@@ -341,7 +324,7 @@ impl PyKinematics {
             let q = ik
                 .solve(pose, &seed)
                 .map_err(|e| input_error(format!("poses[{k}]: the robot pose is {e}"), None, None))?;
-            rows.push(q.iter().enumerate().map(|(j, v)| v * unit(j)).collect::<Vec<f64>>());
+            rows.push(q.iter().zip(&scales).map(|(v, s)| v * s).collect::<Vec<f64>>());
             seed = q;
         }
         let array = Array2::from_shape_fn((rows.len(), n), |(i, j)| rows[i][j]).into_pyarray(py);

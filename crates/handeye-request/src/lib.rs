@@ -21,8 +21,8 @@ mod units;
 pub use error::{ErrorClass, Opt, RequestError, Spelling, class_of, class_of_input, class_of_pictures};
 pub use plan::{
     DEFAULT_PLAN_PIXEL_NOISE, DEFAULT_PLAN_ROBOT_ROT_DEG, DEFAULT_PLAN_ROBOT_TRANS_MM, DEFAULT_PLAN_STATIONS,
-    MAX_PLAN_STATIONS, PLAN_ATTEMPTS, PlanRequest, RecordingError, pinhole_camera, plan_camera, read_recording,
-    ready_pose,
+    MAX_PLAN_STATIONS, PLAN_ATTEMPTS, PlanRequest, RecordingError, joint_scales, joint_seed, pinhole_camera,
+    plan_camera, read_recording, ready_pose, start_configuration,
 };
 pub use quantity::{
     DEFAULT_BLUR_PX, DEFAULT_IMAGE_NOISE, DEFAULT_MAX_ROT_SIGMA_DEG, DEFAULT_MAX_SIGMA, DEFAULT_MAX_TILT_DEG,

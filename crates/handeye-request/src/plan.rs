@@ -184,6 +184,45 @@ pub fn read_recording(
     Ok(run.posed(&stations))
 }
 
+/// The configuration to start from when none is given: a built-in model's ready pose, else the
+/// middle of each joint's limits (0 where it has none).
+pub fn start_configuration(chain: &Chain, model: Option<RobotModel>) -> Vec<f64> {
+    match model {
+        Some(m) => ready_pose(m),
+        None => chain
+            .joints
+            .iter()
+            .map(|j| j.limits.map_or(0.0, |l| 0.5 * (l.lower + l.upper)))
+            .collect(),
+    }
+}
+
+/// What each joint's value is multiplied by to be written in degrees (revolute, when `degrees`)
+/// or millimetres (prismatic, when `millimetres`); 1 for radians and metres.
+pub fn joint_scales(chain: &Chain, degrees: bool, millimetres: bool) -> Vec<f64> {
+    chain
+        .joints
+        .iter()
+        .map(|j| match (j.kind, degrees, millimetres) {
+            (handeye::kinematics::JointKind::Revolute, true, _) => 180.0 / PI,
+            (handeye::kinematics::JointKind::Prismatic, _, true) => 1e3,
+            _ => 1.0,
+        })
+        .collect()
+}
+
+/// Inverse kinematics' first seed: the values given (written as `scales` says) when there is one
+/// per joint, else [`start_configuration`]; `None` for a count that does not fit the chain.
+pub fn joint_seed(chain: &Chain, model: Option<RobotModel>, given: Option<&[f64]>, scales: &[f64]) -> Option<Vec<f64>> {
+    match given {
+        Some(q) if q.len() == chain.joints.len() && q.iter().all(|v| v.is_finite()) => {
+            Some(q.iter().zip(scales).map(|(v, s)| v / s).collect())
+        }
+        Some(_) => None,
+        None => Some(start_configuration(chain, model)),
+    }
+}
+
 /// The ready pose of a built-in model: UR's tool pointing down, the Panda's documented ready pose.
 pub fn ready_pose(model: RobotModel) -> Vec<f64> {
     match model {
@@ -251,14 +290,7 @@ impl PlanRequest {
                     })
                     .collect()
             }
-            None => match model {
-                Some(m) => ready_pose(m),
-                None => chain
-                    .joints
-                    .iter()
-                    .map(|j| j.limits.map_or(0.0, |l| 0.5 * (l.lower + l.upper)))
-                    .collect(),
-            },
+            None => start_configuration(chain, model),
         };
         if !chain.outside_limits(&home).is_empty() {
             return Err(RequestError::Numbers {

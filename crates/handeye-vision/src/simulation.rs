@@ -98,6 +98,16 @@ fn perturb(t: &Transform, rot_sigma: f64, trans_sigma: f64, rng: &mut impl Rng) 
     Transform::new(exp_rotation(&delta) * t.rotation, t.translation + eps)
 }
 
+/// The board's corners as `camera` sees them from `obj` (`sensor_T_target`), in id order, those
+/// behind it left out.
+fn corner_pixels(camera: &Camera, target: &Target, obj: &Transform) -> Vec<Vector2<f64>> {
+    target
+        .object_points()
+        .iter()
+        .filter_map(|o| camera.project(&(obj.rotation * o + obj.translation)))
+        .collect()
+}
+
 /// The camera simulated pictures are taken with when none is named: 640 × 480 pixels, f = 610 px,
 /// mild barrel distortion.
 pub fn simulation_camera() -> Camera {
@@ -189,13 +199,7 @@ pub fn simulate_pictures_with(
         let obj = s.sensor_T_target;
         each(stations.len(), render(&grid, target, &obj, rendering, &mut rng))
             .map_err(PictureSimulationError::Picture)?;
-        corners.push(
-            target
-                .object_points()
-                .iter()
-                .filter_map(|o| camera.project(&(obj.rotation * o + obj.translation)))
-                .collect(),
-        );
+        corners.push(corner_pixels(camera, target, &obj));
         stations.push(Station {
             base_T_gripper: perturb(
                 &s.base_T_gripper,
@@ -257,13 +261,7 @@ pub fn simulate_plan_pictures(
         }
         each(stations.len(), render(&grid, target, &obj, rendering, &mut rng))
             .map_err(PictureSimulationError::Picture)?;
-        corners.push(
-            target
-                .object_points()
-                .iter()
-                .filter_map(|o| camera.project(&(obj.rotation * o + obj.translation)))
-                .collect(),
-        );
+        corners.push(corner_pixels(camera, target, &obj));
         stations.push(Station {
             base_T_gripper: perturb(t, robot_rot, robot_trans, &mut rng),
             sensor_T_target: obj,
