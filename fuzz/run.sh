@@ -8,7 +8,7 @@
 # `run.sh pack` writes corpus/ back into corpora/ after a `cargo fuzz cmin`.
 set -euo pipefail
 cd "$(dirname "$0")"
-targets=(read_csv read_json read_yaml layouts camera_file target_spec calibrate kinematics pictures picture_files calibration_file touches)
+targets=(read_csv read_json read_yaml layouts camera_file target_spec calibrate kinematics pictures picture_files calibration_file touches inverse_kinematics)
 if [[ "${1:-}" == "pack" ]]; then
   mkdir -p corpora
   for t in "${targets[@]}"; do

@@ -60,6 +60,23 @@ pub enum Unreachable {
     /// The pose is not finite.
     #[error("the pose is not finite")]
     NonFinite,
+    /// The pose's translation is beyond [`MAX_POSE_M`]: no arm reaches it, and its distance would
+    /// not be a number.
+    #[error("the pose is beyond 1000 km: no arm reaches it (check its units)")]
+    Absurd,
+}
+
+/// The largest translation a pose asked of inverse kinematics may have, metres.
+pub const MAX_POSE_M: f64 = 1e6;
+
+fn checked_pose(t: &Transform) -> Result<(), Unreachable> {
+    if !t.to_matrix().iter().all(|v| v.is_finite()) {
+        return Err(Unreachable::NonFinite);
+    }
+    if t.translation.amax() > MAX_POSE_M {
+        return Err(Unreachable::Absurd);
+    }
+    Ok(())
 }
 
 /// How hard the numeric solver tries.
@@ -250,9 +267,7 @@ impl InverseKinematics {
     /// The joint values nearest `seed` (radians and metres, chain order) that put the tip at
     /// `base_t_tip` within the joint limits.
     pub fn solve(&self, base_t_tip: &Transform, seed: &[f64]) -> Result<Vec<f64>, Unreachable> {
-        if !base_t_tip.to_matrix().iter().all(|v| v.is_finite()) {
-            return Err(Unreachable::NonFinite);
-        }
+        checked_pose(base_t_tip)?;
         if self.closed_form.is_some() {
             return self.closed(base_t_tip, seed).ok_or_else(|| self.miss(base_t_tip, seed));
         }
@@ -262,9 +277,7 @@ impl InverseKinematics {
     /// The same, `None` for a pose out of reach, without working out how far (which takes a
     /// numeric search even for a closed-form arm): what a planner drawing many poses wants.
     pub fn reach(&self, base_t_tip: &Transform, seed: &[f64]) -> Option<Vec<f64>> {
-        if !base_t_tip.to_matrix().iter().all(|v| v.is_finite()) {
-            return None;
-        }
+        checked_pose(base_t_tip).ok()?;
         if self.closed_form.is_some() {
             return self.closed(base_t_tip, seed);
         }
@@ -501,6 +514,15 @@ mod tests {
         let s = ik.solve(&pose, &seed).unwrap();
         assert!(same_pose(&chain.base_t_tip(&s).unwrap(), &pose, 1e-9));
         assert!(chain.outside_limits(&s).is_empty());
+    }
+
+    /// Found by fuzzing: a finite pose 1e300 m away had an infinite distance out of reach.
+    #[test]
+    fn an_absurd_pose_is_refused_as_such() {
+        let ik = InverseKinematics::new(&RobotModel::Ur5e.table().chain());
+        let far = Transform::new(Matrix3::identity(), Vector3::new(1e300, 0.0, 0.0));
+        assert_eq!(ik.solve(&far, &[0.0; 6]), Err(Unreachable::Absurd));
+        assert_eq!(ik.reach(&far, &[0.0; 6]), None);
     }
 
     #[test]

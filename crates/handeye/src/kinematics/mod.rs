@@ -14,7 +14,9 @@ mod ik;
 mod models;
 
 pub use dh::{DhConvention, DhJoint, DhKind, DhTable, UnknownDhConvention};
-pub use ik::{InverseKinematics, REACHED_M, REACHED_RAD, Unreachable, UrGeometry, distance as joint_distance};
+pub use ik::{
+    InverseKinematics, MAX_POSE_M, REACHED_M, REACHED_RAD, Unreachable, UrGeometry, distance as joint_distance,
+};
 pub use models::{RobotModel, UnknownRobotModel};
 
 use crate::rotation::rot;
