@@ -1,14 +1,15 @@
 //! Which stations to record: the information each candidate station would add about X, under the
-//! same model the maximum-likelihood fit uses (the refinement's, [`crate::Refinement`]), and a choice of N stations
-//! that maximises it.
+//! same model the maximum-likelihood fit uses (the refinement's, [`crate::Refinement`]), and a
+//! choice of N stations that maximises it.
 //!
 //! Each station contributes `Jᵢᵀ Λᵢ Jᵢ` to the 12 × 12 normal matrix of (W = X⁻¹, Z), with Jᵢ the
 //! residual's Jacobian at the exact pose and `Λᵢ = (Σ_sensor,ᵢ + Gᵢ Σ_robot Gᵢᵀ)⁻¹`: the sensor's
 //! covariance of that view (from the pixels, which the caller computes: it depends on the camera and
 //! the board) and the robot's noise carried through Gᵢ. X's covariance is the (W, W) block of the
-//! inverse, mapped to X as the fit reports it. The choice is D-optimal for X: it maximises the
-//! determinant of X's information once Z is marginalised (the Schur complement), greedily, then
-//! exchanging chosen stations for unchosen ones while that gains (Fedorov's exchange).
+//! inverse, mapped to X as the fit reports it, once Z is marginalised (the Schur complement). The
+//! choice minimises a [`Criterion`] of that covariance: by default the mean squared error of points
+//! at the working distance (A-optimal in millimetres), or D-optimal, or one working point's error;
+//! greedily, then exchanging chosen stations for unchosen ones while that gains (Fedorov's exchange).
 
 use crate::refine::{self, Normal, Observation, Uncertainty};
 use crate::station::{Setup, Station};
@@ -184,8 +185,9 @@ pub fn rotation_sigma(u: &Uncertainty) -> f64 {
     u.rotation_1sigma.norm()
 }
 
-/// Chooses stations among `candidates` to add to `recorded` (either may be empty), D-optimal for X:
-/// greedily, then (for a count) by exchange; `curve_to` extends the greedy curve past the count.
+/// Chooses stations among `candidates` to add to `recorded` (either may be empty), best by
+/// `criterion`: greedily, then (for a count) by exchange; `curve_to` extends the greedy curve past
+/// the count.
 pub fn select(
     model: &PlanModel,
     recorded: &[PlannedView],
