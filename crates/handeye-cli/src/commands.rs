@@ -465,3 +465,11 @@ pub(crate) fn write_stdout(text: &str) -> anyhow::Result<()> {
         other => other.context("writing to stdout"),
     }
 }
+
+/// A refusal of the pictures, at the file and line it concerns.
+pub(crate) fn picture_failure(file: &handeye_io::ImageStationFile, e: handeye_vision::PictureError) -> Failure {
+    Failure {
+        status: exit_status(handeye_request::class_of_pictures(&e)),
+        message: format!("{}{}", e.located(file), flags_for(e.fix())),
+    }
+}

@@ -33,16 +33,10 @@ fn picture_stations(source: &StationSource) -> Result<(ImageStationFile, Vec<Pic
 }
 
 /// The camera `solve --target` and `report --target` are given.
+use crate::commands::picture_failure;
+
 fn pictures_camera(pictures: &PictureArgs) -> Result<CameraChoice, Failure> {
     Ok(pictures.camera_request().choice()?)
-}
-
-/// A refusal of the pictures, at the file and line it concerns.
-fn picture_failure(file: &ImageStationFile, e: PictureError) -> Failure {
-    Failure {
-        status: crate::commands::exit_status(handeye_request::class_of_pictures(&e)),
-        message: format!("{}{}", e.located(file), crate::commands::flags_for(e.fix())),
-    }
 }
 
 /// Says on stderr when the board cannot tell its corner 0 from its last.

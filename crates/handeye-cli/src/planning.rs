@@ -29,9 +29,7 @@ pub fn plan(args: &PlanArgs) -> Result<(), Failure> {
     let recorded = match &args.next {
         Some(path) => handeye_request::read_recording(path, &args.target, &camera).map_err(|e| match e {
             handeye_request::RecordingError::Input(e) => Failure::from(e),
-            handeye_request::RecordingError::Pictures(file, e) => {
-                failure(handeye_request::class_of_pictures(&e), e.located(&file))
-            }
+            handeye_request::RecordingError::Pictures(file, e) => crate::commands::picture_failure(&file, e),
         })?,
         None => vec![],
     };

@@ -119,7 +119,7 @@ const VISION: &[(&str, u32)] = &[
 
 /// `handeye-request`: the unit words and the quantities, then the refusals and error classes, then
 /// the requests.
-const REQUEST: &[(&str, u32)] = &[("units", 0), ("quantity", 0), ("error", 1), ("request", 2), ("plan", 2)];
+const REQUEST: &[(&str, u32)] = &[("units", 0), ("quantity", 0), ("error", 1), ("request", 2), ("plan", 3)];
 
 /// `handeye-cli`: the options, the spinner and stderr, and the output files, then the commands over
 /// them.

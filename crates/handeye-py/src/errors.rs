@@ -312,3 +312,11 @@ pub(crate) fn subpix_window(obj: &Bound<'_, PyAny>) -> PyResult<Option<i64>> {
     })
     .map(Some)
 }
+
+/// A refusal of the pictures, as its class says, with the command line's `FILE:LINE:` message.
+pub(crate) fn refused_pictures(file: &handeye_io::ImageStationFile, e: handeye_vision::PictureError) -> PyErr {
+    exception(
+        handeye_request::class_of_pictures(&e),
+        format!("{}{}", e.located(file), keyword_of(e.fix())),
+    )
+}

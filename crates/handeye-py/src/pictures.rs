@@ -2,15 +2,15 @@
 //! pipeline as `handeye solve --target`, `handeye detect` and `handeye camera`.
 
 use crate::arrays::{matrix3, matrix4};
-use crate::errors::{PictureError as PicturesRefused, exception, from_file, refused};
+use crate::errors::{PictureError as PicturesRefused, from_file, refused, refused_pictures};
 use crate::options::{Columns, Noise};
 use crate::results::SolveResult;
 use handeye::{Setup, SolveOptions};
 use handeye_io::{ImageStationFile, StationSource};
 use handeye_request::{CameraRequest, PictureRequest};
 use handeye_vision::{
-    CalibrationFlags, CornerRefinement, PictureError, PictureOutcome, Target, calibrate_detected, camera_from_pictures,
-    detect_run, picture_report,
+    CalibrationFlags, CornerRefinement, PictureOutcome, Target, calibrate_detected, camera_from_pictures, detect_run,
+    picture_report,
 };
 use numpy::IntoPyArray;
 use numpy::ndarray::Array2;
@@ -36,14 +36,6 @@ pub(crate) fn refinement_of(subpix_window: Option<i64>) -> PyResult<CornerRefine
 fn target_of(spec: &str) -> PyResult<Target> {
     spec.parse()
         .map_err(|e: handeye_vision::TargetError| PyValueError::new_err(e.to_string()))
-}
-
-/// A refusal of the pictures, as its class says, with the command line's `FILE:LINE:` message.
-fn refused_pictures(file: &ImageStationFile, e: PictureError) -> PyErr {
-    exception(
-        handeye_request::class_of_pictures(&e),
-        format!("{}{}", e.located(file), crate::errors::keyword_of(e.fix())),
-    )
 }
 
 fn picture_stations(source: &StationSource) -> PyResult<(ImageStationFile, Vec<handeye_vision::PictureStation>)> {

@@ -87,9 +87,9 @@ impl Default for PlanRequest {
     }
 }
 
+/// `v`, or the quantity's default when not given, checked against its range.
 fn checked(q: Quantity, option: Opt, v: Option<f64>) -> Result<f64, RequestError> {
-    let v = v.or(q.default_value()).unwrap_or(0.0);
-    q.check(v).map_err(|error| RequestError::Value { option, error })
+    crate::request::checked(q, option, v.or(q.default_value()).unwrap_or(0.0))
 }
 
 /// A distortion-free pinhole camera by its horizontal field of view (degrees, above 1 and below

@@ -12,7 +12,7 @@ use handeye_vision::{CalibrationFlags, CameraChoice, CornerRefinement, PixelFitO
 use std::path::PathBuf;
 
 /// `value` checked against `quantity`'s range, refused as `option`'s.
-fn checked(quantity: Quantity, option: Opt, value: f64) -> Result<f64, RequestError> {
+pub(crate) fn checked(quantity: Quantity, option: Opt, value: f64) -> Result<f64, RequestError> {
     quantity
         .check(value)
         .map_err(|error| RequestError::Value { option, error })

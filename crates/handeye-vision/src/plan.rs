@@ -125,9 +125,6 @@ pub struct Plan {
     pub usable: usize,
     /// Why the others were not.
     pub rejections: Rejections,
-    /// The largest change of any joint between neighbouring stations (and from home to the first),
-    /// radians or metres.
-    pub largest_joint_step: f64,
 }
 
 /// Why no plan was made.
@@ -174,20 +171,13 @@ fn frame_with_z(z: &Vector3<f64>, roll: f64) -> Matrix3<f64> {
 impl Cell {
     /// The robot pose at which the camera sees the board at `sensor_t_target`.
     pub fn robot_pose(&self, sensor_t_target: &Transform) -> Transform {
-        match self.setup {
-            // base_T_target = base_T_gripper · X · sensor_T_target.
-            Setup::EyeInHand => self.target_pose * sensor_t_target.inverse() * self.x.inverse(),
-            // X · sensor_T_target = base_T_gripper · gripper_T_target.
-            Setup::EyeToHand => self.x * *sensor_t_target * self.target_pose.inverse(),
-        }
+        self.setup
+            .robot_pose_seeing(sensor_t_target, &self.x, &self.target_pose)
     }
 
     /// The board pose the camera sees from robot pose `base_t_gripper`.
     pub fn sensor_pose(&self, base_t_gripper: &Transform) -> Transform {
-        match self.setup {
-            Setup::EyeInHand => (*base_t_gripper * self.x).inverse() * self.target_pose,
-            Setup::EyeToHand => self.x.inverse() * *base_t_gripper * self.target_pose,
-        }
+        self.setup.sensor_pose(base_t_gripper, &self.x, &self.target_pose)
     }
 
     /// The planner's model of the cell under `settings`' noise.
@@ -411,12 +401,6 @@ pub fn plan(cell: &Cell, settings: &PlanSettings, recorded: &[Station]) -> Resul
         &chosen.iter().map(|&i| stations[i].joints.clone()).collect::<Vec<_>>(),
     );
     let ordered: Vec<PlannedStation> = order.iter().map(|&k| stations[chosen[k]].clone()).collect();
-    let mut previous = start;
-    let mut largest_joint_step = 0.0f64;
-    for s in &ordered {
-        largest_joint_step = largest_joint_step.max(joint_distance(&previous, &s.joints));
-        previous = s.joints.clone();
-    }
     Ok(Plan {
         stations: ordered,
         uncertainty,
@@ -432,7 +416,6 @@ pub fn plan(cell: &Cell, settings: &PlanSettings, recorded: &[Station]) -> Resul
         tried: settings.attempts,
         usable: views.len(),
         rejections,
-        largest_joint_step,
     })
 }
 
@@ -515,10 +498,6 @@ impl Plan {
     }
 }
 
-fn step(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
-}
-
 /// An order of `joints` from `start` with a short joint-space path: nearest neighbour, then 2-opt.
 fn joint_order(start: &[f64], joints: &[Vec<f64>]) -> Vec<usize> {
     let n = joints.len();
@@ -529,7 +508,7 @@ fn joint_order(start: &[f64], joints: &[Vec<f64>]) -> Vec<usize> {
         let (k, _) = left
             .iter()
             .enumerate()
-            .map(|(k, &i)| (k, step(&here, &joints[i])))
+            .map(|(k, &i)| (k, joint_distance(&here, &joints[i])))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap_or((0, 0.0));
         let i = left.swap_remove(k);
@@ -548,8 +527,18 @@ fn joint_order(start: &[f64], joints: &[Vec<f64>]) -> Vec<usize> {
                 let a = at(&order, i - 1);
                 let b = &joints[order[i - 1]];
                 let c = &joints[order[j - 1]];
-                let before = step(a, b) + if j < n { step(c, &joints[order[j]]) } else { 0.0 };
-                let after = step(a, c) + if j < n { step(b, &joints[order[j]]) } else { 0.0 };
+                let before = joint_distance(a, b)
+                    + if j < n {
+                        joint_distance(c, &joints[order[j]])
+                    } else {
+                        0.0
+                    };
+                let after = joint_distance(a, c)
+                    + if j < n {
+                        joint_distance(b, &joints[order[j]])
+                    } else {
+                        0.0
+                    };
                 if after + 1e-12 < before {
                     order[i - 1..j].reverse();
                     improved = true;
@@ -604,22 +593,14 @@ mod tests {
         }
     }
 
-    /// Every planned station is reachable, within the limits, shows the whole board, and together
-    /// they predict a smaller σ than the first usable views drawn.
+    /// Every planned station is reachable, within the limits and shows the whole board, and
+    /// together they predict X within half a millimetre (the choice against arbitrary stations is
+    /// the core's `chosen_stations_beat_arbitrary_ones`).
     #[test]
-    fn a_ur5e_plan_is_reachable_and_beats_arbitrary_views() {
+    fn a_ur5e_plan_is_reachable_and_shows_the_board() {
         let cell = ur5e_cell();
         let s = settings(10);
-        let t0 = std::time::Instant::now();
         let p = plan(&cell, &s, &[]).unwrap();
-        eprintln!(
-            "{:?} usable {} of {} {:?} step {}",
-            t0.elapsed(),
-            p.usable,
-            p.tried,
-            p.rejections,
-            p.largest_joint_step
-        );
         assert_eq!(p.stations.len(), 10);
         for st in &p.stations {
             let fk = cell.ik.chain().base_t_tip(&st.joints).unwrap();
@@ -628,15 +609,7 @@ mod tests {
             assert!(board_in_view(&cell.camera, &cell.target, &st.sensor_T_target, 8.0));
         }
         let sigma = translation_sigma(&p.uncertainty.unwrap());
-        for (n, u) in &p.curve {
-            eprintln!(
-                "{n}: {:.3} mm {:.4} deg",
-                translation_sigma(u) * 1e3,
-                handeye::plan::rotation_sigma(u).to_degrees()
-            );
-        }
-        eprintln!("plan {:.3} mm", sigma * 1e3);
-        assert!(sigma < 0.01);
+        assert!(sigma < 0.5e-3, "{sigma}");
     }
 
     #[test]

@@ -74,15 +74,8 @@ fn reaim(
     };
     for _ in 0..40 {
         if board_in_view(camera, target, &obj, VIEW_MARGIN_PX) {
-            let (x, c) = (sim.transform, sim.target);
-            let base_t_gripper = match setup {
-                // C = base_T_target = base_T_camera · OBJ, X = gripper_T_camera.
-                Setup::EyeInHand => c * obj.inverse() * x.inverse(),
-                // X · OBJ = base_T_target = base_T_gripper · C.
-                Setup::EyeToHand => x * obj * c.inverse(),
-            };
             return Some(Station {
-                base_T_gripper: base_t_gripper,
+                base_T_gripper: setup.robot_pose_seeing(&obj, &sim.transform, &sim.target),
                 sensor_T_target: obj,
             });
         }
@@ -162,14 +155,9 @@ pub fn simulate_pictures_with(
     camera: &Camera,
     target: &Target,
     rendering: &Rendering,
-    mut each: impl FnMut(usize, Picture) -> Result<(), String>,
+    each: impl FnMut(usize, Picture) -> Result<(), String>,
 ) -> Result<PictureSimulation, PictureSimulationError> {
-    if u64::from(camera.width) * u64::from(camera.height) > crate::render::MAX_RENDER_PIXELS {
-        return Err(PictureSimulationError::TooLarge {
-            width: camera.width,
-            height: camera.height,
-        });
-    }
+    renderable(camera)?;
     let mut exact = simulate(&SimulationConfig {
         noise: NoiseModel::default(),
         outlier_fraction: 0.0,
@@ -185,31 +173,13 @@ pub fn simulate_pictures_with(
     for s in &mut exact.stations {
         s.sensor_T_target = s.sensor_T_target * flip;
     }
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(config.seed ^ 0x9e37_79b9_7f4a_7c15);
-    let grid = RayGrid::new(camera);
-    let mut stations = vec![];
-    let mut left_out = vec![];
-    let mut corners = vec![];
-    for (i, s) in exact.stations.iter().enumerate() {
-        let turns = matches!(config.robot, handeye::SimulatedRobot::Arm);
-        let Some(s) = reaim((config.setup, turns), &exact, s, camera, target) else {
-            left_out.push(i);
-            continue;
-        };
-        let obj = s.sensor_T_target;
-        each(stations.len(), render(&grid, target, &obj, rendering, &mut rng))
-            .map_err(PictureSimulationError::Picture)?;
-        corners.push(corner_pixels(camera, target, &obj));
-        stations.push(Station {
-            base_T_gripper: perturb(
-                &s.base_T_gripper,
-                config.noise.robot_rot,
-                config.noise.robot_trans,
-                &mut rng,
-            ),
-            sensor_T_target: obj,
-        });
-    }
+    let turns = matches!(config.robot, handeye::SimulatedRobot::Arm);
+    let aimed = exact
+        .stations
+        .iter()
+        .map(|s| reaim((config.setup, turns), &exact, s, camera, target));
+    let noise = (config.noise.robot_rot, config.noise.robot_trans, config.seed);
+    let (stations, left_out, corners) = pictured(aimed, (camera, target, rendering), noise, each)?;
     Ok(PictureSimulation {
         simulation: Simulation {
             stations,
@@ -220,6 +190,47 @@ pub fn simulate_pictures_with(
         left_out,
         corners,
     })
+}
+
+/// Refuses a camera too large to render with.
+fn renderable(camera: &Camera) -> Result<(), PictureSimulationError> {
+    if u64::from(camera.width) * u64::from(camera.height) > crate::render::MAX_RENDER_PIXELS {
+        return Err(PictureSimulationError::TooLarge {
+            width: camera.width,
+            height: camera.height,
+        });
+    }
+    Ok(())
+}
+
+/// Each exact station's picture rendered and handed to `each`, its corners' true pixels, and its
+/// robot pose perturbed by the robot noise (σ rad, m; drawn after the picture's own noise, from
+/// the seed); a station given as `None` is left out (its index listed).
+#[allow(clippy::type_complexity)]
+fn pictured(
+    exact: impl Iterator<Item = Option<Station>>,
+    (camera, target, rendering): (&Camera, &Target, &Rendering),
+    (robot_rot, robot_trans, seed): (f64, f64, u64),
+    mut each: impl FnMut(usize, Picture) -> Result<(), String>,
+) -> Result<(Vec<Station>, Vec<usize>, Vec<Vec<Vector2<f64>>>), PictureSimulationError> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
+    let grid = RayGrid::new(camera);
+    let (mut stations, mut left_out, mut corners) = (vec![], vec![], vec![]);
+    for (i, s) in exact.enumerate() {
+        let Some(s) = s else {
+            left_out.push(i);
+            continue;
+        };
+        let obj = s.sensor_T_target;
+        each(stations.len(), render(&grid, target, &obj, rendering, &mut rng))
+            .map_err(PictureSimulationError::Picture)?;
+        corners.push(corner_pixels(camera, target, &obj));
+        stations.push(Station {
+            base_T_gripper: perturb(&s.base_T_gripper, robot_rot, robot_trans, &mut rng),
+            sensor_T_target: obj,
+        });
+    }
+    Ok((stations, left_out, corners))
 }
 
 /// The pictures a given list of robot poses (a plan) takes with the true X and board pose `truth`
@@ -235,38 +246,22 @@ pub fn simulate_plan_pictures(
     target: &Target,
     rendering: &Rendering,
     (robot_rot, robot_trans, seed): (f64, f64, u64),
-    mut each: impl FnMut(usize, Picture) -> Result<(), String>,
+    each: impl FnMut(usize, Picture) -> Result<(), String>,
 ) -> Result<PictureSimulation, PictureSimulationError> {
-    if u64::from(camera.width) * u64::from(camera.height) > crate::render::MAX_RENDER_PIXELS {
-        return Err(PictureSimulationError::TooLarge {
-            width: camera.width,
-            height: camera.height,
-        });
-    }
+    renderable(camera)?;
     if ![robot_rot, robot_trans].iter().all(|v| v.is_finite() && *v >= 0.0) {
         return Err(PictureSimulationError::Simulation(SimulationError::Noise));
     }
     let (x, c) = truth;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
-    let grid = RayGrid::new(camera);
-    let (mut stations, mut left_out, mut corners) = (vec![], vec![], vec![]);
-    for (i, t) in robot_poses.iter().enumerate() {
-        let obj = match setup {
-            Setup::EyeInHand => (*t * x).inverse() * c,
-            Setup::EyeToHand => x.inverse() * *t * c,
-        };
-        if !board_in_view(camera, target, &obj, 0.0) {
-            left_out.push(i);
-            continue;
-        }
-        each(stations.len(), render(&grid, target, &obj, rendering, &mut rng))
-            .map_err(PictureSimulationError::Picture)?;
-        corners.push(corner_pixels(camera, target, &obj));
-        stations.push(Station {
-            base_T_gripper: perturb(t, robot_rot, robot_trans, &mut rng),
+    let seen = robot_poses.iter().map(|t| {
+        let obj = setup.sensor_pose(t, &x, &c);
+        board_in_view(camera, target, &obj, 0.0).then_some(Station {
+            base_T_gripper: *t,
             sensor_T_target: obj,
-        });
-    }
+        })
+    });
+    let (stations, left_out, corners) =
+        pictured(seen, (camera, target, rendering), (robot_rot, robot_trans, seed), each)?;
     Ok(PictureSimulation {
         simulation: Simulation {
             stations,

@@ -144,6 +144,29 @@ impl Setup {
         }
     }
 
+    /// The sensor pose seen from `base_T_gripper` with X and the second constant `target`
+    /// (`base_T_target` eye-in-hand, `gripper_T_target` eye-to-hand): the setup's equation solved
+    /// for `sensor_T_target`.
+    #[allow(non_snake_case)]
+    pub fn sensor_pose(self, base_T_gripper: &Transform, x: &Transform, target: &Transform) -> Transform {
+        match self {
+            // base_T_target = base_T_gripper · X · sensor_T_target.
+            Setup::EyeInHand => (*base_T_gripper * *x).inverse() * *target,
+            // X · sensor_T_target = base_T_gripper · gripper_T_target.
+            Setup::EyeToHand => x.inverse() * *base_T_gripper * *target,
+        }
+    }
+
+    /// The robot pose at which the sensor sees `sensor_T_target`: the same equation solved for
+    /// `base_T_gripper`.
+    #[allow(non_snake_case)]
+    pub fn robot_pose_seeing(self, sensor_T_target: &Transform, x: &Transform, target: &Transform) -> Transform {
+        match self {
+            Setup::EyeInHand => *target * sensor_T_target.inverse() * x.inverse(),
+            Setup::EyeToHand => *x * *sensor_T_target * target.inverse(),
+        }
+    }
+
     /// The inverse of [`robot_pose`](Setup::robot_pose) from a robot pose alone, T6⁻¹, formed
     /// without inverting twice: `gripper_T_base` eye-in-hand, `base_T_gripper` eye-to-hand.
     #[allow(non_snake_case)]

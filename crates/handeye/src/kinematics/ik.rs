@@ -451,20 +451,21 @@ impl InverseKinematics {
 }
 
 /// The Euclidean distance between two configurations: what picks the branch nearest a seed (the
-/// largest step alone would let a branch flip through where every joint moves a little less).
-fn euclidean(a: &[f64], b: &[f64]) -> f64 {
+/// largest step alone would let a branch flip through where every joint moves a little less), and
+/// what a planner orders stations by.
+pub fn euclidean(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
-}
-
-/// The largest joint step between two configurations.
-pub fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::kinematics::RobotModel;
+
+    /// The largest joint step between two configurations.
+    fn distance(a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    }
 
     /// Every solution reaches the pose, the configuration the pose came from is among them, and
     /// most poses of the workspace have all eight branches.

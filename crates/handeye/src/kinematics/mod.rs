@@ -15,7 +15,7 @@ mod models;
 
 pub use dh::{DhConvention, DhJoint, DhKind, DhTable, UnknownDhConvention};
 pub use ik::{
-    InverseKinematics, MAX_POSE_M, REACHED_M, REACHED_RAD, Unreachable, UrGeometry, distance as joint_distance,
+    InverseKinematics, MAX_POSE_M, REACHED_M, REACHED_RAD, Unreachable, UrGeometry, euclidean as joint_distance,
 };
 pub use models::{RobotModel, UnknownRobotModel};
 
