@@ -613,6 +613,37 @@ pub enum Command {
         #[command(flatten)]
         args: Box<PlanArgs>,
     },
+    /// Stations from a recording as it is: a ROS 2 bag (a rosbag2 folder, or an .mcap or .db3
+    /// file), a ROS 1 .bag, or two timestamped CSV streams; no ROS installation needed.
+    ///
+    /// base_T_gripper is looked up through the tf tree (/tf and /tf_static, any chain, SLERP and
+    /// linear between samples) at each picture's stamp. The sensor's poses come from the pictures
+    /// of --image-topic (with --target, and the bag's camera_info or --camera), or from a tracker's
+    /// tf frames (--sensor-frame, --tracked-frame). One picture is kept per stop of the robot; one
+    /// taken while it moved is named and left out (--all-frames keeps every frame, for continuous
+    /// motion). The offset between the camera's clock and the robot's is estimated from the motion
+    /// (the camera's angular speed against the wrist's, then refined with X) unless --time-offset
+    /// gives it. Writes OUT_DIR/stations.csv (and the pictures, and camera.yaml) for solve, or
+    /// solves at once with --solve.
+    #[command(after_help = EXIT_HELP)]
+    Bag {
+        #[command(flatten)]
+        args: Box<BagArgs>,
+    },
+    /// Write a simulated recording as a bag, to try `bag` on: six stops of an eye-in-hand camera
+    /// (320×240, 15 Hz, on /camera/image_raw with /camera/camera_info) over a
+    /// chessboard:8x5:0.03, moving between them, tf (base_link → flange, static flange → tool0) at
+    /// 250 Hz, the camera's clock behind the robot's by --time-offset.
+    SimulateBag {
+        /// The bag to write (an .mcap, .db3 or .bag file, as --storage says).
+        out: PathBuf,
+        /// How to store it.
+        #[arg(long, value_enum, default_value = "mcap")]
+        storage: StorageArg,
+        /// The camera's clock offset, seconds: robot time = camera stamp + offset.
+        #[arg(long, default_value_t = 0.037, value_parser = quantity(Quantity::TimeOffset), allow_negative_numbers = true)]
+        time_offset: f64,
+    },
     /// Joint values from robot poses (inverse kinematics), the mirror of fk: closed form for the UR
     /// e-Series (the branch nearest the previous station's), numeric for other arms. A pose out of
     /// reach is named with how far it is.
@@ -817,6 +848,106 @@ fn parse_start_joints(s: &str) -> Result<JointValues, RequestError> {
 
 fn parse_joint_seed(s: &str) -> Result<JointValues, RequestError> {
     handeye_request::joint_values(Opt::JointSeed, s).map(JointValues)
+}
+
+/// A bag's storage.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum StorageArg {
+    /// rosbag2's MCAP.
+    Mcap,
+    /// rosbag2's sqlite3.
+    Sqlite3,
+    /// ROS 1's bag format 2.0.
+    Ros1,
+}
+
+impl From<StorageArg> for handeye_io::bag::BagFormat {
+    fn from(s: StorageArg) -> Self {
+        match s {
+            StorageArg::Mcap => handeye_io::bag::BagFormat::Mcap,
+            StorageArg::Sqlite3 => handeye_io::bag::BagFormat::Sqlite3,
+            StorageArg::Ros1 => handeye_io::bag::BagFormat::Ros1,
+        }
+    }
+}
+
+/// `bag`'s options.
+#[derive(Args)]
+pub struct BagArgs {
+    /// The recording: a rosbag2 folder (metadata.yaml with .mcap or .db3 files), an .mcap, .db3
+    /// or ROS 1 .bag file.
+    #[arg(required_unless_present = "robot_stream", conflicts_with = "robot_stream")]
+    pub recording: Option<PathBuf>,
+    /// Show the recording's topics (types, counts, rates), its tf tree and its span, and stop.
+    #[arg(long)]
+    pub list: bool,
+    /// The robot's base frame in the tf tree (e.g. base_link).
+    #[arg(long)]
+    pub base_frame: Option<String>,
+    /// The robot's gripper frame in the tf tree (flange or tool, e.g. tool0).
+    #[arg(long)]
+    pub gripper_frame: Option<String>,
+    /// The camera's image topic (sensor_msgs/Image: mono8, mono16, rgb8, bgr8, rgba8, bgra8, 8-bit
+    /// Bayer; or sensor_msgs/CompressedImage: jpeg, png).
+    #[arg(long, conflicts_with = "sensor_frame")]
+    pub image_topic: Option<String>,
+    /// The camera_info topic (default: the image topic's sibling camera_info).
+    #[arg(long, requires = "image_topic")]
+    pub camera_info_topic: Option<String>,
+    /// The board in the pictures: chessboard:COLSxROWS:SQUARE or charuco:COLSxROWS:SQUARE:MARKER:DICT.
+    #[arg(long, value_parser = parse_target)]
+    pub target: Option<Target>,
+    /// A camera file to use instead of the bag's camera_info (OpenCV or ROS YAML, ViSP XML).
+    #[arg(long)]
+    pub camera: Option<PathBuf>,
+    /// A tracker's sensor frame in the tf tree (sensor_T_target is the tracked frame in it).
+    #[arg(long, requires = "tracked_frame")]
+    pub sensor_frame: Option<String>,
+    /// A tracker's target frame in the tf tree.
+    #[arg(long, requires = "sensor_frame")]
+    pub tracked_frame: Option<String>,
+    /// A controller's log instead of a bag: CSV with time (seconds) and robot_tx … robot_qz.
+    #[arg(long, requires = "sensor_stream")]
+    pub robot_stream: Option<PathBuf>,
+    /// The sensor's log beside --robot-stream: CSV with time (seconds, its own clock) and
+    /// sensor_tx … sensor_qz.
+    #[arg(long, requires = "robot_stream")]
+    pub sensor_stream: Option<PathBuf>,
+    /// Where the sensor is (the offset's refinement with X needs it).
+    #[arg(long, value_enum, default_value = "eye-in-hand")]
+    pub setup: SetupArg,
+    /// The offset between the clocks, seconds: robot time = sensor time + offset (default:
+    /// estimated from the motion).
+    #[arg(long, value_parser = quantity(Quantity::TimeOffset), allow_negative_numbers = true)]
+    pub time_offset: Option<f64>,
+    /// The largest offset the estimate searches, seconds.
+    #[arg(long, value_parser = quantity(Quantity::MaxTimeOffset), allow_negative_numbers = true)]
+    pub max_time_offset: Option<f64>,
+    /// Keep every frame the robot's track covers (continuous motion), not one per stop.
+    #[arg(long)]
+    pub all_frames: bool,
+    /// A still robot's largest speed, mm/s (default 1).
+    #[arg(long, value_parser = quantity(Quantity::StillSpeed), allow_negative_numbers = true)]
+    pub still_mm_s: Option<f64>,
+    /// A still robot's largest turning speed, degrees/s (default 0.1).
+    #[arg(long, value_parser = quantity(Quantity::StillTurn), allow_negative_numbers = true)]
+    pub still_deg_s: Option<f64>,
+    /// The window the speed is measured over around each frame's stamp (the exposure and a
+    /// margin), milliseconds (default 100).
+    #[arg(long, value_parser = quantity(Quantity::StillWindow), allow_negative_numbers = true)]
+    pub still_window_ms: Option<f64>,
+    /// Where to write stations.csv, the kept pictures (frame000123.png …) and camera.yaml.
+    #[arg(long)]
+    pub out_dir: Option<PathBuf>,
+    /// Solve at once (ml) and print solve's report for --format.
+    #[arg(long)]
+    pub solve: bool,
+    /// Output format: of the summary, or with --solve of solve's report.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: Format,
+    /// Replace files in --out-dir.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `plan`'s options.
@@ -1300,6 +1431,19 @@ impl Spelling for Flags {
             Opt::JointSeed => "seed",
             Opt::FieldOfView => "fov-deg",
             Opt::Resolution => "resolution",
+            Opt::BaseFrame => "base-frame",
+            Opt::GripperFrame => "gripper-frame",
+            Opt::ImageTopic => "image-topic",
+            Opt::CameraInfoTopic => "camera-info-topic",
+            Opt::SensorFrame => "sensor-frame",
+            Opt::TrackedFrame => "tracked-frame",
+            Opt::TimeOffset => "time-offset",
+            Opt::MaxTimeOffset => "max-time-offset",
+            Opt::StillSpeed => "still-mm-s",
+            Opt::StillTurn => "still-deg-s",
+            Opt::StillWindow => "still-window-ms",
+            Opt::RobotStream => "robot-stream",
+            Opt::SensorStream => "sensor-stream",
             _ => "?",
         };
         format!("--{flag}")

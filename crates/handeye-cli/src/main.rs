@@ -8,6 +8,7 @@ mod files;
 mod pictures;
 mod planning;
 mod progress;
+mod recordings;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -197,6 +198,12 @@ fn run(command: Command) -> Result<(), Failure> {
         ),
         Command::Board { target, out, force } => pictures::board(&target, &out, force),
         Command::Plan { args } => planning::plan(&args),
+        Command::Bag { args } => recordings::bag(&args),
+        Command::SimulateBag {
+            out,
+            storage,
+            time_offset,
+        } => recordings::simulate_bag(&out, storage.into(), time_offset),
         Command::Ik { file, args, out, force } => planning::ik(file, &args, out.as_deref(), force),
         Command::Simulate {
             run,

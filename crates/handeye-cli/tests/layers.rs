@@ -20,6 +20,7 @@ const CORE: &[(&str, u32)] = &[
     ("kinematics::models", 4),
     ("kinematics::ik", 3),
     ("motion", 3),
+    ("timeline", 3),
     ("one_equation", 4),
     ("linear", 5),
     ("uniqueness", 6),
@@ -78,6 +79,14 @@ const IO: &[(&str, u32)] = &[
     ("read::source", 6),
     ("read", 7),
     ("write", 2),
+    ("bag::wire", 0),
+    ("bag::messages", 1),
+    ("bag::source", 2),
+    ("bag::mcap", 3),
+    ("bag::ros1", 3),
+    ("bag::sqlite", 3),
+    ("bag::stream", 8),
+    ("bag", 9),
     ("report::units", 1),
     ("report::phrases", 2),
     ("report::fixes", 2),
@@ -85,6 +94,7 @@ const IO: &[(&str, u32)] = &[
     ("report::model", 3),
     ("report::ros", 4),
     ("report::plan", 4),
+    ("report::recording", 6),
     ("report::accuracy", 2),
     ("report::scene", 4),
     ("report::touch", 4),
@@ -112,6 +122,8 @@ const VISION: &[(&str, u32)] = &[
     ("board", 3),
     ("simulation", 3),
     ("plan", 3),
+    ("bag", 3),
+    ("recording", 4),
     ("handeye_fit", 3),
     ("pipeline", 4),
     ("page", 5),
@@ -119,7 +131,14 @@ const VISION: &[(&str, u32)] = &[
 
 /// `handeye-request`: the unit words and the quantities, then the refusals and error classes, then
 /// the requests.
-const REQUEST: &[(&str, u32)] = &[("units", 0), ("quantity", 0), ("error", 1), ("request", 2), ("plan", 3)];
+const REQUEST: &[(&str, u32)] = &[
+    ("units", 0),
+    ("quantity", 0),
+    ("error", 1),
+    ("request", 2),
+    ("plan", 3),
+    ("bag", 3),
+];
 
 /// `handeye-cli`: the options, the spinner and stderr, and the output files, then the commands over
 /// them.
@@ -131,6 +150,7 @@ const CLI: &[(&str, u32)] = &[
     ("pictures", 2),
     ("accuracy", 2),
     ("planning", 2),
+    ("recordings", 2),
 ];
 
 /// `handeye-py`: the exceptions and the array conversions, then the drop-ins, the options and the

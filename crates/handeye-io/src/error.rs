@@ -132,6 +132,8 @@ pub enum Reason {
     },
     /// Nothing but blank or comment lines.
     EmptyFile,
+    /// A timestamped stream's row or header, in these words.
+    Stream(String),
     /// A folder of pictures holds another number of them than there are stations.
     PictureCount {
         /// Stations in the file.
@@ -587,6 +589,7 @@ impl InputError {
         match &self.reason {
             Reason::CannotRead { error } => format!("cannot read: {}", bounded(error, ERROR_CHARS)),
             Reason::EmptyFile => "empty file: expected a header line naming the columns".into(),
+            Reason::Stream(what) => bounded(what, ERROR_CHARS).into_owned(),
             Reason::PictureCount {
                 stations,
                 pictures,

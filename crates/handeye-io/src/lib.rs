@@ -23,6 +23,7 @@
 #![deny(missing_docs)]
 #![warn(unreachable_pub)]
 
+pub mod bag;
 mod error;
 mod kinematics;
 mod layout;
@@ -47,13 +48,14 @@ pub use report::{
     AxisReport, CameraModel, CameraReport, CameraSigmaReport, CameraSource, CandidateCounts, CheckReport, Comparison,
     CornerRefinerReport, CornerReport, CornersReport, CrossValidationReport, CrossValidationSkipped, DiagnosticsReport,
     Distance, Figure, FindingReport, FitReport, FixOption, FixReport, FormatError, FrameNameError, Frames,
-    HeldOutReport, ImageReport, LimitedBy, LocateReport, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport, NextMotion,
-    NoiseReport, Numbering, Outcome, PixelNoiseReport, PlanNoise, PlanReport, PlanStationReport, PointReport,
-    PointShiftReport, PointsFrom, PredictedSigma, PredictedStationReport, PredictionReport, QuaternionReport,
-    RenderingReport, Report, ResidualsReport, ShiftReport, ShiftVerdict, SolvabilityReport, SpreadReport,
-    StationReport, TermsReport, TouchReport, TouchVerdict, TransformReport, TruthReport, UncertaintyReport,
-    UniquenessReport, VerifyReport, WarningReport, advice, by_row, check_text, comparison_text, default_frames,
-    frame_name, html_page, html_page_undetermined, locate_text, optical_t_body, plan_csv, plan_text, printable, ros2,
-    shift_text, solve_text, to_json, to_yaml, urdf, urdf_rpy, urscript, verify_text,
+    HeldOutReport, ImageReport, LeftOutFrame, LimitedBy, LocateReport, MAX_STATION_BARS, MOTIONS_LISTED, MotionReport,
+    NextMotion, NoiseReport, Numbering, Outcome, PixelNoiseReport, PlanNoise, PlanReport, PlanStationReport,
+    PointReport, PointShiftReport, PointsFrom, PredictedSigma, PredictedStationReport, PredictionReport,
+    QuaternionReport, RecordingReport, RecordingStation, RenderingReport, Report, ResidualsReport, ShiftReport,
+    ShiftVerdict, SolvabilityReport, SpreadReport, StationReport, TermsReport, TouchReport, TouchVerdict,
+    TransformReport, TruthReport, UncertaintyReport, UniquenessReport, VerifyReport, WarningReport, advice, by_row,
+    check_text, comparison_text, default_frames, frame_name, html_page, html_page_undetermined, locate_text,
+    optical_t_body, plan_csv, plan_text, printable, recording_text, ros2, shift_text, solve_text, to_json, to_yaml,
+    urdf, urdf_rpy, urscript, verify_text,
 };
 pub use write::{PictureRow, picture_stations_csv, robot_format_csv, robot_poses_csv, stations_csv};

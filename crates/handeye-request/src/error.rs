@@ -114,6 +114,32 @@ pub enum Opt {
     FieldOfView,
     /// A pinhole camera's resolution.
     Resolution,
+    /// A recording's robot base frame.
+    BaseFrame,
+    /// A recording's gripper frame.
+    GripperFrame,
+    /// A recording's image topic.
+    ImageTopic,
+    /// A recording's camera_info topic.
+    CameraInfoTopic,
+    /// A tracker's sensor frame in a recording.
+    SensorFrame,
+    /// A tracker's tracked frame in a recording.
+    TrackedFrame,
+    /// The recording's clock offset.
+    TimeOffset,
+    /// The largest clock offset searched.
+    MaxTimeOffset,
+    /// A still robot's largest speed.
+    StillSpeed,
+    /// A still robot's largest turning speed.
+    StillTurn,
+    /// The window speeds are measured over.
+    StillWindow,
+    /// A timestamped stream of robot poses.
+    RobotStream,
+    /// A timestamped stream of sensor poses.
+    SensorStream,
 }
 
 /// How a front end writes its options.
@@ -180,6 +206,9 @@ pub enum RequestError {
     /// Two options that exclude each other.
     #[error("these two options exclude each other")]
     Conflict(Opt, Opt),
+    /// An option that must be given, and what it is for.
+    #[error("an option is missing: {1}")]
+    Missing(Opt, &'static str),
     /// Sensor poses from a file and from pictures at once.
     #[error("the sensor poses come from the pictures; a sensor file does not apply")]
     SensorFileWithPictures,
@@ -232,6 +261,7 @@ impl RequestError {
             RequestError::EmptyJoin => format!("{} needs 'row' or a column name", spell.name(Opt::Join)),
             RequestError::ColumnName { .. } => format!("{}: {self}", spell.name(Opt::Column)),
             RequestError::Conflict(a, b) => format!("{} and {} exclude each other", spell.name(*a), spell.name(*b)),
+            RequestError::Missing(option, why) => format!("{} is needed: {why}", spell.name(*option)),
             RequestError::TwoKnown(a, b) => format!(
                 "{} and {}: give one known height, offset or position (one fixes what the motions leave free)",
                 spell.name(*a),

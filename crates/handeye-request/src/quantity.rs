@@ -51,6 +51,16 @@ pub enum Quantity {
     MaxTilt,
     /// A planned view's smallest side of a square, pixels: above 0, at most 1000.
     MinSquare,
+    /// The offset between a recording's clocks, seconds: −60 to 60.
+    TimeOffset,
+    /// The largest clock offset searched, seconds: above 0, at most 60.
+    MaxTimeOffset,
+    /// The robot's largest speed in a kept picture, mm/s: above 0, at most 1000.
+    StillSpeed,
+    /// The robot's largest turning speed in a kept picture, degrees/s: above 0, at most 180.
+    StillTurn,
+    /// The window the robot's speed is measured over, milliseconds: above 0, at most 10000.
+    StillWindow,
 }
 
 /// The largest rotation noise σ taken, degrees: beyond it a pose says nothing about rotation.
@@ -79,7 +89,7 @@ pub const DEFAULT_MIN_SQUARE_PX: f64 = 12.0;
 /// Where a quantity's values lie.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Range {
-    /// The lower end, 0 for every quantity.
+    /// The lower end (0 for every quantity but a clock offset's).
     pub low: f64,
     /// Whether the lower end itself is taken.
     pub low_taken: bool,
@@ -118,7 +128,7 @@ impl Range {
 
 impl Quantity {
     /// Every quantity.
-    pub const ALL: [Quantity; 21] = [
+    pub const ALL: [Quantity; 26] = [
         Quantity::SensorRotationNoise,
         Quantity::SensorTranslationNoise,
         Quantity::RobotRotationNoise,
@@ -140,6 +150,11 @@ impl Quantity {
         Quantity::ViewMargin,
         Quantity::MaxTilt,
         Quantity::MinSquare,
+        Quantity::TimeOffset,
+        Quantity::MaxTimeOffset,
+        Quantity::StillSpeed,
+        Quantity::StillTurn,
+        Quantity::StillWindow,
     ];
 
     /// The values taken.
@@ -162,6 +177,14 @@ impl Quantity {
             Quantity::ViewMargin => Range::from_zero(1000.0),
             Quantity::MaxTilt => Range::above_zero(85.0),
             Quantity::MinSquare => Range::above_zero(1000.0),
+            Quantity::TimeOffset => Range {
+                low: -60.0,
+                ..Range::from_zero(60.0)
+            },
+            Quantity::MaxTimeOffset => Range::above_zero(60.0),
+            Quantity::StillSpeed => Range::above_zero(1000.0),
+            Quantity::StillTurn => Range::above_zero(180.0),
+            Quantity::StillWindow => Range::above_zero(10_000.0),
             Quantity::Blur => Range::from_zero(20.0),
             Quantity::ImageNoise => Range::from_zero(255.0),
             Quantity::OutlierFraction => Range::from_zero(1.0),
@@ -190,12 +213,17 @@ impl Quantity {
             Quantity::ViewMargin => Some(handeye_vision::VIEW_MARGIN_PX),
             Quantity::MaxTilt => Some(DEFAULT_MAX_TILT_DEG),
             Quantity::MinSquare => Some(DEFAULT_MIN_SQUARE_PX),
+            Quantity::MaxTimeOffset => Some(handeye_vision::bag::DEFAULT_MAX_OFFSET_S),
+            Quantity::StillSpeed => Some(handeye::timeline::DEFAULT_STILLNESS.max_speed_m_s * 1e3),
+            Quantity::StillTurn => Some(handeye::timeline::DEFAULT_STILLNESS.max_speed_rad_s.to_degrees()),
+            Quantity::StillWindow => Some(handeye::timeline::DEFAULT_STILLNESS.half_window_ns as f64 * 2e-6),
             Quantity::SensorRotationNoise
             | Quantity::SensorTranslationNoise
             | Quantity::PixelNoise
             | Quantity::SubpixHalfWindow
             | Quantity::KnownSigma
-            | Quantity::UntilSigma => None,
+            | Quantity::UntilSigma
+            | Quantity::TimeOffset => None,
         }
     }
 
@@ -225,6 +253,11 @@ impl Quantity {
             Quantity::ViewMargin => "a margin is from 0 to 1000 pixels",
             Quantity::MaxTilt => "a tilt is above 0 and at most 85 degrees",
             Quantity::MinSquare => "a square's side is above 0 and at most 1000 pixels",
+            Quantity::TimeOffset => "a clock offset is from -60 to 60 seconds",
+            Quantity::MaxTimeOffset => "the largest clock offset searched is above 0 and at most 60 seconds",
+            Quantity::StillSpeed => "a still robot's speed is above 0 and at most 1000 mm/s",
+            Quantity::StillTurn => "a still robot's turning speed is above 0 and at most 180 degrees/s",
+            Quantity::StillWindow => "the window speed is measured over is above 0 and at most 10000 ms",
         }
     }
 

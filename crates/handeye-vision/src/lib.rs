@@ -4,6 +4,7 @@
 #![deny(missing_docs)]
 #![warn(unreachable_pub)]
 
+pub mod bag;
 mod board;
 mod camera;
 mod camera_file;
@@ -18,6 +19,7 @@ mod picture;
 mod pipeline;
 mod plan;
 mod pnp;
+pub mod recording;
 mod render;
 mod simulation;
 mod subpix;

@@ -87,6 +87,7 @@ mod solver;
 mod station;
 #[cfg(test)]
 mod testing;
+pub mod timeline;
 mod transform;
 mod uniqueness;
 mod variance_components;

@@ -1,0 +1,142 @@
+//! What reading a recording found (`handeye bag`, `handeye.read_bag`): the robot's track, the
+//! clock offset, each frame's verdict and the stations written; and its text.
+
+use serde::Serialize;
+
+/// A recording read into stations.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RecordingReport {
+    /// The recording (the bag, or the robot's stream).
+    pub recording: String,
+    /// Its format (`rosbag2 (MCAP)`, `rosbag2 (sqlite3)`, `ROS 1 bag`, `CSV streams`).
+    pub format: String,
+    /// The robot's frames, `base → gripper` (empty for streams).
+    pub robot: String,
+    /// How many samples its track has.
+    pub robot_samples: usize,
+    /// Its first and last stamps, seconds.
+    pub robot_span_s: Option<[f64; 2]>,
+    /// Where the sensor's poses came from.
+    pub sensor: String,
+    /// The clock offset used, seconds: robot time = sensor time + offset.
+    pub offset_s: f64,
+    /// Its 1σ, seconds, when estimated.
+    pub offset_sigma_s: Option<f64>,
+    /// `given`, `estimated` or `unmeasured`.
+    pub offset_source: &'static str,
+    /// The estimate from the angular speeds alone, seconds, before refining with X.
+    pub offset_from_speeds_s: Option<f64>,
+    /// Whether X refined it.
+    pub offset_refined_with_x: bool,
+    /// How many sensor samples the estimate rests on.
+    pub offset_samples: usize,
+    /// Why it was not estimated.
+    pub offset_note: Option<String>,
+    /// Frames in the sensor's stream.
+    pub frames: usize,
+    /// Frames kept (one per stop, or every one with all frames).
+    pub kept: usize,
+    /// Still frames of a stop another frame was kept for.
+    pub same_stop: usize,
+    /// Frames taken while the robot moved.
+    pub moving: usize,
+    /// Frames outside the robot's track.
+    pub uncovered: usize,
+    /// Each frame left out while the robot moved.
+    pub left_out: Vec<LeftOutFrame>,
+    /// The stations, in time order.
+    pub stations: Vec<RecordingStation>,
+    /// The station file written.
+    pub stations_file: Option<String>,
+    /// The camera file written.
+    pub camera_file: Option<String>,
+    /// Where the recording was damaged: what came before it was read.
+    pub damage: Option<String>,
+}
+
+/// A frame taken while the robot moved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LeftOutFrame {
+    /// The frame, 1-based.
+    pub frame: usize,
+    /// Its stamp, seconds (the sensor's clock).
+    pub stamp_s: f64,
+    /// The robot's speed then, mm/s.
+    pub speed_mm_s: f64,
+    /// Its turning speed, degrees/s.
+    pub speed_deg_s: f64,
+}
+
+/// A station read from the recording.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RecordingStation {
+    /// The frame it came from, 1-based.
+    pub frame: usize,
+    /// Its stamp, seconds (the sensor's clock).
+    pub stamp_s: f64,
+    /// Its picture, relative to the station file.
+    pub image: Option<String>,
+    /// Whether the target was found in it (pictures; always for poses).
+    pub target_found: bool,
+}
+
+/// The most left-out frames the text lists one by one.
+const LISTED: usize = 10;
+
+/// The report as text.
+pub fn recording_text(r: &RecordingReport) -> String {
+    let mut out = format!("Recording: {} ({})\n", r.recording, r.format);
+    if let Some([a, b]) = r.robot_span_s {
+        out += &format!(
+            "Robot: {}, {} samples from {a:.3} s to {b:.3} s\n",
+            r.robot, r.robot_samples
+        );
+    }
+    out += &format!("Sensor: {}\n", r.sensor);
+    out += &match (r.offset_source, r.offset_sigma_s) {
+        ("estimated", Some(s)) => format!(
+            "Clock offset: {:+.4} s ± {:.4} s (estimated from {} sensor samples{}; robot time = sensor time + offset)\n",
+            r.offset_s,
+            s,
+            r.offset_samples,
+            if r.offset_refined_with_x {
+                ", refined with X"
+            } else {
+                ", from the angular speeds"
+            }
+        ),
+        ("given", _) => format!("Clock offset: {:+.4} s (given)\n", r.offset_s),
+        _ => format!(
+            "Clock offset: not estimated, {:+.4} s used: {}\n",
+            r.offset_s,
+            r.offset_note.as_deref().unwrap_or("")
+        ),
+    };
+    out += &format!(
+        "Frames: {}; kept {}, {} more at stops already kept, {} taken while the robot moved, {} outside the robot's track\n",
+        r.frames, r.kept, r.same_stop, r.moving, r.uncovered
+    );
+    for f in r.left_out.iter().take(LISTED) {
+        out += &format!(
+            "  frame {} at {:.3} s left out: the robot moved at {:.1} mm/s, {:.2}°/s\n",
+            f.frame, f.stamp_s, f.speed_mm_s, f.speed_deg_s
+        );
+    }
+    if r.left_out.len() > LISTED {
+        out += &format!("  … and {} more moving frames\n", r.left_out.len() - LISTED);
+    }
+    let missing = r.stations.iter().filter(|s| !s.target_found).count();
+    if missing > 0 {
+        out += &format!("{missing} kept pictures show no target here (solve will say which)\n");
+    }
+    if let Some(f) = &r.stations_file {
+        out += &format!("Wrote {} ({} stations)\n", f, r.stations.len());
+    }
+    if let Some(f) = &r.camera_file {
+        out += &format!("Wrote {f} (the camera, from camera_info)\n");
+    }
+    if let Some(d) = &r.damage {
+        out += &format!("Warning: the recording is damaged; read up to it: {d}\n");
+    }
+    super::printable(&out).into_owned()
+}
