@@ -1557,3 +1557,376 @@ fn an_arm_with_real_noise_is_weighed_on_a_planned_recording() {
     let off = (0..3).map(|i| (t[(i, 3)] - truth[i]).powi(2)).sum::<f64>().sqrt();
     assert!(off < 1e-3, "{off} m");
 }
+
+/// The example recording's truth (`handeye_vision::recording::example`): X's translation, metres.
+const EXAMPLE_X_M: [f64; 3] = [0.03, -0.06, 0.08];
+const EXAMPLE_BOARD: &str = "chessboard:8x5:0.03";
+
+fn bag_json(bag: &Path, out: &Path, extra: &[&str]) -> Value {
+    let run = handeye()
+        .arg("bag")
+        .arg(bag)
+        .args(["--base-frame", "base_link", "--gripper-frame", "tool0"])
+        .args(["--image-topic", "/camera/image_raw", "--target", EXAMPLE_BOARD])
+        .arg("--out-dir")
+        .arg(out)
+        .args(["--format", "json"])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    serde_json::from_slice(&run.stdout).unwrap()
+}
+
+/// A simulated stop-and-go recording in each storage, its camera clock offset by tens of
+/// milliseconds either way: every stop found once and no moving frame kept, the offset within
+/// 2 ms, and X from the written stations within 3σ of the truth on every axis.
+#[test]
+fn a_bag_in_each_storage_gives_its_stops_its_clock_offset_and_x() {
+    let dir = TempDir::new().unwrap();
+    for (storage, name, offset) in [
+        ("mcap", "rec.mcap", 0.037),
+        ("ros1", "rec.bag", -0.021),
+        ("sqlite3", "rec.db3", 0.012),
+    ] {
+        let bag = dir.path().join(name);
+        handeye()
+            .args(["simulate-bag"])
+            .arg(&bag)
+            .args(["--storage", storage, "--time-offset", &offset.to_string()])
+            .assert()
+            .success();
+        handeye().arg("bag").arg(&bag).arg("--list").assert().success().stdout(
+            predicate::str::contains("flange (1901 samples")
+                .and(predicate::str::contains("tool0 (static)"))
+                .and(predicate::str::contains(
+                    "/camera/image_raw [sensor_msgs/msg/Image]: 114 messages, 15.0 Hz",
+                )),
+        );
+        let out = dir.path().join(format!("{storage}-out"));
+        let got = bag_json(&bag, &out, &[]);
+        let estimated = got["offset_s"].as_f64().unwrap();
+        assert!(
+            (estimated - offset).abs() < 2e-3,
+            "{storage}: {estimated} against {offset}"
+        );
+        assert_eq!(got["offset_source"], "estimated");
+        assert_eq!(got["kept"], 6, "{storage}");
+        assert_eq!(got["stations"].as_array().unwrap().len(), 6);
+        assert!(got["moving"].as_u64().unwrap() > 50);
+        // Every left-out frame was taken while the robot moved faster than a still one may.
+        for f in got["left_out"].as_array().unwrap() {
+            assert!(
+                f["speed_mm_s"].as_f64().unwrap() > 1.0 || f["speed_deg_s"].as_f64().unwrap() > 0.1,
+                "{f}"
+            );
+        }
+        let solved = handeye()
+            .arg("solve")
+            .arg(out.join("stations.csv"))
+            .args(["--target", EXAMPLE_BOARD, "--camera"])
+            .arg(out.join("camera.yaml"))
+            .args(["--format", "json"])
+            .output()
+            .unwrap();
+        assert!(solved.status.success(), "{}", String::from_utf8_lossy(&solved.stderr));
+        let solved: Value = serde_json::from_slice(&solved.stdout).unwrap();
+        let t = &solved["transform"]["translation"];
+        let sigma = &solved["uncertainty"]["translation_mm_1sigma"];
+        for i in 0..3 {
+            let err_mm = (t[i].as_f64().unwrap() - EXAMPLE_X_M[i]).abs() * 1e3;
+            assert!(
+                err_mm < 3.0 * sigma[i].as_f64().unwrap(),
+                "{storage}: axis {i} off by {err_mm} mm"
+            );
+        }
+    }
+}
+
+/// --solve gives solve's report at once; a given --time-offset is used as it is.
+#[test]
+fn a_bag_solves_at_once_and_takes_a_given_offset() {
+    let dir = TempDir::new().unwrap();
+    let bag = dir.path().join("rec.mcap");
+    handeye().arg("simulate-bag").arg(&bag).assert().success();
+    let run = handeye()
+        .arg("bag")
+        .arg(&bag)
+        .args(["--base-frame", "base_link", "--gripper-frame", "tool0"])
+        .args(["--image-topic", "/camera/image_raw", "--target", EXAMPLE_BOARD])
+        .args(["--solve", "--format", "json", "--time-offset", "0.037"])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let report: Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(report["transform"]["name"], "gripper_T_sensor");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("Clock offset: +0.0370 s (given)"), "{stderr}");
+}
+
+/// Every way a recording or its request is wrong is named, with the exit status of its class.
+#[test]
+fn bag_mistakes_are_named() {
+    let dir = TempDir::new().unwrap();
+    let bag = dir.path().join("rec.mcap");
+    handeye().arg("simulate-bag").arg(&bag).assert().success();
+    let out = dir.path().join("out");
+    let bag_args = |extra: &[&str]| {
+        let mut c = handeye();
+        c.arg("bag").arg(&bag).arg("--out-dir").arg(&out).args(extra);
+        c
+    };
+    // A frame the tree does not have: the tree is listed.
+    bag_args(&[
+        "--base-frame",
+        "base_link",
+        "--gripper-frame",
+        "camera_link",
+        "--image-topic",
+        "/camera/image_raw",
+        "--target",
+        EXAMPLE_BOARD,
+    ])
+    .assert()
+    .code(1)
+    .stderr(
+        predicate::str::contains("no transform names the frame 'camera_link'")
+            .and(predicate::str::contains("tool0 (static)")),
+    );
+    // Pictures without a target; no sensor at all; both sensors.
+    bag_args(&[
+        "--base-frame",
+        "base_link",
+        "--gripper-frame",
+        "tool0",
+        "--image-topic",
+        "/camera/image_raw",
+    ])
+    .assert()
+    .code(2)
+    .stderr(predicate::str::contains("--target is needed"));
+    bag_args(&["--base-frame", "base_link", "--gripper-frame", "tool0"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--image-topic is needed"));
+    bag_args(&[
+        "--gripper-frame",
+        "tool0",
+        "--image-topic",
+        "/camera/image_raw",
+        "--target",
+        EXAMPLE_BOARD,
+    ])
+    .assert()
+    .code(2)
+    .stderr(predicate::str::contains("--base-frame is needed"));
+    bag_args(&[
+        "--base-frame",
+        "base_link",
+        "--gripper-frame",
+        "tool0",
+        "--image-topic",
+        "/nothing",
+        "--target",
+        EXAMPLE_BOARD,
+    ])
+    .assert()
+    .code(1)
+    .stderr(predicate::str::contains("no camera_info for /nothing"));
+    bag_args(&[
+        "--base-frame",
+        "base_link",
+        "--gripper-frame",
+        "tool0",
+        "--image-topic",
+        "/camera/image_raw",
+        "--target",
+        EXAMPLE_BOARD,
+        "--time-offset",
+        "99",
+    ])
+    .assert()
+    .code(2)
+    .stderr(predicate::str::contains("--time-offset").and(predicate::str::contains("-60 to 60 seconds")));
+    // Not a bag; not there.
+    let text = dir.path().join("notes.bag");
+    std::fs::write(&text, "hello").unwrap();
+    handeye()
+        .arg("bag")
+        .arg(&text)
+        .arg("--list")
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("not a bag"));
+    handeye()
+        .arg("bag")
+        .arg(dir.path().join("missing.mcap"))
+        .arg("--list")
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("cannot read"));
+    // Cut short: read up to the damage, which is named, and what came before is used.
+    let bytes = std::fs::read(&bag).unwrap();
+    let cut = dir.path().join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let run = handeye()
+        .arg("bag")
+        .arg(&cut)
+        .args([
+            "--base-frame",
+            "base_link",
+            "--gripper-frame",
+            "tool0",
+            "--image-topic",
+            "/camera/image_raw",
+        ])
+        .args(["--target", EXAMPLE_BOARD, "--time-offset", "0.037", "--out-dir"])
+        .arg(dir.path().join("cut-out"))
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("the recording is damaged; read up to it") && stderr.contains("cut.mcap:byte "),
+        "{stderr}"
+    );
+    // Nothing is written through a link, and an earlier run's stations are not replaced unasked.
+    bag_args(&[
+        "--base-frame",
+        "base_link",
+        "--gripper-frame",
+        "tool0",
+        "--image-topic",
+        "/camera/image_raw",
+        "--target",
+        EXAMPLE_BOARD,
+        "--time-offset",
+        "0.037",
+    ])
+    .assert()
+    .success();
+    bag_args(&[
+        "--base-frame",
+        "base_link",
+        "--gripper-frame",
+        "tool0",
+        "--image-topic",
+        "/camera/image_raw",
+        "--target",
+        EXAMPLE_BOARD,
+        "--time-offset",
+        "0.037",
+    ])
+    .assert()
+    .code(1)
+    .stderr(predicate::str::contains("already exists"));
+    #[cfg(unix)]
+    {
+        let link = dir.path().join("link");
+        std::os::unix::fs::symlink(&out, &link).unwrap();
+        handeye()
+            .arg("bag")
+            .arg(&bag)
+            .args([
+                "--base-frame",
+                "base_link",
+                "--gripper-frame",
+                "tool0",
+                "--image-topic",
+                "/camera/image_raw",
+            ])
+            .args(["--target", EXAMPLE_BOARD, "--out-dir"])
+            .arg(&link)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("is a symbolic link"));
+    }
+}
+
+/// Two timestamped streams at their own rates and clocks: the stops and the offset from them.
+#[test]
+fn timestamped_streams_are_paired_with_their_clock_offset() {
+    let dir = TempDir::new().unwrap();
+    // A robot that turns about z and moves along x for 1 s, then stands for 1 s, five times, logged
+    // at 125 Hz; a tracker at 30 Hz whose clock runs 40 ms behind, seeing a fixed target.
+    let robot_at = |t: f64| {
+        let k = (t / 2.0).floor().clamp(0.0, 4.0);
+        let f = (t - 2.0 * k).clamp(0.0, 1.0);
+        let s = f * f * (3.0 - 2.0 * f);
+        let a = 0.4 * (k + s) + 0.3 * (k + s).sin();
+        let r = nalgebra::Rotation3::from_euler_angles(0.2 * (k + s).cos(), 0.1 * (k + s), a);
+        nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(0.1 * (k + s), 0.05 * (k + s).sin(), 0.5),
+            r.into(),
+        )
+    };
+    let x = nalgebra::Isometry3::new(
+        nalgebra::Vector3::new(0.02, 0.03, 0.1),
+        nalgebra::Vector3::new(0.1, -0.2, 0.3),
+    );
+    let target = nalgebra::Isometry3::new(
+        nalgebra::Vector3::new(0.7, 0.0, 0.0),
+        nalgebra::Vector3::new(0.0, 0.1, 0.0),
+    );
+    let row = |time: f64, p: &nalgebra::Isometry3<f64>| {
+        let q = p.rotation;
+        let t = p.translation.vector;
+        format!("{time:.6},{},{},{},{},{},{},{}\n", t.x, t.y, t.z, q.w, q.i, q.j, q.k)
+    };
+    let mut robot = "time,robot_tx,robot_ty,robot_tz,robot_qw,robot_qx,robot_qy,robot_qz\n".to_string();
+    for i in 0..=1250 {
+        let t = i as f64 / 125.0;
+        robot += &row(100.0 + t, &robot_at(t));
+    }
+    let mut sensor = "time,sensor_tx,sensor_ty,sensor_tz,sensor_qw,sensor_qx,sensor_qy,sensor_qz\n".to_string();
+    for i in 0..290 {
+        let stamp = i as f64 / 30.0;
+        let truth = stamp + 0.04;
+        sensor += &row(100.0 + stamp, &((robot_at(truth) * x).inverse() * target));
+    }
+    let (r, s) = (dir.path().join("robot.csv"), dir.path().join("sensor.csv"));
+    std::fs::write(&r, robot).unwrap();
+    std::fs::write(&s, &sensor).unwrap();
+    let out = handeye()
+        .arg("bag")
+        .arg("--robot-stream")
+        .arg(&r)
+        .arg("--sensor-stream")
+        .arg(&s)
+        .arg("--out-dir")
+        .arg(dir.path().join("out"))
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let got: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((got["offset_s"].as_f64().unwrap() - 0.04).abs() < 1e-3, "{got}");
+    assert_eq!(got["offset_refined_with_x"], true);
+    // Five stops (the last one runs to the end of the log).
+    assert_eq!(got["kept"], 5, "{got}");
+    let solved = handeye()
+        .arg("solve")
+        .arg(dir.path().join("out/stations.csv"))
+        .args(["--format", "json", "--method", "shiu-ahmad"])
+        .output()
+        .unwrap();
+    assert!(solved.status.success(), "{}", String::from_utf8_lossy(&solved.stderr));
+    let solved: Value = serde_json::from_slice(&solved.stdout).unwrap();
+    let t = &solved["transform"]["translation"];
+    for (i, want) in [0.02, 0.03, 0.1].iter().enumerate() {
+        assert!((t[i].as_f64().unwrap() - want).abs() < 1e-6, "{t}");
+    }
+    // A stream whose stamps go backwards is named at its line.
+    let backwards = sensor.replacen("\n100.033333,", "\n99.000000,", 1);
+    std::fs::write(&s, backwards).unwrap();
+    handeye()
+        .arg("bag")
+        .arg("--robot-stream")
+        .arg(&r)
+        .arg("--sensor-stream")
+        .arg(&s)
+        .arg("--solve")
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("sensor.csv:3:").and(predicate::str::contains("stamps go backwards")));
+}

@@ -62,7 +62,7 @@ pub(crate) fn bounded_name(name: &str) -> String {
     crate::bounded(&name.escape_debug().to_string(), 60).into_owned()
 }
 
-/// One topic of a bag, as [`ReadEnd`] sums it up.
+/// One topic of a bag, as [`ReadEnd`](super::ReadEnd) sums it up.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TopicSummary {
     /// The topic.
