@@ -313,6 +313,34 @@ def plan(
     """A recording plan, as `handeye plan --format json` reports it, with `joints` (N, n),
     `base_T_gripper` (N, 4, 4), `stations_csv` and `urscript` (None for other than six joints)."""
 
+def read_bag(
+    recording: Optional[Path] = None,
+    *,
+    base_frame: Optional[str] = None,
+    gripper_frame: Optional[str] = None,
+    image_topic: Optional[str] = None,
+    camera_info_topic: Optional[str] = None,
+    target: Optional[str] = None,
+    camera: Optional[Path] = None,
+    sensor_frame: Optional[str] = None,
+    tracked_frame: Optional[str] = None,
+    robot_stream: Optional[Path] = None,
+    sensor_stream: Optional[Path] = None,
+    setup: str = "eye-in-hand",
+    time_offset: Optional[float] = None,
+    max_time_offset: Optional[float] = None,
+    all_frames: bool = False,
+    still_mm_s: Optional[float] = None,
+    still_deg_s: Optional[float] = None,
+    still_window_ms: Optional[float] = None,
+    out_dir: Optional[Path] = None,
+    force: bool = False,
+) -> Dict[str, Any]:
+    """Stations from a ROS bag (MCAP, sqlite3, ROS 1) or two timestamped CSV streams, as `handeye bag`:
+    `report` (its `--format json`), `base_T_gripper` (N, 4, 4), `sensor_T_target` (N, 4, 4) or None
+    for pictures, `pictures` (list of (H, W) uint8) or None, `camera`, `stamps_s` (N,), and
+    `stations_file`/`camera_file` with `out_dir=`."""
+
 def compare(
     a: Union[Result, Path],
     b: Union[Result, Path],

@@ -3,10 +3,9 @@
 use crate::args::{BagArgs, Format};
 use crate::commands::{Failure, exit_status, write_stdout};
 use crate::files;
-use handeye::timeline::{NS, PoseTrack, TfTree};
-use handeye_io::bag::{Bag, BagError, StreamSide, read_pose_stream};
-use handeye_request::{BagOptions, ErrorClass, RequestError, class_of_input};
-use handeye_vision::bag::{BagStations, stations_from_bag, stations_from_streams};
+use handeye::timeline::{NS, TfTree};
+use handeye_io::bag::{Bag, BagError};
+use handeye_request::{BagOptions, Destination, ErrorClass, ExtractError, Recording, RequestError, extract};
 use std::path::{Path, PathBuf};
 
 fn bag_failure(e: BagError) -> Failure {
@@ -137,98 +136,38 @@ pub fn bag(args: &BagArgs) -> Result<(), Failure> {
             ));
         }
     };
-    if std::fs::symlink_metadata(&out_dir).is_ok_and(|m| m.file_type().is_symlink()) {
-        return Err(crate::commands::usage(&format!(
-            "--out-dir {}: is a symbolic link; name the folder itself",
-            out_dir.display()
-        )));
-    }
-    std::fs::create_dir_all(&out_dir)
-        .map_err(|e| written(anyhow::anyhow!("{}: cannot create: {e}", out_dir.display())))?;
-    let stations_path = out_dir.join("stations.csv");
-    files::refuse_overwrite(&stations_path, args.force).map_err(written)?;
-    let image_name = |index: usize| format!("frame{:06}.png", index + 1);
-    let (found, recording, format) = if let (Some(robot), Some(sensor)) = (&args.robot_stream, &args.sensor_stream) {
-        let robot_samples = read_pose_stream(robot, StreamSide::Robot).map_err(|e| Failure {
-            status: exit_status(class_of_input(&e)),
-            message: e.to_string(),
-        })?;
-        let sensor_samples = read_pose_stream(sensor, StreamSide::Sensor).map_err(|e| Failure {
-            status: exit_status(class_of_input(&e)),
-            message: e.to_string(),
-        })?;
-        let mut track = PoseTrack::new();
-        for (t, p) in robot_samples {
-            // Stamps were checked to increase as they were read.
-            let _ = track.push(t, p);
-        }
-        (
-            stations_from_streams(&track, &sensor_samples, &request),
-            robot.display().to_string(),
-            "CSV streams".to_string(),
-        )
-    } else {
-        let path = args
-            .recording
-            .as_ref()
-            .ok_or_else(|| crate::commands::usage("a recording is needed"))?;
-        let bag = Bag::open(path).map_err(bag_failure)?;
-        let force = args.force;
-        let found = stations_from_bag(&bag, &request, &mut |station, picture| {
-            let png = picture.to_png().map_err(|e| BagError {
-                file: out_dir.display().to_string(),
-                place: None,
-                what: e.to_string(),
-            })?;
-            let target = out_dir.join(image_name(station.index));
-            files::write_file(&target, &png, force).map_err(|e| BagError {
-                file: target.display().to_string(),
-                place: None,
-                what: format!("{e:#}"),
-            })
-        })
-        .map_err(bag_failure)?;
-        (found, path.display().to_string(), bag.format().name().to_string())
+    let recording = match (&args.robot_stream, &args.sensor_stream, &args.recording) {
+        (Some(robot), Some(sensor), _) => Recording::Streams { robot, sensor },
+        (None, None, Some(path)) => Recording::Bag(path),
+        _ => return Err(crate::commands::usage("a recording is needed")),
     };
+    let destination = Destination {
+        folder: Some(&out_dir),
+        replace: args.force,
+        keep_pictures: false,
+    };
+    let mut extracted = extract(recording, &request, &destination).map_err(|e| match e {
+        ExtractError::Output(o @ handeye_io::OutputError::Exists { .. }) => written(files::spelled(o)),
+        e => Failure {
+            status: exit_status(e.class()),
+            message: e.to_string(),
+        },
+    })?;
+    let found = &extracted.found;
     if let Some(d) = &found.damage {
         crate::progress::say(format_args!(
             "handeye: warning: the recording is damaged; read up to it: {d}"
         ));
     }
     let pictures = found.camera.is_some();
-    let csv = stations_file(&found, pictures, &image_name);
-    files::write_file(&stations_path, csv.as_bytes(), args.force).map_err(written)?;
-    let camera_path = out_dir.join("camera.yaml");
-    if let Some(camera) = &found.camera
-        && args.camera.is_none()
-    {
-        let text = handeye_vision::write_camera(
-            camera,
-            handeye_vision::CameraFormat::Ros,
-            &handeye_vision::CameraNotes {
-                sigma: &[0.0; 9],
-                rms: 0.0,
-                views: &[],
-            },
-        );
-        // The notes of an estimated camera do not apply to one read from camera_info.
-        let text: String = text
-            .lines()
-            .filter(|l| !l.starts_with('#'))
-            .map(|l| format!("{l}\n"))
-            .collect();
-        files::write_file(&camera_path, text.as_bytes(), args.force).map_err(written)?;
+    let stations_path = extracted.stations_file.clone().unwrap_or_default();
+    let camera_path = extracted.camera_file.clone().unwrap_or_default();
+    if args.out_dir.is_none() {
+        // A temporary folder is gone when the command ends: not worth naming.
+        extracted.report.stations_file = None;
+        extracted.report.camera_file = None;
     }
-    let report = found.report(
-        &recording,
-        &format,
-        &request,
-        &|s| pictures.then(|| image_name(s.index)),
-        (
-            args.out_dir.as_ref().map(|_| stations_path.display().to_string()),
-            (pictures && args.camera.is_none() && args.out_dir.is_some()).then(|| camera_path.display().to_string()),
-        ),
-    );
+    let report = extracted.report;
     let summary = match args.format {
         Format::Json => handeye_io::to_json(&report).map_err(|e| written(anyhow::anyhow!("{e}")))?,
         Format::Yaml => handeye_io::to_yaml(&report).map_err(|e| written(anyhow::anyhow!("{e}")))?,
@@ -265,36 +204,6 @@ fn value_name(v: &impl clap::ValueEnum) -> String {
     v.to_possible_value()
         .map(|p| p.get_name().to_string())
         .unwrap_or_default()
-}
-
-/// The station file: pictures (robot poses and `image`) for `solve --target`, or the core layout.
-fn stations_file(found: &BagStations, pictures: bool, image_name: &dyn Fn(usize) -> String) -> String {
-    if pictures {
-        let names: Vec<String> = found.stations.iter().map(|s| image_name(s.index)).collect();
-        handeye_io::picture_stations_csv(
-            found
-                .stations
-                .iter()
-                .zip(&names)
-                .map(|(s, name)| handeye_io::PictureRow {
-                    base_t_gripper: &s.base_T_gripper,
-                    sensor_t_target: None,
-                    image: name,
-                }),
-        )
-    } else {
-        let stations: Vec<handeye::Station> = found
-            .stations
-            .iter()
-            .filter_map(|s| {
-                Some(handeye::Station {
-                    base_T_gripper: s.base_T_gripper,
-                    sensor_T_target: s.sensor_T_target?,
-                })
-            })
-            .collect();
-        handeye_io::stations_csv(&stations)
-    }
 }
 
 /// `handeye simulate-bag`: the example recording, written where nothing is yet.

@@ -79,6 +79,7 @@ const IO: &[(&str, u32)] = &[
     ("read::source", 6),
     ("read", 7),
     ("write", 2),
+    ("output", 0),
     ("bag::wire", 0),
     ("bag::messages", 1),
     ("bag::source", 2),
@@ -164,6 +165,7 @@ const PY: &[(&str, u32)] = &[
     ("results", 2),
     ("pictures", 4),
     ("planning", 3),
+    ("recordings", 4),
     ("toolkit", 5),
 ];
 

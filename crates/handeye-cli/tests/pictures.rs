@@ -1661,7 +1661,7 @@ fn a_bag_solves_at_once_and_takes_a_given_offset() {
     let report: Value = serde_json::from_slice(&run.stdout).unwrap();
     assert_eq!(report["transform"]["name"], "gripper_T_sensor");
     let stderr = String::from_utf8_lossy(&run.stderr);
-    assert!(stderr.contains("Clock offset: +0.0370 s (given)"), "{stderr}");
+    assert!(stderr.contains("Clock offset: +37.00 ms (given)"), "{stderr}");
 }
 
 /// Every way a recording or its request is wrong is named, with the exit status of its class.

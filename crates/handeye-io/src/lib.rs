@@ -16,7 +16,8 @@
 //!   ([`parse_urdf`]), a DH table in YAML ([`parse_dh_table`]) or a built-in model
 //!   ([`handeye::kinematics::RobotModel`]); [`read_joint_file`] gives the joint values themselves and
 //!   [`joint_readings`] the stations read the other ways joints are commonly mistaken.
-//! - Writing stations: [`stations_csv`], [`robot_poses_csv`].
+//! - Writing stations: [`stations_csv`], [`robot_poses_csv`]; writing any output: [`write_new`]
+//!   (never through a link, never half-written, nothing replaced unless asked).
 //!
 //! To add a file format: a parser in `read/` returning a [`StationFile`]. To add an output format: a
 //! writer in `report/` that reads [`Report`].
@@ -27,6 +28,7 @@ pub mod bag;
 mod error;
 mod kinematics;
 mod layout;
+mod output;
 mod read;
 mod report;
 mod write;
@@ -36,6 +38,7 @@ pub use error::{
 };
 pub use kinematics::{JointLayout, Kinematics, KinematicsSpec, generic_joint_columns, parse_dh_table, parse_urdf};
 pub use layout::{COLUMNS, Layout, PoseSpec, RobotFormat, RobotFrames, RotationSpec, UnknownRotationLayout};
+pub use output::{OutputError, output_folder, refuse_overwrite, write_new};
 pub use read::nesting::{MAX_NESTING, TooDeep, check_xml_nesting, check_yaml_nesting};
 pub use read::{
     ColumnNames, IMAGE_COLUMN, ImageStationFile, InputKind, Join, JointFile, JointLimitWarning, SavedCalibration,

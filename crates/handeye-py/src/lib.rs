@@ -13,6 +13,7 @@
 //!   `forward_kinematics`, the robot poses from joint angles as `handeye fk` computes them; inverse
 //!   kinematics, `Kinematics.inverse` and `inverse_kinematics`, as `handeye ik`.
 //! - Planning: `plan`, the stations to record and what they are predicted to give, as `handeye plan`.
+//! - Recordings: `read_bag`, stations from a ROS bag or two timestamped streams, as `handeye bag`.
 //!
 //! `a_T_b` maps points in frame b into frame a. Eye-in-hand, X = `gripper_T_sensor`; eye-to-hand,
 //! X = `base_T_sensor`.
@@ -25,6 +26,7 @@ mod opencv;
 mod options;
 mod pictures;
 mod planning;
+mod recordings;
 mod results;
 mod toolkit;
 
@@ -47,6 +49,8 @@ mod handeye_module {
     use super::pictures::{calibrate_camera, detect};
     #[pymodule_export]
     use super::planning::plan;
+    #[pymodule_export]
+    use super::recordings::read_bag;
     #[pymodule_export]
     use super::results::{Check, SolveResult};
     #[pymodule_export]

@@ -1,12 +1,16 @@
 //! A recording's request: which frames, topics and clocks, checked once for both front ends.
 
-use crate::error::{Opt, RequestError};
+use crate::error::{ErrorClass, Opt, RequestError, class_of_input};
 use crate::quantity::Quantity;
 use crate::request::checked;
 use handeye::Setup;
+use handeye::timeline::PoseTrack;
 use handeye::timeline::{NS, Stillness};
-use handeye_vision::bag::{BagRequest, BagSensor};
-use handeye_vision::{Camera, Target};
+use handeye_io::bag::{Bag, BagError, StreamSide, read_pose_stream};
+use handeye_io::{InputError, OutputError, RecordingReport};
+use handeye_vision::bag::{BagRequest, BagSensor, BagStations, stations_from_bag, stations_from_streams};
+use handeye_vision::{Camera, Picture, Target};
+use std::path::{Path, PathBuf};
 
 /// A recording's options as a user gives them (user units: seconds, mm/s, degrees/s, ms).
 #[derive(Debug, Clone, Default)]
@@ -132,6 +136,205 @@ impl BagOptions {
 /// Seconds as nanoseconds (a stream's stamps).
 pub fn nanoseconds(seconds: f64) -> i64 {
     (seconds * NS).round() as i64
+}
+
+/// Where a recording is read from.
+#[derive(Debug, Clone, Copy)]
+pub enum Recording<'a> {
+    /// A bag: a file, or a rosbag2 folder.
+    Bag(&'a Path),
+    /// Two timestamped CSV streams.
+    Streams {
+        /// The robot's poses.
+        robot: &'a Path,
+        /// The sensor's poses.
+        sensor: &'a Path,
+    },
+}
+
+/// Where a recording's stations go.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Destination<'a> {
+    /// The folder for `stations.csv`, the pictures (`frameNNNNNN.png`) and `camera.yaml`.
+    pub folder: Option<&'a Path>,
+    /// Replace what is there.
+    pub replace: bool,
+    /// Keep the kept pictures in memory as well.
+    pub keep_pictures: bool,
+}
+
+/// A recording read into stations.
+pub struct Extracted {
+    /// The stations and what was found.
+    pub found: BagStations,
+    /// The report (`handeye bag`'s output).
+    pub report: RecordingReport,
+    /// The kept pictures, by station, when asked to keep them.
+    pub pictures: Vec<Picture>,
+    /// The stations file written, if any.
+    pub stations_file: Option<PathBuf>,
+    /// The camera file written (from the recording's camera_info), if any.
+    pub camera_file: Option<PathBuf>,
+}
+
+/// Why a recording was not read into stations.
+#[derive(Debug, thiserror::Error)]
+pub enum ExtractError {
+    /// The bag (or a picture in it).
+    #[error(transparent)]
+    Bag(#[from] BagError),
+    /// A stream.
+    #[error(transparent)]
+    Stream(#[from] InputError),
+    /// An output.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+impl ExtractError {
+    /// Its class (exit status, exception).
+    pub fn class(&self) -> ErrorClass {
+        match self {
+            ExtractError::Bag(_) => ErrorClass::Input,
+            ExtractError::Stream(e) => class_of_input(e),
+            ExtractError::Output(OutputError::LinkedFolder(_)) => ErrorClass::Usage,
+            ExtractError::Output(_) => ErrorClass::Failure,
+        }
+    }
+}
+
+/// A kept picture's file name in the output folder.
+pub fn picture_name(index: usize) -> String {
+    format!("frame{:06}.png", index + 1)
+}
+
+/// Reads a recording into stations as `request` says, writing them (and the pictures and the
+/// recording's camera) into the destination's folder: the one path of `handeye bag` and
+/// `handeye.read_bag`.
+pub fn extract(recording: Recording, request: &BagRequest, to: &Destination) -> Result<Extracted, ExtractError> {
+    let camera_given = matches!(request.sensor, BagSensor::Pictures { camera: Some(_), .. });
+    let stations_path = to.folder.map(|d| d.join("stations.csv"));
+    if let Some(d) = to.folder {
+        handeye_io::output_folder(d)?;
+    }
+    if let Some(p) = &stations_path {
+        handeye_io::refuse_overwrite(p, to.replace)?;
+    }
+    let mut pictures = Vec::new();
+    let (found, name, format) = match recording {
+        Recording::Streams { robot, sensor } => {
+            let robot_samples = read_pose_stream(robot, StreamSide::Robot)?;
+            let sensor_samples = read_pose_stream(sensor, StreamSide::Sensor)?;
+            let mut track = PoseTrack::new();
+            for (t, p) in robot_samples {
+                // Stamps were checked to increase as they were read.
+                let _ = track.push(t, p);
+            }
+            (
+                stations_from_streams(&track, &sensor_samples, request),
+                robot.display().to_string(),
+                "CSV streams".to_string(),
+            )
+        }
+        Recording::Bag(path) => {
+            let bag = Bag::open(path)?;
+            let found = stations_from_bag(&bag, request, &mut |station, picture| {
+                if let Some(d) = to.folder {
+                    let png = picture.to_png().map_err(|e| BagError {
+                        file: d.display().to_string(),
+                        place: None,
+                        what: e.to_string(),
+                    })?;
+                    let target = d.join(picture_name(station.index));
+                    handeye_io::write_new(&target, &png, to.replace).map_err(|e| BagError {
+                        file: target.display().to_string(),
+                        place: None,
+                        what: e.to_string(),
+                    })?;
+                }
+                if to.keep_pictures {
+                    pictures.push(picture.clone());
+                }
+                Ok(())
+            })?;
+            (found, path.display().to_string(), bag.format().name().to_string())
+        }
+    };
+    let with_pictures = found.camera.is_some();
+    if let Some(p) = &stations_path {
+        handeye_io::write_new(p, stations_file(&found, with_pictures).as_bytes(), to.replace)?;
+    }
+    let camera_file = match (to.folder, &found.camera) {
+        (Some(d), Some(camera)) if !camera_given => {
+            let path = d.join("camera.yaml");
+            let text = handeye_vision::write_camera(
+                camera,
+                handeye_vision::CameraFormat::Ros,
+                &handeye_vision::CameraNotes {
+                    sigma: &[0.0; 9],
+                    rms: 0.0,
+                    views: &[],
+                },
+            );
+            // The notes of an estimated camera do not apply to one read from camera_info.
+            let text: String = text
+                .lines()
+                .filter(|l| !l.starts_with('#'))
+                .map(|l| format!("{l}\n"))
+                .collect();
+            handeye_io::write_new(&path, text.as_bytes(), to.replace)?;
+            Some(path)
+        }
+        _ => None,
+    };
+    let written = to.folder.is_some() && with_pictures;
+    let report = found.report(
+        &name,
+        &format,
+        request,
+        &|s| written.then(|| picture_name(s.index)),
+        (
+            stations_path.as_ref().map(|p| p.display().to_string()),
+            camera_file.as_ref().map(|p| p.display().to_string()),
+        ),
+    );
+    Ok(Extracted {
+        found,
+        report,
+        pictures,
+        stations_file: stations_path,
+        camera_file,
+    })
+}
+
+/// The station file: pictures (robot poses and `image`) for `solve --target`, or the core layout.
+fn stations_file(found: &BagStations, pictures: bool) -> String {
+    if pictures {
+        let names: Vec<String> = found.stations.iter().map(|s| picture_name(s.index)).collect();
+        handeye_io::picture_stations_csv(
+            found
+                .stations
+                .iter()
+                .zip(&names)
+                .map(|(s, name)| handeye_io::PictureRow {
+                    base_t_gripper: &s.base_T_gripper,
+                    sensor_t_target: None,
+                    image: name,
+                }),
+        )
+    } else {
+        let stations: Vec<handeye::Station> = found
+            .stations
+            .iter()
+            .filter_map(|s| {
+                Some(handeye::Station {
+                    base_T_gripper: s.base_T_gripper,
+                    sensor_T_target: s.sensor_T_target?,
+                })
+            })
+            .collect();
+        handeye_io::stations_csv(&stations)
+    }
 }
 
 #[cfg(test)]

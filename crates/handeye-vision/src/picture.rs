@@ -132,6 +132,11 @@ impl Picture {
         self.0.height()
     }
 
+    /// The grey levels, row by row.
+    pub fn pixels(&self) -> &[u8] {
+        self.0.as_raw()
+    }
+
     /// The grey level at integer coordinates, 0 outside.
     pub fn at(&self, x: i64, y: i64) -> u8 {
         if x < 0 || y < 0 || x >= self.width() as i64 || y >= self.height() as i64 {

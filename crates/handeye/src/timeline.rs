@@ -13,8 +13,8 @@
 //! Stamps are nanoseconds (`i64`); the clock offset is `robot time = sensor time + offset`.
 
 use crate::Transform;
-use crate::rotation::log_rotation;
-use nalgebra::{UnitQuaternion, Vector3};
+use crate::rotation::{exp_rotation, log_rotation};
+use nalgebra::Vector3;
 use std::collections::BTreeMap;
 
 /// Nanoseconds in a second.
@@ -123,17 +123,11 @@ impl PoseTrack {
 
 /// SLERP of the rotation, linear in the translation: `s` = 0 gives `a`, 1 gives `b`.
 pub fn interpolate(a: &Transform, b: &Transform, s: f64) -> Transform {
-    let qa = UnitQuaternion::from_matrix(&a.rotation);
-    let qb = UnitQuaternion::from_matrix(&b.rotation);
-    // The shorter way round (q and -q are one rotation).
-    let qb = if qa.dot(&qb) < 0.0 {
-        UnitQuaternion::new_unchecked(-qb.into_inner())
-    } else {
-        qb
-    };
-    let q = qa.try_slerp(&qb, s, 1e-12).unwrap_or(qa);
+    // SLERP as the geodesic a · exp(s · log(aᵀ b)): closed forms, where a quaternion from each matrix
+    // would be an iterative fit per lookup (the clock search makes millions of them).
+    let step = log_rotation(&(a.rotation.transpose() * b.rotation));
     Transform::new(
-        *q.to_rotation_matrix().matrix(),
+        a.rotation * exp_rotation(&(step * s)),
         a.translation + (b.translation - a.translation) * s,
     )
 }
@@ -746,7 +740,6 @@ pub fn around_motion_changes(track: &PoseTrack, stamps: &[i64], reach_ns: i64, m
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rotation::exp_rotation;
 
     fn pose(angle: f64, x: f64) -> Transform {
         Transform::new(exp_rotation(&Vector3::new(0.0, 0.0, angle)), Vector3::new(x, 0.0, 0.0))
@@ -763,6 +756,22 @@ mod tests {
         assert_eq!(t.at(-1), None);
         assert_eq!(t.at(1_001), None);
         assert!(matches!(t.push(999, pose(0.0, 0.0)), Err(TrackError::Backwards { .. })));
+    }
+
+    proptest::proptest! {
+        /// The geodesic form agrees with nalgebra's quaternion SLERP, an independent implementation.
+        #[test]
+        fn interpolation_is_nalgebras_slerp(a in crate::testing::transform(), b in crate::testing::transform(), s in 0.0..1.0f64) {
+            let got = interpolate(&a, &b, s);
+            let qa = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(a.rotation));
+            let qb = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(b.rotation));
+            // Away from half a turn, where the shorter way round is not one way.
+            proptest::prop_assume!(qa.angle_to(&qb) < 3.0);
+            let want = qa.slerp(&qb, s);
+            let q = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(got.rotation));
+            proptest::prop_assert!(q.angle_to(&want) < 1e-9, "{}", q.angle_to(&want));
+            proptest::prop_assert!((got.translation - (a.translation * (1.0 - s) + b.translation * s)).norm() < 1e-12);
+        }
     }
 
     #[test]

@@ -95,9 +95,9 @@ pub fn recording_text(r: &RecordingReport) -> String {
     out += &format!("Sensor: {}\n", r.sensor);
     out += &match (r.offset_source, r.offset_sigma_s) {
         ("estimated", Some(s)) => format!(
-            "Clock offset: {:+.4} s ± {:.4} s (estimated from {} sensor samples{}; robot time = sensor time + offset)\n",
-            r.offset_s,
-            s,
+            "Clock offset: {:+.2} ms ± {:.2} ms (estimated from {} sensor samples{}; robot time = sensor time + offset)\n",
+            r.offset_s * 1e3,
+            s * 1e3,
             r.offset_samples,
             if r.offset_refined_with_x {
                 ", refined with X"
@@ -105,10 +105,10 @@ pub fn recording_text(r: &RecordingReport) -> String {
                 ", from the angular speeds"
             }
         ),
-        ("given", _) => format!("Clock offset: {:+.4} s (given)\n", r.offset_s),
+        ("given", _) => format!("Clock offset: {:+.2} ms (given)\n", r.offset_s * 1e3),
         _ => format!(
-            "Clock offset: not estimated, {:+.4} s used: {}\n",
-            r.offset_s,
+            "Clock offset: not estimated, {:+.2} ms used: {}\n",
+            r.offset_s * 1e3,
             r.offset_note.as_deref().unwrap_or("")
         ),
     };
@@ -138,5 +138,5 @@ pub fn recording_text(r: &RecordingReport) -> String {
     if let Some(d) = &r.damage {
         out += &format!("Warning: the recording is damaged; read up to it: {d}\n");
     }
-    super::printable(&out).into_owned()
+    super::text::printable(&out).into_owned()
 }
