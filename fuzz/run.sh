@@ -8,7 +8,7 @@
 # `run.sh pack` writes corpus/ back into corpora/ after a `cargo fuzz cmin`.
 set -euo pipefail
 cd "$(dirname "$0")"
-targets=(read_csv read_json read_yaml layouts camera_file target_spec calibrate kinematics pictures picture_files calibration_file touches inverse_kinematics)
+targets=(read_csv read_json read_yaml layouts camera_file target_spec calibrate kinematics pictures picture_files calibration_file touches inverse_kinematics bag_mcap bag_ros1 bag_sqlite bag_messages bag_stations pose_stream)
 if [[ "${1:-}" == "pack" ]]; then
   mkdir -p corpora
   for t in "${targets[@]}"; do
@@ -31,7 +31,14 @@ for t in "${targets[@]}"; do
   mkdir -p "corpus/$t"
   log="target/fuzz-$t.log"
   mkdir -p target
-  if ! cargo +nightly fuzz run -O -s none "$t" "corpus/$t" -- -max_total_time="$seconds" -max_len=4096 \
+  # A ROS 1 bag's header record alone is 4 KiB, a SQLite file a few 4 KiB pages, and a recording
+  # with stops and moves some hundred messages.
+  case "$t" in
+    bag_mcap | bag_ros1) max_len=16384 ;;
+    bag_sqlite | bag_stations) max_len=40960 ;;
+    *) max_len=4096 ;;
+  esac
+  if ! cargo +nightly fuzz run -O -s none "$t" "corpus/$t" -- -max_total_time="$seconds" -max_len="$max_len" \
       -print_final_stats=1 >"$log" 2>&1; then
     echo "fuzz: $t crashed (see fuzz/$log and fuzz/artifacts/$t)"
     tail -30 "$log"

@@ -91,3 +91,58 @@ pub fn read_any(data: &[u8], parse: fn(&str, &str, &Layout) -> Result<StationFil
         }
     }
 }
+
+/// Reads a bag from `bytes` (written to a file of this process: the readers stream from files),
+/// every topic, decoding each message as its type says; returns whether it opened. Errors are
+/// expected; what is checked is that none panics, and that a message decoded is finite.
+pub fn read_bag_bytes(name: &str, bytes: &[u8]) -> bool {
+    use handeye_io::bag::Bag;
+    let dir = std::env::temp_dir().join(format!("handeye-fuzz-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    let path = dir.join(name);
+    if std::fs::write(&path, bytes).is_err() {
+        return false;
+    }
+    let Ok(bag) = Bag::open(&path) else {
+        return false;
+    };
+    let file = path.display().to_string();
+    let _ = bag.read(&|_| true, &mut |m| {
+        decode_message(&file, &m);
+        Ok(())
+    });
+    true
+}
+
+/// Decodes one message as its type says, checking what comes out.
+pub fn decode_message(file: &str, m: &handeye_io::bag::Source) {
+    use handeye_io::bag::messages;
+    match m.msg_type {
+        messages::TF_MESSAGE | messages::TRANSFORM_STAMPED | messages::POSE_STAMPED => {
+            // Any numbers may come out (a recording may hold NaN): the stations path refuses them.
+            let _ = m.transforms(file, "child");
+        }
+        messages::IMAGE | messages::COMPRESSED_IMAGE => {
+            if let Ok(image) = m.image(file) {
+                // A picture decoded has the size its message declares, within the caps.
+                if let Ok(picture) = handeye_vision::bag::picture_from_message(&image) {
+                    assert!(picture.width() > 0 && picture.height() > 0);
+                }
+            }
+        }
+        messages::CAMERA_INFO => {
+            if let Ok(info) = m.camera_info(file)
+                && let Ok(camera) = handeye_vision::bag::camera_from_info(&info)
+            {
+                assert!(camera.fx.is_finite() && camera.fy.is_finite() && camera.fx > 0.0);
+            }
+        }
+        messages::JOINT_STATE => {
+            let _ = m.joint_state(file);
+        }
+        _ => {
+            let _ = m.header(file);
+            let _ = m.text(file);
+        }
+    }
+}

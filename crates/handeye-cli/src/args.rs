@@ -900,6 +900,18 @@ pub struct BagArgs {
     /// A camera file to use instead of the bag's camera_info (OpenCV or ROS YAML, ViSP XML).
     #[arg(long)]
     pub camera: Option<PathBuf>,
+    /// Pose the robot from its joint states on this topic (sensor_msgs/JointState, e.g.
+    /// /joint_states) through the bag's URDF on /robot_description (or --kinematics, --robot-model),
+    /// from --base-frame to --gripper-frame, rather than from tf.
+    #[arg(long)]
+    pub joint_states: Option<String>,
+    /// The robot's kinematics for --joint-states instead of the bag's URDF: a URDF (from
+    /// --base-frame to --gripper-frame) or a DH table (YAML).
+    #[arg(long, conflicts_with = "robot_model")]
+    pub kinematics: Option<PathBuf>,
+    /// A built-in robot model for --joint-states: ur3e, ur5e, ur10e, ur16e or panda.
+    #[arg(long, value_parser = parse_robot_model)]
+    pub robot_model: Option<RobotModel>,
     /// A tracker's sensor frame in the tf tree (sensor_T_target is the tracked frame in it).
     #[arg(long, requires = "tracked_frame")]
     pub sensor_frame: Option<String>,
@@ -1444,6 +1456,8 @@ impl Spelling for Flags {
             Opt::StillWindow => "still-window-ms",
             Opt::RobotStream => "robot-stream",
             Opt::SensorStream => "sensor-stream",
+            Opt::JointStates => "joint-states",
+            Opt::Kinematics => "kinematics",
             _ => "?",
         };
         format!("--{flag}")

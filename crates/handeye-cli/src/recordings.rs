@@ -93,7 +93,19 @@ fn options(args: &BagArgs) -> Result<BagOptions, Failure> {
         })?),
         None => None,
     };
+    let chain = handeye_request::recording_chain(
+        args.kinematics.as_deref(),
+        args.robot_model,
+        args.base_frame.as_deref(),
+        args.gripper_frame.as_deref(),
+    )
+    .map_err(|e| Failure {
+        status: exit_status(handeye_request::class_of_input(&e)),
+        message: e.to_string(),
+    })?;
     Ok(BagOptions {
+        joint_states: args.joint_states.clone(),
+        chain,
         base_frame: args.base_frame.clone(),
         gripper_frame: args.gripper_frame.clone(),
         image_topic: args.image_topic.clone(),
@@ -119,6 +131,12 @@ pub fn bag(args: &BagArgs) -> Result<(), Failure> {
             return Err(crate::commands::usage("--list needs a recording"));
         };
         return list(path);
+    }
+    if matches!(args.format, Format::Ros2 | Format::Urdf) && !args.solve {
+        return Err(crate::commands::usage(&format!(
+            "--format {} prints X: it needs --solve",
+            value_name(&args.format)
+        )));
     }
     let streams = args.robot_stream.is_some();
     let request = options(args)?.request(streams)?;
@@ -193,6 +211,21 @@ pub fn bag(args: &BagArgs) -> Result<(), Failure> {
         solve.push(target.to_string());
         solve.push("--camera".into());
         solve.push(args.camera.as_ref().unwrap_or(&camera_path).display().to_string());
+    }
+    if matches!(args.format, Format::Ros2 | Format::Urdf) {
+        // The frames X joins, as the recording names them: the gripper (or the base) and the sensor.
+        let parent = match args.setup {
+            crate::args::SetupArg::EyeToHand => &request.base_frame,
+            _ => &request.gripper_frame,
+        };
+        if !parent.is_empty() {
+            solve.push("--parent-frame".into());
+            solve.push(parent.trim_start_matches('/').to_string());
+        }
+        if let Some(child) = &found.sensor_frame_id {
+            solve.push("--child-frame".into());
+            solve.push(child.clone());
+        }
     }
     let cli = <crate::args::Cli as clap::Parser>::try_parse_from(&solve)
         .map_err(|e| crate::commands::usage(&e.to_string()))?;

@@ -1662,6 +1662,28 @@ fn a_bag_solves_at_once_and_takes_a_given_offset() {
     assert_eq!(report["transform"]["name"], "gripper_T_sensor");
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.contains("Clock offset: +37.00 ms (given)"), "{stderr}");
+    // The ROS 2 transform joins the frames the recording names: the gripper and the pictures' frame.
+    let bag_ros2 = |solve: bool| {
+        let mut c = handeye();
+        c.arg("bag")
+            .arg(&bag)
+            .args(["--base-frame", "base_link", "--gripper-frame", "tool0"])
+            .args(["--image-topic", "/camera/image_raw", "--target", EXAMPLE_BOARD])
+            .args(["--format", "ros2", "--time-offset", "0.037"]);
+        if solve {
+            c.arg("--solve");
+        } else {
+            c.arg("--out-dir").arg(dir.path().join("out"));
+        }
+        c
+    };
+    bag_ros2(true).assert().success().stdout(predicate::str::contains(
+        "--frame-id tool0 --child-frame-id camera_optical_frame",
+    ));
+    bag_ros2(false)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--format ros2 prints X: it needs --solve"));
 }
 
 /// Every way a recording or its request is wrong is named, with the exit status of its class.

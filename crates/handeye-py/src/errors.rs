@@ -213,6 +213,8 @@ impl Spelling for Keywords {
             Opt::StillWindow => "still_window_ms",
             Opt::RobotStream => "robot_stream",
             Opt::SensorStream => "sensor_stream",
+            Opt::JointStates => "joint_states",
+            Opt::Kinematics => "kinematics",
             _ => "?",
         }
         .to_string()

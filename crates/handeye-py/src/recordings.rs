@@ -32,7 +32,9 @@ fn failed(e: ExtractError) -> PyErr {
 /// interpolated) at each picture's stamp, corrected by the clock offset (estimated from the motion
 /// unless `time_offset=` seconds gives it). The sensor is either pictures (`image_topic=` with
 /// `target=`, and the bag's camera_info or `camera=` a camera file) or a tracker's tf frames
-/// (`sensor_frame=`, `tracked_frame=`). One station is kept per stop of the robot (speed below
+/// (`sensor_frame=`, `tracked_frame=`). The robot is posed from tf, or from its joint states
+/// (`joint_states=` a topic) through the recording's URDF on `/robot_description`, `kinematics=` a
+/// URDF or DH file, or `robot_model=`. One station is kept per stop of the robot (speed below
 /// `still_mm_s` and `still_deg_s` over `still_window_ms`), or every frame with `all_frames=True`.
 ///
 /// Returns a dict: `report` (the command line's `--format json`, key for key), `base_T_gripper`
@@ -42,7 +44,7 @@ fn failed(e: ExtractError) -> PyErr {
 /// `calibrate_camera` gives it, or None), `stamps_s` (N,) each station's
 /// stamp in the sensor's clock (the robot's is `report["offset_s"]` later), and `stations_file`/`camera_file` (paths, with `out_dir=`: `solve` reads them).
 #[pyfunction]
-#[pyo3(signature = (recording=None, *, base_frame=None, gripper_frame=None, image_topic=None, camera_info_topic=None, target=None, camera=None, sensor_frame=None, tracked_frame=None, robot_stream=None, sensor_stream=None, setup="eye-in-hand", time_offset=None, max_time_offset=None, all_frames=false, still_mm_s=None, still_deg_s=None, still_window_ms=None, out_dir=None, force=false))]
+#[pyo3(signature = (recording=None, *, base_frame=None, gripper_frame=None, image_topic=None, camera_info_topic=None, target=None, camera=None, sensor_frame=None, tracked_frame=None, joint_states=None, kinematics=None, robot_model=None, robot_stream=None, sensor_stream=None, setup="eye-in-hand", time_offset=None, max_time_offset=None, all_frames=false, still_mm_s=None, still_deg_s=None, still_window_ms=None, out_dir=None, force=false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn read_bag<'py>(
     py: Python<'py>,
@@ -55,6 +57,9 @@ pub(crate) fn read_bag<'py>(
     camera: Option<PathBuf>,
     sensor_frame: Option<String>,
     tracked_frame: Option<String>,
+    joint_states: Option<String>,
+    kinematics: Option<PathBuf>,
+    robot_model: Option<&str>,
     robot_stream: Option<PathBuf>,
     sensor_stream: Option<PathBuf>,
     setup: &str,
@@ -84,8 +89,24 @@ pub(crate) fn read_bag<'py>(
             })
         })
         .transpose()?;
+    let model = robot_model
+        .map(handeye_request::robot_model)
+        .transpose()
+        .map_err(refused)?;
+    if kinematics.is_some() && model.is_some() {
+        return Err(PyValueError::new_err("kinematics= or robot_model=, not both"));
+    }
+    let chain = handeye_request::recording_chain(
+        kinematics.as_deref(),
+        model,
+        base_frame.as_deref(),
+        gripper_frame.as_deref(),
+    )
+    .map_err(crate::errors::from_file)?;
     let streams = robot_stream.is_some() || sensor_stream.is_some();
     let options = BagOptions {
+        joint_states,
+        chain,
         base_frame,
         gripper_frame,
         image_topic,

@@ -313,6 +313,11 @@ def test_the_command_reads_the_same_bag_as_python(cli, tmp_path, tracked):
         assert from_cli[key] == from_py[key], key
     stations = handeye.read_stations(str(out / "stations.csv"))
     assert len(stations[0]) == len(STOPS)
+    # Solved at once, the ROS 2 transform joins the frames the recording names.
+    code, stdout, stderr = run(cli, "bag", path, "--base-frame", "base_link", "--gripper-frame", "tool0",
+                               "--sensor-frame", "tracker", "--tracked-frame", "marker", "--solve", "--format", "ros2")
+    assert code == 0, stderr
+    assert "--frame-id tool0 --child-frame-id tracker" in stdout, stdout
     # A given offset is applied, not estimated.
     r = handeye.read_bag(path, time_offset=TRUE_OFFSET_S, **TRACKER)
     assert r["report"]["offset_source"] == "given" and r["report"]["offset_s"] == TRUE_OFFSET_S
@@ -402,3 +407,140 @@ def test_streams_are_paired_with_their_offset(tmp_path, tracked):
     assert sorted(seen_stops) == list(range(len(STOPS))), seen_stops
     with pytest.raises(ValueError, match="robot_stream"):
         handeye.read_bag(robot_stream=str(robot))
+
+
+# A six-joint arm as a URDF, and its forward kinematics in numpy, as URDF defines them: each joint's
+# origin (xyz, then roll-pitch-yaw) from its parent link, then a turn about its axis.
+ARM = [  # (joint, parent, child, xyz, rpy, axis)
+    ("shoulder", "base_link", "link1", (0, 0, 0.15), (0, 0, 0), (0, 0, 1)),
+    ("upper", "link1", "link2", (0, 0.1, 0), (0, 1.5708, 0), (0, 1, 0)),
+    ("elbow", "link2", "link3", (0.4, 0, 0), (0, 0, 0), (0, 1, 0)),
+    ("wrist1", "link3", "link4", (0.35, 0, 0), (0, 0, 0.3), (0, 1, 0)),
+    ("wrist2", "link4", "link5", (0, 0.09, 0), (0.2, 0, 0), (0, 0, 1)),
+    ("wrist3", "link5", "tool0", (0, 0, 0.08), (0, 0, 0), (1, 0, 0)),
+]
+
+
+def arm_urdf():
+    links = "".join(f'<link name="{n}"/>' for n in ["base_link"] + [j[2] for j in ARM] + ["finger"])
+    joints = "".join(
+        f'<joint name="{n}" type="revolute"><parent link="{p}"/><child link="{c}"/>'
+        f'<origin xyz="{" ".join(map(str, xyz))}" rpy="{" ".join(map(str, rpy))}"/>'
+        f'<axis xyz="{" ".join(map(str, ax))}"/><limit lower="-6.3" upper="6.3" effort="1" velocity="1"/></joint>'
+        for n, p, c, xyz, rpy, ax in ARM)
+    finger = ('<joint name="finger_joint" type="prismatic"><parent link="tool0"/><child link="finger"/>'
+              '<axis xyz="1 0 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>')
+    return f'<?xml version="1.0"?><robot name="arm">{links}{joints}{finger}</robot>'
+
+
+def arm_fk(q):
+    m = np.eye(4)
+    for (_, _, _, xyz, rpy, axis), angle in zip(ARM, q):
+        step = np.eye(4)
+        step[:3, :3] = Rotation.from_euler("xyz", rpy).as_matrix() @ Rotation.from_rotvec(
+            np.array(axis, float) * angle).as_matrix()
+        step[:3, 3] = xyz
+        m = m @ step
+    return m
+
+
+def joint_recording(tmp_path, ros1=False, with_urdf=True, drop_joint=None):
+    """A robot posed only by its joint states (250 Hz, the names in the driver's order with a finger
+    the chain does not have), its URDF on /robot_description, and a tracker at 60 Hz."""
+    rng = np.random.default_rng(3)
+    stops_q = [rng.uniform(-1.0, 1.0, 6) for _ in range(6)]
+    cycle = STOP_S + MOVE_S
+    duration = cycle * (len(stops_q) - 1) + STOP_S
+
+    def q_at(t):
+        i = min(int(t // cycle), len(stops_q) - 1)
+        u = t - i * cycle
+        if u <= STOP_S or i == len(stops_q) - 1:
+            return stops_q[i]
+        s = (u - STOP_S) / MOVE_S
+        s = s * s * (3 - 2 * s)
+        return (1 - s) * stops_q[i] + s * stops_q[i + 1]
+
+    # The target a metre in front, the sensor on the flange.
+    base_T_target = pose([0.0, 0.0, 0.3], [0.5, 0.2, 0.3])
+    ts = get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_JAZZY)
+    if "tf2_msgs/msg/TFMessage" not in ts.types:
+        ts.register(get_types_from_msg("geometry_msgs/TransformStamped[] transforms", "tf2_msgs/msg/TFMessage"))
+    ser = ts.serialize_ros1 if ros1 else ts.serialize_cdr
+    T = ts.types
+    names = ["wrist3", "finger_joint", "shoulder", "upper", "elbow", "wrist1", "wrist2"]
+    names = [n for n in names if n != drop_joint]
+    order = {"shoulder": 0, "upper": 1, "elbow": 2, "wrist1": 3, "wrist2": 4, "wrist3": 5}
+    messages = []
+    for k in range(int(duration * 250) + 1):
+        t = k / 250
+        q = q_at(t)
+        ns = START_NS + round(t * 1e9)
+        positions = np.array([q[order[n]] if n in order else 0.02 for n in names])
+        msg = T["sensor_msgs/msg/JointState"](header=header(ts, ns, "", ros1), name=names, position=positions,
+                                              velocity=np.zeros(0), effort=np.zeros(0))
+        messages.append(("/joint_states", "sensor_msgs/msg/JointState", ns, msg))
+    if with_urdf:
+        messages.append(("/robot_description", "std_msgs/msg/String", START_NS, T["std_msgs/msg/String"](data=arm_urdf())))
+    frames = []
+    k = 0
+    while True:
+        stamp_ns = START_NS + round(k * 1e9 / 60)
+        t = (stamp_ns - START_NS) / 1e9 + TRUE_OFFSET_S
+        k += 1
+        if t > duration:
+            break
+        seen = np.linalg.inv(X) @ np.linalg.inv(arm_fk(q_at(t))) @ base_T_target
+        frames.append((stamp_ns, t, seen))
+        messages.append(("/tf", "tf2_msgs/msg/TFMessage", START_NS + round(t * 1e9) + 3_000_000,
+                         tf_message(ts, stamp_ns, [("tracker", "marker", seen)], ros1)))
+    messages.sort(key=lambda m: m[2])
+    path = str(tmp_path / ("joints.bag" if ros1 else "joints"))
+    w = Writer1(path) if ros1 else Writer2(path, version=9, storage_plugin=StoragePlugin.MCAP)
+    conns = {}
+    with w:
+        for topic, msgtype, ns, msg in messages:
+            if topic not in conns:
+                conns[topic] = w.add_connection(topic, msgtype, typestore=ts)
+            w.write(conns[topic], ns, ser(msg, msgtype))
+    return path, stops_q, frames
+
+
+@pytest.mark.parametrize("ros1", [False, True])
+def test_joint_states_pose_the_robot_through_the_recordings_urdf(tmp_path, ros1):
+    path, stops_q, frames = joint_recording(tmp_path, ros1)
+    r = handeye.read_bag(path, joint_states="/joint_states", **TRACKER)
+    assert abs(r["report"]["offset_s"] - TRUE_OFFSET_S) < 2e-3, r["report"]["offset_s"]
+    cycle = STOP_S + MOVE_S
+    seen_stops = [int((s + TRUE_OFFSET_S - START_NS / 1e9) // cycle) for s in r["stamps_s"]]
+    assert sorted(seen_stops) == list(range(len(stops_q))), seen_stops
+    for m, i in zip(r["base_T_gripper"], seen_stops):
+        assert np.allclose(m, arm_fk(stops_q[i]), atol=1e-9), (m, arm_fk(stops_q[i]))
+    got = handeye.solve(r["base_T_gripper"], r["sensor_T_target"])
+    assert np.linalg.norm(got.X[:3, 3] - X[:3, 3]) < 1e-6
+    # The same URDF named as a file gives the same stations.
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(arm_urdf())
+    again = handeye.read_bag(path, joint_states="/joint_states", kinematics=str(urdf), **TRACKER)
+    assert np.allclose(again["base_T_gripper"], r["base_T_gripper"], atol=1e-12)
+
+
+def test_joint_state_mistakes_are_named(tmp_path, cli):
+    path, _, _ = joint_recording(tmp_path, drop_joint="elbow")
+    with pytest.raises(handeye.InputError, match="no position for joint 'elbow'"):
+        handeye.read_bag(path, joint_states="/joint_states", **TRACKER)
+    other = tmp_path / "other"
+    other.mkdir()
+    path, _, _ = joint_recording(other, with_urdf=False)
+    with pytest.raises(handeye.InputError, match="no URDF on /robot_description"):
+        handeye.read_bag(path, joint_states="/joint_states", **TRACKER)
+    code, _, stderr = run(cli, "bag", path, "--base-frame", "base_link", "--gripper-frame", "tool0",
+                          "--sensor-frame", "tracker", "--tracked-frame", "marker", "--joint-states",
+                          "/joint_states", "--solve")
+    assert code == 1 and "no URDF on /robot_description" in stderr, stderr
+    # The base→tool0 chain is not in tf at all: without --joint-states the tree is listed.
+    code, _, stderr = run(cli, "bag", path, "--base-frame", "base_link", "--gripper-frame", "tool0",
+                          "--sensor-frame", "tracker", "--tracked-frame", "marker", "--solve")
+    assert code == 1 and "tracker" in stderr, stderr
+    with pytest.raises(ValueError, match="joint_states"):
+        handeye.read_bag(path, robot_model="ur5e", **TRACKER)

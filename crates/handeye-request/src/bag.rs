@@ -4,11 +4,13 @@ use crate::error::{ErrorClass, Opt, RequestError, class_of_input};
 use crate::quantity::Quantity;
 use crate::request::checked;
 use handeye::Setup;
+use handeye::kinematics::{Chain, RobotModel};
 use handeye::timeline::PoseTrack;
 use handeye::timeline::{NS, Stillness};
+use handeye_io::KinematicsSpec;
 use handeye_io::bag::{Bag, BagError, StreamSide, read_pose_stream};
 use handeye_io::{InputError, OutputError, RecordingReport};
-use handeye_vision::bag::{BagRequest, BagSensor, BagStations, stations_from_bag, stations_from_streams};
+use handeye_vision::bag::{BagRequest, BagSensor, BagStations, JointSource, stations_from_bag, stations_from_streams};
 use handeye_vision::{Camera, Picture, Target};
 use std::path::{Path, PathBuf};
 
@@ -45,6 +47,30 @@ pub struct BagOptions {
     pub still_deg_s: Option<f64>,
     /// The window speeds are measured over, ms.
     pub still_window_ms: Option<f64>,
+    /// The topic of the robot's joint states, to pose it from them rather than from tf.
+    pub joint_states: Option<String>,
+    /// The chain they go through ([`recording_chain`]); `None`: the recording's own URDF.
+    pub chain: Option<Chain>,
+}
+
+/// The chain a recording's joint states go through: a URDF (from the base frame to the gripper
+/// frame, when named) or a DH table, or a built-in model; `None` when neither is named.
+pub fn recording_chain(
+    kinematics: Option<&Path>,
+    model: Option<RobotModel>,
+    base_frame: Option<&str>,
+    gripper_frame: Option<&str>,
+) -> Result<Option<Chain>, InputError> {
+    let spec = match (kinematics, model) {
+        (Some(path), _) => KinematicsSpec::File {
+            path: path.to_path_buf(),
+            base_link: base_frame.map(|f| f.trim_start_matches('/').to_string()),
+            tip_link: gripper_frame.map(|f| f.trim_start_matches('/').to_string()),
+        },
+        (None, Some(m)) => KinematicsSpec::Model(m),
+        (None, None) => return Ok(None),
+    };
+    Ok(Some(spec.load(None)?.chain))
 }
 
 fn given(q: Quantity, option: Opt, v: Option<f64>) -> Result<f64, RequestError> {
@@ -70,6 +96,7 @@ impl BagOptions {
                 (self.image_topic.is_some(), Opt::ImageTopic),
                 (self.sensor_frame.is_some(), Opt::SensorFrame),
                 (self.base_frame.is_some(), Opt::BaseFrame),
+                (self.joint_states.is_some(), Opt::JointStates),
             ] {
                 if v {
                     return Err(RequestError::Conflict(Opt::RobotStream, o));
@@ -129,6 +156,19 @@ impl BagOptions {
             max_offset_s,
             all_frames: self.all_frames,
             stillness,
+            joints: match (&self.joint_states, &self.chain) {
+                (Some(topic), chain) => Some(JointSource {
+                    topic: topic.clone(),
+                    chain: chain.clone(),
+                }),
+                (None, Some(_)) => {
+                    return Err(RequestError::Missing(
+                        Opt::JointStates,
+                        "the kinematics turn the robot's joint states into poses: name their topic",
+                    ));
+                }
+                (None, None) => None,
+            },
         })
     }
 }

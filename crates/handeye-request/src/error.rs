@@ -140,6 +140,10 @@ pub enum Opt {
     RobotStream,
     /// A timestamped stream of sensor poses.
     SensorStream,
+    /// The topic of the robot's joint states.
+    JointStates,
+    /// The robot's kinematics file.
+    Kinematics,
 }
 
 /// How a front end writes its options.

@@ -16,6 +16,7 @@ use crate::detect::detect;
 use crate::picture::{MAX_PIXELS, MAX_SIDE, Picture, PictureFile};
 use crate::pnp::solve_pnp;
 use crate::target::Target;
+use handeye::kinematics::Chain;
 use handeye::timeline::{
     ClockOffset, DEFAULT_STILLNESS, Fixed, NS, PoseTrack, Stillness, TfTree, Verdict, around_motion_changes,
     offset_from_speeds, offset_with_x, stops,
@@ -66,7 +67,22 @@ pub struct BagRequest {
     pub all_frames: bool,
     /// How still a kept frame's robot must be.
     pub stillness: Stillness,
+    /// The robot's poses from its joint states (through a chain), not from tf.
+    pub joints: Option<JointSource>,
 }
+
+/// Where the robot's poses come from when they come from its joints.
+#[derive(Debug, Clone)]
+pub struct JointSource {
+    /// The topic of `sensor_msgs/JointState`.
+    pub topic: String,
+    /// The chain from the base frame to the gripper frame; `None`: the recording's own URDF, on
+    /// `/robot_description`, from the base frame to the gripper frame.
+    pub chain: Option<Chain>,
+}
+
+/// The topic a recording's URDF is on.
+pub const ROBOT_DESCRIPTION: &str = "/robot_description";
 
 /// The default largest clock offset searched, seconds.
 pub const DEFAULT_MAX_OFFSET_S: f64 = 0.5;
@@ -83,6 +99,7 @@ impl BagRequest {
             max_offset_s: DEFAULT_MAX_OFFSET_S,
             all_frames: false,
             stillness: DEFAULT_STILLNESS,
+            joints: None,
         }
     }
 }
@@ -152,10 +169,122 @@ pub struct BagStations {
     pub robot_span: Option<(i64, i64)>,
     /// How many samples the robot's track has.
     pub robot_samples: usize,
+    /// The sensor's frame as the recording names it: the pictures' `frame_id` (an optical frame),
+    /// or the tracker's sensor frame; `None` for streams or pictures with no frame named.
+    pub sensor_frame_id: Option<String>,
 }
 
 fn strip(frame: &str) -> &str {
     frame.trim_start_matches('/')
+}
+
+/// A recording's joint states, their name lists kept once (a driver sends the same names each time).
+#[derive(Debug, Default)]
+struct Joints {
+    names: Vec<Vec<String>>,
+    /// Stamp, which name list, positions.
+    samples: Vec<(i64, usize, Vec<f64>)>,
+    urdf: Option<String>,
+}
+
+impl Joints {
+    fn push(&mut self, stamp_ns: i64, state: handeye_io::bag::JointStateMsg) {
+        let list = match self.names.iter().position(|n| *n == state.names) {
+            Some(i) => i,
+            None => {
+                self.names.push(state.names);
+                self.names.len() - 1
+            }
+        };
+        self.samples.push((stamp_ns, list, state.positions));
+    }
+}
+
+/// The robot's track from its joint states through the chain (given, or the recording's URDF
+/// from `base` to `gripper`).
+fn joint_track(
+    file: &str,
+    joints: &Joints,
+    source: &JointSource,
+    base: &str,
+    gripper: &str,
+) -> Result<PoseTrack, BagError> {
+    let topic = handeye_io::bounded(&source.topic, 80);
+    let chain = match &source.chain {
+        Some(c) => c.clone(),
+        None => {
+            let text = joints.urdf.as_ref().ok_or_else(|| {
+                whole(
+                    file,
+                    format!(
+                        "no URDF on {ROBOT_DESCRIPTION} in the recording to turn {topic} into poses: give the robot's kinematics"
+                    ),
+                )
+            })?;
+            handeye_io::parse_urdf(&format!("{file}:{ROBOT_DESCRIPTION}"), text, Some(base), Some(gripper))
+                .map_err(|e| BagError {
+                    file: e.file.clone(),
+                    place: e.line.map(|l| l.to_string()),
+                    what: e.message(),
+                })?
+                .chain
+        }
+    };
+    if joints.samples.is_empty() {
+        return Err(whole(file, format!("no joint states on {topic}")));
+    }
+    let wanted = chain.joint_names();
+    // Where each of the chain's joints is in each name list.
+    let mut columns: Vec<Option<Vec<usize>>> = Vec::with_capacity(joints.names.len());
+    for names in &joints.names {
+        columns.push(
+            wanted
+                .iter()
+                .map(|w| names.iter().position(|n| n == w))
+                .collect::<Option<Vec<usize>>>(),
+        );
+    }
+    let mut track = PoseTrack::new();
+    let mut q = vec![0.0; wanted.len()];
+    for &(stamp, list, ref positions) in &joints.samples {
+        let at = || format!("the joint state on {topic} stamped {}", seconds(stamp));
+        let names = &joints.names[list];
+        let Some(columns) = &columns[list] else {
+            let missing = wanted
+                .iter()
+                .find(|w| !names.iter().any(|n| n == *w))
+                .copied()
+                .unwrap_or("");
+            return Err(whole(
+                file,
+                format!(
+                    "{} has no position for joint '{}' (it names {})",
+                    at(),
+                    handeye_io::printable(&handeye_io::bounded(missing, 80)),
+                    handeye_io::printable(&handeye_io::bounded(&names.join(", "), 200))
+                ),
+            ));
+        };
+        if positions.len() != names.len() {
+            return Err(whole(
+                file,
+                format!("{} has {} names but {} positions", at(), names.len(), positions.len()),
+            ));
+        }
+        for (slot, &c) in q.iter_mut().zip(columns) {
+            *slot = positions[c];
+        }
+        if !q.iter().all(|v| v.is_finite()) {
+            return Err(whole(file, format!("{} has a position that is not a number", at())));
+        }
+        let pose = chain
+            .base_t_tip(&q)
+            .map_err(|e| whole(file, format!("{}: {e}", at())))?;
+        track
+            .push(stamp, pose)
+            .map_err(|e| whole(file, format!("{}: {e}", at())))?;
+    }
+    Ok(track)
 }
 
 fn whole(file: &str, what: String) -> BagError {
@@ -344,7 +473,9 @@ fn pose_of(picture: &Picture, camera: &Camera, target: &Target) -> Option<Transf
 /// What the first pass of a bag found.
 struct Index {
     tree: TfTree,
+    joints: Joints,
     stamps: Vec<i64>,
+    image_frame: Option<String>,
     camera_info: Option<CameraInfoMsg>,
     topics: Vec<TopicSummary>,
     damage: Option<BagError>,
@@ -364,12 +495,34 @@ fn index(bag: &Bag, file: &str, request: &BagRequest) -> Result<Index, BagError>
     };
     let mut tree = TfTree::new();
     let mut stamps: Vec<i64> = Vec::new();
+    let mut image_frame: Option<String> = None;
     let mut camera_info = None;
+    let mut joints = Joints::default();
+    let joint_topic = request.joints.as_ref().map(|j| j.topic.as_str());
+    let needs_urdf = request.joints.as_ref().is_some_and(|j| j.chain.is_none());
     let wanted = |t: &str| {
-        t == "/tf" || t == "/tf_static" || Some(t) == image_topic.as_deref() || Some(t) == info_topic.as_deref()
+        t == "/tf"
+            || t == "/tf_static"
+            || Some(t) == image_topic.as_deref()
+            || Some(t) == info_topic.as_deref()
+            || Some(t) == joint_topic
+            || (needs_urdf && t == ROBOT_DESCRIPTION)
     };
     let end = bag.read(&wanted, &mut |m| {
-        if m.topic == "/tf" || m.topic == "/tf_static" {
+        if Some(m.topic) == joint_topic {
+            let state = m.joint_state(file)?;
+            // Some drivers leave the header empty: the recorder's clock is then the robot's.
+            let stamp = if state.stamp_ns == 0 {
+                m.log_time_ns
+            } else {
+                state.stamp_ns
+            };
+            joints.push(stamp, state);
+        } else if m.topic == ROBOT_DESCRIPTION {
+            if joints.urdf.is_none() {
+                joints.urdf = Some(m.text(file)?);
+            }
+        } else if m.topic == "/tf" || m.topic == "/tf_static" {
             for t in m.transforms(file, "")? {
                 let pose = transform_of(&t).map_err(|e| place(file, &m, e))?;
                 let (parent, child) = (strip(&t.parent), strip(&t.child));
@@ -381,7 +534,10 @@ fn index(bag: &Bag, file: &str, request: &BagRequest) -> Result<Index, BagError>
                 added.map_err(|e| place(file, &m, format!("{e} (at {})", seconds(t.stamp_ns))))?;
             }
         } else if Some(m.topic) == image_topic.as_deref() {
-            let (stamp, _) = m.header(file)?;
+            let (stamp, frame) = m.header(file)?;
+            if image_frame.is_none() && !strip(&frame).is_empty() {
+                image_frame = Some(strip(&frame).to_string());
+            }
             if let Some(&last) = stamps.last()
                 && stamp < last
             {
@@ -404,7 +560,9 @@ fn index(bag: &Bag, file: &str, request: &BagRequest) -> Result<Index, BagError>
     })?;
     Ok(Index {
         tree,
+        joints,
         stamps,
+        image_frame,
         camera_info,
         topics: end.topics,
         damage: end.damage,
@@ -465,7 +623,10 @@ pub fn stations_from_bag(
     let found = index(bag, &file, request)?;
     let (base, gripper) = (strip(&request.base_frame), strip(&request.gripper_frame));
     let lookup_error = |e: handeye::timeline::LookupError| whole(&file, format!("looking up {base} → {gripper}: {e}"));
-    let robot = found.tree.track(base, gripper).map_err(lookup_error)?;
+    let robot = match &request.joints {
+        Some(source) => joint_track(&file, &found.joints, source, base, gripper)?,
+        None => found.tree.track(base, gripper).map_err(lookup_error)?,
+    };
     if robot.len() < 2 {
         return Err(whole(
             &file,
@@ -483,6 +644,10 @@ pub fn stations_from_bag(
         damage: found.damage,
         robot_span: robot.span(),
         robot_samples: robot.len(),
+        sensor_frame_id: match &request.sensor {
+            BagSensor::Tracker { sensor_frame, .. } => Some(strip(sensor_frame).to_string()),
+            BagSensor::Pictures { .. } => found.image_frame.clone(),
+        },
     };
     match &request.sensor {
         BagSensor::Tracker {
@@ -705,6 +870,7 @@ pub fn stations_from_streams(robot: &PoseTrack, sensor: &[(i64, Transform)], req
         damage: None,
         robot_span: robot.span(),
         robot_samples: robot.len(),
+        sensor_frame_id: None,
     };
     pair_poses(robot, sensor, request, &mut out);
     out
@@ -874,5 +1040,109 @@ mod tests {
             camera_info_topic("/camera/color/image_raw/compressed"),
             "/camera/color/camera_info"
         );
+    }
+
+    /// A two-joint arm posed only by its joint states, through the URDF the recording carries; the
+    /// stations' robot poses are the chain's at the stops (z turn, then y turn, 0.3 m apart).
+    #[test]
+    fn joint_states_pose_the_robot_through_the_recordings_urdf() {
+        use handeye::geometry::exp_rotation;
+        use handeye_io::bag::{BagFormat, BagWriter, JointStateMsg, TransformMsg, messages};
+        use nalgebra::Vector3;
+        let urdf = r#"<robot name="r"><link name="base_link"/><link name="l1"/><link name="tool0"/>
+            <joint name="j1" type="revolute"><parent link="base_link"/><child link="l1"/><axis xyz="0 0 1"/>
+            <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+            <joint name="j2" type="revolute"><parent link="l1"/><child link="tool0"/><origin xyz="0.3 0 0"/>
+            <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint></robot>"#;
+        let fk = |q: [f64; 2]| {
+            Transform::new(exp_rotation(&Vector3::new(0.0, 0.0, q[0])), Vector3::zeros())
+                * Transform::new(exp_rotation(&Vector3::new(0.0, q[1], 0.0)), Vector3::new(0.3, 0.0, 0.0))
+        };
+        let x = Transform::new(
+            exp_rotation(&Vector3::new(0.2, 0.1, 0.4)),
+            Vector3::new(0.02, 0.01, 0.05),
+        );
+        let target = Transform::new(exp_rotation(&Vector3::new(0.0, 0.3, 0.0)), Vector3::new(0.8, 0.0, 0.2));
+        let stops = [[0.0, 0.0], [0.6, -0.3], [-0.4, 0.5], [0.2, 0.9], [-0.8, -0.6]];
+        let (stop_s, move_s) = (0.6, 0.8);
+        let q_at = |t: f64| {
+            let cycle = stop_s + move_s;
+            let i = ((t / cycle) as usize).min(stops.len() - 1);
+            let u = t - i as f64 * cycle;
+            if u <= stop_s || i == stops.len() - 1 {
+                return stops[i];
+            }
+            let s = (u - stop_s) / move_s;
+            let s = s * s * (3.0 - 2.0 * s);
+            [0, 1].map(|k| (1.0 - s) * stops[i][k] + s * stops[i + 1][k])
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("joints.mcap");
+        let mut w = BagWriter::create(&path, BagFormat::Mcap).unwrap();
+        let enc = w.encoding();
+        w.topic("/joint_states", messages::JOINT_STATE).unwrap();
+        w.topic(ROBOT_DESCRIPTION, messages::STRING).unwrap();
+        w.topic("/tf", messages::TF_MESSAGE).unwrap();
+        w.write(ROBOT_DESCRIPTION, 0, &messages::encode_string(urdf, enc))
+            .unwrap();
+        let duration = (stop_s + move_s) * 4.0 + stop_s;
+        let offset = 0.02;
+        let (mut k, mut c) = (0, 0);
+        loop {
+            let (t_joint, t_cam) = (k as f64 / 200.0, c as f64 / 50.0 + offset);
+            if t_joint > duration && t_cam > duration {
+                break;
+            }
+            if t_joint <= t_cam {
+                let q = q_at(t_joint);
+                let ns = (t_joint * NS) as i64;
+                let state = JointStateMsg {
+                    stamp_ns: ns,
+                    names: vec!["j2".into(), "j1".into()],
+                    positions: vec![q[1], q[0]],
+                };
+                w.write("/joint_states", ns, &messages::encode_joint_state(&state, enc))
+                    .unwrap();
+                k += 1;
+            } else {
+                let seen = x.inverse() * fk(q_at(t_cam)).inverse() * target;
+                let q = nalgebra::UnitQuaternion::from_matrix(&seen.rotation);
+                let stamp = (c as f64 / 50.0 * NS) as i64;
+                let m = TransformMsg {
+                    stamp_ns: stamp,
+                    parent: "cam".into(),
+                    child: "tag".into(),
+                    translation: seen.translation.into(),
+                    rotation_xyzw: [q.i, q.j, q.k, q.w],
+                };
+                w.write("/tf", (t_cam * NS) as i64, &messages::encode_tf(&[m], enc))
+                    .unwrap();
+                c += 1;
+            }
+        }
+        w.finish().unwrap();
+        let bag = Bag::open(&path).unwrap();
+        let mut request = BagRequest::new(
+            "base_link",
+            "tool0",
+            BagSensor::Tracker {
+                sensor_frame: "cam".into(),
+                tracked_frame: "tag".into(),
+            },
+        );
+        // Without the joints the tree has no robot in it.
+        assert!(stations_from_bag(&bag, &request, &mut |_, _| Ok(())).is_err());
+        request.joints = Some(JointSource {
+            topic: "/joint_states".into(),
+            chain: None,
+        });
+        let got = stations_from_bag(&bag, &request, &mut |_, _| Ok(())).unwrap();
+        assert!((got.offset_s - offset).abs() < 2e-3, "{}", got.offset_s);
+        assert_eq!(got.stations.len(), stops.len());
+        for (s, q) in got.stations.iter().zip(stops) {
+            let want = fk(q);
+            assert!(s.base_T_gripper.translation_distance(&want) < 1e-9);
+            assert!(s.base_T_gripper.rotation_distance(&want) < 1e-9);
+        }
     }
 }
