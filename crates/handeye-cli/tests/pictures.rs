@@ -1865,6 +1865,39 @@ fn bag_mistakes_are_named() {
     }
 }
 
+/// The shipped streams (written by numpy and scipy, tests/data/streams/SOURCE.md): the offset
+/// within 2 ms of the −42 ms truth, one station a stop, and X within 3σ of the truth.
+#[test]
+fn the_shipped_streams_give_their_offset_and_x() {
+    let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/streams");
+    let run = handeye()
+        .arg("bag")
+        .arg("--robot-stream")
+        .arg(data.join("robot.csv"))
+        .arg("--sensor-stream")
+        .arg(data.join("sensor.csv"))
+        .args(["--solve", "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    let offset: f64 = stderr
+        .split("Clock offset: ")
+        .nth(1)
+        .and_then(|r| r.split(" ms").next())
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or_else(|| panic!("{stderr}"));
+    assert!((offset + 42.0).abs() < 2.0, "{offset} ms");
+    assert!(stderr.contains("kept 6,"), "{stderr}");
+    let report: Value = serde_json::from_slice(&run.stdout).unwrap();
+    let t = &report["transform"]["translation"];
+    let sigma = &report["uncertainty"]["translation_mm_1sigma"];
+    for (k, truth) in [0.03, -0.06, 0.08].iter().enumerate() {
+        let error_mm = (t[k].as_f64().unwrap() - truth).abs() * 1e3;
+        assert!(error_mm < 3.0 * sigma[k].as_f64().unwrap(), "axis {k}: {error_mm} mm");
+    }
+}
+
 /// Two timestamped streams at their own rates and clocks: the stops and the offset from them.
 #[test]
 fn timestamped_streams_are_paired_with_their_clock_offset() {
