@@ -259,7 +259,8 @@ def main():
                              ("--robot-rot-noise-deg", str(deg), "--robot-trans-noise-mm", str(mm))))
             for label, extra in fits:
                 e_mm, e_deg, s_mm, s_deg = solve(args.binary, out, extra)
-                print(f"solve ({label}): X error {e_mm:.3f} mm, {e_deg:.4f}°; 1σ {s_mm} mm, {s_deg}°")
+                fmt = lambda v, d: "[" + ", ".join(f"{x:.{d}f}" for x in v) + "]" if v else "none"  # noqa: E731
+                print(f"solve ({label}): X error {e_mm:.3f} mm, {e_deg:.4f}°; 1σ {fmt(s_mm, 3)} mm, {fmt(s_deg, 4)}°")
     finally:
         if not args.keep:
             shutil.rmtree(root, ignore_errors=True)

@@ -1698,78 +1698,47 @@ fn bag_mistakes_are_named() {
         c.arg("bag").arg(&bag).arg("--out-dir").arg(&out).args(extra);
         c
     };
-    // A frame the tree does not have: the tree is listed.
-    bag_args(&[
-        "--base-frame",
-        "base_link",
-        "--gripper-frame",
-        "camera_link",
-        "--image-topic",
-        "/camera/image_raw",
-        "--target",
-        EXAMPLE_BOARD,
-    ])
-    .assert()
-    .code(1)
-    .stderr(
-        predicate::str::contains("no transform names the frame 'camera_link'")
-            .and(predicate::str::contains("tool0 (static)")),
-    );
-    // Pictures without a target; no sensor at all; both sensors.
-    bag_args(&[
-        "--base-frame",
-        "base_link",
-        "--gripper-frame",
-        "tool0",
-        "--image-topic",
-        "/camera/image_raw",
-    ])
-    .assert()
-    .code(2)
-    .stderr(predicate::str::contains("--target is needed"));
-    bag_args(&["--base-frame", "base_link", "--gripper-frame", "tool0"])
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("--image-topic is needed"));
-    bag_args(&[
-        "--gripper-frame",
-        "tool0",
-        "--image-topic",
-        "/camera/image_raw",
-        "--target",
-        EXAMPLE_BOARD,
-    ])
-    .assert()
-    .code(2)
-    .stderr(predicate::str::contains("--base-frame is needed"));
-    bag_args(&[
-        "--base-frame",
-        "base_link",
-        "--gripper-frame",
-        "tool0",
-        "--image-topic",
-        "/nothing",
-        "--target",
-        EXAMPLE_BOARD,
-    ])
-    .assert()
-    .code(1)
-    .stderr(predicate::str::contains("no camera_info for /nothing"));
-    bag_args(&[
-        "--base-frame",
-        "base_link",
-        "--gripper-frame",
-        "tool0",
-        "--image-topic",
-        "/camera/image_raw",
-        "--target",
-        EXAMPLE_BOARD,
-        "--time-offset",
-        "99",
-    ])
-    .assert()
-    .code(2)
-    .stderr(predicate::str::contains("--time-offset").and(predicate::str::contains("-60 to 60 seconds")));
+    // Each request, its exit status and what the message names (the args split on spaces).
+    let board = format!("--image-topic /camera/image_raw --target {EXAMPLE_BOARD}");
+    let cases: [(String, i32, &[&str]); 6] = [
+        // A frame the tree does not have: the tree is listed.
+        (
+            format!("--base-frame base_link --gripper-frame camera_link {board}"),
+            1,
+            &["no transform names the frame 'camera_link'", "tool0 (static)"],
+        ),
+        // Pictures without a target; no sensor at all; no base frame.
+        (
+            "--base-frame base_link --gripper-frame tool0 --image-topic /camera/image_raw".into(),
+            2,
+            &["--target is needed"],
+        ),
+        (
+            "--base-frame base_link --gripper-frame tool0".into(),
+            2,
+            &["--image-topic is needed"],
+        ),
+        (format!("--gripper-frame tool0 {board}"), 2, &["--base-frame is needed"]),
+        (
+            format!("--base-frame base_link --gripper-frame tool0 --image-topic /nothing --target {EXAMPLE_BOARD}"),
+            1,
+            &["no camera_info for /nothing"],
+        ),
+        (
+            format!("--base-frame base_link --gripper-frame tool0 {board} --time-offset 99"),
+            2,
+            &["--time-offset", "-60 to 60 seconds"],
+        ),
+    ];
+    for (args, code, names) in &cases {
+        let args: Vec<&str> = args.split(' ').collect();
+        let run = bag_args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(*code), "{args:?}: {stderr}");
+        for n in *names {
+            assert!(stderr.contains(n), "{args:?}: {stderr}");
+        }
+    }
     // Not a bag; not there.
     let text = dir.path().join("notes.bag");
     std::fs::write(&text, "hello").unwrap();

@@ -634,20 +634,14 @@ pub fn stations_from_bag(
         ));
     }
     let mut out = BagStations {
-        stations: Vec::new(),
-        frames: Vec::new(),
-        offset_s: 0.0,
-        offset: OffsetSource::Given,
-        camera: None,
         topics: found.topics,
         tree: found.tree.describe(),
         damage: found.damage,
-        robot_span: robot.span(),
-        robot_samples: robot.len(),
         sensor_frame_id: match &request.sensor {
             BagSensor::Tracker { sensor_frame, .. } => Some(strip(sensor_frame).to_string()),
             BagSensor::Pictures { .. } => found.image_frame.clone(),
         },
+        ..BagStations::of_track(&robot)
     };
     match &request.sensor {
         BagSensor::Tracker {
@@ -859,24 +853,29 @@ fn pair_poses(robot: &PoseTrack, samples: &[(i64, Transform)], request: &BagRequ
 /// Stations from two timestamped streams: the robot's poses and the sensor's, each at its own
 /// rate and clock (stamps in ns).
 pub fn stations_from_streams(robot: &PoseTrack, sensor: &[(i64, Transform)], request: &BagRequest) -> BagStations {
-    let mut out = BagStations {
-        stations: Vec::new(),
-        frames: Vec::new(),
-        offset_s: 0.0,
-        offset: OffsetSource::Given,
-        camera: None,
-        topics: Vec::new(),
-        tree: String::new(),
-        damage: None,
-        robot_span: robot.span(),
-        robot_samples: robot.len(),
-        sensor_frame_id: None,
-    };
+    let mut out = BagStations::of_track(robot);
     pair_poses(robot, sensor, request, &mut out);
     out
 }
 
 impl BagStations {
+    /// Nothing found yet but the robot's track.
+    fn of_track(robot: &PoseTrack) -> Self {
+        BagStations {
+            stations: Vec::new(),
+            frames: Vec::new(),
+            offset_s: 0.0,
+            offset: OffsetSource::Given,
+            camera: None,
+            topics: Vec::new(),
+            tree: String::new(),
+            damage: None,
+            robot_span: robot.span(),
+            robot_samples: robot.len(),
+            sensor_frame_id: None,
+        }
+    }
+
     /// The report of what was read: `recording` and `format` name the source, `sensor` the
     /// sensor's, `images` each station's picture file (relative to the station file) where pictures
     /// were written.

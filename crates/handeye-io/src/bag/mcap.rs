@@ -10,7 +10,7 @@
 use super::source::{BagError, Damage, Found, MAX_RECORD_BYTES, Source, Visit, bounded_name};
 use super::wire::Encoding;
 use std::collections::HashMap;
-use std::io::{BufReader, Read, Write};
+use std::io::{Read, Write};
 
 /// MCAP's magic, at both ends of the file.
 pub(crate) const MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
@@ -167,20 +167,12 @@ fn decompress(compression: &str, data: &[u8], size: usize) -> Result<Vec<u8>, St
             ));
         }
     };
-    if out.len() != size {
-        return Err(format!(
-            "the chunk decompresses to {} bytes, not the {size} it declares",
-            out.len()
-        ));
-    }
-    Ok(out)
+    super::source::declared_size(out, size as u64)
 }
 
 /// Reads an MCAP file from the front.
 pub(crate) fn read(file: &str, path: &std::path::Path, visit: &mut Visit) -> Result<(Found, Option<Damage>), BagError> {
-    let handle = std::fs::File::open(path).map_err(|e| BagError::whole(file, format!("cannot read: {e}")))?;
-    let len = handle.metadata().map(|m| m.len()).unwrap_or(0);
-    let mut r = BufReader::with_capacity(1 << 16, handle);
+    let (mut r, len) = super::source::open_file(file, path)?;
     let mut magic = [0u8; 8];
     r.read_exact(&mut magic)
         .map_err(|_| BagError::whole(file, "shorter than MCAP's magic".into()))?;

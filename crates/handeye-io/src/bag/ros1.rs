@@ -12,7 +12,7 @@
 use super::source::{BagError, Damage, Found, MAX_RECORD_BYTES, Source, Visit, bounded_name};
 use super::wire::Encoding;
 use std::collections::HashMap;
-use std::io::{BufReader, Read, Seek, SeekFrom, Write};
+use std::io::{Read, Seek, SeekFrom, Write};
 
 /// ROS 1 bag's magic line.
 pub(crate) const MAGIC: &[u8; 13] = b"#ROSBAG V2.0\n";
@@ -120,20 +120,12 @@ fn decompress(compression: &str, data: &[u8], size: u32) -> Result<Vec<u8>, Stri
             ));
         }
     };
-    if out.len() != size as usize {
-        return Err(format!(
-            "the chunk decompresses to {} bytes, not the {size} it declares",
-            out.len()
-        ));
-    }
-    Ok(out)
+    super::source::declared_size(out, size as u64)
 }
 
 /// Reads a ROS 1 bag from the front.
 pub(crate) fn read(file: &str, path: &std::path::Path, visit: &mut Visit) -> Result<(Found, Option<Damage>), BagError> {
-    let handle = std::fs::File::open(path).map_err(|e| BagError::whole(file, format!("cannot read: {e}")))?;
-    let len = handle.metadata().map(|m| m.len()).unwrap_or(0);
-    let mut r = BufReader::with_capacity(1 << 16, handle);
+    let (mut r, len) = super::source::open_file(file, path)?;
     let mut magic = [0u8; 13];
     if r.read_exact(&mut magic).is_err() || &magic != MAGIC {
         return Err(BagError::whole(file, "not a ROS 1 bag (no '#ROSBAG V2.0' line)".into()));

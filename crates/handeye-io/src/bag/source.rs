@@ -58,6 +58,27 @@ impl Damage {
 }
 
 /// A name from the file, bounded for a message.
+/// A bag file opened for reading from the front, with its length.
+pub(crate) fn open_file(
+    file: &str,
+    path: &std::path::Path,
+) -> Result<(std::io::BufReader<std::fs::File>, u64), BagError> {
+    let handle = std::fs::File::open(path).map_err(|e| BagError::whole(file, format!("cannot read: {e}")))?;
+    let len = handle.metadata().map(|m| m.len()).unwrap_or(0);
+    Ok((std::io::BufReader::with_capacity(1 << 16, handle), len))
+}
+
+/// A decompressed chunk, if it has the size its record declares.
+pub(crate) fn declared_size(out: Vec<u8>, size: u64) -> Result<Vec<u8>, String> {
+    if out.len() as u64 != size {
+        return Err(format!(
+            "the chunk decompresses to {} bytes, not the {size} it declares",
+            out.len()
+        ));
+    }
+    Ok(out)
+}
+
 pub(crate) fn bounded_name(name: &str) -> String {
     crate::bounded(&name.escape_debug().to_string(), 60).into_owned()
 }
