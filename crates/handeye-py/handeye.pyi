@@ -327,6 +327,8 @@ def read_bag(
     joint_states: Optional[str] = None,
     kinematics: Optional[Path] = None,
     robot_model: Optional[str] = None,
+    robot_pose_topic: Optional[str] = None,
+    sensor_pose_topic: Optional[str] = None,
     robot_stream: Optional[Path] = None,
     sensor_stream: Optional[Path] = None,
     setup: str = "eye-in-hand",

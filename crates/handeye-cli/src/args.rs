@@ -912,6 +912,14 @@ pub struct BagArgs {
     /// A built-in robot model for --joint-states: ur3e, ur5e, ur10e, ur16e or panda.
     #[arg(long, value_parser = parse_robot_model)]
     pub robot_model: Option<RobotModel>,
+    /// Pose the robot from this topic of base_T_gripper (geometry_msgs/PoseStamped or
+    /// TransformStamped, e.g. a driver's tool pose) rather than from tf.
+    #[arg(long, conflicts_with = "joint_states")]
+    pub robot_pose_topic: Option<String>,
+    /// A tracker's pose topic (geometry_msgs/PoseStamped or TransformStamped: sensor_T_target,
+    /// e.g. a motion-capture body), rather than its tf frames.
+    #[arg(long, conflicts_with_all = ["image_topic", "sensor_frame"])]
+    pub sensor_pose_topic: Option<String>,
     /// A tracker's sensor frame in the tf tree (sensor_T_target is the tracked frame in it).
     #[arg(long, requires = "tracked_frame")]
     pub sensor_frame: Option<String>,
@@ -1458,6 +1466,8 @@ impl Spelling for Flags {
             Opt::SensorStream => "sensor-stream",
             Opt::JointStates => "joint-states",
             Opt::Kinematics => "kinematics",
+            Opt::RobotPoseTopic => "robot-pose-topic",
+            Opt::SensorPoseTopic => "sensor-pose-topic",
             _ => "?",
         };
         format!("--{flag}")

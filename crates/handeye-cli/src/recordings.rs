@@ -106,6 +106,8 @@ fn options(args: &BagArgs) -> Result<BagOptions, Failure> {
     Ok(BagOptions {
         joint_states: args.joint_states.clone(),
         chain,
+        robot_pose_topic: args.robot_pose_topic.clone(),
+        sensor_pose_topic: args.sensor_pose_topic.clone(),
         base_frame: args.base_frame.clone(),
         gripper_frame: args.gripper_frame.clone(),
         image_topic: args.image_topic.clone(),

@@ -215,6 +215,8 @@ impl Spelling for Keywords {
             Opt::SensorStream => "sensor_stream",
             Opt::JointStates => "joint_states",
             Opt::Kinematics => "kinematics",
+            Opt::RobotPoseTopic => "robot_pose_topic",
+            Opt::SensorPoseTopic => "sensor_pose_topic",
             _ => "?",
         }
         .to_string()

@@ -34,7 +34,8 @@ fn failed(e: ExtractError) -> PyErr {
 /// `target=`, and the bag's camera_info or `camera=` a camera file) or a tracker's tf frames
 /// (`sensor_frame=`, `tracked_frame=`). The robot is posed from tf, or from its joint states
 /// (`joint_states=` a topic) through the recording's URDF on `/robot_description`, `kinematics=` a
-/// URDF or DH file, or `robot_model=`. One station is kept per stop of the robot (speed below
+/// URDF or DH file, or `robot_model=`, or from a pose topic (`robot_pose_topic=`; a tracker's:
+/// `sensor_pose_topic=`, `PoseStamped` or `TransformStamped`). One station is kept per stop of the robot (speed below
 /// `still_mm_s` and `still_deg_s` over `still_window_ms`), or every frame with `all_frames=True`.
 ///
 /// Returns a dict: `report` (the command line's `--format json`, key for key), `base_T_gripper`
@@ -44,7 +45,7 @@ fn failed(e: ExtractError) -> PyErr {
 /// `calibrate_camera` gives it, or None), `stamps_s` (N,) each station's
 /// stamp in the sensor's clock (the robot's is `report["offset_s"]` later), and `stations_file`/`camera_file` (paths, with `out_dir=`: `solve` reads them).
 #[pyfunction]
-#[pyo3(signature = (recording=None, *, base_frame=None, gripper_frame=None, image_topic=None, camera_info_topic=None, target=None, camera=None, sensor_frame=None, tracked_frame=None, joint_states=None, kinematics=None, robot_model=None, robot_stream=None, sensor_stream=None, setup="eye-in-hand", time_offset=None, max_time_offset=None, all_frames=false, still_mm_s=None, still_deg_s=None, still_window_ms=None, out_dir=None, force=false))]
+#[pyo3(signature = (recording=None, *, base_frame=None, gripper_frame=None, image_topic=None, camera_info_topic=None, target=None, camera=None, sensor_frame=None, tracked_frame=None, joint_states=None, kinematics=None, robot_model=None, robot_pose_topic=None, sensor_pose_topic=None, robot_stream=None, sensor_stream=None, setup="eye-in-hand", time_offset=None, max_time_offset=None, all_frames=false, still_mm_s=None, still_deg_s=None, still_window_ms=None, out_dir=None, force=false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn read_bag<'py>(
     py: Python<'py>,
@@ -60,6 +61,8 @@ pub(crate) fn read_bag<'py>(
     joint_states: Option<String>,
     kinematics: Option<PathBuf>,
     robot_model: Option<&str>,
+    robot_pose_topic: Option<String>,
+    sensor_pose_topic: Option<String>,
     robot_stream: Option<PathBuf>,
     sensor_stream: Option<PathBuf>,
     setup: &str,
@@ -107,6 +110,8 @@ pub(crate) fn read_bag<'py>(
     let options = BagOptions {
         joint_states,
         chain,
+        robot_pose_topic,
+        sensor_pose_topic,
         base_frame,
         gripper_frame,
         image_topic,

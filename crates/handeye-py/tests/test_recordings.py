@@ -544,3 +544,44 @@ def test_joint_state_mistakes_are_named(tmp_path, cli):
     assert code == 1 and "tracker" in stderr, stderr
     with pytest.raises(ValueError, match="joint_states"):
         handeye.read_bag(path, robot_model="ur5e", **TRACKER)
+
+
+def test_pose_topics_pose_the_robot_and_the_tracker(tmp_path, tracked, cli):
+    """A driver's tool pose and a motion-capture body, each a PoseStamped topic (no tf at all)."""
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    T = ts.types
+
+    def pose_stamped(ns, frame, m):
+        x, y, z, w = Rotation.from_matrix(m[:3, :3]).as_quat()
+        return T["geometry_msgs/msg/PoseStamped"](header=header(ts, ns, frame, False), pose=T["geometry_msgs/msg/Pose"](
+            position=T["geometry_msgs/msg/Point"](x=m[0, 3], y=m[1, 3], z=m[2, 3]),
+            orientation=T["geometry_msgs/msg/Quaternion"](x=x, y=y, z=z, w=w)))
+
+    messages = []
+    for k in range(int(DURATION_S * 250) + 1):
+        ns = START_NS + round(k / 250 * 1e9)
+        messages.append(("/ur/tcp_pose", ns, pose_stamped(ns, "base", robot_at(k / 250))))
+    for stamp_ns, t, seen in tracked.frames:
+        messages.append(("/mocap/board/pose", START_NS + round(t * 1e9) + 3_000_000,
+                         pose_stamped(stamp_ns, "mocap", seen)))
+    messages.sort(key=lambda m: m[1])
+    path = str(tmp_path / "poses")
+    conns = {}
+    with Writer2(path, version=9, storage_plugin=StoragePlugin.MCAP) as w:
+        for topic, ns, msg in messages:
+            if topic not in conns:
+                conns[topic] = w.add_connection(topic, "geometry_msgs/msg/PoseStamped", typestore=ts)
+            w.write(conns[topic], ns, ts.serialize_cdr(msg, "geometry_msgs/msg/PoseStamped"))
+    r = handeye.read_bag(path, robot_pose_topic="/ur/tcp_pose", sensor_pose_topic="/mocap/board/pose")
+    assert abs(r["report"]["offset_s"] - TRUE_OFFSET_S) < 2e-3, r["report"]["offset_s"]
+    seen_stops = [stop_of(s + TRUE_OFFSET_S - START_NS / 1e9) for s in r["stamps_s"]]
+    assert sorted(seen_stops) == list(range(len(STOPS))), seen_stops
+    for m, i in zip(r["base_T_gripper"], seen_stops):
+        assert np.allclose(m, STOPS[i], atol=1e-9)
+    within_sigma(handeye.solve(r["base_T_gripper"], r["sensor_T_target"]), true_solve(tracked, r["stamps_s"]))
+    code, stdout, stderr = run(cli, "bag", path, "--robot-pose-topic", "/ur/tcp_pose", "--sensor-pose-topic",
+                               "/mocap/board/pose", "--gripper-frame", "tool0", "--solve", "--format", "ros2")
+    assert code == 0, stderr
+    assert "--frame-id tool0 --child-frame-id mocap" in stdout, stdout
+    with pytest.raises(handeye.InputError, match="no poses on /nothing"):
+        handeye.read_bag(path, robot_pose_topic="/nothing", sensor_pose_topic="/mocap/board/pose")

@@ -51,6 +51,10 @@ pub struct BagOptions {
     pub joint_states: Option<String>,
     /// The chain they go through ([`recording_chain`]); `None`: the recording's own URDF.
     pub chain: Option<Chain>,
+    /// A topic of the robot's poses (`PoseStamped`, `TransformStamped`), rather than tf.
+    pub robot_pose_topic: Option<String>,
+    /// A topic of a tracker's poses of the target, rather than its tf frames.
+    pub sensor_pose_topic: Option<String>,
 }
 
 /// The chain a recording's joint states go through: a URDF (from the base frame to the gripper
@@ -91,12 +95,17 @@ impl BagOptions {
             half_window_ns: (given(Quantity::StillWindow, Opt::StillWindow, self.still_window_ms)? * 1e6 / 2.0) as i64,
         };
         let max_offset_s = given(Quantity::MaxTimeOffset, Opt::MaxTimeOffset, self.max_time_offset_s)?;
+        if self.robot_pose_topic.is_some() && self.joint_states.is_some() {
+            return Err(RequestError::Conflict(Opt::RobotPoseTopic, Opt::JointStates));
+        }
         let sensor = if streams {
             for (v, o) in [
                 (self.image_topic.is_some(), Opt::ImageTopic),
                 (self.sensor_frame.is_some(), Opt::SensorFrame),
                 (self.base_frame.is_some(), Opt::BaseFrame),
                 (self.joint_states.is_some(), Opt::JointStates),
+                (self.robot_pose_topic.is_some(), Opt::RobotPoseTopic),
+                (self.sensor_pose_topic.is_some(), Opt::SensorPoseTopic),
             ] {
                 if v {
                     return Err(RequestError::Conflict(Opt::RobotStream, o));
@@ -108,6 +117,19 @@ impl BagOptions {
             }
         } else {
             match (&self.image_topic, &self.sensor_frame, &self.tracked_frame) {
+                _ if self.sensor_pose_topic.is_some()
+                    && (self.image_topic.is_some() || self.sensor_frame.is_some()) =>
+                {
+                    let other = if self.image_topic.is_some() {
+                        Opt::ImageTopic
+                    } else {
+                        Opt::SensorFrame
+                    };
+                    return Err(RequestError::Conflict(Opt::SensorPoseTopic, other));
+                }
+                (None, None, _) if self.sensor_pose_topic.is_some() => BagSensor::PoseTopic {
+                    topic: self.sensor_pose_topic.clone().unwrap_or_default(),
+                },
                 (Some(_), Some(_), _) => return Err(RequestError::Conflict(Opt::ImageTopic, Opt::SensorFrame)),
                 (Some(topic), None, _) => BagSensor::Pictures {
                     image_topic: topic.clone(),
@@ -131,7 +153,7 @@ impl BagOptions {
                 (None, None, _) => {
                     return Err(RequestError::Missing(
                         Opt::ImageTopic,
-                        "the sensor: an image topic (with the target), or a tracker's sensor and tracked frames",
+                        "the sensor: an image topic (with the target), a tracker's sensor and tracked frames, or its pose topic",
                     ));
                 }
             }
@@ -139,7 +161,7 @@ impl BagOptions {
         let frame = |v: &Option<String>, o: Opt, why: &'static str| -> Result<String, RequestError> {
             match v {
                 Some(f) if !f.trim().is_empty() => Ok(f.clone()),
-                _ if streams => Ok(String::new()),
+                _ if streams || self.robot_pose_topic.is_some() => Ok(String::new()),
                 _ => Err(RequestError::Missing(o, why)),
             }
         };
@@ -156,6 +178,7 @@ impl BagOptions {
             max_offset_s,
             all_frames: self.all_frames,
             stillness,
+            robot_pose_topic: self.robot_pose_topic.clone(),
             joints: match (&self.joint_states, &self.chain) {
                 (Some(topic), chain) => Some(JointSource {
                     topic: topic.clone(),

@@ -144,6 +144,10 @@ pub enum Opt {
     JointStates,
     /// The robot's kinematics file.
     Kinematics,
+    /// A topic of the robot's poses.
+    RobotPoseTopic,
+    /// A topic of the sensor's (a tracker's) poses.
+    SensorPoseTopic,
 }
 
 /// How a front end writes its options.

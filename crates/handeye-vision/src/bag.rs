@@ -46,6 +46,12 @@ pub enum BagSensor {
         /// The tracked target's frame.
         tracked_frame: String,
     },
+    /// A tracker's pose topic (`PoseStamped` or `TransformStamped`): each message is
+    /// `sensor_T_target`, the sensor being the header's frame.
+    PoseTopic {
+        /// The topic.
+        topic: String,
+    },
 }
 
 /// What to read from a recording, and how.
@@ -69,6 +75,9 @@ pub struct BagRequest {
     pub stillness: Stillness,
     /// The robot's poses from its joint states (through a chain), not from tf.
     pub joints: Option<JointSource>,
+    /// The robot's poses from a pose topic (`PoseStamped` or `TransformStamped`, `base_T_gripper`),
+    /// not from tf.
+    pub robot_pose_topic: Option<String>,
 }
 
 /// Where the robot's poses come from when they come from its joints.
@@ -100,6 +109,7 @@ impl BagRequest {
             all_frames: false,
             stillness: DEFAULT_STILLNESS,
             joints: None,
+            robot_pose_topic: None,
         }
     }
 }
@@ -197,6 +207,24 @@ impl Joints {
             }
         };
         self.samples.push((stamp_ns, list, state.positions));
+    }
+}
+
+/// A pose topic's track and frame, refused when it holds nothing.
+fn topic_track<'a>(
+    file: &str,
+    pose_topics: &'a std::collections::BTreeMap<String, (PoseTrack, String)>,
+    topic: &str,
+) -> Result<&'a (PoseTrack, String), BagError> {
+    match pose_topics.get(topic) {
+        Some(t) if !t.0.is_empty() => Ok(t),
+        _ => Err(whole(
+            file,
+            format!(
+                "no poses on {} (its messages are PoseStamped or TransformStamped; --list shows the topics)",
+                handeye_io::bounded(topic, 80)
+            ),
+        )),
     }
 }
 
@@ -473,6 +501,8 @@ fn pose_of(picture: &Picture, camera: &Camera, target: &Target) -> Option<Transf
 /// What the first pass of a bag found.
 struct Index {
     tree: TfTree,
+    /// The pose topics' tracks, and each one's first header frame.
+    pose_topics: std::collections::BTreeMap<String, (PoseTrack, String)>,
     joints: Joints,
     stamps: Vec<i64>,
     image_frame: Option<String>,
@@ -491,8 +521,18 @@ fn index(bag: &Bag, file: &str, request: &BagRequest) -> Result<Index, BagError>
             Some(image_topic.clone()),
             Some(info.clone().unwrap_or_else(|| camera_info_topic(image_topic))),
         ),
-        BagSensor::Tracker { .. } => (None, None),
+        BagSensor::Tracker { .. } | BagSensor::PoseTopic { .. } => (None, None),
     };
+    let mut pose_topics: std::collections::BTreeMap<String, (PoseTrack, String)> = request
+        .robot_pose_topic
+        .iter()
+        .chain(match &request.sensor {
+            BagSensor::PoseTopic { topic } => Some(topic),
+            _ => None,
+        })
+        .map(|t| (t.clone(), (PoseTrack::new(), String::new())))
+        .collect();
+    let pose_names: BTreeSet<String> = pose_topics.keys().cloned().collect();
     let mut tree = TfTree::new();
     let mut stamps: Vec<i64> = Vec::new();
     let mut image_frame: Option<String> = None;
@@ -507,9 +547,31 @@ fn index(bag: &Bag, file: &str, request: &BagRequest) -> Result<Index, BagError>
             || Some(t) == info_topic.as_deref()
             || Some(t) == joint_topic
             || (needs_urdf && t == ROBOT_DESCRIPTION)
+            || pose_names.contains(t)
     };
     let end = bag.read(&wanted, &mut |m| {
-        if Some(m.topic) == joint_topic {
+        if let Some((track, frame)) = pose_topics.get_mut(m.topic) {
+            let t = match m.transforms(file, "")?.as_slice() {
+                [t] => t.clone(),
+                many => {
+                    return Err(place(
+                        file,
+                        &m,
+                        format!(
+                            "carries {} transforms, not one pose: name its frames instead",
+                            many.len()
+                        ),
+                    ));
+                }
+            };
+            let pose = transform_of(&t).map_err(|e| place(file, &m, e))?;
+            if frame.is_empty() {
+                *frame = strip(&t.parent).to_string();
+            }
+            track
+                .push(t.stamp_ns, pose)
+                .map_err(|e| place(file, &m, format!("{e} (at {})", seconds(t.stamp_ns))))?;
+        } else if Some(m.topic) == joint_topic {
             let state = m.joint_state(file)?;
             // Some drivers leave the header empty: the recorder's clock is then the robot's.
             let stamp = if state.stamp_ns == 0 {
@@ -560,6 +622,7 @@ fn index(bag: &Bag, file: &str, request: &BagRequest) -> Result<Index, BagError>
     })?;
     Ok(Index {
         tree,
+        pose_topics,
         joints,
         stamps,
         image_frame,
@@ -623,9 +686,10 @@ pub fn stations_from_bag(
     let found = index(bag, &file, request)?;
     let (base, gripper) = (strip(&request.base_frame), strip(&request.gripper_frame));
     let lookup_error = |e: handeye::timeline::LookupError| whole(&file, format!("looking up {base} → {gripper}: {e}"));
-    let robot = match &request.joints {
-        Some(source) => joint_track(&file, &found.joints, source, base, gripper)?,
-        None => found.tree.track(base, gripper).map_err(lookup_error)?,
+    let robot = match (&request.joints, &request.robot_pose_topic) {
+        (Some(source), _) => joint_track(&file, &found.joints, source, base, gripper)?,
+        (None, Some(topic)) => topic_track(&file, &found.pose_topics, topic)?.0.clone(),
+        (None, None) => found.tree.track(base, gripper).map_err(lookup_error)?,
     };
     if robot.len() < 2 {
         return Err(whole(
@@ -640,10 +704,26 @@ pub fn stations_from_bag(
         sensor_frame_id: match &request.sensor {
             BagSensor::Tracker { sensor_frame, .. } => Some(strip(sensor_frame).to_string()),
             BagSensor::Pictures { .. } => found.image_frame.clone(),
+            BagSensor::PoseTopic { topic } => found
+                .pose_topics
+                .get(topic)
+                .map(|(_, frame)| frame.clone())
+                .filter(|f| !f.is_empty()),
         },
         ..BagStations::of_track(&robot)
     };
     match &request.sensor {
+        BagSensor::PoseTopic { topic } => {
+            let sensor = &topic_track(&file, &found.pose_topics, topic)?.0;
+            let samples: Vec<(i64, Transform)> = sensor
+                .stamps()
+                .iter()
+                .copied()
+                .zip(sensor.poses().iter().copied())
+                .collect();
+            pair_poses(&robot, &samples, request, &mut out);
+            Ok(out)
+        }
         BagSensor::Tracker {
             sensor_frame,
             tracked_frame,
@@ -910,14 +990,19 @@ impl BagStations {
                 tracked_frame,
             } if !sensor_frame.is_empty() => format!("tracker, {sensor_frame} → {tracked_frame}"),
             BagSensor::Tracker { .. } => "the sensor's stream".to_string(),
+            BagSensor::PoseTopic { topic } => format!("tracker, poses on {topic}"),
         };
         handeye_io::RecordingReport {
             recording: recording.to_string(),
             format: format.to_string(),
-            robot: if request.base_frame.is_empty() {
-                "the robot's stream".to_string()
-            } else {
-                format!("{} → {}", request.base_frame, request.gripper_frame)
+            robot: match (&request.robot_pose_topic, &request.joints) {
+                (Some(topic), _) => format!("poses on {topic}"),
+                (None, Some(j)) => format!(
+                    "{} → {}, from the joint states on {}",
+                    request.base_frame, request.gripper_frame, j.topic
+                ),
+                _ if request.base_frame.is_empty() => "the robot's stream".to_string(),
+                _ => format!("{} → {}", request.base_frame, request.gripper_frame),
             },
             robot_samples: self.robot_samples,
             robot_span_s: self.robot_span.map(|(a, b)| [a as f64 / NS, b as f64 / NS]),
