@@ -15,7 +15,7 @@ Pictures are the board warped by its homography (cv2.warpPerspective of a finely
 so that 18,000 frames take a minute to make.
 
 Needs: numpy, scipy, opencv-python-headless, rosbags (pip). Build first: cargo build --release.
-Usage: python3 bench/bag.py [--minutes 10] [--storage mcap|sqlite3|ros1] [--keep DIR]
+Usage: python3 bench/bag.py [--minutes 10] [--storage mcap|sqlite3|ros1] [--keep DIR [--reuse]]
 """
 import argparse
 import json
@@ -47,6 +47,7 @@ BASE_T_TARGET[:3, 3] = [0.6, 0.1, 0.0]
 FLANGE_T_TOOL0 = np.eye(4)
 FLANGE_T_TOOL0[:3, 3] = [0, 0, 0.02]
 PX_PER_M = 4000.0  # the texture: 4 pixels a millimetre
+START_NS = 1_760_000_000 * 10**9
 
 
 def texture():
@@ -131,7 +132,7 @@ def write(path, storage, minutes, offset, robot_deg, robot_mm, seed):
         ts.register(get_types_from_msg("geometry_msgs/TransformStamped[] transforms", "tf2_msgs/msg/TFMessage"))
     T = ts.types
     ser = ts.serialize_ros1 if ros1 else ts.serialize_cdr
-    start = 1_760_000_000 * 10**9
+    start = START_NS
 
     def header(ns, frame):
         t = T["builtin_interfaces/msg/Time"](sec=ns // 10**9, nanosec=ns % 10**9)
@@ -225,16 +226,22 @@ def main():
     ap.add_argument("--robot-mm", type=float, default=0.5)
     ap.add_argument("--binary", default="target/release/handeye")
     ap.add_argument("--keep", help="write the bags here and keep them")
+    ap.add_argument("--reuse", action="store_true", help="with --keep: measure the bags already there")
     args = ap.parse_args()
     root = args.keep or tempfile.mkdtemp()
     try:
         for case, deg, mm in [("sensor noise only", 0.0, 0.0), ("robot noise dominates", args.robot_deg, args.robot_mm)]:
             name = os.path.join(root, f"rec-{deg}-{mm}" + (".bag" if args.storage == "ros1" else ""))
-            if os.path.exists(name):
-                shutil.rmtree(name) if os.path.isdir(name) else os.remove(name)
-            t0 = time.time()
-            n, frames, duration, start = write(name, args.storage, args.minutes, args.offset, deg, mm, seed=5)
-            written = time.time() - t0
+            n = int(args.minutes * 60 / (STOP_S + MOVE_S))
+            start = START_NS
+            if args.reuse and os.path.exists(name):
+                frames, written = None, 0.0
+            else:
+                if os.path.exists(name):
+                    shutil.rmtree(name) if os.path.isdir(name) else os.remove(name)
+                t0 = time.time()
+                n, frames, duration, start = write(name, args.storage, args.minutes, args.offset, deg, mm, seed=5)
+                written = time.time() - t0
             size = sum(os.path.getsize(os.path.join(dp, f)) for dp, _, fs in os.walk(name) for f in fs) \
                 if os.path.isdir(name) else os.path.getsize(name)
             out = os.path.join(root, f"out-{deg}-{mm}")
@@ -247,6 +254,7 @@ def main():
             found = sorted({int((s["stamp_s"] + args.offset - start / 1e9) // cycle) for s in rep["stations"]})
             moving_kept = sum(1 for s in rep["stations"]
                               if (s["stamp_s"] + args.offset - start / 1e9) % cycle > STOP_S)
+            frames = rep["frames"] if frames is None else frames
             print(f"## {case}: {args.minutes:g} min {args.storage}, {size / 1e9:.2f} GB, {frames} pictures "
                   f"(written in {written:.0f} s)")
             print(f"handeye bag (one core): {wall:.1f} s, peak RSS {rss:.0f} MB; stops {len(found)} of {n}, "

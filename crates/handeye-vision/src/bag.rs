@@ -887,7 +887,6 @@ fn refine_with_x(robot: &PoseTrack, moving: &[(i64, Transform)], request: &BagRe
     let fixed = Fixed {
         eye_in_hand: request.setup == Setup::EyeInHand,
         x: cal.transform,
-        z: cal.target,
     };
     let range = ((4.0 * speeds.sigma_s).max(0.01) * NS) as i64;
     if let Some(refined) = offset_with_x(robot, moving, &fixed, speeds.offset_s, range, lever) {

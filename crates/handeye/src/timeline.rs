@@ -613,36 +613,49 @@ pub fn offset_from_speeds(track: &PoseTrack, sensor: &[(i64, Transform)], range_
     })
 }
 
-/// Where the sensor sits, to refine the offset against: eye-in-hand `base_T_gripper · X ·
-/// sensor_T_target = base_T_target`, eye-to-hand `base_T_gripper · gripper_T_target =
-/// X · sensor_T_target`.
+/// Where the sensor sits, to refine the offset against: X, `gripper_T_sensor` eye-in-hand
+/// (A X = X B with A = T6ᵢ⁻¹ T6ⱼ), `base_T_sensor` eye-to-hand (A = T6ᵢ T6ⱼ⁻¹); B = OBJᵢ OBJⱼ⁻¹.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fixed {
     /// Eye-in-hand (or eye-to-hand).
     pub eye_in_hand: bool,
     /// `gripper_T_sensor` or `base_T_sensor`.
     pub x: Transform,
-    /// `base_T_target` or `gripper_T_target`.
-    pub z: Transform,
 }
 
-/// How far one sensor pose is from what the robot's pose at `t` predicts, as a 6-vector (rotation
-/// rad, translation m over `lever` m).
-fn misfit(track: &PoseTrack, fixed: &Fixed, t: i64, sensor_t_target: &Transform, lever: f64) -> Option<[f64; 6]> {
-    let robot = track.at(t)?;
-    let e = if fixed.eye_in_hand {
-        fixed.z.inverse() * robot * fixed.x * *sensor_t_target
+/// The longest gap between two sensor samples taken as one short motion.
+const SHORT_MOTION_NS: i64 = 200_000_000;
+
+/// How far the short motion between two sensor samples (stamps `ti`, `tj` in the robot's clock) is
+/// from what the robot's motion then predicts through X, as a 6-vector (rotation rad, translation
+/// m over `lever` m): the seed's A X = X B on a motion of tens of milliseconds.
+fn misfit(
+    track: &PoseTrack,
+    fixed: &Fixed,
+    (ti, si): (i64, &Transform),
+    (tj, sj): (i64, &Transform),
+    lever: f64,
+) -> Option<[f64; 6]> {
+    let (ri, rj) = (track.at(ti)?, track.at(tj)?);
+    let a = if fixed.eye_in_hand {
+        ri.inverse() * rj
     } else {
-        (robot * fixed.z).inverse() * fixed.x * *sensor_t_target
+        ri * rj.inverse()
     };
+    let b = *si * sj.inverse();
+    let e = fixed.x.inverse() * a.inverse() * fixed.x * b;
     let r = log_rotation(&e.rotation);
     let p: Vector3<f64> = e.translation / lever;
     Some([r.x, r.y, r.z, p.x, p.y, p.z])
 }
 
-/// The offset refined against a solved X: the one that makes the sensor's poses (stamp in its
-/// clock, pose) agree best with the robot's, searched over ±`range_ns` around `start_s`.
-/// Translations count over `lever` metres (the target's distance) against rotations.
+/// The offset refined against a solved X: the one that makes the sensor's short motions (between
+/// consecutive samples, stamp in its clock) agree best with the robot's through X, searched over
+/// ±`range_ns` around `start_s`. Short motions, not absolute poses: an error of the robot's
+/// reported poses that changes slowly (a controller's kinematic error, different at each stop)
+/// cancels in them, where against absolute poses it pulled the offset by 3 ms in a 10-minute
+/// recording with 0.1° and 0.5 mm of it. Translations count over `lever` metres (the target's
+/// distance) against rotations.
 pub fn offset_with_x(
     track: &PoseTrack,
     sensor: &[(i64, Transform)],
@@ -653,16 +666,29 @@ pub fn offset_with_x(
 ) -> Option<ClockOffset> {
     let start = (start_s * NS) as i64;
     let lever = lever.max(1e-3);
+    // Each sample with the last one within SHORT_MOTION_NS after it: as long a motion as the
+    // robot's slow error allows, so that the sensor's noise weighs less against it.
+    let pairs: Vec<(&(i64, Transform), &(i64, Transform))> = sensor
+        .iter()
+        .enumerate()
+        .filter_map(|(k, a)| {
+            let b = sensor[k + 1..]
+                .iter()
+                .take_while(|b| b.0 - a.0 <= SHORT_MOTION_NS)
+                .last()?;
+            (b.0 > a.0).then_some((a, b))
+        })
+        .collect();
     let cost = |d: i64| -> Option<(f64, usize)> {
         let mut sum = 0.0;
         let mut n = 0usize;
-        for (t, pose) in sensor {
-            if let Some(m) = misfit(track, fixed, t + start + d, pose, lever) {
+        for ((ti, si), (tj, sj)) in &pairs {
+            if let Some(m) = misfit(track, fixed, (ti + start + d, si), (tj + start + d, sj), lever) {
                 sum += m.iter().map(|v| v * v).sum::<f64>();
                 n += 1;
             }
         }
-        (n * 2 >= sensor.len() && n >= 4).then(|| (sum / n as f64, n))
+        (n * 2 >= pairs.len() && n >= 4).then(|| (sum / n as f64, n))
     };
     let (d, curvature, n) = minimise(&cost, range_ns, (range_ns / 50).max(100_000))?;
     let c = cost((d * NS) as i64)?.0;
@@ -861,11 +887,7 @@ mod tests {
             .collect();
         let coarse = offset_from_speeds(&track, &sensor, 200_000_000).unwrap();
         assert!((coarse.offset_s - truth).abs() < 2e-3, "{coarse:?}");
-        let fixed = Fixed {
-            eye_in_hand: true,
-            x,
-            z,
-        };
+        let fixed = Fixed { eye_in_hand: true, x };
         let fine = offset_with_x(&track, &sensor, &fixed, coarse.offset_s, 10_000_000, 0.5).unwrap();
         assert!((fine.offset_s - truth).abs() < 1e-4, "{fine:?}");
         let near = around_motion_changes(
@@ -875,5 +897,47 @@ mod tests {
             1000,
         );
         assert!(!near.is_empty() && near.len() < sensor.len());
+    }
+
+    /// A controller whose reported poses are off by a different 0.1° and 0.5 mm at each stop (and
+    /// in between, the error blended as the poses are): the offset refined with X stays within
+    /// 0.1 ms (0.016 ms), where fitting absolute poses was pulled by 0.55 ms.
+    #[test]
+    fn a_slow_robot_error_does_not_pull_the_refined_offset() {
+        let truth_track = stop_and_go();
+        let error = |k: f64| {
+            Transform::new(
+                exp_rotation(&Vector3::new(
+                    0.1f64.to_radians() * (k * 1.7).sin(),
+                    0.1f64.to_radians() * (k * 2.3).cos(),
+                    0.0,
+                )),
+                Vector3::new(5e-4 * (k * 0.9).cos(), 5e-4 * (k * 1.3).sin(), -5e-4 * (k * 0.7).sin()),
+            )
+        };
+        let mut reported = PoseTrack::new();
+        for (&t, p) in truth_track.stamps().iter().zip(truth_track.poses()) {
+            let s = t as f64 / NS;
+            let k = (s / 2.0).floor();
+            let f = (s - 2.0 * k - 1.0).clamp(0.0, 1.0);
+            let blended = interpolate(&error(k), &error(k + 1.0), f * f * (3.0 - 2.0 * f));
+            reported.push(t, *p * blended).unwrap();
+        }
+        let x = Transform::new(
+            exp_rotation(&Vector3::new(0.4, -0.2, 0.1)),
+            Vector3::new(0.02, 0.05, 0.1),
+        );
+        let z = Transform::new(exp_rotation(&Vector3::new(0.1, 0.2, 0.0)), Vector3::new(0.5, 0.0, -0.3));
+        let truth = 0.037;
+        let sensor: Vec<(i64, Transform)> = (0..280)
+            .map(|i| 100_000_000 + i * 33_333_333)
+            .map(|t: i64| {
+                let robot = truth_track.at(t + (truth * NS) as i64).unwrap();
+                (t, (robot * x).inverse() * z)
+            })
+            .collect();
+        let fixed = Fixed { eye_in_hand: true, x };
+        let fine = offset_with_x(&reported, &sensor, &fixed, truth + 0.004, 10_000_000, 0.5).unwrap();
+        assert!((fine.offset_s - truth).abs() < 1e-4, "{fine:?}");
     }
 }
