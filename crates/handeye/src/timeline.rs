@@ -668,7 +668,8 @@ pub fn offset_with_x(
     let lever = lever.max(1e-3);
     // Each sample with the last one within SHORT_MOTION_NS after it: as long a motion as the
     // robot's slow error allows, so that the sensor's noise weighs less against it.
-    let pairs: Vec<(&(i64, Transform), &(i64, Transform))> = sensor
+    type Sample = (i64, Transform);
+    let pairs: Vec<(&Sample, &Sample)> = sensor
         .iter()
         .enumerate()
         .filter_map(|(k, a)| {
