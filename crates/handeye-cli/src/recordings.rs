@@ -220,13 +220,18 @@ pub fn bag(args: &BagArgs) -> Result<(), Failure> {
             crate::args::SetupArg::EyeToHand => &request.base_frame,
             _ => &request.gripper_frame,
         };
-        if !parent.is_empty() {
-            solve.push("--parent-frame".into());
-            solve.push(parent.trim_start_matches('/').to_string());
-        }
+        // A name the recording holds that is not a ROS name is left to solve's default, and said.
+        let mut frame = |option: &str, name: &str| match handeye_io::frame_name(name) {
+            Ok(_) if !name.is_empty() => {
+                solve.push(option.into());
+                solve.push(name.to_string());
+            }
+            Ok(_) => {}
+            Err(e) => crate::progress::say(format_args!("handeye: warning: {e}; {option} left at its default")),
+        };
+        frame("--parent-frame", parent.trim_start_matches('/'));
         if let Some(child) = &found.sensor_frame_id {
-            solve.push("--child-frame".into());
-            solve.push(child.clone());
+            frame("--child-frame", child);
         }
     }
     let cli = <crate::args::Cli as clap::Parser>::try_parse_from(&solve)

@@ -546,8 +546,10 @@ def test_joint_state_mistakes_are_named(tmp_path, cli):
         handeye.read_bag(path, robot_model="ur5e", **TRACKER)
 
 
-def test_pose_topics_pose_the_robot_and_the_tracker(tmp_path, tracked, cli):
-    """A driver's tool pose and a motion-capture body, each a PoseStamped topic (no tf at all)."""
+@pytest.mark.parametrize("mocap", ["mocap", "mocap; rm -rf ~"])
+def test_pose_topics_pose_the_robot_and_the_tracker(tmp_path, tracked, cli, mocap):
+    """A driver's tool pose and a motion-capture body, each a PoseStamped topic (no tf at all); a
+    frame name the recording holds that a shell or ROS would misread is not printed."""
     ts = get_typestore(Stores.ROS2_JAZZY)
     T = ts.types
 
@@ -563,7 +565,7 @@ def test_pose_topics_pose_the_robot_and_the_tracker(tmp_path, tracked, cli):
         messages.append(("/ur/tcp_pose", ns, pose_stamped(ns, "base", robot_at(k / 250))))
     for stamp_ns, t, seen in tracked.frames:
         messages.append(("/mocap/board/pose", START_NS + round(t * 1e9) + 3_000_000,
-                         pose_stamped(stamp_ns, "mocap", seen)))
+                         pose_stamped(stamp_ns, mocap, seen)))
     messages.sort(key=lambda m: m[1])
     path = str(tmp_path / "poses")
     conns = {}
@@ -582,6 +584,9 @@ def test_pose_topics_pose_the_robot_and_the_tracker(tmp_path, tracked, cli):
     code, stdout, stderr = run(cli, "bag", path, "--robot-pose-topic", "/ur/tcp_pose", "--sensor-pose-topic",
                                "/mocap/board/pose", "--gripper-frame", "tool0", "--solve", "--format", "ros2")
     assert code == 0, stderr
-    assert "--frame-id tool0 --child-frame-id mocap" in stdout, stdout
+    if mocap == "mocap":
+        assert "--frame-id tool0 --child-frame-id mocap" in stdout, stdout
+    else:
+        assert "rm -rf" not in stdout and "--child-frame left at its default" in stderr, (stdout, stderr)
     with pytest.raises(handeye.InputError, match="no poses on /nothing"):
         handeye.read_bag(path, robot_pose_topic="/nothing", sensor_pose_topic="/mocap/board/pose")
