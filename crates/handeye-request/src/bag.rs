@@ -309,11 +309,13 @@ pub fn extract(recording: Recording, request: &BagRequest, to: &Destination) -> 
                         what: e.to_string(),
                     })?;
                     let target = d.join(picture_name(station.index));
-                    handeye_io::write_new(&target, &png, to.replace).map_err(|e| BagError {
-                        file: target.display().to_string(),
-                        place: None,
-                        what: e.to_string(),
-                    })?;
+                    handeye_io::refuse_overwrite(&target, to.replace)
+                        .and_then(|_| handeye_io::write_new(&target, &png, to.replace))
+                        .map_err(|e| BagError {
+                            file: target.display().to_string(),
+                            place: None,
+                            what: e.to_string(),
+                        })?;
                 }
                 if to.keep_pictures {
                     pictures.push(picture.clone());
@@ -345,6 +347,7 @@ pub fn extract(recording: Recording, request: &BagRequest, to: &Destination) -> 
                 .filter(|l| !l.starts_with('#'))
                 .map(|l| format!("{l}\n"))
                 .collect();
+            handeye_io::refuse_overwrite(&path, to.replace)?;
             handeye_io::write_new(&path, text.as_bytes(), to.replace)?;
             Some(path)
         }
