@@ -147,7 +147,13 @@ impl Records<'_> {
 }
 
 fn decompress(compression: &str, data: &[u8], size: usize) -> Result<Vec<u8>, String> {
-    let mut out = Vec::with_capacity(size.min(MAX_RECORD_BYTES as usize));
+    if size as u64 > MAX_RECORD_BYTES {
+        return Err(format!(
+            "a chunk of {size} bytes uncompressed, more than the {MAX_RECORD_BYTES} read"
+        ));
+    }
+    // What the chunk declares is not reserved beyond a plausible ratio to what it holds: it grows.
+    let mut out = Vec::with_capacity(size.min(data.len().saturating_mul(16)).min(MAX_RECORD_BYTES as usize));
     let limit = size as u64 + 1;
     match compression {
         "" => return Ok(data.to_vec()),
@@ -230,6 +236,13 @@ pub(crate) fn read(file: &str, path: &std::path::Path, visit: &mut Visit) -> Res
                 file,
                 at,
                 format!("a record of {length} bytes, more than the {MAX_RECORD_BYTES} read"),
+            ));
+        }
+        // Not allocated beyond what the file holds: a damaged length is a truncation, not a gigabyte.
+        if len > 0 && at.saturating_add(9).saturating_add(length) > len {
+            return Ok((
+                records.found,
+                Some(Damage::new(file, at, "the file ends inside a record (truncated)")),
             ));
         }
         let mut content = vec![0u8; length as usize];

@@ -101,8 +101,14 @@ fn next_record(r: &mut impl Read, left: u64) -> Result<Option<Record>, String> {
 }
 
 fn decompress(compression: &str, data: &[u8], size: u32) -> Result<Vec<u8>, String> {
+    if size as u64 > MAX_RECORD_BYTES {
+        return Err(format!(
+            "a chunk of {size} bytes uncompressed, more than the {MAX_RECORD_BYTES} read"
+        ));
+    }
     let limit = u64::from(size) + 1;
-    let mut out = Vec::with_capacity(size as usize);
+    // What the chunk declares is not reserved beyond a plausible ratio to what it holds: it grows.
+    let mut out = Vec::with_capacity((size as usize).min(data.len().saturating_mul(16)));
     match compression {
         "none" => return Ok(data.to_vec()),
         "bz2" => bzip2::read::BzDecoder::new(data)
