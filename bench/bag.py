@@ -229,6 +229,7 @@ def main():
     ap.add_argument("--reuse", action="store_true", help="with --keep: measure the bags already there")
     args = ap.parse_args()
     root = args.keep or tempfile.mkdtemp()
+    os.makedirs(root, exist_ok=True)
     try:
         for case, deg, mm in [("sensor noise only", 0.0, 0.0), ("robot noise dominates", args.robot_deg, args.robot_mm)]:
             name = os.path.join(root, f"rec-{deg}-{mm}" + (".bag" if args.storage == "ros1" else ""))
