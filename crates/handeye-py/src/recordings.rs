@@ -30,20 +30,22 @@ fn failed(e: ExtractError) -> PyErr {
 ///
 /// The robot's pose `base_T_gripper` is looked up in the tf tree (`base_frame` → `gripper_frame`,
 /// interpolated) at each picture's stamp, corrected by the clock offset (estimated from the motion
-/// unless `time_offset=` seconds gives it). The sensor is either pictures (`image_topic=` with
-/// `target=`, and the bag's camera_info or `camera=` a camera file) or a tracker's tf frames
-/// (`sensor_frame=`, `tracked_frame=`). The robot is posed from tf, or from its joint states
-/// (`joint_states=` a topic) through the recording's URDF on `/robot_description`, `kinematics=` a
-/// URDF or DH file, or `robot_model=`, or from a pose topic (`robot_pose_topic=`; a tracker's:
-/// `sensor_pose_topic=`, `PoseStamped` or `TransformStamped`). One station is kept per stop of the robot (speed below
-/// `still_mm_s` and `still_deg_s` over `still_window_ms`), or every frame with `all_frames=True`.
+/// unless `time_offset=` seconds gives it); or it comes from the joint states (`joint_states=` a
+/// topic) through the recording's URDF on `/robot_description`, `kinematics=` a URDF or DH file,
+/// or `robot_model=`; or from a pose topic (`robot_pose_topic=`, `PoseStamped` or
+/// `TransformStamped`). The sensor is pictures (`image_topic=` with `target=`, and the bag's
+/// camera_info or `camera=` a camera file), a tracker's tf frames (`sensor_frame=`,
+/// `tracked_frame=`) or its pose topic (`sensor_pose_topic=`). One station is kept per stop of the
+/// robot (speed below `still_mm_s` and `still_deg_s` over `still_window_ms`), or every frame with
+/// `all_frames=True`.
 ///
 /// Returns a dict: `report` (the command line's `--format json`, key for key), `base_T_gripper`
 /// (N, 4, 4), `sensor_T_target` (N, 4, 4) for a tracker or streams, None for pictures (they are
 /// posed when solved), `pictures` (a list of (H, W) uint8 arrays for pictures, else None),
 /// `camera` (dict with `camera_matrix` (3, 3), `dist_coeffs`, `width`, `height`, as
-/// `calibrate_camera` gives it, or None), `stamps_s` (N,) each station's
-/// stamp in the sensor's clock (the robot's is `report["offset_s"]` later), and `stations_file`/`camera_file` (paths, with `out_dir=`: `solve` reads them).
+/// `calibrate_camera` gives it, or None), `stamps_s` (N,) each station's stamp in the sensor's
+/// clock (the robot's is `report["offset_s"]` later), and `stations_file`/`camera_file` (paths,
+/// with `out_dir=`: `solve` reads them).
 #[pyfunction]
 #[pyo3(signature = (recording=None, *, base_frame=None, gripper_frame=None, image_topic=None, camera_info_topic=None, target=None, camera=None, sensor_frame=None, tracked_frame=None, joint_states=None, kinematics=None, robot_model=None, robot_pose_topic=None, sensor_pose_topic=None, robot_stream=None, sensor_stream=None, setup="eye-in-hand", time_offset=None, max_time_offset=None, all_frames=false, still_mm_s=None, still_deg_s=None, still_window_ms=None, out_dir=None, force=false))]
 #[allow(clippy::too_many_arguments)]
