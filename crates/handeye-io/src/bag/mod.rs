@@ -76,6 +76,11 @@ fn format_of(file: &Path) -> Result<BagFormat, BagError> {
         Ok(BagFormat::Ros1)
     } else if head.starts_with(sqlite::MAGIC) {
         Ok(BagFormat::Sqlite3)
+    } else if head.starts_with(&[0x28, 0xb5, 0x2f, 0xfd]) {
+        Err(BagError::whole(
+            &name,
+            "a zstd-compressed file (rosbag2's file compression), not read as it is: `zstd -d` it first".into(),
+        ))
     } else if head.starts_with(b"#ROSBAG V") {
         Err(BagError::whole(
             &name,
@@ -404,6 +409,10 @@ mod tests {
         let path = dir.path().join("x.bag");
         std::fs::write(&path, b"hello").unwrap();
         assert!(Bag::open(&path).unwrap_err().to_string().contains("not a bag"));
+        // A rosbag2 file compressed whole: its zstd frame's magic.
+        let zstd = dir.path().join("x.mcap.zstd");
+        std::fs::write(&zstd, [0x28, 0xb5, 0x2f, 0xfd, 0, 0]).unwrap();
+        assert!(Bag::open(&zstd).unwrap_err().to_string().contains("`zstd -d` it first"));
         assert!(
             Bag::open(dir.path())
                 .unwrap_err()
