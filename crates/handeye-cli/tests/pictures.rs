@@ -1782,35 +1782,13 @@ fn bag_mistakes_are_named() {
         "{stderr}"
     );
     // Nothing is written through a link, and an earlier run's stations are not replaced unasked.
-    bag_args(&[
-        "--base-frame",
-        "base_link",
-        "--gripper-frame",
-        "tool0",
-        "--image-topic",
-        "/camera/image_raw",
-        "--target",
-        EXAMPLE_BOARD,
-        "--time-offset",
-        "0.037",
-    ])
-    .assert()
-    .success();
-    bag_args(&[
-        "--base-frame",
-        "base_link",
-        "--gripper-frame",
-        "tool0",
-        "--image-topic",
-        "/camera/image_raw",
-        "--target",
-        EXAMPLE_BOARD,
-        "--time-offset",
-        "0.037",
-    ])
-    .assert()
-    .code(1)
-    .stderr(predicate::str::contains("already exists"));
+    let good = format!("--base-frame base_link --gripper-frame tool0 {board} --time-offset 0.037");
+    let good: Vec<&str> = good.split(' ').collect();
+    bag_args(&good).assert().success();
+    bag_args(&good)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("already exists"));
     #[cfg(unix)]
     {
         let link = dir.path().join("link");
@@ -1818,15 +1796,8 @@ fn bag_mistakes_are_named() {
         handeye()
             .arg("bag")
             .arg(&bag)
-            .args([
-                "--base-frame",
-                "base_link",
-                "--gripper-frame",
-                "tool0",
-                "--image-topic",
-                "/camera/image_raw",
-            ])
-            .args(["--target", EXAMPLE_BOARD, "--out-dir"])
+            .args(&good)
+            .arg("--out-dir")
             .arg(&link)
             .assert()
             .code(2)

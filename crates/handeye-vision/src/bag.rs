@@ -210,6 +210,16 @@ impl Joints {
     }
 }
 
+/// A track's samples, stamp and pose.
+fn samples_of(track: &PoseTrack) -> Vec<(i64, Transform)> {
+    track
+        .stamps()
+        .iter()
+        .copied()
+        .zip(track.poses().iter().copied())
+        .collect()
+}
+
 /// A pose topic's track and frame, refused when it holds nothing.
 fn topic_track<'a>(
     file: &str,
@@ -715,13 +725,7 @@ pub fn stations_from_bag(
     match &request.sensor {
         BagSensor::PoseTopic { topic } => {
             let sensor = &topic_track(&file, &found.pose_topics, topic)?.0;
-            let samples: Vec<(i64, Transform)> = sensor
-                .stamps()
-                .iter()
-                .copied()
-                .zip(sensor.poses().iter().copied())
-                .collect();
-            pair_poses(&robot, &samples, request, &mut out);
+            pair_poses(&robot, &samples_of(sensor), request, &mut out);
             Ok(out)
         }
         BagSensor::Tracker {
@@ -733,13 +737,7 @@ pub fn stations_from_bag(
                 .tree
                 .track(s, t)
                 .map_err(|e| whole(&file, format!("looking up {s} → {t}: {e}")))?;
-            let samples: Vec<(i64, Transform)> = sensor
-                .stamps()
-                .iter()
-                .copied()
-                .zip(sensor.poses().iter().copied())
-                .collect();
-            pair_poses(&robot, &samples, request, &mut out);
+            pair_poses(&robot, &samples_of(&sensor), request, &mut out);
             Ok(out)
         }
         BagSensor::Pictures {

@@ -869,23 +869,30 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_clock_offset_is_found_from_speeds_and_refined_with_x() {
-        let track = stop_and_go();
+    /// An eye-in-hand camera's X, and what it sees of the board at z of a robot moving as `track`
+    /// at 30 Hz, its clock `offset_s` behind the robot's: its stamp t was taken at robot time
+    /// t + offset.
+    fn camera_on(track: &PoseTrack, offset_s: f64) -> (Transform, Vec<(i64, Transform)>) {
         let x = Transform::new(
             exp_rotation(&Vector3::new(0.4, -0.2, 0.1)),
             Vector3::new(0.02, 0.05, 0.1),
         );
         let z = Transform::new(exp_rotation(&Vector3::new(0.1, 0.2, 0.0)), Vector3::new(0.5, 0.0, -0.3));
-        // The camera's clock runs 37 ms behind: its stamp t was taken at robot time t + 0.037.
-        let truth = 0.037;
-        let sensor: Vec<(i64, Transform)> = (0..280)
+        let sensor = (0..280)
             .map(|i| 100_000_000 + i * 33_333_333)
             .map(|t: i64| {
-                let robot = track.at(t + (truth * NS) as i64).unwrap();
+                let robot = track.at(t + (offset_s * NS) as i64).unwrap();
                 (t, (robot * x).inverse() * z)
             })
             .collect();
+        (x, sensor)
+    }
+
+    #[test]
+    fn the_clock_offset_is_found_from_speeds_and_refined_with_x() {
+        let track = stop_and_go();
+        let truth = 0.037;
+        let (x, sensor) = camera_on(&track, truth);
         let coarse = offset_from_speeds(&track, &sensor, 200_000_000).unwrap();
         assert!((coarse.offset_s - truth).abs() < 2e-3, "{coarse:?}");
         let fixed = Fixed { eye_in_hand: true, x };
@@ -924,19 +931,8 @@ mod tests {
             let blended = interpolate(&error(k), &error(k + 1.0), f * f * (3.0 - 2.0 * f));
             reported.push(t, *p * blended).unwrap();
         }
-        let x = Transform::new(
-            exp_rotation(&Vector3::new(0.4, -0.2, 0.1)),
-            Vector3::new(0.02, 0.05, 0.1),
-        );
-        let z = Transform::new(exp_rotation(&Vector3::new(0.1, 0.2, 0.0)), Vector3::new(0.5, 0.0, -0.3));
         let truth = 0.037;
-        let sensor: Vec<(i64, Transform)> = (0..280)
-            .map(|i| 100_000_000 + i * 33_333_333)
-            .map(|t: i64| {
-                let robot = truth_track.at(t + (truth * NS) as i64).unwrap();
-                (t, (robot * x).inverse() * z)
-            })
-            .collect();
+        let (x, sensor) = camera_on(&truth_track, truth);
         let fixed = Fixed { eye_in_hand: true, x };
         let fine = offset_with_x(&reported, &sensor, &fixed, truth + 0.004, 10_000_000, 0.5).unwrap();
         assert!((fine.offset_s - truth).abs() < 1e-4, "{fine:?}");

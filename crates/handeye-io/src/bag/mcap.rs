@@ -7,7 +7,7 @@
 //! streaming reader here is a page of code, and decompresses with pure-Rust `ruzstd` and
 //! `lz4_flex`.
 
-use super::source::{BagError, Damage, Found, MAX_RECORD_BYTES, Source, Visit, bounded_name};
+use super::source::{BagError, Damage, Found, MAX_RECORD_BYTES, Source, Visit, bounded_name, inflate};
 use super::wire::Encoding;
 use std::collections::HashMap;
 use std::io::{Read, Write};
@@ -147,33 +147,21 @@ impl Records<'_> {
 }
 
 fn decompress(compression: &str, data: &[u8], size: usize) -> Result<Vec<u8>, String> {
-    if size as u64 > MAX_RECORD_BYTES {
-        return Err(format!(
-            "a chunk of {size} bytes uncompressed, more than the {MAX_RECORD_BYTES} read"
-        ));
-    }
-    // What the chunk declares is not reserved beyond a plausible ratio to what it holds: it grows.
-    let mut out = Vec::with_capacity(size.min(data.len().saturating_mul(16)).min(MAX_RECORD_BYTES as usize));
-    let limit = size as u64 + 1;
+    let size = size as u64;
     match compression {
-        "" => return Ok(data.to_vec()),
-        "zstd" => ruzstd::decoding::StreamingDecoder::new(data)
-            .map_err(|e| format!("zstd: {e}"))?
-            .take(limit)
-            .read_to_end(&mut out)
-            .map_err(|e| format!("zstd: {e}"))?,
-        "lz4" => lz4_flex::frame::FrameDecoder::new(data)
-            .take(limit)
-            .read_to_end(&mut out)
-            .map_err(|e| format!("lz4: {e}"))?,
-        other => {
-            return Err(format!(
-                "chunk compression '{}' is not zstd, lz4 or none",
-                bounded_name(other)
-            ));
-        }
-    };
-    super::source::declared_size(out, size as u64)
+        "" => Ok(data.to_vec()),
+        "zstd" => inflate(
+            "zstd",
+            data.len(),
+            size,
+            ruzstd::decoding::StreamingDecoder::new(data).map_err(|e| format!("zstd: {e}"))?,
+        ),
+        "lz4" => inflate("lz4", data.len(), size, lz4_flex::frame::FrameDecoder::new(data)),
+        other => Err(format!(
+            "chunk compression '{}' is not zstd, lz4 or none",
+            bounded_name(other)
+        )),
+    }
 }
 
 /// Reads an MCAP file from the front.

@@ -9,7 +9,7 @@
 //! them), so that a message inside a chunk whose connection record comes later is still known; a
 //! bag cut short has no index, and its connections are taken from the chunks as they come.
 
-use super::source::{BagError, Damage, Found, MAX_RECORD_BYTES, Source, Visit, bounded_name};
+use super::source::{BagError, Damage, Found, MAX_RECORD_BYTES, Source, Visit, bounded_name, inflate};
 use super::wire::Encoding;
 use std::collections::HashMap;
 use std::io::{Read, Seek, SeekFrom, Write};
@@ -101,32 +101,16 @@ fn next_record(r: &mut impl Read, left: u64) -> Result<Option<Record>, String> {
 }
 
 fn decompress(compression: &str, data: &[u8], size: u32) -> Result<Vec<u8>, String> {
-    if size as u64 > MAX_RECORD_BYTES {
-        return Err(format!(
-            "a chunk of {size} bytes uncompressed, more than the {MAX_RECORD_BYTES} read"
-        ));
-    }
-    let limit = u64::from(size) + 1;
-    // What the chunk declares is not reserved beyond a plausible ratio to what it holds: it grows.
-    let mut out = Vec::with_capacity((size as usize).min(data.len().saturating_mul(16)));
+    let size = u64::from(size);
     match compression {
-        "none" => return Ok(data.to_vec()),
-        "bz2" => bzip2::read::BzDecoder::new(data)
-            .take(limit)
-            .read_to_end(&mut out)
-            .map_err(|e| format!("bz2: {e}"))?,
-        "lz4" => lz4_flex::frame::FrameDecoder::new(data)
-            .take(limit)
-            .read_to_end(&mut out)
-            .map_err(|e| format!("lz4: {e}"))?,
-        other => {
-            return Err(format!(
-                "chunk compression '{}' is not none, bz2 or lz4",
-                bounded_name(other)
-            ));
-        }
-    };
-    super::source::declared_size(out, size as u64)
+        "none" => Ok(data.to_vec()),
+        "bz2" => inflate("bz2", data.len(), size, bzip2::read::BzDecoder::new(data)),
+        "lz4" => inflate("lz4", data.len(), size, lz4_flex::frame::FrameDecoder::new(data)),
+        other => Err(format!(
+            "chunk compression '{}' is not none, bz2 or lz4",
+            bounded_name(other)
+        )),
+    }
 }
 
 /// Reads a ROS 1 bag from the front.

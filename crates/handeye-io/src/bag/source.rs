@@ -68,8 +68,23 @@ pub(crate) fn open_file(
     Ok((std::io::BufReader::with_capacity(1 << 16, handle), len))
 }
 
-/// A decompressed chunk, if it has the size its record declares.
-pub(crate) fn declared_size(out: Vec<u8>, size: u64) -> Result<Vec<u8>, String> {
+/// A chunk of `compressed` bytes read through its `decoder`, refused beyond MAX_RECORD_BYTES or
+/// other than the `size` it declares. What it declares is reserved only up to a plausible ratio to
+/// what it holds (the rest grows as it comes), and no more than it declares is decompressed.
+pub(crate) fn inflate(
+    name: &str,
+    compressed: usize,
+    size: u64,
+    decoder: impl std::io::Read,
+) -> Result<Vec<u8>, String> {
+    if size > MAX_RECORD_BYTES {
+        return Err(format!(
+            "a chunk of {size} bytes uncompressed, more than the {MAX_RECORD_BYTES} read"
+        ));
+    }
+    let mut out = Vec::with_capacity((size as usize).min(compressed.saturating_mul(16)));
+    std::io::Read::read_to_end(&mut std::io::Read::take(decoder, size + 1), &mut out)
+        .map_err(|e| format!("{name}: {e}"))?;
     if out.len() as u64 != size {
         return Err(format!(
             "the chunk decompresses to {} bytes, not the {size} it declares",
