@@ -887,7 +887,9 @@ fn refine_with_x(robot: &PoseTrack, moving: &[(i64, Transform)], request: &BagRe
         x: cal.transform,
     };
     let range = ((4.0 * speeds.sigma_s).max(0.01) * NS) as i64;
-    if let Some(refined) = offset_with_x(robot, moving, &fixed, speeds.offset_s, range, lever) {
+    if let Some(mut refined) = offset_with_x(robot, moving, &fixed, speeds.offset_s, range, lever) {
+        // Within the range the user allowed, as the speeds' estimate is.
+        refined.offset_s = refined.offset_s.clamp(-request.max_offset_s, request.max_offset_s);
         out.offset_s = refined.offset_s;
         out.offset = OffsetSource::Estimated {
             speeds,

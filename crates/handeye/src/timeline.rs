@@ -575,7 +575,9 @@ fn minimise(cost: &dyn Fn(i64) -> Option<(f64, usize)>, range_ns: i64, step_ns: 
         0.0
     };
     let shift = shift.clamp(-(h as f64) / NS, h as f64 / NS);
-    Some((d0 as f64 / NS + shift, curvature, n))
+    // Never beyond the range searched (a minimum at its edge refined outward; found by fuzzing).
+    let range_s = range_ns as f64 / NS;
+    Some(((d0 as f64 / NS + shift).clamp(-range_s, range_s), curvature, n))
 }
 
 /// The offset between the sensor's clock and the robot's from their angular speeds: the sensor
@@ -905,6 +907,16 @@ mod tests {
             1000,
         );
         assert!(!near.is_empty() && near.len() < sensor.len());
+    }
+
+    /// A true offset beyond the range searched gives an estimate at its edge, never beyond it (the
+    /// parabola's refinement had stepped past it: found by the bag_stations fuzz target).
+    #[test]
+    fn the_offset_stays_within_the_range_searched() {
+        let track = stop_and_go();
+        let (_, sensor) = camera_on(&track, 0.3);
+        let o = offset_from_speeds(&track, &sensor, 200_000_000).unwrap();
+        assert!(o.offset_s.abs() <= 0.2, "{o:?}");
     }
 
     /// A controller whose reported poses are off by a different 0.1° and 0.5 mm at each stop (and
