@@ -14,7 +14,7 @@ use numpy::{
     PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
-use pyo3::types::{PyList, PyTuple};
+use pyo3::types::{PyDict, PyList, PyTuple};
 
 /// An element of an array by its index, as f64.
 type Reader<'a> = Box<dyn Fn(&[usize]) -> f64 + 'a>;
@@ -327,4 +327,16 @@ pub(crate) fn joint_rows(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<Ve
             "{what}: expected joint values of shape (N, joints) or (joints,); got shape {shape:?}"
         ))),
     })
+}
+
+/// A camera as Python gets it: `camera_matrix` (3×3), `dist_coeffs` (k1 k2 p1 p2 k3), `width`,
+/// `height`.
+pub(crate) fn camera_dict<'py>(py: Python<'py>, camera: &handeye_vision::Camera) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let k = Matrix3::from_row_slice(&camera.matrix());
+    d.set_item("camera_matrix", matrix3(py, &k))?;
+    d.set_item("dist_coeffs", numpy::PyArray1::from_slice(py, &camera.distortion))?;
+    d.set_item("width", camera.width)?;
+    d.set_item("height", camera.height)?;
+    Ok(d)
 }

@@ -1,7 +1,7 @@
 //! Pictures from Python: `solve(..., target=...)`, `detect` and `calibrate_camera`, over the same
 //! pipeline as `handeye solve --target`, `handeye detect` and `handeye camera`.
 
-use crate::arrays::{matrix3, matrix4};
+use crate::arrays::matrix4;
 use crate::errors::{PictureError as PicturesRefused, from_file, refused, refused_pictures};
 use crate::options::{Columns, Noise};
 use crate::results::SolveResult;
@@ -198,13 +198,7 @@ pub(crate) fn calibrate_camera<'py>(
         .detach(|| camera_from_pictures(&images, &names, &target, refinement, flags))
         .map_err(|e| PicturesRefused::new_err(e.to_string()))?;
     let c = &found.calibration;
-    let cam = &c.camera;
-    let d = PyDict::new(py);
-    let k = nalgebra::Matrix3::new(cam.fx, 0.0, cam.cx, 0.0, cam.fy, cam.cy, 0.0, 0.0, 1.0);
-    d.set_item("camera_matrix", matrix3(py, &k))?;
-    d.set_item("dist_coeffs", numpy::PyArray1::from_slice(py, &cam.distortion))?;
-    d.set_item("width", cam.width)?;
-    d.set_item("height", cam.height)?;
+    let d = crate::arrays::camera_dict(py, &c.camera)?;
     d.set_item("rms", c.rms)?;
     d.set_item("sigma", c.sigma.to_vec())?;
     d.set_item("per_image_rms", c.view_rms.clone())?;

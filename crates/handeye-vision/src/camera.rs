@@ -55,6 +55,11 @@ impl Camera {
         }
     }
 
+    /// The camera matrix K, row by row (OpenCV's `camera_matrix`, ROS's `K`).
+    pub fn matrix(&self) -> [f64; 9] {
+        [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
+    }
+
     /// The parameters in [`PARAMETERS`] order.
     pub fn parameters(&self) -> [f64; 9] {
         let [k1, k2, p1, p2, k3] = self.distortion;

@@ -343,7 +343,7 @@ fn yaml_list(values: &[f64]) -> String {
 
 /// A camera file's text.
 pub fn write_camera(camera: &Camera, format: CameraFormat, notes: &CameraNotes) -> String {
-    let k = [camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0];
+    let k = camera.matrix();
     let mut out = String::new();
     let names: Vec<String> = notes.views.iter().map(|(f, _)| comment_safe(f)).collect();
     let view_rms: Vec<f64> = notes.views.iter().map(|v| v.1).collect();

@@ -184,7 +184,7 @@ pub fn write_recording(
                 height: c.height,
                 distortion_model: "plumb_bob".into(),
                 d: c.distortion.to_vec(),
-                k: [c.fx, 0.0, c.cx, 0.0, c.fy, c.cy, 0.0, 0.0, 1.0],
+                k: c.matrix(),
             },
             enc,
         ),
