@@ -1,6 +1,6 @@
 //! Recordings from Python: `read_bag`, over the same path as `handeye bag`.
 
-use crate::arrays::{matrix3, stack4};
+use crate::arrays::stack4;
 use crate::errors::{exception, input_error, refused};
 use crate::options::setup_of;
 use handeye::Transform;
@@ -181,13 +181,7 @@ pub(crate) fn read_bag<'py>(
                 pictures.append(a.into_pyarray(py))?;
             }
             out.set_item("pictures", pictures)?;
-            let cam = PyDict::new(py);
-            let k = nalgebra::Matrix3::new(c.fx, 0.0, c.cx, 0.0, c.fy, c.cy, 0.0, 0.0, 1.0);
-            cam.set_item("camera_matrix", matrix3(py, &k))?;
-            cam.set_item("dist_coeffs", numpy::PyArray1::from_slice(py, &c.distortion))?;
-            cam.set_item("width", c.width)?;
-            cam.set_item("height", c.height)?;
-            out.set_item("camera", cam)?;
+            out.set_item("camera", crate::arrays::camera_dict(py, c)?)?;
         }
         None => {
             out.set_item("pictures", py.None())?;

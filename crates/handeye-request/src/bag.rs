@@ -6,7 +6,7 @@ use crate::request::checked;
 use handeye::Setup;
 use handeye::kinematics::{Chain, RobotModel};
 use handeye::timeline::PoseTrack;
-use handeye::timeline::{NS, Stillness};
+use handeye::timeline::Stillness;
 use handeye_io::KinematicsSpec;
 use handeye_io::bag::{Bag, BagError, StreamSide, read_pose_stream};
 use handeye_io::{InputError, OutputError, RecordingReport};
@@ -194,11 +194,6 @@ impl BagOptions {
             },
         })
     }
-}
-
-/// Seconds as nanoseconds (a stream's stamps).
-pub fn nanoseconds(seconds: f64) -> i64 {
-    (seconds * NS).round() as i64
 }
 
 /// Where a recording is read from.

@@ -22,7 +22,8 @@ use handeye::timeline::{
     offset_from_speeds, offset_with_x, stops,
 };
 use handeye::{Setup, SolveOptions, Station, Transform};
-use handeye_io::bag::{Bag, BagError, CameraInfoMsg, ImageMsg, Pixels, TopicSummary, seconds};
+use handeye_io::OffsetKind;
+use handeye_io::bag::{Bag, BagError, CameraInfoMsg, ImageMsg, Pixels, seconds};
 use std::collections::BTreeSet;
 
 /// Where the sensor's poses come from.
@@ -169,10 +170,6 @@ pub struct BagStations {
     pub offset: OffsetSource,
     /// The camera (pictures only).
     pub camera: Option<Camera>,
-    /// The recording's topics.
-    pub topics: Vec<TopicSummary>,
-    /// The tf tree, described.
-    pub tree: String,
     /// Where the recording was damaged, if it was: what came before was used.
     pub damage: Option<BagError>,
     /// The robot's track span, ns.
@@ -517,7 +514,6 @@ struct Index {
     stamps: Vec<i64>,
     image_frame: Option<String>,
     camera_info: Option<CameraInfoMsg>,
-    topics: Vec<TopicSummary>,
     damage: Option<BagError>,
 }
 
@@ -637,7 +633,6 @@ fn index(bag: &Bag, file: &str, request: &BagRequest) -> Result<Index, BagError>
         stamps,
         image_frame,
         camera_info,
-        topics: end.topics,
         damage: end.damage,
     })
 }
@@ -708,8 +703,6 @@ pub fn stations_from_bag(
         ));
     }
     let mut out = BagStations {
-        topics: found.topics,
-        tree: found.tree.describe(),
         damage: found.damage,
         sensor_frame_id: match &request.sensor {
             BagSensor::Tracker { sensor_frame, .. } => Some(strip(sensor_frame).to_string()),
@@ -946,8 +939,6 @@ impl BagStations {
             offset_s: 0.0,
             offset: OffsetSource::Given,
             camera: None,
-            topics: Vec::new(),
-            tree: String::new(),
             damage: None,
             robot_span: robot.span(),
             robot_samples: robot.len(),
@@ -968,11 +959,11 @@ impl BagStations {
     ) -> handeye_io::RecordingReport {
         let count = |f: &dyn Fn(&Verdict) -> bool| self.frames.iter().filter(|v| f(&v.verdict)).count();
         let (offset_source, sigma, speeds_s, refined, samples, note) = match &self.offset {
-            OffsetSource::Given => ("given", None, None, false, 0, None),
+            OffsetSource::Given => (OffsetKind::Given, None, None, false, 0, None),
             OffsetSource::Estimated { speeds, refined } => {
                 let best = refined.unwrap_or(*speeds);
                 (
-                    "estimated",
+                    OffsetKind::Estimated,
                     Some(best.sigma_s),
                     Some(speeds.offset_s),
                     refined.is_some(),
@@ -980,7 +971,7 @@ impl BagStations {
                     None,
                 )
             }
-            OffsetSource::Unmeasured(why) => ("unmeasured", None, None, false, 0, Some(why.clone())),
+            OffsetSource::Unmeasured(why) => (OffsetKind::Unmeasured, None, None, false, 0, Some(why.clone())),
         };
         let sensor = match &request.sensor {
             BagSensor::Pictures { image_topic, .. } => format!("pictures on {image_topic}"),

@@ -3,6 +3,18 @@
 
 use serde::Serialize;
 
+/// How a recording's clock offset was settled (`given`, `estimated`, `unmeasured` in JSON).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OffsetKind {
+    /// The user gave it.
+    Given,
+    /// Estimated from the motion.
+    Estimated,
+    /// The motion did not pin it down: 0 is used.
+    Unmeasured,
+}
+
 /// A recording read into stations.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RecordingReport {
@@ -22,8 +34,8 @@ pub struct RecordingReport {
     pub offset_s: f64,
     /// Its 1σ, seconds, when estimated.
     pub offset_sigma_s: Option<f64>,
-    /// `given`, `estimated` or `unmeasured`.
-    pub offset_source: &'static str,
+    /// How the offset was settled.
+    pub offset_source: OffsetKind,
     /// The estimate from the angular speeds alone, seconds, before refining with X.
     pub offset_from_speeds_s: Option<f64>,
     /// Whether X refined it.
@@ -94,7 +106,7 @@ pub fn recording_text(r: &RecordingReport) -> String {
     }
     out += &format!("Sensor: {}\n", r.sensor);
     out += &match (r.offset_source, r.offset_sigma_s) {
-        ("estimated", Some(s)) => format!(
+        (OffsetKind::Estimated, Some(s)) => format!(
             "Clock offset: {:+.2} ms ± {:.2} ms (estimated from {} sensor samples{}; robot time = sensor time + offset)\n",
             r.offset_s * 1e3,
             s * 1e3,
@@ -105,7 +117,7 @@ pub fn recording_text(r: &RecordingReport) -> String {
                 ", from the angular speeds"
             }
         ),
-        ("given", _) => format!("Clock offset: {:+.2} ms (given)\n", r.offset_s * 1e3),
+        (OffsetKind::Given, _) => format!("Clock offset: {:+.2} ms (given)\n", r.offset_s * 1e3),
         _ => format!(
             "Clock offset: not estimated, {:+.2} ms used: {}\n",
             r.offset_s * 1e3,
