@@ -1789,6 +1789,21 @@ fn bag_mistakes_are_named() {
         .assert()
         .code(1)
         .stderr(predicate::str::contains("already exists"));
+    // A picture of that run, left where the next one writes: named, with how to replace it.
+    std::fs::remove_file(out.join("stations.csv")).unwrap();
+    bag_args(&good)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("camera.yaml: already exists").and(predicate::str::contains("--force")));
+    std::fs::remove_file(out.join("camera.yaml")).unwrap();
+    let run = bag_args(&good).output().unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains(".png: already exists") && stderr.contains("--force"),
+        "{stderr}"
+    );
+    bag_args(&good).arg("--force").assert().success();
     #[cfg(unix)]
     {
         let link = dir.path().join("link");

@@ -278,6 +278,10 @@ pub fn extract(recording: Recording, request: &BagRequest, to: &Destination) -> 
     if let Some(p) = &stations_path {
         handeye_io::refuse_overwrite(p, to.replace)?;
     }
+    // camera.yaml is written last, from camera_info: refused before any picture is written.
+    if let (Some(d), BagSensor::Pictures { camera: None, .. }) = (to.folder, &request.sensor) {
+        handeye_io::refuse_overwrite(&d.join("camera.yaml"), to.replace)?;
+    }
     let mut pictures = Vec::new();
     let (found, name, format) = match recording {
         Recording::Streams { robot, sensor } => {
@@ -296,6 +300,9 @@ pub fn extract(recording: Recording, request: &BagRequest, to: &Destination) -> 
         }
         Recording::Bag(path) => {
             let bag = Bag::open(path)?;
+            // A picture that cannot be written stops the reading; its error is kept whole, so
+            // that a front end can say how to replace what is there.
+            let mut unwritten: Option<OutputError> = None;
             let found = stations_from_bag(&bag, request, &mut |station, picture| {
                 if let Some(d) = to.folder {
                     let png = picture.to_png().map_err(|e| BagError {
@@ -304,19 +311,24 @@ pub fn extract(recording: Recording, request: &BagRequest, to: &Destination) -> 
                         what: e.to_string(),
                     })?;
                     let target = d.join(picture_name(station.index));
-                    handeye_io::refuse_overwrite(&target, to.replace)
+                    if let Err(e) = handeye_io::refuse_overwrite(&target, to.replace)
                         .and_then(|_| handeye_io::write_new(&target, &png, to.replace))
-                        .map_err(|e| BagError {
+                    {
+                        let what = e.to_string();
+                        unwritten = Some(e);
+                        return Err(BagError {
                             file: target.display().to_string(),
                             place: None,
-                            what: e.to_string(),
-                        })?;
+                            what,
+                        });
+                    }
                 }
                 if to.keep_pictures {
                     pictures.push(picture.clone());
                 }
                 Ok(())
-            })?;
+            });
+            let found = found.map_err(|e| unwritten.map_or(ExtractError::Bag(e), ExtractError::Output))?;
             (found, path.display().to_string(), bag.format().name().to_string())
         }
     };
