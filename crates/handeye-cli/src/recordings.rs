@@ -3,7 +3,7 @@
 use crate::args::{BagArgs, Format};
 use crate::commands::{Failure, exit_status, write_stdout};
 use crate::files;
-use handeye::timeline::{NS, TfTree};
+use handeye::timeline::NS;
 use handeye_io::bag::{Bag, BagError};
 use handeye_request::{BagOptions, Destination, ErrorClass, ExtractError, Recording, RequestError, extract};
 use std::path::{Path, PathBuf};
@@ -26,27 +26,7 @@ fn written(e: anyhow::Error) -> Failure {
 fn list(path: &Path) -> Result<(), Failure> {
     let bag = Bag::open(path).map_err(bag_failure)?;
     let file = path.display().to_string();
-    let mut tree = TfTree::new();
-    let end = bag
-        .read(&|t| t == "/tf" || t == "/tf_static", &mut |m| {
-            for t in m.transforms(&file, "")? {
-                let (parent, child) = (t.parent.trim_start_matches('/'), t.child.trim_start_matches('/'));
-                let [x, y, z, w] = t.rotation_xyzw;
-                let n = (x * x + y * y + z * z + w * w).sqrt();
-                let Ok(pose) = handeye::Transform::from_quaternion(t.translation.into(), [w / n, x / n, y / n, z / n])
-                else {
-                    continue;
-                };
-                // A listing shows what is there: an edge that cannot join is left for `bag` to name.
-                let _ = if m.topic == "/tf_static" {
-                    tree.insert_static(parent, child, pose)
-                } else {
-                    tree.insert(parent, child, t.stamp_ns, pose)
-                };
-            }
-            Ok(())
-        })
-        .map_err(bag_failure)?;
+    let (tree, end) = handeye_vision::bag::listing_tree(&bag).map_err(bag_failure)?;
     let mut out = format!("Recording: {} ({})\n", file, bag.format().name());
     for f in bag.files() {
         out += &format!("  file {}\n", f.display());

@@ -349,6 +349,30 @@ fn transform_of(t: &handeye_io::bag::TransformMsg) -> Result<Transform, String> 
     .map_err(|e| e.to_string())
 }
 
+/// The recording's tf tree as a listing shows it (`handeye bag --list`): every edge that reads as
+/// a pose, as `stations_from_bag` reads it; an edge that does not (a quaternion far from unit, a
+/// second parent, stamps going backwards) is left out, for `stations_from_bag` to name when a
+/// request goes through it. With what the reading found (topics, damage).
+pub fn listing_tree(bag: &Bag) -> Result<(TfTree, handeye_io::bag::ReadEnd), BagError> {
+    let file = bag.files().first().map(|f| f.display().to_string()).unwrap_or_default();
+    let mut tree = TfTree::new();
+    let end = bag.read(&|t| t == "/tf" || t == "/tf_static", &mut |m| {
+        for t in m.transforms(&file, "")? {
+            let Ok(pose) = transform_of(&t) else {
+                continue;
+            };
+            let (parent, child) = (strip(&t.parent), strip(&t.child));
+            let _ = if m.topic == "/tf_static" {
+                tree.insert_static(parent, child, pose)
+            } else {
+                tree.insert(parent, child, t.stamp_ns, pose)
+            };
+        }
+        Ok(())
+    })?;
+    Ok((tree, end))
+}
+
 /// The topic `camera_info` is on by default: the image topic's sibling (`/camera/image_raw` →
 /// `/camera/camera_info`; `…/image_raw/compressed` → `…/camera_info`).
 pub fn camera_info_topic(image_topic: &str) -> String {
