@@ -346,6 +346,11 @@ def read_bag(
     for pictures, `pictures` (list of (H, W) uint8) or None, `camera`, `stamps_s` (N,), and
     `stations_file`/`camera_file` with `out_dir=`."""
 
+def list_bag(recording: Path) -> Dict[str, Any]:
+    """What a ROS bag holds, as `handeye bag --list --format json`: `format`, `files`, `span_s`,
+    `topics` (`name`, `type`, `messages`, `rate_hz`), `tf` (`parent`, `child`, `static`,
+    `samples`, `span_s`) and `damage`."""
+
 def compare(
     a: Union[Result, Path],
     b: Union[Result, Path],

@@ -878,7 +878,8 @@ pub struct BagArgs {
     /// or ROS 1 .bag file.
     #[arg(required_unless_present = "robot_stream", conflicts_with = "robot_stream")]
     pub recording: Option<PathBuf>,
-    /// Show the recording's topics (types, counts, rates), its tf tree and its span, and stop.
+    /// Show the recording's topics (types, counts, rates), its tf tree and its span, and stop
+    /// (--format text, json or yaml).
     #[arg(long)]
     pub list: bool,
     /// The robot's base frame in the tf tree (e.g. base_link).

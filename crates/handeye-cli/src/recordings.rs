@@ -3,8 +3,7 @@
 use crate::args::{BagArgs, Format};
 use crate::commands::{Failure, exit_status, write_stdout};
 use crate::files;
-use handeye::timeline::NS;
-use handeye_io::bag::{Bag, BagError};
+use handeye_io::bag::BagError;
 use handeye_request::{BagOptions, Destination, ErrorClass, ExtractError, Recording, RequestError, extract};
 use std::path::{Path, PathBuf};
 
@@ -22,47 +21,21 @@ fn written(e: anyhow::Error) -> Failure {
     }
 }
 
-/// `handeye bag --list`: the topics, the tf tree and the span.
-fn list(path: &Path) -> Result<(), Failure> {
-    let bag = Bag::open(path).map_err(bag_failure)?;
-    let file = path.display().to_string();
-    let (tree, end) = handeye_vision::bag::listing_tree(&bag).map_err(bag_failure)?;
-    let mut out = format!("Recording: {} ({})\n", file, bag.format().name());
-    for f in bag.files() {
-        out += &format!("  file {}\n", f.display());
-    }
-    let spans: Vec<(i64, i64)> = end
-        .topics
-        .iter()
-        .filter(|t| t.count > 0)
-        .map(|t| (t.first_ns, t.last_ns))
-        .collect();
-    if let (Some(a), Some(b)) = (spans.iter().map(|s| s.0).min(), spans.iter().map(|s| s.1).max()) {
-        out += &format!(
-            "Span: {:.3} s to {:.3} s ({:.3} s)\n",
-            a as f64 / NS,
-            b as f64 / NS,
-            (b - a) as f64 / NS
-        );
-    }
-    out += "Topics:\n";
-    for t in &end.topics {
-        let rate = if t.count > 1 && t.last_ns > t.first_ns {
-            format!(
-                ", {:.1} Hz",
-                (t.count - 1) as f64 / ((t.last_ns - t.first_ns) as f64 / NS)
-            )
-        } else {
-            String::new()
-        };
-        out += &format!("  {} [{}]: {} messages{rate}\n", t.name, t.msg_type, t.count);
-    }
-    out += "tf tree:\n";
-    out += &tree.describe();
-    if let Some(d) = &end.damage {
-        out += &format!("Warning: the recording is damaged; read up to it: {d}\n");
-    }
-    write_stdout(&handeye_io::printable(&out)).map_err(written)
+/// `handeye bag --list`: the topics, the tf tree and the span, as text, JSON or YAML.
+fn list(path: &Path, format: &Format) -> Result<(), Failure> {
+    let listing = handeye_request::list_recording(path).map_err(bag_failure)?;
+    let out = match format {
+        Format::Json => handeye_io::to_json(&listing).map_err(|e| written(anyhow::anyhow!("{e}")))?,
+        Format::Yaml => handeye_io::to_yaml(&listing).map_err(|e| written(anyhow::anyhow!("{e}")))?,
+        Format::Text => handeye_io::listing_text(&listing),
+        Format::Ros2 | Format::Urdf => {
+            return Err(crate::commands::usage(&format!(
+                "--list prints text, json or yaml, not --format {}",
+                value_name(format)
+            )));
+        }
+    };
+    write_stdout(&out).map_err(written)
 }
 
 fn options(args: &BagArgs) -> Result<BagOptions, Failure> {
@@ -112,7 +85,7 @@ pub fn bag(args: &BagArgs) -> Result<(), Failure> {
         let Some(path) = &args.recording else {
             return Err(crate::commands::usage("--list needs a recording"));
         };
-        return list(path);
+        return list(path, &args.format);
     }
     if matches!(args.format, Format::Ros2 | Format::Urdf) && !args.solve {
         return Err(crate::commands::usage(&format!(

@@ -1603,6 +1603,40 @@ fn a_bag_in_each_storage_gives_its_stops_its_clock_offset_and_x() {
                     "/camera/image_raw [sensor_msgs/msg/Image]: 114 messages, 15.0 Hz",
                 )),
         );
+        // The same listing for a program: keys, not lines.
+        let run = handeye()
+            .arg("bag")
+            .arg(&bag)
+            .args(["--list", "--format", "json"])
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let listing: Value = serde_json::from_slice(&run.stdout).unwrap();
+        let topics = listing["topics"].as_array().unwrap();
+        let images = topics.iter().find(|t| t["name"] == "/camera/image_raw").unwrap();
+        assert_eq!(images["type"], "sensor_msgs/msg/Image");
+        assert_eq!(images["messages"], 114);
+        assert!((images["rate_hz"].as_f64().unwrap() - 15.0).abs() < 0.05, "{images}");
+        let edges = listing["tf"].as_array().unwrap();
+        let edge = |child: &str| {
+            edges
+                .iter()
+                .find(|e| e["child"] == child)
+                .unwrap_or_else(|| panic!("{listing}"))
+        };
+        assert_eq!(edge("flange")["static"], false);
+        assert_eq!(edge("flange")["samples"], 1901);
+        assert_eq!(edge("tool0")["static"], true);
+        assert_eq!(edge("tool0")["parent"], "flange");
+        let [a, b] = [0, 1].map(|i| listing["span_s"][i].as_f64().unwrap());
+        assert!(b - a > 7.0, "{listing}");
+        handeye()
+            .arg("bag")
+            .arg(&bag)
+            .args(["--list", "--format", "ros2"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("--list prints text, json or yaml"));
         let out = dir.path().join(format!("{storage}-out"));
         let got = bag_json(&bag, &out, &[]);
         let estimated = got["offset_s"].as_f64().unwrap();

@@ -13,7 +13,8 @@
 //!   `forward_kinematics`, the robot poses from joint angles as `handeye fk` computes them; inverse
 //!   kinematics, `Kinematics.inverse` and `inverse_kinematics`, as `handeye ik`.
 //! - Planning: `plan`, the stations to record and what they are predicted to give, as `handeye plan`.
-//! - Recordings: `read_bag`, stations from a ROS bag or two timestamped streams, as `handeye bag`.
+//! - Recordings: `read_bag`, stations from a ROS bag or two timestamped streams, as `handeye bag`;
+//!   `list_bag`, what a bag holds, as `handeye bag --list`.
 //!
 //! `a_T_b` maps points in frame b into frame a. Eye-in-hand, X = `gripper_T_sensor`; eye-to-hand,
 //! X = `base_T_sensor`.
@@ -50,7 +51,7 @@ mod handeye_module {
     #[pymodule_export]
     use super::planning::plan;
     #[pymodule_export]
-    use super::recordings::read_bag;
+    use super::recordings::{list_bag, read_bag};
     #[pymodule_export]
     use super::results::{Check, SolveResult};
     #[pymodule_export]

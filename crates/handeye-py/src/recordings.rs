@@ -193,3 +193,16 @@ pub(crate) fn read_bag<'py>(
     out.set_item("camera_file", path(&extracted.camera_file))?;
     Ok(out)
 }
+
+/// What a ROS bag holds, as `handeye bag --list --format json` reports it, key for key: `format`,
+/// `files`, `span_s`, `topics` (each `name`, `type`, `messages`, `rate_hz`), `tf` (each edge
+/// `parent`, `child`, `static`, `samples`, `span_s`) and `damage`: the names to pass to
+/// `read_bag`.
+#[pyfunction]
+pub(crate) fn list_bag<'py>(py: Python<'py>, recording: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    let listing = py
+        .detach(|| handeye_request::list_recording(&recording))
+        .map_err(|b| input_error(b.to_string(), Some(b.file.clone()), None))?;
+    let text = handeye_io::to_json(&listing).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}

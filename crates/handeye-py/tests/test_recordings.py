@@ -323,6 +323,55 @@ def test_the_command_reads_the_same_bag_as_python(cli, tmp_path, tracked):
     assert r["report"]["offset_source"] == "given" and r["report"]["offset_s"] == TRUE_OFFSET_S
 
 
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3", "lz4"])
+def test_a_listing_names_what_the_recording_holds(cli, tmp_path, tracked, storage):
+    path = write(tracked, str(tmp_path / ("rec.bag" if storage == "lz4" else "rec")), storage)
+    listing = handeye.list_bag(path)
+    # What was written, counted here from the messages handed to rosbags.
+    logged, stamped = {}, {}
+    for topic, log_ns, kind, payload in tracked.messages:
+        logged.setdefault(topic, []).append(log_ns)
+        ns, edges = (log_ns, payload) if kind == "tf" else payload
+        for parent, child, _ in edges:
+            stamped.setdefault((parent, child, topic == "/tf_static"), []).append(ns)
+    topics = {t["name"]: t for t in listing["topics"]}
+    assert sorted(topics) == sorted(logged)
+    for name, stamps in logged.items():
+        t = topics[name]
+        assert t["type"] == "tf2_msgs/msg/TFMessage" and t["messages"] == len(stamps)
+        if len(stamps) > 1:
+            assert t["rate_hz"] == pytest.approx((len(stamps) - 1) / ((stamps[-1] - stamps[0]) / 1e9), rel=1e-9)
+    first = min(min(s) for s in logged.values()) / 1e9
+    last = max(max(s) for s in logged.values()) / 1e9
+    assert listing["span_s"] == pytest.approx([first, last], abs=1e-6)
+    edges = {(e["parent"], e["child"], e["static"]): e for e in listing["tf"]}
+    assert sorted(edges) == sorted(stamped)
+    for key, stamps in stamped.items():
+        e = edges[key]
+        if key[2]:
+            assert e["samples"] == 0 and e["span_s"] is None
+        else:
+            assert e["samples"] == len(stamps)
+            assert e["span_s"] == pytest.approx([stamps[0] / 1e9, stamps[-1] / 1e9], abs=1e-6)
+    assert listing["damage"] is None
+    # The command's JSON is the same, key for key; its text shows the tree.
+    code, stdout, stderr = run(cli, "bag", path, "--list", "--format", "json")
+    assert code == 0, stderr
+    assert json.loads(stdout) == listing
+    code, stdout, stderr = run(cli, "bag", path, "--list")
+    assert code == 0 and "    link6 (" in stdout and "      tool0 (static)" in stdout, stdout
+
+
+def test_a_listing_of_what_is_not_a_bag_is_named(tmp_path):
+    notes = tmp_path / "notes.bag"
+    notes.write_text("hello")
+    with pytest.raises(handeye.InputError, match="not a bag") as e:
+        handeye.list_bag(str(notes))
+    assert e.value.file == str(notes)
+    with pytest.raises(handeye.InputError):
+        handeye.list_bag(str(tmp_path / "missing.mcap"))
+
+
 @pytest.mark.parametrize("storage,encoding", [("mcap", "mono8"), ("sqlite3", "png"), ("lz4", "bgr8")])
 def test_a_picture_bag_gives_every_stop_its_offset_and_x(tmp_path, pictured, storage, encoding):
     path = write(pictured, str(tmp_path / ("rec.bag" if storage == "lz4" else "rec")), storage, encoding)

@@ -235,6 +235,21 @@ pub struct Extracted {
     pub camera_file: Option<PathBuf>,
 }
 
+/// What a bag holds, to find the right names in it: its topics, span and tf tree (as
+/// `stations_from_bag` reads each transform).
+pub fn list_recording(path: &std::path::Path) -> Result<handeye_io::RecordingListing, BagError> {
+    let bag = Bag::open(path)?;
+    let (tree, end) = handeye_vision::bag::listing_tree(&bag)?;
+    Ok(handeye_io::RecordingListing::new(
+        &path.display().to_string(),
+        bag.format().name(),
+        bag.files(),
+        &end.topics,
+        &tree,
+        end.damage.as_ref(),
+    ))
+}
+
 /// Why a recording was not read into stations.
 #[derive(Debug, thiserror::Error)]
 pub enum ExtractError {

@@ -19,7 +19,9 @@ mod quantity;
 mod request;
 mod units;
 
-pub use bag::{BagOptions, Destination, ExtractError, Extracted, Recording, extract, picture_name, recording_chain};
+pub use bag::{
+    BagOptions, Destination, ExtractError, Extracted, Recording, extract, list_recording, picture_name, recording_chain,
+};
 pub use error::{ErrorClass, Opt, RequestError, Spelling, class_of, class_of_input, class_of_pictures};
 pub use plan::{
     DEFAULT_PLAN_PIXEL_NOISE, DEFAULT_PLAN_ROBOT_ROT_DEG, DEFAULT_PLAN_ROBOT_TRANS_MM, DEFAULT_PLAN_STATIONS,

@@ -144,6 +144,33 @@ pub struct TfTree {
     edges: BTreeMap<String, (String, Edge)>,
 }
 
+/// One edge of a [`TfTree`], as a listing shows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TfEdge<'a> {
+    /// The parent frame.
+    pub parent: &'a str,
+    /// The child frame.
+    pub child: &'a str,
+    /// Static, or dynamic with its samples.
+    pub kind: TfEdgeKind,
+}
+
+/// Whether a tf edge is static (`/tf_static`) or dynamic (`/tf`, over time).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TfEdgeKind {
+    /// One transform for all time.
+    Static,
+    /// Samples over time.
+    Dynamic {
+        /// How many.
+        samples: usize,
+        /// The first stamp, ns (0 without samples).
+        first_ns: i64,
+        /// The last stamp, ns.
+        last_ns: i64,
+    },
+}
+
 /// Why a lookup failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -265,6 +292,25 @@ impl TfTree {
     /// Whether a frame is in the tree.
     pub fn has(&self, frame: &str) -> bool {
         self.edges.contains_key(frame) || self.edges.values().any(|(p, _)| p == frame)
+    }
+
+    /// Every edge, by child frame: parent, child, and for a dynamic one its samples and span.
+    pub fn edges(&self) -> impl Iterator<Item = TfEdge<'_>> {
+        self.edges.iter().map(|(child, (parent, edge))| TfEdge {
+            parent,
+            child,
+            kind: match edge {
+                Edge::Static(_) => TfEdgeKind::Static,
+                Edge::Dynamic(t) => {
+                    let (first_ns, last_ns) = t.span().unwrap_or((0, 0));
+                    TfEdgeKind::Dynamic {
+                        samples: t.len(),
+                        first_ns,
+                        last_ns,
+                    }
+                }
+            },
+        })
     }
 
     /// The tree, one frame a line, indented under its parent, with each dynamic edge's count and

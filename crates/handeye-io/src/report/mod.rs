@@ -28,7 +28,10 @@ pub use model::*;
 pub use plan::{
     CandidateCounts, PlanNoise, PlanReport, PlanStationReport, PredictedSigma, plan_csv, plan_text, urscript,
 };
-pub use recording::{LeftOutFrame, OffsetKind, RecordingReport, RecordingStation, recording_text};
+pub use recording::{
+    LeftOutFrame, ListedEdge, ListedTopic, OffsetKind, RecordingListing, RecordingReport, RecordingStation,
+    listing_text, recording_text,
+};
 pub use ros::{FrameNameError, Frames, default_frames, frame_name, optical_t_body, ros2, urdf, urdf_rpy};
 pub use text::{check_text, comparison_text, locate_text, printable, shift_text, solve_text, verify_text};
 pub use touch::{CornerReport, LocateReport, TouchReport, TouchVerdict, VerifyReport};

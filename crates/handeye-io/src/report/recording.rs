@@ -152,3 +152,154 @@ pub fn recording_text(r: &RecordingReport) -> String {
     }
     super::text::printable(&out).into_owned()
 }
+
+/// What a recording holds, for finding the right names in it (`handeye bag --list`,
+/// `handeye.list_bag`): its files, span, topics and tf tree.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RecordingListing {
+    /// The recording as named.
+    pub recording: String,
+    /// Its format (`rosbag2 (MCAP)`, `rosbag2 (sqlite3)`, `ROS 1 bag`).
+    pub format: String,
+    /// Its files.
+    pub files: Vec<String>,
+    /// The first and last message's log time, seconds.
+    pub span_s: Option<[f64; 2]>,
+    /// The topics, with their types, counts and rates.
+    pub topics: Vec<ListedTopic>,
+    /// Every tf edge, by child frame.
+    pub tf: Vec<ListedEdge>,
+    /// Where the recording was cut short or damaged (what came before was read).
+    pub damage: Option<String>,
+}
+
+/// One topic of a [`RecordingListing`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ListedTopic {
+    /// The topic.
+    pub name: String,
+    /// Its message type, ROS 2's spelling (`sensor_msgs/msg/Image`).
+    #[serde(rename = "type")]
+    pub msg_type: String,
+    /// How many messages.
+    pub messages: u64,
+    /// Messages a second over its span, with two or more.
+    pub rate_hz: Option<f64>,
+}
+
+/// One tf edge of a [`RecordingListing`]: `parent_T_child`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ListedEdge {
+    /// The parent frame.
+    pub parent: String,
+    /// The child frame.
+    pub child: String,
+    /// From `/tf_static`.
+    #[serde(rename = "static")]
+    pub is_static: bool,
+    /// A dynamic edge's samples (0 for a static one).
+    pub samples: usize,
+    /// A dynamic edge's first and last stamp, seconds.
+    pub span_s: Option<[f64; 2]>,
+}
+
+impl RecordingListing {
+    /// The listing of a recording `recording` (as named) in `format`, from what reading it found:
+    /// its files, topics, tf tree and damage.
+    pub fn new(
+        recording: &str,
+        format: &str,
+        files: &[std::path::PathBuf],
+        topics: &[crate::bag::TopicSummary],
+        tree: &handeye::timeline::TfTree,
+        damage: Option<&crate::bag::Damage>,
+    ) -> RecordingListing {
+        use handeye::timeline::{NS, TfEdgeKind};
+        let seconds = |ns: i64| ns as f64 / NS;
+        let read: Vec<&crate::bag::TopicSummary> = topics.iter().filter(|t| t.count > 0).collect();
+        let first = read.iter().map(|t| t.first_ns).min();
+        let last = read.iter().map(|t| t.last_ns).max();
+        RecordingListing {
+            recording: recording.to_string(),
+            format: format.to_string(),
+            files: files.iter().map(|f| f.display().to_string()).collect(),
+            span_s: first.zip(last).map(|(a, b)| [seconds(a), seconds(b)]),
+            topics: topics
+                .iter()
+                .map(|t| ListedTopic {
+                    name: t.name.clone(),
+                    msg_type: t.msg_type.clone(),
+                    messages: t.count,
+                    rate_hz: (t.count > 1 && t.last_ns > t.first_ns)
+                        .then(|| (t.count - 1) as f64 / seconds(t.last_ns - t.first_ns)),
+                })
+                .collect(),
+            tf: tree
+                .edges()
+                .map(|e| {
+                    let (samples, span_s) = match e.kind {
+                        TfEdgeKind::Static => (0, None),
+                        TfEdgeKind::Dynamic {
+                            samples,
+                            first_ns,
+                            last_ns,
+                        } => (samples, (samples > 0).then(|| [seconds(first_ns), seconds(last_ns)])),
+                    };
+                    ListedEdge {
+                        parent: e.parent.to_string(),
+                        child: e.child.to_string(),
+                        is_static: e.kind == TfEdgeKind::Static,
+                        samples,
+                        span_s,
+                    }
+                })
+                .collect(),
+            damage: damage.map(|d| d.to_string()),
+        }
+    }
+}
+
+/// The listing as `handeye bag --list` prints it: the tf tree one frame a line, under its parent.
+pub fn listing_text(l: &RecordingListing) -> String {
+    let mut out = format!("Recording: {} ({})\n", l.recording, l.format);
+    for f in &l.files {
+        out += &format!("  file {f}\n");
+    }
+    if let Some([a, b]) = l.span_s {
+        out += &format!("Span: {a:.3} s to {b:.3} s ({:.3} s)\n", b - a);
+    }
+    out += "Topics:\n";
+    for t in &l.topics {
+        let rate = t.rate_hz.map(|r| format!(", {r:.1} Hz")).unwrap_or_default();
+        out += &format!("  {} [{}]: {} messages{rate}\n", t.name, t.msg_type, t.messages);
+    }
+    out += "tf tree:\n";
+    let roots: std::collections::BTreeSet<&str> =
+        l.tf.iter()
+            .map(|e| e.parent.as_str())
+            .filter(|p| !l.tf.iter().any(|e| e.child == *p))
+            .collect();
+    // Depth-first; a tree read from a bag has no cycles (a frame has one parent), and the depth is
+    // bounded all the same.
+    let mut stack: Vec<(&str, Option<&ListedEdge>, usize)> = roots.iter().rev().map(|r| (*r, None, 0)).collect();
+    while let Some((frame, edge, depth)) = stack.pop() {
+        let what = match edge {
+            Some(e) if e.is_static => " (static)".to_string(),
+            Some(ListedEdge {
+                samples,
+                span_s: Some([a, b]),
+                ..
+            }) => format!(" ({samples} samples, {a:.3} s to {b:.3} s)"),
+            _ => String::new(),
+        };
+        out += &format!("{}{frame}{what}\n", "  ".repeat(depth + 1));
+        if depth < 64 {
+            let below: Vec<&ListedEdge> = l.tf.iter().filter(|e| e.parent == frame).collect();
+            stack.extend(below.into_iter().rev().map(|e| (e.child.as_str(), Some(e), depth + 1)));
+        }
+    }
+    if let Some(d) = &l.damage {
+        out += &format!("Warning: the recording is damaged; read up to it: {d}\n");
+    }
+    super::text::printable(&out).into_owned()
+}
