@@ -87,6 +87,7 @@ const IO: &[(&str, u32)] = &[
     ("bag::ros1", 3),
     ("bag::sqlite", 3),
     ("bag::stream", 8),
+    ("bag::listing", 8),
     ("bag", 9),
     ("report::units", 1),
     ("report::phrases", 2),

@@ -7,6 +7,7 @@
 //! the damage, which the [`ReadEnd`] names. [`BagWriter`] writes all three formats (the project's
 //! own bags, for its tests and simulated recordings).
 
+mod listing;
 mod mcap;
 pub mod messages;
 mod ros1;
