@@ -218,14 +218,20 @@ pub fn listing_text(l: &RecordingListing) -> String {
         out += &format!("  {} [{}]: {} messages{rate}\n", t.name, t.msg_type, t.messages);
     }
     out += "tf tree:\n";
-    let roots: std::collections::BTreeSet<&str> =
-        l.tf.iter()
-            .map(|e| e.parent.as_str())
-            .filter(|p| !l.tf.iter().any(|e| e.child == *p))
-            .collect();
-    // Depth-first; a tree read from a bag has no cycles (a frame has one parent), and the depth is
-    // bounded all the same.
-    let mut stack: Vec<(&str, Option<&ListedEdge>, usize)> = roots.iter().rev().map(|r| (*r, None, 0)).collect();
+    // Children by parent, so that a recording of many frames is listed in n log n, not n².
+    let mut below: std::collections::BTreeMap<&str, Vec<&ListedEdge>> = std::collections::BTreeMap::new();
+    for e in &l.tf {
+        below.entry(e.parent.as_str()).or_default().push(e);
+    }
+    let children: std::collections::BTreeSet<&str> = l.tf.iter().map(|e| e.child.as_str()).collect();
+    // Depth-first from each root; a tree read from a bag has no cycles (a frame has one parent),
+    // and the depth is bounded all the same.
+    let mut stack: Vec<(&str, Option<&ListedEdge>, usize)> = below
+        .keys()
+        .rev()
+        .filter(|p| !children.contains(*p))
+        .map(|r| (*r, None, 0))
+        .collect();
     while let Some((frame, edge, depth)) = stack.pop() {
         let what = match edge {
             Some(e) if e.is_static => " (static)".to_string(),
@@ -237,13 +243,58 @@ pub fn listing_text(l: &RecordingListing) -> String {
             _ => String::new(),
         };
         out += &format!("{}{frame}{what}\n", "  ".repeat(depth + 1));
-        if depth < 64 {
-            let below: Vec<&ListedEdge> = l.tf.iter().filter(|e| e.parent == frame).collect();
-            stack.extend(below.into_iter().rev().map(|e| (e.child.as_str(), Some(e), depth + 1)));
+        if depth < 64
+            && let Some(next) = below.get(frame)
+        {
+            stack.extend(next.iter().rev().map(|e| (e.child.as_str(), Some(*e), depth + 1)));
         }
     }
     if let Some(d) = &l.damage {
         out += &format!("Warning: the recording is damaged; read up to it: {d}\n");
     }
     super::text::printable(&out).into_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn edge(parent: &str, child: &str, samples: usize) -> ListedEdge {
+        ListedEdge {
+            parent: parent.into(),
+            child: child.into(),
+            is_static: samples == 0,
+            samples,
+            span_s: (samples > 0).then_some([1.0, 2.5]),
+        }
+    }
+
+    #[test]
+    fn the_listing_prints_each_frame_under_its_parent() {
+        let listing = RecordingListing {
+            recording: "rec".into(),
+            format: "ROS 1 bag".into(),
+            files: vec!["rec.bag".into()],
+            span_s: Some([1.0, 2.5]),
+            topics: vec![ListedTopic {
+                name: "/tf".into(),
+                msg_type: "tf2_msgs/msg/TFMessage".into(),
+                messages: 4,
+                rate_hz: Some(2.0),
+            }],
+            // By child, as the tree gives them: two roots, a chain under one.
+            tf: vec![
+                edge("world", "base", 0),
+                edge("tracker", "marker", 3),
+                edge("tool0", "tcp", 0),
+                edge("base", "tool0", 7),
+            ],
+            damage: None,
+        };
+        let want = "Recording: rec (ROS 1 bag)\n  file rec.bag\nSpan: 1.000 s to 2.500 s (1.500 s)\nTopics:\n  \
+                    /tf [tf2_msgs/msg/TFMessage]: 4 messages, 2.0 Hz\ntf tree:\n  tracker\n    marker (3 samples, \
+                    1.000 s to 2.500 s)\n  world\n    base (static)\n      tool0 (7 samples, 1.000 s to 2.500 s)\n        \
+                    tcp (static)\n";
+        assert_eq!(listing_text(&listing), want);
+    }
 }
