@@ -202,7 +202,7 @@ pub(crate) fn read_bag<'py>(
 pub(crate) fn list_bag<'py>(py: Python<'py>, recording: PathBuf) -> PyResult<Bound<'py, PyAny>> {
     let listing = py
         .detach(|| handeye_request::list_recording(&recording))
-        .map_err(|b| input_error(b.to_string(), Some(b.file.clone()), None))?;
+        .map_err(|b| failed(ExtractError::Bag(b)))?;
     let text = handeye_io::to_json(&listing).map_err(|e| PyValueError::new_err(e.to_string()))?;
     py.import("json")?.call_method1("loads", (text,))
 }
